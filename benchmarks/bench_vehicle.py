@@ -39,8 +39,7 @@ from derail.simulate import simulate, build_model, static_equilibrium
 t_import = time.perf_counter() - t0
 sc = json.loads(sys.argv[1])
 t0 = time.perf_counter()
-m = build_model(sc)
-static_equilibrium(m)
+m = static_equilibrium(build_model(sc))
 t_static = time.perf_counter() - t0
 t0 = time.perf_counter()
 r = simulate(sc, model=m)
@@ -62,8 +61,7 @@ def child(scenario, cache, disable_jit=False):
 def steady(scenario, repeat=3):
     from derail.simulate import build_model, simulate, static_equilibrium
 
-    m = build_model(scenario)
-    static_equilibrium(m)
+    m = static_equilibrium(build_model(scenario))
     simulate(dict(scenario, duration=0.05), model=m)
     best = None
     for _ in range(repeat):
@@ -77,18 +75,19 @@ def split(model, y, t, n=2000):
     """Per right-hand side: total, suspension and kinematics only, and the rest (contact)."""
     from numba import njit
 
+    from derail.kernels import layout as L
     from derail.kernels import vehicle as kv
 
     @njit
     def loop_rhs(n, t, y, par, ps, geo, ttab, xtab, body_ref, body_dof, minv, grav, ext0, ext1,
                  el_i, el_f):
-        dydt = np.zeros(kv.N_STATE)
-        work = np.zeros((kv.N_WHEEL, kv.N_WORK))
-        frames = np.zeros((kv.N_BODY, 18))
+        dydt = np.zeros(L.N_STATE)
+        work = np.zeros((L.N_WHEEL, L.N_WORK))
+        frames = np.zeros((L.N_BODY, L.N_FRAME))
         ext = np.zeros(el_i.shape[0])
         it = 0
         for _ in range(n):
-            y[0] += 1e-12
+            y[L.WS0 + L.WS_Y] += 1e-12  # a new state each call
             a, _ = kv.rhs(t, y, par, ps, geo, ttab, xtab, body_ref, body_dof, minv, grav,
                           ext0, ext1, el_i, el_f, dydt, work, frames, ext)
             it += a
@@ -96,12 +95,12 @@ def split(model, y, t, n=2000):
 
     @njit
     def loop_susp(n, y, body_ref, body_dof, el_i, el_f):
-        frames = np.zeros((kv.N_BODY, 18))
-        gen = np.zeros(kv.N_DOF)
+        frames = np.zeros((L.N_BODY, L.N_FRAME))
+        gen = np.zeros(L.N_DOF)
         ext = np.zeros(el_i.shape[0])
         for _ in range(n):
-            y[0] += 1e-12
-            kv._body_frames(y, body_ref, body_dof, frames)
+            y[L.WS0 + L.WS_Y] += 1e-12  # a new state each call
+            kv.body_frames(y, body_ref, body_dof, frames)
             kv.suspension_forces(frames, body_dof, el_i, el_f, gen, ext)
         return gen[0]
 
@@ -122,15 +121,16 @@ def split(model, y, t, n=2000):
 def solve_ivp_baseline(model, t_end=0.1):
     from scipy.integrate import solve_ivp
 
+    from derail.kernels import layout as L
     from derail.kernels import vehicle as kv
 
-    work = np.zeros((kv.N_WHEEL, kv.N_WORK))
-    frames = np.zeros((kv.N_BODY, 18))
+    work = np.zeros((L.N_WHEEL, L.N_WORK))
+    frames = np.zeros((L.N_BODY, L.N_FRAME))
     ext = np.zeros(model.el_i.shape[0])
     args = model.kernel_args()
 
     def fun(t, y):
-        dydt = np.zeros(kv.N_STATE)
+        dydt = np.zeros(L.N_STATE)
         kv.rhs(t, y, *args, dydt, work, frames, ext)
         return dydt
 

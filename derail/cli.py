@@ -27,8 +27,10 @@ def creep(
     b: Annotated[float, typer.Option("--b", help="lateral semi-axis [m]")],
     normal_force: Annotated[float, typer.Option(help="normal force N [N]")],
     mu: Annotated[float, typer.Option(help="friction coefficient [-]")] = 0.3,
-    shear_modulus: Annotated[float, typer.Option(help="shear modulus G [Pa]")] = 8.2e10,
-    poisson: Annotated[float, typer.Option(help="Poisson's ratio [-]")] = 0.28,
+    shear_modulus: Annotated[float | None, typer.Option(
+        help="shear modulus G [Pa]; default: the steel of data/materials/steel.toml")] = None,
+    poisson: Annotated[float | None, typer.Option(
+        help="Poisson's ratio [-]; default: the steel of data/materials/steel.toml")] = None,
     xi: Annotated[float, typer.Option(help="longitudinal creepage [-]")] = 0.0,
     eta: Annotated[float, typer.Option(help="lateral creepage [-]")] = 0.0,
     phi: Annotated[float, typer.Option(help="spin creepage [1/m]")] = 0.0,
@@ -38,7 +40,10 @@ def creep(
 ):
     """Creep forces on one elliptic contact patch (Kalker's simplified theory)."""
     from .creep import creep_force
+    from .materials import STEEL
 
+    shear_modulus = STEEL.shear_modulus if shear_modulus is None else shear_modulus
+    poisson = STEEL.poisson if poisson is None else poisson
     try:
         r = creep_force(a, b, normal_force, mu, xi=xi, eta=eta, phi=phi,
                         shear_modulus=shear_modulus, poisson=poisson, method=method, grid=grid)
@@ -230,6 +235,9 @@ def rail(
     typer.echo(f"  lateral damper c_ry            {rep['c_ry_Ns_m']:12.4g} N s/m")
     typer.echo(f"  rail alone, lateral            {rep['rail_alone_hz']:12.4g} Hz")
     typer.echo(f"  rail with the wheel's mass     {rep['with_wheel_hz']:12.4g} Hz")
+    typer.echo(f"  k_ry, pad lifting (analysis)   {rep['k_ry_loaded_N_m']:12.4g} N/m at "
+               f"Q = {rep['loaded_case_Q_N'] / 1e3:g} kN, P = {rep['loaded_case_P_N'] / 1e3:g} "
+               "kN (the vehicle uses the linear k_ry)")
 
 
 def _parse_sets(items):
@@ -267,8 +275,7 @@ def run(
         sc = load_scenario(scenario, _parse_sets(set_))
         if duration is not None:
             sc.data["duration"] = duration
-        model = build_model(sc)
-        static_equilibrium(model)
+        model = static_equilibrium(build_model(sc))
         t_end = float(sc.data["duration"])
         bar = None
         if not quiet and not as_json and t_end > 1.0:

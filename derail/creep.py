@@ -11,13 +11,13 @@ import dataclasses
 import math
 
 from .errors import InputError, require_finite, require_nonnegative, require_positive
+from .kernels.layout import CREEP_METHOD_NAMES
+from .materials import STEEL
 
 #: default FASTSIM grid (strips across, elements along), from the convergence study in
 #: docs/contact.md: the largest error against a 400 x 400 grid is below 1 % of mu N
 DEFAULT_GRID = (10, 10)
-METHODS = ("fastsim", "paper", "linear")
-STEEL_SHEAR_MODULUS = 8.2e10  # Pa, E = 210 GPa and nu = 0.28
-STEEL_POISSON = 0.28
+METHODS = CREEP_METHOD_NAMES
 
 
 @dataclasses.dataclass(frozen=True)
@@ -54,7 +54,7 @@ def parse_grid(text) -> tuple[int, int]:
 
 
 def creep_force(a, b, normal_force, mu, *, xi=0.0, eta=0.0, phi=0.0,
-                shear_modulus=STEEL_SHEAR_MODULUS, poisson=STEEL_POISSON, method="fastsim",
+                shear_modulus=STEEL.shear_modulus, poisson=STEEL.poisson, method="fastsim",
                 grid=DEFAULT_GRID) -> CreepResult:
     """Creep forces on one elliptic patch by FASTSIM, the paper's variant or linear theory."""
     a = require_positive("semi-axis a", a, "m")

@@ -25,6 +25,7 @@ import numpy as np
 
 from .errors import InputError, require_positive
 from .io import read_lines
+from .kernels import layout
 
 G = 9.80665  # m/s^2 per g
 GAL = 0.01   # m/s^2 per gal
@@ -347,22 +348,8 @@ def process_record(record: Record, *, highpass_hz: float | None = 0.05,
     return th.scaled(s) if s != 1.0 else th
 
 
-def combine_horizontal(h1: TimeHistory, h2: TimeHistory | None,
-                       azimuth_deg: float) -> TimeHistory:
-    """Motion across a track whose lateral axis points ``azimuth_deg`` from component 1
-    toward component 2: lateral = h1 cos(az) + h2 sin(az)."""
-    c, s = math.cos(math.radians(azimuth_deg)), math.sin(math.radians(azimuth_deg))
-    if h2 is None:
-        return h1.scaled(c)
-    if h2.dt != h1.dt or h2.disp.size != h1.disp.size:
-        raise InputError("the two horizontal components must share dt and length")
-    return TimeHistory(c * h1.disp + s * h2.disp, c * h1.vel + s * h2.vel,
-                       c * h1.acc + s * h2.acc, h1.dt, h1.t0, name=f"{h1.name} @ {azimuth_deg}",
-                       meta={"kind": "combined", "azimuth_deg": azimuth_deg})
-
-
 # ------------------------------------------------------------------------ kernel table
-TIME_ROWS = ("y_gd", "ydot_gd", "z_gd", "zdot_gd")
+TIME_ROWS = layout.TIME_ROWS
 
 
 def time_table(lateral: TimeHistory | None, vertical: TimeHistory | None, dt: float,
@@ -372,10 +359,11 @@ def time_table(lateral: TimeHistory | None, vertical: TimeHistory | None, dt: fl
     require_positive("table dt", dt, "s")
     n = int(math.ceil(t_end / dt)) + 1
     t = dt * np.arange(n)
-    table = np.zeros((4, n))
-    for k, th in ((0, lateral), (2, vertical)):
+    table = np.zeros((layout.N_TT, n))
+    for kd, kv, th in ((layout.TT_LAT, layout.TT_LAT_V, lateral),
+                       (layout.TT_VER, layout.TT_VER_V, vertical)):
         if th is None:
             continue
-        table[k] = np.interp(t, th.time, th.disp, left=0.0, right=th.disp[-1])
-        table[k + 1] = np.interp(t, th.time, th.vel, left=0.0, right=0.0)
+        table[kd] = np.interp(t, th.time, th.disp, left=0.0, right=th.disp[-1])
+        table[kv] = np.interp(t, th.time, th.vel, left=0.0, right=0.0)
     return 0.0, dt, np.ascontiguousarray(table)

@@ -43,15 +43,14 @@ from scipy.interpolate import CubicSpline
 from . import __version__
 from .errors import InputError, require_nonnegative, require_positive
 from .hertz import contact_modulus, shape_factors
+from .kernels import layout
+from .materials import STEEL
 from .profiles import load_profile
 
 TABLE_VERSION = 1
-BRANCHES = ("tread", "flange")
-FIELDS = ("delta_r", "gamma", "y_cr", "z_cr", "y_cw", "z_cw", "k_wheel", "k_rail", "height",
-          "ka", "kb", "kd", "valid")
-FIELD_UNITS = {"delta_r": "m", "gamma": "rad", "y_cr": "m", "z_cr": "m", "y_cw": "m",
-               "z_cw": "m", "k_wheel": "1/m", "k_rail": "1/m", "height": "m",
-               "ka": "m N^-1/3", "kb": "m N^-1/3", "kd": "m N^-2/3", "valid": "1"}
+BRANCHES = layout.BRANCH_NAMES
+FIELDS = layout.FIELD_NAMES
+FIELD_UNITS = dict(zip(layout.FIELD_NAMES, layout.FIELD_UNITS, strict=True))
 
 
 @dataclasses.dataclass(frozen=True)
@@ -65,8 +64,8 @@ class TrackSetup:
     gauge: float = 1.435
     back_to_back: float = 1.360
     wheel_radius: float = 0.46
-    youngs_modulus: float = 2.1e11
-    poisson: float = 0.28
+    youngs_modulus: float = STEEL.youngs_modulus
+    poisson: float = STEEL.poisson
     step: float = 2e-5
     y_min: float = -0.015
     flange_back: float | None = None  # override of the wheel's flange-back y [m]
@@ -267,13 +266,9 @@ def _split_point(u_global, y_wr, sp_w, u_tip):
     return float(uu[np.flatnonzero(ang < 35.0)[0]])
 
 
-def build_tables(setup: TrackSetup) -> ContactTables:
-    """Compute the tables (no cache; see ``contact_tables``)."""
-    setup = setup.validated()
-    wheel = load_profile(setup.wheel, "wheel")
-    rail = load_profile(setup.rail, "rail")
-    # rail: incline (counter-clockwise in the left-rail frame: the head leans toward the
-    # track centre), then measure the head top and gauge point
+def _placed_rail(setup, rail):
+    """The rail profile inclined (counter-clockwise in the left-rail frame: the head leans
+    toward the track centre), its spline, head top and gauge point."""
     yr, zr = rail.y.copy(), rail.z.copy()
     if not rail.inclined and setup.inclination > 0.0:
         th = math.atan(setup.inclination)
@@ -296,20 +291,14 @@ def build_tables(setup: TrackSetup) -> ContactTables:
     yi, zi = yr[inner], zr[inner]
     k = int(np.flatnonzero(zi >= depth)[0])
     y_gauge = float(yi[k - 1] + (depth - zi[k - 1]) * (yi[k] - yi[k - 1]) / (zi[k] - zi[k - 1]))
-    flange_back = setup.flange_back if setup.flange_back is not None else wheel.flange_back
-    # lateral placement (track y of the left rail origin and wheel taping line)
-    rail_origin = setup.gauge / 2.0 - y_gauge
-    wheel_origin = setup.back_to_back / 2.0 - flange_back
-    y_off = wheel_origin - rail_origin  # wheel taping line in the rail frame, centred
-    sp_w = _spline(wheel.y, wheel.z)
+    return yr, sp_r, y_top, y_gauge
 
+
+def _contact_points(setup, yr, sp_r, sp_w, y_wr, y_off, u_tip):
+    """Rigid contact search on aligned grids: per branch (tread/flange split on the wheel) the
+    contact point on rail and wheel, the largest gap closure and its validity; and the split."""
     h = setup.step
-    # table grid: from y_min to past the flange tip over the crown
-    u_tip = float(wheel.y[np.argmin(wheel.z)])
-    y_tip_guess = y_top - y_off - u_tip
-    y_max = y_tip_guess + 0.008
-    n_tab = int(math.ceil((y_max - setup.y_min) / h)) + 1
-    y_wr = setup.y_min + h * np.arange(n_tab)
+    n_tab = y_wr.size
     # spatial grids aligned so that wheel index j meets rail index i at y_wr index n: j = i + n
     # rail point i: Yr[i] = yr0 + i h; wheel point j: u[j] = Yr[i] - y_off - y_wr[n]
     yr0 = yr[0]
@@ -339,8 +328,6 @@ def build_tables(setup: TrackSetup) -> ContactTables:
         i = int(np.argmax(d))
         u_global[n] = Yr[i] - y_off - y_wr[n]
     y_split = _split_point(u_global, y_wr, sp_w, u_tip)
-    centre = int(np.argmin(np.abs(y_wr)))
-
     out = {}
     for b in BRANCHES:
         mask = (lambda u: u > y_split) if b == "tread" else (lambda u: u <= y_split)
@@ -362,16 +349,22 @@ def build_tables(setup: TrackSetup) -> ContactTables:
         y_cw = y_cr - y_off - y_wr
         ok = valid > 0
         out[b] = {"y_cr": y_cr, "y_cw": y_cw, "dmax": dmax, "valid": valid, "ok": ok}
-    # centred rigid height
+    return out, y_split
+
+
+def _branch_fields(setup, out, sp_r, sp_w, centre):
+    """Every table field of both branches from the contact points: curvatures, contact angle,
+    radius difference, rigid height over the centred tread, Hertz shape factors."""
     t = out["tread"]
     if not t["ok"][centre]:
         raise InputError("no tread contact in the centred position: check gauge, back-to-back "
                          "distance and profiles")
+    n_tab = t["ok"].size
     h0 = t["dmax"][centre]
     r0 = setup.wheel_radius
     e_star = contact_modulus(setup.youngs_modulus, setup.poisson)
     branches = {}
-    meta = {"hertz_clamped": {}}
+    clamped_count = {}
     for b in BRANCHES:
         o = out[b]
         ok = o["ok"]
@@ -392,12 +385,20 @@ def build_tables(setup: TrackSetup) -> ContactTables:
         A = 0.5 * np.cos(gamma) / (r0 + delta_r)
         B = 0.5 * (kw + kr)
         ka, kb, kd, clamped = shape_factors(A, B, e_star)
-        meta["hertz_clamped"][b] = int(np.count_nonzero(clamped & ok))
+        clamped_count[b] = int(np.count_nonzero(clamped & ok))
         branches[b] = {"delta_r": delta_r, "gamma": gamma, "y_cr": y_cr, "z_cr": sp_r(y_cr),
                        "y_cw": y_cw, "z_cw": z_cw, "k_wheel": kw, "k_rail": kr,
                        "height": height, "ka": ka, "kb": kb, "kd": kd,
                        "valid": o["valid"].astype(float)}
+    return branches, clamped_count
+
+
+def _take_over_and_tip(branches, y_wr, h):
+    """Flange take-over y_J (where the flange's rigid height passes the tread's), the flange
+    tip over the crown y_tip (the rigid height's maximum past y_J), the height there and the
+    largest flange angle between them."""
     T, F = branches["tread"], branches["flange"]
+    n_tab = y_wr.size
     flange_carries = (F["valid"] > 0) & ((T["valid"] == 0) | (F["height"] >= T["height"]))
     take = np.flatnonzero(flange_carries & (y_wr > 0.0))
     if take.size == 0:
@@ -416,16 +417,42 @@ def build_tables(setup: TrackSetup) -> ContactTables:
     y_tip = float(y_wr[itip] + o_t * h)
     sel = (y_wr >= y_jump) & (y_wr <= y_tip) & (F["valid"] > 0)
     flange_angle = float(F["gamma"][sel].max())
-    b_contact = float(rail_origin + T["y_cr"][centre])
-    meta.update({"y_offset_wheel_in_rail_m": y_off, "y_gauge_point_m": y_gauge,
-                 "y_rail_top_m": y_top, "rail_origin_track_y_m": rail_origin,
-                 "flange_back_m": flange_back, "wheel_source": wheel.source,
-                 "rail_source": rail.source, "wheel_digest": wheel.digest(),
-                 "rail_digest": rail.digest()})
+    return y_jump, y_tip, float(h_tip), flange_angle
+
+
+def build_tables(setup: TrackSetup) -> ContactTables:
+    """Compute the tables (no cache; see ``contact_tables``)."""
+    setup = setup.validated()
+    wheel = load_profile(setup.wheel, "wheel")
+    rail = load_profile(setup.rail, "rail")
+    yr, sp_r, y_top, y_gauge = _placed_rail(setup, rail)
+    flange_back = setup.flange_back if setup.flange_back is not None else wheel.flange_back
+    # lateral placement (track y of the left rail origin and wheel taping line)
+    rail_origin = setup.gauge / 2.0 - y_gauge
+    wheel_origin = setup.back_to_back / 2.0 - flange_back
+    y_off = wheel_origin - rail_origin  # wheel taping line in the rail frame, centred
+    sp_w = _spline(wheel.y, wheel.z)
+    h = setup.step
+    # table grid: from y_min to past the flange tip over the crown
+    u_tip = float(wheel.y[np.argmin(wheel.z)])
+    y_tip_guess = y_top - y_off - u_tip
+    y_max = y_tip_guess + 0.008
+    n_tab = int(math.ceil((y_max - setup.y_min) / h)) + 1
+    y_wr = setup.y_min + h * np.arange(n_tab)
+    out, y_split = _contact_points(setup, yr, sp_r, sp_w, y_wr, y_off, u_tip)
+    centre = int(np.argmin(np.abs(y_wr)))
+    branches, clamped = _branch_fields(setup, out, sp_r, sp_w, centre)
+    y_jump, y_tip, h_tip, flange_angle = _take_over_and_tip(branches, y_wr, h)
+    b_contact = float(rail_origin + branches["tread"]["y_cr"][centre])
+    meta = {"hertz_clamped": clamped, "y_offset_wheel_in_rail_m": y_off,
+            "y_gauge_point_m": y_gauge, "y_rail_top_m": y_top,
+            "rail_origin_track_y_m": rail_origin, "flange_back_m": flange_back,
+            "wheel_source": wheel.source, "rail_source": rail.source,
+            "wheel_digest": wheel.digest(), "rail_digest": rail.digest()}
     return ContactTables(setup=dataclasses.asdict(setup), y_wr=y_wr, branches=branches,
                          y_jump=y_jump, y_tip=y_tip, y_split=float(y_split),
                          b_contact=b_contact, flange_angle=flange_angle,
-                         height_tip=float(h_tip), meta=meta)
+                         height_tip=h_tip, meta=meta)
 
 
 def cache_dir() -> Path:

@@ -28,6 +28,7 @@ import numpy as np
 from scipy.special import ellipe, ellipk
 
 from .errors import InputError
+from .materials import STEEL
 
 #: floor of B/A used by the near-conformal guard; gives a/b = 0.05 at the floor
 MIN_B_OVER_A = 0.0079
@@ -46,8 +47,6 @@ def _ratio_of_m(m):
 
 def _solve_m(rho):
     """Vectorised bisection for m = e^2 in (0, 1) with _ratio_of_m(m) = rho >= 1."""
-    lo = np.zeros_like(rho)
-    hi = np.ones_like(rho)
     # work in log(1 - m) so that very slender ellipses resolve too
     tlo = np.full_like(rho, -40.0)  # log(1 - m) at the slender end
     thi = np.zeros_like(rho)
@@ -58,7 +57,6 @@ def _solve_m(rho):
         big = r > rho
         tlo = np.where(big, tm, tlo)
         thi = np.where(big, thi, tm)
-    del lo, hi
     return 1.0 - np.exp(0.5 * (tlo + thi))
 
 
@@ -96,7 +94,8 @@ def shape_factors(A, B, e_star):
     return ka, kb, kd, clamped
 
 
-def hertz_patch(normal_force, A, B, youngs_modulus=2.1e11, poisson=0.28):
+def hertz_patch(normal_force, A, B, youngs_modulus=STEEL.youngs_modulus,
+                poisson=STEEL.poisson):
     """Semi-axes a, b [m], approach delta [m] and contact stiffness dN/d(delta) [N/m]."""
     if not normal_force > 0.0:
         raise InputError(f"normal force must be > 0 N, got {normal_force!r}")

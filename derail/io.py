@@ -30,6 +30,22 @@ def atomic_hdf5(path):
         raise
 
 
+def read_toml(path, missing: str) -> dict:
+    """A TOML file as a dict, or an InputError naming the file: ``missing`` when it does not
+    exist, the parser's message when it is not TOML, the OS's reason when it cannot be read."""
+    import tomllib
+
+    try:
+        return tomllib.loads(Path(path).read_text())
+    except FileNotFoundError:
+        raise InputError(missing, path=str(path)) from None
+    except tomllib.TOMLDecodeError as exc:
+        raise InputError(f"not valid TOML: {exc}", path=str(path)) from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise InputError(f"cannot read: {getattr(exc, 'strerror', None) or exc}",
+                         path=str(path)) from None
+
+
 def read_lines(path, what: str) -> list[str]:
     """The lines of a text file, or an InputError naming the file."""
     try:

@@ -29,6 +29,7 @@ from pathlib import Path
 import numpy as np
 
 from .errors import InputError, require_positive
+from .kernels import layout
 
 ORE = {"W_c": 0.8246, "W_r": 0.0206, "W_s": 0.4380, "b": 0.75,
        "A_a": {"low": 2.119e-7, "high": 6.125e-7}, "A_v": {"low": 4.032e-7, "high": 1.080e-6}}
@@ -95,7 +96,7 @@ def synthesize(name: str, length: float, dx: float = 0.05,
     return x, value, slope
 
 
-SPACE_ROWS = ("y_gs", "dy_gs", "z_gs_left", "dz_gs_left", "z_gs_right", "dz_gs_right")
+SPACE_ROWS = layout.SPACE_ROWS
 
 
 @dataclasses.dataclass

@@ -22,7 +22,6 @@ same inputs resumes from it, and an interrupted run keeps what was finished.
 
 from __future__ import annotations
 
-import copy
 import dataclasses
 import hashlib
 import json
@@ -35,6 +34,7 @@ import numpy as np
 
 from . import __version__
 from .errors import InputError
+from .kernels import layout as L
 
 MODELS = ("39dof", "9dof", "3dof")
 
@@ -87,19 +87,27 @@ class CurveOptions:
 
 
 def base_scenario(opts: CurveOptions) -> dict:
+    """The scenario every run of the curve shares (the shaking is swapped in per run)."""
+    from .scenario import merge
+
     sc = {"name": "limit curve", "duration": 1.0, "speed_kmh": opts.speed_kmh,
           "track": {"guard": {"enabled": bool(opts.guard)}},
           "solver": {"output_dt": 5e-3, "stop_on_derailment": True}}
-
-    def merge(a, b):
-        for k, v in b.items():
-            if isinstance(v, dict) and isinstance(a.get(k), dict):
-                merge(a[k], v)
-            else:
-                a[k] = copy.deepcopy(v)
-        return a
-
     return merge(sc, opts.scenario or {})
+
+
+def _check_plane_options(opts: CurveOptions) -> None:
+    """The plane models have no guard, and the 3DOF model no vertical motion: refuse what they
+    would silently ignore."""
+    if opts.guard:
+        raise InputError(f"the {opts.model} model has no anti-derailment guard; drop --guard "
+                         "or use --model 39dof")
+    if opts.model == "3dof" and opts.vertical_ratio:
+        raise InputError("the 3dof model has no vertical motion; drop --vertical-ratio or use "
+                         "--model 9dof or 39dof")
+    if (opts.scenario or {}).get("irregularity"):
+        raise InputError(f"the {opts.model} model runs on the shaking alone; it takes no "
+                         "irregularity")
 
 
 class Evaluator:
@@ -107,22 +115,17 @@ class Evaluator:
     track-motion table)."""
 
     def __init__(self, opts: CurveOptions):
-        from .simulate import build_model, static_equilibrium
+        from .model import build_model, static_equilibrium
 
         self.opts = opts
+        model = build_model(base_scenario(opts))
         if opts.model in ("3dof", "9dof"):
             from .plane import build3, build9
 
-            sc = base_scenario(opts)
-            tr = sc.get("track", {})
-            kw = {"vehicle": sc.get("vehicle", {}).get("name", "shinkansen"),
-                  "wheel": tr.get("wheel", "shinkansen"), "rail": tr.get("rail", "jis60"),
-                  "mu": tr.get("friction", 0.25)}
-            self.model = (build3(**kw) if opts.model == "3dof"
-                          else build9(speed_kmh=opts.speed_kmh, **kw))
+            _check_plane_options(opts)
+            self.model = build3(model) if opts.model == "3dof" else build9(model)
             return
-        self.model = build_model(base_scenario(opts))
-        static_equilibrium(self.model)
+        self.model = static_equilibrium(model)
 
     def duration(self, f: float) -> float:
         return self.opts.t_start + 5.0 / f + self.opts.settle
@@ -142,17 +145,20 @@ class Evaluator:
             lat = ex.sine(a, f, dur + 1.0, 1e-3, o.t_start)
             ver = ex.sine(a * o.vertical_ratio, f, dur + 1.0, 1e-3, o.t_start) \
                 if o.vertical_ratio else None
-        _, _, ttab = ex.time_table(lat, ver, 1e-3, dur + 1.0)
+        t0, dt, ttab = ex.time_table(lat, ver, 1e-3, dur + 1.0)
         if o.model in ("3dof", "9dof"):
-            from .plane import simulate3, simulate9
+            from .plane import simulate_plane
 
-            r = (simulate3 if o.model == "3dof" else simulate9)(self.model, ttab, dur)
+            r = simulate_plane(self.model, ttab, dur, t0=t0, dt_table=dt)
             return {"frequency_hz": f, "amplitude_m": a, "derailed": r["derailed"],
                     "status": r["status"], "mode": r["mode"], "wheel": r["wheel"],
                     "time_s": r["time_s"], "max_q_over_p": r["max_q_over_p"],
-                    "max_lift_m": r.get("max_lift_m", 0.0), "max_y_wr_m": 0.0,
+                    "max_lift_m": r["max_lift_m"], "max_y_wr_m": 0.0,
                     "wall_s": 0.0}
-        model = dataclasses.replace(self.model, ttab=ttab)
+        par = self.model.par.copy()
+        par[L.P_T_T0] = t0
+        par[L.P_T_DT] = dt
+        model = dataclasses.replace(self.model, ttab=ttab, par=par)
         res = simulate(model.scenario, model=model, duration=dur)
         ind = res.indices()
         qp = ind["max_Q_over_P"]

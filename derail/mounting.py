@@ -31,6 +31,7 @@ from pathlib import Path
 import numpy as np
 
 from . import __version__
+from .criteria import nadal_limit
 from .errors import InputError
 from .vehicle import DOF_NAMES, GRAVITY, N_DOF
 
@@ -70,9 +71,10 @@ class MountingCase:
 
 
 def build(case: MountingCase):
-    """(model, initial state) of the single-wheelset model for a case."""
-    from .kernels import vehicle as kv
-    from .simulate import build_model, static_equilibrium
+    """(model with its statics and the case's initial state, (F_v, F_h)) of the
+    single-wheelset model for a case."""
+    from .kernels import layout as L
+    from .model import build_model, static_equilibrium
 
     case = case.validated()
     sc = {"duration": case.duration, "speed_kmh": case.speed_kmh,
@@ -81,38 +83,41 @@ def build(case: MountingCase):
     mask = np.zeros(N_DOF, dtype=bool)
     for name in ("wheelset0_y", "wheelset0_z", "wheelset0_roll", "rail0_y", "rail1_y"):
         mask[DOF_NAMES.index(name)] = True
-    model = build_model(sc, dof_mask=mask)
-    veh = model.vehicle
-    keep = (model.el_i[:, kv.EI_A] != 0) & (model.el_i[:, kv.EI_B] != 0)
-    model.el_i = np.ascontiguousarray(model.el_i[keep])
-    model.el_f = np.ascontiguousarray(model.el_f[keep])
-    model.labels = [lab for lab, k in zip(model.labels, keep, strict=True) if k]
-    ps = float(model.ps[0])
+    vehicle = build_model(sc, dof_mask=mask)
+    veh = vehicle.vehicle
+    ws = L.BODY_WHEELSET0
+    keep = (vehicle.el_i[:, L.EI_A] != ws) & (vehicle.el_i[:, L.EI_B] != ws)
+    ps = float(vehicle.ps[0])
     f0 = ps - 0.5 * veh["wheelset.mass"] * GRAVITY
     fv, fh = preset_forces(case.attack_angle)
     fv = case.f_v if case.f_v is not None else fv
     fh = case.f_h if case.f_h is not None else fh
     bp = veh["primary.half_spacing"]
-    iz, ir, iy = (DOF_NAMES.index(n) for n in ("wheelset0_z", "wheelset0_roll", "wheelset0_y"))
-    model.ext0[:] = 0.0
-    model.ext1[:] = 0.0
-    model.ext0[iz] = -2.0 * f0
+    ext0 = np.zeros(N_DOF)
+    ext1 = np.zeros(N_DOF)
+    ext0[L.wheelset_dof(0, L.WS_Z)] = -2.0 * f0
     # right box at y = -b_p pushes down with f0 - alpha F_v, left box at +b_p with f0 + alpha F_v
-    model.ext1[ir] = -2.0 * bp * fv
-    model.ext1[iy] = -fh
-    model.par[kv.P_EXT_T0] = case.t0
-    model.par[kv.P_EXT_T1] = case.t1
-    y = static_equilibrium(model).copy()
-    y[DOF_NAMES.index("wheelset0_yaw")] = -case.attack_angle
-    return model, y, (fv, fh)
+    ext1[L.wheelset_dof(0, L.WS_ROLL)] = -2.0 * bp * fv
+    ext1[L.wheelset_dof(0, L.WS_Y)] = -fh
+    par = vehicle.par.copy()
+    par[L.P_EXT_T0] = case.t0
+    par[L.P_EXT_T1] = case.t1
+    model = static_equilibrium(dataclasses.replace(
+        vehicle, el_i=np.ascontiguousarray(vehicle.el_i[keep]),
+        el_f=np.ascontiguousarray(vehicle.el_f[keep]),
+        labels=[lab for lab, k in zip(vehicle.labels, keep, strict=True) if k],
+        ext0=ext0, ext1=ext1, par=par))
+    y = model.y_static.copy()
+    y[L.wheelset_dof(0, L.WS_YAW)] = -case.attack_angle
+    return dataclasses.replace(model, y_static=y), (fv, fh)
 
 
 def run_case(case: MountingCase) -> dict:
     """Run one case; the record of Fig. 8-10 quantities."""
     from .simulate import simulate
 
-    model, y0, (fv, fh) = build(case)
-    model.y_static = y0
+    model, (fv, fh) = build(case)
+    y0 = model.y_static
     res = simulate(model.scenario, model=model)
     p = res.wheel["P"][:, 0]
     q = res.wheel["Q"][:, 0]
@@ -139,7 +144,7 @@ def run_case(case: MountingCase) -> dict:
             "q_over_p_at_start": float(qp[k_start[0]]) if k_start.size and
             np.isfinite(qp[k_start[0]]) else float("nan"),
             "flange_angle_rad": g,
-            "nadal_q_over_p": (math.tan(g) - case.mu) / (1.0 + case.mu * math.tan(g)),
+            "nadal_q_over_p": nadal_limit(g, case.mu),
             "message": res.message,
             "time": res.time, "q_over_p": qp, "y_wr": ywr,
             "lateral_m": res.column("wheelset0_y") - y0[DOF_NAMES.index("wheelset0_y")],

@@ -14,10 +14,7 @@ import math
 import numpy as np
 
 from .errors import InputError
-
-#: order of RailParameters.kernel_params(), the slots of derail.kernels.track.R_*
-RAIL_PARAM_NAMES = ("k1r", "k2r", "b1r", "b2r", "a_r", "n", "C", "Cw", "h0", "h2r", "K_y",
-                    "EI_y")
+from .kernels.layout import RAIL_PARAM_NAMES
 
 #: c/k of the paper's guard (7.756 kN s/m over 15,000 kN/m): the loss ratio we give the rail
 #: springs, for want of published rail damping (MODEL section 10 leaves it open)
@@ -123,16 +120,6 @@ class RailParameters:
     def lateral_damping(self) -> float:
         return self.c_ry if self.c_ry is not None else self.damping_time * self.lateral_stiffness()
 
-    def vertical_damping(self, vertical_stiffness: float) -> float:
-        """c_rz for a given (series) vertical stiffness [N s/m]."""
-        return self.c_rz if self.c_rz is not None else self.damping_time * vertical_stiffness
-
-    def head_shift(self, wheel_load: float, y_cr: float, d: float | None = None) -> float:
-        """y_p [m]: lateral shift of the rail head from the twist under a wheel load at y_cr
-        from the rail centre line (outward positive when the load sits outward): d h0 y_cr P."""
-        d = self.torsional_compliance() if d is None else d
-        return d * self.h0 * y_cr * wheel_load
-
     def rail_seat_load(self, wheel_load: float) -> float:
         """w1 [N] = P (1 - e^-zeta cos zeta) (Eq. 16b); P itself on a rigid support."""
         if math.isinf(self.D):
@@ -143,7 +130,10 @@ class RailParameters:
     def loaded_lateral_stiffness(self, lateral_force: float, wheel_load: float) -> float:
         """k_ry [N/m] under a lateral force at h0 above the shear centre and a wheel load:
         the rail tilts, the pad lifts past theta1, k_f and with it k_ry fall (assumption 7's
-        nonlinearity). Equals ``lateral_stiffness()`` while the pad stays in contact."""
+        nonlinearity). Equals ``lateral_stiffness()`` while the pad stays in contact.
+
+        Analysis only (``report`` and ``derail rail``): the vehicle runs on the linear k_ry
+        of the unlifted pad (docs/track.md says why)."""
         if self.k_ry is not None:
             return self.k_ry
         from .kernels.track import lateral_rail_stiffness, rail_tilt
@@ -159,11 +149,16 @@ class RailParameters:
         return {"rail_alone_hz": math.sqrt(k / self.m_r) / (2 * math.pi),
                 "with_wheel_hz": math.sqrt(k / (self.m_r + wheel_mass_share)) / (2 * math.pi)}
 
-    def report(self, wheel_mass_share: float = 890.0) -> dict:
+    def report(self, wheel_mass_share: float = 890.0, lateral_force: float = 60e3,
+               wheel_load: float = 30e3) -> dict:
+        """The derived springs and frequencies, and (analysis only) the lateral spring with
+        the pad lifting under ``lateral_force`` and ``wheel_load`` [N]."""
         d = self.torsional_compliance()
         return {"k_f_N": self.anti_tilt(), "d_rad_per_Nm": d,
                 "k_ry_N_m": self.lateral_stiffness(d), "c_ry_Ns_m": self.lateral_damping(),
                 "k_rz_prime_N_m": self.vertical_bending_stiffness(),
+                "k_ry_loaded_N_m": self.loaded_lateral_stiffness(lateral_force, wheel_load),
+                "loaded_case_Q_N": lateral_force, "loaded_case_P_N": wheel_load,
                 **self.natural_frequencies(wheel_mass_share)}
 
 

@@ -9,29 +9,18 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import tomllib
 from pathlib import Path
 
 import numpy as np
 
 from .errors import InputError
+from .io import read_toml
+from .kernels import layout as L
+from .kernels.layout import DOF_NAMES, DOF_UNITS, N_DOF, STATE_NAMES  # noqa: F401 (re-export)
 
 VEHICLE_DIR = Path(__file__).resolve().parents[1] / "data" / "vehicles"
+#: standard gravity [m/s^2] (CGPM 1901)
 GRAVITY = 9.80665
-
-# state slot names (also the HDF5 column labels)
-_names = []
-for _j in range(4):
-    _names += [f"wheelset{_j}_{q}" for q in ("y", "z", "roll", "yaw")]
-for _k in range(2):
-    _names += [f"truck{_k}_{q}" for q in ("y", "z", "roll", "pitch", "yaw")]
-_names += [f"body_{q}" for q in ("y", "z", "roll", "pitch", "yaw")]
-_names += [f"rail{_i}_y" for _i in range(8)]
-DOF_NAMES = tuple(_names)
-STATE_NAMES = DOF_NAMES + tuple(n + "_dot" for n in DOF_NAMES)
-DOF_UNITS = tuple("rad" if n.split("_")[-1] in ("roll", "pitch", "yaw") else "m"
-                  for n in DOF_NAMES)
-N_DOF = 39
 
 #: required parameters: section -> key -> unit
 REQUIRED = {
@@ -86,13 +75,7 @@ def load_vehicle(spec="shinkansen", overrides: dict | None = None) -> Vehicle:
     if not path.suffix:
         path = VEHICLE_DIR / f"{spec}.toml"
     where = str(path)
-    try:
-        doc = tomllib.loads(path.read_text())
-    except FileNotFoundError:
-        raise InputError("no such vehicle file (give a name from data/vehicles or a path)",
-                         path=where) from None
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError(f"not valid TOML: {exc}", path=where) from None
+    doc = read_toml(path, "no such vehicle file (give a name from data/vehicles or a path)")
     values, sources = {}, {}
     for section, keys in REQUIRED.items():
         sec = doc.get(section)
@@ -133,28 +116,26 @@ def load_vehicle(spec="shinkansen", overrides: dict | None = None) -> Vehicle:
 
 
 # ------------------------------------------------------------------------- assembly
-BODY_WHEELSET = (0, 1, 2, 3)
-BODY_TRUCK = (4, 5)
-BODY_CAR = 6
-
-
 def body_layout(veh: Vehicle):
-    """Reference CG positions [7, 3] and the DOF slots [7, 5] of (y, z, roll, pitch, yaw)."""
+    """Reference CG positions [N_BODY, 3], the DOF slots [N_BODY, N_BQ] of (y, z, roll, pitch,
+    yaw) (-1 where a body lacks one) and each wheelset's distance L_j behind wheelset 0."""
     a = veh["truck.half_wheelbase"]
     l = veh["truck.half_centre_distance"]
     r0 = veh["wheelset.wheel_radius"]
     x_truck = (l, -l)
     x_ws = (l + a, l - a, -l + a, -l - a)
-    ref = np.zeros((7, 3))
-    dof = -np.ones((7, 5), dtype=np.int64)
-    for j in range(4):
-        ref[j] = (x_ws[j], 0.0, r0)
-        dof[j] = (4 * j, 4 * j + 1, 4 * j + 2, -1, 4 * j + 3)
-    for k in range(2):
-        ref[4 + k] = (x_truck[k], 0.0, veh["truck.cg_height"])
-        dof[4 + k] = [16 + 5 * k + q for q in range(5)]
-    ref[6] = (0.0, 0.0, veh["car_body.cg_height"])
-    dof[6] = [26 + q for q in range(5)]
+    ref = np.zeros((L.N_BODY, 3))
+    dof = -np.ones((L.N_BODY, L.N_BQ), dtype=np.int64)
+    for j in range(L.N_WHEELSET):
+        ref[L.BODY_WHEELSET0 + j] = (x_ws[j], 0.0, r0)
+        dof[L.BODY_WHEELSET0 + j] = (L.wheelset_dof(j, L.WS_Y), L.wheelset_dof(j, L.WS_Z),
+                                     L.wheelset_dof(j, L.WS_ROLL), -1,
+                                     L.wheelset_dof(j, L.WS_YAW))
+    for k in range(L.N_TRUCK):
+        ref[L.BODY_TRUCK0 + k] = (x_truck[k], 0.0, veh["truck.cg_height"])
+        dof[L.BODY_TRUCK0 + k] = [L.truck_dof(k, q) for q in range(L.TR_NQ)]
+    ref[L.BODY_CAR] = (0.0, 0.0, veh["car_body.cg_height"])
+    dof[L.BODY_CAR] = [L.body_dof_slot(q) for q in range(L.CB_NQ)]
     offsets = np.array([x_ws[0] - x for x in x_ws])  # L_j: distance behind wheelset 0
     return ref, dof, offsets
 
@@ -166,8 +147,14 @@ def suspension_elements(veh: Vehicle, ref):
     rows_i, rows_f, labels, carriers = [], [], [], []
 
     def add(label, a, ra, b, rb, axis, k=0.0, c=0.0, gap=0.0, k2=0.0, carrier=False):
-        rows_i.append((a, b, axis))
-        rows_f.append((*ra, *rb, k, c, gap, k2, 0.0, 0.0))
+        ri = np.zeros(L.N_EI, dtype=np.int64)
+        ri[[L.EI_A, L.EI_B, L.EI_AXIS]] = (a, b, axis)
+        rf = np.zeros(L.N_EF)  # f0 and l0 are set by the statics
+        rf[[L.EF_AX, L.EF_AY, L.EF_AZ]] = ra
+        rf[[L.EF_BX, L.EF_BY, L.EF_BZ]] = rb
+        rf[[L.EF_K, L.EF_C, L.EF_GAP, L.EF_K2]] = (k, c, gap, k2)
+        rows_i.append(ri)
+        rows_f.append(rf)
         labels.append(label)
         carriers.append(carrier)
 
@@ -177,69 +164,79 @@ def suspension_elements(veh: Vehicle, ref):
     bp = veh["primary.half_spacing"]
     bs = veh["secondary.half_spacing"]
     hs = veh["secondary.height"]
-    for k in range(2):
-        t = 4 + k
+    for k in range(L.N_TRUCK):
+        t = L.BODY_TRUCK0 + k
         xt = ref[t, 0]
         for j in (2 * k, 2 * k + 1):
             dx = ref[j, 0] - xt
             for s, side in ((-1, "right"), (1, "left")):
                 ra = (dx, s * bp, r0 - ht)
                 rb = (0.0, s * bp, 0.0)
-                add(f"primary x ws{j} {side}", t, ra, j, rb, 0,
+                w = L.BODY_WHEELSET0 + j
+                add(f"primary x ws{j} {side}", t, ra, w, rb, L.AXIS_X,
                     veh["primary.longitudinal_stiffness"])
-                add(f"primary y ws{j} {side}", t, ra, j, rb, 1,
+                add(f"primary y ws{j} {side}", t, ra, w, rb, L.AXIS_Y,
                     veh["primary.lateral_stiffness"])
-                add(f"primary z ws{j} {side}", t, ra, j, rb, 2,
+                add(f"primary z ws{j} {side}", t, ra, w, rb, L.AXIS_Z,
                     veh["primary.vertical_stiffness"], veh["primary.vertical_damping"],
                     carrier=True)
         for s, side in ((-1, "right"), (1, "left")):
             ra = (xt, s * bs, hs - hb)
             rb = (0.0, s * bs, hs - ht)
-            add(f"air spring z truck{k} {side}", BODY_CAR, ra, t, rb, 2,
+            add(f"air spring z truck{k} {side}", L.BODY_CAR, ra, t, rb, L.AXIS_Z,
                 veh["secondary.vertical_stiffness"], veh["secondary.vertical_damping"],
                 veh["secondary.vertical_stopper_gap"], veh["secondary.vertical_stopper_stiffness"],
                 carrier=True)
-            add(f"air spring y truck{k} {side}", BODY_CAR, ra, t, rb, 1,
+            add(f"air spring y truck{k} {side}", L.BODY_CAR, ra, t, rb, L.AXIS_Y,
                 veh["secondary.lateral_stiffness"])
-            add(f"air spring x truck{k} {side}", BODY_CAR, ra, t, rb, 0,
+            add(f"air spring x truck{k} {side}", L.BODY_CAR, ra, t, rb, L.AXIS_X,
                 veh["secondary.longitudinal_stiffness"])
             hy = veh["yaw_damper.height"]
             by = veh["yaw_damper.half_spacing"]
-            add(f"yaw damper truck{k} {side}", BODY_CAR, (xt, s * by, hy - hb), t,
-                (0.0, s * by, hy - ht), 0, 0.0, veh["yaw_damper.damping"])
+            add(f"yaw damper truck{k} {side}", L.BODY_CAR, (xt, s * by, hy - hb), t,
+                (0.0, s * by, hy - ht), L.AXIS_X, 0.0, veh["yaw_damper.damping"])
             ha = veh["bolster_anchor.height"]
             ba = veh["bolster_anchor.half_spacing"]
-            add(f"bolster anchor truck{k} {side}", BODY_CAR, (xt, s * ba, ha - hb), t,
-                (0.0, s * ba, ha - ht), 0, veh["bolster_anchor.stiffness"])
+            add(f"bolster anchor truck{k} {side}", L.BODY_CAR, (xt, s * ba, ha - hb), t,
+                (0.0, s * ba, ha - ht), L.AXIS_X, veh["bolster_anchor.stiffness"])
         hl = veh["lateral_damper.height"]
-        add(f"lateral damper truck{k}", BODY_CAR, (xt, 0.0, hl - hb), t, (0.0, 0.0, hl - ht), 1,
-            0.0, veh["lateral_damper.damping"])
-        add(f"lateral stopper truck{k}", BODY_CAR, (xt, 0.0, hl - hb), t, (0.0, 0.0, hl - ht), 1,
-            0.0, 0.0, veh["lateral_stopper.gap"], veh["lateral_stopper.stiffness"])
+        seat_b, seat_t = (xt, 0.0, hl - hb), (0.0, 0.0, hl - ht)
+        add(f"lateral damper truck{k}", L.BODY_CAR, seat_b, t, seat_t, L.AXIS_Y, 0.0,
+            veh["lateral_damper.damping"])
+        add(f"lateral stopper truck{k}", L.BODY_CAR, seat_b, t, seat_t, L.AXIS_Y, 0.0, 0.0,
+            veh["lateral_stopper.gap"], veh["lateral_stopper.stiffness"])
     return (np.array(rows_i, dtype=np.int64), np.array(rows_f, dtype=float), labels,
             np.array(carriers))
 
 
 def mass_vector(veh: Vehicle, rail_mass: float) -> np.ndarray:
+    """Mass or inertia of every DOF [kg, kg m^2]."""
     m = np.zeros(N_DOF)
-    for j in range(4):
-        m[4 * j:4 * j + 4] = (veh["wheelset.mass"], veh["wheelset.mass"],
-                              veh["wheelset.roll_inertia"], veh["wheelset.yaw_inertia"])
-    for k in range(2):
-        m[16 + 5 * k:21 + 5 * k] = (veh["truck.mass"], veh["truck.mass"],
-                                    veh["truck.roll_inertia"], veh["truck.pitch_inertia"],
-                                    veh["truck.yaw_inertia"])
-    m[26:31] = (veh["car_body.mass"], veh["car_body.mass"], veh["car_body.roll_inertia"],
-                veh["car_body.pitch_inertia"], veh["car_body.yaw_inertia"])
-    m[31:39] = rail_mass
+    ws = (veh["wheelset.mass"], veh["wheelset.mass"], veh["wheelset.roll_inertia"],
+          veh["wheelset.yaw_inertia"])
+    for j in range(L.N_WHEELSET):
+        for q in range(L.WS_NQ):
+            m[L.wheelset_dof(j, q)] = ws[q]
+    tr = (veh["truck.mass"], veh["truck.mass"], veh["truck.roll_inertia"],
+          veh["truck.pitch_inertia"], veh["truck.yaw_inertia"])
+    for k in range(L.N_TRUCK):
+        for q in range(L.TR_NQ):
+            m[L.truck_dof(k, q)] = tr[q]
+    cb = (veh["car_body.mass"], veh["car_body.mass"], veh["car_body.roll_inertia"],
+          veh["car_body.pitch_inertia"], veh["car_body.yaw_inertia"])
+    for q in range(L.CB_NQ):
+        m[L.body_dof_slot(q)] = cb[q]
+    for i in range(L.N_WHEEL):
+        m[L.rail_dof(i)] = rail_mass
     return m
 
 
 def gravity_vector(veh: Vehicle) -> np.ndarray:
+    """Weights as generalised forces [N] (on the vertical DOFs)."""
     g = np.zeros(N_DOF)
-    for j in range(4):
-        g[4 * j + 1] = -veh["wheelset.mass"] * GRAVITY
-    for k in range(2):
-        g[16 + 5 * k + 1] = -veh["truck.mass"] * GRAVITY
-    g[27] = -veh["car_body.mass"] * GRAVITY
+    for j in range(L.N_WHEELSET):
+        g[L.wheelset_dof(j, L.WS_Z)] = -veh["wheelset.mass"] * GRAVITY
+    for k in range(L.N_TRUCK):
+        g[L.truck_dof(k, L.TR_Z)] = -veh["truck.mass"] * GRAVITY
+    g[L.body_dof_slot(L.CB_Z)] = -veh["car_body.mass"] * GRAVITY
     return g

@@ -7,7 +7,8 @@ import pytest
 
 from derail import excitation as ex
 from derail.errors import InputError
-from derail.kernels.track import EXTRAP_HOLD, EXTRAP_ZERO, sample_uniform
+from derail.kernels.layout import EXTRAP_HOLD, EXTRAP_ZERO
+from derail.kernels.track import sample_uniform
 
 KOBE = "kobe_kjma_rsn1106/RSN1106_KOBE_KJM000.AT2"
 

@@ -7,15 +7,9 @@ import numpy as np
 import pytest
 
 from derail.creep import creep_force
-from derail.kernels.fastsim import (
-    METHOD_FASTSIM,
-    METHOD_LINEAR,
-    METHOD_PAPER,
-    creep_forces,
-    fastsim_grid,
-    flexibilities,
-)
+from derail.kernels.fastsim import creep_forces, fastsim_grid, flexibilities
 from derail.kernels.kalker import kalker_coefficients
+from derail.kernels.layout import METHOD_FASTSIM, METHOD_LINEAR, METHOD_PAPER
 
 from .naive import fastsim_naive
 

@@ -9,6 +9,7 @@ import pytest
 from derail.errors import InputError
 from derail.geometry import BRANCHES, FIELDS, TrackSetup, build_tables, contact_tables
 from derail.kernels import geometry_table as gt
+from derail.kernels import layout as L
 from derail.profile_shapes import s1002_radius_offset
 
 # S1002 facts (EN 13715): flange back at S = -70 mm, flank line F = -AE - BE S (section E)
@@ -148,15 +149,15 @@ def test_cache_hits_and_keys(tmp_path, monkeypatch):
 def test_kernel_lookup_matches_interp(s1002_uic60):
     t = s1002_uic60
     arr = t.kernel_array()
-    assert arr.shape == (2, gt.N_FIELDS, t.y_wr.size)
-    assert FIELDS.index("height") == gt.FIELD_HEIGHT and FIELDS.index("valid") == gt.FIELD_VALID
+    assert arr.shape == (2, L.N_FIELDS, t.y_wr.size)
+    assert FIELDS.index("height") == L.FIELD_HEIGHT and FIELDS.index("valid") == L.FIELD_VALID
     for y in (-0.0123, 0.0, 0.00517, 0.031):
         i, w, status = gt.table_position(y, t.y_wr[0], t.step, t.y_wr.size)
-        assert status == gt.STATUS_OK
-        v = gt.table_value(arr, gt.BRANCH_FLANGE, gt.FIELD_GAMMA, i, w)
+        assert status == L.TABLE_OK
+        v = gt.table_value(arr, L.BRANCH_FLANGE, L.FIELD_GAMMA, i, w)
         assert v == pytest.approx(t.interp("flange", "gamma", y), abs=1e-12)
-    assert gt.table_position(1.0, t.y_wr[0], t.step, t.y_wr.size)[2] == gt.STATUS_ABOVE_TABLE
-    assert gt.table_position(math.nan, t.y_wr[0], t.step, t.y_wr.size)[2] == gt.STATUS_BELOW_TABLE
+    assert gt.table_position(1.0, t.y_wr[0], t.step, t.y_wr.size)[2] == L.TABLE_ABOVE
+    assert gt.table_position(math.nan, t.y_wr[0], t.step, t.y_wr.size)[2] == L.TABLE_BELOW
 
 
 @pytest.mark.parametrize("field, value, message", [

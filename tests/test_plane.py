@@ -1,34 +1,65 @@
-"""Matsui's 3DOF plane model: statics, a quasi-static hand calculation, the shared statics."""
+"""The plane models: statics, a quasi-static hand calculation, the shared statics, and the
+options that reach them from the 39-DOF model they are built from."""
 
 import numpy as np
 import pytest
 
+from derail.errors import InputError
+from derail.kernels import layout as L
 from derail.kernels import plane as kp
-from derail.plane import build3, simulate3
+from derail.model import build_model
+from derail.plane import build3, build9, simulate_plane
 from derail.vehicle import GRAVITY, load_vehicle
 
 
 @pytest.fixture(scope="module")
-def model():
-    return build3()
+def m39():
+    return build_model({"duration": 0.1})
+
+
+@pytest.fixture(scope="module")
+def model(m39):
+    return build3(m39)
 
 
 def test_static_equilibrium(model):
-    dxdt = np.zeros(6)
-    wheel = np.zeros(kp.N_OUT3)
-    kp.rhs3(0.0, np.zeros(6), model.q, np.zeros((4, 10)), dxdt, wheel)
+    dxdt = np.zeros(L.N_X3)
+    wheel = np.zeros(L.N_PLANE_OUT)
+    kp.rhs3(0.0, np.zeros(L.N_X3), model.par, np.zeros((L.N_TT, 10)), dxdt, wheel)
     assert np.all(dxdt == 0.0)
-    assert wheel[0] == wheel[1] == model.q[kp.Q_PS]
-    assert wheel[2] == wheel[3] == 0.0
+    assert wheel[L.PO_P] == wheel[L.PO_P + 1] == model.par[L.PL_PS]
+    assert wheel[L.PO_Q] == wheel[L.PO_Q + 1] == 0.0
 
 
-def test_statics_shared_with_the_39dof_model(model):
-    """Both models carry the same static wheel load: the 39-DOF statics give P_s on every
-    wheel; the plane model uses (m_b + 2 m_t + 4 m_w) g / 8."""
-    from derail.simulate import build_model
+def test_static_wheel_load_by_hand(model):
+    """The plane model carries the static wheel load of the hand calculation
+    (m_b + 2 m_t + 4 m_w) g / 8 of this symmetric car."""
+    veh = load_vehicle("shinkansen")
+    ps = (veh["car_body.mass"] + 2 * veh["truck.mass"] + 4 * veh["wheelset.mass"]) * GRAVITY / 8
+    assert model.par[L.PL_PS] == pytest.approx(ps, rel=1e-9)
 
-    m39 = build_model({"duration": 0.1})
-    np.testing.assert_allclose(m39.ps, model.q[kp.Q_PS], rtol=1e-9)
+
+def test_options_reach_the_plane_models():
+    """A vehicle override, the friction and the rail inclination given to the scenario reach
+    both plane models (they are built from the same Model)."""
+    base = build_model({"duration": 0.1})
+    other = build_model({"duration": 0.1, "track": {"friction": 0.1, "inclination": 0.05},
+                         "vehicle": {"overrides": {"lateral_damper.damping": 1.0e5}}})
+    for build, slot in ((build3, L.P3_CSY), (build9, L.P9_CSY)):
+        a, b = build(base), build(other)
+        assert b.par[slot] == 1.0e5 != a.par[slot]
+        assert b.par[L.PL_QP_LIMIT] > a.par[L.PL_QP_LIMIT]  # Nadal rises as mu falls
+        assert b.flange_angle != a.flange_angle  # other rail cant, other tables
+    assert build9(other).par[L.P9_MU] == 0.1
+
+
+@pytest.mark.parametrize("kw, text", [({"guard": True}, "guard"),
+                                      ({"vertical_ratio": 0.5}, "vertical")])
+def test_plane_models_refuse_options_they_would_ignore(kw, text):
+    from derail import limit as lc
+
+    with pytest.raises(InputError, match=text):
+        lc.Evaluator(lc.CurveOptions(frequencies=[1.5], model="3dof", **kw))
 
 
 def test_quasi_static_q_over_p_by_hand(model):
@@ -44,9 +75,9 @@ def test_quasi_static_q_over_p_by_hand(model):
     acc = np.clip(t / t_ramp, 0.0, 1.0) * a
     vel = np.cumsum(acc) * dt
     disp = np.cumsum(vel) * dt
-    ttab = np.zeros((4, t.size))
-    ttab[0], ttab[1] = disp, vel
-    r = simulate3(model, ttab, t_end)
+    ttab = np.zeros((L.N_TT, t.size))
+    ttab[L.TT_LAT], ttab[L.TT_LAT_V] = disp, vel
+    r = simulate_plane(model, ttab, t_end)
     assert not r["derailed"]
     mb, mt, mw = veh["car_body.mass"] / 2, veh["truck.mass"], veh["wheelset.mass"]
     q_hand = (mw + (mb + mt) / 2) * a
@@ -65,7 +96,7 @@ def test_quasi_static_q_over_p_by_hand(model):
     yt = -(mb + mt) * a / kpl
     yb = yt + d - arm * phi
     s = mb * (GRAVITY * yb - hb * a) + mt * (GRAVITY * yt - ht * a) - 2 * mw * r0 * a
-    p_right = model.q[kp.Q_PS] - s / (4 * model.q[kp.Q_B])
+    p_right = model.par[L.PL_PS] - s / (4 * model.par[L.P3_B])
     assert np.mean(r["P"][-2000:, 0]) == pytest.approx(p_right, rel=0.01)
     qp = np.mean(r["Q"][-2000:, 0] / r["P"][-2000:, 0])
     assert qp == pytest.approx(q_hand / p_right, rel=0.03)
@@ -86,33 +117,29 @@ def _steady_acceleration_table(a, t_ramp=2.0, t_end=14.0, dt=1e-3):
     t = np.arange(0.0, t_end, dt)
     acc = np.clip(t / t_ramp, 0.0, 1.0) * a
     vel = np.cumsum(acc) * dt
-    ttab = np.zeros((4, t.size))
-    ttab[0], ttab[1] = np.cumsum(vel) * dt, vel
+    ttab = np.zeros((L.N_TT, t.size))
+    ttab[L.TT_LAT], ttab[L.TT_LAT_V] = np.cumsum(vel) * dt, vel
     return ttab
 
 
-def test_9dof_static_equilibrium_and_shared_statics(model):
-    from derail.plane import build9
-
-    m9 = build9()
-    dxdt = np.zeros(18)
-    wheel = np.zeros(kp.N_OUT9)
-    kp.rhs9(0.0, np.zeros(18), m9.r, np.zeros((4, 10)), dxdt, wheel)
+def test_9dof_static_equilibrium_and_shared_statics(model, m39):
+    m9 = build9(m39)
+    dxdt = np.zeros(L.N_X9)
+    wheel = np.zeros(L.N_PLANE_OUT)
+    kp.rhs9(0.0, np.zeros(L.N_X9), m9.par, np.zeros((L.N_TT, 10)), dxdt, wheel)
     assert np.max(np.abs(dxdt)) < 1e-9
     # two real wheels per side: twice the static wheel load of the other models
-    np.testing.assert_allclose(wheel[:2], 2 * model.q[kp.Q_PS], rtol=1e-12)
+    np.testing.assert_allclose(wheel[L.PO_P:L.PO_P + 2], 2 * model.par[L.PL_PS], rtol=1e-12)
     # the cone's lateral part, P tan(gamma), the same on both rails
-    assert wheel[2] == pytest.approx(wheel[3])
+    assert wheel[L.PO_Q] == pytest.approx(wheel[L.PO_Q + 1])
 
 
-def test_3dof_and_9dof_agree_on_quasi_static_lateral_force(model):
+def test_3dof_and_9dof_agree_on_quasi_static_lateral_force(model, m39):
     """Under the same steady track acceleration the rails carry the same lateral force per
     wheelset in both plane models (the 9DOF lumps the truck's two wheelsets)."""
-    from derail.plane import build9, simulate9
-
     a = 0.4
-    r3 = simulate3(model, _steady_acceleration_table(a), 12.0)
-    r9 = simulate9(build9(), _steady_acceleration_table(a), 12.0)
+    r3 = simulate_plane(model, _steady_acceleration_table(a), 12.0)
+    r9 = simulate_plane(build9(m39), _steady_acceleration_table(a), 12.0)
     q3 = np.mean(r3["Q"][-2000:, 0])
     net9 = np.mean(r9["Q"][-4000:, 0] - r9["Q"][-4000:, 1]) / 2  # per wheelset, net lateral
     assert net9 == pytest.approx(q3, rel=0.03)

@@ -68,7 +68,7 @@ def test_dimension_check_of_eq12():
     assert abs(p_knmm / p_si - 1) > 0.1
 
 
-def test_vertical_spring_and_head_shift():
+def test_vertical_spring():
     assert math.isinf(RAIL_60KG.vertical_stiffness(0.0))
     d = RAIL_60KG.torsional_compliance()
     assert RAIL_60KG.vertical_stiffness(0.01) == pytest.approx(1 / (0.01**2 * d))
@@ -77,7 +77,6 @@ def test_vertical_spring_and_head_shift():
     zeta = 0.6 * beta / 2
     kp = 8 * 6.359e6 * beta**3 / (math.exp(-zeta) * (math.cos(zeta) + math.sin(zeta)))
     assert soft.vertical_bending_stiffness() == pytest.approx(kp)
-    assert RAIL_60KG.head_shift(60e3, 0.005) > 0 > RAIL_60KG.head_shift(60e3, -0.005)
 
 
 def test_overrides_and_damping_basis():
@@ -117,3 +116,6 @@ def test_loaded_lateral_stiffness_softens_when_the_pad_lifts():
     k_lift = RAIL_60KG.loaded_lateral_stiffness(60e3, 30e3)
     assert k_lift < 0.8 * k0
     assert RAIL_60KG.loaded_lateral_stiffness(60e3, 70e3) > k_lift  # more load, less lift
+    # analysis only: the rail report carries it (the vehicle runs on the linear k_ry)
+    rep = RAIL_60KG.report(lateral_force=60e3, wheel_load=30e3)
+    assert rep["k_ry_loaded_N_m"] == k_lift and rep["k_ry_N_m"] == pytest.approx(k0)

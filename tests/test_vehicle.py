@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from derail.errors import InputError
+from derail.kernels import layout as L
 from derail.simulate import (
     build_model,
     evaluate,
@@ -23,9 +24,7 @@ WAVE = {"type": "artificial", "amplitude": 0.2, "frequency": 1.5, "t_start": 0.3
 
 @pytest.fixture(scope="module")
 def base_model():
-    m = build_model({"duration": 1.0})
-    static_equilibrium(m)
-    return m
+    return static_equilibrium(build_model({"duration": 1.0}))
 
 
 def test_static_equilibrium(base_model):
@@ -39,8 +38,8 @@ def test_static_equilibrium(base_model):
     dydt, work = evaluate(m, m.y_static)
     acc = dydt[N_DOF:] / np.maximum(1.0, np.abs(m.grav).max() / m.masses)
     assert np.max(np.abs(acc)) < 1e-9
-    np.testing.assert_allclose(work[:, 0], ps, rtol=1e-7)
-    q = work[:, 1]
+    np.testing.assert_allclose(work[:, L.W_P], ps, rtol=1e-7)
+    q = work[:, L.W_Q]
     np.testing.assert_allclose(q[0::2], q[1::2], rtol=1e-9)  # equal outward on both rails
 
 
@@ -52,8 +51,8 @@ def _mirror(y):
             q = name.split("_")[-1]
             if q in ("y", "roll", "yaw") and not name.startswith("rail"):
                 out[half + d] = -y[half + d]
-        for i in range(8):
-            out[half + 31 + i] = y[half + 31 + (i ^ 1)]
+        for i in range(L.N_WHEEL):
+            out[half + L.rail_dof(i)] = y[half + L.rail_dof(i ^ 1)]
     return out
 
 
@@ -81,13 +80,12 @@ def test_klingel_wavelength():
                                     "primary.longitudinal_stiffness": 1.0}},
           "solver": {"dt_tread": 5e-4, "output_dt": 5e-4}}
     mask = np.ones(N_DOF, dtype=bool)
-    mask[16:31] = False  # trucks and car body held: only the wheelsets move
-    model = build_model(sc, dof_mask=mask)
-    static_equilibrium(model)
+    mask[L.TR0:L.RAIL0] = False  # trucks and car body held: only the wheelsets move
+    model = static_equilibrium(build_model(sc, dof_mask=mask))
     init = np.zeros(2 * N_DOF)
     init[DOF_NAMES.index("wheelset0_y")] = 2e-4
     res = simulate(sc, model=model, initial=init)
-    y = res.column("wheelset0_y") - model.y_static[0]
+    y = res.column("wheelset0_y") - model.y_static[L.wheelset_dof(0, L.WS_Y)]
     t = res.time
     k = np.flatnonzero(np.diff(np.sign(y)) != 0)
     zc = t[k] - y[k] * (t[k + 1] - t[k]) / (y[k + 1] - y[k])
@@ -109,32 +107,33 @@ def test_zero_lateral_creepage_along_a_static_alignment(tmp_path):
     p.write_text("x_m,lateral_m,vertical_left_m,vertical_right_m\n" + rows + "\n")
     model = build_model({"duration": 1.0, "irregularity": {"file": str(p)}})
     straight = build_model({"duration": 1.0})
-    y = static_equilibrium(straight).copy()
+    y = static_equilibrium(straight).y_static.copy()
     _, work0 = evaluate(straight, y)
     t = 0.37
-    v = model.par[0]
+    v = model.par[L.P_SPEED]
     k = 2 * math.pi / lam
-    for j in range(4):
-        xj = v * t - model.par[31 + j]
+    for j in range(L.N_WHEELSET):
+        xj = v * t - model.par[L.P_L0 + j]
         ys = amp * math.sin(k * xj)
         slope = amp * k * math.cos(k * xj)
         curv = -amp * k * k * math.sin(k * xj)
-        y[4 * j] += ys
-        y[4 * j + 3] += slope
-        y[N_DOF + 4 * j] += v * slope
-        y[N_DOF + 4 * j + 3] += v * v * curv
+        iy, iyaw = L.wheelset_dof(j, L.WS_Y), L.wheelset_dof(j, L.WS_YAW)
+        y[iy] += ys
+        y[iyaw] += slope
+        y[N_DOF + iy] += v * slope
+        y[N_DOF + iyaw] += v * v * curv
         for side, s in ((0, -1.0), (1, 1.0)):
-            i = 2 * j + side
-            y[31 + i] += s * ys
-            y[N_DOF + 31 + i] += s * v * slope
-    from derail.kernels.vehicle import W_ETA, W_YWR
+            i = L.wheel_index(j, side)
+            y[L.rail_dof(i)] += s * ys
+            y[N_DOF + L.rail_dof(i)] += s * v * slope
+    W_ETA, W_YWR = L.W_ETA, L.W_YWR
 
     _, work = evaluate(model, y, t)
     assert np.max(np.abs(work0[:, W_ETA])) < 1e-12
     assert np.max(np.abs(work[:, W_ETA])) < 1e-8  # linear interpolation of the table
     np.testing.assert_allclose(work[:, W_YWR], work0[:, W_YWR], atol=1e-9)  # same geometry
     y_wrong = y.copy()
-    y_wrong[N_DOF + 31:N_DOF + 39] = 0.0  # rails standing still under the moving wheels
+    y_wrong[N_DOF + L.RAIL0:N_DOF + L.N_DOF] = 0.0  # rails standing still under the wheels
     _, work_wrong = evaluate(model, y_wrong, t)
     assert np.max(np.abs(work_wrong[:, W_ETA])) > 1e-5
 
@@ -157,7 +156,7 @@ def test_no_hunting_at_250_kmh():
     init[DOF_NAMES.index("wheelset0_y")] = 0.003
     res = simulate({"duration": 5.0, "speed_kmh": 250.0}, initial=init)
     assert not res.derailed
-    y = res.column("wheelset0_y") - res.static_state[0]
+    y = res.column("wheelset0_y") - res.static_state[L.wheelset_dof(0, L.WS_Y)]
     late = res.time > 4.0
     assert np.max(np.abs(y[late])) < 0.1 * 0.003
 

@@ -11,7 +11,7 @@ wheel and oppose the creepage: in the small-creepage limit
 and |T| -> mu N at large creepage. Mz is the moment of the tractions about the patch centre,
 positive about the contact normal (x to y).
 
-Three methods share one grid (``METHOD_*``):
+Three methods share one grid (``layout.METHOD_*``):
 
 * ``fastsim``: Kalker (1982). Each strip is marched from its leading edge; the traction grows by
   the adhesion increment of Eq. 4 element by element and is clipped to the local traction bound.
@@ -32,11 +32,23 @@ import math
 
 from ._jit import kernel
 from .kalker import kalker_coefficients
-
-METHOD_FASTSIM = 0
-METHOD_PAPER = 1
-METHOD_LINEAR = 2
-METHOD_NAMES = ("fastsim", "paper", "linear")
+from .layout import (
+    BO_ADH,
+    BO_MZ,
+    BO_TX,
+    BO_TY,
+    BT_A,
+    BT_B,
+    BT_ETA,
+    BT_G,
+    BT_MU,
+    BT_N,
+    BT_NU,
+    BT_PHI,
+    BT_XI,
+    METHOD_FASTSIM,
+    METHOD_LINEAR,
+)
 
 
 @kernel
@@ -154,18 +166,15 @@ def creep_forces(method, a, b, normal_force, mu, shear_modulus, nu, xi, eta, phi
                         method == METHOD_FASTSIM)
 
 
-#: columns of the ``params`` rows of ``creep_forces_batch``
-BATCH_COLUMNS = ("a", "b", "normal_force", "mu", "shear_modulus", "nu", "xi", "eta", "phi")
-
-
 @kernel
 def creep_forces_batch(method, params, nx, ny, out):
-    """``creep_forces`` for every row of ``params`` (columns BATCH_COLUMNS) into ``out``
-    (rows Tx, Ty, Mz, adhesion fraction). One compiled loop: no Python per patch."""
+    """``creep_forces`` for every row of ``params`` (columns ``layout.BATCH_COLUMNS``) into
+    ``out`` (columns ``layout.BATCH_OUT_COLUMNS``). One compiled loop: no Python per patch."""
     for k in range(params.shape[0]):
         p = params[k]
-        r = creep_forces(method, p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8], nx, ny)
-        out[k, 0] = r[0]
-        out[k, 1] = r[1]
-        out[k, 2] = r[2]
-        out[k, 3] = r[3]
+        r = creep_forces(method, p[BT_A], p[BT_B], p[BT_N], p[BT_MU], p[BT_G], p[BT_NU],
+                         p[BT_XI], p[BT_ETA], p[BT_PHI], nx, ny)
+        out[k, BO_TX] = r[0]
+        out[k, BO_TY] = r[1]
+        out[k, BO_MZ] = r[2]
+        out[k, BO_ADH] = r[3]

@@ -1,21 +1,12 @@
 """O(1) look-up in the contact geometry tables (uniform y_wr grid).
 
 The table is the array of ``ContactTables.kernel_array()``: [branch, field, y_wr index], with
-branch and field indices of ``BRANCH_*`` and ``FIELD_*`` below (the order of
-``derail.geometry.BRANCHES`` and ``FIELDS``; a test keeps them equal).
+the branch and field slots ``layout.BRANCH_*`` and ``layout.FIELD_*``; positions report
+``layout.TABLE_*``.
 """
 
 from ._jit import kernel
-
-BRANCH_TREAD = 0
-BRANCH_FLANGE = 1
-(FIELD_DELTA_R, FIELD_GAMMA, FIELD_Y_CR, FIELD_Z_CR, FIELD_Y_CW, FIELD_Z_CW, FIELD_K_WHEEL,
- FIELD_K_RAIL, FIELD_HEIGHT, FIELD_KA, FIELD_KB, FIELD_KD, FIELD_VALID) = range(13)
-N_FIELDS = 13
-
-STATUS_OK = 0
-STATUS_BELOW_TABLE = 1
-STATUS_ABOVE_TABLE = 2
+from .layout import TABLE_ABOVE, TABLE_BELOW, TABLE_OK
 
 
 @kernel
@@ -23,11 +14,11 @@ def table_position(y, y0, step, n):
     """Index i and weight w with y = y0 + (i + w) step, clamped to the table, and a status."""
     t = (y - y0) / step
     if not (t >= 0.0):  # also catches NaN
-        return 0, 0.0, STATUS_BELOW_TABLE
+        return 0, 0.0, TABLE_BELOW
     if t >= n - 1:
-        return n - 2, 1.0, STATUS_ABOVE_TABLE
+        return n - 2, 1.0, TABLE_ABOVE
     i = int(t)
-    return i, t - i, STATUS_OK
+    return i, t - i, TABLE_OK
 
 
 @kernel

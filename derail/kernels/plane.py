@@ -1,9 +1,10 @@
 """Reduced plane models for comparison (MODEL section 13.4): Matsui's 3DOF model and the
-9DOF plane model (below).
+9DOF plane model, sharing one run loop (``run_plane``). Slots are those of
+``derail.kernels.layout`` (PL_* head, P3_*/P9_* parameters, X3_*/X9_* states, PO_* outputs,
+PI_* info); ``derail.plane`` fills them from the 39-DOF model.
 
-3DOF state x = (y_b, phi_b, y_t, y_b', phi_b', y_t') for half a car (one truck): car body
-lateral and roll, truck lateral; the wheelsets move with the track. Parameter slots Q_* are
-filled by ``derail.plane``.
+3DOF state (y_b, phi_b, y_t and rates) for half a car (one truck): car body lateral and roll,
+truck lateral; the wheelsets move with the track.
 
     d   = y_b + (h_b - h_s) phi_b - y_t        air-spring shear (body seat over the truck)
     F_s = k_sy d + c_sy d' + stopper(d)         on the truck, -F_s on the body
@@ -16,6 +17,10 @@ rails hold it on the track, R = m_w y_g'' - k_p (y_t - y_g) / 2 (on the wheelset
 flanging wheel carries all of it (Q outward on the left rail is max(0, -R), on the right
 max(0, R)). Wheel loads from the roll balance of the half car about the rail-level centre line:
 P = P_s +- dP, 4 b dP = sum over bodies of m g (y_c - y_g) - m h y_c'' plus I_b phi_b''.
+
+9DOF: body, truck and (lumped) wheelset each lateral, vertical and roll; vertical flanges (a
+stiff lateral stop at the flange clearance); saturating lateral creep force; rails fixed to the
+moving track.
 """
 
 import math
@@ -23,134 +28,115 @@ import math
 import numpy as np
 
 from ._jit import kernel
+from .layout import (
+    EXTRAP_HOLD,
+    EXTRAP_ZERO,
+    N_PLANE_OUT,
+    P3_B,
+    P3_CPHI,
+    P3_CSY,
+    P3_G,
+    P3_GAP,
+    P3_HB,
+    P3_HS,
+    P3_HT,
+    P3_IB,
+    P3_KP,
+    P3_KPHI,
+    P3_KSTOP,
+    P3_KSY,
+    P3_MB,
+    P3_MT,
+    P3_MW,
+    P3_R0,
+    P9_B,
+    P9_BP,
+    P9_BS,
+    P9_CFL,
+    P9_CPZ,
+    P9_CSY,
+    P9_CSZ,
+    P9_CV,
+    P9_DELTA,
+    P9_F0P,
+    P9_F0S,
+    P9_F22,
+    P9_G,
+    P9_GAP,
+    P9_HB,
+    P9_HS,
+    P9_HT,
+    P9_IB,
+    P9_IT,
+    P9_IW,
+    P9_KFL,
+    P9_KPY,
+    P9_KPZ,
+    P9_KSTOP,
+    P9_KSY,
+    P9_KSZ,
+    P9_KV,
+    P9_MB,
+    P9_MT,
+    P9_MU,
+    P9_MW,
+    P9_R0,
+    P9_TANG,
+    P9_V,
+    PI_LIFT_MAX,
+    PI_MODE,
+    PI_N_OUT,
+    PI_QP_MAX,
+    PI_STATUS,
+    PI_TIME,
+    PI_UNLOAD_MAX,
+    PI_WHEEL,
+    PL_LIFT_LIMIT,
+    PL_PS,
+    PL_QP_LIMIT,
+    PL_T_DT,
+    PL_T_T0,
+    PL_UNLOADING,
+    PLANE_3DOF,
+    PLANE_DERAILED,
+    PLANE_DIVERGED,
+    PLANE_MODE_LIFT,
+    PLANE_MODE_QP,
+    PLANE_MODE_UNLOADING,
+    PLANE_SAFE,
+    PO_LIFT,
+    PO_P,
+    PO_Q,
+    TT_LAT,
+    TT_LAT_V,
+    TT_VER,
+    TT_VER_V,
+    X3_PHB,
+    X3_YB,
+    X3_YT,
+    X9_PB,
+    X9_PT,
+    X9_PW,
+    X9_YB,
+    X9_YT,
+    X9_YW,
+    X9_ZB,
+    X9_ZT,
+    X9_ZW,
+)
 from .rk_gill import gill_stage2, gill_stage3, gill_stage4, gill_update
-from .track import EXTRAP_HOLD, EXTRAP_ZERO, sample_uniform
+from .track import sample_uniform
 
-(Q_MB, Q_IB, Q_MT, Q_MW, Q_HB, Q_HT, Q_HS, Q_R0, Q_B, Q_KSY, Q_CSY, Q_GAP, Q_KSTOP, Q_KPHI,
- Q_CPHI, Q_KP, Q_PS, Q_G, Q_QP_LIMIT, Q_T_T0, Q_T_DT) = range(21)
-N_Q = 21
-# outputs per step: P right, P left, Q right, Q left
-N_OUT3 = 4
 #: Q/P must stay above its limit this long to count (Japanese practice judges the derailment
 #: coefficient over its duration of action; a landing wheel's Q/P spikes for a moment)
 QP_DURATION = 0.015
+#: a plane model whose body moves this far [m] has blown up
+DIVERGED_DISPLACEMENT = 10.0
 
 
 @kernel
-def rhs3(t, x, q, ttab, dxdt, wheel):
-    yg = sample_uniform(ttab, 0, q[Q_T_T0], q[Q_T_DT], t, EXTRAP_HOLD)
-    # track acceleration from the velocity table (central difference on its grid)
-    h = q[Q_T_DT]
-    ygdd = (sample_uniform(ttab, 1, q[Q_T_T0], h, t + 0.5 * h, EXTRAP_ZERO)
-            - sample_uniform(ttab, 1, q[Q_T_T0], h, t - 0.5 * h, EXTRAP_ZERO)) / h
-    yb, ph, yt, ybd, phd, ytd = x[0], x[1], x[2], x[3], x[4], x[5]
-    arm = q[Q_HB] - q[Q_HS]
-    d = yb + arm * ph - yt
-    dd = ybd + arm * phd - ytd
-    fs = q[Q_KSY] * d + q[Q_CSY] * dd
-    if abs(d) > q[Q_GAP]:
-        fs += q[Q_KSTOP] * (d - q[Q_GAP] if d > 0.0 else d + q[Q_GAP])
-    ybdd = -fs / q[Q_MB]
-    phdd = (-(q[Q_KPHI] - q[Q_MB] * q[Q_G] * arm) * ph - q[Q_CPHI] * phd - arm * fs) / q[Q_IB]
-    fp = q[Q_KP] * (yt - yg)
-    ytdd = (fs - fp) / q[Q_MT]
-    dxdt[0] = ybd
-    dxdt[1] = phd
-    dxdt[2] = ytd
-    dxdt[3] = ybdd
-    dxdt[4] = phdd
-    dxdt[5] = ytdd
-    r = q[Q_MW] * ygdd - 0.5 * fp
-    g = q[Q_G]
-    s = (q[Q_MB] * (g * (yb - yg) - q[Q_HB] * ybdd) + q[Q_IB] * phdd
-         + q[Q_MT] * (g * (yt - yg) - q[Q_HT] * ytdd) - 2.0 * q[Q_MW] * q[Q_R0] * ygdd)
-    dp = s / (4.0 * q[Q_B])
-    wheel[0] = q[Q_PS] - dp
-    wheel[1] = q[Q_PS] + dp
-    wheel[2] = r if r > 0.0 else 0.0
-    wheel[3] = -r if r < 0.0 else 0.0
-    return 0
-
-
-@kernel
-def run3(x, t_end, dt, decimate, q, ttab, out_t, out_w, info):
-    """RK-Gill at a fixed step; stops when Q/P stays above the limit on a wheel for
-    QP_DURATION (the indirect criterion) or a wheel unloads fully (jumping by unloading).
-    info: status (0 safe, 1 derailed), time, wheel, mode (1 unloading, 2 Q/P), max Q/P,
-    max unloading, number of outputs."""
-    n = x.size
-    f1 = np.empty(n)
-    f2 = np.empty(n)
-    f3 = np.empty(n)
-    f4 = np.empty(n)
-    tmp = np.empty(n)
-    w = np.empty(N_OUT3)
-    wt = np.empty(N_OUT3)
-    steps = int(round(t_end / dt))
-    n_out = 0
-    info[0] = 0.0
-    info[2] = -1.0
-    qp_max = 0.0
-    unl_max = 0.0
-    over = np.zeros(2)
-    t = 0.0
-    for k in range(steps + 1):
-        t = k * dt
-        rhs3(t, x, q, ttab, f1, w)
-        if k % decimate == 0 and n_out < out_t.shape[0]:
-            out_t[n_out] = t
-            for c in range(N_OUT3):
-                out_w[n_out, c] = w[c]
-            n_out += 1
-        done = False
-        for side in range(2):
-            p = w[side]
-            qq = w[2 + side]
-            unl = 1.0 - p / q[Q_PS]
-            if unl > unl_max:
-                unl_max = unl
-            if p > 0.0 and qq / p > qp_max:
-                qp_max = qq / p
-            over[side] = over[side] + dt if (p > 0.0 and qq / p > q[Q_QP_LIMIT]) else 0.0
-            if p <= 0.0:
-                info[0], info[1], info[2], info[3] = 1.0, t, side, 1.0
-                done = True
-            elif over[side] >= QP_DURATION:
-                info[0], info[1], info[2], info[3] = 1.0, t, side, 2.0
-                done = True
-        if done or k == steps:
-            break
-        gill_stage2(x, dt, f1, tmp)
-        rhs3(t + 0.5 * dt, tmp, q, ttab, f2, wt)
-        gill_stage3(x, dt, f1, f2, tmp)
-        rhs3(t + 0.5 * dt, tmp, q, ttab, f3, wt)
-        gill_stage4(x, dt, f2, f3, tmp)
-        rhs3(t + dt, tmp, q, ttab, f4, wt)
-        gill_update(x, dt, f1, f2, f3, f4)
-        if not math.isfinite(x[0]):
-            info[0] = 2.0
-            break
-    if info[0] == 0.0:
-        info[1] = t
-    info[4] = qp_max
-    info[5] = unl_max
-    info[6] = n_out
-    return int(info[0])
-
-
-# ------------------------------------------------------------------------------ 9DOF
-# state: (y, z, roll) of car body (half), truck, wheelset (the truck's two, lumped), then rates
-(R_MB, R_IB, R_MT, R_IT, R_MW, R_IW, R_HB, R_HT, R_HS, R_R0, R_B, R_BS, R_BP, R_KSY, R_KSZ,
- R_CSZ, R_CSY, R_GAP, R_KSTOP, R_KPY, R_KPZ, R_CPZ, R_KV, R_CV, R_PS, R_G, R_MU, R_F22,
- R_V, R_TANG, R_DELTA, R_KFL, R_CFL, R_QP_LIMIT, R_LIFT_LIMIT, R_T_T0, R_T_DT, R_F0S,
- R_F0P) = range(39)
-N_R = 39
-# outputs: P right, P left, Q right, Q left, lift right, lift left
-N_OUT9 = 6
-
-
-@kernel
-def _spring(k, c, d, dd, gap, k2):
+def spring_force(k, c, d, dd, gap, k2):
+    """Force of a spring-damper with a stopper of stiffness k2 past +-gap."""
     f = k * d + c * dd
     if k2 != 0.0 and abs(d) > gap:
         f += k2 * (d - gap if d > 0.0 else d + gap)
@@ -158,129 +144,186 @@ def _spring(k, c, d, dd, gap, k2):
 
 
 @kernel
-def rhs9(t, x, r, ttab, dxdt, wheel):
-    """9DOF plane model: body, truck and (lumped) wheelset each lateral, vertical and roll;
-    vertical flanges (a stiff lateral stop at the flange clearance); saturating lateral creep
-    force; rails fixed to the moving track. Elements: 2 air springs (vertical, lateral), a
-    lateral damper and stopper, primary springs per side (vertical with damper, lateral)."""
-    yg = sample_uniform(ttab, 0, r[R_T_T0], r[R_T_DT], t, EXTRAP_HOLD)
-    ygd = sample_uniform(ttab, 1, r[R_T_T0], r[R_T_DT], t, EXTRAP_ZERO)
-    zg = sample_uniform(ttab, 2, r[R_T_T0], r[R_T_DT], t, EXTRAP_HOLD)
-    zgd = sample_uniform(ttab, 3, r[R_T_T0], r[R_T_DT], t, EXTRAP_ZERO)
-    n = 9
-    yb, zb, pb, yt, zt, pt, yw, zw, pw = x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7], x[8]
-    vyb, vzb, vpb, vyt, vzt, vpt, vyw, vzw, vpw = (x[9], x[10], x[11], x[12], x[13], x[14],
-                                                   x[15], x[16], x[17])
-    g = r[R_G]
-    fb_y = 0.0
-    fb_z = -r[R_MB] * g
-    mb_x = 0.0
-    ft_y = 0.0
-    ft_z = -r[R_MT] * g
-    mt_x = 0.0
-    fw_y = 0.0
-    fw_z = -r[R_MW] * g
-    mw_x = 0.0
-    # secondary: body seat at (s bs, hs - hb), truck seat at (s bs, hs - ht)
-    lzb = r[R_HS] - r[R_HB]
-    lzt = r[R_HS] - r[R_HT]
-    for side in range(2):
-        s = -1.0 if side == 0 else 1.0
-        ly = s * r[R_BS]
-        dz = (zt + ly * pt) - (zb + ly * pb)
-        dzd = (vzt + ly * vpt) - (vzb + ly * vpb)
-        fz = _spring(r[R_KSZ], r[R_CSZ], dz, dzd, 0.0, 0.0) + r[R_F0S]
-        dy = (yt - lzt * pt) - (yb - lzb * pb)
-        dyd = (vyt - lzt * vpt) - (vyb - lzb * vpb)
-        fy = _spring(r[R_KSY], 0.0, dy, dyd, 0.0, 0.0)
-        # tension positive: +F on the body (toward the truck), -F on the truck
-        fb_y += fy
-        fb_z += fz
-        mb_x += ly * fz - lzb * fy
-        ft_y -= fy
-        ft_z -= fz
-        mt_x -= ly * fz - lzt * fy
-    # lateral damper and stopper at the secondary height, centre line
-    dy = (yt - lzt * pt) - (yb - lzb * pb)
-    dyd = (vyt - lzt * vpt) - (vyb - lzb * vpb)
-    fy = _spring(0.0, r[R_CSY], dy, dyd, r[R_GAP], r[R_KSTOP])
-    fb_y += fy
-    mb_x += -lzb * fy
-    ft_y -= fy
-    mt_x -= -lzt * fy
-    # primary: truck seat at (s bp, r0 - ht), wheelset at (s bp, 0)
-    lzp = r[R_R0] - r[R_HT]
-    for side in range(2):
-        s = -1.0 if side == 0 else 1.0
-        ly = s * r[R_BP]
-        dz = (zw + ly * pw) - (zt + ly * pt)
-        dzd = (vzw + ly * vpw) - (vzt + ly * vpt)
-        fz = _spring(r[R_KPZ], r[R_CPZ], dz, dzd, 0.0, 0.0) + r[R_F0P]
-        dy = yw - (yt - lzp * pt)
-        dyd = vyw - (vyt - lzp * vpt)
-        fy = _spring(r[R_KPY], 0.0, dy, dyd, 0.0, 0.0)
-        ft_y += fy
-        ft_z += fz
-        mt_x += ly * fz - lzp * fy
-        fw_y -= fy
-        fw_z -= fz
-        mw_x -= ly * fz
-    # wheel/rail, per side (the truck's two wheels on that side, lumped)
-    yrel = yw - yg
-    eta = (vyw - ygd) / r[R_V]
-    for side in range(2):
-        s = -1.0 if side == 0 else 1.0
-        dz = zw + s * r[R_B] * pw - zg
-        dzd = vzw + s * r[R_B] * vpw - zgd
-        p = r[R_PS] - r[R_KV] * dz - r[R_CV] * dzd
-        lift = 0.0
-        if p < 0.0:
-            lift = dz - r[R_PS] / r[R_KV]
-            p = 0.0
-        # lateral creep force on the wheels of this side, saturating at mu P
-        fc = 0.0
-        if p > 0.0:
-            fc = -r[R_MU] * p * math.tanh(r[R_F22] * eta / (r[R_MU] * p))
-        # normal force's lateral part on the cone (inward), and the vertical flange
-        fn = -s * p * r[R_TANG]
-        ff = 0.0
-        out = s * yrel - r[R_DELTA]
-        if out > 0.0:
-            ff = r[R_KFL] * out + r[R_CFL] * s * eta * r[R_V]
-            if ff < 0.0:
-                ff = 0.0
-        fy = fc + fn - s * ff  # on the wheelset
-        fw_y += fy
-        fw_z += p
-        mw_x += s * r[R_B] * p + r[R_R0] * fy  # lateral force at rail level, r0 below
-        wheel[side] = p
-        wheel[2 + side] = -s * fy if -s * fy > 0.0 else 0.0  # outward on this rail
-        wheel[4 + side] = lift
-    acc = (fb_y / r[R_MB], fb_z / r[R_MB], mb_x / r[R_IB], ft_y / r[R_MT], ft_z / r[R_MT],
-           mt_x / r[R_IT], fw_y / r[R_MW], fw_z / r[R_MW], mw_x / r[R_IW])
-    for k in range(n):
-        dxdt[k] = x[n + k]
-        dxdt[n + k] = acc[k]
+def rhs3(t, x, q, ttab, dxdt, wheel):
+    """Matsui's 3DOF model (module docstring); wheel outputs into ``wheel`` (PO_* slots)."""
+    yg = sample_uniform(ttab, TT_LAT, q[PL_T_T0], q[PL_T_DT], t, EXTRAP_HOLD)
+    # track acceleration from the velocity table (central difference on its grid)
+    h = q[PL_T_DT]
+    ygdd = (sample_uniform(ttab, TT_LAT_V, q[PL_T_T0], h, t + 0.5 * h, EXTRAP_ZERO)
+            - sample_uniform(ttab, TT_LAT_V, q[PL_T_T0], h, t - 0.5 * h, EXTRAP_ZERO)) / h
+    nq = 3
+    yb, ph, yt = x[X3_YB], x[X3_PHB], x[X3_YT]
+    ybd, phd, ytd = x[nq + X3_YB], x[nq + X3_PHB], x[nq + X3_YT]
+    arm = q[P3_HB] - q[P3_HS]
+    d = yb + arm * ph - yt
+    dd = ybd + arm * phd - ytd
+    fs = spring_force(q[P3_KSY], q[P3_CSY], d, dd, q[P3_GAP], q[P3_KSTOP])
+    ybdd = -fs / q[P3_MB]
+    phdd = (-(q[P3_KPHI] - q[P3_MB] * q[P3_G] * arm) * ph - q[P3_CPHI] * phd
+            - arm * fs) / q[P3_IB]
+    fp = q[P3_KP] * (yt - yg)
+    ytdd = (fs - fp) / q[P3_MT]
+    dxdt[X3_YB] = ybd
+    dxdt[X3_PHB] = phd
+    dxdt[X3_YT] = ytd
+    dxdt[nq + X3_YB] = ybdd
+    dxdt[nq + X3_PHB] = phdd
+    dxdt[nq + X3_YT] = ytdd
+    r = q[P3_MW] * ygdd - 0.5 * fp
+    g = q[P3_G]
+    s = (q[P3_MB] * (g * (yb - yg) - q[P3_HB] * ybdd) + q[P3_IB] * phdd
+         + q[P3_MT] * (g * (yt - yg) - q[P3_HT] * ytdd) - 2.0 * q[P3_MW] * q[P3_R0] * ygdd)
+    dp = s / (4.0 * q[P3_B])
+    wheel[PO_P] = q[PL_PS] - dp
+    wheel[PO_P + 1] = q[PL_PS] + dp
+    wheel[PO_Q] = r if r > 0.0 else 0.0
+    wheel[PO_Q + 1] = -r if r < 0.0 else 0.0
+    wheel[PO_LIFT] = 0.0
+    wheel[PO_LIFT + 1] = 0.0
     return 0
 
 
 @kernel
-def run9(x, t_end, dt, decimate, r, ttab, out_t, out_w, info):
-    """RK-Gill at a fixed step. Derailed when a wheel lifts by more than the flange height
-    (jumping) or its Q/P stays above the limit for QP_DURATION (Q/P). info as run3, plus the
-    largest lift (7)."""
+def suspension9(x, r, acc):
+    """The 9DOF model's suspension and weights as generalised forces into ``acc`` (X9_*
+    slots): 2 air springs (vertical, lateral), a lateral damper and stopper, primary springs
+    per side (vertical with damper, lateral). Tension positive: +F on the upper body."""
+    n = 9
+    yb, zb, pb, yt, zt, pt = x[X9_YB], x[X9_ZB], x[X9_PB], x[X9_YT], x[X9_ZT], x[X9_PT]
+    yw, zw, pw = x[X9_YW], x[X9_ZW], x[X9_PW]
+    vyb, vzb, vpb = x[n + X9_YB], x[n + X9_ZB], x[n + X9_PB]
+    vyt, vzt, vpt = x[n + X9_YT], x[n + X9_ZT], x[n + X9_PT]
+    vyw, vzw, vpw = x[n + X9_YW], x[n + X9_ZW], x[n + X9_PW]
+    g = r[P9_G]
+    acc[X9_ZB] -= r[P9_MB] * g
+    acc[X9_ZT] -= r[P9_MT] * g
+    acc[X9_ZW] -= r[P9_MW] * g
+    # secondary: body seat at (s bs, hs - hb), truck seat at (s bs, hs - ht)
+    lzb = r[P9_HS] - r[P9_HB]
+    lzt = r[P9_HS] - r[P9_HT]
+    dy = (yt - lzt * pt) - (yb - lzb * pb)
+    dyd = (vyt - lzt * vpt) - (vyb - lzb * vpb)
+    for side in range(2):
+        s = -1.0 if side == 0 else 1.0
+        ly = s * r[P9_BS]
+        dz = (zt + ly * pt) - (zb + ly * pb)
+        dzd = (vzt + ly * vpt) - (vzb + ly * vpb)
+        fz = spring_force(r[P9_KSZ], r[P9_CSZ], dz, dzd, 0.0, 0.0) + r[P9_F0S]
+        fy = spring_force(r[P9_KSY], 0.0, dy, dyd, 0.0, 0.0)
+        acc[X9_YB] += fy
+        acc[X9_ZB] += fz
+        acc[X9_PB] += ly * fz - lzb * fy
+        acc[X9_YT] -= fy
+        acc[X9_ZT] -= fz
+        acc[X9_PT] -= ly * fz - lzt * fy
+    # lateral damper and stopper at the secondary height, centre line
+    fy = spring_force(0.0, r[P9_CSY], dy, dyd, r[P9_GAP], r[P9_KSTOP])
+    acc[X9_YB] += fy
+    acc[X9_PB] += -lzb * fy
+    acc[X9_YT] -= fy
+    acc[X9_PT] -= -lzt * fy
+    # primary: truck seat at (s bp, r0 - ht), wheelset at (s bp, 0)
+    lzp = r[P9_R0] - r[P9_HT]
+    for side in range(2):
+        s = -1.0 if side == 0 else 1.0
+        ly = s * r[P9_BP]
+        dz = (zw + ly * pw) - (zt + ly * pt)
+        dzd = (vzw + ly * vpw) - (vzt + ly * vpt)
+        fz = spring_force(r[P9_KPZ], r[P9_CPZ], dz, dzd, 0.0, 0.0) + r[P9_F0P]
+        dy_p = yw - (yt - lzp * pt)
+        dyd_p = vyw - (vyt - lzp * vpt)
+        fy = spring_force(r[P9_KPY], 0.0, dy_p, dyd_p, 0.0, 0.0)
+        acc[X9_YT] += fy
+        acc[X9_ZT] += fz
+        acc[X9_PT] += ly * fz - lzp * fy
+        acc[X9_YW] -= fy
+        acc[X9_ZW] -= fz
+        acc[X9_PW] -= ly * fz
+
+
+@kernel
+def wheels9(x, r, yg, ygd, zg, zgd, acc, wheel):
+    """The 9DOF model's wheel/rail forces per side (the truck's two wheels on that side,
+    lumped) into ``acc``; wheel outputs into ``wheel`` (PO_* slots)."""
+    n = 9
+    yw, zw, pw = x[X9_YW], x[X9_ZW], x[X9_PW]
+    vyw, vzw, vpw = x[n + X9_YW], x[n + X9_ZW], x[n + X9_PW]
+    yrel = yw - yg
+    eta = (vyw - ygd) / r[P9_V]
+    for side in range(2):
+        s = -1.0 if side == 0 else 1.0
+        dz = zw + s * r[P9_B] * pw - zg
+        dzd = vzw + s * r[P9_B] * vpw - zgd
+        p = r[PL_PS] - r[P9_KV] * dz - r[P9_CV] * dzd
+        lift = 0.0
+        if p < 0.0:
+            lift = dz - r[PL_PS] / r[P9_KV]
+            p = 0.0
+        # lateral creep force on the wheels of this side, saturating at mu P
+        fc = 0.0
+        if p > 0.0:
+            fc = -r[P9_MU] * p * math.tanh(r[P9_F22] * eta / (r[P9_MU] * p))
+        # normal force's lateral part on the cone (inward), and the vertical flange
+        fn = -s * p * r[P9_TANG]
+        ff = 0.0
+        out = s * yrel - r[P9_DELTA]
+        if out > 0.0:
+            ff = r[P9_KFL] * out + r[P9_CFL] * s * eta * r[P9_V]
+            if ff < 0.0:
+                ff = 0.0
+        fy = fc + fn - s * ff  # on the wheelset
+        acc[X9_YW] += fy
+        acc[X9_ZW] += p
+        acc[X9_PW] += s * r[P9_B] * p + r[P9_R0] * fy  # lateral force at rail level
+        wheel[PO_P + side] = p
+        wheel[PO_Q + side] = -s * fy if -s * fy > 0.0 else 0.0  # outward on this rail
+        wheel[PO_LIFT + side] = lift
+
+
+@kernel
+def rhs9(t, x, r, ttab, dxdt, wheel):
+    """The 9DOF plane model (module docstring); wheel outputs into ``wheel``."""
+    yg = sample_uniform(ttab, TT_LAT, r[PL_T_T0], r[PL_T_DT], t, EXTRAP_HOLD)
+    ygd = sample_uniform(ttab, TT_LAT_V, r[PL_T_T0], r[PL_T_DT], t, EXTRAP_ZERO)
+    zg = sample_uniform(ttab, TT_VER, r[PL_T_T0], r[PL_T_DT], t, EXTRAP_HOLD)
+    zgd = sample_uniform(ttab, TT_VER_V, r[PL_T_T0], r[PL_T_DT], t, EXTRAP_ZERO)
+    n = 9
+    acc = np.zeros(n)
+    suspension9(x, r, acc)
+    wheels9(x, r, yg, ygd, zg, zgd, acc, wheel)
+    inertia = (r[P9_MB], r[P9_MB], r[P9_IB], r[P9_MT], r[P9_MT], r[P9_IT], r[P9_MW], r[P9_MW],
+               r[P9_IW])
+    for k in range(n):
+        dxdt[k] = x[n + k]
+        dxdt[n + k] = acc[k] / inertia[k]
+    return 0
+
+
+@kernel
+def plane_rhs(kind, t, x, par, ttab, dxdt, wheel):
+    if kind == PLANE_3DOF:
+        return rhs3(t, x, par, ttab, dxdt, wheel)
+    return rhs9(t, x, par, ttab, dxdt, wheel)
+
+
+@kernel
+def run_plane(kind, x, t_end, dt, decimate, par, ttab, out_t, out_w, info):
+    """Either plane model (``kind`` PLANE_3DOF or PLANE_9DOF) by RK-Gill at a fixed step.
+    Derailed when a wheel unloads fully (if PL_UNLOADING; jumping by unloading, the 3DOF
+    criterion), lifts by more than PL_LIFT_LIMIT (the 9DOF one), or its Q/P stays above
+    PL_QP_LIMIT for QP_DURATION. ``info`` in PI_* slots."""
     n = x.size
     f1 = np.empty(n)
     f2 = np.empty(n)
     f3 = np.empty(n)
     f4 = np.empty(n)
     tmp = np.empty(n)
-    w = np.empty(N_OUT9)
-    wt = np.empty(N_OUT9)
+    w = np.zeros(N_PLANE_OUT)
+    wt = np.zeros(N_PLANE_OUT)
     steps = int(round(t_end / dt))
     n_out = 0
-    info[0] = 0.0
-    info[2] = -1.0
+    info[PI_STATUS] = PLANE_SAFE
+    info[PI_WHEEL] = -1.0
     qp_max = 0.0
     unl_max = 0.0
     lift_max = 0.0
@@ -288,46 +331,51 @@ def run9(x, t_end, dt, decimate, r, ttab, out_t, out_w, info):
     t = 0.0
     for k in range(steps + 1):
         t = k * dt
-        rhs9(t, x, r, ttab, f1, w)
+        plane_rhs(kind, t, x, par, ttab, f1, w)
         if k % decimate == 0 and n_out < out_t.shape[0]:
             out_t[n_out] = t
-            for c in range(N_OUT9):
+            for c in range(N_PLANE_OUT):
                 out_w[n_out, c] = w[c]
             n_out += 1
         done = False
         for side in range(2):
-            p = w[side]
-            qq = w[2 + side]
-            unl = 1.0 - p / r[R_PS]
-            if unl > unl_max:
-                unl_max = unl
-            if w[4 + side] > lift_max:
-                lift_max = w[4 + side]
+            p = w[PO_P + side]
+            qq = w[PO_Q + side]
+            lift = w[PO_LIFT + side]
+            unl_max = max(unl_max, 1.0 - p / par[PL_PS])
+            lift_max = max(lift_max, lift)
             if p > 0.0 and qq / p > qp_max:
                 qp_max = qq / p
-            over[side] = over[side] + dt if (p > 0.0 and qq / p > r[R_QP_LIMIT]) else 0.0
-            if w[4 + side] > r[R_LIFT_LIMIT]:
-                info[0], info[1], info[2], info[3] = 1.0, t, side, 1.0
-                done = True
+            over[side] = over[side] + dt if (p > 0.0 and qq / p > par[PL_QP_LIMIT]) else 0.0
+            mode = 0
+            if par[PL_UNLOADING] > 0.0 and p <= 0.0:
+                mode = PLANE_MODE_UNLOADING
+            elif lift > par[PL_LIFT_LIMIT]:
+                mode = PLANE_MODE_LIFT
             elif over[side] >= QP_DURATION:
-                info[0], info[1], info[2], info[3] = 1.0, t, side, 2.0
+                mode = PLANE_MODE_QP
+            if mode != 0:
+                info[PI_STATUS] = PLANE_DERAILED
+                info[PI_TIME] = t
+                info[PI_WHEEL] = side
+                info[PI_MODE] = mode
                 done = True
         if done or k == steps:
             break
         gill_stage2(x, dt, f1, tmp)
-        rhs9(t + 0.5 * dt, tmp, r, ttab, f2, wt)
+        plane_rhs(kind, t + 0.5 * dt, tmp, par, ttab, f2, wt)
         gill_stage3(x, dt, f1, f2, tmp)
-        rhs9(t + 0.5 * dt, tmp, r, ttab, f3, wt)
+        plane_rhs(kind, t + 0.5 * dt, tmp, par, ttab, f3, wt)
         gill_stage4(x, dt, f2, f3, tmp)
-        rhs9(t + dt, tmp, r, ttab, f4, wt)
+        plane_rhs(kind, t + dt, tmp, par, ttab, f4, wt)
         gill_update(x, dt, f1, f2, f3, f4)
-        if not math.isfinite(x[0]) or abs(x[0]) > 10.0:
-            info[0] = 2.0
+        if not math.isfinite(x[0]) or abs(x[0]) > DIVERGED_DISPLACEMENT:
+            info[PI_STATUS] = PLANE_DIVERGED
             break
-    if info[0] == 0.0:
-        info[1] = t
-    info[4] = qp_max
-    info[5] = unl_max
-    info[6] = n_out
-    info[7] = lift_max
-    return int(info[0])
+    if info[PI_STATUS] == PLANE_SAFE:
+        info[PI_TIME] = t
+    info[PI_QP_MAX] = qp_max
+    info[PI_UNLOAD_MAX] = unl_max
+    info[PI_N_OUT] = n_out
+    info[PI_LIFT_MAX] = lift_max
+    return int(info[PI_STATUS])

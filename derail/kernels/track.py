@@ -1,19 +1,27 @@
 """Track-side kernels: rail fastening tilt stiffness, rail torsion, guard force, and the
 linear interpolation of sampled inputs on uniform grids (MODEL sections 3 and 10).
 
-Parameter order of the rail kernels is that of ``derail.rail.RAIL_PARAM_NAMES``.
+The rail parameter vector has the slots ``layout.RP_*`` (names ``layout.RAIL_PARAM_NAMES``).
 """
 
 import math
 
 from ._jit import kernel
-
-# slots of the flat rail parameter vector (derail.rail.RailParameters.kernel_params)
-(R_K1R, R_K2R, R_B1R, R_B2R, R_AR, R_N, R_C, R_CW, R_H0, R_H2R, R_KY, R_EIY) = range(12)
-N_RAIL_PARAMS = 12
-
-EXTRAP_ZERO = 0
-EXTRAP_HOLD = 1
+from .layout import (
+    EXTRAP_HOLD,
+    RP_AR,
+    RP_B1R,
+    RP_B2R,
+    RP_C,
+    RP_CW,
+    RP_EIY,
+    RP_H0,
+    RP_H2R,
+    RP_K1R,
+    RP_K2R,
+    RP_KY,
+    RP_N,
+)
 
 
 @kernel
@@ -69,9 +77,9 @@ def rail_tilt(torque, w1, p):
     theta = 0.0
     d = 0.0
     for _ in range(50):
-        kf = anti_tilt(theta, w1, p[R_K1R], p[R_K2R], p[R_B1R], p[R_B2R], p[R_AR])
-        d = torsional_compliance(kf, p[R_AR], p[R_N], p[R_C], p[R_CW], p[R_H0], p[R_H2R],
-                                 p[R_KY], p[R_EIY])
+        kf = anti_tilt(theta, w1, p[RP_K1R], p[RP_K2R], p[RP_B1R], p[RP_B2R], p[RP_AR])
+        d = torsional_compliance(kf, p[RP_AR], p[RP_N], p[RP_C], p[RP_CW], p[RP_H0],
+                                 p[RP_H2R], p[RP_KY], p[RP_EIY])
         new = d * torque
         if abs(new - theta) <= 1e-12 + 1e-9 * abs(new):
             theta = new

@@ -1,0 +1,274 @@
+"""The one owner of every slot of every flat array the kernels take, and of the status codes.
+
+Each array has its slot constants (used by the kernels, which Numba reads as compile-time
+integers) and a names tuple in the same order (used by Python code, tests and the HDF5
+writers to label what they store). ``tests/test_layout.py`` checks that every constant equals
+its name's index. Nothing else in the package indexes these arrays by a bare number.
+
+Plain Python only (no numba import): the CLI may import the names without compiling anything.
+"""
+
+# ----------------------------------------------------------------------------- the state
+# y (N_STATE): N_DOF displacements, then N_DOF velocities in the same order.
+# Wheelset j (0..3, front first): y, z, roll, yaw at WS0 + WS_NQ j + WS_*.
+# Truck k (0..1): y, z, roll, pitch, yaw at TR0 + TR_NQ k + TR_*.
+# Car body: y, z, roll, pitch, yaw at CB0 + CB_*.  Rail i (0..7): outward lateral at RAIL0 + i.
+# Wheel i = 2j is the right wheel of wheelset j (side sign s = -1), 2j + 1 the left (s = +1).
+N_WHEELSET = 4
+N_TRUCK = 2
+N_WHEEL = 8
+WS_Y, WS_Z, WS_ROLL, WS_YAW = range(4)
+WS_NQ = 4
+WS_Q_NAMES = ("y", "z", "roll", "yaw")
+TR_Y, TR_Z, TR_ROLL, TR_PITCH, TR_YAW = range(5)
+TR_NQ = 5
+TR_Q_NAMES = ("y", "z", "roll", "pitch", "yaw")
+CB_Y, CB_Z, CB_ROLL, CB_PITCH, CB_YAW = range(5)
+CB_NQ = 5
+WS0 = 0
+TR0 = WS0 + N_WHEELSET * WS_NQ          # 16
+CB0 = TR0 + N_TRUCK * TR_NQ             # 26
+RAIL0 = CB0 + CB_NQ                     # 31
+N_DOF = RAIL0 + N_WHEEL                 # 39
+N_STATE = 2 * N_DOF                     # 78
+
+
+def wheelset_dof(j: int, q: int) -> int:
+    """Slot of coordinate q (WS_*) of wheelset j."""
+    return WS0 + WS_NQ * j + q
+
+
+def truck_dof(k: int, q: int) -> int:
+    """Slot of coordinate q (TR_*) of truck k."""
+    return TR0 + TR_NQ * k + q
+
+
+def body_dof_slot(q: int) -> int:
+    """Slot of coordinate q (CB_*) of the car body."""
+    return CB0 + q
+
+
+def rail_dof(i: int) -> int:
+    """Slot of the lateral displacement of the rail under wheel i."""
+    return RAIL0 + i
+
+
+def wheel_index(j: int, side: int) -> int:
+    """Wheel i of wheelset j, side 0 right, 1 left."""
+    return 2 * j + side
+
+
+def _dof_names():
+    names = []
+    for j in range(N_WHEELSET):
+        names += [f"wheelset{j}_{q}" for q in WS_Q_NAMES]
+    for k in range(N_TRUCK):
+        names += [f"truck{k}_{q}" for q in TR_Q_NAMES]
+    names += [f"body_{q}" for q in TR_Q_NAMES]
+    names += [f"rail{i}_y" for i in range(N_WHEEL)]
+    return tuple(names)
+
+
+DOF_NAMES = _dof_names()
+STATE_NAMES = DOF_NAMES + tuple(n + "_dot" for n in DOF_NAMES)
+DOF_UNITS = tuple("rad" if n.rsplit("_", 1)[-1] in ("roll", "pitch", "yaw") else "m"
+                  for n in DOF_NAMES)
+STATE_UNITS = DOF_UNITS + tuple(u + "/s" for u in DOF_UNITS)
+
+# ----------------------------------------------------------------------------- bodies
+# Bodies b: wheelsets 0..3, trucks 4..5, car body 6. body_dof[b, BQ_*] gives the state slot of
+# (y, z, roll, pitch, yaw), -1 where the body lacks the DOF (a wheelset's pitch is its spin).
+BODY_WHEELSET0 = 0
+BODY_TRUCK0 = BODY_WHEELSET0 + N_WHEELSET   # 4
+BODY_CAR = BODY_TRUCK0 + N_TRUCK            # 6
+N_BODY = BODY_CAR + 1
+BODY_NAMES = tuple([f"wheelset{j}" for j in range(N_WHEELSET)]
+                   + [f"truck{k}" for k in range(N_TRUCK)] + ["body"])
+BQ_Y, BQ_Z, BQ_ROLL, BQ_PITCH, BQ_YAW = range(5)
+BODY_Q_NAMES = TR_Q_NAMES
+N_BQ = 5
+
+# frames[b, FR_*]: centre (3), rotation matrix R = Rz(yaw) Ry(pitch) Rx(roll) row-major (9),
+# centre velocity (3), angular velocity (roll', pitch', yaw') (3)
+FR_X, FR_Y, FR_Z = 0, 1, 2
+FR_R = 3        # R[r, c] at FR_R + 3 r + c
+FR_V = 12       # velocity x, y, z at FR_V + 0..2
+FR_W = 15       # angular velocity at FR_W + 0..2
+N_FRAME = 18
+FRAME_NAMES = (("x", "y", "z") + tuple(f"r{r}{c}" for r in (1, 2, 3) for c in (1, 2, 3))
+               + ("vx", "vy", "vz", "wx", "wy", "wz"))
+
+# ----------------------------------------------------------------------------- parameters
+# par[P_*]: scalars of the 39-DOF kernel, filled by derail.model.build_model
+PAR_NAMES = (
+    "speed", "r0", "bw", "kv", "cv", "mu", "g", "nu", "kry", "cry", "rail_d", "h0",
+    "guard_on", "guard_gap", "guard_k", "guard_c", "geo_y0", "geo_step", "y_jump", "y_tip",
+    "ye_floor", "ye_rf", "ye_gamma", "ye_kb", "nx", "ny", "t_t0", "t_dt", "x_x0", "x_dx",
+    "l0", "l1", "l2", "l3", "ext_t0", "ext_t1", "nt_tol", "guard_arm", "use_irr", "roll_arm",
+    "zeta_v", "m_wheel", "rail_cz")
+(P_SPEED, P_R0, P_BW, P_KV, P_CV, P_MU, P_G, P_NU, P_KRY, P_CRY, P_RAIL_D, P_H0,
+ P_GUARD_ON, P_GUARD_GAP, P_GUARD_K, P_GUARD_C, P_GEO_Y0, P_GEO_STEP, P_Y_JUMP, P_Y_TIP,
+ P_YE_FLOOR, P_YE_RF, P_YE_GAMMA, P_YE_KB, P_NX, P_NY, P_T_T0, P_T_DT, P_X_X0, P_X_DX,
+ P_L0, P_L1, P_L2, P_L3, P_EXT_T0, P_EXT_T1, P_NT_TOL, P_GUARD_ARM, P_USE_IRR, P_ROLL_ARM,
+ P_ZETA_V, P_M_WHEEL, P_RAIL_CZ) = range(43)
+N_PAR = 43
+PAR_UNITS = (
+    "m/s", "m", "m", "N/m", "N s/m", "1", "Pa", "1", "N/m", "N s/m", "rad/(N m)", "m",
+    "flag", "m", "N/m", "N s/m", "m", "m", "m", "m",
+    "m", "m", "rad", "m N^-1/3", "1", "1", "s", "s", "m", "m",
+    "m", "m", "m", "m", "s", "s", "1", "m", "flag", "m",
+    "1", "kg", "m/N")
+PAR_MEANING = {
+    "speed": "running speed V", "r0": "nominal rolling radius",
+    "bw": "half distance of the rail origins (track frame to wheel frame)",
+    "kv": "vertical contact spring at the centred tread (record)",
+    "cv": "vertical contact damper at the centred tread (record)", "mu": "friction coefficient",
+    "g": "shear modulus of the steel (FASTSIM)", "nu": "Poisson's ratio of the steel",
+    "kry": "lateral rail spring k_ry (Eq. 11)", "cry": "lateral rail damper c_ry",
+    "rail_d": "rail torsional compliance d (Eq. 12)",
+    "h0": "height of the rail's load point above its shear centre",
+    "guard_on": "anti-derailment guard present", "guard_gap": "guard clearance u_G",
+    "guard_k": "guard stiffness k_Gy", "guard_c": "guard damping c_Gy",
+    "geo_y0": "first y_wr of the geometry table", "geo_step": "step of the geometry table",
+    "y_jump": "flange take-over y_J", "y_tip": "flange tip over the rail crown",
+    "ye_floor": "least two-point width y_e", "ye_rf": "rail gauge-corner radius (Eq. 25)",
+    "ye_gamma": "flange angle at take-over (Eq. 25)",
+    "ye_kb": "Hertz factor of b at take-over (Eq. 25)",
+    "nx": "FASTSIM elements along a strip", "ny": "FASTSIM strips",
+    "t_t0": "start of the track-motion table", "t_dt": "step of the track-motion table",
+    "x_x0": "start of the irregularity table", "x_dx": "step of the irregularity table",
+    "l0": "wheelset 0 behind wheelset 0", "l1": "wheelset 1 behind wheelset 0",
+    "l2": "wheelset 2 behind wheelset 0", "l3": "wheelset 3 behind wheelset 0",
+    "ext_t0": "start of the external ramp", "ext_t1": "duration of the external ramp",
+    "nt_tol": "tolerance of the N-T resolution", "guard_arm": "lateral arm of the guard force",
+    "use_irr": "irregularity table in use", "roll_arm": "half contact spacing b (Eq. 1)",
+    "zeta_v": "damping ratio of the vertical contact mode",
+    "m_wheel": "mass of the vertical contact mode (half a wheelset)",
+    "rail_cz": "vertical compliance of the rail's bending",
+}
+
+# ----------------------------------------------------------------------------- suspension
+# el_i[e, EI_*] (int64) and el_f[e, EF_*] (float) of suspension element e: body A, body B, the
+# global axis it acts along; its points in each body's frame, k, c, stopper gap and stiffness,
+# static force f0 and length l0 at the reference state
+EI_A, EI_B, EI_AXIS = range(3)
+EI_NAMES = ("body_a", "body_b", "axis")
+N_EI = 3
+(EF_AX, EF_AY, EF_AZ, EF_BX, EF_BY, EF_BZ, EF_K, EF_C, EF_GAP, EF_K2, EF_F0,
+ EF_L0) = range(12)
+EF_NAMES = ("ax", "ay", "az", "bx", "by", "bz", "k", "c", "gap", "k2", "f0", "l0")
+EF_UNITS = ("m", "m", "m", "m", "m", "m", "N/m", "N s/m", "m", "N/m", "N", "m")
+N_EF = 12
+AXIS_X, AXIS_Y, AXIS_Z = range(3)
+
+# ----------------------------------------------------------------------------- per wheel
+# work[i, W_*]: what the right-hand side found at wheel i (also the N-T guesses it carries)
+WORK_NAMES = ("P", "Q", "Tx", "T", "y_wr", "lift", "contact", "Q_guard", "N_tread",
+              "N_flange", "P_flange", "dz", "Q_wheel", "gamma", "xi", "eta", "spin")
+(W_P, W_Q, W_TX, W_T, W_YWR, W_LIFT, W_CONTACT, W_QG, W_NT, W_NF, W_PF, W_DZ, W_QW,
+ W_GAMMA, W_XI, W_ETA, W_SPIN) = range(17)
+N_WORK = 17
+WORK_UNITS = ("N", "N", "N", "N", "m", "m", "0 air, 1 tread, 2 two-point, 3 flange", "N", "N",
+              "N", "N", "m", "N", "rad", "1", "1", "1/m")
+CONTACT_AIR, CONTACT_TREAD, CONTACT_TWO_POINT, CONTACT_FLANGE = range(4)
+CONTACT_NAMES = ("air", "tread", "two-point", "flange")
+
+# ----------------------------------------------------------------------------- run status
+STATUS_DONE, STATUS_DERAILED, STATUS_NAN, STATUS_OVERFLOW, STATUS_LEFT_TABLE = range(5)
+STATUS_NAMES = ("completed", "derailed", "diverged (NaN)", "diverged (overflow)",
+                "left the geometry table")
+MODE_NONE, MODE_JUMPING, MODE_MOUNTING = range(3)
+MODE_NAMES = ("", "jumping", "mounting")
+# info[I_*] written by kernels.vehicle.run
+(I_STATUS, I_TIME, I_WHEEL, I_MODE, I_N_OUT, I_N_COARSE, I_N_FINE, I_NT_ITER, I_RHS,
+ I_BELOW_TABLE) = range(10)
+INFO_NAMES = ("status", "time", "wheel", "mode", "n_out", "coarse_steps", "fine_steps",
+              "normal_iterations", "rhs_calls", "below_table_steps")
+N_INFO = 10
+
+# ----------------------------------------------------------------------------- geometry table
+# geo[BRANCH_*, FIELD_*, k]: the contact tables on a uniform y_wr grid
+BRANCH_NAMES = ("tread", "flange")
+BRANCH_TREAD, BRANCH_FLANGE = range(2)
+FIELD_NAMES = ("delta_r", "gamma", "y_cr", "z_cr", "y_cw", "z_cw", "k_wheel", "k_rail",
+               "height", "ka", "kb", "kd", "valid")
+(FIELD_DELTA_R, FIELD_GAMMA, FIELD_Y_CR, FIELD_Z_CR, FIELD_Y_CW, FIELD_Z_CW, FIELD_K_WHEEL,
+ FIELD_K_RAIL, FIELD_HEIGHT, FIELD_KA, FIELD_KB, FIELD_KD, FIELD_VALID) = range(13)
+N_FIELDS = 13
+FIELD_UNITS = ("m", "rad", "m", "m", "m", "m", "1/m", "1/m", "m", "m N^-1/3", "m N^-1/3",
+               "m N^-2/3", "1")
+# where a y_wr falls on the table (the worse of several wins: ABOVE over BELOW over OK)
+TABLE_OK, TABLE_BELOW, TABLE_ABOVE = range(3)
+
+# ----------------------------------------------------------------------------- track inputs
+# ttab[TT_*, k]: track motion in time (derail.excitation.time_table)
+TIME_ROWS = ("y_gd", "ydot_gd", "z_gd", "zdot_gd")
+TT_LAT, TT_LAT_V, TT_VER, TT_VER_V = range(4)
+N_TT = 4
+# xtab[XT_*, k]: irregularity in space and its slopes (derail.irregularity)
+SPACE_ROWS = ("y_gs", "dy_gs", "z_gs_left", "dz_gs_left", "z_gs_right", "dz_gs_right")
+XT_LAT, XT_LAT_SLOPE, XT_VL, XT_VL_SLOPE, XT_VR, XT_VR_SLOPE = range(6)
+N_XT = 6
+EXTRAP_ZERO, EXTRAP_HOLD = range(2)
+
+# ----------------------------------------------------------------------------- rail
+# derail.rail.RailParameters.kernel_params(): the fastening and torsion parameters
+RAIL_PARAM_NAMES = ("k1r", "k2r", "b1r", "b2r", "a_r", "n", "C", "Cw", "h0", "h2r", "K_y",
+                    "EI_y")
+(RP_K1R, RP_K2R, RP_B1R, RP_B2R, RP_AR, RP_N, RP_C, RP_CW, RP_H0, RP_H2R, RP_KY,
+ RP_EIY) = range(12)
+N_RAIL_PAR = 12
+
+# ----------------------------------------------------------------------------- plane models
+# Both plane models' parameter vectors start with the same head (read by the shared run loop),
+# then their own slots. PL_PS is the static load of one output "wheel" (3DOF: a wheel; 9DOF:
+# the truck's two wheels of one side, lumped).
+PLANE_3DOF, PLANE_9DOF = 3, 9
+PL_HEAD_NAMES = ("qp_limit", "lift_limit", "unloading_derails", "t_t0", "t_dt", "ps")
+PL_QP_LIMIT, PL_LIFT_LIMIT, PL_UNLOADING, PL_T_T0, PL_T_DT, PL_PS = range(6)
+N_PL_HEAD = 6
+# 3DOF (Matsui): half a car over one truck
+P3_NAMES = PL_HEAD_NAMES + ("mb", "ib", "mt", "mw", "hb", "ht", "hs", "r0", "b", "ksy", "csy",
+                            "gap", "kstop", "kphi", "cphi", "kp", "g")
+(P3_MB, P3_IB, P3_MT, P3_MW, P3_HB, P3_HT, P3_HS, P3_R0, P3_B, P3_KSY, P3_CSY, P3_GAP,
+ P3_KSTOP, P3_KPHI, P3_CPHI, P3_KP, P3_G) = range(N_PL_HEAD, N_PL_HEAD + 17)
+N_P3 = N_PL_HEAD + 17
+X3_NAMES = ("body_y", "body_roll", "truck_y")
+X3_YB, X3_PHB, X3_YT = range(3)
+N_X3 = 6        # X3_NAMES, then their rates
+# 9DOF: body, truck, lumped wheelset each (y, z, roll)
+P9_NAMES = PL_HEAD_NAMES + (
+    "mb", "ib", "mt", "it", "mw", "iw", "hb", "ht", "hs", "r0", "b", "bs", "bp", "ksy", "ksz",
+    "csz", "csy", "gap", "kstop", "kpy", "kpz", "cpz", "kv", "cv", "g", "mu", "f22", "v",
+    "tang", "delta", "kfl", "cfl", "f0s", "f0p")
+(P9_MB, P9_IB, P9_MT, P9_IT, P9_MW, P9_IW, P9_HB, P9_HT, P9_HS, P9_R0, P9_B, P9_BS, P9_BP,
+ P9_KSY, P9_KSZ, P9_CSZ, P9_CSY, P9_GAP, P9_KSTOP, P9_KPY, P9_KPZ, P9_CPZ, P9_KV, P9_CV,
+ P9_G, P9_MU, P9_F22, P9_V, P9_TANG, P9_DELTA, P9_KFL, P9_CFL, P9_F0S,
+ P9_F0P) = range(N_PL_HEAD, N_PL_HEAD + 34)
+N_P9 = N_PL_HEAD + 34
+X9_NAMES = ("body_y", "body_z", "body_roll", "truck_y", "truck_z", "truck_roll",
+            "wheelset_y", "wheelset_z", "wheelset_roll")
+X9_YB, X9_ZB, X9_PB, X9_YT, X9_ZT, X9_PT, X9_YW, X9_ZW, X9_PW = range(9)
+N_X9 = 18       # X9_NAMES, then their rates
+# per-step outputs of both plane models
+PLANE_OUT_NAMES = ("P_right", "P_left", "Q_right", "Q_left", "lift_right", "lift_left")
+PO_P, PO_Q, PO_LIFT = 0, 2, 4       # + side (0 right, 1 left)
+N_PLANE_OUT = 6
+PLANE_INFO_NAMES = ("status", "time", "wheel", "mode", "max_q_over_p", "max_unloading",
+                    "n_out", "max_lift")
+(PI_STATUS, PI_TIME, PI_WHEEL, PI_MODE, PI_QP_MAX, PI_UNLOAD_MAX, PI_N_OUT,
+ PI_LIFT_MAX) = range(8)
+N_PLANE_INFO = 8
+PLANE_SAFE, PLANE_DERAILED, PLANE_DIVERGED = range(3)
+PLANE_MODE_NONE, PLANE_MODE_UNLOADING, PLANE_MODE_QP, PLANE_MODE_LIFT = range(4)
+PLANE_MODE_NAMES = ("", "unloading", "Q/P", "lift")
+
+# ----------------------------------------------------------------------------- creep
+# the creep methods of derail.kernels.fastsim.creep_forces
+CREEP_METHOD_NAMES = ("fastsim", "paper", "linear")
+METHOD_FASTSIM, METHOD_PAPER, METHOD_LINEAR = range(3)
+# rows of fastsim.creep_forces_batch: params[k, BT_*] in, out[k, BO_*] out
+BATCH_COLUMNS = ("a", "b", "normal_force", "mu", "shear_modulus", "nu", "xi", "eta", "phi")
+BT_A, BT_B, BT_N, BT_MU, BT_G, BT_NU, BT_XI, BT_ETA, BT_PHI = range(9)
+BATCH_OUT_COLUMNS = ("Tx", "Ty", "Mz", "adhesion_fraction")
+BO_TX, BO_TY, BO_MZ, BO_ADH = range(4)

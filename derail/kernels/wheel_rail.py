@@ -1,0 +1,408 @@
+"""The wheel/rail equations of the paper, one compiled function per equation group (MODEL
+sections 5-7, 9-12; paper Eq. 1-3, 9-10, 17-25, 36).
+
+Each function is named for what it computes and carries its equation number; ``wheel_contact``
+strings them together for one wheel, and ``kernels.vehicle.rhs`` calls that for all eight.
+Signs: s = -1 for the right wheel, +1 for the left; y_wr and Q are outward (toward the field
+side of that wheel's rail); forces are those of the rail on the wheel unless a name says
+otherwise. Nothing here raises.
+"""
+
+import math
+
+from ._jit import kernel
+from .fastsim import creep_forces
+from .geometry_table import table_position, table_value
+from .layout import (
+    BRANCH_FLANGE,
+    BRANCH_TREAD,
+    CONTACT_AIR,
+    CONTACT_FLANGE,
+    CONTACT_TREAD,
+    CONTACT_TWO_POINT,
+    EXTRAP_ZERO,
+    FIELD_DELTA_R,
+    FIELD_GAMMA,
+    FIELD_HEIGHT,
+    FIELD_KA,
+    FIELD_KB,
+    FIELD_KD,
+    FIELD_Y_CR,
+    FIELD_Y_CW,
+    METHOD_FASTSIM,
+    P_BW,
+    P_CRY,
+    P_G,
+    P_GEO_STEP,
+    P_GEO_Y0,
+    P_GUARD_ARM,
+    P_GUARD_C,
+    P_GUARD_GAP,
+    P_GUARD_K,
+    P_GUARD_ON,
+    P_H0,
+    P_KRY,
+    P_M_WHEEL,
+    P_MU,
+    P_NT_TOL,
+    P_NU,
+    P_NX,
+    P_NY,
+    P_R0,
+    P_RAIL_CZ,
+    P_RAIL_D,
+    P_ROLL_ARM,
+    P_SPEED,
+    P_USE_IRR,
+    P_X_DX,
+    P_X_X0,
+    P_Y_JUMP,
+    P_YE_FLOOR,
+    P_YE_GAMMA,
+    P_YE_KB,
+    P_YE_RF,
+    P_ZETA_V,
+    W_CONTACT,
+    W_DZ,
+    W_ETA,
+    W_GAMMA,
+    W_LIFT,
+    W_NF,
+    W_NT,
+    W_P,
+    W_PF,
+    W_Q,
+    W_QG,
+    W_QW,
+    W_SPIN,
+    W_T,
+    W_TX,
+    W_XI,
+    W_YWR,
+    XT_LAT,
+    XT_LAT_SLOPE,
+    XT_VL,
+    XT_VL_SLOPE,
+    XT_VR,
+    XT_VR_SLOPE,
+)
+from .track import guard_force, sample_uniform
+
+
+@kernel
+def track_at_wheelset(par, xtab, x, lat, lat_v, ver, ver_v):
+    """Track under a wheelset at distance x along the line: the shaking (lat, ver and their
+    rates, common to all wheelsets) plus the irregularity sampled at x (MODEL section 3).
+    Returns (y_g, y_g', psi_r, z_g left, z_g' left, z_g right, z_g' right); psi_r is the
+    alignment's slope, whose rate V psi_r the rails move with."""
+    yg = lat
+    ygd = lat_v
+    psi_r = 0.0
+    zg_l = ver
+    zg_r = ver
+    zgd_l = ver_v
+    zgd_r = ver_v
+    if par[P_USE_IRR] > 0.0:
+        v = par[P_SPEED]
+        x0 = par[P_X_X0]
+        dx = par[P_X_DX]
+        ys = sample_uniform(xtab, XT_LAT, x0, dx, x, EXTRAP_ZERO)
+        psi_r = sample_uniform(xtab, XT_LAT_SLOPE, x0, dx, x, EXTRAP_ZERO)
+        yg += ys
+        ygd += v * psi_r
+        zg_l += sample_uniform(xtab, XT_VL, x0, dx, x, EXTRAP_ZERO)
+        zgd_l += v * sample_uniform(xtab, XT_VL_SLOPE, x0, dx, x, EXTRAP_ZERO)
+        zg_r += sample_uniform(xtab, XT_VR, x0, dx, x, EXTRAP_ZERO)
+        zgd_r += v * sample_uniform(xtab, XT_VR_SLOPE, x0, dx, x, EXTRAP_ZERO)
+    return yg, ygd, psi_r, zg_l, zgd_l, zg_r, zgd_r
+
+
+@kernel
+def wheel_rail_displacement(s, yw, ywd, ph, phd, yr, yrd, r0, b):
+    """Eq. 1: outward displacement y_wr of the wheel relative to its (moving) rail, and its
+    rate, for a wheelset at lateral y_w and roll phi on a rail at y_r (outward)."""
+    cph = math.cos(ph)
+    sph = math.sin(ph)
+    ywr = s * yw + s * r0 * sph + b * (cph - 1.0) - yr
+    ywr_d = s * ywd + (s * r0 * cph - b * sph) * phd - yrd
+    return ywr, ywr_d
+
+
+@kernel
+def contact_rise(s, zw, zwd, ph, phd, r0, b, height, dhdy, ywr_d, zg, zgd):
+    """Eq. 18: rise dz of the wheel's contact point above its static position on the rail
+    (moving vertically by z_g), and its rate; ``height`` is the rigid contact height of the
+    tables at y_wr and ``dhdy`` its slope."""
+    cph = math.cos(ph)
+    sph = math.sin(ph)
+    dz = zw + s * b * sph + r0 * (1.0 - cph) - height - zg
+    dzd = zwd + (s * b * cph + r0 * sph) * phd - dhdy * ywr_d - zgd
+    return dz, dzd
+
+
+@kernel
+def wheel_load(p_static, kv, cv, dz, dzd):
+    """Eq. 17: wheel load P = P_s - k_v dz - c_v dz', never pulling (0 once the wheel lifts)."""
+    p = p_static - kv * dz - cv * dzd
+    return p if p > 0.0 else 0.0
+
+
+@kernel
+def two_point_width(p, gamma_f, kb_f, r_f, floor):
+    """Eq. 25: width y_e of the two-point transition, from the semi-axis b of the flange
+    contact carrying the whole load (b = kb N^(1/3), N = P / cos gamma_f) on the gauge
+    corner's radius r_f: y_e = b^2 / (2 r_f sin gamma_f), no less than ``floor``."""
+    nf = p / math.cos(gamma_f)
+    bf = kb_f * nf ** (1.0 / 3.0)
+    ye = bf * bf / (2.0 * r_f * math.sin(gamma_f))
+    return ye if ye > floor else floor
+
+
+@kernel
+def flange_share(p, ywr, y_jump, ye):
+    """Eq. 22-24: the flange's part P_f of the wheel load P: none up to the take-over y_J,
+    rising linearly over the width y_e to all of it."""
+    if not (p > 0.0 and ywr > y_jump):
+        return 0.0
+    frac = (ywr - y_jump) / ye
+    if frac > 1.0:
+        frac = 1.0
+    return p * frac
+
+
+@kernel
+def creepages(s, v, r0, arm, dr, gamma, psi_rel, ywd, phd, psd, yrd):
+    """Eq. 3 (MODEL section 7): longitudinal xi, lateral eta (in the contact plane) and spin
+    creepage [1/m] of a wheel whose contact sits at lateral arm ``arm`` from the wheelset
+    centre, rolling radius r0 + dr, contact angle gamma, yaw relative to the track psi_rel."""
+    rr = r0 + dr
+    cg = math.cos(gamma)
+    sg = math.sin(gamma)
+    xi = -(s * arm * psd + dr * v / r0) / v
+    eta = (s * (ywd + rr * phd - v * psi_rel) - yrd) / (v * cg)
+    spin = (s * psd * cg - (v / rr) * sg) / v
+    return xi, eta, spin
+
+
+@kernel
+def normal_tangential(load, gamma, ka, kb, mu, g, nu, xi, eta, spin, nx, ny, tol, guess):
+    """Eq. 9-10: the normal force N of a patch carrying the vertical load ``load`` at contact
+    angle gamma, from P = N cos gamma + T sin gamma, i.e. g(N) = N - P / cos gamma + T(N) tan
+    gamma = 0 with T(N) from FASTSIM on the Hertz patch a = ka N^(1/3), b = kb N^(1/3);
+    safeguarded secant from ``guess`` (the last solution) or P / cos gamma.
+    Returns (N, Tx, T, iterations)."""
+    cg = math.cos(gamma)
+    tg = math.sin(gamma) / cg
+    n0 = load / cg
+    n = guess if (guess > 0.0 and guess < 3.0 * n0 + 1.0) else n0
+    tx = 0.0
+    ty = 0.0
+    iters = 0
+    n_prev = 0.0
+    g_prev = 0.0
+    for k in range(20):
+        c = n ** (1.0 / 3.0)
+        r = creep_forces(METHOD_FASTSIM, ka * c, kb * c, n, mu, g, nu, xi, eta, spin, nx, ny)
+        tx = r[0]
+        ty = r[1]
+        iters += 1
+        gn = n - n0 + ty * tg
+        if abs(gn) <= tol * n0:
+            break
+        if k == 0 or gn == g_prev:
+            n_new = n0 - ty * tg  # fixed point
+        else:
+            n_new = n - gn * (n - n_prev) / (gn - g_prev)  # secant
+        if not (n_new > 0.0):
+            n_new = 0.5 * n
+        n_prev = n
+        g_prev = gn
+        n = n_new
+    return n, tx, ty, iters
+
+
+@kernel
+def outward_force(n, t, gamma):
+    """Eq. 9: lateral force Q = N sin gamma - T cos gamma of the wheel on the rail, outward."""
+    return n * math.sin(gamma) - t * math.cos(gamma)
+
+
+@kernel
+def patch_forces(par, geo, branch, it, wt, load, s, psi_rel, ywd, phd, psd, yrd, guess):
+    """One contact patch (tread or flange) carrying the vertical load ``load``: table values
+    at the wheel's position, Eq. 3, Eq. 9-10. Returns (N, Tx, T, Q, gamma, rolling radius,
+    y_cw, y_cr, iterations, xi, eta, spin)."""
+    v = par[P_SPEED]
+    r0 = par[P_R0]
+    gamma = table_value(geo, branch, FIELD_GAMMA, it, wt)
+    dr = table_value(geo, branch, FIELD_DELTA_R, it, wt)
+    ka = table_value(geo, branch, FIELD_KA, it, wt)
+    kb = table_value(geo, branch, FIELD_KB, it, wt)
+    y_cw = table_value(geo, branch, FIELD_Y_CW, it, wt)
+    y_cr = table_value(geo, branch, FIELD_Y_CR, it, wt)
+    xi, eta, spin = creepages(s, v, r0, par[P_BW] + y_cw, dr, gamma, psi_rel, ywd, phd, psd,
+                              yrd)
+    n, tx, ty, iters = normal_tangential(load, gamma, ka, kb, par[P_MU], par[P_G], par[P_NU],
+                                         xi, eta, spin, int(par[P_NX]), int(par[P_NY]),
+                                         par[P_NT_TOL], guess)
+    q = outward_force(n, ty, gamma)
+    return n, tx, ty, q, gamma, r0 + dr, y_cw, y_cr, iters, xi, eta, spin
+
+
+@kernel
+def contact_moments(s, q, load, tx, arm_y, rr, gamma, psi_rel, ph):
+    """Eq. 2: roll and yaw moments about the wheelset centre of the rail's force on the wheel
+    (lateral -s Q, vertical load, longitudinal Tx) at the contact point: lateral arm
+    ``arm_y`` and r_r below the centre in the wheelset frame, rolled by phi, and ahead by
+    s r_r tan(gamma) psi_rel. Returns (F_y, F_z, M_x, M_z)."""
+    cph = math.cos(ph)
+    sph = math.sin(ph)
+    fy = -s * q
+    fz = load
+    ly = s * arm_y
+    lz = -rr
+    ax = s * rr * math.tan(gamma) * psi_rel
+    ay = ly * cph - lz * sph
+    az = ly * sph + lz * cph
+    return fy, fz, ay * fz - az * fy, ax * fy - ay * tx
+
+
+@kernel
+def guard_on_wheelset(par, s, y_track, ywd_track, ph):
+    """Eq. 19-20: the guard's force Q_G on the back of the flange of the wheel on side s of a
+    wheelset displaced y_track from the track centre (rate ywd_track). Returns (Q_G, F_y,
+    M_x) on the wheelset; zero without a guard."""
+    if par[P_GUARD_ON] <= 0.0:
+        return 0.0, 0.0, 0.0
+    qg = guard_force(s * y_track, s * ywd_track, par[P_GUARD_GAP], par[P_GUARD_K],
+                     par[P_GUARD_C])
+    if qg <= 0.0:
+        return qg, 0.0, 0.0
+    cph = math.cos(ph)
+    sph = math.sin(ph)
+    fy = s * qg
+    az = s * par[P_GUARD_ARM] * sph - par[P_R0] * cph
+    return qg, fy, -az * fy
+
+
+@kernel
+def rail_lateral_force(par, s, yr, yrd, yg, ygd, y_cr, p, q):
+    """Eq. 36: outward force on the rail mass under a wheel: the rail spring and damper to the
+    moving track (head shifted by the twist y_p = d h0 y_cr P under a load at y_cr from the
+    rail's centre line, Eq. 12) plus the wheel's outward Q."""
+    yp = par[P_RAIL_D] * par[P_H0] * y_cr * p
+    return -par[P_KRY] * (yr - yp - s * yg) - par[P_CRY] * (yrd - s * ygd) + q
+
+
+@kernel
+def vertical_contact(par, geo, branch, it, wt, p_static):
+    """Vertical contact spring k_v and damper c_v at the carrying contact (MODEL section 5):
+    Hertz, linearised at the static load on this branch, in series with the rail's vertical
+    spring k_rz = k_rz' / (1 + y_cr^2 d k_rz') (Eq. 11, restored), so that the twist of the rail
+    under a load far from its centre line (the flange on the gauge corner) softens it. The
+    damper gives the wheel's vertical contact mode (half a wheelset) the ratio P_ZETA_V."""
+    gamma = table_value(geo, branch, FIELD_GAMMA, it, wt)
+    kd = table_value(geo, branch, FIELD_KD, it, wt)
+    y_cr = table_value(geo, branch, FIELD_Y_CR, it, wt)
+    n_s = p_static / math.cos(gamma)
+    k_hertz = 1.5 * n_s ** (1.0 / 3.0) / kd * math.cos(gamma) ** 2
+    compliance = 1.0 / k_hertz + par[P_RAIL_CZ] + y_cr * y_cr * par[P_RAIL_D]
+    kv = 1.0 / compliance
+    cv = 2.0 * par[P_ZETA_V] * math.sqrt(kv * par[P_M_WHEEL])
+    return kv, cv
+
+
+@kernel
+def contact_state(p, pt, pf, qg):
+    """The CONTACT_* code of a wheel: in the air, tread, flange, or two-point (both parts, or
+    the tread with the guard)."""
+    if p <= 0.0:
+        return CONTACT_AIR
+    if pf <= 0.0:
+        return CONTACT_TWO_POINT if qg > 0.0 else CONTACT_TREAD
+    if pt <= 0.0:
+        return CONTACT_FLANGE
+    return CONTACT_TWO_POINT
+
+
+@kernel
+def wheel_contact(par, geo, p_static, s, ws, rail, track, work_row):
+    """Everything at one wheel: Eq. 1, 17-18, 22-25, the patches (Eq. 2-3, 9-10), the guard
+    (Eq. 19) and the rail (Eq. 36). ``ws`` = (y, z, roll, yaw, y', z', roll', yaw') of the
+    wheelset, ``rail`` = (y_r, y_r'), ``track`` = (y_g, y_g', psi_r, z_g, z_g') on this side.
+    Fills ``work_row`` (W_* slots; W_NT and W_NF carry the N-T guesses between calls).
+    Returns (F_y, F_z, M_x, M_z) on the wheelset, the force on the rail, the N-T iterations
+    and the table status (TABLE_*)."""
+    yw, zw, ph, psi, ywd, zwd, phd, psd = ws
+    yr, yrd = rail
+    yg, ygd, psi_r, zg, zgd = track
+    r0 = par[P_R0]
+    b = par[P_ROLL_ARM]
+    y_jump = par[P_Y_JUMP]
+    step = par[P_GEO_STEP]
+    ywr, ywr_d = wheel_rail_displacement(s, yw, ywd, ph, phd, yr, yrd, r0, b)
+    it, wt, st = table_position(ywr, par[P_GEO_Y0], step, geo.shape[2])
+    carry = BRANCH_FLANGE if ywr >= y_jump else BRANCH_TREAD
+    hh = table_value(geo, carry, FIELD_HEIGHT, it, wt)
+    kv, cv = vertical_contact(par, geo, carry, it, wt, p_static)
+    dhdy = (geo[carry, FIELD_HEIGHT, it + 1] - geo[carry, FIELD_HEIGHT, it]) / step
+    dz, dzd = contact_rise(s, zw, zwd, ph, phd, r0, b, hh, dhdy, ywr_d, zg, zgd)
+    p = wheel_load(p_static, kv, cv, dz, dzd)
+    pf = 0.0
+    if p > 0.0 and ywr > y_jump:
+        ye = two_point_width(p, par[P_YE_GAMMA], par[P_YE_KB], par[P_YE_RF], par[P_YE_FLOOR])
+        pf = flange_share(p, ywr, y_jump, ye)
+    pt = p - pf
+    psi_rel = psi - psi_r  # Eq. 3b: the alignment angle takes the moving point's rate
+    fy_tot = 0.0
+    fz_tot = 0.0
+    mx_tot = 0.0
+    mz_tot = 0.0
+    q_tot = 0.0
+    tx_tot = 0.0
+    t_tot = 0.0
+    ycr_w = 0.0
+    mean = (0.0, 0.0, 0.0, 0.0)  # load-weighted gamma, xi, eta, spin
+    iters = 0
+    for part in range(2):
+        load = pt if part == 0 else pf
+        if load <= 0.0:
+            continue
+        br = BRANCH_TREAD if part == 0 else BRANCH_FLANGE
+        slot = W_NT if part == 0 else W_NF
+        n, tx, ty, q, gam, rr, ycw, ycr, nit, cxi, ceta, cspin = patch_forces(
+            par, geo, br, it, wt, load, s, psi_rel, ywd, phd, psd, yrd, work_row[slot])
+        work_row[slot] = n
+        iters += nit
+        q_tot += q
+        tx_tot += tx
+        t_tot += ty
+        ycr_w += ycr * load
+        mean = (mean[0] + gam * load, mean[1] + cxi * load, mean[2] + ceta * load,
+                mean[3] + cspin * load)
+        fy, fz, mx, mz = contact_moments(s, q, load, tx, par[P_BW] + ycw, rr, gam, psi_rel, ph)
+        fy_tot += fy
+        fz_tot += fz
+        mx_tot += mx
+        mz_tot += mz
+    qg, fy_g, mx_g = guard_on_wheelset(par, s, yw - yg, ywd - ygd, ph)
+    fy_tot += fy_g
+    mx_tot += mx_g
+    f_rail = rail_lateral_force(par, s, yr, yrd, yg, ygd, ycr_w / p if p > 0.0 else 0.0, p,
+                                q_tot)
+    work_row[W_P] = p
+    work_row[W_Q] = q_tot
+    work_row[W_QW] = q_tot - qg
+    work_row[W_QG] = qg
+    work_row[W_TX] = tx_tot
+    work_row[W_T] = t_tot
+    work_row[W_YWR] = ywr
+    work_row[W_DZ] = dz
+    work_row[W_PF] = pf
+    work_row[W_GAMMA] = mean[0] / p if p > 0.0 else 0.0
+    work_row[W_XI] = mean[1] / p if p > 0.0 else 0.0
+    work_row[W_ETA] = mean[2] / p if p > 0.0 else 0.0
+    work_row[W_SPIN] = mean[3] / p if p > 0.0 else 0.0
+    work_row[W_LIFT] = dz - p_static / kv if p <= 0.0 else 0.0
+    work_row[W_CONTACT] = contact_state(p, pt, pf, qg)
+    return fy_tot, fz_tot, mx_tot, mz_tot, f_rail, iters, st

@@ -1,0 +1,135 @@
+"""The result of a run: trajectory, outcome, indirect indices, and its HDF5 file (written
+atomically; every dataset carries its units and, where it has columns, their names)."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+from pathlib import Path
+
+import numpy as np
+
+from . import __version__
+from .criteria import nadal_limit
+from .errors import InputError
+from .kernels import layout as L
+from .kernels.layout import STATE_NAMES, STATE_UNITS
+
+#: the per-wheel series a Result keeps (names of layout.WORK_NAMES)
+WHEEL_FIELDS = ("P", "Q", "Tx", "T", "y_wr", "lift", "contact", "Q_guard", "Q_wheel",
+                "gamma")
+WHEEL_UNITS = {k: L.WORK_UNITS[L.WORK_NAMES.index(k)] for k in WHEEL_FIELDS}
+
+
+def _write_kernel_parameters(h, named: dict) -> None:
+    """The kernel's par vector as a group of named scalars, each with its unit and meaning."""
+    g = h.create_group("kernel_parameters")
+    for name, unit in zip(L.PAR_NAMES, L.PAR_UNITS, strict=True):
+        if name in named:
+            d = g.create_dataset(name, data=float(named[name]))
+            d.attrs["units"] = unit
+            d.attrs["meaning"] = L.PAR_MEANING[name]
+
+
+@dataclasses.dataclass
+class Result:
+    time: np.ndarray
+    state: np.ndarray
+    wheel: dict
+    status: int
+    derailed: bool
+    derail_mode: str
+    derail_time: float
+    derail_wheel: int
+    message: str
+    info: dict
+    static_state: np.ndarray
+    static_wheel_load: np.ndarray
+    scenario: dict
+    parameters: dict
+
+    def column(self, name: str) -> np.ndarray:
+        """One state column by name (layout.STATE_NAMES)."""
+        return self.state[:, STATE_NAMES.index(name)]
+
+    def indices(self) -> dict:
+        """Indirect indices the paper compares with: per wheel the largest Q/P, wheel-load
+        reduction, lift and y_wr, and Nadal's limit at the flange angle."""
+        p = self.wheel["P"]
+        q = self.wheel["Q"]
+        ps = self.static_wheel_load
+        with np.errstate(divide="ignore", invalid="ignore"):
+            qp = np.where(p > 1.0, q / p, np.nan)
+        mu = self.parameters["friction"]
+        g = self.parameters["flange_angle_rad"]
+        return {"max_Q_over_P": np.nanmax(np.where(np.isfinite(qp), qp, -np.inf), axis=0)
+                if p.size else np.zeros(8),
+                "max_unloading": np.max(1.0 - p / ps, axis=0) if p.size else np.zeros(8),
+                "max_lift_m": np.max(self.wheel["lift"], axis=0) if p.size else np.zeros(8),
+                "max_y_wr_m": np.max(self.wheel["y_wr"], axis=0) if p.size else np.zeros(8),
+                "nadal_Q_over_P": nadal_limit(g, mu)}
+
+    def to_hdf5(self, path) -> Path:
+        """Atomic write (temporary file, then rename), chunked and compressed."""
+        from .io import atomic_hdf5
+
+        n = self.time.size
+        with atomic_hdf5(path) as h:
+            h.attrs["format"] = "derail trajectory"
+            h.attrs["derail_version"] = __version__
+            h.attrs["derailed"] = bool(self.derailed)
+            h.attrs["derail_mode"] = self.derail_mode
+            h.attrs["derail_time_s"] = self.derail_time
+            h.attrs["derail_wheel"] = self.derail_wheel
+            h.attrs["status"] = self.status
+            h.attrs["message"] = self.message
+            h.attrs["scenario"] = json.dumps(self.scenario)
+            h.attrs["parameters"] = json.dumps(self.parameters)
+            h.attrs["info"] = json.dumps(self.info)
+            rows = max(1, min(n, 4096))
+            packed = {"compression": "gzip"} if n else {}
+            d = h.create_dataset("time", data=self.time, chunks=(rows,) if n else None,
+                                 **packed)
+            d.attrs["units"] = "s"
+            d = h.create_dataset("state", data=self.state,
+                                 chunks=(rows, self.state.shape[1]) if n else None, **packed)
+            d.attrs["columns"] = list(STATE_NAMES)
+            d.attrs["units"] = list(STATE_UNITS)
+            d = h.create_dataset("static_state", data=self.static_state)
+            d.attrs["columns"] = list(STATE_NAMES)
+            d.attrs["units"] = list(STATE_UNITS)
+            d = h.create_dataset("static_wheel_load", data=self.static_wheel_load)
+            d.attrs["units"] = "N"
+            g = h.create_group("wheel")
+            g.attrs["order"] = ("wheel i = 2j right, 2j+1 left of wheelset j (front first); "
+                                "forces on the rail, outward positive")
+            for k in WHEEL_FIELDS:
+                d = g.create_dataset(k, data=self.wheel[k], chunks=(rows, 8) if n else None,
+                                     **packed)
+                d.attrs["units"] = WHEEL_UNITS[k]
+            _write_kernel_parameters(h, self.parameters.get("par", {}))
+        return Path(path)
+
+
+def read_result(path) -> Result:
+    """A Result back from its HDF5 file."""
+    import h5py
+
+    try:
+        h = h5py.File(path, "r")
+    except OSError:
+        raise InputError("not an HDF5 file (or not readable)", path=str(path)) from None
+    with h:
+        if h.attrs.get("format") != "derail trajectory":
+            raise InputError("not a derail trajectory file", path=str(path))
+        return Result(time=h["time"][()], state=h["state"][()],
+                      wheel={k: h["wheel"][k][()] for k in WHEEL_FIELDS},
+                      status=int(h.attrs["status"]), derailed=bool(h.attrs["derailed"]),
+                      derail_mode=str(h.attrs["derail_mode"]),
+                      derail_time=float(h.attrs["derail_time_s"]),
+                      derail_wheel=int(h.attrs["derail_wheel"]),
+                      message=str(h.attrs["message"]), info=json.loads(h.attrs["info"]),
+                      static_state=h["static_state"][()],
+                      static_wheel_load=h["static_wheel_load"][()],
+                      scenario=json.loads(h.attrs["scenario"]),
+                      parameters=json.loads(h.attrs["parameters"]))

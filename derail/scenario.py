@@ -1,0 +1,229 @@
+"""Scenarios: TOML files (examples in ``data/scenarios/``) or dicts of the same shape, merged
+over DEFAULTS, checked for unknown keys and bad values, and the track inputs they describe
+(shaking in time, irregularity in space).
+"""
+
+from __future__ import annotations
+
+import copy
+import dataclasses
+import math
+from pathlib import Path
+
+import numpy as np
+
+from .errors import InputError
+from .io import read_toml
+
+SCENARIO_DIR = Path(__file__).resolve().parents[1] / "data" / "scenarios"
+
+DEFAULTS = {
+    "name": "",
+    "duration": 5.0,
+    "speed_kmh": 200.0,
+    "vehicle": {"name": "shinkansen", "overrides": {}},
+    "track": {"wheel": "shinkansen", "rail": "jis60", "inclination": 0.025, "gauge": 1.435,
+              "back_to_back": 1.360, "friction": 0.25, "table_step": 2e-5,
+              "rail_parameters": {}, "guard": {"enabled": False}},
+    "excitation": {"lateral": {"type": "none"}, "vertical": {"type": "none"}},
+    "irregularity": {},
+    "solver": {"dt_tread": 1e-3, "fine_steps": 5, "output_dt": 1e-3,
+               "stop_on_derailment": True, "grid": 10, "normal_tolerance": 1e-6,
+               "two_point_floor": 2e-5},
+    "external": {},
+}
+#: tables whose keys are free (names of vehicle values, rail parameters): replaced whole
+OPAQUE = ("overrides", "rail_parameters")
+
+
+def merge(base: dict, over: dict) -> dict:
+    """A deep copy of ``base`` with ``over`` merged in: nested tables merge key by key, other
+    values (and the OPAQUE tables) replace."""
+    out = copy.deepcopy(base)
+    for k, v in over.items():
+        if isinstance(v, dict) and isinstance(out.get(k), dict) and k not in OPAQUE:
+            out[k] = merge(out[k], v)
+        else:
+            out[k] = copy.deepcopy(v)
+    return out
+
+
+def kmh_to_m_s(speed_kmh: float) -> float:
+    """km/h to m/s."""
+    return float(speed_kmh) / 3.6
+
+
+@dataclasses.dataclass
+class Scenario:
+    data: dict
+    path: str = ""
+
+    @property
+    def base_dir(self) -> Path:
+        return Path(self.path).parent if self.path else Path.cwd()
+
+    def get(self, dotted: str):
+        node = self.data
+        for part in dotted.split("."):
+            node = node[part]
+        return node
+
+
+def load_scenario(spec, overrides: dict | None = None) -> Scenario:
+    """A scenario from a TOML path, a name in data/scenarios, or a dict; ``overrides`` maps
+    dotted keys to values (``{"solver.dt_tread": 5e-4}``)."""
+    if isinstance(spec, Scenario):
+        sc = Scenario(copy.deepcopy(spec.data), spec.path)
+    elif isinstance(spec, dict):
+        sc = Scenario(merge(DEFAULTS, spec))
+    else:
+        path = Path(spec)
+        if not path.exists() and not path.suffix:
+            path = SCENARIO_DIR / f"{spec}.toml"
+        raw = read_toml(path, "no such scenario file")
+        unknown = set(raw) - set(DEFAULTS)
+        if unknown:
+            raise InputError(f"unknown top-level keys {sorted(unknown)}; expected "
+                             f"{sorted(DEFAULTS)}", path=str(path))
+        sc = Scenario(merge(DEFAULTS, raw), str(path))
+    for key, value in (overrides or {}).items():
+        node = sc.data
+        parts = key.split(".")
+        for p in parts[:-1]:
+            if not isinstance(node.get(p), dict):
+                raise InputError(f"scenario has no section {key.rsplit('.', 1)[0]!r}")
+            node = node[p]
+        node[parts[-1]] = value
+    _validate(sc)
+    return sc
+
+
+ALLOWED = {
+    "vehicle": {"name", "file", "overrides"},
+    "track": {"wheel", "rail", "inclination", "gauge", "back_to_back", "friction", "table_step",
+              "rail_parameters", "guard"},
+    "excitation": {"lateral", "vertical"},
+    "excitation.lateral": {"type", "amplitude", "frequency", "t_start", "dt", "file",
+                           "highpass_hz", "window", "scale_pga", "scale_pgd", "factor"},
+    "irregularity": {"lateral", "vertical", "cross_level", "seed", "band", "dx", "file",
+                     "fade_in_m"},
+    "solver": {"dt_tread", "fine_steps", "output_dt", "stop_on_derailment", "grid",
+               "normal_tolerance", "two_point_floor"},
+}
+ALLOWED["excitation.vertical"] = ALLOWED["excitation.lateral"]
+
+
+def _check_keys(sc: Scenario) -> None:
+    """A misspelt key would be ignored and the run silently use a default: refuse it."""
+    for section, allowed in ALLOWED.items():
+        try:
+            node = sc.get(section)
+        except KeyError:
+            continue
+        if not isinstance(node, dict):
+            raise InputError(f"[{section}] must be a table", path=sc.path or None)
+        unknown = sorted(set(node) - allowed)
+        if unknown:
+            raise InputError(f"[{section}] has unknown keys {unknown}; expected some of "
+                             f"{sorted(allowed)}", path=sc.path or None)
+
+
+def _validate(sc: Scenario) -> None:
+    d = sc.data
+    where = sc.path or None
+    _check_keys(sc)
+
+    def num(key, lo=0.0, strict=True):
+        v = sc.get(key)
+        if not isinstance(v, (int, float)) or isinstance(v, bool) or not math.isfinite(v):
+            raise InputError(f"{key} must be a number, got {v!r}", path=where)
+        if (v <= lo) if strict else (v < lo):
+            raise InputError(f"{key} must be {'>' if strict else '>='} {lo}, got {v}",
+                             path=where)
+        return float(v)
+
+    num("duration")
+    num("speed_kmh")
+    num("track.friction", strict=False)
+    num("solver.dt_tread")
+    num("solver.output_dt")
+    ratio = d["solver"]["output_dt"] / d["solver"]["dt_tread"]
+    if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
+        raise InputError("solver.output_dt must be a whole multiple of solver.dt_tread",
+                         path=where)
+    fs = d["solver"]["fine_steps"]
+    if not isinstance(fs, int) or fs < 1:
+        raise InputError(f"solver.fine_steps must be an integer >= 1, got {fs!r}", path=where)
+    for side in ("lateral", "vertical"):
+        ex = d["excitation"].get(side, {"type": "none"})
+        if ex.get("type", "none") not in ("none", "sine", "artificial", "record"):
+            raise InputError(f"excitation.{side}.type must be none, sine, artificial or record,"
+                             f" got {ex.get('type')!r}", path=where)
+
+
+def excitation_history(sc: Scenario, side: str):
+    """The scenario's track motion on one axis (``excitation.lateral`` or ``.vertical``) as a
+    TimeHistory, or None."""
+    from . import excitation as ex
+
+    spec = dict(sc.data["excitation"].get(side, {}))
+    kind = spec.get("type", "none")
+    key = f"excitation.{side}"
+    if kind == "none":
+        return None
+    try:
+        if kind == "artificial":
+            return ex.artificial_wave(float(spec["amplitude"]), float(spec["frequency"]),
+                                      dt=float(spec.get("dt", 1e-3)),
+                                      t_start=float(spec.get("t_start", 0.5)),
+                                      duration=float(sc.data["duration"]) + 1.0)
+        if kind == "sine":
+            return ex.sine(float(spec["amplitude"]), float(spec["frequency"]),
+                           float(sc.data["duration"]) + 1.0, float(spec.get("dt", 1e-3)),
+                           float(spec.get("t_start", 0.0)))
+        path = Path(spec["file"])
+        if not path.is_absolute():
+            path = sc.base_dir / path
+        rec = ex.read_record(path)
+        window = tuple(spec["window"]) if "window" in spec else None
+        return ex.process_record(rec, highpass_hz=spec.get("highpass_hz", 0.05) or None,
+                                 window=window, scale_pga=spec.get("scale_pga"),
+                                 scale_pgd=spec.get("scale_pgd"),
+                                 factor=float(spec.get("factor", 1.0)))
+    except KeyError as exc:
+        raise InputError(f"{key}: missing {exc.args[0]!r} for type {kind!r}",
+                         path=sc.path or None) from None
+
+
+def irregularity_for(sc: Scenario, length: float, x0: float):
+    """The scenario's irregularity over ``length`` metres from ``x0``, faded in, or None."""
+    from .irregularity import make_irregularity, read_irregularity_csv
+
+    spec = sc.data.get("irregularity") or {}
+    if not spec:
+        return None
+    if "file" in spec:
+        path = Path(spec["file"])
+        if not path.is_absolute():
+            path = sc.base_dir / path
+        return read_irregularity_csv(path)
+    irr = make_irregularity(length, float(spec.get("dx", 0.05)), lateral=spec.get("lateral"),
+                            vertical=spec.get("vertical"), cross_level=spec.get("cross_level"),
+                            band=tuple(spec.get("band", (2.0, 100.0))),
+                            seed=int(spec.get("seed", 0)))
+    irr.x0 = x0
+    # fade in over the first metres that the leading wheelset runs: the vehicle starts in
+    # static equilibrium on ideal track (every wheelset at x <= 0) and runs into the
+    # irregularity smoothly
+    ramp = float(spec.get("fade_in_m", 20.0))
+    x = irr.x
+    w = np.clip(x / ramp, 0.0, 1.0) if ramp > 0 else (x >= 0).astype(float)
+    taper = 0.5 * (1.0 - np.cos(np.pi * w))
+    dtaper = np.where((x > 0) & (x < ramp), 0.5 * np.pi / ramp * np.sin(np.pi * w), 0.0)
+    for val, slope in (("lateral", "lateral_slope"), ("vertical_left", "vertical_left_slope"),
+                       ("vertical_right", "vertical_right_slope")):
+        v0 = getattr(irr, val)
+        s0 = getattr(irr, slope)
+        setattr(irr, slope, taper * s0 + dtaper * v0)
+        setattr(irr, val, taper * v0)
+    return irr
