@@ -12,6 +12,10 @@ import typer
 
 from .errors import DerailError
 
+CREEP_HELP = ("creep forces in the vehicle: fastsim (Kalker's FASTSIM with blended "
+              "flexibilities, closest to exact theory) | paper (the paper's direct variant, "
+              "reproduces its figures) | fastsim-classic (three flexibilities)")
+
 app = typer.Typer(add_completion=False, no_args_is_help=True, rich_markup_mode=None,
                   help="Railway vehicles on shaking tracks, to the derailment. SI units.")
 
@@ -34,8 +38,12 @@ def creep(
     xi: Annotated[float, typer.Option(help="longitudinal creepage [-]")] = 0.0,
     eta: Annotated[float, typer.Option(help="lateral creepage [-]")] = 0.0,
     phi: Annotated[float, typer.Option(help="spin creepage [1/m]")] = 0.0,
-    method: Annotated[str, typer.Option(help="fastsim | paper | linear")] = "fastsim",
-    grid: Annotated[str, typer.Option(help="FASTSIM grid: N or NYxNX (strips x elements)")] = "10",
+    method: Annotated[str, typer.Option(
+        help="fastsim (blended flexibilities, the vehicle's default) | paper | linear | "
+             "fastsim-classic")] = "fastsim",
+    grid: Annotated[str | None, typer.Option(
+        help="FASTSIM grid N or NYxNX (strips x elements), used as given; default: the "
+             "vehicle's, 10 x 10 lengthened along an elongated patch")] = None,
     as_json: Annotated[bool, typer.Option("--json", help="print one JSON line")] = False,
 ):
     """Creep forces on one elliptic contact patch (Kalker's simplified theory)."""
@@ -57,8 +65,8 @@ def creep(
             ("|F| / (mu N)", (r.Fx**2 + r.Fy**2) ** 0.5 / (mu * normal_force)
              if mu * normal_force > 0 else float("nan"), "-"),
             ("adhesion fraction", r.adhesion_fraction, "-")]
-    typer.echo(f"method {method}, grid {grid}, a = {a:g} m, b = {b:g} m, N = {normal_force:g} N,"
-               f" mu = {mu:g}")
+    typer.echo(f"method {method}, grid {grid or 'vehicle default'}, a = {a:g} m, b = {b:g} m, "
+               f"N = {normal_force:g} N, mu = {mu:g}")
     for name, v, unit in rows:
         typer.echo(f"  {name:<20s} {v:>14.6g} {unit}")
 
@@ -264,6 +272,8 @@ def run(
     duration: Annotated[float | None, typer.Option(help="override the duration [s]")] = None,
     set_: Annotated[list[str] | None, typer.Option("--set", help="override a scenario value: "
                                                    "solver.dt_tread=5e-4")] = None,
+    creep_method: Annotated[str | None, typer.Option(
+        help=CREEP_HELP + "; default: the scenario's track.creep_method")] = None,
     plot: Annotated[bool, typer.Option(help="also write OUTPUT.png")] = True,
     quiet: Annotated[bool, typer.Option(help="no progress bar")] = False,
     as_json: Annotated[bool, typer.Option("--json", help="print a JSON summary")] = False,
@@ -272,7 +282,10 @@ def run(
     from .simulate import build_model, load_scenario, simulate, static_equilibrium
 
     try:
-        sc = load_scenario(scenario, _parse_sets(set_))
+        sets = _parse_sets(set_)
+        if creep_method is not None:
+            sets["track.creep_method"] = creep_method
+        sc = load_scenario(scenario, sets)
         if duration is not None:
             sc.data["duration"] = duration
         model = static_equilibrium(build_model(sc))
@@ -355,6 +368,10 @@ def limit_curve_cmd(
     rail: Annotated[str, typer.Option(help="rail profile")] = "jis60",
     model: Annotated[str, typer.Option(help="39dof (direct), 9dof or 3dof (plane models, "
                                             "indirect criteria)")] = "39dof",
+    creep_method: Annotated[str, typer.Option(help=CREEP_HELP)] = "fastsim",
+    criterion: Annotated[str, typer.Option(
+        help="direct (flange tip over the crown, or overturning) | lift (also a wheel lifted "
+             "above the flange height: the 9DOF model's criterion)")] = "direct",
     grid: Annotated[str | None, typer.Option(help="coarse grid mode: amplitudes [m], comma "
                                                   "list (no bisection)")] = None,
     workers: Annotated[int | None, typer.Option(help="local threads (default: all cores)")] = None,
@@ -377,7 +394,8 @@ def limit_curve_cmd(
         opts = lc.CurveOptions(
             frequencies=freqs, amp_min=amp_min, amp_max=amp_max,
             tol=1e-2 if quick else tol, wave=wave, speed_kmh=speed, guard=guard,
-            vertical_ratio=vertical_ratio, model=model,
+            vertical_ratio=vertical_ratio, model=model, creep_method=creep_method,
+            criterion=criterion,
             grid_amplitudes=[float(x) for x in grid.split(",")] if grid else None,
             check_monotonic=not quick,
             scenario={"vehicle": {"name": vehicle},
@@ -426,15 +444,20 @@ def limit_curve_cmd(
                                "limit_amplitude_m": [p["limit_amplitude_m"] for p in points],
                                "mode": [p["mode"] for p in points]}))
         return
-    typer.echo(f"{'f [Hz]':>7} {'limit [mm]':>10} {'mode':>9} {'wheel':>5} {'t [s]':>6} "
-               f"{'max Q/P':>7} {'lift [mm]':>9} {'runs':>4}")
+    _curve_table(points)
+    typer.echo(f"wrote {path}, {out / 'limit_curve.csv'}, {fig} ({wall:.1f} s)")
+
+
+def _curve_table(points) -> None:
+    typer.echo(f"{'f [Hz]':>7} {'limit [mm]':>10} {'mode':>11} {'wheel':>5} {'t [s]':>6} "
+               f"{'Q/P':>5} {'Q/P 15ms':>8} {'unload':>6} {'lift [mm]':>9} {'runs':>4}")
     for p in points:
         flag = "  non-monotonic" if p["non_monotonic"] else ""
         typer.echo(f"{p['frequency_hz']:7.3g} {p['limit_amplitude_m'] * 1e3:10.1f} "
-                   f"{p['mode']:>9} {p['wheel']:5d} {p['time_s']:6.2f} "
-                   f"{p['max_q_over_p']:7.2f} {p['max_lift_m'] * 1e3:9.1f} "
-                   f"{len(p['runs']):4d}{flag}")
-    typer.echo(f"wrote {path}, {out / 'limit_curve.csv'}, {fig} ({wall:.1f} s)")
+                   f"{p['mode']:>11} {p['wheel']:5d} {p['time_s']:6.2f} "
+                   f"{p['max_q_over_p']:5.2f} {p.get('max_q_over_p_15ms', float('nan')):8.2f} "
+                   f"{p.get('max_unloading', float('nan')):6.2f} "
+                   f"{p['max_lift_m'] * 1e3:9.1f} {len(p['runs']):4d}{flag}")
 
 
 @app.command()
@@ -447,6 +470,7 @@ def mounting(
         "0.1,0.25"),
     speed: Annotated[float, typer.Option("--speed-kmh", help="running speed [km/h] (the unit "
                                          "is in the name: railway practice)")] = 200.0,
+    creep_method: Annotated[str, typer.Option(help=CREEP_HELP)] = "fastsim",
     workers: Annotated[int | None, typer.Option(help="threads (default: all cores)")] = None,
     out: Annotated[Path, typer.Option(help="output folder")] = Path("results/mounting"),
     as_json: Annotated[bool, typer.Option("--json", help="print JSON")] = False,
@@ -465,7 +489,7 @@ def mounting(
             mu_list = [float(x) for x in mus.split(",")]
         out.mkdir(parents=True, exist_ok=True)
         recs = mt.sweep(angles, mu_list, workers=workers, out=out / "mounting.h5",
-                        speed_kmh=speed)
+                        speed_kmh=speed, creep_method=creep_method)
         figs = mounting_figures(recs, out) if len(recs) > 1 else []
     except DerailError as exc:
         _fail(exc)

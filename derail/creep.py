@@ -11,11 +11,11 @@ import dataclasses
 import math
 
 from .errors import InputError, require_finite, require_nonnegative, require_positive
-from .kernels.layout import CREEP_METHOD_NAMES
+from .kernels.layout import CREEP_METHOD_NAMES, GRID_RULE_NAMES
 from .materials import STEEL
 
-#: default FASTSIM grid (strips across, elements along), from the convergence study in
-#: docs/contact.md: the largest error against a 400 x 400 grid is below 1 % of mu N
+#: base FASTSIM grid (strips across, elements along), from the convergence study in
+#: docs/contact.md; the "elongated" rule lengthens its long axis on slender patches
 DEFAULT_GRID = (10, 10)
 METHODS = CREEP_METHOD_NAMES
 
@@ -55,8 +55,13 @@ def parse_grid(text) -> tuple[int, int]:
 
 def creep_force(a, b, normal_force, mu, *, xi=0.0, eta=0.0, phi=0.0,
                 shear_modulus=STEEL.shear_modulus, poisson=STEEL.poisson, method="fastsim",
-                grid=DEFAULT_GRID) -> CreepResult:
-    """Creep forces on one elliptic patch by FASTSIM, the paper's variant or linear theory."""
+                grid=None, grid_rule=None) -> CreepResult:
+    """Creep forces on one elliptic patch by FASTSIM (blended flexibilities), the paper's
+    variant, the classic three-flexibility FASTSIM or linear theory.
+
+    ``grid`` None: the vehicle's default, DEFAULT_GRID lengthened along an elongated patch
+    (``grid_rule`` "elongated"); a given grid is used as it is (``grid_rule`` "fixed") unless
+    ``grid_rule`` says otherwise."""
     a = require_positive("semi-axis a", a, "m")
     b = require_positive("semi-axis b", b, "m")
     if a > 0.1 or b > 0.1:
@@ -72,9 +77,13 @@ def creep_force(a, b, normal_force, mu, *, xi=0.0, eta=0.0, phi=0.0,
     phi = require_finite("phi", phi, "1/m")
     if method not in METHODS:
         raise InputError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
-    ny, nx = parse_grid(grid)
-    from .kernels.fastsim import creep_forces
+    rule = grid_rule or ("elongated" if grid is None else "fixed")
+    if rule not in GRID_RULE_NAMES:
+        raise InputError(f"grid rule must be one of {', '.join(GRID_RULE_NAMES)}, got {rule!r}")
+    ny, nx = parse_grid(DEFAULT_GRID if grid is None else grid)
+    from .kernels.fastsim import creep_forces, patch_grid
 
+    nx, ny = patch_grid(a, b, nx, ny, GRID_RULE_NAMES.index(rule))
     fx, fy, mz, adh = creep_forces(METHODS.index(method), a, b, normal_force, mu, shear_modulus,
                                    poisson, xi, eta, phi, nx, ny)
     if method != "linear" and math.hypot(fx, fy) > mu * normal_force * (1.0 + 1e-9) + 1e-12:

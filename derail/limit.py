@@ -52,6 +52,8 @@ class CurveOptions:
     guard: bool = False
     vertical_ratio: float = 0.0
     model: str = "39dof"
+    creep_method: str = "fastsim"
+    criterion: str = "direct"
     grid_amplitudes: list | None = None
     check_monotonic: bool = True
     scenario: dict = dataclasses.field(default_factory=dict)
@@ -72,6 +74,12 @@ class CurveOptions:
             raise InputError(f"wave must be artificial or sine, got {self.wave!r}")
         if self.model not in MODELS:
             raise InputError(f"model must be one of {', '.join(MODELS)}, got {self.model!r}")
+        if self.creep_method not in L.VEHICLE_CREEP_METHODS:
+            raise InputError(f"creep method must be one of {', '.join(L.VEHICLE_CREEP_METHODS)}"
+                             f", got {self.creep_method!r}")
+        if self.criterion not in L.CRITERION_NAMES:
+            raise InputError(f"criterion must be one of {', '.join(L.CRITERION_NAMES)}, got "
+                             f"{self.criterion!r}")
         if self.grid_amplitudes is not None:
             a = [float(x) for x in self.grid_amplitudes]
             if not a or any(x < 0 for x in a):
@@ -91,8 +99,9 @@ def base_scenario(opts: CurveOptions) -> dict:
     from .scenario import merge
 
     sc = {"name": "limit curve", "duration": 1.0, "speed_kmh": opts.speed_kmh,
-          "track": {"guard": {"enabled": bool(opts.guard)}},
-          "solver": {"output_dt": 5e-3, "stop_on_derailment": True}}
+          "track": {"guard": {"enabled": bool(opts.guard)}, "creep_method": opts.creep_method},
+          "solver": {"output_dt": 5e-3, "stop_on_derailment": True},
+          "derailment": {"criterion": opts.criterion}}
     return merge(sc, opts.scenario or {})
 
 
@@ -108,6 +117,13 @@ def _check_plane_options(opts: CurveOptions) -> None:
     if (opts.scenario or {}).get("irregularity"):
         raise InputError(f"the {opts.model} model runs on the shaking alone; it takes no "
                          "irregularity")
+    if opts.creep_method != "fastsim":
+        raise InputError(f"the {opts.model} model has no FASTSIM patch (its creep force is a "
+                         "saturating linear law); drop --creep-method")
+    if opts.model == "3dof" and opts.criterion == "lift":
+        raise InputError("the 3dof model has no vertical motion and no lift; its criterion "
+                         "is Q/P or unloading (use --model 9dof or 39dof with --criterion "
+                         "lift)")
 
 
 class Evaluator:
@@ -153,6 +169,8 @@ class Evaluator:
             return {"frequency_hz": f, "amplitude_m": a, "derailed": r["derailed"],
                     "status": r["status"], "mode": r["mode"], "wheel": r["wheel"],
                     "time_s": r["time_s"], "max_q_over_p": r["max_q_over_p"],
+                    "max_q_over_p_15ms": float("nan"),
+                    "max_unloading": r["max_unloading"], "mode_load": float("nan"),
                     "max_lift_m": r["max_lift_m"], "max_y_wr_m": 0.0,
                     "wall_s": 0.0}
         par = self.model.par.copy()
@@ -161,12 +179,14 @@ class Evaluator:
         model = dataclasses.replace(self.model, ttab=ttab, par=par)
         res = simulate(model.scenario, model=model, duration=dur)
         ind = res.indices()
-        qp = ind["max_Q_over_P"]
         return {"frequency_hz": f, "amplitude_m": a, "derailed": bool(res.derailed),
                 "status": int(res.status), "mode": res.derail_mode,
                 "wheel": int(res.derail_wheel),
                 "time_s": float(res.derail_time) if res.derailed else float("nan"),
-                "max_q_over_p": float(np.nanmax(qp)) if np.any(np.isfinite(qp)) else 0.0,
+                "max_q_over_p": float(np.max(ind["max_Q_over_P"])),
+                "max_q_over_p_15ms": float(np.max(ind["max_Q_over_P_15ms"])),
+                "max_unloading": float(np.max(ind["max_unloading"])),
+                "mode_load": float(res.info["mode_load"]) if res.derailed else float("nan"),
                 "max_lift_m": float(np.max(ind["max_lift_m"])),
                 "max_y_wr_m": float(np.max(ind["max_y_wr_m"])),
                 "wall_s": float(res.info["wall_s"])}
@@ -214,20 +234,27 @@ def solve_point(evaluate, f: float, opts: CurveOptions) -> dict:
     return _point(f, hi, r_hi, runs, nonmono, "bisection")
 
 
+#: what a point keeps of the derailing run at its limit
+POINT_FROM_RUN = ("time_s", "max_q_over_p", "max_q_over_p_15ms", "max_unloading", "mode_load",
+                  "max_lift_m")
+
+
 def _point(f, lim, r, runs, nonmono, method):
-    return {"frequency_hz": f, "limit_amplitude_m": lim,
-            "mode": r["mode"] if r else "", "wheel": r["wheel"] if r else -1,
-            "time_s": r["time_s"] if r else float("nan"),
-            "max_q_over_p": r["max_q_over_p"] if r else float("nan"),
-            "max_lift_m": r["max_lift_m"] if r else float("nan"),
-            "non_monotonic": bool(nonmono), "method": method, "runs": runs}
+    pt = {"frequency_hz": f, "limit_amplitude_m": lim,
+          "mode": r["mode"] if r else "", "wheel": r["wheel"] if r else -1,
+          "non_monotonic": bool(nonmono), "method": method, "runs": runs}
+    pt.update({k: r[k] if r else float("nan") for k in POINT_FROM_RUN})
+    return pt
 
 
 # ------------------------------------------------------------------------- storage
 class CurveFile:
     """The result file: written whole, atomically, after every point."""
 
-    FIELDS = ("frequency_hz", "limit_amplitude_m", "time_s", "max_q_over_p", "max_lift_m")
+    FIELDS = ("frequency_hz", "limit_amplitude_m") + POINT_FROM_RUN
+    UNITS = {"frequency_hz": "Hz", "limit_amplitude_m": "m", "time_s": "s", "max_q_over_p": "1",
+             "max_q_over_p_15ms": "1", "max_unloading": "1", "mode_load": "1 (of P_s)",
+             "max_lift_m": "m", "amplitude_m": "m", "max_y_wr_m": "m", "wall_s": "s"}
 
     def __init__(self, path, opts: CurveOptions):
         self.path = Path(path)
@@ -262,8 +289,7 @@ class CurveFile:
         from .io import atomic_hdf5
 
         pts = self.sorted_points()
-        units = {"frequency_hz": "Hz", "limit_amplitude_m": "m", "time_s": "s",
-                 "max_q_over_p": "-", "max_lift_m": "m"}
+        units = self.UNITS
         with atomic_hdf5(self.path) as h:
             h.attrs["format"] = "derail limit curve"
             h.attrs["derail_version"] = __version__
@@ -273,17 +299,17 @@ class CurveFile:
             for k in self.FIELDS:
                 d = h.create_dataset(k, data=np.array([p[k] for p in pts], dtype=float))
                 d.attrs["units"] = units[k]
-            h.create_dataset("mode", data=np.array([p["mode"] for p in pts], dtype="S8"))
+            h.create_dataset("mode", data=np.array([p["mode"] for p in pts], dtype="S16"))
             h.create_dataset("non_monotonic",
                              data=np.array([p["non_monotonic"] for p in pts], dtype=bool))
             runs = [r for p in pts for r in p["runs"]]
             g = h.create_group("runs")
-            for k in ("frequency_hz", "amplitude_m", "time_s", "max_q_over_p", "max_lift_m",
-                      "max_y_wr_m", "wall_s"):
-                g.create_dataset(k, data=np.array([r[k] for r in runs], dtype=float))
+            for k in ("frequency_hz", "amplitude_m") + POINT_FROM_RUN + ("max_y_wr_m", "wall_s"):
+                d = g.create_dataset(k, data=np.array([r[k] for r in runs], dtype=float))
+                d.attrs["units"] = units[k]
             g.create_dataset("derailed", data=np.array([r["derailed"] for r in runs],
                                                        dtype=bool))
-            g.create_dataset("mode", data=np.array([r["mode"] for r in runs], dtype="S8"))
+            g.create_dataset("mode", data=np.array([r["mode"] for r in runs], dtype="S16"))
 
 
 def read_curve(path) -> dict:
@@ -301,12 +327,15 @@ def read_curve(path) -> dict:
 
 
 def to_csv(points, path) -> None:
-    lines = ["frequency_hz,limit_amplitude_m,mode,wheel,time_s,max_q_over_p,max_lift_m,"
-             "non_monotonic"]
+    cols = ("frequency_hz", "limit_amplitude_m", "mode", "wheel") + POINT_FROM_RUN + (
+        "non_monotonic",)
+    lines = [",".join(cols)]
     for p in points:
-        lines.append(f"{p['frequency_hz']:.6g},{p['limit_amplitude_m']:.6g},{p['mode']},"
-                     f"{p['wheel']},{p['time_s']:.6g},{p['max_q_over_p']:.6g},"
-                     f"{p['max_lift_m']:.6g},{int(p['non_monotonic'])}")
+        row = [f"{p['frequency_hz']:.6g}", f"{p['limit_amplitude_m']:.6g}", p["mode"],
+               str(p["wheel"])]
+        row += [f"{p.get(k, float('nan')):.6g}" for k in POINT_FROM_RUN]
+        row.append(str(int(p["non_monotonic"])))
+        lines.append(",".join(row))
     Path(path).write_text("\n".join(lines) + "\n")
 
 

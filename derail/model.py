@@ -13,6 +13,7 @@ import math
 
 import numpy as np
 
+from .criteria import JUMP_LOAD_SHARE, climb_end, overturning_roll
 from .errors import DerailError, InputError
 from .geometry import TrackSetup, contact_tables
 from .kernels import layout as L
@@ -60,6 +61,7 @@ class Model:
     scenario: Scenario
     masses: np.ndarray
     y_static: np.ndarray | None = None
+    track_info: dict = dataclasses.field(default_factory=dict)
 
     def kernel_args(self):
         return (self.par, self.ps, self.geo, self.ttab, self.xtab, self.body_ref,
@@ -109,6 +111,14 @@ def _kernel_parameters(d, veh, tables, rail, guard, offsets) -> np.ndarray:
     par[L.P_NX] = grid[1] if isinstance(grid, list) else grid
     par[L.P_NY] = grid[0] if isinstance(grid, list) else grid
     par[L.P_NT_TOL] = d["solver"]["normal_tolerance"]
+    par[L.P_CREEP_METHOD] = L.CREEP_METHOD_NAMES.index(tr["creep_method"])
+    par[L.P_GRID_RULE] = L.GRID_RULE_NAMES.index(d["solver"]["grid_rule"])
+    # derailment (MODEL section 12; derail.criteria)
+    par[L.P_Y_MODE] = climb_end(tables)
+    par[L.P_ROLL_LIMIT] = overturning_roll(tables.b_contact, veh["car_body.cg_height"])
+    par[L.P_LIFT_LIMIT] = tables.height_tip
+    par[L.P_CRITERION] = L.CRITERION_NAMES.index(d["derailment"]["criterion"])
+    par[L.P_JUMP_LOAD] = JUMP_LOAD_SHARE
     par[L.P_L0:L.P_L0 + L.N_WHEELSET] = offsets
     return par
 
@@ -139,6 +149,10 @@ def _track_tables(sc, par, offsets):
     lat = excitation_history(sc, "lateral")
     ver = excitation_history(sc, "vertical")
     par[L.P_T_T0], par[L.P_T_DT], ttab = time_table(lat, ver, 1e-3, duration + 1.0)
+    info = {}
+    if lat is not None and lat.acc.size:
+        # the main shock: the lateral input's largest acceleration, on its own time axis
+        info["lateral_peak_time_s"] = float(lat.time[int(np.argmax(np.abs(lat.acc)))])
     irr = irregularity_for(sc, par[L.P_SPEED] * (duration + 1.0) + offsets[-1] + 20.0,
                            -offsets[-1] - 10.0)
     if irr is None:
@@ -148,7 +162,7 @@ def _track_tables(sc, par, offsets):
     else:
         par[L.P_X_X0], par[L.P_X_DX], xtab = irr.space_table()
         par[L.P_USE_IRR] = 1.0
-    return ttab, xtab
+    return ttab, xtab, info
 
 
 def build_model(scenario, dof_mask=None) -> Model:
@@ -177,12 +191,12 @@ def build_model(scenario, dof_mask=None) -> Model:
     grav = gravity_vector(veh)
     par = _kernel_parameters(d, veh, tables, rail, guard, offsets)
     ext0, ext1 = _external_forces(d, par)
-    ttab, xtab = _track_tables(sc, par, offsets)
+    ttab, xtab, track_info = _track_tables(sc, par, offsets)
     geo = np.ascontiguousarray(tables.kernel_array())
     i0 = int(np.argmin(np.abs(tables.y_wr)))  # the centred tread
     ps = _preload(par, geo, i0, ref, dof, el_i, el_f, grav, carriers, rail, veh)
     return Model(par, ps, geo, ttab, xtab, ref, dof, minv, grav, ext0, ext1, el_i, el_f,
-                 labels, tables, veh, rail, sc, masses)
+                 labels, tables, veh, rail, sc, masses, track_info=track_info)
 
 
 def _unit_forces(body_ref, body_dof, el_i, el_f):

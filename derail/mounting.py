@@ -56,6 +56,7 @@ class MountingCase:
     duration: float = 14.0
     wheel: str = "shinkansen"
     rail: str = "jis60"
+    creep_method: str = "fastsim"
 
     def validated(self) -> MountingCase:
         if not (abs(self.attack_angle) <= 0.2 and math.isfinite(self.attack_angle)):
@@ -67,6 +68,11 @@ class MountingCase:
             raise InputError(f"speed must be > 0 km/h, got {self.speed_kmh}")
         if not (self.t1 > 0 and self.t0 >= 0 and self.duration > self.t0):
             raise InputError("need t1 > 0, t0 >= 0 and a duration longer than t0")
+        from .kernels.layout import VEHICLE_CREEP_METHODS
+
+        if self.creep_method not in VEHICLE_CREEP_METHODS:
+            raise InputError(f"creep method must be one of {', '.join(VEHICLE_CREEP_METHODS)}, "
+                             f"got {self.creep_method!r}")
         return self
 
 
@@ -78,7 +84,8 @@ def build(case: MountingCase):
 
     case = case.validated()
     sc = {"duration": case.duration, "speed_kmh": case.speed_kmh,
-          "track": {"wheel": case.wheel, "rail": case.rail, "friction": case.mu},
+          "track": {"wheel": case.wheel, "rail": case.rail, "friction": case.mu,
+                    "creep_method": case.creep_method},
           "solver": {"output_dt": 2e-3, "stop_on_derailment": True}}
     mask = np.zeros(N_DOF, dtype=bool)
     for name in ("wheelset0_y", "wheelset0_z", "wheelset0_roll", "rail0_y", "rail1_y"):
@@ -138,6 +145,7 @@ def run_case(case: MountingCase) -> dict:
     limit = float(np.max(qp[finite])) if finite.any() else float("nan")
     g = tab.flange_angle
     return {"attack_angle_rad": case.attack_angle, "mu": case.mu, "f_v_N": fv, "f_h_N": fh,
+            "creep_method": case.creep_method,
             "mounted": mounted, "mounting_time_s": float(res.derail_time) if mounted
             else float("nan"),
             "limit_q_over_p": limit,

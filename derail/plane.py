@@ -83,6 +83,8 @@ def build3(model) -> PlaneModel:
     q[L.P3_CSY] = veh["lateral_damper.damping"]
     q[L.P3_GAP] = veh["lateral_stopper.gap"]
     q[L.P3_KSTOP] = veh["lateral_stopper.stiffness"]
+    q[L.P3_GAP2] = veh["lateral_stopper.stiff_gap"]
+    q[L.P3_KSTOP2] = veh["lateral_stopper.stiff_stiffness"]
     bs = veh["secondary.half_spacing"]
     q[L.P3_KPHI] = 2.0 * veh["secondary.vertical_stiffness"] * bs * bs
     q[L.P3_CPHI] = 2.0 * veh["secondary.vertical_damping"] * bs * bs
@@ -129,6 +131,8 @@ def build9(model) -> PlaneModel:
     r[L.P9_CSY] = veh["lateral_damper.damping"]
     r[L.P9_GAP] = veh["lateral_stopper.gap"]
     r[L.P9_KSTOP] = veh["lateral_stopper.stiffness"]
+    r[L.P9_GAP2] = veh["lateral_stopper.stiff_gap"]
+    r[L.P9_KSTOP2] = veh["lateral_stopper.stiff_stiffness"]
     r[L.P9_KPY] = 2.0 * veh["primary.lateral_stiffness"]
     r[L.P9_KPZ] = 2.0 * veh["primary.vertical_stiffness"]
     r[L.P9_CPZ] = 2.0 * veh["primary.vertical_damping"]

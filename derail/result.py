@@ -53,21 +53,20 @@ class Result:
         return self.state[:, STATE_NAMES.index(name)]
 
     def indices(self) -> dict:
-        """Indirect indices the paper compares with: per wheel the largest Q/P, wheel-load
-        reduction, lift and y_wr, and Nadal's limit at the flange angle."""
-        p = self.wheel["P"]
-        q = self.wheel["Q"]
-        ps = self.static_wheel_load
-        with np.errstate(divide="ignore", invalid="ignore"):
-            qp = np.where(p > 1.0, q / p, np.nan)
+        """Indirect indices the paper compares with, per wheel over the whole run (taken by the
+        run loop at every coarse step, not from the decimated record): the largest Q/P, the
+        largest Q/P held over 15 ms, the largest unloading 1 - P/P_s, lift and y_wr; Nadal's
+        limit at the flange angle and the flange height."""
+        ix = self.info["indices"]
         mu = self.parameters["friction"]
         g = self.parameters["flange_angle_rad"]
-        return {"max_Q_over_P": np.nanmax(np.where(np.isfinite(qp), qp, -np.inf), axis=0)
-                if p.size else np.zeros(8),
-                "max_unloading": np.max(1.0 - p / ps, axis=0) if p.size else np.zeros(8),
-                "max_lift_m": np.max(self.wheel["lift"], axis=0) if p.size else np.zeros(8),
-                "max_y_wr_m": np.max(self.wheel["y_wr"], axis=0) if p.size else np.zeros(8),
-                "nadal_Q_over_P": nadal_limit(g, mu)}
+        return {"max_Q_over_P": np.array(ix["max_q_over_p"]),
+                "max_Q_over_P_15ms": np.array(ix["max_q_over_p_15ms"]),
+                "max_unloading": np.array(ix["max_unloading"]),
+                "max_lift_m": np.array(ix["max_lift"]),
+                "max_y_wr_m": np.array(ix["max_y_wr"]),
+                "nadal_Q_over_P": nadal_limit(g, mu),
+                "flange_height_m": self.parameters["flange_height_m"]}
 
     def to_hdf5(self, path) -> Path:
         """Atomic write (temporary file, then rename), chunked and compressed."""

@@ -14,6 +14,7 @@ import numpy as np
 
 from .errors import InputError
 from .io import read_toml
+from .kernels import layout as L
 
 SCENARIO_DIR = Path(__file__).resolve().parents[1] / "data" / "scenarios"
 
@@ -24,13 +25,16 @@ DEFAULTS = {
     "vehicle": {"name": "shinkansen", "overrides": {}},
     "track": {"wheel": "shinkansen", "rail": "jis60", "inclination": 0.025, "gauge": 1.435,
               "back_to_back": 1.360, "friction": 0.25, "table_step": 2e-5,
+              "creep_method": "fastsim",
               "rail_parameters": {}, "guard": {"enabled": False}},
     "excitation": {"lateral": {"type": "none"}, "vertical": {"type": "none"}},
     "irregularity": {},
     "solver": {"dt_tread": 1e-3, "fine_steps": 5, "output_dt": 1e-3,
-               "stop_on_derailment": True, "grid": 10, "normal_tolerance": 1e-6,
+               "stop_on_derailment": True, "grid": 10, "grid_rule": "elongated",
+               "normal_tolerance": 1e-6,
                "two_point_floor": 2e-5},
     "external": {},
+    "derailment": {"criterion": "direct"},
 }
 #: tables whose keys are free (names of vehicle values, rail parameters): replaced whole
 OPAQUE = ("overrides", "rail_parameters")
@@ -101,16 +105,18 @@ def load_scenario(spec, overrides: dict | None = None) -> Scenario:
 ALLOWED = {
     "vehicle": {"name", "file", "overrides"},
     "track": {"wheel", "rail", "inclination", "gauge", "back_to_back", "friction", "table_step",
-              "rail_parameters", "guard"},
+              "rail_parameters", "guard", "creep_method"},
     "excitation": {"lateral", "vertical"},
     "excitation.lateral": {"type", "amplitude", "frequency", "t_start", "dt", "file",
-                           "highpass_hz", "window", "scale_pga", "scale_pgd", "factor"},
+                           "highpass_hz", "window", "scale_pga", "scale_pgd", "factor",
+                           "polarity"},
     "irregularity": {"lateral", "vertical", "cross_level", "seed", "band", "dx", "file",
                      "fade_in_m"},
     "solver": {"dt_tread", "fine_steps", "output_dt", "stop_on_derailment", "grid",
-               "normal_tolerance", "two_point_floor"},
+               "grid_rule", "normal_tolerance", "two_point_floor"},
 }
 ALLOWED["excitation.vertical"] = ALLOWED["excitation.lateral"]
+ALLOWED["derailment"] = {"criterion"}
 
 
 def _check_keys(sc: Scenario) -> None:
@@ -142,6 +148,11 @@ def _validate(sc: Scenario) -> None:
                              path=where)
         return float(v)
 
+    def choice(key, allowed):
+        v = sc.get(key)
+        if v not in allowed:
+            raise InputError(f"{key} must be one of {', '.join(allowed)}, got {v!r}", path=where)
+
     num("duration")
     num("speed_kmh")
     num("track.friction", strict=False)
@@ -154,23 +165,38 @@ def _validate(sc: Scenario) -> None:
     fs = d["solver"]["fine_steps"]
     if not isinstance(fs, int) or fs < 1:
         raise InputError(f"solver.fine_steps must be an integer >= 1, got {fs!r}", path=where)
+    choice("track.creep_method", L.VEHICLE_CREEP_METHODS)
+    choice("solver.grid_rule", L.GRID_RULE_NAMES)
+    choice("derailment.criterion", L.CRITERION_NAMES)
     for side in ("lateral", "vertical"):
         ex = d["excitation"].get(side, {"type": "none"})
         if ex.get("type", "none") not in ("none", "sine", "artificial", "record"):
             raise InputError(f"excitation.{side}.type must be none, sine, artificial or record,"
                              f" got {ex.get('type')!r}", path=where)
+        pol = ex.get("polarity", 1)
+        if isinstance(pol, bool) or pol not in (1, -1):
+            raise InputError(f"excitation.{side}.polarity must be 1 or -1 (the sign of the "
+                             f"record's component along the track's axis), got {pol!r}",
+                             path=where)
 
 
 def excitation_history(sc: Scenario, side: str):
     """The scenario's track motion on one axis (``excitation.lateral`` or ``.vertical``) as a
-    TimeHistory, or None."""
+    TimeHistory in the track's frame (``polarity`` -1 flips it: the orientation of a record's
+    component to the track's y, left, or z, up), or None."""
+    spec = dict(sc.data["excitation"].get(side, {}))
+    if spec.get("type", "none") == "none":
+        return None
+    th = _history(sc, side, spec)
+    polarity = spec.get("polarity", 1)
+    return th if polarity == 1 else th.scaled(-1.0)
+
+
+def _history(sc: Scenario, side: str, spec: dict):
     from . import excitation as ex
 
-    spec = dict(sc.data["excitation"].get(side, {}))
     kind = spec.get("type", "none")
     key = f"excitation.{side}"
-    if kind == "none":
-        return None
     try:
         if kind == "artificial":
             return ex.artificial_wave(float(spec["amplitude"]), float(spec["frequency"]),

@@ -31,6 +31,7 @@ class _Run:
     out_y: np.ndarray
     out_w: np.ndarray
     info: np.ndarray
+    indices: np.ndarray
     n: int = 0
     status: int = L.STATUS_DONE
     interrupted: bool = False
@@ -55,17 +56,20 @@ def _integrate(model: Model, y, t_end, progress) -> _Run:
     n_steps = int(round(t_end / dt))
     n_out = n_steps // dec + 1
     run = _Run(np.zeros(n_out), np.zeros((n_out, L.N_STATE)),
-               np.zeros((n_out, L.N_WHEEL, L.N_WORK)), np.zeros(L.N_INFO))
+               np.zeros((n_out, L.N_WHEEL, L.N_WORK)), np.zeros(L.N_INFO),
+               np.full((L.N_WHEEL, L.N_INDEX), -np.inf))
     work = np.zeros((L.N_WHEEL, L.N_WORK))
-    airborne = np.zeros(L.N_WHEEL)
+    hist = np.zeros((L.N_WHEEL, L.N_HIST))
+    ring = np.zeros((L.N_WHEEL, max(1, int(round(L.QP_HOLD / dt)))))
     chunk = max(1, int(round(1.0 / (dt * dec)))) * dec
     k0 = 0
     while True:
         k1 = min(k0 + chunk, n_steps)
         try:
             kv.run(y, k0 * dt, k1 * dt, dt, int(sv["fine_steps"]), dec,
-                   bool(sv["stop_on_derailment"]), *model.kernel_args(), work, airborne,
-                   run.out_t[run.n:], run.out_y[run.n:], run.out_w[run.n:], run.info)
+                   bool(sv["stop_on_derailment"]), *model.kernel_args(), work, hist, ring,
+                   run.indices, run.out_t[run.n:], run.out_y[run.n:], run.out_w[run.n:],
+                   run.info)
         except KeyboardInterrupt:
             run.interrupted = True
             break
@@ -84,11 +88,20 @@ def _integrate(model: Model, y, t_end, progress) -> _Run:
     return run
 
 
-def _message(run: _Run, t_end, wheel_i, mode, t_stop) -> str:
+def _message(run: _Run, t_end, wheel_i, mode, t_stop, track_info) -> str:
     if run.status == L.STATUS_DERAILED:
         j, side = wheel_i // 2, ("right" if wheel_i % 2 == 0 else "left")
-        return (f"derailed ({mode}) at t = {t_stop:.4f} s: wheel {wheel_i} (wheelset {j}, "
-                f"{side})")
+        how = mode
+        if mode == "overturning":
+            how += ": " + L.OVERTURN_NAMES[int(run.info[L.I_OVERTURN])]
+        elif mode in ("jumping", "mounting"):
+            how += f", mean load over the climb {run.info[L.I_MODE_LOAD]:.2f} P_s"
+        shock = ""
+        if "lateral_peak_time_s" in track_info:
+            tp = track_info["lateral_peak_time_s"]
+            shock = f"; {t_stop - tp:+.3f} s from the input's peak acceleration at {tp:.3f} s"
+        return (f"derailed ({how}) at t = {t_stop:.4f} s: wheel {wheel_i} (wheelset {j}, "
+                f"{side}){shock}")
     if run.interrupted:
         return (f"interrupted at t = {run.out_t[max(run.n - 1, 0)]:.3f} s; partial trajectory "
                 "kept")
@@ -108,7 +121,10 @@ def _parameters(model: Model) -> dict:
     p = model.named_parameters()
     return {"speed_m_s": p["speed"], "friction": model.scenario.data["track"]["friction"],
             "y_jump_m": t.y_jump, "y_tip_m": t.y_tip, "flange_angle_rad": t.flange_angle,
-            "b_contact_m": t.b_contact, "k_ry_N_m": p["kry"], "c_ry_Ns_m": p["cry"],
+            "b_contact_m": t.b_contact, "flange_height_m": t.height_tip,
+            "creep_method": model.scenario.data["track"]["creep_method"],
+            "criterion": model.scenario.data["derailment"]["criterion"],
+            "k_ry_N_m": p["kry"], "c_ry_Ns_m": p["cry"],
             "k_v_N_m": p["kv"], "c_v_Ns_m": p["cv"], "vehicle": model.vehicle.values,
             "vehicle_sources": model.vehicle.sources, "elements": model.labels,
             "element_columns_f": list(L.EF_NAMES), "element_columns_i": list(L.EI_NAMES),
@@ -138,12 +154,18 @@ def simulate(scenario, *, duration: float | None = None, initial=None, dof_mask=
     t_stop = float(run.info[L.I_TIME])
     wheel_i = int(run.info[L.I_WHEEL])
     mode = L.MODE_NAMES[int(run.info[L.I_MODE])]
-    info_d = {"n_out": n, **run.totals, "wall_s": wall, "interrupted": run.interrupted}
+    info_d = {"n_out": n, **run.totals, "wall_s": wall, "interrupted": run.interrupted,
+              "indices": {k: np.maximum(run.indices[:, c], 0.0).tolist()
+                          for c, k in enumerate(L.INDEX_NAMES)},
+              "mode_load": float(run.info[L.I_MODE_LOAD]),
+              "overturn": L.OVERTURN_NAMES[int(run.info[L.I_OVERTURN])],
+              **model.track_info}
     return Result(time=run.out_t[:n].copy(), state=run.out_y[:n].copy(), wheel=wheel,
                   status=run.status, derailed=derailed,
                   derail_mode=mode if derailed else "",
                   derail_time=t_stop if derailed else float("nan"),
                   derail_wheel=wheel_i if derailed else -1,
-                  message=_message(run, t_end, wheel_i, mode, t_stop), info=info_d,
+                  message=_message(run, t_end, wheel_i, mode, t_stop, model.track_info),
+                  info=info_d,
                   static_state=model.y_static.copy(), static_wheel_load=model.ps.copy(),
                   scenario=model.scenario.data, parameters=_parameters(model))

@@ -33,20 +33,23 @@ REQUIRED = {
                  "wheel_radius": "m"},
     "primary": {"vertical_stiffness": "N/m", "vertical_damping": "N s/m",
                 "lateral_stiffness": "N/m", "longitudinal_stiffness": "N/m",
-                "half_spacing": "m"},
+                "half_spacing": "m", "vertical_stopper_gap": "m",
+                "vertical_stopper_stiffness": "N/m"},
     "secondary": {"vertical_stiffness": "N/m", "vertical_damping": "N s/m",
                   "lateral_stiffness": "N/m", "longitudinal_stiffness": "N/m",
                   "half_spacing": "m", "height": "m", "vertical_stopper_gap": "m",
                   "vertical_stopper_stiffness": "N/m"},
     "lateral_damper": {"damping": "N s/m", "height": "m"},
-    "lateral_stopper": {"gap": "m", "stiffness": "N/m"},
+    "lateral_stopper": {"gap": "m", "stiffness": "N/m", "stiff_gap": "m",
+                        "stiff_stiffness": "N/m"},
     "yaw_damper": {"damping": "N s/m", "half_spacing": "m", "height": "m"},
     "bolster_anchor": {"stiffness": "N/m", "half_spacing": "m", "height": "m"},
 }
 MAY_BE_ZERO = {"lateral_damper.damping", "yaw_damper.damping", "bolster_anchor.stiffness",
                "lateral_stopper.stiffness", "secondary.vertical_stopper_stiffness",
                "secondary.longitudinal_stiffness", "primary.vertical_damping",
-               "secondary.vertical_damping"}
+               "secondary.vertical_damping", "primary.vertical_stopper_stiffness",
+               "lateral_stopper.stiff_stiffness"}
 
 
 @dataclasses.dataclass
@@ -112,6 +115,9 @@ def load_vehicle(spec="shinkansen", overrides: dict | None = None) -> Vehicle:
     if veh["truck.half_centre_distance"] <= veh["truck.half_wheelbase"]:
         raise InputError("truck.half_centre_distance must exceed truck.half_wheelbase",
                          path=where)
+    if veh["lateral_stopper.stiff_gap"] <= veh["lateral_stopper.gap"]:
+        raise InputError("lateral_stopper.stiff_gap (where the stop's stiff end begins) must "
+                         "exceed lateral_stopper.gap", path=where)
     return veh
 
 
@@ -146,13 +152,14 @@ def suspension_elements(veh: Vehicle, ref):
     elements that carry the static weight (vertical springs)."""
     rows_i, rows_f, labels, carriers = [], [], [], []
 
-    def add(label, a, ra, b, rb, axis, k=0.0, c=0.0, gap=0.0, k2=0.0, carrier=False):
+    def add(label, a, ra, b, rb, axis, k=0.0, c=0.0, gap=0.0, k2=0.0, carrier=False,
+            gap2=0.0, k3=0.0):
         ri = np.zeros(L.N_EI, dtype=np.int64)
         ri[[L.EI_A, L.EI_B, L.EI_AXIS]] = (a, b, axis)
         rf = np.zeros(L.N_EF)  # f0 and l0 are set by the statics
         rf[[L.EF_AX, L.EF_AY, L.EF_AZ]] = ra
         rf[[L.EF_BX, L.EF_BY, L.EF_BZ]] = rb
-        rf[[L.EF_K, L.EF_C, L.EF_GAP, L.EF_K2]] = (k, c, gap, k2)
+        rf[[L.EF_K, L.EF_C, L.EF_GAP, L.EF_K2, L.EF_GAP2, L.EF_K3]] = (k, c, gap, k2, gap2, k3)
         rows_i.append(ri)
         rows_f.append(rf)
         labels.append(label)
@@ -179,7 +186,8 @@ def suspension_elements(veh: Vehicle, ref):
                     veh["primary.lateral_stiffness"])
                 add(f"primary z ws{j} {side}", t, ra, w, rb, L.AXIS_Z,
                     veh["primary.vertical_stiffness"], veh["primary.vertical_damping"],
-                    carrier=True)
+                    veh["primary.vertical_stopper_gap"],
+                    veh["primary.vertical_stopper_stiffness"], carrier=True)
         for s, side in ((-1, "right"), (1, "left")):
             ra = (xt, s * bs, hs - hb)
             rb = (0.0, s * bs, hs - ht)
@@ -204,7 +212,8 @@ def suspension_elements(veh: Vehicle, ref):
         add(f"lateral damper truck{k}", L.BODY_CAR, seat_b, t, seat_t, L.AXIS_Y, 0.0,
             veh["lateral_damper.damping"])
         add(f"lateral stopper truck{k}", L.BODY_CAR, seat_b, t, seat_t, L.AXIS_Y, 0.0, 0.0,
-            veh["lateral_stopper.gap"], veh["lateral_stopper.stiffness"])
+            veh["lateral_stopper.gap"], veh["lateral_stopper.stiffness"],
+            gap2=veh["lateral_stopper.stiff_gap"], k3=veh["lateral_stopper.stiff_stiffness"])
     return (np.array(rows_i, dtype=np.int64), np.array(rows_f, dtype=float), labels,
             np.array(carriers))
 

@@ -121,17 +121,69 @@ def test_linear_method_is_kalker_linear_theory():
 
 
 def test_fastsim_vs_contact_fastsim_example(reference_data):
-    """CONTACT's example (8 x 4 mm, 82 kN, eta and spin). Our classic FASTSIM lands within 3 %
-    of CONTACT's FASTSIM on its fine 220 x 220 grid, and 6-8 % above the exact theory: the
-    known overestimate of three-flexibility FASTSIM under strong spin (CONTACT blends its
-    flexibilities toward one at large creepage, Vollebregt & Voltr 2023, which lowers it)."""
+    """CONTACT's example (8 x 4 mm, 82 kN, eta and spin). Our FASTSIM with blended
+    flexibilities (CONTACT's method, Vollebregt & Voltr 2023) lands within 1 % of CONTACT's
+    FASTSIM on its fine 220 x 220 grid; the classic three-flexibility FASTSIM lies within 3 %
+    of it and 4-9 % above the exact theory (its known overestimate under strong spin), and the
+    blending brings it closer to the exact theory."""
     ref = json.loads((reference_data / "contact_fastsim_example.json").read_text())
     i = ref["inputs"]
     res = ref["results_Fy_over_mu_Fn"]
-    r = creep_force(i["a_mm"] * 1e-3, i["b_mm"] * 1e-3, i["normal_force_N"], i["mu"],
-                    xi=i["xi"], eta=i["eta"], phi=i["phi_per_m"], shear_modulus=i["G_Pa"],
-                    poisson=i["nu"], grid=220)
-    ratio = r.Fy / (i["mu"] * i["normal_force_N"])
-    assert ratio < 0  # same sign convention as CONTACT (force on the wheel)
-    assert ratio == pytest.approx(res["fastsim_parabolic_bound_220x220"], rel=0.03)
-    assert 0.04 < ratio / res["exact_theory_44x44"] - 1 < 0.09
+
+    def ratio(method):
+        r = creep_force(i["a_mm"] * 1e-3, i["b_mm"] * 1e-3, i["normal_force_N"], i["mu"],
+                        xi=i["xi"], eta=i["eta"], phi=i["phi_per_m"], shear_modulus=i["G_Pa"],
+                        poisson=i["nu"], grid=220, method=method)
+        return r.Fy / (i["mu"] * i["normal_force_N"])
+
+    blended, classic = ratio("fastsim"), ratio("fastsim-classic")
+    assert blended < 0  # same sign convention as CONTACT (force on the wheel)
+    assert blended == pytest.approx(res["fastsim_parabolic_bound_220x220"], rel=0.01)
+    assert classic == pytest.approx(res["fastsim_parabolic_bound_220x220"], rel=0.03)
+    assert 0.04 < classic / res["exact_theory_44x44"] - 1 < 0.09
+    exact = res["exact_theory_44x44"]
+    assert abs(blended - exact) < abs(classic - exact)
+
+
+# The 70 deg flange contact of the audit (MODEL section 8): the flank of the Shinkansen wheel
+# on JIS 60 at N = 51 kN (the tables' Hertz patch there: a = 12.20 mm, b = 0.668 mm,
+# a/b = 18.3), spin -sin(70 deg) / r = -2.133 1/m, xi = -0.025, eta = 4e-4, mu = 0.25.
+# Kalker's exact theory (CONTACT) gives Fy = +0.024 mu N, CONTACT's FASTSIM +0.028.
+FLANGE = dict(a=0.012204070364817812, b=0.0006683586336212653, normal_force=51e3, mu=0.25,
+              xi=-0.025, eta=4e-4, phi=-2.133455975919514)
+FLANGE_EXACT = 0.024
+
+
+def _flange_fy(**kw):
+    f = dict(FLANGE)
+    r = creep_force(f.pop("a"), f.pop("b"), f.pop("normal_force"), f.pop("mu"), **f, **kw)
+    return r.Fy / (FLANGE["mu"] * FLANGE["normal_force"])
+
+
+def test_flange_contact_within_002_mu_n_of_exact_theory():
+    """The vehicle's default creep model (FASTSIM, blended flexibilities, the elongated-patch
+    grid) is within 0.02 mu N of Kalker's exact theory on the flange; the classic FASTSIM on a
+    square 10 x 10 grid is not (+0.128 in the audit), nor is the paper's variant (+0.51)."""
+    assert _flange_fy() == pytest.approx(FLANGE_EXACT, abs=0.02)
+    assert abs(_flange_fy(method="fastsim-classic", grid=10) - FLANGE_EXACT) > 0.05
+    assert abs(_flange_fy(method="paper") - FLANGE_EXACT) > 0.3
+
+
+def test_elongated_grid_rule():
+    """The rule lengthens only the long axis, to elements at most twice as long as wide, and
+    leaves round patches on the base grid."""
+    from derail.kernels.fastsim import patch_grid
+    from derail.kernels.layout import GRID_ELONGATED, GRID_FIXED
+
+    assert patch_grid(0.005, 0.005, 10, 10, GRID_ELONGATED) == (10, 10)
+    assert patch_grid(0.012, 0.0006, 10, 10, GRID_ELONGATED) == (100, 10)
+    assert patch_grid(0.0006, 0.012, 10, 10, GRID_ELONGATED) == (10, 100)
+    assert patch_grid(0.012, 0.0006, 10, 10, GRID_FIXED) == (10, 10)
+
+
+def test_blending_keeps_the_linear_limit():
+    """At small creepage the blended flexibilities are Kalker's own: linear theory holds."""
+    a, b = _patch(3.0)
+    c11, c22, c23 = kalker_coefficients(3.0, NU)
+    r = creep_force(a, b, N, MU, xi=1e-7, shear_modulus=G, poisson=NU)
+    assert r.Fx == pytest.approx(-G * a * b * c11 * 1e-7, rel=1e-3)

@@ -38,7 +38,7 @@ def test_end_to_end_coarse_curve(baseline, tmp_path):
     assert [p["frequency_hz"] for p in points] == FREQS
     for p in points:
         assert 0.0 < p["limit_amplitude_m"] <= 0.4
-        assert p["mode"] in ("jumping", "mounting")
+        assert p["mode"] in ("jumping", "mounting", "overturning")
         # bisection: the limit derails, a run within tol below it does not
         runs = p["runs"]
         safe = [r["amplitude_m"] for r in runs if not r["derailed"]]
@@ -96,7 +96,8 @@ def test_non_monotonic_is_reported():
         d = 0.10 <= a <= 0.2
         return {"frequency_hz": f, "amplitude_m": a, "derailed": d, "status": int(d),
                 "mode": "mounting" if d else "", "wheel": 0 if d else -1, "time_s": 1.0,
-                "max_q_over_p": 1.0, "max_lift_m": 0.0, "max_y_wr_m": 0.0, "wall_s": 0.0}
+                "max_q_over_p": 1.0, "max_q_over_p_15ms": 1.0, "max_unloading": 0.5,
+                "mode_load": 0.8, "max_lift_m": 0.0, "max_y_wr_m": 0.0, "wall_s": 0.0}
 
     opts = lc.CurveOptions(frequencies=[1.0], amp_max=0.15, tol=1e-3).validated()
     opts.amp_max = 0.4

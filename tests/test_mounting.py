@@ -38,6 +38,21 @@ def test_larger_friction_gives_a_lower_limit(cases):
     assert cases[(0.03, 0.25)]["limit_q_over_p"] < cases[(0.03, 0.1)]["limit_q_over_p"]
 
 
+def test_paper_creep_method_reproduces_the_papers_zero_angle_limit():
+    """The paper's Fig. 10 (mu = 0.25): a mounting-limit Q/P of "about 2.0" at zero attack
+    angle, read from its figure. With its direct creep variant (Eq. 4-8, ``creep_method =
+    "paper"``) the limit at exactly 0 rad lies within 15 % of 2.0 (2.24: the limit falls
+    steeply with the angle there) and the curve passes 2.0 within 0.005 rad of zero; FASTSIM,
+    closer to exact theory, stays well above (docs/mounting.md)."""
+    r = run_case(MountingCase(attack_angle=0.0, mu=0.25, creep_method="paper"))
+    assert r["mounted"] and r["creep_method"] == "paper"
+    assert r["limit_q_over_p"] == pytest.approx(2.0, rel=0.15)
+    near = run_case(MountingCase(attack_angle=0.005, mu=0.25, creep_method="paper"))
+    assert near["limit_q_over_p"] < 2.0 < r["limit_q_over_p"]
+    fastsim = run_case(MountingCase(attack_angle=0.0, mu=0.25))
+    assert fastsim["limit_q_over_p"] > 1.15 * r["limit_q_over_p"]
+
+
 def test_presets_and_bad_input():
     assert preset_forces(0.0) == (60e3, 60e3)
     assert preset_forces(-0.01) == (120e3, 240e3)

@@ -100,8 +100,9 @@ def test_eq3_classic_creepages_of_a_coned_wheel():
 
 def _fastsim_args(gamma):
     a_over_n, b_over_n = 1.1e-4, 0.9e-4  # m N^-1/3
-    return dict(gamma=gamma, ka=a_over_n, kb=b_over_n, mu=0.25, g=8.2e10, nu=0.28, nx=10,
-                ny=10, tol=1e-9, guess=0.0)
+    return dict(gamma=gamma, ka=a_over_n, kb=b_over_n, mu=0.25, g=8.2e10, nu=0.28,
+                method=L.METHOD_FASTSIM, nx=10, ny=10, rule=L.GRID_ELONGATED, tol=1e-9,
+                guess=0.0)
 
 
 def test_eq9_10_vertical_balance_of_the_patch():

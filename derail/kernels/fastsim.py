@@ -11,10 +11,14 @@ wheel and oppose the creepage: in the small-creepage limit
 and |T| -> mu N at large creepage. Mz is the moment of the tractions about the patch centre,
 positive about the contact normal (x to y).
 
-Three methods share one grid (``layout.METHOD_*``):
+Four methods share one grid (``layout.METHOD_*``):
 
-* ``fastsim``: Kalker (1982). Each strip is marched from its leading edge; the traction grows by
-  the adhesion increment of Eq. 4 element by element and is clipped to the local traction bound.
+* ``fastsim``: Kalker's FASTSIM (1982) with the flexibilities blended toward one at large
+  creepage (Vollebregt & Voltr 2023, as CONTACT applies it; ``blended_flexibilities``). Each
+  strip is marched from its leading edge; the traction grows by the adhesion increment of Eq. 4
+  element by element and is clipped to the local traction bound.
+* ``fastsim-classic``: the same march with Kalker's three flexibilities unchanged (what the
+  paper's authors had); it overestimates the lateral force under strong spin.
 * ``paper``: the paper's direct variant (Eq. 4-8): the closed-form adhesion traction of Eq. 4 is
   evaluated in each element and clipped there, without memory along the strip.
 * ``linear``: Kalker's linear theory (no saturation). Its Mz is the linear limit of the
@@ -46,9 +50,14 @@ from .layout import (
     BT_NU,
     BT_PHI,
     BT_XI,
+    GRID_ELONGATED,
+    METHOD_CLASSIC,
     METHOD_FASTSIM,
     METHOD_LINEAR,
 )
+
+#: longest grid side of the elongated rule (elements along a strip or strips)
+MAX_GRID = 400
 
 
 @kernel
@@ -58,6 +67,53 @@ def flexibilities(a, b, shear_modulus, c11, c22, c23):
     l2 = 8.0 * a / (3.0 * c22 * shear_modulus)
     l3 = math.pi * a * math.sqrt(a / b) / (4.0 * c23 * shear_modulus)
     return l1, l2, l3
+
+
+@kernel
+def blended_flexibilities(a, b, normal_force, mu, shear_modulus, c11, c22, c23, l1, l2, l3,
+                          xi, eta, phi):
+    """Kalker's three flexibilities blended toward a single one as the creepage grows past
+    saturation (Vollebregt & Voltr 2023; the method of CONTACT's FASTSIM).
+
+    The single flexibility L_c is the mean of 1/L weighted by the squared creepages (spin taken
+    as phi 3 pi a / 32, the lever that makes its adhesion traction comparable):
+    L_c = (xi^2 + eta^2 + s^2) / (xi^2 / L1 + eta^2 / L2 + s^2 / L3). The weight grows linearly
+    from 0 at zero creepage to 1 at three times the characteristic creepage, the size at which
+    linear theory alone would reach mu N (mu N / (c^2 G C11), mu N / (c^2 G C22),
+    mu N / (c^3 G C23), c = sqrt(a b)); that size is measured, as CONTACT does, with spin in
+    rad/mm. Returns (L1, L2, L3); unchanged at zero creepage, where the linear limit holds."""
+    s = phi * 3.0 * math.pi * a / 32.0
+    num = xi * xi + eta * eta + s * s
+    if num <= 0.0 or mu * normal_force <= 0.0:
+        return l1, l2, l3
+    l_c = num / (xi * xi / l1 + eta * eta / l2 + s * s / l3)
+    c = math.sqrt(a * b)
+    lim = mu * normal_force / (c * c * shear_modulus)
+    per_mm = 1e-3  # spin and its characteristic size in rad/mm (CONTACT's units)
+    x_c = lim / c11
+    e_c = lim / c22
+    p_c = lim / (c * c23) * per_mm
+    p_mm = phi * per_mm
+    size = math.sqrt((xi * xi + eta * eta + p_mm * p_mm) / (x_c * x_c + e_c * e_c + p_c * p_c))
+    w = size / 3.0
+    if w > 1.0:
+        w = 1.0
+    return (1.0 - w) * l1 + w * l_c, (1.0 - w) * l2 + w * l_c, (1.0 - w) * l3 + w * l_c
+
+
+@kernel
+def patch_grid(a, b, nx, ny, rule):
+    """(nx, ny) for a patch: as given (GRID_FIXED) or, by GRID_ELONGATED, with the long axis
+    lengthened so that no element is more than twice as long as it is wide: on an elongated
+    patch (the flange: a/b near 18) FASTSIM converges at first order in the elements along the
+    long axis (docs/contact.md), and a square base grid leaves them 18 times too long."""
+    if rule != GRID_ELONGATED:
+        return nx, ny
+    if a > 2.0 * b:
+        nx = max(nx, min(MAX_GRID, int(math.ceil(ny * a / (2.0 * b)))))
+    elif b > 2.0 * a:
+        ny = max(ny, min(MAX_GRID, int(math.ceil(nx * b / (2.0 * a)))))
+    return nx, ny
 
 
 @kernel
@@ -162,8 +218,11 @@ def creep_forces(method, a, b, normal_force, mu, shear_modulus, nu, xi, eta, phi
     l1, l2, l3 = flexibilities(a, b, shear_modulus, c11, c22, c23)
     if method == METHOD_LINEAR:
         return linear_creep(a, b, shear_modulus, c11, c22, c23, l2, l3, xi, eta, phi)
+    if method == METHOD_FASTSIM:
+        l1, l2, l3 = blended_flexibilities(a, b, normal_force, mu, shear_modulus, c11, c22,
+                                           c23, l1, l2, l3, xi, eta, phi)
     return fastsim_grid(a, b, normal_force, mu, l1, l2, l3, xi, eta, phi, nx, ny,
-                        method == METHOD_FASTSIM)
+                        method == METHOD_FASTSIM or method == METHOD_CLASSIC)
 
 
 @kernel

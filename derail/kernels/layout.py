@@ -105,19 +105,21 @@ PAR_NAMES = (
     "guard_on", "guard_gap", "guard_k", "guard_c", "geo_y0", "geo_step", "y_jump", "y_tip",
     "ye_floor", "ye_rf", "ye_gamma", "ye_kb", "nx", "ny", "t_t0", "t_dt", "x_x0", "x_dx",
     "l0", "l1", "l2", "l3", "ext_t0", "ext_t1", "nt_tol", "guard_arm", "use_irr", "roll_arm",
-    "zeta_v", "m_wheel", "rail_cz")
+    "zeta_v", "m_wheel", "rail_cz", "creep_method", "grid_rule", "y_mode", "roll_limit",
+    "lift_limit", "criterion", "jump_load")
 (P_SPEED, P_R0, P_BW, P_KV, P_CV, P_MU, P_G, P_NU, P_KRY, P_CRY, P_RAIL_D, P_H0,
  P_GUARD_ON, P_GUARD_GAP, P_GUARD_K, P_GUARD_C, P_GEO_Y0, P_GEO_STEP, P_Y_JUMP, P_Y_TIP,
  P_YE_FLOOR, P_YE_RF, P_YE_GAMMA, P_YE_KB, P_NX, P_NY, P_T_T0, P_T_DT, P_X_X0, P_X_DX,
  P_L0, P_L1, P_L2, P_L3, P_EXT_T0, P_EXT_T1, P_NT_TOL, P_GUARD_ARM, P_USE_IRR, P_ROLL_ARM,
- P_ZETA_V, P_M_WHEEL, P_RAIL_CZ) = range(43)
-N_PAR = 43
+ P_ZETA_V, P_M_WHEEL, P_RAIL_CZ, P_CREEP_METHOD, P_GRID_RULE, P_Y_MODE, P_ROLL_LIMIT,
+ P_LIFT_LIMIT, P_CRITERION, P_JUMP_LOAD) = range(50)
+N_PAR = 50
 PAR_UNITS = (
     "m/s", "m", "m", "N/m", "N s/m", "1", "Pa", "1", "N/m", "N s/m", "rad/(N m)", "m",
     "flag", "m", "N/m", "N s/m", "m", "m", "m", "m",
     "m", "m", "rad", "m N^-1/3", "1", "1", "s", "s", "m", "m",
     "m", "m", "m", "m", "s", "s", "1", "m", "flag", "m",
-    "1", "kg", "m/N")
+    "1", "kg", "m/N", "code", "code", "m", "rad", "m", "code", "1")
 PAR_MEANING = {
     "speed": "running speed V", "r0": "nominal rolling radius",
     "bw": "half distance of the rail origins (track frame to wheel frame)",
@@ -145,20 +147,30 @@ PAR_MEANING = {
     "zeta_v": "damping ratio of the vertical contact mode",
     "m_wheel": "mass of the vertical contact mode (half a wheelset)",
     "rail_cz": "vertical compliance of the rail's bending",
+    "creep_method": "creep method (METHOD_*: fastsim, paper, linear, fastsim-classic)",
+    "grid_rule": "FASTSIM grid rule (GRID_*: fixed, elongated)",
+    "y_mode": "end of the climb over which the mode is judged (2/3 of the flange height)",
+    "roll_limit": "car-body roll at which its CG passes over the lower rail (overturning)",
+    "lift_limit": "flange height: the lift that takes a wheel over its rail",
+    "criterion": "what counts as derailed (CRITERION_*: direct, lift)",
+    "jump_load": "mean load over the climb, as a share of P_s, below which a derailment "
+                 "is jumping",
 }
 
 # ----------------------------------------------------------------------------- suspension
 # el_i[e, EI_*] (int64) and el_f[e, EF_*] (float) of suspension element e: body A, body B, the
-# global axis it acts along; its points in each body's frame, k, c, stopper gap and stiffness,
-# static force f0 and length l0 at the reference state
+# global axis it acts along; its points in each body's frame, k, c, a stopper (stiffness k2
+# past +-gap, then k3 more past +-gap2: the stop's stiff end), static force f0 and length l0
+# at the reference state
 EI_A, EI_B, EI_AXIS = range(3)
 EI_NAMES = ("body_a", "body_b", "axis")
 N_EI = 3
 (EF_AX, EF_AY, EF_AZ, EF_BX, EF_BY, EF_BZ, EF_K, EF_C, EF_GAP, EF_K2, EF_F0,
- EF_L0) = range(12)
-EF_NAMES = ("ax", "ay", "az", "bx", "by", "bz", "k", "c", "gap", "k2", "f0", "l0")
-EF_UNITS = ("m", "m", "m", "m", "m", "m", "N/m", "N s/m", "m", "N/m", "N", "m")
-N_EF = 12
+ EF_L0, EF_GAP2, EF_K3) = range(14)
+EF_NAMES = ("ax", "ay", "az", "bx", "by", "bz", "k", "c", "gap", "k2", "f0", "l0", "gap2",
+            "k3")
+EF_UNITS = ("m", "m", "m", "m", "m", "m", "N/m", "N s/m", "m", "N/m", "N", "m", "m", "N/m")
+N_EF = 14
 AXIS_X, AXIS_Y, AXIS_Z = range(3)
 
 # ----------------------------------------------------------------------------- per wheel
@@ -177,14 +189,34 @@ CONTACT_NAMES = ("air", "tread", "two-point", "flange")
 STATUS_DONE, STATUS_DERAILED, STATUS_NAN, STATUS_OVERFLOW, STATUS_LEFT_TABLE = range(5)
 STATUS_NAMES = ("completed", "derailed", "diverged (NaN)", "diverged (overflow)",
                 "left the geometry table")
-MODE_NONE, MODE_JUMPING, MODE_MOUNTING = range(3)
-MODE_NAMES = ("", "jumping", "mounting")
+# how a derailment happened (MODEL section 12): from the wheel's history over its climb, the
+# car overturning, or (criterion "lift") a wheel lifted above the flange height
+MODE_NONE, MODE_JUMPING, MODE_MOUNTING, MODE_OVERTURNING, MODE_LIFT = range(5)
+MODE_NAMES = ("", "jumping", "mounting", "overturning", "lift")
+OVERTURN_NONE, OVERTURN_ROLL, OVERTURN_SIDE_LIFTED = range(3)
+OVERTURN_NAMES = ("", "car-body roll past its CG over the lower rail",
+                  "all wheels of one side above the flange height")
+CRITERION_DIRECT, CRITERION_LIFT = range(2)
+CRITERION_NAMES = ("direct", "lift")
 # info[I_*] written by kernels.vehicle.run
 (I_STATUS, I_TIME, I_WHEEL, I_MODE, I_N_OUT, I_N_COARSE, I_N_FINE, I_NT_ITER, I_RHS,
- I_BELOW_TABLE) = range(10)
+ I_BELOW_TABLE, I_MODE_LOAD, I_OVERTURN) = range(12)
 INFO_NAMES = ("status", "time", "wheel", "mode", "n_out", "coarse_steps", "fine_steps",
-              "normal_iterations", "rhs_calls", "below_table_steps")
-N_INFO = 10
+              "normal_iterations", "rhs_calls", "below_table_steps", "mode_load",
+              "overturn")
+N_INFO = 12
+# hist[i, H_*]: each wheel's climb since it passed y_J (the integral of P dt and the time)
+HIST_NAMES = ("load_time", "time")
+H_LOAD_T, H_T = range(2)
+N_HIST = 2
+# indices[i, IX_*]: the indirect indices of each wheel over the run (MODEL section 12)
+INDEX_NAMES = ("max_q_over_p", "max_q_over_p_15ms", "max_unloading", "max_lift",
+               "max_y_wr")
+INDEX_UNITS = ("1", "1", "1", "m", "m")
+IX_QP, IX_QP15, IX_UNLOAD, IX_LIFT, IX_YWR = range(5)
+N_INDEX = 5
+#: the duration over which Q/P must hold to count (Japanese practice; also the plane models)
+QP_HOLD = 0.015
 
 # ----------------------------------------------------------------------------- geometry table
 # geo[BRANCH_*, FIELD_*, k]: the contact tables on a uniform y_wr grid
@@ -229,10 +261,10 @@ PL_QP_LIMIT, PL_LIFT_LIMIT, PL_UNLOADING, PL_T_T0, PL_T_DT, PL_PS = range(6)
 N_PL_HEAD = 6
 # 3DOF (Matsui): half a car over one truck
 P3_NAMES = PL_HEAD_NAMES + ("mb", "ib", "mt", "mw", "hb", "ht", "hs", "r0", "b", "ksy", "csy",
-                            "gap", "kstop", "kphi", "cphi", "kp", "g")
+                            "gap", "kstop", "kphi", "cphi", "kp", "g", "gap2", "kstop2")
 (P3_MB, P3_IB, P3_MT, P3_MW, P3_HB, P3_HT, P3_HS, P3_R0, P3_B, P3_KSY, P3_CSY, P3_GAP,
- P3_KSTOP, P3_KPHI, P3_CPHI, P3_KP, P3_G) = range(N_PL_HEAD, N_PL_HEAD + 17)
-N_P3 = N_PL_HEAD + 17
+ P3_KSTOP, P3_KPHI, P3_CPHI, P3_KP, P3_G, P3_GAP2, P3_KSTOP2) = range(N_PL_HEAD, N_PL_HEAD + 19)
+N_P3 = N_PL_HEAD + 19
 X3_NAMES = ("body_y", "body_roll", "truck_y")
 X3_YB, X3_PHB, X3_YT = range(3)
 N_X3 = 6        # X3_NAMES, then their rates
@@ -240,12 +272,12 @@ N_X3 = 6        # X3_NAMES, then their rates
 P9_NAMES = PL_HEAD_NAMES + (
     "mb", "ib", "mt", "it", "mw", "iw", "hb", "ht", "hs", "r0", "b", "bs", "bp", "ksy", "ksz",
     "csz", "csy", "gap", "kstop", "kpy", "kpz", "cpz", "kv", "cv", "g", "mu", "f22", "v",
-    "tang", "delta", "kfl", "cfl", "f0s", "f0p")
+    "tang", "delta", "kfl", "cfl", "f0s", "f0p", "gap2", "kstop2")
 (P9_MB, P9_IB, P9_MT, P9_IT, P9_MW, P9_IW, P9_HB, P9_HT, P9_HS, P9_R0, P9_B, P9_BS, P9_BP,
  P9_KSY, P9_KSZ, P9_CSZ, P9_CSY, P9_GAP, P9_KSTOP, P9_KPY, P9_KPZ, P9_CPZ, P9_KV, P9_CV,
  P9_G, P9_MU, P9_F22, P9_V, P9_TANG, P9_DELTA, P9_KFL, P9_CFL, P9_F0S,
- P9_F0P) = range(N_PL_HEAD, N_PL_HEAD + 34)
-N_P9 = N_PL_HEAD + 34
+ P9_F0P, P9_GAP2, P9_KSTOP2) = range(N_PL_HEAD, N_PL_HEAD + 36)
+N_P9 = N_PL_HEAD + 36
 X9_NAMES = ("body_y", "body_z", "body_roll", "truck_y", "truck_z", "truck_roll",
             "wheelset_y", "wheelset_z", "wheelset_roll")
 X9_YB, X9_ZB, X9_PB, X9_YT, X9_ZT, X9_PT, X9_YW, X9_ZW, X9_PW = range(9)
@@ -265,8 +297,12 @@ PLANE_MODE_NAMES = ("", "unloading", "Q/P", "lift")
 
 # ----------------------------------------------------------------------------- creep
 # the creep methods of derail.kernels.fastsim.creep_forces
-CREEP_METHOD_NAMES = ("fastsim", "paper", "linear")
-METHOD_FASTSIM, METHOD_PAPER, METHOD_LINEAR = range(3)
+CREEP_METHOD_NAMES = ("fastsim", "paper", "linear", "fastsim-classic")
+METHOD_FASTSIM, METHOD_PAPER, METHOD_LINEAR, METHOD_CLASSIC = range(4)
+#: the methods a vehicle run may use (scenario track.creep_method)
+VEHICLE_CREEP_METHODS = ("fastsim", "paper", "fastsim-classic")
+GRID_FIXED, GRID_ELONGATED = range(2)
+GRID_RULE_NAMES = ("fixed", "elongated")
 # rows of fastsim.creep_forces_batch: params[k, BT_*] in, out[k, BO_*] out
 BATCH_COLUMNS = ("a", "b", "normal_force", "mu", "shear_modulus", "nu", "xi", "eta", "phi")
 BT_A, BT_B, BT_N, BT_MU, BT_G, BT_NU, BT_XI, BT_ETA, BT_PHI = range(9)

@@ -37,6 +37,7 @@ from .layout import (
     P3_CSY,
     P3_G,
     P3_GAP,
+    P3_GAP2,
     P3_HB,
     P3_HS,
     P3_HT,
@@ -44,6 +45,7 @@ from .layout import (
     P3_KP,
     P3_KPHI,
     P3_KSTOP,
+    P3_KSTOP2,
     P3_KSY,
     P3_MB,
     P3_MT,
@@ -63,6 +65,7 @@ from .layout import (
     P9_F22,
     P9_G,
     P9_GAP,
+    P9_GAP2,
     P9_HB,
     P9_HS,
     P9_HT,
@@ -73,6 +76,7 @@ from .layout import (
     P9_KPY,
     P9_KPZ,
     P9_KSTOP,
+    P9_KSTOP2,
     P9_KSY,
     P9_KSZ,
     P9_KV,
@@ -126,6 +130,7 @@ from .layout import (
 )
 from .rk_gill import gill_stage2, gill_stage3, gill_stage4, gill_update
 from .track import sample_uniform
+from .vehicle import stopper_force
 
 #: Q/P must stay above its limit this long to count (Japanese practice judges the derailment
 #: coefficient over its duration of action; a landing wheel's Q/P spikes for a moment)
@@ -135,12 +140,10 @@ DIVERGED_DISPLACEMENT = 10.0
 
 
 @kernel
-def spring_force(k, c, d, dd, gap, k2):
-    """Force of a spring-damper with a stopper of stiffness k2 past +-gap."""
-    f = k * d + c * dd
-    if k2 != 0.0 and abs(d) > gap:
-        f += k2 * (d - gap if d > 0.0 else d + gap)
-    return f
+def spring_force(k, c, d, dd, gap, k2, gap2, k3):
+    """Force of a spring-damper with a stopper (kernels.vehicle.stopper_force: k2 past
+    +-gap, k3 more past +-gap2)."""
+    return k * d + c * dd + stopper_force(d, gap, k2, gap2, k3)
 
 
 @kernel
@@ -157,7 +160,8 @@ def rhs3(t, x, q, ttab, dxdt, wheel):
     arm = q[P3_HB] - q[P3_HS]
     d = yb + arm * ph - yt
     dd = ybd + arm * phd - ytd
-    fs = spring_force(q[P3_KSY], q[P3_CSY], d, dd, q[P3_GAP], q[P3_KSTOP])
+    fs = spring_force(q[P3_KSY], q[P3_CSY], d, dd, q[P3_GAP], q[P3_KSTOP], q[P3_GAP2],
+                      q[P3_KSTOP2])
     ybdd = -fs / q[P3_MB]
     phdd = (-(q[P3_KPHI] - q[P3_MB] * q[P3_G] * arm) * ph - q[P3_CPHI] * phd
             - arm * fs) / q[P3_IB]
@@ -208,8 +212,8 @@ def suspension9(x, r, acc):
         ly = s * r[P9_BS]
         dz = (zt + ly * pt) - (zb + ly * pb)
         dzd = (vzt + ly * vpt) - (vzb + ly * vpb)
-        fz = spring_force(r[P9_KSZ], r[P9_CSZ], dz, dzd, 0.0, 0.0) + r[P9_F0S]
-        fy = spring_force(r[P9_KSY], 0.0, dy, dyd, 0.0, 0.0)
+        fz = spring_force(r[P9_KSZ], r[P9_CSZ], dz, dzd, 0.0, 0.0, 0.0, 0.0) + r[P9_F0S]
+        fy = spring_force(r[P9_KSY], 0.0, dy, dyd, 0.0, 0.0, 0.0, 0.0)
         acc[X9_YB] += fy
         acc[X9_ZB] += fz
         acc[X9_PB] += ly * fz - lzb * fy
@@ -217,7 +221,8 @@ def suspension9(x, r, acc):
         acc[X9_ZT] -= fz
         acc[X9_PT] -= ly * fz - lzt * fy
     # lateral damper and stopper at the secondary height, centre line
-    fy = spring_force(0.0, r[P9_CSY], dy, dyd, r[P9_GAP], r[P9_KSTOP])
+    fy = spring_force(0.0, r[P9_CSY], dy, dyd, r[P9_GAP], r[P9_KSTOP], r[P9_GAP2],
+                      r[P9_KSTOP2])
     acc[X9_YB] += fy
     acc[X9_PB] += -lzb * fy
     acc[X9_YT] -= fy
@@ -229,10 +234,10 @@ def suspension9(x, r, acc):
         ly = s * r[P9_BP]
         dz = (zw + ly * pw) - (zt + ly * pt)
         dzd = (vzw + ly * vpw) - (vzt + ly * vpt)
-        fz = spring_force(r[P9_KPZ], r[P9_CPZ], dz, dzd, 0.0, 0.0) + r[P9_F0P]
+        fz = spring_force(r[P9_KPZ], r[P9_CPZ], dz, dzd, 0.0, 0.0, 0.0, 0.0) + r[P9_F0P]
         dy_p = yw - (yt - lzp * pt)
         dyd_p = vyw - (vyt - lzp * vpt)
-        fy = spring_force(r[P9_KPY], 0.0, dy_p, dyd_p, 0.0, 0.0)
+        fy = spring_force(r[P9_KPY], 0.0, dy_p, dyd_p, 0.0, 0.0, 0.0, 0.0)
         acc[X9_YT] += fy
         acc[X9_ZT] += fz
         acc[X9_PT] += ly * fz - lzp * fy

@@ -19,8 +19,11 @@ from .layout import (
     BQ_Y,
     BQ_YAW,
     BQ_Z,
+    CB0,
+    CB_ROLL,
     CONTACT_FLANGE,
     CONTACT_TWO_POINT,
+    CRITERION_LIFT,
     EF_AX,
     EF_AY,
     EF_AZ,
@@ -30,8 +33,10 @@ from .layout import (
     EF_C,
     EF_F0,
     EF_GAP,
+    EF_GAP2,
     EF_K,
     EF_K2,
+    EF_K3,
     EF_L0,
     EI_A,
     EI_AXIS,
@@ -44,19 +49,30 @@ from .layout import (
     FR_X,
     FR_Y,
     FR_Z,
+    H_LOAD_T,
+    H_T,
     I_BELOW_TABLE,
     I_MODE,
+    I_MODE_LOAD,
     I_N_COARSE,
     I_N_FINE,
     I_N_OUT,
     I_NT_ITER,
+    I_OVERTURN,
     I_RHS,
     I_STATUS,
     I_TIME,
     I_WHEEL,
+    IX_LIFT,
+    IX_QP,
+    IX_QP15,
+    IX_UNLOAD,
+    IX_YWR,
     MODE_JUMPING,
+    MODE_LIFT,
     MODE_MOUNTING,
     MODE_NONE,
+    MODE_OVERTURNING,
     N_BODY,
     N_BQ,
     N_DOF,
@@ -64,12 +80,21 @@ from .layout import (
     N_WHEEL,
     N_WHEELSET,
     N_WORK,
+    OVERTURN_NONE,
+    OVERTURN_ROLL,
+    OVERTURN_SIDE_LIFTED,
+    P_CRITERION,
     P_EXT_T0,
     P_EXT_T1,
+    P_JUMP_LOAD,
     P_L0,
+    P_LIFT_LIMIT,
+    P_ROLL_LIMIT,
     P_SPEED,
     P_T_DT,
     P_T_T0,
+    P_Y_JUMP,
+    P_Y_MODE,
     P_Y_TIP,
     RAIL0,
     STATUS_DERAILED,
@@ -84,7 +109,9 @@ from .layout import (
     TT_VER,
     TT_VER_V,
     W_CONTACT,
+    W_LIFT,
     W_P,
+    W_Q,
     W_QG,
     W_YWR,
     WS0,
@@ -172,6 +199,18 @@ def apply_force(gen, body_dof, b, fx, fy, fz, ax, ay, az):
 
 
 @kernel
+def stopper_force(d, gap, k2, gap2, k3):
+    """Eq. 33, with a stiff end: k2 (|d| - gap) past the gap, plus k3 (|d| - gap2) past the
+    stop's travel gap2, against the extension d."""
+    f = 0.0
+    if k2 != 0.0 and abs(d) > gap:
+        f += k2 * (d - gap if d > 0.0 else d + gap)
+    if k3 != 0.0 and abs(d) > gap2:
+        f += k3 * (d - gap2 if d > 0.0 else d + gap2)
+    return f
+
+
+@kernel
 def suspension_forces(frames, body_dof, el_i, el_f, gen, extension):
     """Forces of all suspension elements added to gen; ``extension[e]`` gets each element's
     extension (raw, minus its L0)."""
@@ -186,9 +225,7 @@ def suspension_forces(frames, body_dof, el_i, el_f, gen, extension):
         dd = pb[3 + axis] - pa[3 + axis]
         extension[e] = dlt
         force = f[EF_K] * dlt + f[EF_C] * dd + f[EF_F0]
-        gap = f[EF_GAP]
-        if f[EF_K2] != 0.0 and abs(dlt) > gap:
-            force += f[EF_K2] * (dlt - gap if dlt > 0.0 else dlt + gap)
+        force += stopper_force(dlt, f[EF_GAP], f[EF_K2], f[EF_GAP2], f[EF_K3])
         fx = force if axis == 0 else 0.0
         fy = force if axis == 1 else 0.0
         fz = force if axis == 2 else 0.0
@@ -281,14 +318,89 @@ def record(n_out, t, y, work, out_t, out_y, out_w):
 
 
 @kernel
-def derailed_wheel(work, airborne, y_tip):
-    """(wheel, mode) of the first wheel whose flange tip has passed its rail's crown
-    (y_wr > y_tip), or (-1, MODE_NONE). MODEL section 12: jumping if the wheel is in the air
-    as it crosses, mounting if it climbs across in contact."""
+def update_indices(work, ps, ring, k_abs, indices):
+    """The indirect indices of every wheel (IX_* slots) with this step's values: largest Q/P,
+    largest Q/P held over the ring's length (QP_HOLD), largest unloading 1 - P/P_s, lift and
+    y_wr. ``ring`` keeps each wheel's last Q/P values; ``k_abs`` is the coarse step's index."""
+    n_ring = ring.shape[1]
+    pos = k_abs % n_ring
     for i in range(N_WHEEL):
-        if work[i, W_YWR] > y_tip:
-            return i, (MODE_JUMPING if airborne[i] > 0.0 else MODE_MOUNTING)
-    return -1, MODE_NONE
+        p = work[i, W_P]
+        qp = work[i, W_Q] / p if p > 1.0 else 0.0
+        ring[i, pos] = qp
+        held = ring[i, 0]
+        for k in range(1, n_ring):
+            held = min(held, ring[i, k])
+        indices[i, IX_QP] = max(indices[i, IX_QP], qp)
+        indices[i, IX_QP15] = max(indices[i, IX_QP15], held)
+        indices[i, IX_UNLOAD] = max(indices[i, IX_UNLOAD], 1.0 - p / ps[i])
+        indices[i, IX_LIFT] = max(indices[i, IX_LIFT], work[i, W_LIFT])
+        indices[i, IX_YWR] = max(indices[i, IX_YWR], work[i, W_YWR])
+
+
+@kernel
+def update_climb(work, hist, y_jump, y_mode, dt):
+    """Each wheel's climb (MODEL section 12): the integral of its load and the time it spends
+    between the flange take-over y_J and y_mode (two thirds of the flange height), restarted
+    whenever it is back on its tread."""
+    for i in range(N_WHEEL):
+        ywr = work[i, W_YWR]
+        if ywr <= y_jump:
+            hist[i, H_LOAD_T] = 0.0
+            hist[i, H_T] = 0.0
+        elif ywr <= y_mode:
+            hist[i, H_LOAD_T] += work[i, W_P] * dt
+            hist[i, H_T] += dt
+
+
+@kernel
+def climb_load(work, hist, ps, i):
+    """Wheel i's mean load over its climb as a share of P_s (its load now if it crossed the
+    climb within one step)."""
+    if hist[i, H_T] > 0.0:
+        return hist[i, H_LOAD_T] / hist[i, H_T] / ps[i]
+    return work[i, W_P] / ps[i]
+
+
+@kernel
+def overturning(y, work, par):
+    """OVERTURN_ROLL once the car body has rolled past the angle at which its CG passes over
+    the lower rail, OVERTURN_SIDE_LIFTED once every wheel of one side is above the flange
+    height, else OVERTURN_NONE (MODEL section 12)."""
+    if abs(y[CB0 + CB_ROLL]) > par[P_ROLL_LIMIT]:
+        return OVERTURN_ROLL
+    for side in range(2):
+        lifted = 0
+        for j in range(N_WHEELSET):
+            if work[2 * j + side, W_LIFT] > par[P_LIFT_LIMIT]:
+                lifted += 1
+        if lifted == N_WHEELSET:
+            return OVERTURN_SIDE_LIFTED
+    return OVERTURN_NONE
+
+
+@kernel
+def derailment(y, work, hist, ps, par):
+    """(wheel, MODE_*, climb load share, OVERTURN_*) of a derailment at this step, or
+    (-1, MODE_NONE, 0, OVERTURN_NONE). Overturning first (the tables no longer hold once the
+    car rolls over); then the first wheel whose flange tip has passed its rail's crown
+    (y_wr > y_tip): jumping if it carried less than P_JUMP_LOAD of its static load over its
+    climb, mounting if more; with the lift criterion also a wheel above the flange height."""
+    kind = overturning(y, work, par)
+    if kind != OVERTURN_NONE:
+        worst = 0
+        for i in range(1, N_WHEEL):
+            if work[i, W_LIFT] > work[worst, W_LIFT]:
+                worst = i
+        return worst, MODE_OVERTURNING, 0.0, kind
+    for i in range(N_WHEEL):
+        if work[i, W_YWR] > par[P_Y_TIP]:
+            share = climb_load(work, hist, ps, i)
+            mode = MODE_JUMPING if share < par[P_JUMP_LOAD] else MODE_MOUNTING
+            return i, mode, share, OVERTURN_NONE
+        if par[P_CRITERION] == CRITERION_LIFT and work[i, W_LIFT] > par[P_LIFT_LIMIT]:
+            return i, MODE_LIFT, climb_load(work, hist, ps, i), OVERTURN_NONE
+    return -1, MODE_NONE, 0.0, OVERTURN_NONE
 
 
 @kernel
@@ -311,13 +423,14 @@ def rk_gill_step(t, h, y, par, ps, geo, ttab, xtab, body_ref, body_dof, minv, gr
 
 @kernel
 def run(y, t_start, t_end, dt_coarse, n_fine, decimate, stop_on_derail, par, ps, geo, ttab,
-        xtab, body_ref, body_dof, minv, grav, ext0, ext1, el_i, el_f, work, airborne, out_t,
-        out_y, out_w, info):
+        xtab, body_ref, body_dof, minv, grav, ext0, ext1, el_i, el_f, work, hist, ring, indices,
+        out_t, out_y, out_w, info):
     """Integrate y from t_start to t_end with Runge-Kutta-Gill: step ``dt_coarse`` while every
     wheel is in tread contact or in the air, ``dt_coarse / n_fine`` otherwise; record every
     ``decimate`` coarse steps (the first record at t_start); stop at t_end, on derailment (if
-    asked), NaN or overflow. ``work`` (the N-T guesses) and ``airborne`` carry over between
-    calls, so a run may be cut into chunks. Counters go to ``info`` (I_* slots)."""
+    asked), NaN or overflow. ``work`` (the N-T guesses), ``hist`` (each wheel's climb), ``ring``
+    and ``indices`` (the indirect indices) carry over between calls, so a run may be cut into
+    chunks. Counters and the outcome go to ``info`` (I_* slots)."""
     n = y.size
     frames = np.zeros((N_BODY, N_FRAME))
     ext_buf = np.zeros(el_i.shape[0])
@@ -338,6 +451,8 @@ def run(y, t_start, t_end, dt_coarse, n_fine, decimate, stop_on_derail, par, ps,
     n_steps = int(round((t_end - t_start) / dt_coarse))
     info[I_WHEEL] = -1
     info[I_MODE] = MODE_NONE
+    info[I_MODE_LOAD] = 0.0
+    info[I_OVERTURN] = OVERTURN_NONE
     while True:
         # evaluate at the start of the coarse step: outputs, contact state, k1
         it_, flag = rhs(t, y, par, ps, geo, ttab, xtab, body_ref, body_dof, minv, grav, ext0,
@@ -346,8 +461,8 @@ def run(y, t_start, t_end, dt_coarse, n_fine, decimate, stop_on_derail, par, ps,
         n_rhs += 1
         if flag == TABLE_BELOW:
             below += 1
-        for i in range(N_WHEEL):
-            airborne[i] = 1.0 if work[i, W_P] <= 0.0 else 0.0
+        update_climb(work, hist, par[P_Y_JUMP], par[P_Y_MODE], dt_coarse)
+        update_indices(work, ps, ring, int(round(t / dt_coarse)), indices)
         if k_step % decimate == 0 and n_out < out_t.shape[0]:
             n_out = record(n_out, t, y, work, out_t, out_y, out_w)
         bad = diverged(y, f1)
@@ -355,11 +470,13 @@ def run(y, t_start, t_end, dt_coarse, n_fine, decimate, stop_on_derail, par, ps,
             status = bad
             break
         if status != STATUS_DERAILED:
-            wheel, mode = derailed_wheel(work, airborne, par[P_Y_TIP])
+            wheel, mode, share, kind = derailment(y, work, hist, ps, par)
             if wheel >= 0:
                 status = STATUS_DERAILED
                 info[I_WHEEL] = wheel
                 info[I_MODE] = mode
+                info[I_MODE_LOAD] = share
+                info[I_OVERTURN] = kind
                 info[I_TIME] = t
                 if stop_on_derail:
                     break

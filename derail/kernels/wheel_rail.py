@@ -11,7 +11,7 @@ otherwise. Nothing here raises.
 import math
 
 from ._jit import kernel
-from .fastsim import creep_forces
+from .fastsim import creep_forces, patch_grid
 from .geometry_table import table_position, table_value
 from .layout import (
     BRANCH_FLANGE,
@@ -29,12 +29,13 @@ from .layout import (
     FIELD_KD,
     FIELD_Y_CR,
     FIELD_Y_CW,
-    METHOD_FASTSIM,
     P_BW,
+    P_CREEP_METHOD,
     P_CRY,
     P_G,
     P_GEO_STEP,
     P_GEO_Y0,
+    P_GRID_RULE,
     P_GUARD_ARM,
     P_GUARD_C,
     P_GUARD_GAP,
@@ -185,12 +186,13 @@ def creepages(s, v, r0, arm, dr, gamma, psi_rel, ywd, phd, psd, yrd):
 
 
 @kernel
-def normal_tangential(load, gamma, ka, kb, mu, g, nu, xi, eta, spin, nx, ny, tol, guess):
+def normal_tangential(load, gamma, ka, kb, mu, g, nu, xi, eta, spin, method, nx, ny, rule,
+                      tol, guess):
     """Eq. 9-10: the normal force N of a patch carrying the vertical load ``load`` at contact
     angle gamma, from P = N cos gamma + T sin gamma, i.e. g(N) = N - P / cos gamma + T(N) tan
-    gamma = 0 with T(N) from FASTSIM on the Hertz patch a = ka N^(1/3), b = kb N^(1/3);
-    safeguarded secant from ``guess`` (the last solution) or P / cos gamma.
-    Returns (N, Tx, T, iterations)."""
+    gamma = 0 with T(N) from the creep ``method`` (METHOD_*) on the Hertz patch
+    a = ka N^(1/3), b = kb N^(1/3), grid (nx, ny) by ``rule`` (GRID_*); safeguarded secant from
+    ``guess`` (the last solution) or P / cos gamma. Returns (N, Tx, T, iterations)."""
     cg = math.cos(gamma)
     tg = math.sin(gamma) / cg
     n0 = load / cg
@@ -202,7 +204,8 @@ def normal_tangential(load, gamma, ka, kb, mu, g, nu, xi, eta, spin, nx, ny, tol
     g_prev = 0.0
     for k in range(20):
         c = n ** (1.0 / 3.0)
-        r = creep_forces(METHOD_FASTSIM, ka * c, kb * c, n, mu, g, nu, xi, eta, spin, nx, ny)
+        gx, gy = patch_grid(ka * c, kb * c, nx, ny, rule)
+        r = creep_forces(method, ka * c, kb * c, n, mu, g, nu, xi, eta, spin, gx, gy)
         tx = r[0]
         ty = r[1]
         iters += 1
@@ -243,7 +246,8 @@ def patch_forces(par, geo, branch, it, wt, load, s, psi_rel, ywd, phd, psd, yrd,
     xi, eta, spin = creepages(s, v, r0, par[P_BW] + y_cw, dr, gamma, psi_rel, ywd, phd, psd,
                               yrd)
     n, tx, ty, iters = normal_tangential(load, gamma, ka, kb, par[P_MU], par[P_G], par[P_NU],
-                                         xi, eta, spin, int(par[P_NX]), int(par[P_NY]),
+                                         xi, eta, spin, int(par[P_CREEP_METHOD]),
+                                         int(par[P_NX]), int(par[P_NY]), int(par[P_GRID_RULE]),
                                          par[P_NT_TOL], guess)
     q = outward_force(n, ty, gamma)
     return n, tx, ty, q, gamma, r0 + dr, y_cw, y_cr, iters, xi, eta, spin

@@ -1,0 +1,36 @@
+"""Which physical change of issue 11 sets the limit (a finding for docs/limit-curves.md, not
+tuning): the limit at 1.0, 1.5 and 2.0 Hz for the default car and for variants that undo one
+change in the vehicle file. Usage: python scripts/limit_sensitivity.py OUT.json (about 5 min
+on two cores)."""
+
+import json
+import sys
+
+from derail import limit as lc
+
+VARIANTS = {
+    "default": {},
+    "lateral stopper without its stiff end": {"lateral_stopper.stiff_stiffness": 0.0},
+    "primary read per wheelset (0.59 MN/m per box)": {"primary.vertical_stiffness": 5.9e5,
+                                                       "primary.vertical_damping": 1.96e4},
+    "no primary bump/rebound stops": {"primary.vertical_stopper_stiffness": 0.0},
+}
+
+
+def main(out: str) -> None:
+    result = {}
+    for name, overrides in VARIANTS.items():
+        opts = lc.CurveOptions(frequencies=[1.0, 1.5, 2.0], tol=2e-3, amp_max=0.6,
+                               check_monotonic=False,
+                               scenario={"vehicle": {"name": "shinkansen",
+                                                     "overrides": overrides}})
+        points = lc.limit_curve(opts, workers=2)
+        result[name] = [(p["frequency_hz"], round(p["limit_amplitude_m"] * 1e3, 1), p["mode"])
+                        for p in points]
+        print(name, result[name], flush=True)
+    with open(out, "w") as f:
+        json.dump(result, f, indent=1)
+
+
+if __name__ == "__main__":
+    main(sys.argv[1])

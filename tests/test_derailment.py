@@ -1,0 +1,180 @@
+"""Derailment as MODEL section 12 defines it: the mode from the wheel's history over its climb
+(not from the instant it crosses, so not from y_tip), overturning as a third outcome, the lift
+criterion, the indirect indices of each run, the suspension's stops, and record polarity."""
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from derail import limit as lc
+from derail.criteria import JUMP_LOAD_SHARE, climb_end, overturning_roll
+from derail.errors import InputError
+from derail.kernels import layout as L
+from derail.kernels.vehicle import stopper_force
+from derail.model import build_model, static_equilibrium
+from derail.simulate import simulate
+from derail.vehicle import GRAVITY, load_vehicle
+
+WAVE = {"type": "artificial", "frequency": 1.5, "t_start": 0.3}
+
+
+def _wave_scenario(amplitude, frequency=1.5, **extra):
+    sc = {"duration": 0.3 + 5.0 / frequency + 0.5, "solver": {"output_dt": 5e-3},
+          "excitation": {"lateral": dict(WAVE, amplitude=amplitude, frequency=frequency)}}
+    sc.update(extra)
+    return sc
+
+
+def test_stopper_force_law():
+    """Eq. 33 with the stop's stiff end: zero inside the gap, k2 past it, k2 + k3 past gap2,
+    odd in the extension."""
+    gap, k2, gap2, k3 = 0.03, 2e6, 0.05, 5e7
+    assert stopper_force(0.02, gap, k2, gap2, k3) == 0.0
+    assert stopper_force(0.04, gap, k2, gap2, k3) == pytest.approx(2e6 * 0.01)
+    assert stopper_force(0.06, gap, k2, gap2, k3) == pytest.approx(2e6 * 0.03 + 5e7 * 0.01)
+    assert stopper_force(-0.06, gap, k2, gap2, k3) == -stopper_force(0.06, gap, k2, gap2, k3)
+
+
+def test_primary_reading_static_deflection():
+    """The primary spring read per axle box: the static box load P_s - m_w g / 2 over it gives
+    the static deflection by hand (about 50 mm), inside the bump stop's reach of the spring."""
+    veh = load_vehicle("shinkansen")
+    m = build_model({"duration": 0.1})
+    box_load = m.ps[0] - 0.5 * veh["wheelset.mass"] * GRAVITY
+    k = veh["primary.vertical_stiffness"]
+    rows = [i for i, lab in enumerate(m.labels) if lab.startswith("primary z")]
+    f0 = m.el_f[rows, L.EF_F0]
+    np.testing.assert_allclose(-f0 if f0[0] < 0 else f0, box_load, rtol=1e-6)
+    assert 0.04 < box_load / k < 0.06
+    assert np.all(m.el_f[rows, L.EF_GAP] == veh["primary.vertical_stopper_gap"])
+
+
+def test_derailment_parameters_from_the_geometry():
+    """The climb ends at 2/3 of the flange height between y_J and y_tip; the overturning roll
+    is atan(b / h_cg) (about 25 deg for the default car)."""
+    m = build_model({"duration": 0.1})
+    t = m.tables
+    y_mode = climb_end(t)
+    assert t.y_jump < y_mode < t.y_tip
+    assert m.par[L.P_Y_MODE] == y_mode
+    i = int(np.searchsorted(t.y_wr, y_mode))
+    assert t.branches["flange"]["height"][i] >= 2 / 3 * t.height_tip
+    roll = overturning_roll(t.b_contact, 1.6)
+    assert m.par[L.P_ROLL_LIMIT] == roll
+    assert math.degrees(roll) == pytest.approx(math.degrees(math.atan(0.749 / 1.6)), abs=0.1)
+    assert m.par[L.P_JUMP_LOAD] == JUMP_LOAD_SHARE
+
+
+def test_overturning_is_its_own_outcome():
+    """A roll moment on the car body, ramped far past what the wheels can hold, lifts one side
+    and rolls the car over: the outcome is overturning, named as such, not jumping."""
+    res = simulate({"duration": 3.0, "external": {"body_roll:ramp": 2.0e6, "ramp_time": 1.0},
+                    "solver": {"output_dt": 5e-3}})
+    assert res.derailed and res.derail_mode == "overturning"
+    assert res.info["overturn"] in L.OVERTURN_NAMES[1:]
+    assert "overturning" in res.message
+
+
+@pytest.fixture(scope="module")
+def derailing_run():
+    """A derailing run of the default car: the artificial wave at 1.25 Hz, 125 mm (just above
+    the limit; docs/limit-curves.md)."""
+    model = static_equilibrium(build_model(_wave_scenario(0.125, frequency=1.25)))
+    return model, simulate(model.scenario, model=model)
+
+
+def test_mode_does_not_depend_on_y_tip(derailing_run):
+    """The mode is judged over the climb (y_J to two thirds of the flange height), not where
+    the wheel is when its flange tip passes the crown: detecting the derailment at 25 mm instead
+    of y_tip gives the same mode and the same climb load."""
+    model, res = derailing_run
+    assert res.derailed and res.derail_mode in ("jumping", "mounting")
+    par = model.par.copy()
+    par[L.P_Y_TIP] = 0.025
+    early = simulate(model.scenario, model=dataclasses.replace(model, par=par))
+    assert early.derailed and early.derail_time <= res.derail_time
+    assert early.derail_mode == res.derail_mode
+    assert early.info["mode_load"] == pytest.approx(res.info["mode_load"], rel=1e-9)
+
+
+def test_indirect_indices(derailing_run):
+    """Q/P held over 15 ms never exceeds the largest Q/P; unloading is 1 - P/P_s; the wheel
+    that derails has its lift and y_wr recorded (y_wr past y_tip)."""
+    _, res = derailing_run
+    ix = res.indices()
+    assert np.all(ix["max_Q_over_P_15ms"] <= ix["max_Q_over_P"] + 1e-12)
+    assert np.all((0.0 <= ix["max_unloading"]) & (ix["max_unloading"] <= 1.0))
+    assert ix["max_y_wr_m"][res.derail_wheel] > res.parameters["y_tip_m"]
+    assert ix["flange_height_m"] == res.parameters["flange_height_m"] > 0.02
+
+
+def test_lift_criterion_is_no_later_than_direct(derailing_run):
+    """With the lift criterion a wheel above the flange height also counts: the run derails
+    no later than by the direct criterion."""
+    model, res = derailing_run
+    lift = simulate(dict(model.scenario.data, derailment={"criterion": "lift"}))
+    assert lift.derailed and lift.derail_time <= res.derail_time + 1e-12
+    assert lift.parameters["criterion"] == "lift"
+
+
+def test_steady_state_indices_by_hand():
+    """At rest on ideal track: no unloading, no lift, and Q/P (held or not) is the tread's
+    resolution Q/P = tan(gamma) - T / (P cos gamma) within a few per cent of tan(gamma)."""
+    res = simulate({"duration": 0.2})
+    ix = res.indices()
+    assert np.max(ix["max_unloading"]) < 1e-6
+    assert np.max(ix["max_lift_m"]) == 0.0
+    g = np.arctan(0.025)
+    np.testing.assert_allclose(ix["max_Q_over_P_15ms"], ix["max_Q_over_P"], rtol=1e-6)
+    assert np.all(np.abs(ix["max_Q_over_P"]) < 3 * math.tan(g) + 0.05)
+
+
+def test_record_polarity_flips_the_track_motion():
+    base = build_model(_wave_scenario(0.05))
+    flip = build_model(_wave_scenario(0.05) | {"excitation": {"lateral": dict(
+        WAVE, amplitude=0.05, polarity=-1)}})
+    np.testing.assert_array_equal(flip.ttab[L.TT_LAT], -base.ttab[L.TT_LAT])
+    np.testing.assert_array_equal(flip.ttab[L.TT_LAT_V], -base.ttab[L.TT_LAT_V])
+    with pytest.raises(InputError, match="polarity"):
+        build_model(_wave_scenario(0.05) | {"excitation": {"lateral": dict(
+            WAVE, amplitude=0.05, polarity=2)}})
+
+
+def test_creep_method_and_criterion_are_checked():
+    with pytest.raises(InputError, match="creep_method"):
+        build_model({"duration": 0.1, "track": {"creep_method": "exact"}})
+    with pytest.raises(InputError, match="criterion"):
+        build_model({"duration": 0.1, "derailment": {"criterion": "q/p"}})
+    m = build_model({"duration": 0.1, "track": {"creep_method": "paper"}})
+    assert m.par[L.P_CREEP_METHOD] == L.METHOD_PAPER
+
+
+def test_mode_is_stable_above_the_limit():
+    """At every default frequency the mode at the limit is the mode at the limit + 1, 2 and
+    5 mm (MODEL section 12: the label must not change a few millimetres above the limit).
+    Exempt, and listed in the failure message if they break it: runs whose climb load lies
+    within 10 % of the rule's threshold (0.45 to 0.55 P_s), where the label is a close call.
+    The limits come from a bisection to 8 mm (the label, not the limit, is under test)."""
+    freqs = lc.parse_frequencies("0.5:3.0:0.25")
+    opts = lc.CurveOptions(frequencies=freqs, amp_max=0.6, tol=8e-3, check_monotonic=False)
+    points = lc.limit_curve(opts, workers=2)
+    ev = lc.Evaluator(opts.validated())
+    from concurrent.futures import ThreadPoolExecutor
+
+    probes = [(p, d) for p in points for d in (1e-3, 2e-3, 5e-3)]
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        runs = list(pool.map(lambda pd: ev(pd[0]["frequency_hz"],
+                                           pd[0]["limit_amplitude_m"] + pd[1]), probes))
+
+    def close(load):
+        return abs(load - JUMP_LOAD_SHARE) <= 0.1 * JUMP_LOAD_SHARE
+
+    bad, exempt = [], []
+    for (p, d), r in zip(probes, runs, strict=True):
+        assert r["derailed"], (p["frequency_hz"], d)
+        if r["mode"] != p["mode"]:
+            case = (p["frequency_hz"], p["mode"], p["mode_load"], d, r["mode"], r["mode_load"])
+            (exempt if close(p["mode_load"]) or close(r["mode_load"]) else bad).append(case)
+    assert not bad, f"mode changed above the limit: {bad}; close calls: {exempt}"
