@@ -10,19 +10,37 @@ from typing import Annotated
 
 import typer
 
+from .cli_util import (
+    _amplitudes,
+    _curve_table,
+    _CurveProgress,
+    _echo_json,
+    _fail,
+    _finite_json,
+    _interrupted_curve,
+    _parse_sets,
+    _refuse_overwrite,
+)
 from .errors import DerailError
+
+DEFAULT_CURVE_OUT = Path("results/limit-curve")
+QUICK_CURVE_OUT = Path("results/limit-curve-quick")
 
 CREEP_HELP = ("creep forces in the vehicle: fastsim (Kalker's FASTSIM with blended "
               "flexibilities, closest to exact theory) | paper (the paper's direct variant, "
               "reproduces its figures) | fastsim-classic (three flexibilities)")
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, rich_markup_mode=None,
+                  pretty_exceptions_enable=False,
                   help="Railway vehicles on shaking tracks, to the derailment. SI units.")
+_DEBUG = {"on": False}
 
 
-def _fail(exc: Exception) -> None:
-    typer.echo(f"error: {exc}", err=True)
-    raise typer.Exit(2)
+@app.callback()
+def _options(debug: Annotated[bool, typer.Option(
+        help="show the traceback of an unexpected error")] = False) -> None:
+    """Railway vehicles on shaking tracks, to the derailment. SI units."""
+    _DEBUG["on"] = debug
 
 
 @app.command()
@@ -58,7 +76,7 @@ def creep(
     except DerailError as exc:
         _fail(exc)
     if as_json:
-        typer.echo(json.dumps(r.as_json()))
+        _echo_json(r.as_json())
         return
     rows = [("Fx (longitudinal)", r.Fx, "N"), ("Fy (lateral)", r.Fy, "N"),
             ("Mz (spin moment)", r.Mz, "N m"),
@@ -111,7 +129,7 @@ def geometry(
                                 "valid": tables.branches[b]["valid"].astype(int).tolist()}
                             for b in ("tread", "flange")},
                "y_jump_m": tables.y_jump, "y_tip_m": tables.y_tip}
-        typer.echo(json.dumps(doc))
+        _echo_json(doc)
         return
     s = tables.summary()
     typer.echo(f"{wheel} on {rail}, inclination {inclination:g}, gauge {gauge:g} m, "
@@ -162,7 +180,6 @@ def excitation(
     from .plot import excitation_figure, irregularity_figure
 
     try:
-        out.mkdir(parents=True, exist_ok=True)
         if record is not None or wave == "record":
             if record is None:
                 raise DerailError("--wave record needs --record FILE")
@@ -189,6 +206,7 @@ def excitation(
             from .irregularity import Irregularity
 
             irr = Irregularity(dx, v, np.zeros_like(v), np.zeros_like(v), slope)
+            out.mkdir(parents=True, exist_ok=True)
             np.savetxt(out / "irregularity.csv", np.column_stack([x, v, np.zeros_like(v),
                        np.zeros_like(v)]), delimiter=",", comments="",
                        header="x_m,lateral_m,vertical_left_m,vertical_right_m", fmt="%.9e")
@@ -197,7 +215,7 @@ def excitation(
             summary = {"npts": int(v.size), "dx_m": dx, "rms_m": float(np.std(v)),
                        "max_m": float(np.max(np.abs(v))), "spectrum": spectrum}
             if as_json:
-                typer.echo(json.dumps(summary))
+                _echo_json(summary)
                 return
             typer.echo(f"{spectrum}: {v.size} points every {dx:g} m, rms "
                        f"{summary['rms_m'] * 1e3:.3f} mm, max {summary['max_m'] * 1e3:.3f} mm")
@@ -206,6 +224,7 @@ def excitation(
         else:
             raise DerailError(f"--wave must be artificial, sine, irregularity or record, got "
                               f"{wave!r}")
+        out.mkdir(parents=True, exist_ok=True)  # only once the input is known good
         np.savetxt(out / "excitation.csv", np.column_stack([th.time, th.disp, th.vel, th.acc]),
                    delimiter=",", comments="", header="time_s,disp_m,vel_m_s,acc_m_s2",
                    fmt="%.9e")
@@ -215,7 +234,7 @@ def excitation(
     except OSError as exc:
         _fail(f"cannot write to {out}: {exc.strerror or exc}")
     if as_json:
-        typer.echo(json.dumps(summary))
+        _echo_json(summary)
         return
     s = th.summary()
     typer.echo(f"{th.name}: {s['npts']} points, dt {s['dt_s']:g} s, PGA {s['pga_m_s2']:.4g} "
@@ -225,16 +244,26 @@ def excitation(
 
 @app.command()
 def rail(
-    wheel_mass_share: Annotated[float, typer.Option(help="wheel's share of the wheelset mass "
-                                                         "[kg]")] = 890.0,
-    as_json: Annotated[bool, typer.Option("--json", help="print JSON")] = False,
+    wheel_mass: Annotated[float, typer.Option(
+        help="mass that moves laterally with the rail in tread contact, the wheel's half of "
+             "the wheelset [kg]")] = 890.0,
+    as_json: Annotated[bool, typer.Option("--json", help="print JSON (strict: the rigid "
+                                                         "support's infinite k_rz' is null)")]
+    = False,
 ):
     """Equivalent rail springs of the paper's 60 kg rail track and their frequencies."""
+    import math
+
     from .rail import RAIL_60KG
+
+    if not (math.isfinite(wheel_mass) and 0 < wheel_mass <= 1e5):
+        _fail(DerailError(f"--wheel-mass must be a mass in kg, > 0 and at most 1e5, got "
+                          f"{wheel_mass}"))
+    wheel_mass_share = wheel_mass
 
     rep = RAIL_60KG.report(wheel_mass_share)
     if as_json:
-        typer.echo(json.dumps(rep))
+        _echo_json(rep)
         return
     typer.echo("60 kg rail track (paper section 6), Hoshino's torsion solution:")
     typer.echo(f"  anti-tilt coefficient k_f      {rep['k_f_N']:12.4g} N m/(rad m)")
@@ -248,22 +277,6 @@ def rail(
                "kN (the vehicle uses the linear k_ry)")
 
 
-def _parse_sets(items):
-    """--set key=value pairs; values parsed as TOML scalars (numbers, true/false, strings)."""
-    import tomllib
-
-    out = {}
-    for item in items or []:
-        key, eq, raw = item.partition("=")
-        if not eq or not key:
-            raise DerailError(f"--set expects KEY=VALUE, got {item!r}")
-        try:
-            out[key.strip()] = tomllib.loads(f"v = {raw}")["v"]
-        except tomllib.TOMLDecodeError:
-            out[key.strip()] = raw
-    return out
-
-
 @app.command()
 def run(
     scenario: Annotated[Path, typer.Argument(help="scenario TOML file")],
@@ -275,6 +288,8 @@ def run(
     creep_method: Annotated[str | None, typer.Option(
         help=CREEP_HELP + "; default: the scenario's track.creep_method")] = None,
     plot: Annotated[bool, typer.Option(help="also write OUTPUT.png")] = True,
+    overwrite: Annotated[bool, typer.Option(help="replace OUTPUT (and its figure) if they "
+                                                 "exist")] = False,
     quiet: Annotated[bool, typer.Option(help="no progress bar")] = False,
     as_json: Annotated[bool, typer.Option("--json", help="print a JSON summary")] = False,
 ):
@@ -282,6 +297,9 @@ def run(
     from .simulate import build_model, load_scenario, simulate, static_equilibrium
 
     try:
+        _refuse_overwrite([output] + ([output.with_suffix(".png")] if plot else []), overwrite)
+        if duration is not None and not (duration > 0 and duration < 1e5):
+            raise DerailError(f"--duration must be a number of seconds > 0, got {duration}")
         sets = _parse_sets(set_)
         if creep_method is not None:
             sets["track.creep_method"] = creep_method
@@ -313,15 +331,18 @@ def run(
             from .plot import trajectory_figure
 
             fig = trajectory_figure(res, output.with_suffix(".png"))
+    except KeyboardInterrupt:
+        typer.echo("interrupted: no trajectory written (an interrupted run is not a result)",
+                   err=True)
+        raise typer.Exit(130) from None
     except DerailError as exc:
         _fail(exc)
     except OSError as exc:
         _fail(f"cannot write {output}: {exc.strerror or exc}")
     if as_json:
-        typer.echo(json.dumps({"derailed": res.derailed, "derail_mode": res.derail_mode,
-                               "derail_time_s": res.derail_time, "derail_wheel": res.derail_wheel,
-                               "status": res.status, "message": res.message,
-                               "output": str(output)}))
+        _echo_json({"derailed": res.derailed, "derail_mode": res.derail_mode,
+                    "derail_time_s": res.derail_time, "derail_wheel": res.derail_wheel,
+                    "status": res.status, "message": res.message, "output": str(output)})
     else:
         typer.echo(res.message)
         typer.echo(f"wrote {output}" + (f", {fig}" if fig else "")
@@ -335,18 +356,23 @@ def plot_cmd(
     trajectory: Annotated[Path, typer.Argument(help="trajectory file from derail run")],
     wheelset: Annotated[int | None, typer.Option(help="wheelset to show (0 front)")] = None,
     output: Annotated[Path | None, typer.Option("-o", "--output", help="figure file")] = None,
+    overwrite: Annotated[bool, typer.Option(help="replace the figure if it exists")] = False,
 ):
     """Figures of a run, like the paper's Figures 11 to 13."""
     from .plot import trajectory_figure
     from .simulate import read_result
 
+    target = output or trajectory.with_suffix(".png")
     try:
-        res = read_result(trajectory)
         if wheelset is not None and not 0 <= wheelset <= 3:
             raise DerailError(f"--wheelset must be 0 to 3, got {wheelset}")
-        fig = trajectory_figure(res, output or trajectory.with_suffix(".png"), wheelset)
+        res = read_result(trajectory)
+        _refuse_overwrite([target], overwrite)
+        fig = trajectory_figure(res, target, wheelset)
     except DerailError as exc:
         _fail(exc)
+    except OSError as exc:
+        _fail(f"cannot write {target}: {exc.strerror or exc}")
     typer.echo(f"wrote {fig}")
 
 
@@ -377,10 +403,13 @@ def limit_curve_cmd(
     workers: Annotated[int | None, typer.Option(help="local threads (default: all cores)")] = None,
     scheduler: Annotated[str | None, typer.Option(help="Dask scheduler tcp://HOST:PORT, or "
                                                        "'local' for a local cluster")] = None,
-    out: Annotated[Path, typer.Option(help="output folder")] = Path("results/limit-curve"),
+    out: Annotated[Path, typer.Option(help="output folder")] = DEFAULT_CURVE_OUT,
     compare: Annotated[list[Path] | None, typer.Option(help="other curve files to draw")] = None,
-    quick: Annotated[bool, typer.Option(help="coarse curve: 1.0, 1.5, 2.0 Hz to 10 mm")] = False,
-    fresh: Annotated[bool, typer.Option(help="ignore finished points in OUT")] = False,
+    quick: Annotated[bool, typer.Option(help="coarse curve: 1.0, 1.5, 2.0 Hz to 10 mm, into "
+                                             f"{QUICK_CURVE_OUT} by default")] = False,
+    fresh: Annotated[bool, typer.Option(help="start over: replace OUT/limit_curve.h5 even if "
+                                             "it holds other inputs")] = False,
+    quiet: Annotated[bool, typer.Option(help="no progress bar")] = False,
     as_json: Annotated[bool, typer.Option("--json", help="print the curve as JSON")] = False,
 ):
     """Derailment-limit curve: per frequency the smallest derailing amplitude (Figure 14)."""
@@ -389,75 +418,49 @@ def limit_curve_cmd(
     from . import limit as lc
     from .plot import limit_curve_figure
 
+    if quick and out == DEFAULT_CURVE_OUT:
+        out = QUICK_CURVE_OUT  # a first look never replaces the full curve
+    path = out / "limit_curve.h5"
     try:
         freqs = lc.parse_frequencies("1.0,1.5,2.0" if quick else frequencies)
         opts = lc.CurveOptions(
             frequencies=freqs, amp_min=amp_min, amp_max=amp_max,
             tol=1e-2 if quick else tol, wave=wave, speed_kmh=speed, guard=guard,
             vertical_ratio=vertical_ratio, model=model, creep_method=creep_method,
-            criterion=criterion,
-            grid_amplitudes=[float(x) for x in grid.split(",")] if grid else None,
+            criterion=criterion, grid_amplitudes=_amplitudes(grid),
             check_monotonic=not quick,
             scenario={"vehicle": {"name": vehicle},
                       "track": {"wheel": wheel, "rail": rail}})
-        opts.validated()  # a bad input fails here, before any output or progress bar
-        out.mkdir(parents=True, exist_ok=True)
-        path = out / "limit_curve.h5"
-        t0 = _t.perf_counter()
-        bar = None
-        if not as_json:
-            bar = typer.progressbar(length=len(freqs), label="frequencies", file=sys.stderr,
-                                    show_eta=True, show_pos=True)
-            bar.__enter__()
-        state = {"n": 0}
-
-        def progress(done, total):
-            if bar is not None:
-                bar.update(done - state["n"])
-            state["n"] = done
-
-        try:
-            points = lc.limit_curve(opts, path, workers=workers, scheduler=scheduler,
-                                    progress=progress, resume=not fresh)
-        except KeyboardInterrupt:
-            if bar is not None:
-                bar.__exit__(None, None, None)
-            typer.echo(f"interrupted: finished points are kept in {path}; rerun to resume",
-                       err=True)
-            raise typer.Exit(130) from None
-        finally:
-            if bar is not None:
-                bar.__exit__(None, None, None)
-        lc.to_csv(points, out / "limit_curve.csv")
+        # every input is checked before any output, progress bar or run
+        opts.validated()
+        if workers is not None and workers < 1:
+            raise DerailError(f"--workers must be 1 or more, got {workers}")
+        lc.check_scheduler(scheduler)
         others = {Path(c).parent.name or str(c): lc.read_curve(c)["points"]
                   for c in (compare or [])}
+        out.mkdir(parents=True, exist_ok=True)
+        t0 = _t.perf_counter()
+        with _CurveProgress(len(freqs), enabled=not (as_json or quiet)) as bar:
+            points = lc.limit_curve(opts, path, workers=workers, scheduler=scheduler,
+                                    progress=bar.update, resume=not fresh)
+        lc.to_csv(points, out / "limit_curve.csv")
         fig = limit_curve_figure(points, out / "limit_curve.png",
                                  title=f"derailment limit, {speed:g} km/h"
                                        + (", guard" if guard else ""), others=others)
         wall = _t.perf_counter() - t0
+    except KeyboardInterrupt:
+        _interrupted_curve(path)
     except DerailError as exc:
         _fail(exc)
     except OSError as exc:
         _fail(f"cannot write to {out}: {exc.strerror or exc}")
     if as_json:
-        typer.echo(json.dumps({"frequency_hz": [p["frequency_hz"] for p in points],
-                               "limit_amplitude_m": [p["limit_amplitude_m"] for p in points],
-                               "mode": [p["mode"] for p in points]}))
+        _echo_json({"frequency_hz": [p["frequency_hz"] for p in points],
+                    "limit_amplitude_m": [p["limit_amplitude_m"] for p in points],
+                    "mode": [p["mode"] for p in points]})
         return
     _curve_table(points)
     typer.echo(f"wrote {path}, {out / 'limit_curve.csv'}, {fig} ({wall:.1f} s)")
-
-
-def _curve_table(points) -> None:
-    typer.echo(f"{'f [Hz]':>7} {'limit [mm]':>10} {'mode':>11} {'wheel':>5} {'t [s]':>6} "
-               f"{'Q/P':>5} {'Q/P 15ms':>8} {'unload':>6} {'lift [mm]':>9} {'runs':>4}")
-    for p in points:
-        flag = "  non-monotonic" if p["non_monotonic"] else ""
-        typer.echo(f"{p['frequency_hz']:7.3g} {p['limit_amplitude_m'] * 1e3:10.1f} "
-                   f"{p['mode']:>11} {p['wheel']:5d} {p['time_s']:6.2f} "
-                   f"{p['max_q_over_p']:5.2f} {p.get('max_q_over_p_15ms', float('nan')):8.2f} "
-                   f"{p.get('max_unloading', float('nan')):6.2f} "
-                   f"{p['max_lift_m'] * 1e3:9.1f} {len(p['runs']):4d}{flag}")
 
 
 @app.command()
@@ -486,7 +489,11 @@ def mounting(
             mu_list = [mu if mu is not None else 0.25]
         else:
             angles = parse_frequencies(attack_angles)  # START:STOP:STEP or a list
-            mu_list = [float(x) for x in mus.split(",")]
+            try:
+                mu_list = [float(x) for x in mus.split(",")]
+            except ValueError:
+                raise DerailError(f"--mus takes friction coefficients as a comma list, like "
+                                  f"0.1,0.25; got {mus!r}") from None
         out.mkdir(parents=True, exist_ok=True)
         recs = mt.sweep(angles, mu_list, workers=workers, out=out / "mounting.h5",
                         speed_kmh=speed, creep_method=creep_method)
@@ -499,7 +506,10 @@ def mounting(
         keys = ("limit_q_over_p", "mounted", "flange_angle_rad", "nadal_q_over_p",
                 "attack_angle_rad", "mu", "q_over_p_at_start", "mounting_time_s")
         docs = [{k: r[k] for k in keys} for r in recs]
-        typer.echo(json.dumps(docs[0] if len(docs) == 1 else docs))
+        if len(docs) == 1:
+            _echo_json(docs[0])
+        else:
+            typer.echo(json.dumps([_finite_json(d) for d in docs], allow_nan=False))
         return
     typer.echo(f"{'attack [rad]':>12} {'mu':>5} {'mounted':>8} {'limit Q/P':>9} "
                f"{'Q/P start':>9} {'Nadal':>6}")
@@ -516,6 +526,12 @@ def main() -> None:
     except KeyboardInterrupt:
         typer.echo("interrupted", err=True)
         sys.exit(130)
+    except Exception as exc:  # an error we did not foresee: one line, the traceback on ask
+        if _DEBUG["on"]:
+            raise
+        typer.echo(f"error: unexpected {type(exc).__name__}: {exc} (rerun with derail --debug "
+                   "... for the traceback, and please report it)", err=True)
+        sys.exit(1)
 
 
 if __name__ == "__main__":

@@ -18,6 +18,13 @@ from .materials import STEEL
 #: docs/contact.md; the "elongated" rule lengthens its long axis on slender patches
 DEFAULT_GRID = (10, 10)
 METHODS = CREEP_METHOD_NAMES
+#: the input ranges creep_force accepts: wheel/rail patches are 0.01 mm to 10 cm across;
+#: creepages of 10 (1000 %) and spins of 1e6 1/m are far past full sliding, and beyond them the
+#: flexibility scaling overflows; 10 MN is fifty times a heavy wheel load
+MIN_SEMI_AXIS, MAX_SEMI_AXIS = 1e-5, 0.1
+MAX_CREEPAGE = 10.0
+MAX_SPIN = 1e6
+MAX_NORMAL_FORCE = 1e7
 
 
 @dataclasses.dataclass(frozen=True)
@@ -64,8 +71,10 @@ def creep_force(a, b, normal_force, mu, *, xi=0.0, eta=0.0, phi=0.0,
     ``grid_rule`` says otherwise."""
     a = require_positive("semi-axis a", a, "m")
     b = require_positive("semi-axis b", b, "m")
-    if a > 0.1 or b > 0.1:
-        raise InputError(f"semi-axes are in metres (a few mm = 0.00x m), got a={a}, b={b}")
+    for name, v in (("a", a), ("b", b)):
+        if not MIN_SEMI_AXIS <= v <= MAX_SEMI_AXIS:
+            raise InputError(f"semi-axis {name} must be between {MIN_SEMI_AXIS:g} and "
+                             f"{MAX_SEMI_AXIS:g} m (a few mm = 0.00x m), got {v:g}")
     normal_force = require_nonnegative("normal force", normal_force, "N")
     mu = require_nonnegative("friction coefficient mu", mu, "")
     shear_modulus = require_positive("shear modulus", shear_modulus, "Pa")
@@ -75,6 +84,13 @@ def creep_force(a, b, normal_force, mu, *, xi=0.0, eta=0.0, phi=0.0,
     xi = require_finite("xi", xi, "")
     eta = require_finite("eta", eta, "")
     phi = require_finite("phi", phi, "1/m")
+    if max(abs(xi), abs(eta)) > MAX_CREEPAGE or abs(phi) > MAX_SPIN:
+        raise InputError(f"creepages must satisfy |xi|, |eta| <= {MAX_CREEPAGE:g} and |phi| <= "
+                         f"{MAX_SPIN:g} 1/m (full sliding is reached long before), got "
+                         f"xi={xi:g}, eta={eta:g}, phi={phi:g}")
+    if normal_force > MAX_NORMAL_FORCE:
+        raise InputError(f"normal force must be at most {MAX_NORMAL_FORCE:g} N, got "
+                         f"{normal_force:g}")
     if method not in METHODS:
         raise InputError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
     rule = grid_rule or ("elongated" if grid is None else "fixed")

@@ -23,7 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import InputError, require_positive
+from .errors import InputError, require_finite, require_positive
 from .io import read_lines
 from .kernels import layout
 
@@ -89,7 +89,8 @@ def sine(amplitude: float, frequency: float, duration: float, dt: float = 1e-3,
     require_positive("frequency", frequency, "Hz")
     require_positive("duration", duration, "s")
     require_positive("dt", dt, "s")
-    a = float(amplitude)
+    a = require_finite("amplitude", amplitude, "m")
+    require_finite("t_start", t_start, "s")
     t = dt * np.arange(int(round((t_start + duration) / dt)) + 1)
     w = 2 * math.pi * frequency
     tau = np.maximum(t - t_start, 0.0)
@@ -115,7 +116,8 @@ def artificial_wave(amplitude: float, frequency: float, dt: float = 1e-3, t_star
     """
     require_positive("frequency", frequency, "Hz")
     require_positive("dt", dt, "s")
-    a = float(amplitude)
+    a = require_finite("amplitude", amplitude, "m")
+    require_finite("t_start", t_start, "s")
     if duration is None:
         duration = t_start + 5.0 / frequency + 2.0
     require_positive("duration", duration, "s")

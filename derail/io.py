@@ -24,6 +24,10 @@ def atomic_hdf5(path):
     try:
         with h5py.File(tmp, "w") as h:
             yield h
+        # mkstemp makes the file private (0600); give it the permissions of any new file
+        mask = os.umask(0)
+        os.umask(mask)
+        os.chmod(tmp, 0o666 & ~mask)
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)

@@ -16,27 +16,32 @@ Parallel: threads over those runs on the local cores (default; measured faster t
 ``"local"``) with one task per frequency. Every point is computed independently of the others,
 so results are identical for any number of workers.
 
-Results are written after every finished point (atomically) to an HDF5 file; a rerun with the
-same inputs resumes from it, and an interrupted run keeps what was finished.
+Results are written after every finished point (atomically) to an HDF5 file, in every engine;
+a rerun with the same inputs resumes from it. Ctrl-C stops every run in flight (they are
+never counted or written) and keeps the finished points. The resume key covers everything that
+changes a number (``provenance``): a file of other inputs is never resumed nor silently
+replaced.
 """
 
 from __future__ import annotations
 
 import dataclasses
-import hashlib
 import json
 import math
 import os
 import threading
-from pathlib import Path
 
 import numpy as np
 
 from . import __version__
+from .curve_file import POINT_FROM_RUN, CurveFile, _digest, read_curve, to_csv  # noqa: F401
 from .errors import InputError
 from .kernels import layout as L
 
 MODELS = ("39dof", "9dof", "3dof")
+#: the fastest a rail vehicle has run (574.8 km/h, TGV V150, 2007), rounded up: above it a
+#: speed is a typo, not a study
+MAX_SPEED_KMH = 600.0
 
 
 @dataclasses.dataclass
@@ -65,11 +70,25 @@ class CurveOptions:
         if any(not (x > 0 and math.isfinite(x)) for x in f):
             raise InputError(f"frequencies must be > 0 Hz, got {f}")
         self.frequencies = f
-        if not (0.0 <= self.amp_min < self.amp_max):
-            raise InputError(f"amplitude bracket must satisfy 0 <= amp_min < amp_max, got "
-                             f"[{self.amp_min}, {self.amp_max}] m")
+        for name, v in (("--amp-min", self.amp_min), ("--amp-max", self.amp_max),
+                         ("--tol", self.tol), ("--vertical-ratio", self.vertical_ratio),
+                         ("--speed-kmh", self.speed_kmh), ("t_start", self.t_start),
+                         ("settle", self.settle)):
+            if not isinstance(v, (int, float)) or isinstance(v, bool) or not math.isfinite(v):
+                raise InputError(f"{name} must be a finite number, got {v!r}")
+        if not (0.0 <= self.amp_min < self.amp_max <= 10.0):
+            raise InputError(f"amplitude bracket must satisfy 0 <= --amp-min < --amp-max <= "
+                             f"10 m, got [{self.amp_min}, {self.amp_max}] m")
         if not self.tol > 0:
-            raise InputError(f"tolerance must be > 0 m, got {self.tol}")
+            raise InputError(f"--tol must be > 0 m, got {self.tol}")
+        if not 0.0 <= self.vertical_ratio <= 10.0:
+            raise InputError(f"--vertical-ratio is a share of the lateral amplitude, 0 to 10, "
+                             f"got {self.vertical_ratio}")
+        if not 0.0 < self.speed_kmh <= MAX_SPEED_KMH:
+            raise InputError(f"--speed-kmh must be between 0 and {MAX_SPEED_KMH:g} km/h, got "
+                             f"{self.speed_kmh:g}")
+        if self.t_start < 0 or self.settle < 0:
+            raise InputError("t_start and settle must be >= 0 s")
         if self.wave not in ("artificial", "sine"):
             raise InputError(f"wave must be artificial or sine, got {self.wave!r}")
         if self.model not in MODELS:
@@ -88,10 +107,14 @@ class CurveOptions:
         return self
 
     def key(self) -> str:
+        """A digest of the options (not of the files they name: ``provenance``)."""
+        return _digest(json.dumps([self.options_dict(), __version__], sort_keys=True,
+                                  default=str))
+
+    def options_dict(self) -> dict:
         d = dataclasses.asdict(self)
         d.pop("frequencies")
-        return hashlib.sha256(json.dumps([d, __version__], sort_keys=True,
-                                         default=str).encode()).hexdigest()[:16]
+        return d
 
 
 def base_scenario(opts: CurveOptions) -> dict:
@@ -134,6 +157,7 @@ class Evaluator:
         from .model import build_model, static_equilibrium
 
         self.opts = opts
+        self.stop = threading.Event()  # set: every run in flight ends (RunInterrupted)
         model = build_model(base_scenario(opts))
         if opts.model in ("3dof", "9dof"):
             from .plane import build3, build9
@@ -148,8 +172,10 @@ class Evaluator:
 
     def __call__(self, f: float, a: float) -> dict:
         from . import excitation as ex
-        from .simulate import simulate
+        from .simulate import RunInterrupted, simulate
 
+        if self.stop.is_set():
+            raise RunInterrupted("the sweep is stopping")
         o = self.opts
         dur = self.duration(f)
         make = ex.artificial_wave if o.wave == "artificial" else None
@@ -177,7 +203,7 @@ class Evaluator:
         par[L.P_T_T0] = t0
         par[L.P_T_DT] = dt
         model = dataclasses.replace(self.model, ttab=ttab, par=par)
-        res = simulate(model.scenario, model=model, duration=dur)
+        res = simulate(model.scenario, model=model, duration=dur, stop=self.stop)
         ind = res.indices()
         return {"frequency_hz": f, "amplitude_m": a, "derailed": bool(res.derailed),
                 "status": int(res.status), "mode": res.derail_mode,
@@ -192,8 +218,9 @@ class Evaluator:
                 "wall_s": float(res.info["wall_s"])}
 
 
-def solve_point(evaluate, f: float, opts: CurveOptions) -> dict:
-    """Bisection (or the grid) at one frequency; returns the point record with its runs."""
+def solve_point(evaluate, f: float, opts: CurveOptions, on_run=None) -> dict:
+    """Bisection (or the grid) at one frequency; returns the point record with its runs.
+    ``on_run(run record, runs so far)`` is called after every run."""
     runs = []
 
     def run(a):
@@ -202,6 +229,8 @@ def solve_point(evaluate, f: float, opts: CurveOptions) -> dict:
             raise InputError(f"the run at {f:g} Hz, {a * 1e3:g} mm diverged (status "
                              f"{r['status']}); reduce solver.dt_tread")
         runs.append(r)
+        if on_run is not None:
+            on_run(r, len(runs))
         return r
 
     if opts.grid_amplitudes is not None:
@@ -234,11 +263,6 @@ def solve_point(evaluate, f: float, opts: CurveOptions) -> dict:
     return _point(f, hi, r_hi, runs, nonmono, "bisection")
 
 
-#: what a point keeps of the derailing run at its limit
-POINT_FROM_RUN = ("time_s", "max_q_over_p", "max_q_over_p_15ms", "max_unloading", "mode_load",
-                  "max_lift_m")
-
-
 def _point(f, lim, r, runs, nonmono, method):
     pt = {"frequency_hz": f, "limit_amplitude_m": lim,
           "mode": r["mode"] if r else "", "wheel": r["wheel"] if r else -1,
@@ -247,148 +271,78 @@ def _point(f, lim, r, runs, nonmono, method):
     return pt
 
 
-# ------------------------------------------------------------------------- storage
-class CurveFile:
-    """The result file: written whole, atomically, after every point."""
-
-    FIELDS = ("frequency_hz", "limit_amplitude_m") + POINT_FROM_RUN
-    UNITS = {"frequency_hz": "Hz", "limit_amplitude_m": "m", "time_s": "s", "max_q_over_p": "1",
-             "max_q_over_p_15ms": "1", "max_unloading": "1", "mode_load": "1 (of P_s)",
-             "max_lift_m": "m", "amplitude_m": "m", "max_y_wr_m": "m", "wall_s": "s"}
-
-    def __init__(self, path, opts: CurveOptions):
-        self.path = Path(path)
-        self.opts = opts
-        self.points: dict[float, dict] = {}
-        self.lock = threading.Lock()
-
-    def load_finished(self) -> int:
-        import h5py
-
-        if not self.path.exists():
-            return 0
-        try:
-            with h5py.File(self.path, "r") as h:
-                if h.attrs.get("options_key") != self.opts.key():
-                    return 0
-                for p in json.loads(h.attrs["points"]):
-                    self.points[float(p["frequency_hz"])] = p
-        except (OSError, KeyError, ValueError):
-            return 0
-        return len(self.points)
-
-    def add(self, point: dict) -> None:
-        with self.lock:
-            self.points[float(point["frequency_hz"])] = point
-            self.write()
-
-    def sorted_points(self):
-        return [self.points[f] for f in sorted(self.points)]
-
-    def write(self) -> None:
-        from .io import atomic_hdf5
-
-        pts = self.sorted_points()
-        units = self.UNITS
-        with atomic_hdf5(self.path) as h:
-            h.attrs["format"] = "derail limit curve"
-            h.attrs["derail_version"] = __version__
-            h.attrs["options_key"] = self.opts.key()
-            h.attrs["options"] = json.dumps(dataclasses.asdict(self.opts), default=str)
-            h.attrs["points"] = json.dumps(pts, default=float)
-            for k in self.FIELDS:
-                d = h.create_dataset(k, data=np.array([p[k] for p in pts], dtype=float))
-                d.attrs["units"] = units[k]
-            h.create_dataset("mode", data=np.array([p["mode"] for p in pts], dtype="S16"))
-            h.create_dataset("non_monotonic",
-                             data=np.array([p["non_monotonic"] for p in pts], dtype=bool))
-            runs = [r for p in pts for r in p["runs"]]
-            g = h.create_group("runs")
-            for k in ("frequency_hz", "amplitude_m") + POINT_FROM_RUN + ("max_y_wr_m", "wall_s"):
-                d = g.create_dataset(k, data=np.array([r[k] for r in runs], dtype=float))
-                d.attrs["units"] = units[k]
-            g.create_dataset("derailed", data=np.array([r["derailed"] for r in runs],
-                                                       dtype=bool))
-            g.create_dataset("mode", data=np.array([r["mode"] for r in runs], dtype="S16"))
-
-
-def read_curve(path) -> dict:
-    """Points of a curve file (for comparison plots and CSV)."""
-    import h5py
-
-    try:
-        with h5py.File(path, "r") as h:
-            if h.attrs.get("format") != "derail limit curve":
-                raise InputError("not a derail limit-curve file", path=str(path))
-            return {"points": json.loads(h.attrs["points"]),
-                    "options": json.loads(h.attrs["options"])}
-    except OSError:
-        raise InputError("cannot read the limit-curve file", path=str(path)) from None
-
-
-def to_csv(points, path) -> None:
-    cols = ("frequency_hz", "limit_amplitude_m", "mode", "wheel") + POINT_FROM_RUN + (
-        "non_monotonic",)
-    lines = [",".join(cols)]
-    for p in points:
-        row = [f"{p['frequency_hz']:.6g}", f"{p['limit_amplitude_m']:.6g}", p["mode"],
-               str(p["wheel"])]
-        row += [f"{p.get(k, float('nan')):.6g}" for k in POINT_FROM_RUN]
-        row.append(str(int(p["non_monotonic"])))
-        lines.append(",".join(row))
-    Path(path).write_text("\n".join(lines) + "\n")
-
-
 # ------------------------------------------------------------------------- driving
 def limit_curve(opts: CurveOptions, out=None, *, workers: int | None = None,
                 scheduler: str | None = None, progress=None, resume: bool = True) -> list:
-    """Compute the curve; returns the points sorted by frequency (and writes ``out``)."""
+    """Compute the curve; returns the points sorted by frequency (and writes ``out`` after
+    every finished point). ``resume`` False (``--fresh``) starts over and replaces ``out``.
+    ``progress(points done, points, note)`` is called as points and runs finish (from worker
+    threads too: it is called under a lock)."""
     opts = opts.validated()
+    if workers is not None and workers < 1:
+        raise InputError(f"--workers must be 1 or more, got {workers}")
+    check_scheduler(scheduler)
     store = CurveFile(out, opts) if out is not None else None
-    done = store.load_finished() if (store is not None and resume) else 0
+    done = store.load_finished(fresh=not resume) if store is not None else 0
     todo = [f for f in opts.frequencies
             if store is None or f not in store.points]
     points = {f: store.points[f] for f in opts.frequencies
               if store is not None and f in store.points}
-    if progress is not None:
-        progress(done, len(opts.frequencies))
+    lock = threading.Lock()
+    total = len(opts.frequencies)
+
+    def report(note):
+        if progress is not None:
+            with lock:
+                progress(len(points), total, note)
+
+    report(f"{done} of {total} points read back" if done else "")
 
     def finished(p):
-        points[p["frequency_hz"]] = p
+        with lock:
+            points[p["frequency_hz"]] = p
         if store is not None:
             store.add(p)
-        if progress is not None:
-            progress(len(points), len(opts.frequencies))
+        report(f"{p['frequency_hz']:g} Hz done: {p['limit_amplitude_m'] * 1e3:.1f} mm")
+
+    def on_run(f, r, n):
+        report(f"{f:g} Hz, run {n}: {r['amplitude_m'] * 1e3:.1f} mm "
+               f"{'derails' if r['derailed'] else 'safe'}")
 
     if todo:
         if scheduler:
             _run_dask(opts, todo, scheduler, finished)
         else:
-            _run_threads(opts, todo, workers or os.cpu_count() or 1, finished)
+            _run_threads(opts, todo, workers or os.cpu_count() or 1, finished, on_run)
     if store is not None and not todo:
         store.write()
     return [points[f] for f in sorted(points)]
 
 
-def _run_threads(opts, todo, workers, finished):
-    from concurrent.futures import FIRST_EXCEPTION, ThreadPoolExecutor, wait
+def _run_threads(opts, todo, workers, finished, on_run):
+    """Points in threads sharing one model; each point is saved as it finishes. On Ctrl-C or
+    an error every run in flight is stopped (never counted) before the exception goes on."""
+    from concurrent.futures import ThreadPoolExecutor, as_completed, wait
 
     ev = Evaluator(opts)
+
+    def solve(f):
+        return solve_point(ev, f, opts, lambda r, n: on_run(f, r, n))
+
     if workers <= 1:
         for f in todo:
-            finished(solve_point(ev, f, opts))
+            finished(solve(f))
         return
     with ThreadPoolExecutor(max_workers=workers) as pool:
-        futs = {pool.submit(solve_point, ev, f, opts): f for f in todo}
+        futs = [pool.submit(solve, f) for f in todo]
         try:
-            pending = set(futs)
-            while pending:
-                done, pending = wait(pending, return_when=FIRST_EXCEPTION)
-                for fu in done:
-                    finished(fu.result())
+            for fu in as_completed(futs):
+                finished(fu.result())
         except BaseException:
+            ev.stop.set()
             for fu in futs:
                 fu.cancel()
+            wait(futs)  # the runs in flight end at their next chunk (RunInterrupted)
             raise
 
 
@@ -434,6 +388,17 @@ def _run_dask(opts, todo, scheduler, finished, batch: int | None = None):
         client.close()
         if cluster is not None:
             cluster.close()
+
+
+def check_scheduler(scheduler) -> None:
+    """None, 'local' or a Dask address PROTOCOL://HOST:PORT."""
+    import re
+
+    if scheduler is None or scheduler == "local":
+        return
+    if not re.fullmatch(r"(tcp|tls|ucx|inproc)://[^\s:/]+(:\d+)?", str(scheduler)):
+        raise InputError(f"--scheduler must be 'local' or a Dask address like "
+                         f"tcp://HOST:8786, got {scheduler!r}")
 
 
 def parse_frequencies(text: str) -> list:

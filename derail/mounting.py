@@ -160,6 +160,8 @@ def run_case(case: MountingCase) -> dict:
 
 
 SERIES = ("time", "q_over_p", "y_wr", "lateral_m", "contact")
+SERIES_UNITS = {"time": "s", "q_over_p": "1", "y_wr": "m", "lateral_m": "m",
+                "contact": "0 air, 1 tread, 2 two-point, 3 flange"}
 
 
 def sweep(angles, mus, *, workers: int | None = None, out=None, **kw) -> list:
@@ -187,15 +189,19 @@ def write(recs, path) -> Path:
     with atomic_hdf5(path) as h:
         h.attrs["format"] = "derail mounting study"
         h.attrs["derail_version"] = __version__
-        for k in ("attack_angle_rad", "mu", "f_v_N", "f_h_N", "limit_q_over_p",
-                  "q_over_p_at_start", "nadal_q_over_p", "mounting_time_s",
-                  "flange_angle_rad"):
-            h.create_dataset(k, data=np.array([r[k] for r in recs], dtype=float))
-        h.create_dataset("mounted", data=np.array([r["mounted"] for r in recs]))
+        for k, unit in (("attack_angle_rad", "rad"), ("mu", "1"), ("f_v_N", "N"),
+                        ("f_h_N", "N"), ("limit_q_over_p", "1"), ("q_over_p_at_start", "1"),
+                        ("nadal_q_over_p", "1"), ("mounting_time_s", "s"),
+                        ("flange_angle_rad", "rad")):
+            d = h.create_dataset(k, data=np.array([r[k] for r in recs], dtype=float))
+            d.attrs["units"] = unit
+        d = h.create_dataset("mounted", data=np.array([r["mounted"] for r in recs]))
+        d.attrs["units"] = "flag"
         for i, r in enumerate(recs):
             g = h.create_group(f"case{i:03d}")
             g.attrs["summary"] = json.dumps({k: v for k, v in r.items() if k not in SERIES},
                                             default=float)
             for k in SERIES:
-                g.create_dataset(k, data=r[k], compression="gzip")
+                d = g.create_dataset(k, data=r[k], compression="gzip")
+                d.attrs["units"] = SERIES_UNITS[k]
     return Path(path)

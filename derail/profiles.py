@@ -162,6 +162,13 @@ def read_csv_profile(path, kind: str | None = None) -> Profile:
         raise InputError(f"expected a {kind} profile, the file says kind: {file_kind}",
                          path=where, line=meta["kind"][1])
     validate_points(ys, zs, file_kind, where, lines)
+    if "points" not in meta:
+        raise InputError("no '# points: N' line: the format states its point count, so that a "
+                         "truncated file is caught (docs/contact.md#profile-files)", path=where)
+    count, count_line = meta["points"]
+    if not count.isdigit() or int(count) != len(ys):
+        raise InputError(f"the header says {count} points, the file has {len(ys)}: truncated or "
+                         "edited?", path=where, line=count_line)
     flange_back = None
     if "flange_back_mm" in meta:
         v, no = meta["flange_back_mm"]
@@ -204,6 +211,7 @@ def write_csv_profile(path, name: str, kind: str, y_mm, z_mm, source: str, extra
     ]
     for k, v in (extra or {}).items():
         lines.append(f"# {k}: {v}")
+    lines.append(f"# points: {len(y_mm)}")
     lines.append("y_mm,z_mm")
     lines += [f"{a:.9f},{b:.9f}" for a, b in zip(y_mm, z_mm, strict=True)]
     Path(path).write_text("\n".join(lines) + "\n")

@@ -114,6 +114,8 @@ def read_result(path) -> Result:
     """A Result back from its HDF5 file."""
     import h5py
 
+    if not Path(path).exists():
+        raise InputError("no such file", path=str(path))
     try:
         h = h5py.File(path, "r")
     except OSError:
@@ -121,14 +123,26 @@ def read_result(path) -> Result:
     with h:
         if h.attrs.get("format") != "derail trajectory":
             raise InputError("not a derail trajectory file", path=str(path))
-        return Result(time=h["time"][()], state=h["state"][()],
-                      wheel={k: h["wheel"][k][()] for k in WHEEL_FIELDS},
-                      status=int(h.attrs["status"]), derailed=bool(h.attrs["derailed"]),
-                      derail_mode=str(h.attrs["derail_mode"]),
-                      derail_time=float(h.attrs["derail_time_s"]),
-                      derail_wheel=int(h.attrs["derail_wheel"]),
-                      message=str(h.attrs["message"]), info=json.loads(h.attrs["info"]),
-                      static_state=h["static_state"][()],
-                      static_wheel_load=h["static_wheel_load"][()],
-                      scenario=json.loads(h.attrs["scenario"]),
-                      parameters=json.loads(h.attrs["parameters"]))
+        try:
+            return _read(h)
+        except KeyError as exc:
+            raise InputError(f"a derail trajectory file without {exc.args[0]!s}: damaged, or "
+                             "written by another version", path=str(path)) from None
+
+
+def _read(h) -> Result:
+    missing = [f"wheel/{k}" for k in WHEEL_FIELDS if f"wheel/{k}" not in h]
+    missing += [k for k in ("time", "state", "static_state", "static_wheel_load") if k not in h]
+    if missing:
+        raise KeyError(", ".join(missing))
+    return Result(time=h["time"][()], state=h["state"][()],
+                  wheel={k: h["wheel"][k][()] for k in WHEEL_FIELDS},
+                  status=int(h.attrs["status"]), derailed=bool(h.attrs["derailed"]),
+                  derail_mode=str(h.attrs["derail_mode"]),
+                  derail_time=float(h.attrs["derail_time_s"]),
+                  derail_wheel=int(h.attrs["derail_wheel"]),
+                  message=str(h.attrs["message"]), info=json.loads(h.attrs["info"]),
+                  static_state=h["static_state"][()],
+                  static_wheel_load=h["static_wheel_load"][()],
+                  scenario=json.loads(h.attrs["scenario"]),
+                  parameters=json.loads(h.attrs["parameters"]))

@@ -173,6 +173,13 @@ def _validate(sc: Scenario) -> None:
         if ex.get("type", "none") not in ("none", "sine", "artificial", "record"):
             raise InputError(f"excitation.{side}.type must be none, sine, artificial or record,"
                              f" got {ex.get('type')!r}", path=where)
+        for key in ("amplitude", "frequency", "t_start", "dt", "highpass_hz", "scale_pga",
+                    "scale_pgd", "factor"):
+            if key in ex and ex[key] is not None:
+                v = ex[key]
+                if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+                    raise InputError(f"excitation.{side}.{key} must be a finite number, got "
+                                     f"{v!r}", path=where)
         pol = ex.get("polarity", 1)
         if isinstance(pol, bool) or pol not in (1, -1):
             raise InputError(f"excitation.{side}.polarity must be 1 or -1 (the sign of the "

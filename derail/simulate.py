@@ -19,8 +19,14 @@ from .model import Model, build_model, evaluate, static_equilibrium, with_static
 from .result import WHEEL_FIELDS, Result, read_result
 from .scenario import SCENARIO_DIR, Scenario, load_scenario
 
-__all__ = ["Model", "Result", "SCENARIO_DIR", "Scenario", "build_model", "evaluate",
-           "load_scenario", "read_result", "simulate", "static_equilibrium", "with_statics"]
+__all__ = ["Model", "Result", "RunInterrupted", "SCENARIO_DIR", "Scenario", "build_model",
+           "evaluate", "load_scenario", "read_result", "simulate", "static_equilibrium",
+           "with_statics"]
+
+
+class RunInterrupted(KeyboardInterrupt):
+    """A run stopped before its end by Ctrl-C or by its ``stop`` event: never a result (nothing
+    of it is returned, counted or written)."""
 
 
 @dataclasses.dataclass
@@ -34,7 +40,6 @@ class _Run:
     indices: np.ndarray
     n: int = 0
     status: int = L.STATUS_DONE
-    interrupted: bool = False
     totals: dict = dataclasses.field(default_factory=lambda: dict.fromkeys(
         ("coarse_steps", "fine_steps", "rhs_calls", "normal_iterations", "below_table_steps"),
         0))
@@ -45,9 +50,10 @@ _TOTAL_SLOTS = {"coarse_steps": L.I_N_COARSE, "fine_steps": L.I_N_FINE,
                 "below_table_steps": L.I_BELOW_TABLE}
 
 
-def _integrate(model: Model, y, t_end, progress) -> _Run:
+def _integrate(model: Model, y, t_end, progress, stop) -> _Run:
     """Run the compiled loop in chunks of whole output intervals (about 1 s of simulated time
-    each), so that a progress bar moves and Ctrl-C keeps what is done."""
+    each), so that a progress bar moves and Ctrl-C or ``stop`` (a threading.Event) ends the run
+    within a chunk: then RunInterrupted is raised and nothing of the run is kept."""
     from .kernels import vehicle as kv
 
     sv = model.scenario.data["solver"]
@@ -65,14 +71,15 @@ def _integrate(model: Model, y, t_end, progress) -> _Run:
     k0 = 0
     while True:
         k1 = min(k0 + chunk, n_steps)
+        if stop is not None and stop.is_set():
+            raise RunInterrupted(f"stopped at t = {k0 * dt:.3f} s")
         try:
             kv.run(y, k0 * dt, k1 * dt, dt, int(sv["fine_steps"]), dec,
                    bool(sv["stop_on_derailment"]), *model.kernel_args(), work, hist, ring,
                    run.indices, run.out_t[run.n:], run.out_y[run.n:], run.out_w[run.n:],
                    run.info)
         except KeyboardInterrupt:
-            run.interrupted = True
-            break
+            raise RunInterrupted(f"interrupted near t = {k0 * dt:.3f} s") from None
         got = int(run.info[L.I_N_OUT])
         run.status = int(run.info[L.I_STATUS])
         for key, slot in _TOTAL_SLOTS.items():
@@ -102,9 +109,6 @@ def _message(run: _Run, t_end, wheel_i, mode, t_stop, track_info) -> str:
             shock = f"; {t_stop - tp:+.3f} s from the input's peak acceleration at {tp:.3f} s"
         return (f"derailed ({how}) at t = {t_stop:.4f} s: wheel {wheel_i} (wheelset {j}, "
                 f"{side}){shock}")
-    if run.interrupted:
-        return (f"interrupted at t = {run.out_t[max(run.n - 1, 0)]:.3f} s; partial trajectory "
-                "kept")
     if run.status == L.STATUS_DONE:
         return f"completed {t_end:g} s without derailment"
     bad = ""
@@ -133,10 +137,12 @@ def _parameters(model: Model) -> dict:
 
 
 def simulate(scenario, *, duration: float | None = None, initial=None, dof_mask=None,
-             progress=None, model: Model | None = None) -> Result:
+             progress=None, model: Model | None = None, stop=None) -> Result:
     """Run a scenario from its static equilibrium (plus ``initial``, a 78-vector added to it).
 
-    ``progress(t_done, t_end)`` is called between chunks of simulated time.
+    ``progress(t_done, t_end)`` is called between chunks of simulated time. Ctrl-C, or
+    ``stop.set()`` on the threading.Event ``stop`` from another thread, raises RunInterrupted:
+    an interrupted run returns nothing.
     """
     model = with_statics(model if model is not None else build_model(scenario, dof_mask))
     t_end = float(duration if duration is not None else model.scenario.data["duration"])
@@ -146,7 +152,7 @@ def simulate(scenario, *, duration: float | None = None, initial=None, dof_mask=
     if initial is not None:
         y += np.asarray(initial, dtype=float)
     t_wall = _time.perf_counter()
-    run = _integrate(model, y, t_end, progress)
+    run = _integrate(model, y, t_end, progress, stop)
     wall = _time.perf_counter() - t_wall
     n = run.n
     wheel = {k: run.out_w[:n, :, L.WORK_NAMES.index(k)].copy() for k in WHEEL_FIELDS}
@@ -154,7 +160,7 @@ def simulate(scenario, *, duration: float | None = None, initial=None, dof_mask=
     t_stop = float(run.info[L.I_TIME])
     wheel_i = int(run.info[L.I_WHEEL])
     mode = L.MODE_NAMES[int(run.info[L.I_MODE])]
-    info_d = {"n_out": n, **run.totals, "wall_s": wall, "interrupted": run.interrupted,
+    info_d = {"n_out": n, **run.totals, "wall_s": wall,
               "indices": {k: np.maximum(run.indices[:, c], 0.0).tolist()
                           for c, k in enumerate(L.INDEX_NAMES)},
               "mode_load": float(run.info[L.I_MODE_LOAD]),

@@ -63,7 +63,7 @@ def test_resume_equals_uninterrupted(baseline, tmp_path):
     lc.limit_curve(_opts(frequencies=[2.0]), path, workers=1)  # an interrupted first pass
     calls = []
     resumed = lc.limit_curve(_opts(), path, workers=1,
-                             progress=lambda d, n: calls.append((d, n)))
+                             progress=lambda d, n, note="": calls.append((d, n)))
     assert calls[0] == (1, 2)  # one point was already there
     assert _strip(resumed) == _strip(points)
 
@@ -86,7 +86,7 @@ def test_errors():
     assert lc.parse_frequencies("2.0:1.0:0.5") == []
     with pytest.raises(InputError, match="does not bracket"):
         lc.limit_curve(_opts(frequencies=[2.0], amp_max=0.01), workers=1)
-    with pytest.raises(InputError, match="amp_min < amp_max"):
+    with pytest.raises(InputError, match="--amp-min < --amp-max"):
         lc.limit_curve(_opts(amp_min=0.3, amp_max=0.2))
 
 

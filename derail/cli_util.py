@@ -1,0 +1,139 @@
+"""Helpers of the command line: one-line errors, strict JSON, refusal to overwrite, the
+limit curve's progress bar and table."""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+import typer
+
+from .errors import DerailError
+
+
+def _fail(exc: Exception) -> None:
+    typer.echo(f"error: {exc}", err=True)
+    raise typer.Exit(2)
+
+
+def _refuse_overwrite(paths, overwrite: bool) -> None:
+    """No output is replaced silently: an existing file needs --overwrite."""
+    if overwrite:
+        return
+    for p in paths:
+        if Path(p).exists():
+            raise DerailError(f"{p} exists; give --overwrite to replace it, or another path")
+
+
+def _finite_json(value):
+    """JSON has no NaN or Infinity: such a value becomes null, and its place is listed."""
+    import math
+
+    missing = {}
+
+    def walk(v, where):
+        if isinstance(v, float) and not math.isfinite(v):
+            missing[where] = "nan" if v != v else ("inf" if v > 0 else "-inf")
+            return None
+        if isinstance(v, dict):
+            return {k: walk(x, f"{where}.{k}" if where else str(k)) for k, x in v.items()}
+        if isinstance(v, (list, tuple)):
+            return [walk(x, f"{where}[{i}]") for i, x in enumerate(v)]
+        return v
+
+    doc = walk(value, "")
+    if missing and isinstance(doc, dict):
+        doc["non_finite"] = missing  # what each null stood for
+    return doc
+
+
+def _echo_json(value) -> None:
+    """One line of strict JSON (RFC 8259: no NaN, no Infinity)."""
+    typer.echo(json.dumps(_finite_json(value), allow_nan=False))
+
+
+def _parse_sets(items):
+    """--set key=value pairs; values parsed as TOML scalars (numbers, true/false, strings)."""
+    import tomllib
+
+    out = {}
+    for item in items or []:
+        key, eq, raw = item.partition("=")
+        if not eq or not key:
+            raise DerailError(f"--set expects KEY=VALUE, got {item!r}")
+        try:
+            out[key.strip()] = tomllib.loads(f"v = {raw}")["v"]
+        except tomllib.TOMLDecodeError:
+            out[key.strip()] = raw
+    return out
+
+
+def _amplitudes(grid):
+    if not grid:
+        return None
+    try:
+        return [float(x) for x in grid.split(",")]
+    except ValueError:
+        raise DerailError(f"--grid takes amplitudes in m as a comma list, like 0.05,0.1,0.2; "
+                          f"got {grid!r}") from None
+
+
+def _interrupted_curve(path: Path) -> None:
+    """Ctrl-C: the runs in flight were stopped and not counted; say where the finished points
+    are (or that there are none) and exit 130."""
+    n = 0
+    if path.exists():
+        try:
+            from .limit import read_curve
+
+            n = len(read_curve(path)["points"])
+        except DerailError:
+            n = 0
+    if n:
+        typer.echo(f"interrupted: {n} finished point(s) are kept in {path}; the runs in flight "
+                   "were dropped; the same command resumes", err=True)
+    else:
+        typer.echo("interrupted before any point finished: nothing written", err=True)
+    raise typer.Exit(130)
+
+
+class _CurveProgress:
+    """A progress bar over the points that shows the point and run in hand (a status line
+    on stderr), advanced from worker threads under the sweep's lock."""
+
+    def __init__(self, total, enabled):
+        self.total = total
+        self.enabled = enabled and sys.stderr.isatty()
+        self.bar = None
+        self.n = 0
+
+    def __enter__(self):
+        if self.enabled:
+            self.bar = typer.progressbar(length=self.total, label="limit curve",
+                                         file=sys.stderr, show_eta=True, show_pos=True,
+                                         item_show_func=lambda note: note)
+            self.bar.__enter__()
+        return self
+
+    def update(self, done, total, note=""):
+        if self.bar is not None:
+            self.bar.update(done - self.n, note)
+        self.n = done
+
+    def __exit__(self, *exc):
+        if self.bar is not None:
+            self.bar.__exit__(*exc)
+        return False
+
+
+def _curve_table(points) -> None:
+    typer.echo(f"{'f [Hz]':>7} {'limit [mm]':>10} {'mode':>11} {'wheel':>5} {'t [s]':>6} "
+               f"{'Q/P':>5} {'Q/P 15ms':>8} {'unload':>6} {'lift [mm]':>9} {'runs':>4}")
+    for p in points:
+        flag = "  non-monotonic" if p["non_monotonic"] else ""
+        typer.echo(f"{p['frequency_hz']:7.3g} {p['limit_amplitude_m'] * 1e3:10.1f} "
+                   f"{p['mode']:>11} {p['wheel']:5d} {p['time_s']:6.2f} "
+                   f"{p['max_q_over_p']:5.2f} {p.get('max_q_over_p_15ms', float('nan')):8.2f} "
+                   f"{p.get('max_unloading', float('nan')):6.2f} "
+                   f"{p['max_lift_m'] * 1e3:9.1f} {len(p['runs']):4d}{flag}")
