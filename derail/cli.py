@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import sys
 from pathlib import Path
@@ -12,6 +13,7 @@ import typer
 
 from .cli_util import (
     _amplitudes,
+    _curve_label,
     _curve_table,
     _CurveProgress,
     _echo_json,
@@ -36,14 +38,25 @@ app = typer.Typer(add_completion=False, no_args_is_help=True, rich_markup_mode=N
 _DEBUG = {"on": False}
 
 
+def _version(value: bool) -> None:
+    if value:
+        from . import __version__
+
+        typer.echo(f"derail {__version__}")
+        raise typer.Exit()
+
+
 @app.callback()
 def _options(debug: Annotated[bool, typer.Option(
-        help="show the traceback of an unexpected error")] = False) -> None:
+        "--debug", help="show the traceback of an unexpected error")] = False,
+        version: Annotated[bool, typer.Option("--version", callback=_version, is_eager=True,
+                                              help="print the version and exit")] = False,
+) -> None:
     """Railway vehicles on shaking tracks, to the derailment. SI units."""
     _DEBUG["on"] = debug
 
 
-@app.command()
+@app.command(short_help="Creep forces on one elliptic contact patch (Kalker).")
 def creep(
     a: Annotated[float, typer.Option("--a", help="semi-axis in the rolling direction [m]")],
     b: Annotated[float, typer.Option("--b", help="lateral semi-axis [m]")],
@@ -89,7 +102,7 @@ def creep(
         typer.echo(f"  {name:<20s} {v:>14.6g} {unit}")
 
 
-@app.command()
+@app.command(short_help="Contact geometry tables of a wheel/rail pair.")
 def geometry(
     wheel: Annotated[str, typer.Option(help="wheel profile: name or file")] = "s1002",
     rail: Annotated[str, typer.Option(help="rail profile: name or file")] = "uic60",
@@ -99,7 +112,8 @@ def geometry(
     back_to_back: Annotated[float, typer.Option(help="flange-back distance [m]")] = 1.360,
     wheel_radius: Annotated[float, typer.Option(help="nominal rolling radius r0 [m]")] = 0.46,
     step: Annotated[float, typer.Option(help="table step in y_wr [m]")] = 2e-5,
-    out: Annotated[Path, typer.Option(help="output folder")] = Path("results/geometry"),
+    out: Annotated[Path, typer.Option("-o", "--out", help="output folder")] = (
+        Path("results/geometry")),
     plot: Annotated[bool, typer.Option(help="write the figure")] = True,
     as_json: Annotated[bool, typer.Option("--json", help="print the tables as JSON")] = False,
 ):
@@ -147,7 +161,7 @@ def geometry(
                + (f", {fig}" if fig else ""))
 
 
-@app.command()
+@app.command(short_help="Preview a track input: history, spectrum, figure.")
 def excitation(
     record: Annotated[Path | None, typer.Option(help="ground-motion record: PEER .AT2, "
                                                      "K-NET/KiK-net ASCII or CSV")] = None,
@@ -169,7 +183,8 @@ def excitation(
     min_wavelength: Annotated[float, typer.Option(help="shortest wavelength [m]")] = 2.0,
     max_wavelength: Annotated[float, typer.Option(help="longest wavelength [m]")] = 100.0,
     seed: Annotated[int, typer.Option(help="random seed of the irregularity")] = 0,
-    out: Annotated[Path, typer.Option(help="output folder")] = Path("results/excitation"),
+    out: Annotated[Path, typer.Option("-o", "--out", help="output folder")] = (
+        Path("results/excitation")),
     plot: Annotated[bool, typer.Option(help="write the figure")] = True,
     as_json: Annotated[bool, typer.Option("--json", help="print a JSON summary")] = False,
 ):
@@ -242,7 +257,7 @@ def excitation(
     typer.echo(f"wrote {out / 'excitation.csv'}" + (f", {fig}" if fig else ""))
 
 
-@app.command()
+@app.command(short_help="Equivalent rail springs of the paper's 60 kg track.")
 def rail(
     wheel_mass: Annotated[float, typer.Option(
         help="mass that moves laterally with the rail in tread contact, the wheel's half of "
@@ -277,14 +292,15 @@ def rail(
                "kN (the vehicle uses the linear k_ry)")
 
 
-@app.command()
+@app.command(short_help="Simulate a scenario to derailment; write HDF5.")
 def run(
     scenario: Annotated[Path, typer.Argument(help="scenario TOML file")],
-    output: Annotated[Path, typer.Option("-o", "--output", help="trajectory file (HDF5)")] = Path(
-        "results/run.h5"),
+    output: Annotated[Path, typer.Option("-o", "--out", "--output",
+                                         help="trajectory file (HDF5)")] = Path("results/run.h5"),
     duration: Annotated[float | None, typer.Option(help="override the duration [s]")] = None,
-    set_: Annotated[list[str] | None, typer.Option("--set", help="override a scenario value: "
-                                                   "solver.dt_tread=5e-4")] = None,
+    set_: Annotated[list[str] | None, typer.Option(
+        "--set", metavar="KEY=VALUE",
+        help="override a scenario value: solver.dt_tread=5e-4 (repeatable)")] = None,
     creep_method: Annotated[str | None, typer.Option(
         help=CREEP_HELP + "; default: the scenario's track.creep_method")] = None,
     plot: Annotated[bool, typer.Option(help="also write OUTPUT.png")] = True,
@@ -309,7 +325,7 @@ def run(
         model = static_equilibrium(build_model(sc))
         t_end = float(sc.data["duration"])
         bar = None
-        if not quiet and not as_json and t_end > 1.0:
+        if not quiet and not as_json and t_end > 1.0 and sys.stderr.isatty():
             bar = typer.progressbar(length=1000, label="simulating", file=sys.stderr)
             bar.__enter__()
             state = {"done": 0}
@@ -351,11 +367,13 @@ def run(
         raise typer.Exit(3)
 
 
-@app.command(name="plot")
+@app.command(name="plot", short_help="Figures of a run (the paper's Figs. 11-13).")
 def plot_cmd(
     trajectory: Annotated[Path, typer.Argument(help="trajectory file from derail run")],
-    wheelset: Annotated[int | None, typer.Option(help="wheelset to show (0 front)")] = None,
-    output: Annotated[Path | None, typer.Option("-o", "--output", help="figure file")] = None,
+    wheelset: Annotated[int | None, typer.Option(help="wheelset to show, 1 to 4 (1 the front, "
+                                                      "as the paper counts)")] = None,
+    output: Annotated[Path | None, typer.Option("-o", "--out", "--output",
+                                                help="figure file")] = None,
     overwrite: Annotated[bool, typer.Option(help="replace the figure if it exists")] = False,
 ):
     """Figures of a run, like the paper's Figures 11 to 13."""
@@ -364,11 +382,11 @@ def plot_cmd(
 
     target = output or trajectory.with_suffix(".png")
     try:
-        if wheelset is not None and not 0 <= wheelset <= 3:
-            raise DerailError(f"--wheelset must be 0 to 3, got {wheelset}")
+        if wheelset is not None and not 1 <= wheelset <= 4:
+            raise DerailError(f"--wheelset must be 1 to 4 (1 the front), got {wheelset}")
         res = read_result(trajectory)
         _refuse_overwrite([target], overwrite)
-        fig = trajectory_figure(res, target, wheelset)
+        fig = trajectory_figure(res, target, None if wheelset is None else wheelset - 1)
     except DerailError as exc:
         _fail(exc)
     except OSError as exc:
@@ -376,7 +394,7 @@ def plot_cmd(
     typer.echo(f"wrote {fig}")
 
 
-@app.command(name="limit-curve")
+@app.command(name="limit-curve", short_help="Derailment-limit curve against frequency (Fig. 14).")
 def limit_curve_cmd(
     frequencies: Annotated[str, typer.Option(help="START:STOP:STEP or a comma list [Hz]")] = (
         "0.5:3.0:0.25"),
@@ -403,8 +421,10 @@ def limit_curve_cmd(
     workers: Annotated[int | None, typer.Option(help="local threads (default: all cores)")] = None,
     scheduler: Annotated[str | None, typer.Option(help="Dask scheduler tcp://HOST:PORT, or "
                                                        "'local' for a local cluster")] = None,
-    out: Annotated[Path, typer.Option(help="output folder")] = DEFAULT_CURVE_OUT,
-    compare: Annotated[list[Path] | None, typer.Option(help="other curve files to draw")] = None,
+    out: Annotated[Path, typer.Option("-o", "--out", help="output folder")] = (
+        DEFAULT_CURVE_OUT),
+    compare: Annotated[list[Path] | None, typer.Option(
+        metavar="FILE", help="another limit_curve.h5 to draw beside (repeatable)")] = None,
     quick: Annotated[bool, typer.Option(help="coarse curve: 1.0, 1.5, 2.0 Hz to 10 mm, into "
                                              f"{QUICK_CURVE_OUT} by default")] = False,
     fresh: Annotated[bool, typer.Option(help="start over: replace OUT/limit_curve.h5 even if "
@@ -436,17 +456,20 @@ def limit_curve_cmd(
         if workers is not None and workers < 1:
             raise DerailError(f"--workers must be 1 or more, got {workers}")
         lc.check_scheduler(scheduler)
-        others = {Path(c).parent.name or str(c): lc.read_curve(c)["points"]
-                  for c in (compare or [])}
+        others = {}
+        for c in compare or []:
+            doc = lc.read_curve(c)
+            others[_curve_label(doc["options"], c)] = doc["points"]
         out.mkdir(parents=True, exist_ok=True)
         t0 = _t.perf_counter()
         with _CurveProgress(len(freqs), enabled=not (as_json or quiet)) as bar:
             points = lc.limit_curve(opts, path, workers=workers, scheduler=scheduler,
                                     progress=bar.update, resume=not fresh)
         lc.to_csv(points, out / "limit_curve.csv")
-        fig = limit_curve_figure(points, out / "limit_curve.png",
-                                 title=f"derailment limit, {speed:g} km/h"
-                                       + (", guard" if guard else ""), others=others)
+        fig = limit_curve_figure(
+            points, out / "limit_curve.png", others=others,
+            title=(f"derailment limit: {vehicle}, {wheel} wheel on {rail} rail, {wave} wave, "
+                   f"{speed:g} km/h, {_curve_label(dataclasses.asdict(opts), None)}"))
         wall = _t.perf_counter() - t0
     except KeyboardInterrupt:
         _interrupted_curve(path)
@@ -463,7 +486,7 @@ def limit_curve_cmd(
     typer.echo(f"wrote {path}, {out / 'limit_curve.csv'}, {fig} ({wall:.1f} s)")
 
 
-@app.command()
+@app.command(short_help="Single-wheelset flange mounting (Figs. 8-10).")
 def mounting(
     attack_angle: Annotated[float | None, typer.Option(help="one attack angle [rad]")] = None,
     mu: Annotated[float | None, typer.Option(help="one friction coefficient")] = None,
@@ -475,7 +498,9 @@ def mounting(
                                          "is in the name: railway practice)")] = 200.0,
     creep_method: Annotated[str, typer.Option(help=CREEP_HELP)] = "fastsim",
     workers: Annotated[int | None, typer.Option(help="threads (default: all cores)")] = None,
-    out: Annotated[Path, typer.Option(help="output folder")] = Path("results/mounting"),
+    quiet: Annotated[bool, typer.Option(help="no progress bar")] = False,
+    out: Annotated[Path, typer.Option("-o", "--out", help="output folder")] = (
+        Path("results/mounting")),
     as_json: Annotated[bool, typer.Option("--json", help="print JSON")] = False,
 ):
     """Single-wheelset flange mounting under ramped loads (the paper's Figures 8 to 10)."""
@@ -495,8 +520,11 @@ def mounting(
                 raise DerailError(f"--mus takes friction coefficients as a comma list, like "
                                   f"0.1,0.25; got {mus!r}") from None
         out.mkdir(parents=True, exist_ok=True)
-        recs = mt.sweep(angles, mu_list, workers=workers, out=out / "mounting.h5",
-                        speed_kmh=speed, creep_method=creep_method)
+        with _CurveProgress(len(angles) * len(mu_list), enabled=not (quiet or as_json),
+                            label="mounting cases") as bar:
+            recs = mt.sweep(angles, mu_list, workers=workers, out=out / "mounting.h5",
+                            speed_kmh=speed, creep_method=creep_method,
+                            progress=lambda d, n: bar.update(d, n, f"{d} of {n} cases"))
         figs = mounting_figures(recs, out) if len(recs) > 1 else []
     except DerailError as exc:
         _fail(exc)

@@ -69,6 +69,24 @@ def _parse_sets(items):
     return out
 
 
+def _curve_label(options: dict, path=None) -> str:
+    """What a curve is: its model, guard, creep method, criterion, vehicle and speed (not its
+    folder)."""
+    parts = [options.get("model", "39dof")]
+    if options.get("guard"):
+        parts.append("guard")
+    if options.get("creep_method", "fastsim") != "fastsim":
+        parts.append(f"{options['creep_method']} creep")
+    if options.get("criterion", "direct") != "direct":
+        parts.append(f"{options['criterion']} criterion")
+    veh = ((options.get("scenario") or {}).get("vehicle") or {}).get("name", "shinkansen")
+    if veh != "shinkansen":
+        parts.append(Path(str(veh)).stem)
+    if options.get("speed_kmh", 200.0) != 200.0:
+        parts.append(f"{options['speed_kmh']:g} km/h")
+    return ", ".join(parts)
+
+
 def _amplitudes(grid):
     if not grid:
         return None
@@ -102,15 +120,16 @@ class _CurveProgress:
     """A progress bar over the points that shows the point and run in hand (a status line
     on stderr), advanced from worker threads under the sweep's lock."""
 
-    def __init__(self, total, enabled):
+    def __init__(self, total, enabled, label="limit curve"):
         self.total = total
+        self.label = label
         self.enabled = enabled and sys.stderr.isatty()
         self.bar = None
         self.n = 0
 
     def __enter__(self):
         if self.enabled:
-            self.bar = typer.progressbar(length=self.total, label="limit curve",
+            self.bar = typer.progressbar(length=self.total, label=self.label,
                                          file=sys.stderr, show_eta=True, show_pos=True,
                                          item_show_func=lambda note: note)
             self.bar.__enter__()
@@ -127,13 +146,21 @@ class _CurveProgress:
         return False
 
 
+def _wheel_short(i) -> str:
+    """'2R': the right wheel of wheelset 2 (counted from 1, front first), '' for none."""
+    i = int(i)
+    if i < 0:
+        return "-"
+    return f"{i // 2 + 1}{'R' if i % 2 == 0 else 'L'}"
+
+
 def _curve_table(points) -> None:
     typer.echo(f"{'f [Hz]':>7} {'limit [mm]':>10} {'mode':>11} {'wheel':>5} {'t [s]':>6} "
                f"{'Q/P':>5} {'Q/P 15ms':>8} {'unload':>6} {'lift [mm]':>9} {'runs':>4}")
     for p in points:
         flag = "  non-monotonic" if p["non_monotonic"] else ""
         typer.echo(f"{p['frequency_hz']:7.3g} {p['limit_amplitude_m'] * 1e3:10.1f} "
-                   f"{p['mode']:>11} {p['wheel']:5d} {p['time_s']:6.2f} "
+                   f"{p['mode']:>11} {_wheel_short(p['wheel']):>5} {p['time_s']:6.2f} "
                    f"{p['max_q_over_p']:5.2f} {p.get('max_q_over_p_15ms', float('nan')):8.2f} "
                    f"{p.get('max_unloading', float('nan')):6.2f} "
                    f"{p['max_lift_m'] * 1e3:9.1f} {len(p['runs']):4d}{flag}")

@@ -188,12 +188,16 @@ def read_curve(path) -> dict:
 
 
 def to_csv(points, path) -> None:
+    """The curve as a table; the wheel as the paper counts it ("wheelset 2 right")."""
+    from .result import WHEEL_LABELS
+
     cols = ("frequency_hz", "limit_amplitude_m", "mode", "wheel") + POINT_FROM_RUN + (
         "non_monotonic",)
     lines = [",".join(cols)]
     for p in points:
+        w = int(p["wheel"])
         row = [f"{p['frequency_hz']:.6g}", f"{p['limit_amplitude_m']:.6g}", p["mode"],
-               str(p["wheel"])]
+               WHEEL_LABELS[w] if 0 <= w < len(WHEEL_LABELS) else ""]
         row += [f"{p.get(k, float('nan')):.6g}" for k in POINT_FROM_RUN]
         row.append(str(int(p["non_monotonic"])))
         lines.append(",".join(row))

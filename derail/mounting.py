@@ -164,20 +164,23 @@ SERIES_UNITS = {"time": "s", "q_over_p": "1", "y_wr": "m", "lateral_m": "m",
                 "contact": "0 air, 1 tread, 2 two-point, 3 flange"}
 
 
-def sweep(angles, mus, *, workers: int | None = None, out=None, **kw) -> list:
-    """All (attack angle, mu) cases, in parallel threads (the run loop releases the GIL)."""
-    from concurrent.futures import ThreadPoolExecutor
+def sweep(angles, mus, *, workers: int | None = None, out=None, progress=None, **kw) -> list:
+    """All (attack angle, mu) cases, in parallel threads (the run loop releases the GIL);
+    ``progress(done, total)`` after each case. The file is written once all are done."""
+    from concurrent.futures import ThreadPoolExecutor, as_completed
 
     cases = [MountingCase(attack_angle=float(a), mu=float(m), **kw).validated()
              for m in mus for a in angles]
     if not cases:
         raise InputError("no cases: give at least one attack angle and one mu")
     n = workers or os.cpu_count() or 1
-    if n <= 1:
-        recs = [run_case(c) for c in cases]
-    else:
-        with ThreadPoolExecutor(max_workers=n) as pool:
-            recs = list(pool.map(run_case, cases))
+    recs = [None] * len(cases)
+    with ThreadPoolExecutor(max_workers=max(1, n)) as pool:
+        futs = {pool.submit(run_case, c): k for k, c in enumerate(cases)}
+        for done, fu in enumerate(as_completed(futs), start=1):
+            recs[futs[fu]] = fu.result()
+            if progress is not None:
+                progress(done, len(cases))
     if out is not None:
         write(recs, out)
     return recs

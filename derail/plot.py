@@ -128,7 +128,8 @@ def irregularity_figure(irr, spectra: dict, path) -> Path:
 def trajectory_figure(result, path, wheelset: int | None = None) -> Path:
     """A run at a glance, like the paper's Figs. 11-13: lateral motion of a wheelset and of
     the track, car-body lateral acceleration over the front truck, wheel loads, Q/P and the
-    wheel/rail displacement y_wr against the flange (y_J) and tip (y_tip) lines."""
+    wheel/rail displacement y_wr against the flange (y_J) and tip (y_tip) lines. ``wheelset``
+    is the array index 0..3; labels count from 1, front first, as the paper does."""
     from .vehicle import STATE_NAMES
 
     plt = _plt()
@@ -139,7 +140,7 @@ def trajectory_figure(result, path, wheelset: int | None = None) -> Path:
     par = result.parameters
     fig, axes = plt.subplots(5, 1, figsize=(10, 12), sharex=True)
     yw = result.state[:, STATE_NAMES.index(f"wheelset{j}_y")]
-    axes[0].plot(t, yw * 1000, label=f"wheelset {j} lateral")
+    axes[0].plot(t, yw * 1000, label=f"wheelset {j + 1} lateral")
     ax_rail = 0.5 * (result.state[:, STATE_NAMES.index(f"rail{2 * j + 1}_y")]
                      - result.state[:, STATE_NAMES.index(f"rail{2 * j}_y")])
     axes[0].plot(t, ax_rail * 1000, lw=0.8, label="rails (mean, left +)")
@@ -150,19 +151,21 @@ def trajectory_figure(result, path, wheelset: int | None = None) -> Path:
         vy = (result.state[:, STATE_NAMES.index("body_y_dot")]
               + l_half * result.state[:, STATE_NAMES.index("body_yaw_dot")])
         axes[1].plot(t, np.gradient(vy, t) / 9.80665, lw=0.8)
-    axes[1].set_ylabel("car body lateral\nacc. over truck 0 [g]")
+    axes[1].set_ylabel("car body lateral\nacc. over truck 1 [g]")
     for side, i, st in (("right", 2 * j, "C0"), ("left", 2 * j + 1, "C3")):
         p = result.wheel["P"][:, i]
         q = result.wheel["Q"][:, i]
-        axes[2].plot(t, p / 1000, color=st, label=f"{side} (wheel {i})")
+        axes[2].plot(t, p / 1000, color=st, label=f"{side} wheel")
         with np.errstate(divide="ignore", invalid="ignore"):
             axes[3].plot(t, np.where(p > 1.0, q / p, np.nan), color=st)
         axes[4].plot(t, result.wheel["y_wr"][:, i] * 1000, color=st)
-    axes[2].axhline(float(np.mean(result.static_wheel_load)) / 1000, color="k", lw=0.6, ls=":")
+    axes[2].axhline(float(np.mean(result.static_wheel_load)) / 1000, color="k", lw=0.6, ls=":",
+                    label="static wheel load P_s")
     axes[2].set_ylabel("wheel load P [kN]")
     axes[2].legend(loc="upper left")
     axes[3].set_ylabel("Q/P [-]")
-    axes[3].axhline(0.8, color="k", lw=0.6, ls=":")
+    axes[3].axhline(0.8, color="k", lw=0.6, ls=":", label="Q/P 0.8 (Japanese limit)")
+    axes[3].legend(loc="upper left", fontsize=8)
     axes[4].axhline(par["y_jump_m"] * 1000, color="k", lw=0.8, ls=":", label="flange y_J")
     axes[4].axhline(par["y_tip_m"] * 1000, color="k", lw=0.8, ls="-.", label="tip y_tip")
     axes[4].set_ylabel("y_wr [mm]\n(outward +)")
@@ -180,11 +183,13 @@ def limit_curve_figure(points, path, title="", others=None) -> Path:
     """Limit amplitude against frequency like the paper's Fig. 14: the limit line, every run
     as safe (open) or derailed (filled, marker by mode), and comparison curves."""
     plt = _plt()
-    fig, ax = plt.subplots(figsize=(9, 6))
+    fig, ax = plt.subplots(figsize=(11.5, 6))
     f = np.array([p["frequency_hz"] for p in points])
     lim = np.array([p["limit_amplitude_m"] for p in points]) * 1000
     ax.plot(f, lim, "k-", lw=1.5, label="derailment limit (this run)", zorder=3)
-    marks = {"jumping": ("^", "C3"), "mounting": ("s", "C0"), "": ("o", "C2")}
+    marks = {"jumping": ("^", "C3"), "mounting": ("s", "C0"), "overturning": ("D", "C1"),
+             "lift": ("v", "C4"), "unloading": ("x", "C5"), "Q/P": ("P", "C6"),
+             "": ("o", "C2")}
     seen = set()
     for p in points:
         for r in p["runs"]:
@@ -208,8 +213,9 @@ def limit_curve_figure(points, path, title="", others=None) -> Path:
     ax.set_xlabel("frequency of the track's lateral shaking [Hz]")
     ax.set_ylabel("amplitude [mm]")
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
-    ax.set_title(title or "derailment limit")
+    # beside the axes, so that it hides no point
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
+    ax.set_title(title or "derailment limit", fontsize=10)
     return _save(fig, path)
 
 
@@ -248,6 +254,8 @@ def mounting_figures(recs, folder) -> list:
                 label=f"attack angle {target:+.2f} rad, mu {r['mu']:g}")
     ax.set_xlabel("lateral displacement of the wheelset toward the right rail [mm]")
     ax.set_ylabel("Q/P, right wheel [-]")
+    ax.set_title(f"single wheelset: Q/P against lateral displacement (Fig. 9), "
+                 f"{_method(recs)}", fontsize=9)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     paths.append(_save(fig, folder / "mounting_q_over_p_displacement.png"))
@@ -261,7 +269,15 @@ def mounting_figures(recs, folder) -> list:
                    label=f"Nadal, mu = {mu:g}")
     ax.set_xlabel("attack angle [rad]")
     ax.set_ylabel("mounting-limit Q/P [-]")
+    ax.set_title(f"single wheelset: mounting-limit Q/P against attack angle (Fig. 10), "
+                 f"{_method(recs)}", fontsize=9)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     paths.append(_save(fig, folder / "mounting_limit.png"))
     return paths
+
+
+def _method(recs) -> str:
+    """The creep method of a set of mounting cases, for a title."""
+    methods = sorted({r.get("creep_method", "fastsim") for r in recs})
+    return ", ".join(methods) + " creep"

@@ -17,7 +17,7 @@ from scipy.optimize import brentq
 # --------------------------------------------------------------------------------------------
 # S1002 wheel (EN 13715 / UIC 510-2), piecewise analytic definition in S [mm], F(S) [mm]
 # (S = 0 taping line, negative toward the flange; F = radius increase). Coefficients: the
-# standard's values as listed in shared/reference-data/s1002_wheel_profile_sections.csv.
+# standard's values (EN 13715 / UIC 510-2), as gathered in the project's reference data.
 # --------------------------------------------------------------------------------------------
 S1002_SECTIONS = (  # (name, S_from, S_to)
     ("H", -70.0, -62.764705882),

@@ -21,6 +21,55 @@ WHEEL_FIELDS = ("P", "Q", "Tx", "T", "y_wr", "lift", "contact", "Q_guard", "Q_wh
 WHEEL_UNITS = {k: L.WORK_UNITS[L.WORK_NAMES.index(k)] for k in WHEEL_FIELDS}
 
 
+#: the wheels as the paper counts them (wheelset 1 at the front; its right wheel first)
+WHEEL_LABELS = tuple(f"wheelset {j + 1} {side}" for j in range(L.N_WHEELSET)
+                     for side in ("right", "left"))
+
+
+def wheel_label(i: int) -> str:
+    """'the right wheel of wheelset 2' for array index i (docs/model.md)."""
+    j, side = divmod(int(i), 2)
+    return f"the {'right' if side == 0 else 'left'} wheel of wheelset {j + 1}"
+
+
+def _labels(h, name, labels):
+    import h5py
+
+    d = h.create_dataset(name, data=np.array(labels, dtype=object), dtype=h5py.string_dtype())
+    d.make_scale(name)
+    return d
+
+
+def _write_track(h, track: dict) -> None:
+    """The track input of the run, as the kernel sampled it: the shaking in time (rows
+    layout.TIME_ROWS from t0 every dt) and, if any, the irregularity in space (rows
+    layout.SPACE_ROWS from x0 every dx)."""
+    if not track:
+        return
+    g = h.create_group("track")
+    g.attrs["note"] = "the run's own track input: derail.simulate.rerun replays the file alone"
+    for k in ("t0", "dt", "x0", "dx", "use_irregularity"):
+        g.attrs[k] = float(track[k])
+    g.attrs["t0_units"] = g.attrs["dt_units"] = "s"
+    g.attrs["x0_units"] = g.attrs["dx_units"] = "m"
+    for name, rows, units, key in (("time_table", L.TIME_ROWS, ("m", "m/s", "m", "m/s"), "ttab"),
+                                   ("space_table", L.SPACE_ROWS,
+                                    ("m", "1", "m", "1", "m", "1"), "xtab")):
+        d = g.create_dataset(name, data=np.asarray(track[key]), compression="gzip")
+        d.attrs["rows"] = list(rows)
+        d.attrs["units"] = list(units)
+
+
+def _read_track(h) -> dict:
+    if "track" not in h:
+        return {}
+    g = h["track"]
+    out = {k: float(g.attrs[k]) for k in ("t0", "dt", "x0", "dx", "use_irregularity")}
+    out["ttab"] = g["time_table"][()]
+    out["xtab"] = g["space_table"][()]
+    return out
+
+
 def _write_kernel_parameters(h, named: dict) -> None:
     """The kernel's par vector as a group of named scalars, each with its unit and meaning."""
     g = h.create_group("kernel_parameters")
@@ -47,6 +96,7 @@ class Result:
     static_wheel_load: np.ndarray
     scenario: dict
     parameters: dict
+    track: dict = dataclasses.field(default_factory=dict)
 
     def column(self, name: str) -> np.ndarray:
         """One state column by name (layout.STATE_NAMES)."""
@@ -69,7 +119,12 @@ class Result:
                 "flange_height_m": self.parameters["flange_height_m"]}
 
     def to_hdf5(self, path) -> Path:
-        """Atomic write (temporary file, then rename), chunked and compressed."""
+        """Atomic write (temporary file, then rename), chunked and compressed. The file holds
+        the track input the run used (``/track``) and labels its dimensions (HDF5 dimension
+        scales: ``time``, ``state_name``, ``wheel``), so that it opens as an xarray Dataset
+        through h5netcdf; wheels are labelled as the paper counts them, "wheelset 2 right"
+        (array index i = 2 (j - 1) + side, side 0 right, 1 left, wheelset j from 1, front
+        first)."""
         from .io import atomic_hdf5
 
         n = self.time.size
@@ -87,26 +142,38 @@ class Result:
             h.attrs["info"] = json.dumps(self.info)
             rows = max(1, min(n, 4096))
             packed = {"compression": "gzip"} if n else {}
-            d = h.create_dataset("time", data=self.time, chunks=(rows,) if n else None,
+            t = h.create_dataset("time", data=self.time, chunks=(rows,) if n else None,
                                  **packed)
-            d.attrs["units"] = "s"
+            t.attrs["units"] = "s"
+            t.make_scale("time")
+            names = _labels(h, "state_name", STATE_NAMES)
             d = h.create_dataset("state", data=self.state,
                                  chunks=(rows, self.state.shape[1]) if n else None, **packed)
             d.attrs["columns"] = list(STATE_NAMES)
             d.attrs["units"] = list(STATE_UNITS)
+            d.dims[0].attach_scale(t)
+            d.dims[1].attach_scale(names)
             d = h.create_dataset("static_state", data=self.static_state)
             d.attrs["columns"] = list(STATE_NAMES)
             d.attrs["units"] = list(STATE_UNITS)
             d = h.create_dataset("static_wheel_load", data=self.static_wheel_load)
             d.attrs["units"] = "N"
             g = h.create_group("wheel")
-            g.attrs["order"] = ("wheel i = 2j right, 2j+1 left of wheelset j (front first); "
-                                "forces on the rail, outward positive")
+            g.attrs["order"] = ("index i = 2 (j - 1) + side of wheelset j = 1..4 (front first), "
+                                "side 0 right, 1 left: the labels of /wheel/wheel; forces on "
+                                "the rail, outward positive")
+            wheels = _labels(g, "wheel", WHEEL_LABELS)
+            gt = g.create_dataset("time", data=self.time)  # the group's own time axis
+            gt.attrs["units"] = "s"
+            gt.make_scale("time")
             for k in WHEEL_FIELDS:
                 d = g.create_dataset(k, data=self.wheel[k], chunks=(rows, 8) if n else None,
                                      **packed)
                 d.attrs["units"] = WHEEL_UNITS[k]
+                d.dims[0].attach_scale(gt)
+                d.dims[1].attach_scale(wheels)
             _write_kernel_parameters(h, self.parameters.get("par", {}))
+            _write_track(h, self.track)
         return Path(path)
 
 
@@ -145,4 +212,4 @@ def _read(h) -> Result:
                   static_state=h["static_state"][()],
                   static_wheel_load=h["static_wheel_load"][()],
                   scenario=json.loads(h.attrs["scenario"]),
-                  parameters=json.loads(h.attrs["parameters"]))
+                  parameters=json.loads(h.attrs["parameters"]), track=_read_track(h))

@@ -16,12 +16,12 @@ import numpy as np
 from .errors import InputError
 from .kernels import layout as L
 from .model import Model, build_model, evaluate, static_equilibrium, with_statics
-from .result import WHEEL_FIELDS, Result, read_result
+from .result import WHEEL_FIELDS, Result, read_result, wheel_label
 from .scenario import SCENARIO_DIR, Scenario, load_scenario
 
 __all__ = ["Model", "Result", "RunInterrupted", "SCENARIO_DIR", "Scenario", "build_model",
-           "evaluate", "load_scenario", "read_result", "simulate", "static_equilibrium",
-           "with_statics"]
+           "evaluate", "load_scenario", "read_result", "rerun", "simulate",
+           "static_equilibrium", "with_statics"]
 
 
 class RunInterrupted(KeyboardInterrupt):
@@ -97,7 +97,6 @@ def _integrate(model: Model, y, t_end, progress, stop) -> _Run:
 
 def _message(run: _Run, t_end, wheel_i, mode, t_stop, track_info) -> str:
     if run.status == L.STATUS_DERAILED:
-        j, side = wheel_i // 2, ("right" if wheel_i % 2 == 0 else "left")
         how = mode
         if mode == "overturning":
             how += ": " + L.OVERTURN_NAMES[int(run.info[L.I_OVERTURN])]
@@ -107,14 +106,13 @@ def _message(run: _Run, t_end, wheel_i, mode, t_stop, track_info) -> str:
         if "lateral_peak_time_s" in track_info:
             tp = track_info["lateral_peak_time_s"]
             shock = f"; {t_stop - tp:+.3f} s from the input's peak acceleration at {tp:.3f} s"
-        return (f"derailed ({how}) at t = {t_stop:.4f} s: wheel {wheel_i} (wheelset {j}, "
-                f"{side}){shock}")
+        return f"derailed ({how}) at t = {t_stop:.4f} s: {wheel_label(wheel_i)}{shock}"
     if run.status == L.STATUS_DONE:
         return f"completed {t_end:g} s without derailment"
     bad = ""
     if run.n:
         worst = int(np.argmax(np.abs(run.out_w[run.n - 1][:, L.W_YWR])))
-        bad = f", largest |y_wr| on wheel {worst}"
+        bad = f", largest |y_wr| on {wheel_label(worst)}"
     return f"{L.STATUS_NAMES[run.status]} at t = {t_stop:.4f} s{bad}; partial trajectory kept"
 
 
@@ -160,7 +158,7 @@ def simulate(scenario, *, duration: float | None = None, initial=None, dof_mask=
     t_stop = float(run.info[L.I_TIME])
     wheel_i = int(run.info[L.I_WHEEL])
     mode = L.MODE_NAMES[int(run.info[L.I_MODE])]
-    info_d = {"n_out": n, **run.totals, "wall_s": wall,
+    info_d = {"n_out": n, **run.totals, "wall_s": wall, "duration_s": t_end,
               "indices": {k: np.maximum(run.indices[:, c], 0.0).tolist()
                           for c, k in enumerate(L.INDEX_NAMES)},
               "mode_load": float(run.info[L.I_MODE_LOAD]),
@@ -174,4 +172,31 @@ def simulate(scenario, *, duration: float | None = None, initial=None, dof_mask=
                   message=_message(run, t_end, wheel_i, mode, t_stop, model.track_info),
                   info=info_d,
                   static_state=model.y_static.copy(), static_wheel_load=model.ps.copy(),
-                  scenario=model.scenario.data, parameters=_parameters(model))
+                  scenario=model.scenario.data, parameters=_parameters(model),
+                  track=_track(model))
+
+
+def _track(model: Model) -> dict:
+    p = model.par
+    return {"t0": p[L.P_T_T0], "dt": p[L.P_T_DT], "x0": p[L.P_X_X0], "dx": p[L.P_X_DX],
+            "use_irregularity": p[L.P_USE_IRR], "ttab": model.ttab, "xtab": model.xtab}
+
+
+def rerun(path) -> Result:
+    """Replay a trajectory file's run from the file alone: its scenario, with the track input
+    it stored instead of the record or irregularity files it named (which need not exist)."""
+    res = read_result(path)
+    if not res.track:
+        raise InputError("this trajectory file holds no track input (written by an older "
+                         "derail): rerun its scenario instead", path=str(path))
+    data = dict(res.scenario)
+    data["excitation"] = {"lateral": {"type": "none"}, "vertical": {"type": "none"}}
+    data["irregularity"] = {}
+    model = build_model(data)
+    par = model.par.copy()
+    tr = res.track
+    par[L.P_T_T0], par[L.P_T_DT] = tr["t0"], tr["dt"]
+    par[L.P_X_X0], par[L.P_X_DX], par[L.P_USE_IRR] = tr["x0"], tr["dx"], tr["use_irregularity"]
+    model = dataclasses.replace(model, par=par, ttab=np.ascontiguousarray(tr["ttab"]),
+                                xtab=np.ascontiguousarray(tr["xtab"]))
+    return simulate(data, model=model, duration=res.info.get("duration_s"))

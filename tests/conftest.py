@@ -1,4 +1,5 @@
-"""Test set-up: private Numba and table caches, and the shared reference data."""
+"""Test set-up: private Numba and table caches, and the reference data kept in the repository
+(tests/reference, data/records: a clone holds everything the tests need)."""
 
 import os
 import tempfile
@@ -11,13 +12,18 @@ os.environ["DERAIL_CACHE_DIR"] = tempfile.mkdtemp(prefix="derail-test-cache-")
 import pytest  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
-REFERENCE = ROOT.parent / "shared" / "reference-data"
+REFERENCE = ROOT / "tests" / "reference"
+RECORDS = ROOT / "data" / "records"
 
 
 @pytest.fixture(scope="session")
 def reference_data() -> Path:
-    """../shared/reference-data, or skip: it exists in CI and on the developers' machines, not
-    on a user's clone."""
-    if not REFERENCE.is_dir():
-        pytest.skip(f"reference data not found at {REFERENCE} (only in the development tree)")
+    """The validation files (provenance and licences in tests/reference/README.md)."""
+    assert REFERENCE.is_dir(), f"{REFERENCE} is part of the repository"
     return REFERENCE
+
+
+@pytest.fixture(scope="session")
+def records() -> Path:
+    """The earthquake records (data/records, with their README)."""
+    return RECORDS

@@ -73,8 +73,8 @@ def test_console_script_runs():
     assert res.returncode == 0 and "geometry" in res.stdout
 
 
-def test_excitation_record_json(reference_data, tmp_path):
-    rec = reference_data / "kobe_kjma_rsn1106" / "RSN1106_KOBE_KJM000.AT2"
+def test_excitation_record_json(records, tmp_path):
+    rec = records / "kobe_kjma_rsn1106" / "RSN1106_KOBE_KJM000.AT2"
     res = runner.invoke(app, ["excitation", "--record", str(rec), "--json", "--out",
                               str(tmp_path)])
     assert res.exit_code == 0, res.output
@@ -113,7 +113,7 @@ def test_run_and_plot(tmp_path):
     doc = json.loads(res.stdout)
     assert doc["derailed"] is False and doc["status"] == 0
     assert out.exists() and out.with_suffix(".png").exists()
-    res = runner.invoke(app, ["plot", str(out), "--wheelset", "0", "-o", str(tmp_path / "f.png")])
+    res = runner.invoke(app, ["plot", str(out), "--wheelset", "1", "-o", str(tmp_path / "f.png")])
     assert res.exit_code == 0 and (tmp_path / "f.png").stat().st_size > 0
 
 

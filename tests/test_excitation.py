@@ -13,17 +13,17 @@ from derail.kernels.track import sample_uniform
 KOBE = "kobe_kjma_rsn1106/RSN1106_KOBE_KJM000.AT2"
 
 
-def test_at2_reader_kobe(reference_data):
+def test_at2_reader_kobe(records):
     """PEER's record facts: 7500 points, dt 0.02 s, PGA 0.834 g (reference-data README)."""
-    r = ex.read_at2(reference_data / KOBE)
+    r = ex.read_at2(records / KOBE)
     assert r.npts == 7500 and r.dt == 0.02
     assert r.pga / ex.G == pytest.approx(0.834, abs=5e-4)
 
 
-def test_kobe_displacement_returns_and_peaks_near_peer(reference_data):
+def test_kobe_displacement_returns_and_peaks_near_peer(records):
     """Integrated displacement starts and ends at rest and peaks within 25 % of PEER's
     PGD of 21.1 cm for this component."""
-    th = ex.process_record(ex.read_at2(reference_data / KOBE))
+    th = ex.process_record(ex.read_at2(records / KOBE))
     assert th.disp[0] == 0.0 and th.vel[0] == 0.0
     assert abs(th.disp[-1]) < 1e-3 and abs(th.vel[-1]) < 1e-3
     assert th.summary()["pgd_m"] == pytest.approx(0.211, rel=0.25)
@@ -31,8 +31,8 @@ def test_kobe_displacement_returns_and_peaks_near_peer(reference_data):
     assert th.summary()["pga_m_s2"] == pytest.approx(0.834 * ex.G, rel=0.01)
 
 
-def test_window_and_scaling(reference_data):
-    r = ex.read_at2(reference_data / KOBE)
+def test_window_and_scaling(records):
+    r = ex.read_at2(records / KOBE)
     th = ex.process_record(r, window=(2.0, 22.0), scale_pga=3.0)
     assert th.disp.size == 1001
     assert th.summary()["pga_m_s2"] == pytest.approx(3.0)
@@ -95,8 +95,8 @@ def test_bad_at2_files_name_file_and_line(tmp_path, body, message, line):
     assert f"{p}:{line}:" in str(exc.value)
 
 
-def test_truncated_copy_of_kobe(tmp_path, reference_data):
-    lines = (reference_data / KOBE).read_text().splitlines()
+def test_truncated_copy_of_kobe(tmp_path, records):
+    lines = (records / KOBE).read_text().splitlines()
     p = _write(tmp_path, "\n".join(lines[:800]) + "\n", "cut.AT2")
     with pytest.raises(InputError, match="truncated") as exc:
         ex.read_record(p)

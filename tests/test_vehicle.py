@@ -231,16 +231,12 @@ def test_trajectory_file(tmp_path):
     np.testing.assert_allclose(again.state, res.state, rtol=0, atol=1e-12)
 
 
-def test_kobe_scenario_runs(reference_data):
-    """The paper's earthquake scenario runs to its end or to a derailment."""
+def test_kobe_scenario_runs():
+    """The paper's earthquake scenario runs from the repository as it stands (its records are
+    in data/records) to its end or to a derailment."""
     from derail.simulate import SCENARIO_DIR
 
-    sc = load_scenario(SCENARIO_DIR / "kobe_200kmh.toml", {
-        "excitation.lateral.file": str(reference_data / "kobe_kjma_rsn1106" /
-                                       "RSN1106_KOBE_KJM000.AT2"),
-        "excitation.vertical.file": str(reference_data / "kobe_kjma_rsn1106" /
-                                        "RSN1106_KOBE_KJM-UP.AT2")})
-    res = simulate(sc)
+    res = simulate(load_scenario(SCENARIO_DIR / "kobe_200kmh.toml"))
     assert res.status in (0, 1)
     assert res.time[-1] > 5.0
 

@@ -1,7 +1,7 @@
 """Kalker's creepage coefficients C11, C22, C23 of the linear theory of rolling contact.
 
 Source: J.J. Kalker, *Three-dimensional elastic bodies in rolling contact*, Kluwer 1990,
-Table E3 (values typed from the copy in ``shared/reference-data/kalker_creep_coefficients_
+Table E3 (values typed from the copy in ``tests/reference/kalker_creep_coefficients_
 C11_C22_C23.csv``, itself transcribed from CONTACT ``src/m_hertz.f90``), and the asymptotes of
 Kalker's Appendix E for a very slender ellipse (g = min(a/b, b/a) < 0.1).
 
