@@ -18,6 +18,8 @@ from derail.cli import app
 from derail.creep import creep_force
 from derail.errors import InputError
 
+from .test_limit import _strip
+
 runner = CliRunner()
 # a small curve that still takes several seconds (its 1 Hz runs are long), so that a signal
 # a few seconds in lands in the middle of it
@@ -32,12 +34,8 @@ def _cli_opts():
 
 
 def _comparable(points):
-    out = []
-    for p in points:
-        q = {k: v for k, v in p.items() if k != "runs"}
-        q["runs"] = [{k: v for k, v in r.items() if k != "wall_s"} for r in p["runs"]]
-        out.append(q)
-    return json.loads(json.dumps(out, default=float))
+    """Comparable content of points (wall times differ between runs)."""
+    return _strip(points)
 
 
 @pytest.fixture(scope="module")
