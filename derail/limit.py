@@ -309,6 +309,10 @@ def limit_curve(opts: CurveOptions, out=None, *, workers: int | None = None,
         report(f"{f:g} Hz, run {n}: {r['amplitude_m'] * 1e3:.1f} mm "
                f"{'derails' if r['derailed'] else 'safe'}")
 
+    # the longest points first (a run lasts t_start + 5 / f + settle): the workers then finish
+    # together instead of one waiting on the slowest point at the end; order changes nothing
+    # else (every point is computed on its own, the result is sorted by frequency)
+    todo.sort(key=lambda f: -(opts.t_start + 5.0 / f + opts.settle))
     if todo:
         if scheduler:
             _run_dask(opts, todo, scheduler, finished)

@@ -156,9 +156,10 @@ def test_mode_is_stable_above_the_limit():
     5 mm (MODEL section 12: the label must not change a few millimetres above the limit).
     Exempt, and listed in the failure message if they break it: runs whose climb load lies
     within 10 % of the rule's threshold (0.45 to 0.55 P_s), where the label is a close call.
-    The limits come from a bisection to 8 mm (the label, not the limit, is under test)."""
+    The limits come from a bisection to 12 mm from 0.45 m (the label, not the limit, is under
+    test; every default limit lies below 0.3 m, docs/limit-curves.md)."""
     freqs = lc.parse_frequencies("0.5:3.0:0.25")
-    opts = lc.CurveOptions(frequencies=freqs, amp_max=0.6, tol=8e-3, check_monotonic=False)
+    opts = lc.CurveOptions(frequencies=freqs, amp_max=0.45, tol=12e-3, check_monotonic=False)
     points = lc.limit_curve(opts, workers=2)
     ev = lc.Evaluator(opts.validated())
     from concurrent.futures import ThreadPoolExecutor
