@@ -274,9 +274,7 @@ def rail(
     if not (math.isfinite(wheel_mass) and 0 < wheel_mass <= 1e5):
         _fail(DerailError(f"--wheel-mass must be a mass in kg, > 0 and at most 1e5, got "
                           f"{wheel_mass}"))
-    wheel_mass_share = wheel_mass
-
-    rep = RAIL_60KG.report(wheel_mass_share)
+    rep = RAIL_60KG.report(wheel_mass)
     if as_json:
         _echo_json(rep)
         return

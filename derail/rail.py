@@ -142,14 +142,14 @@ class RailParameters:
                          self.kernel_params())
         return float(lateral_rail_stiffness(d, self.h0, self.K_y, self.EI_y))
 
-    def natural_frequencies(self, wheel_mass_share: float) -> dict:
+    def natural_frequencies(self, wheel_mass: float) -> dict:
         """Lateral natural frequencies [Hz]: the rail mass alone on k_ry, and with the wheel's
         share of the wheelset mass moving with it (tread contact)."""
         k = self.lateral_stiffness()
         return {"rail_alone_hz": math.sqrt(k / self.m_r) / (2 * math.pi),
-                "with_wheel_hz": math.sqrt(k / (self.m_r + wheel_mass_share)) / (2 * math.pi)}
+                "with_wheel_hz": math.sqrt(k / (self.m_r + wheel_mass)) / (2 * math.pi)}
 
-    def report(self, wheel_mass_share: float = 890.0, lateral_force: float = 60e3,
+    def report(self, wheel_mass: float = 890.0, lateral_force: float = 60e3,
                wheel_load: float = 30e3) -> dict:
         """The derived springs and frequencies, and (analysis only) the lateral spring with
         the pad lifting under ``lateral_force`` and ``wheel_load`` [N]."""
@@ -159,7 +159,7 @@ class RailParameters:
                 "k_rz_prime_N_m": self.vertical_bending_stiffness(),
                 "k_ry_loaded_N_m": self.loaded_lateral_stiffness(lateral_force, wheel_load),
                 "loaded_case_Q_N": lateral_force, "loaded_case_P_N": wheel_load,
-                **self.natural_frequencies(wheel_mass_share)}
+                **self.natural_frequencies(wheel_mass)}
 
 
 #: the paper's 60 kg rail track (section 6)

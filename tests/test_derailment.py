@@ -53,7 +53,8 @@ def test_primary_reading_static_deflection():
 
 def test_derailment_parameters_from_the_geometry():
     """The climb ends at 2/3 of the flange height between y_J and y_tip; the overturning roll
-    is atan(b / h_cg) (about 25 deg for the default car)."""
+    is atan(b / h_cg) with b within 5 mm of the regulation 745 mm (MODEL section 15) and the
+    car's h_cg = 1.6 m: about 25 deg."""
     m = build_model({"duration": 0.1})
     t = m.tables
     y_mode = climb_end(t)
@@ -62,8 +63,9 @@ def test_derailment_parameters_from_the_geometry():
     i = int(np.searchsorted(t.y_wr, y_mode))
     assert t.branches["flange"]["height"][i] >= 2 / 3 * t.height_tip
     roll = overturning_roll(t.b_contact, 1.6)
-    assert m.par[L.P_ROLL_LIMIT] == roll
-    assert math.degrees(roll) == pytest.approx(math.degrees(math.atan(0.749 / 1.6)), abs=0.1)
+    assert m.par[L.P_ROLL_LIMIT] == roll == math.atan2(t.b_contact, 1.6)
+    assert t.b_contact == pytest.approx(0.745, abs=0.005)
+    assert 24.5 < math.degrees(roll) < 25.5
     assert m.par[L.P_JUMP_LOAD] == JUMP_LOAD_SHARE
 
 
