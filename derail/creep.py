@@ -17,6 +17,10 @@ from .materials import STEEL
 #: base FASTSIM grid (strips across, elements along), from the convergence study in
 #: docs/contact.md; the "elongated" rule lengthens its long axis on slender patches
 DEFAULT_GRID = (10, 10)
+#: strips across the short axis of a slender patch (elongated rule, the vehicle's default):
+#: on the 70 deg flange case 6 strips (6 x 55 elements) are within 0.018 mu N of Kalker's exact
+#: theory, 10 strips (10 x 92) within 0.012, at 2.8 times the cost (docs/contact.md)
+DEFAULT_SLENDER = 6
 METHODS = CREEP_METHOD_NAMES
 #: the input ranges creep_force accepts: wheel/rail patches are 0.01 mm to 10 cm across;
 #: creepages of 10 (1000 %) and spins of 1e6 1/m are far past full sliding, and beyond them the
@@ -62,13 +66,15 @@ def parse_grid(text) -> tuple[int, int]:
 
 def creep_force(a, b, normal_force, mu, *, xi=0.0, eta=0.0, phi=0.0,
                 shear_modulus=STEEL.shear_modulus, poisson=STEEL.poisson, method="fastsim",
-                grid=None, grid_rule=None) -> CreepResult:
+                grid=None, grid_rule=None, slender=None) -> CreepResult:
     """Creep forces on one elliptic patch by FASTSIM (blended flexibilities), the paper's
     variant, the classic three-flexibility FASTSIM or linear theory.
 
     ``grid`` None: the vehicle's default, DEFAULT_GRID lengthened along an elongated patch
     (``grid_rule`` "elongated"); a given grid is used as it is (``grid_rule`` "fixed") unless
-    ``grid_rule`` says otherwise."""
+    ``grid_rule`` says otherwise. ``slender``: strips across a slender patch's short axis
+    under the elongated rule (default: DEFAULT_SLENDER with the default grid, else the grid's
+    own)."""
     a = require_positive("semi-axis a", a, "m")
     b = require_positive("semi-axis b", b, "m")
     for name, v in (("a", a), ("b", b)):
@@ -99,7 +105,9 @@ def creep_force(a, b, normal_force, mu, *, xi=0.0, eta=0.0, phi=0.0,
     ny, nx = parse_grid(DEFAULT_GRID if grid is None else grid)
     from .kernels.fastsim import creep_forces, patch_grid
 
-    nx, ny = patch_grid(a, b, nx, ny, GRID_RULE_NAMES.index(rule))
+    if slender is None:
+        slender = DEFAULT_SLENDER if grid is None else 0
+    nx, ny = patch_grid(a, b, nx, ny, GRID_RULE_NAMES.index(rule), int(slender))
     fx, fy, mz, adh = creep_forces(METHODS.index(method), a, b, normal_force, mu, shear_modulus,
                                    poisson, xi, eta, phi, nx, ny)
     if method != "linear" and math.hypot(fx, fy) > mu * normal_force * (1.0 + 1e-9) + 1e-12:

@@ -113,6 +113,7 @@ def _kernel_parameters(d, veh, tables, rail, guard, offsets) -> np.ndarray:
     par[L.P_NT_TOL] = d["solver"]["normal_tolerance"]
     par[L.P_CREEP_METHOD] = L.CREEP_METHOD_NAMES.index(tr["creep_method"])
     par[L.P_GRID_RULE] = L.GRID_RULE_NAMES.index(d["solver"]["grid_rule"])
+    par[L.P_GRID_SLENDER] = d["solver"]["slender_strips"]
     # derailment (MODEL section 12; derail.criteria)
     par[L.P_Y_MODE] = climb_end(tables)
     par[L.P_ROLL_LIMIT] = overturning_roll(tables.b_contact, veh["car_body.cg_height"])

@@ -31,7 +31,7 @@ DEFAULTS = {
     "irregularity": {},
     "solver": {"dt_tread": 1e-3, "fine_steps": 5, "output_dt": 1e-3,
                "stop_on_derailment": True, "grid": 10, "grid_rule": "elongated",
-               "normal_tolerance": 1e-6,
+               "slender_strips": 6, "normal_tolerance": 1e-6,
                "two_point_floor": 2e-5},
     "external": {},
     "derailment": {"criterion": "direct"},
@@ -113,7 +113,7 @@ ALLOWED = {
     "irregularity": {"lateral", "vertical", "cross_level", "seed", "band", "dx", "file",
                      "fade_in_m"},
     "solver": {"dt_tread", "fine_steps", "output_dt", "stop_on_derailment", "grid",
-               "grid_rule", "normal_tolerance", "two_point_floor"},
+               "grid_rule", "slender_strips", "normal_tolerance", "two_point_floor"},
 }
 ALLOWED["excitation.vertical"] = ALLOWED["excitation.lateral"]
 ALLOWED["derailment"] = {"criterion"}
@@ -167,6 +167,10 @@ def _validate(sc: Scenario) -> None:
         raise InputError(f"solver.fine_steps must be an integer >= 1, got {fs!r}", path=where)
     choice("track.creep_method", L.VEHICLE_CREEP_METHODS)
     choice("solver.grid_rule", L.GRID_RULE_NAMES)
+    ss = d["solver"]["slender_strips"]
+    if not isinstance(ss, int) or isinstance(ss, bool) or not 0 <= ss <= 400:
+        raise InputError(f"solver.slender_strips must be an integer from 0 (the base grid's) "
+                         f"to 400, got {ss!r}", path=where)
     choice("derailment.criterion", L.CRITERION_NAMES)
     for side in ("lateral", "vertical"):
         ex = d["excitation"].get(side, {"type": "none"})

@@ -179,6 +179,11 @@ def test_elongated_grid_rule():
     assert patch_grid(0.012, 0.0006, 10, 10, GRID_ELONGATED) == (100, 10)
     assert patch_grid(0.0006, 0.012, 10, 10, GRID_ELONGATED) == (10, 100)
     assert patch_grid(0.012, 0.0006, 10, 10, GRID_FIXED) == (10, 10)
+    # the vehicle's default: 6 strips across a slender patch, elements at most 2 : 1
+    nx, ny = patch_grid(0.012, 0.0006, 10, 10, GRID_ELONGATED, 6)
+    assert ny == 6 and (0.024 / nx) / (0.0012 / ny) <= 2.0 and nx <= 61
+    assert patch_grid(0.0006, 0.012, 10, 10, GRID_ELONGATED, 6) == (ny, nx)
+    assert patch_grid(0.005, 0.004, 10, 10, GRID_ELONGATED, 6) == (10, 10)
 
 
 def test_blending_keeps_the_linear_limit():

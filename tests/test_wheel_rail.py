@@ -117,6 +117,33 @@ def test_eq9_10_vertical_balance_of_the_patch():
         assert n * math.cos(gamma) + t * math.sin(gamma) == pytest.approx(60e3, rel=1e-8)
 
 
+@pytest.mark.parametrize("gamma", [0.025, math.radians(70)])
+@pytest.mark.parametrize("off", [0.0, 1e-4, 1e-2, 0.2])
+def test_eq9_10_newton_meets_the_creep_law_within_tolerance(gamma, off):
+    """From a guess ``off`` away, the returned (N, T) balance the load within the tolerance
+    and T is the creep law's at N within it too: |N - P / cos + T_law(N) tan| <= 2 tol P / cos;
+    a guess close by costs one creep evaluation on the tread and at most three on the flange."""
+    from derail.kernels.fastsim import creep_forces, patch_grid
+
+    kw = _fastsim_args(gamma)
+    kw.update(tol=1e-6, slender=6)
+    load, xi, eta, spin = 60e3, -2e-3, 4e-3, -2.1 if gamma > 1 else -0.05
+    n_exact = wr.normal_tangential(load, xi=xi, eta=eta, spin=spin,
+                                   **{**kw, "tol": 1e-13})[0]
+    kw["guess"] = n_exact * (1.0 + off)
+    n, tx, t, it = wr.normal_tangential(load, xi=xi, eta=eta, spin=spin, **kw)
+    assert abs(n * math.cos(gamma) + t * math.sin(gamma) - load) <= 1e-6 * load
+    c = n ** (1.0 / 3.0)
+    a, b = kw["ka"] * c, kw["kb"] * c
+    gx, gy = patch_grid(a, b, kw["nx"], kw["ny"], kw["rule"], kw["slender"])
+    law = creep_forces(kw["method"], a, b, n, kw["mu"], kw["g"], kw["nu"], xi, eta, spin, gx, gy)
+    n0 = load / math.cos(gamma)
+    assert abs(n - n0 + law[1] * math.tan(gamma)) <= 2e-6 * n0
+    assert n == pytest.approx(n_exact, rel=1e-5)
+    if off <= 1e-4:
+        assert it <= (1 if gamma < 0.1 else 3)
+
+
 def test_eq9_force_resolution_gives_nadal():
     """Q = N sin gamma - T cos gamma with the flange's creep force saturated at T = mu N
     (pointing down the flange) gives Nadal's Q/P."""

@@ -102,16 +102,22 @@ def blended_flexibilities(a, b, normal_force, mu, shear_modulus, c11, c22, c23, 
 
 
 @kernel
-def patch_grid(a, b, nx, ny, rule):
-    """(nx, ny) for a patch: as given (GRID_FIXED) or, by GRID_ELONGATED, with the long axis
-    lengthened so that no element is more than twice as long as it is wide: on an elongated
-    patch (the flange: a/b near 18) FASTSIM converges at first order in the elements along the
-    long axis (docs/contact.md), and a square base grid leaves them 18 times too long."""
+def patch_grid(a, b, nx, ny, rule, slender=0):
+    """(nx, ny) for a patch: as given (GRID_FIXED) or, by GRID_ELONGATED, on a patch more than
+    twice as long as wide, ``slender`` elements across its short axis (the base grid's count
+    if 0) and the long axis divided so that no element is more than twice as long as it is
+    wide: on an elongated patch (the flange: a/b near 18) FASTSIM converges at first order in
+    the elements along the long axis (docs/contact.md), and a square base grid leaves them 18
+    times too long."""
     if rule != GRID_ELONGATED:
         return nx, ny
     if a > 2.0 * b:
+        if slender > 0:
+            ny = slender
         nx = max(nx, min(MAX_GRID, int(math.ceil(ny * a / (2.0 * b)))))
     elif b > 2.0 * a:
+        if slender > 0:
+            nx = slender
         ny = max(ny, min(MAX_GRID, int(math.ceil(nx * b / (2.0 * a)))))
     return nx, ny
 

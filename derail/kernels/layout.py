@@ -106,20 +106,20 @@ PAR_NAMES = (
     "ye_floor", "ye_rf", "ye_gamma", "ye_kb", "nx", "ny", "t_t0", "t_dt", "x_x0", "x_dx",
     "l0", "l1", "l2", "l3", "ext_t0", "ext_t1", "nt_tol", "guard_arm", "use_irr", "roll_arm",
     "zeta_v", "m_wheel", "rail_cz", "creep_method", "grid_rule", "y_mode", "roll_limit",
-    "lift_limit", "criterion", "jump_load")
+    "lift_limit", "criterion", "jump_load", "grid_slender")
 (P_SPEED, P_R0, P_BW, P_KV, P_CV, P_MU, P_G, P_NU, P_KRY, P_CRY, P_RAIL_D, P_H0,
  P_GUARD_ON, P_GUARD_GAP, P_GUARD_K, P_GUARD_C, P_GEO_Y0, P_GEO_STEP, P_Y_JUMP, P_Y_TIP,
  P_YE_FLOOR, P_YE_RF, P_YE_GAMMA, P_YE_KB, P_NX, P_NY, P_T_T0, P_T_DT, P_X_X0, P_X_DX,
  P_L0, P_L1, P_L2, P_L3, P_EXT_T0, P_EXT_T1, P_NT_TOL, P_GUARD_ARM, P_USE_IRR, P_ROLL_ARM,
  P_ZETA_V, P_M_WHEEL, P_RAIL_CZ, P_CREEP_METHOD, P_GRID_RULE, P_Y_MODE, P_ROLL_LIMIT,
- P_LIFT_LIMIT, P_CRITERION, P_JUMP_LOAD) = range(50)
-N_PAR = 50
+ P_LIFT_LIMIT, P_CRITERION, P_JUMP_LOAD, P_GRID_SLENDER) = range(51)
+N_PAR = 51
 PAR_UNITS = (
     "m/s", "m", "m", "N/m", "N s/m", "1", "Pa", "1", "N/m", "N s/m", "rad/(N m)", "m",
     "flag", "m", "N/m", "N s/m", "m", "m", "m", "m",
     "m", "m", "rad", "m N^-1/3", "1", "1", "s", "s", "m", "m",
     "m", "m", "m", "m", "s", "s", "1", "m", "flag", "m",
-    "1", "kg", "m/N", "code", "code", "m", "rad", "m", "code", "1")
+    "1", "kg", "m/N", "code", "code", "m", "rad", "m", "code", "1", "1")
 PAR_MEANING = {
     "speed": "running speed V", "r0": "nominal rolling radius",
     "bw": "half distance of the rail origins (track frame to wheel frame)",
@@ -155,6 +155,8 @@ PAR_MEANING = {
     "criterion": "what counts as derailed (CRITERION_*: direct, lift)",
     "jump_load": "mean load over the climb, as a share of P_s, below which a derailment "
                  "is jumping",
+    "grid_slender": "FASTSIM strips across the short axis of a patch more than twice as long "
+                    "as wide (elongated rule; 0: the base grid's)",
 }
 
 # ----------------------------------------------------------------------------- suspension

@@ -36,6 +36,7 @@ from .layout import (
     P_GEO_STEP,
     P_GEO_Y0,
     P_GRID_RULE,
+    P_GRID_SLENDER,
     P_GUARD_ARM,
     P_GUARD_C,
     P_GUARD_GAP,
@@ -186,13 +187,36 @@ def creepages(s, v, r0, arm, dr, gamma, psi_rel, ywd, phd, psd, yrd):
 
 
 @kernel
+def creep_slope_share(t, mu_n):
+    """d ln T / d ln N of a patch's creep force T at fixed creepages, estimated from its
+    saturation |T| / (mu N) by the Vermeulen-Johnson law T / (mu N) = 1 - (1 - u / 3)^3
+    (u proportional to N^(-1/3) on a Hertz patch): 2/3 in the linear regime (T ~ c^2 ~
+    N^(2/3)), 1 when saturated (T = mu N)."""
+    if not mu_n > 0.0:
+        return 2.0 / 3.0
+    phi = abs(t) / mu_n
+    if phi >= 1.0:
+        return 1.0
+    if phi < 1e-9:
+        return 2.0 / 3.0
+    r = (1.0 - phi) ** (1.0 / 3.0)
+    return 1.0 - (1.0 - r) * r * r / phi
+
+
+@kernel
 def normal_tangential(load, gamma, ka, kb, mu, g, nu, xi, eta, spin, method, nx, ny, rule,
-                      tol, guess):
+                      tol, guess, slender=0):
     """Eq. 9-10: the normal force N of a patch carrying the vertical load ``load`` at contact
     angle gamma, from P = N cos gamma + T sin gamma, i.e. g(N) = N - P / cos gamma + T(N) tan
     gamma = 0 with T(N) from the creep ``method`` (METHOD_*) on the Hertz patch
-    a = ka N^(1/3), b = kb N^(1/3), grid (nx, ny) by ``rule`` (GRID_*); safeguarded secant from
-    ``guess`` (the last solution) or P / cos gamma. Returns (N, Tx, T, iterations)."""
+    a = ka N^(1/3), b = kb N^(1/3), grid (nx, ny) by ``rule`` (GRID_*, ``slender``).
+
+    Newton from ``guess`` (the last solution) or P / cos gamma: the first slope dT/dN is
+    estimated from the saturation (``creep_slope_share``; its error is at most mu / 3), later
+    ones are secants. A step whose slope error can move g by no more than ``tol`` P / cos
+    gamma is taken without a further creep evaluation, with T carried along the same line,
+    so that the returned (N, T) balance the load exactly and T is within tol P / sin gamma
+    of the creep law at N. Returns (N, Tx, T, creep evaluations)."""
     cg = math.cos(gamma)
     tg = math.sin(gamma) / cg
     n0 = load / cg
@@ -201,10 +225,12 @@ def normal_tangential(load, gamma, ka, kb, mu, g, nu, xi, eta, spin, method, nx,
     ty = 0.0
     iters = 0
     n_prev = 0.0
-    g_prev = 0.0
+    tx_prev = 0.0
+    ty_prev = 0.0
+    sl_prev = 0.0
     for k in range(20):
         c = n ** (1.0 / 3.0)
-        gx, gy = patch_grid(ka * c, kb * c, nx, ny, rule)
+        gx, gy = patch_grid(ka * c, kb * c, nx, ny, rule, slender)
         r = creep_forces(method, ka * c, kb * c, n, mu, g, nu, xi, eta, spin, gx, gy)
         tx = r[0]
         ty = r[1]
@@ -212,14 +238,26 @@ def normal_tangential(load, gamma, ka, kb, mu, g, nu, xi, eta, spin, method, nx,
         gn = n - n0 + ty * tg
         if abs(gn) <= tol * n0:
             break
-        if k == 0 or gn == g_prev:
-            n_new = n0 - ty * tg  # fixed point
+        if k == 0 or n == n_prev:
+            share = creep_slope_share(ty, mu * n)
+            sl_x = share * tx / n
+            sl_y = share * ty / n
+            unc = mu / 3.0
         else:
-            n_new = n - gn * (n - n_prev) / (gn - g_prev)  # secant
+            sl_x = (tx - tx_prev) / (n - n_prev)
+            sl_y = (ty - ty_prev) / (n - n_prev)
+            unc = abs(sl_y - sl_prev)
+        den = 1.0 + sl_y * tg
+        n_new = n - gn / den if den > 0.2 else n0 - ty * tg  # Newton, else fixed point
         if not (n_new > 0.0):
             n_new = 0.5 * n
+        elif den > 0.2 and unc * abs(n_new - n) * tg <= tol * n0:
+            dn = n_new - n
+            return n_new, tx + sl_x * dn, ty + sl_y * dn, iters
         n_prev = n
-        g_prev = gn
+        tx_prev = tx
+        ty_prev = ty
+        sl_prev = sl_y
         n = n_new
     return n, tx, ty, iters
 
@@ -248,7 +286,7 @@ def patch_forces(par, geo, branch, it, wt, load, s, psi_rel, ywd, phd, psd, yrd,
     n, tx, ty, iters = normal_tangential(load, gamma, ka, kb, par[P_MU], par[P_G], par[P_NU],
                                          xi, eta, spin, int(par[P_CREEP_METHOD]),
                                          int(par[P_NX]), int(par[P_NY]), int(par[P_GRID_RULE]),
-                                         par[P_NT_TOL], guess)
+                                         par[P_NT_TOL], guess, int(par[P_GRID_SLENDER]))
     q = outward_force(n, ty, gamma)
     return n, tx, ty, q, gamma, r0 + dr, y_cw, y_cr, iters, xi, eta, spin
 
