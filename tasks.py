@@ -2,6 +2,7 @@
 
     python3 tasks.py run    # create .venv if needed, install derail, run the main job
     python3 tasks.py test   # create .venv if needed, install derail[dev], run ruff and pytest
+    python3 tasks.py paper  # every study of the paper -> results/paper/report.md (--quick)
 
 The virtual environment is (re)installed whenever pyproject.toml is newer than it.
 """
@@ -37,13 +38,15 @@ def ensure_venv() -> None:
 
 
 def main(argv: list[str]) -> int:
-    if len(argv) < 1 or argv[0] not in ("run", "test"):
+    if len(argv) < 1 or argv[0] not in ("run", "test", "paper"):
         print(__doc__)
         return 2
     ensure_venv()
     try:
         if argv[0] == "run":
             _run([BIN / "derail", "limit-curve", "--out", "results/limit-curve", *argv[1:]])
+        elif argv[0] == "paper":
+            _run([BIN / "derail", "paper", "--out", "results/paper", *argv[1:]])
         else:
             env = dict(os.environ)
             env["NUMBA_CACHE_DIR"] = tempfile.mkdtemp(prefix="derail-numba-")

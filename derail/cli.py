@@ -546,6 +546,42 @@ def mounting(
     typer.echo(f"wrote {out / 'mounting.h5'}" + "".join(f", {f}" for f in figs))
 
 
+@app.command(short_help="Every study of the paper, our numbers beside its statements.")
+def paper(
+    out: Annotated[Path, typer.Option("-o", "--out", help="report folder")] = (
+        Path("results/paper")),
+    quick: Annotated[bool, typer.Option(help="reduced sets, coarse tolerance: about a minute "
+                                             "on two cores (a smoke test, not the comparison)")]
+    = False,
+    only: Annotated[list[str] | None, typer.Option(
+        help="run only this study (repeatable): geometry, mounting, irregularity, kobe, "
+             "limit-curve")] = None,
+    quiet: Annotated[bool, typer.Option(help="no progress lines")] = False,
+):
+    """Run the paper's studies (Figs. 2-3, 8-10, 11, 12-13, 14) and write OUT/report.md with
+    its figures; studies already run with the same inputs and code are read back."""
+    from .paper import run_report
+
+    def progress(k, n, note):
+        if not quiet:
+            typer.echo(f"[{k}/{n}] {note}", err=True)
+
+    try:
+        rep = run_report(out, quick=quick, only=only, progress=progress)
+    except KeyboardInterrupt:
+        typer.echo("interrupted: the study in flight is not kept; finished studies are "
+                   "cached and a rerun goes on from them", err=True)
+        raise typer.Exit(130) from None
+    except DerailError as exc:
+        _fail(exc)
+    except OSError as exc:
+        _fail(f"cannot write the report in {out}: {exc.strerror or exc}")
+    n = {v: sum(r.verdict == v for st in rep["studies"] for r in st.rows)
+         for v in ("agree", "differ", "no value")}
+    typer.echo(f"wrote {rep['report']}: {n['agree']} agree, {n['differ']} differ, "
+               f"{n['no value']} without a paper value ({rep['wall_s']:.1f} s)")
+
+
 def main() -> None:
     try:
         app()

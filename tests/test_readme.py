@@ -32,7 +32,8 @@ def _commands():
 
 
 SHORT = {"limit-curve": ["--frequencies", "3.0", "--tol", "0.1", "--amp-max", "0.2"],
-         "run": ["--duration", "0.5"], "mounting": ["--quiet"]}
+         "run": ["--duration", "0.5"], "mounting": ["--quiet"],
+         "paper": ["--only", "geometry", "--quick"]}
 
 
 def test_the_readme_lists_the_commands():
