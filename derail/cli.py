@@ -176,6 +176,9 @@ def excitation(
     window_end: Annotated[float | None, typer.Option(help="record window end [s]")] = None,
     scale_pga: Annotated[float | None, typer.Option(help="scale to this PGA [m/s^2]")] = None,
     scale_pgd: Annotated[float | None, typer.Option(help="scale to this PGD [m]")] = None,
+    structure_period: Annotated[float, typer.Option(help="record on a viaduct deck of this "
+                                                         "period [s] (0: the ground)")] = 0.0,
+    structure_damping: Annotated[float, typer.Option(help="the deck's damping ratio")] = 0.05,
     spectrum: Annotated[str, typer.Option(help="irregularity spectrum, e.g. paper-lateral, "
                                                "ore-low-alignment")] = "paper-lateral",
     length: Annotated[float, typer.Option(help="irregularity length [m]")] = 2000.0,
@@ -207,6 +210,12 @@ def excitation(
                                    scale_pga=scale_pga, scale_pgd=scale_pgd)
             summary = {"npts": rec.npts, "dt_s": rec.dt, **{k: v for k, v in
                        th.summary().items() if k in ("pga_m_s2", "pgd_m", "pgv_m_s")}}
+            if structure_period:
+                from .structure import deck_motion
+
+                th = deck_motion(th, structure_period, structure_damping)  # the track's input
+                summary.update(deck_pga_m_s2=th.summary()["pga_m_s2"],
+                               deck_pgd_m=th.summary()["pgd_m"])
         elif wave in ("artificial", "sine"):
             if wave == "artificial":
                 th = ex.artificial_wave(amplitude, frequency, dt, duration=duration)
@@ -302,6 +311,9 @@ def run(
     creep_method: Annotated[str | None, typer.Option(
         help=CREEP_HELP + "; default: the scenario's track.creep_method")] = None,
     plot: Annotated[bool, typer.Option(help="also write OUTPUT.png")] = True,
+    structure_period: Annotated[float | None, typer.Option(
+        help="a viaduct deck between ground and track: natural period [s]")] = None,
+    structure_damping: Annotated[float | None, typer.Option(help="its damping ratio")] = None,
     overwrite: Annotated[bool, typer.Option(help="replace OUTPUT (and its figure) if they "
                                                  "exist")] = False,
     quiet: Annotated[bool, typer.Option(help="no progress bar")] = False,
@@ -317,6 +329,9 @@ def run(
         sets = _parse_sets(set_)
         if creep_method is not None:
             sets["track.creep_method"] = creep_method
+        for key, v in (("period", structure_period), ("damping", structure_damping)):
+            if v is not None:
+                sets[f"structure.{key}"] = v
         sc = load_scenario(scenario, sets)
         if duration is not None:
             sc.data["duration"] = duration
@@ -546,40 +561,8 @@ def mounting(
     typer.echo(f"wrote {out / 'mounting.h5'}" + "".join(f", {f}" for f in figs))
 
 
-@app.command(short_help="Every study of the paper, our numbers beside its statements.")
-def paper(
-    out: Annotated[Path, typer.Option("-o", "--out", help="report folder")] = (
-        Path("results/paper")),
-    quick: Annotated[bool, typer.Option(help="reduced sets, coarse tolerance: about a minute "
-                                             "on two cores (a smoke test, not the comparison)")]
-    = False,
-    only: Annotated[list[str] | None, typer.Option(
-        help="run only this study (repeatable): geometry, mounting, irregularity, kobe, "
-             "limit-curve")] = None,
-    quiet: Annotated[bool, typer.Option(help="no progress lines")] = False,
-):
-    """Run the paper's studies (Figs. 2-3, 8-10, 11, 12-13, 14) and write OUT/report.md with
-    its figures; studies already run with the same inputs and code are read back."""
-    from .paper import run_report
-
-    def progress(k, n, note):
-        if not quiet:
-            typer.echo(f"[{k}/{n}] {note}", err=True)
-
-    try:
-        rep = run_report(out, quick=quick, only=only, progress=progress)
-    except KeyboardInterrupt:
-        typer.echo("interrupted: the study in flight is not kept; finished studies are "
-                   "cached and a rerun goes on from them", err=True)
-        raise typer.Exit(130) from None
-    except DerailError as exc:
-        _fail(exc)
-    except OSError as exc:
-        _fail(f"cannot write the report in {out}: {exc.strerror or exc}")
-    n = {v: sum(r.verdict == v for st in rep["studies"] for r in st.rows)
-         for v in ("agree", "differ", "no value")}
-    typer.echo(f"wrote {rep['report']}: {n['agree']} agree, {n['differ']} differ, "
-               f"{n['no value']} without a paper value ({rep['wall_s']:.1f} s)")
+# the study commands (paper, record-limit, safety-diagram, sensitivity) live in cli_studies
+from . import cli_studies  # noqa: E402,F401
 
 
 def main() -> None:

@@ -35,6 +35,8 @@ DEFAULTS = {
                "two_point_floor": 2e-5},
     "external": {},
     "derailment": {"criterion": "direct"},
+    # a viaduct deck between the ground and the track (derail.structure): period 0 = none
+    "structure": {"period": 0.0, "damping": 0.05, "vertical_period": 0.0},
 }
 #: tables whose keys are free (names of vehicle values, rail parameters): replaced whole
 OPAQUE = ("overrides", "rail_parameters")
@@ -117,6 +119,7 @@ ALLOWED = {
 }
 ALLOWED["excitation.vertical"] = ALLOWED["excitation.lateral"]
 ALLOWED["derailment"] = {"criterion"}
+ALLOWED["structure"] = {"period", "damping", "vertical_period"}
 
 
 def _check_keys(sc: Scenario) -> None:
@@ -172,6 +175,12 @@ def _validate(sc: Scenario) -> None:
         raise InputError(f"solver.slender_strips must be an integer from 0 (the base grid's) "
                          f"to 400, got {ss!r}", path=where)
     choice("derailment.criterion", L.CRITERION_NAMES)
+    from .structure import check_structure
+
+    st = d.get("structure") or {}
+    label = f"{sc.path or 'scenario'} [structure]"
+    check_structure(st.get("period", 0.0), st.get("damping", 0.05), label)
+    check_structure(st.get("vertical_period", 0.0), st.get("damping", 0.05), label)
     for side in ("lateral", "vertical"):
         ex = d["excitation"].get(side, {"type": "none"})
         if ex.get("type", "none") not in ("none", "sine", "artificial", "record"):
@@ -199,6 +208,12 @@ def excitation_history(sc: Scenario, side: str):
     if spec.get("type", "none") == "none":
         return None
     th = _history(sc, side, spec)
+    st = sc.data.get("structure") or {}
+    period = st.get("period", 0.0) if side == "lateral" else st.get("vertical_period", 0.0)
+    if period:
+        from .structure import deck_motion
+
+        th = deck_motion(th, period, st.get("damping", 0.05))
     polarity = spec.get("polarity", 1)
     return th if polarity == 1 else th.scaled(-1.0)
 

@@ -1,0 +1,374 @@
+"""Seismic running-safety studies (issue 15; docs/seismic.md).
+
+* ``record_limit``: the smallest scale factor of a ground-motion record that derails the car,
+  per polarity (the record's lateral component along +y or -y of the track).
+* ``safety_diagram``: that critical scale against the natural period of a viaduct deck between
+  the ground and the track (derail.structure), the running-safety diagram.
+* ``sensitivity``: the limit amplitude of the artificial wave at one frequency when one value
+  of the vehicle file is scaled by each factor: which estimate the answer hangs on.
+
+Every limit is proven as the limit curve's are: a derailing run at the critical scale and a
+safe run within ``tol`` below it (0 is safe: the vehicle at rest on ideal track does not
+derail). A run that is interrupted or diverges is never a result. Runs share one model per
+structure: the vehicle's static equilibrium does not depend on the shaking, so a run only
+scales the track-motion table (lateral rows by polarity x scale, vertical rows by scale).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+import os
+import threading
+from pathlib import Path
+
+import numpy as np
+
+from .errors import InputError
+from .kernels import layout as L
+
+POLARITIES = (1, -1)
+
+
+@dataclasses.dataclass
+class RecordOptions:
+    record: str
+    vertical: str | None = None
+    speed_kmh: float = 200.0
+    duration: float | None = None  # None: to 5 s past the record's 95 % Arias time
+    highpass_hz: float = 0.05
+    scale_max: float = 4.0
+    tol: float = 0.01
+    structure_period: float = 0.0
+    structure_damping: float = 0.05
+    guard: bool = False
+    scenario: dict = dataclasses.field(default_factory=dict)
+
+    def validated(self) -> RecordOptions:
+        from .structure import check_structure
+
+        for name in ("record", "vertical"):
+            p = getattr(self, name)
+            if p is not None and not Path(p).is_file():
+                raise InputError("no such record file", path=str(p))
+        if not (0.0 < self.tol < self.scale_max <= 100.0):
+            raise InputError(f"need 0 < --tol < --scale-max <= 100, got tol {self.tol:g}, "
+                             f"scale max {self.scale_max:g}")
+        if self.duration is not None and not 0.0 < self.duration < 1e4:
+            raise InputError(f"--duration must be > 0 s, got {self.duration:g}")
+        if not 0.0 < self.speed_kmh <= 600.0:
+            raise InputError(f"--speed-kmh must be between 0 and 600, got {self.speed_kmh:g}")
+        check_structure(self.structure_period, self.structure_damping, "--structure-period")
+        return self
+
+    def key(self) -> str:
+        from . import __version__
+        from .curve_file import _digest, _file_digest, code_digest
+
+        files = [_file_digest(p) for p in (self.record, self.vertical) if p]
+        return _digest(json.dumps([dataclasses.asdict(self), files, code_digest(),
+                                   __version__], sort_keys=True, default=str))
+
+
+def arias_end(acc, dt, share=0.95) -> float:
+    """Time at which the record's Arias intensity (integral of a^2) reaches ``share``."""
+    e = np.cumsum(np.asarray(acc) ** 2)
+    return float(np.searchsorted(e, share * e[-1]) * dt)
+
+
+def scenario_for(o: RecordOptions, period: float | None = None) -> dict:
+    from .scenario import merge
+
+    lat = {"type": "record", "file": str(Path(o.record).resolve()), "highpass_hz": o.highpass_hz}
+    ex = {"lateral": lat, "vertical": {"type": "none"}}
+    if o.vertical:
+        ex["vertical"] = {"type": "record", "file": str(Path(o.vertical).resolve()),
+                          "highpass_hz": o.highpass_hz}
+    sc = {"name": f"record limit: {Path(o.record).name}", "duration": o.duration or 1.0,
+          "speed_kmh": o.speed_kmh, "excitation": ex,
+          "track": {"guard": {"enabled": bool(o.guard)}},
+          "structure": {"period": o.structure_period if period is None else period,
+                        "damping": o.structure_damping},
+          "solver": {"output_dt": 5e-3, "stop_on_derailment": True}}
+    return merge(sc, o.scenario or {})
+
+
+class RecordEvaluator:
+    """Runs of one record on one structure at any scale and polarity (thread-safe)."""
+
+    def __init__(self, o: RecordOptions, period: float | None = None, stop=None):
+        from . import excitation as ex
+        from .model import build_model, static_equilibrium
+        from .scenario import load_scenario
+
+        self.opts = o
+        self.stop = stop or threading.Event()
+        sc = load_scenario(scenario_for(o, period))
+        if o.duration is None:
+            rec = ex.read_record(o.record)
+            sc.data["duration"] = min(arias_end(rec.acc, rec.dt) + 5.0, rec.dt * rec.npts)
+        self.duration = float(sc.data["duration"])
+        self.model = static_equilibrium(build_model(sc))
+
+    def __call__(self, scale: float, polarity: int) -> dict:
+        from .simulate import RunInterrupted, simulate
+
+        if self.stop.is_set():
+            raise RunInterrupted("the study is stopping")
+        tt = self.model.ttab.copy()
+        tt[[L.TT_LAT, L.TT_LAT_V]] *= polarity * scale
+        tt[[L.TT_VER, L.TT_VER_V]] *= scale
+        model = dataclasses.replace(self.model, ttab=np.ascontiguousarray(tt))
+        res = simulate(model.scenario, model=model, duration=self.duration, stop=self.stop)
+        if res.status not in (0, 1):
+            raise InputError(f"the run at scale {scale:g}, polarity {polarity:+d} diverged "
+                             f"(status {res.status}); reduce solver.dt_tread")
+        return {"scale": scale, "polarity": polarity, "derailed": bool(res.derailed),
+                "mode": res.derail_mode, "wheel": int(res.derail_wheel),
+                "time_s": float(res.derail_time) if res.derailed else float("nan"),
+                "max_q_over_p": float(np.max(res.indices()["max_Q_over_P"]))}
+
+
+def critical_scale(run, polarity: int, o: RecordOptions, on_run=None) -> dict:
+    """Bisection on the scale factor: a derailing run at the result, a safe run within
+    ``o.tol`` below (or 0). ``run(scale, polarity)`` -> run record."""
+    runs = []
+
+    def go(s):
+        r = run(s, polarity)
+        runs.append(r)
+        if on_run is not None:
+            on_run(r)
+        return r
+
+    hi_r = go(o.scale_max)
+    if not hi_r["derailed"]:
+        return {"polarity": polarity, "critical_scale": float("inf"), "mode": "",
+                "wheel": -1, "time_s": float("nan"), "runs": runs,
+                "note": f"no derailment up to scale {o.scale_max:g} (raise --scale-max)"}
+    lo, hi = 0.0, o.scale_max
+    while hi - lo > o.tol:
+        mid = 0.5 * (lo + hi)
+        r = go(mid)
+        if r["derailed"]:
+            hi, hi_r = mid, r
+        else:
+            lo = mid
+    return {"polarity": polarity, "critical_scale": hi, "safe_scale": lo,
+            "mode": hi_r["mode"], "wheel": hi_r["wheel"], "time_s": hi_r["time_s"],
+            "runs": runs, "note": ""}
+
+
+def _threads(tasks, fn, workers, stop):
+    """fn(task) for every task in threads; on an error or Ctrl-C every run in flight stops."""
+    from concurrent.futures import ThreadPoolExecutor, as_completed, wait
+
+    n = max(1, min(workers or os.cpu_count() or 1, len(tasks)))
+    with ThreadPoolExecutor(max_workers=n) as pool:
+        futs = {pool.submit(fn, t): t for t in tasks}
+        try:
+            for fu in as_completed(futs):
+                yield futs[fu], fu.result()
+        except BaseException:
+            stop.set()
+            for fu in futs:
+                fu.cancel()
+            wait(list(futs))
+            raise
+
+
+def record_limit(o: RecordOptions, polarities=POLARITIES, *, workers=None,
+                 progress=None) -> dict:
+    """The critical scale per polarity; {"polarity": {...}, "duration_s", "ground": th}."""
+    o = o.validated()
+    ev = RecordEvaluator(o)
+
+    def one(p):
+        return critical_scale(ev, p, o, (lambda r: progress(r)) if progress else None)
+
+    out = dict(_threads(list(polarities), one, workers, ev.stop))
+    return {"points": [out[p] for p in polarities], "duration_s": ev.duration}
+
+
+# ------------------------------------------------------------------------ safety diagram
+class PointStore:
+    """Finished points of a study in an HDF5 file, rewritten atomically after each one and
+    read back by a rerun with the same key; a file of another key is never resumed nor
+    replaced (``fresh`` replaces it)."""
+
+    def __init__(self, path, key: str, kind: str):
+        self.path, self.key, self.kind = Path(path), key, kind
+        self.points: dict = {}
+
+    def load(self, fresh: bool) -> int:
+        import h5py
+
+        if fresh or not self.path.exists():
+            return 0
+        try:
+            with h5py.File(self.path, "r") as h:
+                kind, key = h.attrs.get("format"), h.attrs.get("key")
+                pts = json.loads(h.attrs["points"])
+        except (OSError, KeyError, ValueError):
+            raise InputError("cannot read this file to resume it (damaged?); use --fresh",
+                             path=str(self.path)) from None
+        if kind != self.kind or key != self.key:
+            raise InputError(f"holds a {kind} of other inputs; not resumed nor replaced "
+                             "(use --fresh or another --out)", path=str(self.path))
+        self.points = {tuple(p["task"]): p for p in pts}
+        return len(self.points)
+
+    def add(self, task, point, arrays=None) -> None:
+        from .io import atomic_hdf5
+
+        self.points[tuple(task)] = {**point, "task": list(task)}
+        pts = [self.points[k] for k in sorted(self.points)]
+        with atomic_hdf5(self.path) as h:
+            h.attrs["format"] = self.kind
+            h.attrs["key"] = self.key
+            h.attrs["points"] = json.dumps(pts, default=float)
+            for name, col in (arrays or (lambda p: {}))(pts).items():
+                h.create_dataset(name, data=np.asarray(col, dtype=float))
+
+
+def parse_periods(text: str) -> list:
+    from .limit import parse_frequencies
+
+    try:
+        ps = parse_frequencies(text)
+    except InputError:
+        raise InputError(f"--periods must be START:STOP:STEP or a comma list of seconds, got "
+                         f"{text!r}") from None
+    if not ps or any(not (0.0 <= p <= 20.0) for p in ps):
+        raise InputError(f"--periods must be from 0 (no structure) to 20 s, got {text!r}")
+    return ps
+
+
+def _diagram_arrays(pts):
+    rows = {}
+    for p in pts:
+        rows.setdefault(p["period_s"], {})[p["polarity"]] = p
+    per = sorted(rows)
+    col = {"period_s": per}
+    for pol, name in ((1, "plus"), (-1, "minus")):
+        col[f"critical_scale_{name}"] = [rows[t].get(pol, {}).get("critical_scale", math.nan)
+                                         for t in per]
+    return col
+
+
+def safety_diagram(o: RecordOptions, periods, out, *, workers=None, fresh=False,
+                   progress=None, polarities=POLARITIES) -> list:
+    """The critical scale for every (period, polarity), saved as each finishes; the ground's
+    and the deck's PGA at the critical scale. Returns the points sorted by period."""
+    o = o.validated()
+    store = PointStore(out, _digest_of(o, periods), "derail safety diagram")
+    store.load(fresh)
+    tasks = [(t, p) for t in periods for p in polarities if (t, p) not in store.points]
+    stop = threading.Event()
+    evs, lock = {}, threading.Lock()
+    # the longest structure period first: the slowest runs start first
+    tasks.sort(key=lambda tp: (-tp[0], -tp[1]))
+
+    def one(task):
+        t, pol = task
+        with lock:
+            ev = evs.get(t)
+        if ev is None:
+            ev = RecordEvaluator(o, period=t, stop=stop)
+            with lock:
+                evs[t] = ev
+        pt = critical_scale(ev, pol, o)
+        deck = ev.model.ttab
+        pt.update(period_s=t, ground_pga_m_s2=_ground_pga(o) * _finite(pt["critical_scale"]),
+                  deck_pgd_m=float(np.max(np.abs(deck[L.TT_LAT]))) * _finite(
+                      pt["critical_scale"]),
+                  deck_pga_m_s2=_deck_pga(o, t) * _finite(pt["critical_scale"]))
+        return pt
+
+    done = len(store.points)
+    for task, pt in _threads(tasks, one, workers, stop):
+        store.add(task, pt, _diagram_arrays)
+        done += 1
+        if progress is not None:
+            progress(done, len(periods) * len(polarities),
+                     f"T = {task[0]:g} s, polarity {task[1]:+d}: scale "
+                     f"{pt['critical_scale']:.3g}")
+    if not tasks and not store.path.exists():
+        raise InputError("no periods to compute")
+    return sorted(store.points.values(), key=lambda p: (p["period_s"], -p["polarity"]))
+
+
+def _finite(x):
+    return x if math.isfinite(x) else math.nan
+
+
+def _digest_of(o, periods):
+    from .curve_file import _digest
+
+    return _digest(json.dumps([o.key(), list(periods)]))
+
+
+def _ground(o):
+    from . import excitation as ex
+
+    return ex.process_record(ex.read_record(o.record), highpass_hz=o.highpass_hz or None)
+
+
+def _ground_pga(o) -> float:
+    return float(np.max(np.abs(_ground(o).acc)))
+
+
+def _deck_pga(o, period) -> float:
+    from .structure import deck_motion
+
+    return float(np.max(np.abs(deck_motion(_ground(o), period, o.structure_damping).acc)))
+
+
+# ------------------------------------------------------------------------ sensitivity
+def base_value(name: str, vehicle: str = "shinkansen") -> float:
+    from .vehicle import load_vehicle
+
+    veh = load_vehicle(vehicle)
+    if name not in veh.values:
+        close = sorted(k for k in veh.values if k.split(".")[-1] == name.split(".")[-1])
+        raise InputError(f"the vehicle has no value {name!r}"
+                         + (f"; did you mean {', '.join(close)}?" if close else
+                            "; names are SECTION.KEY as in data/vehicles/shinkansen.toml"))
+    return veh.values[name]
+
+
+def sensitivity(frequency: float, parameters, factors, *, tol=1e-3, workers=None,
+                progress=None, **curve_kw) -> dict:
+    """The limit amplitude at ``frequency`` with each parameter scaled by each factor (and
+    the base). {"base_limit_m", "parameters": {name: {factor: limit_m}}, "points": [...]}"""
+    from .limit import CurveOptions, Evaluator, solve_point
+
+    if not parameters:
+        raise InputError("give at least one --parameter SECTION.KEY")
+    if not factors or any(not (f > 0 and math.isfinite(f)) for f in factors):
+        raise InputError(f"--factors must be positive numbers, got {factors}")
+    tasks = [("", 1.0)] + [(p, f) for p in parameters for f in factors]
+    bases = {p: base_value(p) for p in parameters}
+    stop = threading.Event()
+
+    def one(task):
+        name, fac = task
+        sc = {"vehicle": {"overrides": {name: bases[name] * fac}}} if name else {}
+        o = CurveOptions(frequencies=[frequency], tol=tol, scenario=sc, **curve_kw).validated()
+        ev = Evaluator(o)
+        ev.stop = stop
+        return solve_point(ev, frequency, o)
+
+    res = {}
+    for k, (task, pt) in enumerate(_threads(tasks, one, workers, stop), start=1):
+        res[task] = pt
+        if progress is not None:
+            progress(k, len(tasks), f"{task[0] or 'base'} x {task[1]:g}: "
+                                    f"{pt['limit_amplitude_m'] * 1e3:.1f} mm")
+    out = {"frequency_hz": frequency, "base_limit_m": res[("", 1.0)]["limit_amplitude_m"],
+           "parameters": {p: {f"{f:g}": res[(p, f)]["limit_amplitude_m"] for f in factors}
+                          for p in parameters},
+           "base_values": bases, "modes": {f"{t[0] or 'base'}@{t[1]:g}": r["mode"]
+                                           for t, r in res.items()}}
+    return out

@@ -1,0 +1,96 @@
+"""The seismic studies (issue 15): the record limit is proven by its runs, the safety diagram
+at T = 0 is the record limit on the ground and resumes, a sensitivity factor of 1 is the base
+limit, the scenario's structure drives the track with the deck's motion."""
+
+import json
+import math
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from derail import excitation as ex
+from derail.cli import app
+from derail.errors import InputError
+from derail.kernels import layout as L
+from derail.scenario import SCENARIO_DIR, load_scenario
+from derail.seismic import RecordOptions, base_value, record_limit, safety_diagram, sensitivity
+
+RECORDS = SCENARIO_DIR.parent / "records" / "kobe_kjma_rsn1106"
+NS = RECORDS / "RSN1106_KOBE_KJM000.AT2"
+# the strong motion and the derailment (about 8.4 s) lie in the first 9 s
+FAST = dict(duration=9.0, tol=0.05, scale_max=2.0)
+
+
+@pytest.fixture(scope="module")
+def plus_limit():
+    return record_limit(RecordOptions(str(NS), **FAST), polarities=(1,))["points"][0]
+
+
+def test_record_limit_is_bracketed_by_its_runs(plus_limit):
+    p = plus_limit
+    s = p["critical_scale"]
+    assert 0.0 < s < FAST["scale_max"] and p["mode"]
+    at = [r for r in p["runs"] if r["scale"] == s]
+    below = [r for r in p["runs"] if s - FAST["tol"] <= r["scale"] < s]
+    assert at and at[0]["derailed"]
+    assert below and not any(r["derailed"] for r in below)
+
+
+def test_diagram_on_the_ground_is_the_record_limit_and_resumes(plus_limit, tmp_path,
+                                                              monkeypatch):
+    o = RecordOptions(str(NS), **FAST)
+    out = tmp_path / "sd.h5"
+    pts = safety_diagram(o, [0.0], out, polarities=(1,))
+    assert pts[0]["critical_scale"] == plus_limit["critical_scale"]
+    assert pts[0]["deck_pga_m_s2"] == pytest.approx(pts[0]["ground_pga_m_s2"])
+    import derail.seismic as sm
+
+    def no_run(self, scale, polarity):
+        raise AssertionError("a finished point was run again")
+
+    monkeypatch.setattr(sm.RecordEvaluator, "__call__", no_run)
+    again = safety_diagram(o, [0.0], out, polarities=(1,), workers=1)
+    assert [p["critical_scale"] for p in again] == [p["critical_scale"] for p in pts]
+    with pytest.raises(InputError, match="other inputs"):
+        safety_diagram(RecordOptions(str(NS), **{**FAST, "tol": 0.1}), [0.0], out,
+                       polarities=(1,))
+
+
+def test_sensitivity_factor_one_is_the_base_limit():
+    res = sensitivity(3.0, ["lateral_damper.damping"], [1.0], tol=0.02, amp_max=0.2)
+    assert res["parameters"]["lateral_damper.damping"]["1"] == res["base_limit_m"]
+    assert 0.0 < res["base_limit_m"] < 0.2
+
+
+def test_unknown_parameter_names_its_neighbours():
+    assert base_value("lateral_damper.damping") > 0
+    with pytest.raises(InputError, match="did you mean"):
+        base_value("lateral_stoper.stiffness")
+
+
+def test_scenario_structure_moves_the_track_with_the_deck():
+    from derail.model import build_model
+    from derail.structure import deck_motion
+
+    sc = load_scenario(SCENARIO_DIR / "kobe_200kmh.toml",
+                       {"structure.period": 0.8, "duration": 2.0})
+    m = build_model(sc)
+    ground = ex.process_record(ex.read_record(NS))
+    deck = deck_motion(ground, 0.8, 0.05)
+    t = m.par[L.P_T_T0] + m.par[L.P_T_DT] * np.arange(m.ttab.shape[1])
+    expected = -np.interp(t, deck.time, deck.disp)  # the scenario's polarity is -1
+    assert np.allclose(m.ttab[L.TT_LAT], expected, atol=1e-9)
+    assert not np.allclose(m.ttab[L.TT_LAT], -np.interp(t, ground.time, ground.disp))
+
+
+def test_record_limit_command_prints_one_json_line(tmp_path):
+    r = CliRunner().invoke(app, ["record-limit", str(NS), "--polarity", "+", "--duration",
+                                 "9", "--tol", "0.2", "--scale-max", "2", "--json", "-o",
+                                 str(tmp_path)])
+    assert r.exit_code == 0, r.output
+    doc = json.loads(r.output.strip().splitlines()[-1])
+    assert set(doc) == {"polarity", "critical_scale", "mode", "wheel", "time_s"}
+    assert doc["polarity"] == [1] and math.isfinite(doc["critical_scale"][0])
+    for f in ("record_limit.h5", "record_limit.csv", "record_limit.png"):
+        assert (tmp_path / f).stat().st_size > 0
