@@ -431,6 +431,11 @@ def limit_curve_cmd(
              "above the flange height: the 9DOF model's criterion)")] = "direct",
     grid: Annotated[str | None, typer.Option(help="coarse grid mode: amplitudes [m], comma "
                                                   "list (no bisection)")] = None,
+    search: Annotated[str, typer.Option(help="bracket (from the neighbouring frequency's "
+                                             "limit, on the grid of --tol) | bisection")] = (
+        "bracket"),
+    chain: Annotated[int, typer.Option(help="neighbouring frequencies per chain of the "
+                                            "bracket search (1: every point on its own)")] = 3,
     workers: Annotated[int | None, typer.Option(help="local threads (default: all cores)")] = None,
     scheduler: Annotated[str | None, typer.Option(help="Dask scheduler tcp://HOST:PORT, or "
                                                        "'local' for a local cluster")] = None,
@@ -461,7 +466,7 @@ def limit_curve_cmd(
             tol=1e-2 if quick else tol, wave=wave, speed_kmh=speed, guard=guard,
             vertical_ratio=vertical_ratio, model=model, creep_method=creep_method,
             criterion=criterion, grid_amplitudes=_amplitudes(grid),
-            check_monotonic=not quick,
+            check_monotonic=not quick, search=search, chain=chain,
             scenario={"vehicle": {"name": vehicle},
                       "track": {"wheel": wheel, "rail": rail}})
         # every input is checked before any output, progress bar or run

@@ -12,8 +12,9 @@ from typing import Annotated
 import typer
 
 from .cli import app
-from .cli_util import _CurveProgress, _echo_json, _fail, _refuse_overwrite
+from .cli_util import _CurveProgress, _echo_json, _fail, _refuse_overwrite, _wheel_short
 from .errors import DerailError
+from .result import WHEEL_LABELS
 
 RECORD_HELP = "ground-motion record (lateral): PEER .AT2, K-NET/KiK-net ASCII or CSV"
 POLARITY_HELP = "both | + | -: the record's lateral component along +y or -y of the track"
@@ -24,6 +25,11 @@ def _polarities(text: str):
     if text not in table:
         raise DerailError(f"--polarity must be both, + or -, got {text!r}")
     return table[text]
+
+
+def _label(i) -> str:
+    """The wheel as the paper counts it ("wheelset 2 right"), '' for none."""
+    return WHEEL_LABELS[i] if 0 <= i < len(WHEEL_LABELS) else ""
 
 
 def _interrupted():
@@ -114,7 +120,8 @@ def record_limit_cmd(
             w = csv.writer(f)
             w.writerow(["polarity", "critical_scale", "mode", "wheel", "time_s", "runs"])
             for p in pts:
-                w.writerow([p["polarity"], f"{p['critical_scale']:.6g}", p["mode"], p["wheel"],
+                w.writerow([p["polarity"], f"{p['critical_scale']:.6g}", p["mode"],
+                            _label(p["wheel"]),
                             f"{p['time_s']:.4f}", len(p["runs"])])
         record_limit_figure(_ground(o), pts, files[2], title=f"{record.name}: critical run"
                             + (f" on a deck T = {structure_period:g} s"
@@ -129,12 +136,14 @@ def record_limit_cmd(
         _echo_json({"polarity": [p["polarity"] for p in pts],
                     "critical_scale": [p["critical_scale"] if math.isfinite(
                         p["critical_scale"]) else None for p in pts],
-                    "mode": [p["mode"] for p in pts], "wheel": [p["wheel"] for p in pts],
+                    "mode": [p["mode"] for p in pts],
+                    "wheel": [_label(p["wheel"]) or None for p in pts],
                     "time_s": [p["time_s"] if p["mode"] else None for p in pts]})
         return
     for p in pts:
         typer.echo(f"polarity {p['polarity']:+d}: critical scale {p['critical_scale']:.3g} "
-                   f"({p['mode'] or p['note']}, wheel {p['wheel']}, t = {p['time_s']:.2f} s, "
+                   f"({p['mode'] or p['note']}, wheel {_wheel_short(p['wheel'])}, "
+                   f"t = {p['time_s']:.2f} s, "
                    f"{len(p['runs'])} runs)")
     typer.echo("wrote " + ", ".join(str(f) for f in files))
 
@@ -179,7 +188,7 @@ def safety_diagram_cmd(
                         "ground_pga_m_s2", "deck_pga_m_s2"])
             for p in pts:
                 w.writerow([p["period_s"], p["polarity"], f"{p['critical_scale']:.6g}",
-                            p["mode"], p["wheel"], f"{p['time_s']:.4f}",
+                            p["mode"], _label(p["wheel"]), f"{p['time_s']:.4f}",
                             f"{p['ground_pga_m_s2']:.5g}", f"{p['deck_pga_m_s2']:.5g}"])
         safety_diagram_figure(pts, out / "safety_diagram.png",
                               title=f"running-safety diagram: {record.name}, damping "

@@ -1,11 +1,20 @@
 """Derailment-limit curves: per frequency the smallest amplitude of the track's lateral
 shaking that derails the vehicle (paper section 6(4), Fig. 14; MODEL section 13.4).
 
-For each frequency a bisection between a safe amplitude (0 by default: the vehicle at rest on
-ideal track does not derail) and a derailing one (``amp_max``) narrows the limit to ``tol``.
-Each point keeps the mode (jumping/mounting), the wheel and time of the derailment, and the
-largest Q/P and wheel lift of the run at the limit. After the bisection one run at
-1.5 x the limit (capped at ``amp_max``) checks that derailment persists above it; a safe run
+Per frequency the limit is proven by a derailing run at it and a safe run within ``tol``
+below (0 by default: the vehicle at rest on ideal track does not derail). Two searches:
+
+* ``bracket`` (default): amplitudes on the grid k x tol. The frequencies, sorted, are cut
+  into chains of ``chain`` neighbours; the first point of a chain halves [amp_min, amp_max],
+  each next one grows its first bracket from the previous point's limit (steps of
+  BRACKET_STEP of it, doubling), then bisects on the grid. For a response monotone in the
+  amplitude the limit is the same grid point whatever the first bracket, so seeding changes
+  the cost, not the answer.
+* ``bisection``: halves [amp_min, amp_max] down to ``tol`` for every point on its own.
+
+Each point keeps the mode (jumping/mounting/overturning), the wheel and time of the
+derailment, and the indirect indices of the run at the limit. After the search one run at
+1.5 x the limit (if within ``amp_max``) checks that derailment persists above it; a safe run
 there marks the point non-monotonic (reported, never hidden). The grid mode runs a fixed set of
 amplitudes and draws the paper's safe/derailed diagram.
 
@@ -13,8 +22,8 @@ Runs share one model: the vehicle's static equilibrium does not depend on the sh
 task only swaps the track-motion table and runs the compiled loop (which releases the GIL).
 Parallel: threads over those runs on the local cores (default; measured faster than processes,
 ``benchmarks/bench_sweep.py``), or Dask distributed (``scheduler="tcp://HOST:PORT"`` or
-``"local"``) with one task per frequency. Every point is computed independently of the others,
-so results are identical for any number of workers.
+``"local"``) with one task per chain. Chains are fixed by the frequencies alone, so results
+are identical for any engine and number of workers.
 
 Results are written after every finished point (atomically) to an HDF5 file, in every engine;
 a rerun with the same inputs resumes from it. Ctrl-C stops every run in flight (they are
@@ -39,6 +48,13 @@ from .errors import InputError
 from .kernels import layout as L
 
 MODELS = ("39dof", "9dof", "3dof")
+#: bisection: halve [amp_min, amp_max] to tol; bracket: amplitudes on the grid of tol, a first
+#: bracket grown from the limit of the previous frequency of the same chain
+SEARCHES = ("bracket", "bisection")
+#: first step of a bracket grown from a neighbour's limit, as a share of that limit (the
+#: default curve's limits change by 0 to 12 % between frequencies 0.25 Hz apart, except below
+#: 0.75 Hz); it doubles until the bracket closes
+BRACKET_STEP = 0.04
 #: the fastest a rail vehicle has run (574.8 km/h, TGV V150, 2007), rounded up: above it a
 #: speed is a typo, not a study
 MAX_SPEED_KMH = 600.0
@@ -61,6 +77,8 @@ class CurveOptions:
     criterion: str = "direct"
     grid_amplitudes: list | None = None
     check_monotonic: bool = True
+    search: str = "bracket"
+    chain: int = 3
     scenario: dict = dataclasses.field(default_factory=dict)
 
     def validated(self) -> CurveOptions:
@@ -99,6 +117,12 @@ class CurveOptions:
         if self.criterion not in L.CRITERION_NAMES:
             raise InputError(f"criterion must be one of {', '.join(L.CRITERION_NAMES)}, got "
                              f"{self.criterion!r}")
+        if self.search not in SEARCHES:
+            raise InputError(f"--search must be one of {', '.join(SEARCHES)}, got "
+                             f"{self.search!r}")
+        if not (isinstance(self.chain, int) and 1 <= self.chain <= 1000):
+            raise InputError(f"--chain must be a whole number of frequencies, 1 or more, got "
+                             f"{self.chain!r}")
         if self.grid_amplitudes is not None:
             a = [float(x) for x in self.grid_amplitudes]
             if not a or any(x < 0 for x in a):
@@ -218,9 +242,10 @@ class Evaluator:
                 "wall_s": float(res.info["wall_s"])}
 
 
-def solve_point(evaluate, f: float, opts: CurveOptions, on_run=None) -> dict:
-    """Bisection (or the grid) at one frequency; returns the point record with its runs.
-    ``on_run(run record, runs so far)`` is called after every run."""
+def solve_point(evaluate, f: float, opts: CurveOptions, on_run=None, guess=None) -> dict:
+    """Bisection, the bracket search (from ``guess``, a neighbour's limit) or the grid at one
+    frequency; returns the point record with its runs. ``on_run(run record, runs so far)`` is
+    called after every run."""
     runs = []
 
     def run(a):
@@ -240,6 +265,8 @@ def solve_point(evaluate, f: float, opts: CurveOptions, on_run=None) -> dict:
         first = next((r for r in rs if r["derailed"] and r["amplitude_m"] == lim), None)
         nonmono = any((not r["derailed"]) and r["amplitude_m"] > lim for r in rs)
         return _point(f, lim, first, runs, nonmono, "grid")
+    if opts.search == "bracket":
+        return _bracket_point(run, runs, f, opts, guess)
     lo, hi = opts.amp_min, opts.amp_max
     if lo > 0.0 and run(lo)["derailed"]:
         raise InputError(f"amplitude bracket [{lo * 1e3:g}, {hi * 1e3:g}] mm does not bracket "
@@ -261,6 +288,94 @@ def solve_point(evaluate, f: float, opts: CurveOptions, on_run=None) -> dict:
     if opts.check_monotonic and 1.5 * hi < opts.amp_max:
         nonmono = not run(1.5 * hi)["derailed"]
     return _point(f, hi, r_hi, runs, nonmono, "bisection")
+
+
+def _bracket_point(run, runs, f, opts, guess):
+    """Amplitudes on the grid k tol. The bracket: from ``guess`` (snapped) steps of
+    BRACKET_STEP x guess, doubled until one end derails and the other is safe; without a
+    guess the bisection's own halving of [amp_min, amp_max]. Then bisection on the grid to
+    neighbours k - 1 (safe, or 0) and k (derails). For a response that is monotone in the
+    amplitude the result is the same grid point whatever the first bracket."""
+    tol = opts.tol
+    k_lo = math.ceil(opts.amp_min / tol - 1e-9)  # safe by assumption (0) or by a run
+    k_max = math.floor(opts.amp_max / tol + 1e-9)
+    res = {}
+
+    def at(k):
+        if k not in res:
+            res[k] = run(k * tol)
+        return res[k]
+
+    def refuse(what):
+        raise InputError(f"amplitude bracket [{opts.amp_min * 1e3:g}, {opts.amp_max * 1e3:g}] "
+                         f"mm does not bracket the limit at {f:g} Hz: {what}")
+
+    if k_lo > 0 and at(k_lo)["derailed"]:
+        refuse(f"{k_lo * tol * 1e3:g} mm already derails; lower amp_min")
+    k_hi = None
+    if guess is not None and math.isfinite(guess):
+        g = min(max(int(round(guess / tol)), k_lo + 1), k_max)
+        step = max(1, int(round(BRACKET_STEP * g)))
+        if at(g)["derailed"]:
+            k_hi = g
+            while True:
+                k = max(k_hi - step, k_lo)
+                if k == k_lo or not at(k)["derailed"]:
+                    k_lo = k
+                    break
+                k_hi, step = k, 2 * step
+        else:
+            k_lo = g
+            while k_hi is None:
+                k = min(k_lo + step, k_max)
+                if at(k)["derailed"]:
+                    k_hi = k
+                elif k == k_max:
+                    refuse(f"{k_max * tol * 1e3:g} mm does not derail; raise amp_max")
+                else:
+                    k_lo, step = k, 2 * step
+    else:
+        k_hi = k_max
+        if not at(k_hi)["derailed"]:
+            refuse(f"{k_max * tol * 1e3:g} mm does not derail; raise amp_max")
+    while k_hi - k_lo > 1:
+        mid = (k_lo + k_hi) // 2
+        if at(mid)["derailed"]:
+            k_hi = mid
+        else:
+            k_lo = mid
+    nonmono = False
+    if opts.check_monotonic and int(round(1.5 * k_hi)) <= k_max:
+        nonmono = not at(int(round(1.5 * k_hi)))["derailed"]
+    return _point(f, k_hi * tol, res[k_hi], runs, nonmono, "bracket")
+
+
+def chains(freqs, length: int) -> list:
+    """The frequencies, sorted, cut into runs of ``length`` neighbours: within a chain each
+    point's search starts from the previous point's limit. Fixed by the frequencies alone, so
+    every engine and worker count follows the same paths."""
+    fs = sorted(freqs)
+    return [fs[k:k + length] for k in range(0, len(fs), length)]
+
+
+def solve_chain(evaluate, chain, opts, known=None, finished=None, on_run=None) -> list:
+    """The points of one chain in order; ``known`` {f: point} already done (read back), whose
+    limits still seed their successors; ``finished(point)`` after each new one."""
+    known = known or {}
+    out = []
+    guess = None
+    for f in chain:
+        if f in known:
+            p = known[f]
+        else:
+            cb = (lambda r, n, f=f: on_run(f, r, n)) if on_run else None
+            p = solve_point(evaluate, f, opts, cb,
+                            guess=guess if opts.search == "bracket" else None)
+            out.append(p)
+            if finished is not None:
+                finished(p)
+        guess = p["limit_amplitude_m"]
+    return out
 
 
 def _point(f, lim, r, runs, nonmono, method):
@@ -309,39 +424,45 @@ def limit_curve(opts: CurveOptions, out=None, *, workers: int | None = None,
         report(f"{f:g} Hz, run {n}: {r['amplitude_m'] * 1e3:.1f} mm "
                f"{'derails' if r['derailed'] else 'safe'}")
 
-    # the longest points first (a run lasts t_start + 5 / f + settle): the workers then finish
-    # together instead of one waiting on the slowest point at the end; order changes nothing
-    # else (every point is computed on its own, the result is sorted by frequency)
-    todo.sort(key=lambda f: -(opts.t_start + 5.0 / f + opts.settle))
-    if todo:
+    # tasks: chains of neighbouring frequencies (the bracket search seeds each point with
+    # the previous one's limit; one point per task otherwise), the longest first (a run lasts
+    # t_start + 5 / f + settle): the workers then finish together instead of one waiting on
+    # the slowest at the end. The order changes nothing else: a chain is fixed by the
+    # frequencies alone, and the result is sorted by frequency.
+    length = opts.chain if opts.search == "bracket" and opts.grid_amplitudes is None else 1
+    tasks = [c for c in chains(opts.frequencies, length) if any(f in todo for f in c)]
+    tasks.sort(key=lambda c: -sum(opts.t_start + 5.0 / f + opts.settle for f in c))
+    known = dict(points)
+    if tasks:
         if scheduler:
-            _run_dask(opts, todo, scheduler, finished)
+            _run_dask(opts, tasks, known, scheduler, finished)
         else:
-            _run_threads(opts, todo, workers or os.cpu_count() or 1, finished, on_run)
+            _run_threads(opts, tasks, known, workers or os.cpu_count() or 1, finished,
+                         on_run)
     if store is not None and not todo:
         store.write()
     return [points[f] for f in sorted(points)]
 
 
-def _run_threads(opts, todo, workers, finished, on_run):
-    """Points in threads sharing one model; each point is saved as it finishes. On Ctrl-C or
+def _run_threads(opts, tasks, known, workers, finished, on_run):
+    """Chains in threads sharing one model; each point is saved as it finishes. On Ctrl-C or
     an error every run in flight is stopped (never counted) before the exception goes on."""
     from concurrent.futures import ThreadPoolExecutor, as_completed, wait
 
     ev = Evaluator(opts)
 
-    def solve(f):
-        return solve_point(ev, f, opts, lambda r, n: on_run(f, r, n))
+    def solve(chain):
+        return solve_chain(ev, chain, opts, known, finished, on_run)
 
     if workers <= 1:
-        for f in todo:
-            finished(solve(f))
+        for c in tasks:
+            solve(c)
         return
     with ThreadPoolExecutor(max_workers=workers) as pool:
-        futs = [pool.submit(solve, f) for f in todo]
+        futs = [pool.submit(solve, c) for c in tasks]
         try:
             for fu in as_completed(futs):
-                finished(fu.result())
+                fu.result()
         except BaseException:
             ev.stop.set()
             for fu in futs:
@@ -353,17 +474,18 @@ def _run_threads(opts, todo, workers, finished, on_run):
 _WORKER_EVALUATORS: dict = {}
 
 
-def _dask_task(opts_dict, freqs):
-    """One Dask task: a batch of frequencies on a worker-cached model."""
+def _dask_task(opts_dict, chain, known):
+    """One Dask task: a chain of frequencies on a worker-cached model; returns its new
+    points (``known``: the chain's points read back, which seed their successors)."""
     opts = CurveOptions(**opts_dict)
     key = opts.key()
     ev = _WORKER_EVALUATORS.get(key)
     if ev is None:
         ev = _WORKER_EVALUATORS[key] = Evaluator(opts)
-    return [solve_point(ev, f, opts) for f in freqs]
+    return solve_chain(ev, chain, opts, known)
 
 
-def _run_dask(opts, todo, scheduler, finished, batch: int | None = None):
+def _run_dask(opts, tasks, known, scheduler, finished):
     try:
         from dask.distributed import Client, LocalCluster, as_completed
     except ImportError:
@@ -380,11 +502,9 @@ def _run_dask(opts, todo, scheduler, finished, batch: int | None = None):
         except OSError as exc:
             raise InputError(f"cannot reach the Dask scheduler at {scheduler}: {exc}") from None
     try:
-        n_workers = max(1, len(client.scheduler_info().get("workers", {})))
-        batch = batch or max(1, math.ceil(len(todo) / (2 * n_workers)))
         od = dataclasses.asdict(opts)
-        futs = [client.submit(_dask_task, od, todo[k:k + batch], pure=False)
-                for k in range(0, len(todo), batch)]
+        futs = [client.submit(_dask_task, od, c, {f: known[f] for f in c if f in known},
+                              pure=False) for c in tasks]
         for fu in as_completed(futs):
             for p in fu.result():
                 finished(p)

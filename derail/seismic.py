@@ -348,9 +348,18 @@ def sensitivity(frequency: float, parameters, factors, *, tol=1e-3, workers=None
         raise InputError("give at least one --parameter SECTION.KEY")
     if not factors or any(not (f > 0 and math.isfinite(f)) for f in factors):
         raise InputError(f"--factors must be positive numbers, got {factors}")
-    tasks = [("", 1.0)] + [(p, f) for p in parameters for f in factors]
+    from .vehicle import load_vehicle
+
+    tasks = [(p, f) for p in parameters for f in factors]
     bases = {p: base_value(p) for p in parameters}
+    for name, fac in tasks:  # every case's vehicle is checked before any run
+        try:
+            load_vehicle("shinkansen", {name: bases[name] * fac})
+        except InputError as exc:
+            raise InputError(f"{name} x {fac:g} = {bases[name] * fac:g} is not a valid "
+                             f"vehicle: {exc}") from None
     stop = threading.Event()
+    seed = {}
 
     def one(task):
         name, fac = task
@@ -358,14 +367,19 @@ def sensitivity(frequency: float, parameters, factors, *, tol=1e-3, workers=None
         o = CurveOptions(frequencies=[frequency], tol=tol, scenario=sc, **curve_kw).validated()
         ev = Evaluator(o)
         ev.stop = stop
-        return solve_point(ev, frequency, o)
+        # the bracket search starts from the base limit (the first bracket only: the limit
+        # is proven by its own runs)
+        return solve_point(ev, frequency, o, guess=seed.get("base"))
 
-    res = {}
-    for k, (task, pt) in enumerate(_threads(tasks, one, workers, stop), start=1):
+    res = {("", 1.0): one(("", 1.0))}
+    seed["base"] = res[("", 1.0)]["limit_amplitude_m"]
+    if progress is not None:
+        progress(1, 1 + len(tasks), f"base: {seed['base'] * 1e3:.1f} mm")
+    for k, (task, pt) in enumerate(_threads(tasks, one, workers, stop), start=2):
         res[task] = pt
         if progress is not None:
-            progress(k, len(tasks), f"{task[0] or 'base'} x {task[1]:g}: "
-                                    f"{pt['limit_amplitude_m'] * 1e3:.1f} mm")
+            progress(k, 1 + len(tasks), f"{task[0]} x {task[1]:g}: "
+                                        f"{pt['limit_amplitude_m'] * 1e3:.1f} mm")
     out = {"frequency_hz": frequency, "base_limit_m": res[("", 1.0)]["limit_amplitude_m"],
            "parameters": {p: {f"{f:g}": res[(p, f)]["limit_amplitude_m"] for f in factors}
                           for p in parameters},

@@ -60,7 +60,9 @@ def test_end_to_end_coarse_curve(baseline, tmp_path):
 def test_resume_equals_uninterrupted(baseline, tmp_path):
     points, _ = baseline
     path = tmp_path / "r.h5"
-    lc.limit_curve(_opts(frequencies=[2.0]), path, workers=1)  # an interrupted first pass
+    # an interrupted first pass: the first point of the chain [1.5, 2.0] is done (a chain's
+    # points are computed in order, so an interrupt keeps a prefix of each chain)
+    lc.limit_curve(_opts(frequencies=[1.5]), path, workers=1)
     calls = []
     resumed = lc.limit_curve(_opts(), path, workers=1,
                              progress=lambda d, n, note="": calls.append((d, n)))

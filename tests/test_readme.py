@@ -33,13 +33,17 @@ def _commands():
 
 SHORT = {"limit-curve": ["--frequencies", "3.0", "--tol", "0.1", "--amp-max", "0.2"],
          "run": ["--duration", "0.5"], "mounting": ["--quiet"],
-         "paper": ["--only", "geometry", "--quick"]}
+         "paper": ["--only", "geometry", "--quick"],
+         "record-limit": ["--polarity", "+", "--duration", "9", "--tol", "0.25"],
+         "safety-diagram": ["--periods", "0.5", "--polarity", "+", "--duration", "9",
+                            "--tol", "0.25"],
+         "sensitivity": ["--frequency", "3.0", "--tol", "0.05", "--quiet"]}
 
 
 def test_the_readme_lists_the_commands():
     names = {c[0] for c in _commands()}
     assert {"limit-curve", "mounting", "run", "plot", "excitation", "geometry", "creep",
-            "rail"} <= names
+            "rail", "paper", "record-limit", "safety-diagram", "sensitivity"} <= names
 
 
 @pytest.fixture(scope="module")
