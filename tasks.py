@@ -43,10 +43,18 @@ def main(argv: list[str]) -> int:
         return 2
     ensure_venv()
     try:
-        if argv[0] == "run":
-            _run([BIN / "derail", "limit-curve", "--out", "results/limit-curve", *argv[1:]])
-        elif argv[0] == "paper":
-            _run([BIN / "derail", "paper", "--out", "results/paper", *argv[1:]])
+        if argv[0] in ("run", "paper"):
+            # compiled kernels and contact tables in the project's cache folder: the first
+            # command compiles and tabulates once, every later one loads (unless the user
+            # points NUMBA_CACHE_DIR / DERAIL_CACHE_DIR elsewhere)
+            env = dict(os.environ)
+            env.setdefault("NUMBA_CACHE_DIR", str(ROOT / ".cache" / "numba"))
+            env.setdefault("DERAIL_CACHE_DIR", str(ROOT / ".cache" / "derail"))
+            if argv[0] == "run":
+                _run([BIN / "derail", "limit-curve", "--out", "results/limit-curve",
+                      *argv[1:]], env=env)
+            else:
+                _run([BIN / "derail", "paper", "--out", "results/paper", *argv[1:]], env=env)
         else:
             env = dict(os.environ)
             env["NUMBA_CACHE_DIR"] = tempfile.mkdtemp(prefix="derail-numba-")

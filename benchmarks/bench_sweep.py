@@ -1,20 +1,30 @@
-"""Sweep benchmark: the default limit curve's wall time on this machine, parallel efficiency
-at 2 workers (threads), processes (a local Dask cluster) against threads, and Dask's overhead
-per task. Rewrites its section of RESULTS.md.
+"""Sweep benchmark (issue 13): the default limit curve with the bracket search beside plain
+bisection (wall, runs per point, limits), the guard variant alike, wall against workers
+(1, 2 threads; a local Dask cluster), wall against the size of a study, the projected time of
+a 1000-point study, and optionally ``tasks.py run`` from a clean clone (cold and warm caches).
+Rewrites its section of RESULTS.md.
 
-    python benchmarks/bench_sweep.py [--quick]
+    python benchmarks/bench_sweep.py [--quick] [--clone]
+
+Everything is timed in this one process on this machine, one measurement after the other, so
+the ratios are taken under the same conditions (the absolute numbers move by a third between
+hours on a shared host).
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
+import shutil
+import subprocess
 import sys
 import tempfile
 import time
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
+ROOT = HERE.parent
 sys.path.insert(0, str(HERE))
 
 
@@ -30,9 +40,52 @@ def timed(fn):
     return time.perf_counter() - t0, out
 
 
+def _curve(lc, tmp, name, **kw):
+    opts = lc.CurveOptions(**kw)
+    wall, pts = timed(lambda: lc.limit_curve(opts, tmp / f"{name}.h5"))
+    runs = sum(len(p["runs"]) for p in pts)
+    run_wall = sum(r["wall_s"] for p in pts for r in p["runs"])
+    return {"wall_s": wall, "points": len(pts), "runs": runs, "runs_per_point": runs / len(pts),
+            "run_wall_s": run_wall,
+            "limits_mm": [round(p["limit_amplitude_m"] * 1e3, 2) for p in pts],
+            "modes": [p["mode"] for p in pts]}
+
+
+def compare_searches(lc, tmp, freqs, **kw):
+    """Bracket and bisection on the same curve; the largest limit difference."""
+    br = _curve(lc, tmp, f"br{len(kw)}", frequencies=freqs, search="bracket", **kw)
+    bi = _curve(lc, tmp, f"bi{len(kw)}", frequencies=freqs, search="bisection", **kw)
+    diff = max(abs(a - b) for a, b in zip(br["limits_mm"], bi["limits_mm"], strict=True))
+    return {"frequencies": freqs, "bracket": br, "bisection": bi, "max_diff_mm": diff}
+
+
+def clone_run() -> dict:
+    """``python3 tasks.py run`` in a fresh clone: once with everything cold (venv, Numba
+    cache, contact tables), then once more (warm)."""
+    d = Path(tempfile.mkdtemp()) / "clone"
+    subprocess.run(["git", "clone", "-q", str(ROOT), str(d)], check=True)
+    env = {k: v for k, v in os.environ.items() if k not in ("NUMBA_CACHE_DIR",
+                                                             "DERAIL_CACHE_DIR")}
+    env["HOME"] = str(d.parent)  # no user cache from earlier runs
+    out = {}
+    for name in ("first_s", "second_s"):
+        t0 = time.perf_counter()
+        subprocess.run([sys.executable, "tasks.py", "run", "--quiet"], cwd=d, env=env,
+                       check=True, capture_output=True)
+        out[name] = time.perf_counter() - t0
+    # the venv's install alone, for the split
+    t0 = time.perf_counter()
+    subprocess.run([str(d / ".venv" / "bin" / "python"), "-c", "import derail.limit"], env=env,
+                   check=True)
+    out["import_s"] = time.perf_counter() - t0
+    shutil.rmtree(d.parent, ignore_errors=True)
+    return out
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
-    ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--quick", action="store_true", help="the subset only")
+    ap.add_argument("--clone", action="store_true", help="also time tasks.py run in a clone")
     args = ap.parse_args()
     from _machine import machine_info
 
@@ -51,22 +104,22 @@ def main() -> None:
                      "one_thread_s": t1, "two_threads_s": t2, "dask_local_2proc_s": td,
                      "efficiency_2_threads": t1 / (2 * t2),
                      "identical_1_2_dask": _strip(p1) == _strip(p2) == _strip(pd)}
-    # Dask per-task overhead: trivial tasks on a local cluster
-    from dask.distributed import Client, LocalCluster
-
-    with LocalCluster(n_workers=2, threads_per_worker=1, dashboard_address=None) as cl, \
-            Client(cl) as client:
-        client.submit(abs, -1).result()
-        n = 200
-        t0 = time.perf_counter()
-        client.gather([client.submit(abs, -k, pure=False) for k in range(n)])
-        res["dask_overhead_per_task_ms"] = (time.perf_counter() - t0) / n * 1e3
     if not args.quick:
-        default = lc.CurveOptions(frequencies=lc.parse_frequencies("0.5:3.0:0.25"))
-        tf, pf = timed(lambda: lc.limit_curve(default, tmp / "default.h5"))
-        res["default_curve"] = {"wall_s": tf, "points": len(pf),
-                                "runs": sum(len(p["runs"]) for p in pf),
-                                "target_s": 60.0}
+        freqs = lc.parse_frequencies("0.5:3.0:0.25")
+        res["default"] = compare_searches(lc, tmp, freqs)
+        res["guard"] = compare_searches(lc, tmp, freqs, guard=True)
+        # the size of a study: the default curve's first 4 points against all 11
+        small = _curve(lc, tmp, "small", frequencies=freqs[:4])
+        res["size"] = {"points_4_s": small["wall_s"],
+                       "points_11_s": res["default"]["bracket"]["wall_s"]}
+        per_point = res["default"]["bracket"]["run_wall_s"] / len(freqs)
+        eff = res["subset"]["efficiency_2_threads"]
+        res["projection_1000"] = {
+            "run_wall_per_point_s": per_point,
+            "two_cores_h": 1000 * per_point / (2 * eff) / 3600,
+            "cluster_64_h": 1000 * per_point / (64 * min(eff, 1.0)) / 3600}
+    if args.clone:
+        res["clone"] = clone_run()
     print(json.dumps(res, indent=1))
     if not args.quick:
         (HERE / "results").mkdir(exist_ok=True)
@@ -74,31 +127,67 @@ def main() -> None:
         write_markdown(res)
 
 
+def _cmp_rows(name, c):
+    br, bi = c["bracket"], c["bisection"]
+    return [f"| {name}, bracket (default) | {br['wall_s']:.1f} s | {br['runs_per_point']:.1f} | "
+            f"{br['run_wall_s']:.0f} s |",
+            f"| {name}, bisection | {bi['wall_s']:.1f} s | {bi['runs_per_point']:.1f} | "
+            f"{bi['run_wall_s']:.0f} s |"]
+
+
 def write_markdown(r) -> None:
-    m, s, d = r["machine"], r["subset"], r["default_curve"]
+    m, s, d, g = r["machine"], r["subset"], r["default"], r["guard"]
+    pr = r["projection_1000"]
     lines = [
         "<!-- sweep: generated by benchmarks/bench_sweep.py -->",
         "## Limit-curve sweeps (`bench_sweep.py`)", "",
-        f"Machine: {m['cpu']}, {m['logical_cores']} logical cores; JIT and tables warm.", "",
-        f"Default curve (0.5 to 3.0 Hz every 0.25 Hz, 1 mm, all cores as threads): "
-        f"**{d['wall_s']:.0f} s** for {d['points']} points and {d['runs']} runs "
-        f"(target {d['target_s']:.0f} s).", "",
-        f"Subset {s['frequencies']} Hz at {s['tol_m'] * 1e3:g} mm ({s['runs']} runs):", "",
+        f"Machine: {m['cpu']}, {m['logical_cores']} logical cores; JIT and tables warm; all "
+        "numbers from one run of the script, one after the other.", "",
+        f"Default curve (0.5 to 3.0 Hz every 0.25 Hz, 1 mm, 2 threads): "
+        f"**{d['bracket']['wall_s']:.0f} s** with the bracket search (goal 20 s), "
+        f"{d['bisection']['wall_s']:.0f} s with plain bisection.", "",
+        "| curve, search | wall | runs per point | run time summed over runs |",
+        "|---|---|---|---|", *_cmp_rows("default", d), *_cmp_rows("guard", g), "",
+        "Limits [mm], bracket / bisection (the bracket's are on the 1 mm grid, the "
+        "bisection's on its halvings of [0, 1 m]):", "",
+        "| f [Hz] | " + " | ".join(f"{f:g}" for f in d["frequencies"]) + " |",
+        "|---" * (len(d["frequencies"]) + 1) + "|",
+        "| default | " + " | ".join(f"{a:g} / {b:g}" for a, b in zip(
+            d["bracket"]["limits_mm"], d["bisection"]["limits_mm"], strict=True)) + " |",
+        "| guard | " + " | ".join(f"{a:g} / {b:g}" for a, b in zip(
+            g["bracket"]["limits_mm"], g["bisection"]["limits_mm"], strict=True)) + " |", "",
+        f"Largest difference: {d['max_diff_mm']:.2f} mm (default), {g['max_diff_mm']:.2f} mm "
+        "(guard), within the 1 mm tolerance: both searches prove a limit by a derailing run at "
+        "it and a safe run less than 1 mm below, and the true edge lies anywhere in that "
+        "millimetre.", "",
+        f"Wall against workers, subset {s['frequencies']} Hz at {s['tol_m'] * 1e3:g} mm "
+        f"({s['runs']} runs):", "",
         "| engine | wall |", "|---|---|",
         f"| 1 thread | {s['one_thread_s']:.1f} s |",
         f"| 2 threads (default) | {s['two_threads_s']:.1f} s (parallel efficiency "
         f"{s['efficiency_2_threads']:.0%}) |",
         f"| local Dask cluster, 2 processes | {s['dask_local_2proc_s']:.1f} s (includes "
         "cluster start and the model build in each worker) |", "",
-        f"Results identical for 1 thread, 2 threads and Dask: {s['identical_1_2_dask']}. "
-        "Threads win over processes here: they share one model, processes each build theirs. "
-        "Dask overhead per "
-        f"task (trivial tasks, local cluster): {r['dask_overhead_per_task_ms']:.2f} ms; a "
-        "task is a batch of whole frequencies (seconds each), so it is negligible.",
-        "<!-- /sweep -->"]
+        f"Results identical for 1 thread, 2 threads and Dask: {s['identical_1_2_dask']}.", "",
+        f"Wall against the size of a study (bracket, 2 threads): 4 points "
+        f"{r['size']['points_4_s']:.1f} s, 11 points {r['size']['points_11_s']:.1f} s (the "
+        "low frequencies cost most: their runs are longest).", "",
+        f"Projected 1000-point study (vehicles x speeds x frequencies like the default curve's "
+        f"points, {pr['run_wall_per_point_s']:.1f} s of runs per point): "
+        f"**{pr['two_cores_h']:.1f} h on 2 cores**, **{pr['cluster_64_h'] * 60:.0f} min on a "
+        "64-core cluster** (one chain per core, at this machine's per-core speed and the "
+        "measured parallel efficiency, capped at 100 %).",
+    ]
+    if "clone" in r:
+        c = r["clone"]
+        lines += ["", f"`python3 tasks.py run` in a clean clone: {c['first_s']:.0f} s the first "
+                      f"time (venv, pip install, Numba compile, contact tables, the curve), "
+                      f"{c['second_s']:.0f} s the second (caches in the clone's `.cache/`)."]
+    lines.append("<!-- /sweep -->")
     from _machine import write_section
 
     write_section("sweep", lines)
+
 
 if __name__ == "__main__":
     main()

@@ -161,6 +161,28 @@ def geometry(
                + (f", {fig}" if fig else ""))
 
 
+def _record_input(record, highpass, window, scale_pga, scale_pgd, structure):
+    """The processed record (on the deck of ``structure`` = (T, zeta) if T > 0: the track's
+    input) and its summary (the ground's peaks, and the deck's)."""
+    from . import excitation as ex
+
+    rec = ex.read_record(record)
+    lo, hi = window
+    win = None
+    if lo is not None or hi is not None:
+        win = (lo or 0.0, hi if hi is not None else rec.dt * (rec.npts - 1))
+    th = ex.process_record(rec, highpass_hz=highpass or None, window=win, scale_pga=scale_pga,
+                           scale_pgd=scale_pgd)
+    summary = {"npts": rec.npts, "dt_s": rec.dt, **{k: v for k, v in th.summary().items()
+                                                      if k in ("pga_m_s2", "pgd_m", "pgv_m_s")}}
+    if structure[0]:
+        from .structure import deck_motion
+
+        th = deck_motion(th, *structure)
+        summary.update(deck_pga_m_s2=th.summary()["pga_m_s2"], deck_pgd_m=th.summary()["pgd_m"])
+    return th, summary
+
+
 @app.command(short_help="Preview a track input: history, spectrum, figure.")
 def excitation(
     record: Annotated[Path | None, typer.Option(help="ground-motion record: PEER .AT2, "
@@ -201,21 +223,9 @@ def excitation(
         if record is not None or wave == "record":
             if record is None:
                 raise DerailError("--wave record needs --record FILE")
-            rec = ex.read_record(record)
-            window = None
-            if window_start is not None or window_end is not None:
-                window = (window_start or 0.0, window_end if window_end is not None
-                          else rec.dt * (rec.npts - 1))
-            th = ex.process_record(rec, highpass_hz=highpass or None, window=window,
-                                   scale_pga=scale_pga, scale_pgd=scale_pgd)
-            summary = {"npts": rec.npts, "dt_s": rec.dt, **{k: v for k, v in
-                       th.summary().items() if k in ("pga_m_s2", "pgd_m", "pgv_m_s")}}
-            if structure_period:
-                from .structure import deck_motion
-
-                th = deck_motion(th, structure_period, structure_damping)  # the track's input
-                summary.update(deck_pga_m_s2=th.summary()["pga_m_s2"],
-                               deck_pgd_m=th.summary()["pgd_m"])
+            th, summary = _record_input(record, highpass, (window_start, window_end),
+                                        scale_pga, scale_pgd,
+                                        (structure_period, structure_damping))
         elif wave in ("artificial", "sine"):
             if wave == "artificial":
                 th = ex.artificial_wave(amplitude, frequency, dt, duration=duration)
@@ -567,7 +577,9 @@ def mounting(
 
 
 # the study commands (paper, record-limit, safety-diagram, sensitivity) live in cli_studies
-from . import cli_studies  # noqa: E402,F401
+from .cli_studies import register  # noqa: E402
+
+register(app)
 
 
 def main() -> None:

@@ -11,7 +11,6 @@ from typing import Annotated
 
 import typer
 
-from .cli import app
 from .cli_util import _CurveProgress, _echo_json, _fail, _refuse_overwrite, _wheel_short
 from .errors import DerailError
 from .result import WHEEL_LABELS
@@ -38,7 +37,6 @@ def _interrupted():
     raise typer.Exit(130)
 
 
-@app.command(short_help="Every study of the paper, our numbers beside its statements.")
 def paper(
     out: Annotated[Path, typer.Option("-o", "--out", help="report folder")] = (
         Path("results/paper")),
@@ -74,7 +72,6 @@ def paper(
                f"{n['no value']} without a paper value ({rep['wall_s']:.1f} s)")
 
 
-@app.command(name="record-limit", short_help="Smallest scale of a record that derails the car.")
 def record_limit_cmd(
     record: Annotated[Path, typer.Argument(help=RECORD_HELP)],
     vertical: Annotated[Path | None, typer.Option(help="vertical record (scaled alike)")] = None,
@@ -148,7 +145,6 @@ def record_limit_cmd(
     typer.echo("wrote " + ", ".join(str(f) for f in files))
 
 
-@app.command(name="safety-diagram", short_help="Critical scale against the deck's period.")
 def safety_diagram_cmd(
     record: Annotated[Path, typer.Argument(help=RECORD_HELP)],
     periods: Annotated[str, typer.Option(help="structure periods START:STOP:STEP or list "
@@ -216,7 +212,6 @@ def safety_diagram_cmd(
     typer.echo(f"wrote {out / 'safety_diagram.h5'}, .csv, .png")
 
 
-@app.command(short_help="The limit at one frequency against scaled vehicle values.")
 def sensitivity(
     frequency: Annotated[float, typer.Option(help="frequency of the artificial wave [Hz]")] = 1.5,
     parameter: Annotated[list[str] | None, typer.Option(
@@ -274,3 +269,15 @@ def sensitivity(
     for name, by_f in res["parameters"].items():
         typer.echo(f"  {name}: " + ", ".join(f"x{k} {v * 1e3:.1f} mm" for k, v in by_f.items()))
     typer.echo("wrote " + ", ".join(str(f) for f in files))
+
+
+def register(app) -> None:
+    """Add the study commands to the ``derail`` app."""
+    app.command(short_help="Every study of the paper, our numbers beside its statements.")(
+        paper)
+    app.command(name="record-limit",
+                short_help="Smallest scale of a record that derails the car.")(record_limit_cmd)
+    app.command(name="safety-diagram",
+                short_help="Critical scale against the deck's period.")(safety_diagram_cmd)
+    app.command(short_help="The limit at one frequency against scaled vehicle values.")(
+        sensitivity)

@@ -493,6 +493,10 @@ def _run_dask(opts, tasks, known, scheduler, finished):
                          "(pip install distributed)") from None
     cluster = None
     if scheduler == "local":
+        # our own cluster's worker processes log only what is critical: a task's error reaches
+        # the caller as an exception anyway, and the teardown of workers busy with a chain
+        # (Ctrl-C) would print heartbeat tracebacks that say nothing to the user
+        os.environ.setdefault("DASK_LOGGING__DISTRIBUTED", "critical")
         cluster = LocalCluster(n_workers=os.cpu_count() or 1, threads_per_worker=1,
                                processes=True, dashboard_address=None)
         client = Client(cluster)
@@ -505,9 +509,20 @@ def _run_dask(opts, tasks, known, scheduler, finished):
         od = dataclasses.asdict(opts)
         futs = [client.submit(_dask_task, od, c, {f: known[f] for f in c if f in known},
                               pure=False) for c in tasks]
-        for fu in as_completed(futs):
-            for p in fu.result():
-                finished(p)
+        try:
+            for fu in as_completed(futs):
+                for p in fu.result():
+                    finished(p)
+        except BaseException:
+            # Ctrl-C or an error: the tasks in flight are dropped (never counted); the
+            # cluster's teardown of busy workers logs heartbeat tracebacks that say nothing
+            # to the user, so its loggers are quieted first
+            import logging
+
+            for name in ("distributed", "tornado", "asyncio"):
+                logging.getLogger(name).setLevel(logging.CRITICAL)
+            client.cancel(futs)
+            raise
     finally:
         client.close()
         if cluster is not None:
