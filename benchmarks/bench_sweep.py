@@ -60,17 +60,18 @@ def compare_searches(lc, tmp, freqs, **kw):
 
 
 def clone_run() -> dict:
-    """``python3 tasks.py run`` in a fresh clone: once with everything cold (venv, Numba
-    cache, contact tables), then once more (warm)."""
+    """``python3 tasks.py run`` in a fresh clone: once with everything cold (venv, pip
+    install, Numba cache, contact tables), then ``--fresh`` (the whole curve again on the
+    warm caches), then once more as it is (the finished curve read back)."""
     d = Path(tempfile.mkdtemp()) / "clone"
     subprocess.run(["git", "clone", "-q", str(ROOT), str(d)], check=True)
     env = {k: v for k, v in os.environ.items() if k not in ("NUMBA_CACHE_DIR",
                                                              "DERAIL_CACHE_DIR")}
     env["HOME"] = str(d.parent)  # no user cache from earlier runs
     out = {}
-    for name in ("first_s", "second_s"):
+    for name, extra in (("first_s", []), ("fresh_warm_s", ["--fresh"]), ("again_s", [])):
         t0 = time.perf_counter()
-        subprocess.run([sys.executable, "tasks.py", "run", "--quiet"], cwd=d, env=env,
+        subprocess.run([sys.executable, "tasks.py", "run", "--quiet", *extra], cwd=d, env=env,
                        check=True, capture_output=True)
         out[name] = time.perf_counter() - t0
     # the venv's install alone, for the split
@@ -157,9 +158,12 @@ def write_markdown(r) -> None:
         "| guard | " + " | ".join(f"{a:g} / {b:g}" for a, b in zip(
             g["bracket"]["limits_mm"], g["bisection"]["limits_mm"], strict=True)) + " |", "",
         f"Largest difference: {d['max_diff_mm']:.2f} mm (default), {g['max_diff_mm']:.2f} mm "
-        "(guard), within the 1 mm tolerance: both searches prove a limit by a derailing run at "
-        "it and a safe run less than 1 mm below, and the true edge lies anywhere in that "
-        "millimetre.", "",
+        "(guard). Both searches prove a limit by a derailing run at it and a safe run less "
+        "than 1 mm below, so for a response monotone in the amplitude they differ by less "
+        "than 1 mm. A larger difference is a response that is not monotone at that scale: "
+        "measured at 1.25 Hz with the guard (before the MIN_CHAINS rule, same paths there), "
+        "152.0 mm derails (overturning) and 152.34 mm does not; the edge is ragged by about "
+        "a millimetre there, and each search reports a proven edge within it.", "",
         f"Wall against workers, subset {s['frequencies']} Hz at {s['tol_m'] * 1e3:g} mm "
         f"({s['runs']} runs):", "",
         "| engine | wall |", "|---|---|",
@@ -180,9 +184,13 @@ def write_markdown(r) -> None:
     ]
     if "clone" in r:
         c = r["clone"]
-        lines += ["", f"`python3 tasks.py run` in a clean clone: {c['first_s']:.0f} s the first "
-                      f"time (venv, pip install, Numba compile, contact tables, the curve), "
-                      f"{c['second_s']:.0f} s the second (caches in the clone's `.cache/`)."]
+        lines += ["", f"`python3 tasks.py run` in a clean clone (goal 40 s): "
+                      f"{c['first_s']:.0f} s the first time (venv and pip install from the "
+                      "package index with an empty pip cache, Numba compile, contact tables, "
+                      f"the curve); {c['fresh_warm_s']:.0f} s for `tasks.py run --fresh` after "
+                      "it (the whole curve again on the warm caches in the clone's `.cache/`); "
+                      f"{c['again_s']:.0f} s for a third `tasks.py run` (the finished curve "
+                      "is read back, nothing is recomputed)."]
     lines.append("<!-- /sweep -->")
     from _machine import write_section
 

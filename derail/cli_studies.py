@@ -157,6 +157,8 @@ def safety_diagram_cmd(
     duration: Annotated[float | None, typer.Option(help="run length [s]")] = None,
     speed: Annotated[float, typer.Option("--speed-kmh", help="running speed [km/h]")] = 200.0,
     workers: Annotated[int | None, typer.Option(help="threads (default: all cores)")] = None,
+    scheduler: Annotated[str | None, typer.Option(help="Dask scheduler tcp://HOST:PORT, or "
+                                                       "'local'")] = None,
     fresh: Annotated[bool, typer.Option(help="start over instead of resuming")] = False,
     quiet: Annotated[bool, typer.Option(help="no progress bar")] = False,
     out: Annotated[Path, typer.Option("-o", "--out", help="output folder")] = (
@@ -176,7 +178,7 @@ def safety_diagram_cmd(
         with _CurveProgress(len(ps) * len(pols), enabled=not (quiet or as_json),
                             label="periods") as bar:
             pts = safety_diagram(o, ps, out / "safety_diagram.h5", workers=workers,
-                                 fresh=fresh, polarities=pols,
+                                 fresh=fresh, polarities=pols, scheduler=scheduler,
                                  progress=lambda d, n, note: bar.update(d, n, note))
         with open(out / "safety_diagram.csv", "w", newline="") as f:
             w = csv.writer(f)

@@ -350,11 +350,18 @@ def _bracket_point(run, runs, f, opts, guess):
     return _point(f, k_hi * tol, res[k_hi], runs, nonmono, "bracket")
 
 
+#: a study is cut into at least this many chains (when it has as many points), so that a
+#: small study still keeps several workers busy
+MIN_CHAINS = 4
+
+
 def chains(freqs, length: int) -> list:
-    """The frequencies, sorted, cut into runs of ``length`` neighbours: within a chain each
-    point's search starts from the previous point's limit. Fixed by the frequencies alone, so
-    every engine and worker count follows the same paths."""
+    """The frequencies, sorted, cut into runs of at most ``length`` neighbours (and into at
+    least MIN_CHAINS runs): within a chain each point's search starts from the previous
+    point's limit. Fixed by the frequencies alone, so every engine and worker count follows
+    the same paths."""
     fs = sorted(freqs)
+    length = max(1, min(length, math.ceil(len(fs) / MIN_CHAINS)))
     return [fs[k:k + length] for k in range(0, len(fs), length)]
 
 

@@ -257,10 +257,80 @@ def _diagram_arrays(pts):
     return col
 
 
+_WORKER_RECORDS: dict = {}
+
+
+def diagram_point(o: RecordOptions, period: float, polarity: int, evs=None, lock=None,
+                  stop=None) -> dict:
+    """One point of the diagram on an evaluator cached per period (in ``evs``, or per Dask
+    worker process)."""
+    evs = _WORKER_RECORDS if evs is None else evs
+    key = (o.key(), period)
+    if lock is not None:
+        with lock:
+            ev = evs.get(key)
+    else:
+        ev = evs.get(key)
+    if ev is None:
+        ev = RecordEvaluator(o, period=period, stop=stop)
+        if lock is not None:
+            with lock:
+                evs[key] = ev
+        else:
+            evs[key] = ev
+    pt = critical_scale(ev, polarity, o)
+    s = _finite(pt["critical_scale"])
+    pt.update(period_s=period, ground_pga_m_s2=_ground_pga(o) * s,
+              deck_pgd_m=float(np.max(np.abs(ev.model.ttab[L.TT_LAT]))) * s,
+              deck_pga_m_s2=_deck_pga(o, period) * s)
+    return pt
+
+
+def _diagram_task(opts_dict, period, polarity):
+    """One Dask task: one (period, polarity) on a worker-cached evaluator."""
+    return diagram_point(RecordOptions(**opts_dict), period, polarity)
+
+
+def _dask_points(o, tasks, scheduler):
+    """(task, point) as the cluster finishes them; Ctrl-C drops the tasks in flight."""
+    from .limit import check_scheduler
+
+    check_scheduler(scheduler)
+    try:
+        from dask.distributed import Client, LocalCluster, as_completed
+    except ImportError:
+        raise InputError("the Dask scheduler needs the 'distributed' package") from None
+    cluster = None
+    if scheduler == "local":
+        os.environ.setdefault("DASK_LOGGING__DISTRIBUTED", "critical")
+        cluster = LocalCluster(n_workers=os.cpu_count() or 1, threads_per_worker=1,
+                               processes=True, dashboard_address=None)
+        client = Client(cluster)
+    else:
+        try:
+            client = Client(scheduler, timeout=20)
+        except OSError as exc:
+            raise InputError(f"cannot reach the Dask scheduler at {scheduler}: {exc}") from None
+    try:
+        od = dataclasses.asdict(o)
+        futs = {client.submit(_diagram_task, od, t, p, pure=False): (t, p) for t, p in tasks}
+        try:
+            for fu in as_completed(list(futs)):
+                yield futs[fu], fu.result()
+        except BaseException:
+            client.cancel(list(futs))
+            raise
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+
+
 def safety_diagram(o: RecordOptions, periods, out, *, workers=None, fresh=False,
-                   progress=None, polarities=POLARITIES) -> list:
+                   progress=None, polarities=POLARITIES, scheduler=None) -> list:
     """The critical scale for every (period, polarity), saved as each finishes; the ground's
-    and the deck's PGA at the critical scale. Returns the points sorted by period."""
+    and the deck's PGA at the critical scale. Threads on this machine, or Dask tasks
+    (``scheduler`` "local" or tcp://HOST:PORT). Returns the points sorted by period."""
     o = o.validated()
     store = PointStore(out, _digest_of(o, periods), "derail safety diagram")
     store.load(fresh)
@@ -271,23 +341,12 @@ def safety_diagram(o: RecordOptions, periods, out, *, workers=None, fresh=False,
     tasks.sort(key=lambda tp: (-tp[0], -tp[1]))
 
     def one(task):
-        t, pol = task
-        with lock:
-            ev = evs.get(t)
-        if ev is None:
-            ev = RecordEvaluator(o, period=t, stop=stop)
-            with lock:
-                evs[t] = ev
-        pt = critical_scale(ev, pol, o)
-        deck = ev.model.ttab
-        pt.update(period_s=t, ground_pga_m_s2=_ground_pga(o) * _finite(pt["critical_scale"]),
-                  deck_pgd_m=float(np.max(np.abs(deck[L.TT_LAT]))) * _finite(
-                      pt["critical_scale"]),
-                  deck_pga_m_s2=_deck_pga(o, t) * _finite(pt["critical_scale"]))
-        return pt
+        return diagram_point(o, task[0], task[1], evs, lock, stop)
 
     done = len(store.points)
-    for task, pt in _threads(tasks, one, workers, stop):
+    results = (_dask_points(o, tasks, scheduler) if scheduler and tasks
+               else _threads(tasks, one, workers, stop))
+    for task, pt in results:
         store.add(task, pt, _diagram_arrays)
         done += 1
         if progress is not None:

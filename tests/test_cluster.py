@@ -6,7 +6,6 @@ elsewhere; the finished points are kept)."""
 import json
 import os
 import shutil
-import signal
 import socket
 import subprocess
 import sys
@@ -67,14 +66,11 @@ def cluster(tmp_path_factory):
                 pytest.fail("the local Dask cluster did not start two workers in 90 s")
             time.sleep(0.2)
     yield addr, workers
-    for p in procs:
+    for p in procs:  # nothing of theirs is kept: no need to wait for a graceful stop
         if p.poll() is None:
-            p.send_signal(signal.SIGTERM)
-    for p in procs:
-        try:
-            p.wait(timeout=20)
-        except subprocess.TimeoutExpired:
             p.kill()
+    for p in procs:
+        p.wait(timeout=20)
 
 
 @pytest.fixture(scope="module")

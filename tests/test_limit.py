@@ -1,6 +1,7 @@
 """Derailment-limit curves: end to end, resume, worker independence, errors."""
 
 import json
+import math
 
 import numpy as np
 import pytest
@@ -117,3 +118,43 @@ def test_non_monotonic_is_reported():
     p = lc.solve_point(fake, 1.0, wide)
     assert p["limit_amplitude_m"] == pytest.approx(0.10, abs=1e-3)
     assert np.isfinite(p["limit_amplitude_m"])
+
+
+def _fake(limits):
+    """A monotone stand-in for the vehicle: at f, amplitude a derails iff a >= limits[f]."""
+    from derail.curve_file import POINT_FROM_RUN
+
+    def evaluate(f, a):
+        d = a >= limits[f] - 1e-12
+        return {"frequency_hz": f, "amplitude_m": a, "derailed": d, "status": int(d),
+                "mode": "mounting" if d else "", "wheel": 2 if d else -1,
+                **{k: 0.0 for k in POINT_FROM_RUN if k not in ("mode", "wheel")}}
+    return evaluate
+
+
+def test_bracket_search_lands_on_the_grid_point_whatever_the_seed():
+    """On a monotone response the bracket search returns the first derailing grid amplitude,
+    from no seed (halving) and from seeds above, below and far off; seeding saves runs."""
+    limits = {1.0: 0.1234, 1.25: 0.1302, 1.5: 0.0551}
+    opts = lc.CurveOptions(frequencies=list(limits), tol=1e-3).validated()
+    ev = _fake(limits)
+    for f, lim in limits.items():
+        expect = math.ceil(lim / 1e-3 - 1e-9) * 1e-3
+        counts = []
+        for guess in (None, lim, 0.9 * lim, 1.2 * lim, 0.01, 0.9):
+            p = lc.solve_point(ev, f, opts, guess=guess)
+            assert p["limit_amplitude_m"] == pytest.approx(expect, abs=1e-12), (f, guess)
+            amps = sorted(r["amplitude_m"] for r in p["runs"] if not r["derailed"])
+            assert expect - max(amps + [0.0]) <= 1e-3 + 1e-12  # a safe run one tol below
+            counts.append(len(p["runs"]))
+        assert counts[1] < counts[0] and counts[2] < counts[0]
+    chain = lc.solve_chain(ev, sorted(limits), opts)
+    assert [p["limit_amplitude_m"] for p in chain] == pytest.approx(
+        [math.ceil(limits[f] / 1e-3 - 1e-9) * 1e-3 for f in sorted(limits)])
+
+
+def test_chains_are_fixed_by_the_frequencies():
+    f = lc.parse_frequencies("0.5:3.0:0.25")
+    assert lc.chains(f, 3) == [f[0:3], f[3:6], f[6:9], f[9:11]]
+    assert lc.chains(f[:4], 3) == [[x] for x in f[:4]]  # a small study keeps 4 tasks
+    assert lc.chains(list(reversed(f)), 3) == lc.chains(f, 3)

@@ -94,3 +94,10 @@ def test_record_limit_command_prints_one_json_line(tmp_path):
     assert doc["polarity"] == [1] and math.isfinite(doc["critical_scale"][0])
     for f in ("record_limit.h5", "record_limit.csv", "record_limit.png"):
         assert (tmp_path / f).stat().st_size > 0
+
+
+def test_diagram_on_dask_equals_threads(plus_limit, tmp_path):
+    o = RecordOptions(str(NS), **FAST)
+    pts = safety_diagram(o, [0.0], tmp_path / "d.h5", polarities=(1,), scheduler="local")
+    assert pts[0]["critical_scale"] == plus_limit["critical_scale"]
+    assert [r["scale"] for r in pts[0]["runs"]] == [r["scale"] for r in plus_limit["runs"]]
