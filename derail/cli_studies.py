@@ -6,6 +6,7 @@ from __future__ import annotations
 import csv
 import json
 import math
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Annotated
 
@@ -31,10 +32,25 @@ def _label(i) -> str:
     return WHEEL_LABELS[i] if 0 <= i < len(WHEEL_LABELS) else ""
 
 
-def _interrupted():
-    typer.echo("interrupted: the runs in flight are not kept (an interrupted run is not a "
-               "result)", err=True)
-    raise typer.Exit(130)
+RUNS_INTERRUPTED = ("interrupted: the runs in flight are not kept (an interrupted run is not "
+                    "a result)")
+PAPER_INTERRUPTED = ("interrupted: the study in flight is not kept; finished studies are "
+                     "cached and a rerun goes on from them")
+
+
+@contextmanager
+def _study_errors(out, interrupted=RUNS_INTERRUPTED):
+    """A study command's endings: Ctrl-C exits 130 saying what is kept, bad input and
+    unwritable output exit 2 with one line."""
+    try:
+        yield
+    except KeyboardInterrupt:
+        typer.echo(interrupted, err=True)
+        raise typer.Exit(130) from None
+    except DerailError as exc:
+        _fail(exc)
+    except OSError as exc:
+        _fail(f"cannot write to {out}: {exc.strerror or exc}")
 
 
 def paper(
@@ -56,16 +72,8 @@ def paper(
         if not quiet:
             typer.echo(f"[{k}/{n}] {note}", err=True)
 
-    try:
+    with _study_errors(out, PAPER_INTERRUPTED):
         rep = run_report(out, quick=quick, only=only, progress=progress)
-    except KeyboardInterrupt:
-        typer.echo("interrupted: the study in flight is not kept; finished studies are "
-                   "cached and a rerun goes on from them", err=True)
-        raise typer.Exit(130) from None
-    except DerailError as exc:
-        _fail(exc)
-    except OSError as exc:
-        _fail(f"cannot write the report in {out}: {exc.strerror or exc}")
     n = {v: sum(r.verdict == v for st in rep["studies"] for r in st.rows)
          for v in ("agree", "differ", "no value")}
     typer.echo(f"wrote {rep['report']}: {n['agree']} agree, {n['differ']} differ, "
@@ -98,7 +106,7 @@ def record_limit_cmd(
     from .seismic import RecordOptions, _ground, record_limit
 
     files = [out / "record_limit.h5", out / "record_limit.csv", out / "record_limit.png"]
-    try:
+    with _study_errors(out):
         _refuse_overwrite(files, overwrite)
         o = RecordOptions(str(record), str(vertical) if vertical else None, speed_kmh=speed,
                           duration=duration, scale_max=scale_max, tol=tol,
@@ -123,12 +131,6 @@ def record_limit_cmd(
         record_limit_figure(_ground(o), pts, files[2], title=f"{record.name}: critical run"
                             + (f" on a deck T = {structure_period:g} s"
                                if structure_period else ""))
-    except KeyboardInterrupt:
-        _interrupted()
-    except DerailError as exc:
-        _fail(exc)
-    except OSError as exc:
-        _fail(f"cannot write to {out}: {exc.strerror or exc}")
     if as_json:
         _echo_json({"polarity": [p["polarity"] for p in pts],
                     "critical_scale": [p["critical_scale"] if math.isfinite(
@@ -170,7 +172,7 @@ def safety_diagram_cmd(
     from .plot_seismic import safety_diagram_figure
     from .seismic import RecordOptions, parse_periods, safety_diagram
 
-    try:
+    with _study_errors(out):
         o = RecordOptions(str(record), str(vertical) if vertical else None, speed_kmh=speed,
                           duration=duration, scale_max=scale_max, tol=tol,
                           structure_damping=damping)
@@ -191,12 +193,6 @@ def safety_diagram_cmd(
         safety_diagram_figure(pts, out / "safety_diagram.png",
                               title=f"running-safety diagram: {record.name}, damping "
                                     f"{damping:g}")
-    except KeyboardInterrupt:
-        _interrupted()
-    except DerailError as exc:
-        _fail(exc)
-    except OSError as exc:
-        _fail(f"cannot write to {out}: {exc.strerror or exc}")
 
     def col(pol):
         return [next((p["critical_scale"] if math.isfinite(p["critical_scale"]) else None
@@ -235,7 +231,7 @@ def sensitivity(
     from .seismic import sensitivity as run_sensitivity
 
     files = [out / "sensitivity.h5", out / "sensitivity.csv", out / "sensitivity.png"]
-    try:
+    with _study_errors(out):
         _refuse_overwrite(files, overwrite)
         try:
             fs = [float(x) for x in factors.split(",") if x.strip()]
@@ -258,12 +254,6 @@ def sensitivity(
                 for fac, lim in by_f.items():
                     w.writerow([name, f"{res['base_values'][name]:.6g}", fac, f"{lim:.6g}"])
         tornado_figure(res, files[2])
-    except KeyboardInterrupt:
-        _interrupted()
-    except DerailError as exc:
-        _fail(exc)
-    except OSError as exc:
-        _fail(f"cannot write to {out}: {exc.strerror or exc}")
     if as_json:
         _echo_json({"base_limit_m": res["base_limit_m"], "parameters": res["parameters"]})
         return

@@ -39,6 +39,7 @@ import json
 import math
 import os
 import threading
+from contextlib import contextmanager
 
 import numpy as np
 
@@ -492,48 +493,87 @@ def _dask_task(opts_dict, chain, known):
     return solve_chain(ev, chain, opts, known)
 
 
-def _run_dask(opts, tasks, known, scheduler, finished):
+@contextmanager
+def dask_client(scheduler):
+    """A Dask Client on ``scheduler`` (tcp://HOST:PORT, or "local": a cluster of one process
+    per core on this machine, closed afterwards)."""
     try:
-        from dask.distributed import Client, LocalCluster, as_completed
+        from dask.distributed import Client, LocalCluster
     except ImportError:
         raise InputError("the Dask scheduler needs the 'distributed' package "
                          "(pip install distributed)") from None
+    check_scheduler(scheduler)
     cluster = None
     if scheduler == "local":
         # our own cluster's worker processes log only what is critical: a task's error reaches
-        # the caller as an exception anyway, and the teardown of workers busy with a chain
+        # the caller as an exception anyway, and the teardown of workers busy with a task
         # (Ctrl-C) would print heartbeat tracebacks that say nothing to the user
         os.environ.setdefault("DASK_LOGGING__DISTRIBUTED", "critical")
-        cluster = LocalCluster(n_workers=os.cpu_count() or 1, threads_per_worker=1,
-                               processes=True, dashboard_address=None)
-        client = Client(cluster)
+        try:
+            cluster = LocalCluster(n_workers=os.cpu_count() or 1, threads_per_worker=1,
+                                   processes=True, dashboard_address=None)
+            client = Client(cluster)
+        except BaseException:  # Ctrl-C while the cluster starts
+            _abandon_local_clusters()
+            raise
     else:
         try:
             client = Client(scheduler, timeout=20)
         except OSError as exc:
             raise InputError(f"cannot reach the Dask scheduler at {scheduler}: {exc}") from None
     try:
-        od = dataclasses.asdict(opts)
-        futs = [client.submit(_dask_task, od, c, {f: known[f] for f in c if f in known},
-                              pure=False) for c in tasks]
-        try:
-            for fu in as_completed(futs):
-                for p in fu.result():
-                    finished(p)
-        except BaseException:
-            # Ctrl-C or an error: the tasks in flight are dropped (never counted); the
-            # cluster's teardown of busy workers logs heartbeat tracebacks that say nothing
-            # to the user, so its loggers are quieted first
-            import logging
-
-            for name in ("distributed", "tornado", "asyncio"):
-                logging.getLogger(name).setLevel(logging.CRITICAL)
-            client.cancel(futs)
-            raise
+        yield client
     finally:
         client.close()
         if cluster is not None:
-            cluster.close()
+            try:
+                cluster.close()
+            except BaseException:
+                _abandon_local_clusters()
+                raise
+
+
+def _abandon_local_clusters() -> None:
+    """Close what an interrupted start or stop of a local cluster left behind, so that
+    distributed's exit hook finds nothing to close (it prints a traceback when a worker is
+    caught half-started)."""
+    try:
+        from distributed.deploy.spec import SpecCluster
+    except ImportError:
+        return
+    for c in list(getattr(SpecCluster, "_instances", ())):
+        try:
+            c.close(timeout=10)
+        except BaseException:  # already stopping on Ctrl-C: nothing of the cluster is kept
+            pass
+        c.shutdown_on_close = False
+
+
+def dask_results(client, futs):
+    """(future, result) as they finish; on Ctrl-C or an error the tasks in flight are
+    cancelled (never counted) and the cluster's loggers quieted before it goes on."""
+    from dask.distributed import as_completed
+
+    try:
+        for fu in as_completed(list(futs)):
+            yield fu, fu.result()
+    except BaseException:
+        import logging
+
+        for name in ("distributed", "tornado", "asyncio"):
+            logging.getLogger(name).setLevel(logging.CRITICAL)
+        client.cancel(list(futs))
+        raise
+
+
+def _run_dask(opts, tasks, known, scheduler, finished):
+    with dask_client(scheduler) as client:
+        od = dataclasses.asdict(opts)
+        futs = [client.submit(_dask_task, od, c, {f: known[f] for f in c if f in known},
+                              pure=False) for c in tasks]
+        for _, points in dask_results(client, futs):
+            for p in points:
+                finished(p)
 
 
 def check_scheduler(scheduler) -> None:

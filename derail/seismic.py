@@ -293,37 +293,13 @@ def _diagram_task(opts_dict, period, polarity):
 
 def _dask_points(o, tasks, scheduler):
     """(task, point) as the cluster finishes them; Ctrl-C drops the tasks in flight."""
-    from .limit import check_scheduler
+    from .limit import dask_client, dask_results
 
-    check_scheduler(scheduler)
-    try:
-        from dask.distributed import Client, LocalCluster, as_completed
-    except ImportError:
-        raise InputError("the Dask scheduler needs the 'distributed' package") from None
-    cluster = None
-    if scheduler == "local":
-        os.environ.setdefault("DASK_LOGGING__DISTRIBUTED", "critical")
-        cluster = LocalCluster(n_workers=os.cpu_count() or 1, threads_per_worker=1,
-                               processes=True, dashboard_address=None)
-        client = Client(cluster)
-    else:
-        try:
-            client = Client(scheduler, timeout=20)
-        except OSError as exc:
-            raise InputError(f"cannot reach the Dask scheduler at {scheduler}: {exc}") from None
-    try:
+    with dask_client(scheduler) as client:
         od = dataclasses.asdict(o)
         futs = {client.submit(_diagram_task, od, t, p, pure=False): (t, p) for t, p in tasks}
-        try:
-            for fu in as_completed(list(futs)):
-                yield futs[fu], fu.result()
-        except BaseException:
-            client.cancel(list(futs))
-            raise
-    finally:
-        client.close()
-        if cluster is not None:
-            cluster.close()
+        for fu, pt in dask_results(client, futs):
+            yield futs[fu], pt
 
 
 def safety_diagram(o: RecordOptions, periods, out, *, workers=None, fresh=False,

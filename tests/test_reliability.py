@@ -53,6 +53,22 @@ def _default_sigint():
     signal.signal(signal.SIGINT, signal.SIG_DFL)
 
 
+@pytest.mark.parametrize("delay", [0.7, 1.5])
+def test_sigint_while_the_local_cluster_starts_is_clean(tmp_path, delay):
+    """Ctrl-C before the local Dask cluster is up: exit 130, one line, no traceback from
+    distributed's exit hook, nothing written."""
+    out = tmp_path / "curve"
+    proc = subprocess.Popen(_derail("limit-curve", *CURVE_ARGS, "--scheduler", "local",
+                                    "--out", str(out)), stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, preexec_fn=_default_sigint)
+    time.sleep(delay)
+    proc.send_signal(signal.SIGINT)
+    _, stderr = proc.communicate(timeout=120)
+    assert proc.returncode == 130, stderr
+    assert "Traceback" not in stderr and "interrupted" in stderr, stderr
+    assert not (out / "limit_curve.h5").exists()
+
+
 @pytest.mark.parametrize("engine", [["--workers", "1"], ["--workers", "2"],
                                     ["--scheduler", "local"]], ids=["1 thread", "2 threads",
                                                                     "dask"])
