@@ -243,6 +243,19 @@ class Evaluator:
                 "wall_s": float(res.info["wall_s"])}
 
 
+def bisect_edge(run, lo, hi, r_hi, tol):
+    """Halve [lo, hi] (lo safe, hi derailing with run record r_hi) until it is no wider than
+    ``tol``; ``run(x)`` -> run record. Returns (lo, hi, the record at hi)."""
+    while hi - lo > tol:
+        mid = 0.5 * (lo + hi)
+        r = run(mid)
+        if r["derailed"]:
+            hi, r_hi = mid, r
+        else:
+            lo = mid
+    return lo, hi, r_hi
+
+
 def solve_point(evaluate, f: float, opts: CurveOptions, on_run=None, guess=None) -> dict:
     """Bisection, the bracket search (from ``guess``, a neighbour's limit) or the grid at one
     frequency; returns the point record with its runs. ``on_run(run record, runs so far)`` is
@@ -278,13 +291,7 @@ def solve_point(evaluate, f: float, opts: CurveOptions, on_run=None, guess=None)
         raise InputError(f"amplitude bracket [{lo * 1e3:g}, {hi * 1e3:g}] mm does not bracket "
                          f"the limit at {f:g} Hz: {hi * 1e3:g} mm does not derail; raise "
                          "amp_max")
-    while hi - lo > opts.tol:
-        mid = 0.5 * (lo + hi)
-        r = run(mid)
-        if r["derailed"]:
-            hi, r_hi = mid, r
-        else:
-            lo = mid
+    lo, hi, r_hi = bisect_edge(run, lo, hi, r_hi, opts.tol)
     nonmono = False
     if opts.check_monotonic and 1.5 * hi < opts.amp_max:
         nonmono = not run(1.5 * hi)["derailed"]

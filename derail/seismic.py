@@ -147,14 +147,9 @@ def critical_scale(run, polarity: int, o: RecordOptions, on_run=None) -> dict:
         return {"polarity": polarity, "critical_scale": float("inf"), "mode": "",
                 "wheel": -1, "time_s": float("nan"), "runs": runs,
                 "note": f"no derailment up to scale {o.scale_max:g} (raise --scale-max)"}
-    lo, hi = 0.0, o.scale_max
-    while hi - lo > o.tol:
-        mid = 0.5 * (lo + hi)
-        r = go(mid)
-        if r["derailed"]:
-            hi, hi_r = mid, r
-        else:
-            lo = mid
+    from .limit import bisect_edge
+
+    lo, hi, hi_r = bisect_edge(go, 0.0, o.scale_max, hi_r, o.tol)
     return {"polarity": polarity, "critical_scale": hi, "safe_scale": lo,
             "mode": hi_r["mode"], "wheel": hi_r["wheel"], "time_s": hi_r["time_s"],
             "runs": runs, "note": ""}
