@@ -288,7 +288,7 @@ def _diagram_task(opts_dict, period, polarity):
 
 def _dask_points(o, tasks, scheduler):
     """(task, point) as the cluster finishes them; Ctrl-C drops the tasks in flight."""
-    from .limit import dask_client, dask_results
+    from .cluster import dask_client, dask_results
 
     with dask_client(scheduler) as client:
         od = dataclasses.asdict(o)
@@ -340,9 +340,19 @@ def _digest_of(o, periods):
 
 
 def _ground(o):
+    """The processed ground record (read and integrated once per file and corner)."""
     from . import excitation as ex
 
-    return ex.process_record(ex.read_record(o.record), highpass_hz=o.highpass_hz or None)
+    key = (str(Path(o.record).resolve()), o.highpass_hz)
+    with _GROUND_LOCK:
+        if key not in _GROUNDS:
+            _GROUNDS[key] = ex.process_record(ex.read_record(o.record),
+                                              highpass_hz=o.highpass_hz or None)
+        return _GROUNDS[key]
+
+
+_GROUNDS: dict = {}
+_GROUND_LOCK = threading.Lock()
 
 
 def _ground_pga(o) -> float:

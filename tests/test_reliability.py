@@ -7,6 +7,7 @@ import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import h5py
 import numpy as np
@@ -53,15 +54,33 @@ def _default_sigint():
     signal.signal(signal.SIGINT, signal.SIG_DFL)
 
 
-@pytest.mark.parametrize("delay", [0.7, 1.5])
-def test_sigint_while_the_local_cluster_starts_is_clean(tmp_path, delay):
-    """Ctrl-C before the local Dask cluster is up: exit 130, one line, no traceback from
-    distributed's exit hook, nothing written."""
+def _children(pid):
+    """Process ids whose parent is ``pid`` (Linux /proc)."""
+    out = []
+    for d in Path("/proc").iterdir():
+        if d.name.isdigit():
+            try:
+                if int((d / "stat").read_text().rsplit(")", 1)[1].split()[1]) == pid:
+                    out.append(int(d.name))
+            except (OSError, ValueError, IndexError):
+                pass
+    return out
+
+
+@pytest.mark.parametrize("after", [0.0, 1.0])
+def test_sigint_while_the_local_cluster_starts_is_clean(tmp_path, after):
+    """Ctrl-C while the local Dask cluster is starting (``after`` s from its first worker
+    process): exit 130, one line, no traceback from distributed's exit hook, nothing
+    written."""
     out = tmp_path / "curve"
     proc = subprocess.Popen(_derail("limit-curve", *CURVE_ARGS, "--scheduler", "local",
                                     "--out", str(out)), stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True, preexec_fn=_default_sigint)
-    time.sleep(delay)
+    t0 = time.time()
+    while not _children(proc.pid):
+        assert proc.poll() is None and time.time() - t0 < 120, "no cluster process started"
+        time.sleep(0.02)
+    time.sleep(after)
     proc.send_signal(signal.SIGINT)
     _, stderr = proc.communicate(timeout=120)
     assert proc.returncode == 130, stderr
