@@ -28,6 +28,9 @@ from .curve_file import _digest, code_digest
 from .errors import InputError
 
 DATA = Path(__file__).resolve().parent.parent / "data"
+#: the paper's time axis of the Kobe run starts about this far into the PEER record (judged
+#: by the main pulse, docs/model.md "The Kobe run")
+KOBE_PAPER_AXIS_S = 3.0
 SCENARIOS = DATA / "scenarios"
 
 
@@ -147,7 +150,7 @@ def kobe_study(out: Path, quick: bool) -> Study:
     from .result import wheel_label
 
     st = Study("kobe", "1995 Hyogo-ken Nanbu record, JMA Kobe NS + UD, 200 km/h (6(3))",
-               "Figs. 12-13", explained_in="docs/limit-curves.md")
+               "Figs. 12-13", explained_in="docs/model.md")
     for pol in (-1, 1):
         res = _run_scenario("kobe_200kmh.toml", out / f"fig12_13_kobe_polarity{pol:+d}.h5",
                             {"excitation.lateral.polarity": pol},
@@ -160,8 +163,11 @@ def kobe_study(out: Path, quick: bool) -> Study:
                 "agree" if res.derail_mode == "jumping" else "differ"),
             Row(f"polarity {pol:+d}: wheel", "the right wheel of wheelset 2", wheel,
                 "agree" if wheel == "the right wheel of wheelset 2" else "differ"),
-            Row(f"polarity {pol:+d}: time", "near 5.3 s", res.derail_time, _within(
-                res.derail_time, 5.3, 0.1) if res.derailed else "differ", "s", "within 10 %"),
+            Row(f"polarity {pol:+d}: time on the paper's axis", "near 5.3 s",
+                res.derail_time - KOBE_PAPER_AXIS_S, _within(
+                    res.derail_time - KOBE_PAPER_AXIS_S, 5.3, 0.1) if res.derailed else "differ",
+                "s", f"within 10 %; ours is the PEER record's time less "
+                     f"{KOBE_PAPER_AXIS_S:g} s (docs/model.md)"),
         ]
     return st
 
