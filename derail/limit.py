@@ -384,8 +384,7 @@ def solve_chain(evaluate, chain, opts, known=None, finished=None, on_run=None) -
             p = known[f]
         else:
             cb = (lambda r, n, f=f: on_run(f, r, n)) if on_run else None
-            p = solve_point(evaluate, f, opts, cb,
-                            guess=guess if opts.search == "bracket" else None)
+            p = solve_point(evaluate, f, opts, cb, guess=guess)  # bisection ignores it
             out.append(p)
             if finished is not None:
                 finished(p)

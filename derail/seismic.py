@@ -180,7 +180,7 @@ def record_limit(o: RecordOptions, polarities=POLARITIES, *, workers=None,
     ev = RecordEvaluator(o)
 
     def one(p):
-        return critical_scale(ev, p, o, (lambda r: progress(r)) if progress else None)
+        return critical_scale(ev, p, o, progress)
 
     out = dict(_threads(list(polarities), one, workers, ev.stop))
     return {"points": [out[p] for p in polarities], "duration_s": ev.duration}
@@ -259,19 +259,15 @@ def diagram_point(o: RecordOptions, period: float, polarity: int, evs=None, lock
                   stop=None) -> dict:
     """One point of the diagram on an evaluator cached per period (in ``evs``, or per Dask
     worker process)."""
+    from contextlib import nullcontext
+
     evs = _WORKER_RECORDS if evs is None else evs
     key = (o.key(), period)
-    if lock is not None:
-        with lock:
-            ev = evs.get(key)
-    else:
+    with lock or nullcontext():
         ev = evs.get(key)
     if ev is None:
         ev = RecordEvaluator(o, period=period, stop=stop)
-        if lock is not None:
-            with lock:
-                evs[key] = ev
-        else:
+        with lock or nullcontext():
             evs[key] = ev
     pt = critical_scale(ev, polarity, o)
     s = _finite(pt["critical_scale"])
