@@ -135,10 +135,110 @@ def strip_half_length(a, b, j, ny):
 
 
 @kernel
+def _strip_triple(x0a, cxa, x0b, cxb, x0c, cxc, nx, bound, eta_l2, phi_2l3, marching):
+    """Three strips (a, b, c) marched side by side, each exactly as alone (half-length x0,
+    cx = xi / L1 - phi y / L3). The three recurrences are independent, so the processor overlaps
+    their latencies: a saturated element waits on a square root and a division, and one strip
+    alone leaves the arithmetic units idle most of the time (FASTSIM on the flange patch ran
+    2.6 times faster this way, benchmarks/RESULTS.md). A strip given x0 = 0 costs little and
+    sums to zero. Returns, per strip, the sums over its elements of px, py and x py and the
+    count of elements in adhesion."""
+    dxa = 2.0 * x0a / nx
+    qa = x0a * x0a
+    pxa = 0.0
+    pya = 0.0
+    xpa = x0a
+    sxa = 0.0
+    sya = 0.0
+    sxya = 0.0
+    na = 0
+    dxb = 2.0 * x0b / nx
+    qb = x0b * x0b
+    pxb = 0.0
+    pyb = 0.0
+    xpb = x0b
+    sxb = 0.0
+    syb = 0.0
+    sxyb = 0.0
+    nb = 0
+    dxc = 2.0 * x0c / nx
+    qc = x0c * x0c
+    pxc = 0.0
+    pyc = 0.0
+    xpc = x0c
+    sxc = 0.0
+    syc = 0.0
+    sxyc = 0.0
+    nc = 0
+    for k in range(nx):
+        xa = x0a - (k + 0.5) * dxa
+        xb = x0b - (k + 0.5) * dxb
+        xc = x0c - (k + 0.5) * dxc
+        if marching:
+            sta = xa - xpa
+            pxa += cxa * sta
+            pya += sta * (eta_l2 + phi_2l3 * (xa + xpa))
+            stb = xb - xpb
+            pxb += cxb * stb
+            pyb += stb * (eta_l2 + phi_2l3 * (xb + xpb))
+            stc = xc - xpc
+            pxc += cxc * stc
+            pyc += stc * (eta_l2 + phi_2l3 * (xc + xpc))
+        else:
+            sta = xa - x0a
+            pxa = cxa * sta
+            pya = sta * (eta_l2 + phi_2l3 * (xa + x0a))
+            stb = xb - x0b
+            pxb = cxb * stb
+            pyb = stb * (eta_l2 + phi_2l3 * (xb + x0b))
+            stc = xc - x0c
+            pxc = cxc * stc
+            pyc = stc * (eta_l2 + phi_2l3 * (xc + x0c))
+        ga = bound * (qa - xa * xa)
+        p2a = pxa * pxa + pya * pya
+        gb = bound * (qb - xb * xb)
+        p2b = pxb * pxb + pyb * pyb
+        gc = bound * (qc - xc * xc)
+        p2c = pxc * pxc + pyc * pyc
+        if p2a > ga * ga:
+            sa = ga / math.sqrt(p2a)
+            pxa *= sa
+            pya *= sa
+        else:
+            na += 1
+        if p2b > gb * gb:
+            sb = gb / math.sqrt(p2b)
+            pxb *= sb
+            pyb *= sb
+        else:
+            nb += 1
+        if p2c > gc * gc:
+            sc = gc / math.sqrt(p2c)
+            pxc *= sc
+            pyc *= sc
+        else:
+            nc += 1
+        sxa += pxa
+        sya += pya
+        sxya += xa * pya
+        xpa = xa
+        sxb += pxb
+        syb += pyb
+        sxyb += xb * pyb
+        xpb = xb
+        sxc += pxc
+        syc += pyc
+        sxyc += xc * pyc
+        xpc = xc
+    return ((sxa, sya, sxya, na), (sxb, syb, sxyb, nb), (sxc, syc, sxyc, nc))
+
+
+@kernel
 def fastsim_grid(a, b, normal_force, mu, l1, l2, l3, xi, eta, phi, nx, ny, marching):
     """Tangential forces (Tx, Ty) [N], spin moment Mz [N m] and adhesion area fraction [-].
 
     ``marching`` True: Kalker's FASTSIM; False: the paper's element-wise clipped closed form.
+    Strips are marched three at a time (``_strip_triple``) and summed in their order.
     """
     if normal_force <= 0.0 or a <= 0.0 or b <= 0.0:
         return 0.0, 0.0, 0.0, 0.0
@@ -159,48 +259,21 @@ def fastsim_grid(a, b, normal_force, mu, l1, l2, l3, xi, eta, phi, nx, ny, march
     mz = 0.0
     area = 0.0
     adh = 0.0
-    for j in range(ny):
-        x0, y = strip_half_length(a, b, j, ny)
-        if x0 <= 0.0:
-            continue
-        dx = 2.0 * x0 / nx
-        x0sq = x0 * x0
-        cx = xi / l1 - phi * y / l3
-        px = 0.0
-        py = 0.0
-        xprev = x0
-        sx = 0.0
-        sy = 0.0
-        sxy = 0.0
-        nadh = 0
-        for k in range(nx):
-            x = x0 - (k + 0.5) * dx
-            if marching:
-                step = x - xprev
-                px += cx * step
-                py += step * (eta_l2 + phi_2l3 * (x + xprev))
-            else:
-                step = x - x0
-                px = cx * step
-                py = step * (eta_l2 + phi_2l3 * (x + x0))
-            g = bound * (x0sq - x * x)
-            p2 = px * px + py * py
-            if p2 > g * g:
-                s = g / math.sqrt(p2)
-                px *= s
-                py *= s
-            else:
-                nadh += 1
-            sx += px
-            sy += py
-            sxy += x * py
-            xprev = x
-        da = dx * dy
-        tx += sx * da
-        ty += sy * da
-        mz += (sxy - y * sx) * da
-        area += nx * da
-        adh += nadh * da
+    for j in range(0, ny, 3):
+        x0a, ya = strip_half_length(a, b, j, ny)
+        x0b, yb = strip_half_length(a, b, j + 1, ny) if j + 1 < ny else (0.0, 0.0)
+        x0c, yc = strip_half_length(a, b, j + 2, ny) if j + 2 < ny else (0.0, 0.0)
+        sums = _strip_triple(x0a, xi / l1 - phi * ya / l3, x0b, xi / l1 - phi * yb / l3,
+                             x0c, xi / l1 - phi * yc / l3, nx, bound, eta_l2, phi_2l3, marching)
+        for x0, y, (sx, sy, sxy, nadh) in ((x0a, ya, sums[0]), (x0b, yb, sums[1]),
+                                           (x0c, yc, sums[2])):
+            if x0 > 0.0:
+                da = 2.0 * x0 / nx * dy
+                tx += sx * da
+                ty += sy * da
+                mz += (sxy - y * sx) * da
+                area += nx * da
+                adh += nadh * da
     return tx, ty, mz, adh / area
 
 

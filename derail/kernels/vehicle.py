@@ -167,16 +167,17 @@ def body_frames(y, body_ref, body_dof, frames):
 
 @kernel
 def body_point(frames, b, rx, ry, rz):
-    """Global position and velocity of body point r (body frame) and its arm R r."""
-    f = frames[b]
-    ax = f[FR_R + 0] * rx + f[FR_R + 1] * ry + f[FR_R + 2] * rz
-    ay = f[FR_R + 3] * rx + f[FR_R + 4] * ry + f[FR_R + 5] * rz
-    az = f[FR_R + 6] * rx + f[FR_R + 7] * ry + f[FR_R + 8] * rz
-    wx, wy, wz = f[FR_W], f[FR_W + 1], f[FR_W + 2]
-    vx = f[FR_V] + wy * az - wz * ay
-    vy = f[FR_V + 1] + wz * ax - wx * az
-    vz = f[FR_V + 2] + wx * ay - wy * ax
-    return f[FR_X] + ax, f[FR_Y] + ay, f[FR_Z] + az, vx, vy, vz, ax, ay, az
+    """Global position and velocity of body point r (body frame) and its arm R r. (Indexes
+    ``frames`` in two dimensions: a row view would cost a reference count per call.)"""
+    ax = frames[b, FR_R + 0] * rx + frames[b, FR_R + 1] * ry + frames[b, FR_R + 2] * rz
+    ay = frames[b, FR_R + 3] * rx + frames[b, FR_R + 4] * ry + frames[b, FR_R + 5] * rz
+    az = frames[b, FR_R + 6] * rx + frames[b, FR_R + 7] * ry + frames[b, FR_R + 8] * rz
+    wx, wy, wz = frames[b, FR_W], frames[b, FR_W + 1], frames[b, FR_W + 2]
+    vx = frames[b, FR_V] + wy * az - wz * ay
+    vy = frames[b, FR_V + 1] + wz * ax - wx * az
+    vz = frames[b, FR_V + 2] + wx * ay - wy * ax
+    return (frames[b, FR_X] + ax, frames[b, FR_Y] + ay, frames[b, FR_Z] + az, vx, vy, vz,
+            ax, ay, az)
 
 
 @kernel
@@ -185,17 +186,21 @@ def apply_force(gen, body_dof, b, fx, fy, fz, ax, ay, az):
     mx = ay * fz - az * fy
     my = az * fx - ax * fz
     mz = ax * fy - ay * fx
-    d = body_dof[b]
-    if d[BQ_Y] >= 0:
-        gen[d[BQ_Y]] += fy
-    if d[BQ_Z] >= 0:
-        gen[d[BQ_Z]] += fz
-    if d[BQ_ROLL] >= 0:
-        gen[d[BQ_ROLL]] += mx
-    if d[BQ_PITCH] >= 0:
-        gen[d[BQ_PITCH]] += my
-    if d[BQ_YAW] >= 0:
-        gen[d[BQ_YAW]] += mz
+    k = body_dof[b, BQ_Y]
+    if k >= 0:
+        gen[k] += fy
+    k = body_dof[b, BQ_Z]
+    if k >= 0:
+        gen[k] += fz
+    k = body_dof[b, BQ_ROLL]
+    if k >= 0:
+        gen[k] += mx
+    k = body_dof[b, BQ_PITCH]
+    if k >= 0:
+        gen[k] += my
+    k = body_dof[b, BQ_YAW]
+    if k >= 0:
+        gen[k] += mz
 
 
 @kernel
@@ -218,14 +223,22 @@ def suspension_forces(frames, body_dof, el_i, el_f, gen, extension):
         a = el_i[e, EI_A]
         b = el_i[e, EI_B]
         axis = el_i[e, EI_AXIS]
-        f = el_f[e]
-        pa = body_point(frames, a, f[EF_AX], f[EF_AY], f[EF_AZ])
-        pb = body_point(frames, b, f[EF_BX], f[EF_BY], f[EF_BZ])
-        dlt = pb[axis] - pa[axis] - f[EF_L0]
-        dd = pb[3 + axis] - pa[3 + axis]
+        pa = body_point(frames, a, el_f[e, EF_AX], el_f[e, EF_AY], el_f[e, EF_AZ])
+        pb = body_point(frames, b, el_f[e, EF_BX], el_f[e, EF_BY], el_f[e, EF_BZ])
+        if axis == 0:
+            dlt = pb[0] - pa[0]
+            dd = pb[3] - pa[3]
+        elif axis == 1:
+            dlt = pb[1] - pa[1]
+            dd = pb[4] - pa[4]
+        else:
+            dlt = pb[2] - pa[2]
+            dd = pb[5] - pa[5]
+        dlt -= el_f[e, EF_L0]
         extension[e] = dlt
-        force = f[EF_K] * dlt + f[EF_C] * dd + f[EF_F0]
-        force += stopper_force(dlt, f[EF_GAP], f[EF_K2], f[EF_GAP2], f[EF_K3])
+        force = el_f[e, EF_K] * dlt + el_f[e, EF_C] * dd + el_f[e, EF_F0]
+        force += stopper_force(dlt, el_f[e, EF_GAP], el_f[e, EF_K2], el_f[e, EF_GAP2],
+                               el_f[e, EF_K3])
         fx = force if axis == 0 else 0.0
         fy = force if axis == 1 else 0.0
         fz = force if axis == 2 else 0.0
