@@ -259,10 +259,12 @@ def test_wheel_contact_resolves_the_static_wheel():
     from derail.model import build_model
 
     m = build_model({"duration": 0.1})
-    work = np.zeros(L.N_WORK)
+    rows = np.zeros((2, L.N_WORK))
     ws = (0.0,) * 8
     out = wr.wheel_contact(m.par, m.geo, m.ps[0], -1.0, ws, (0.0, 0.0),
-                           (0.0, 0.0, 0.0, 0.0, 0.0), work)
+                           (0.0, 0.0, 0.0, 0.0, 0.0), rows, 1)
+    assert not rows[0].any()  # only its own row
+    work = rows[1]
     assert out[-1] == L.TABLE_OK
     assert work[L.W_P] == pytest.approx(m.ps[0], rel=1e-6)
     assert work[L.W_CONTACT] == L.CONTACT_TREAD

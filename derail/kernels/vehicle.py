@@ -136,12 +136,11 @@ def body_frames(y, body_ref, body_dof, frames):
     """frames[b] (FR_* slots) of every body from the state: centre, rotation, velocities."""
     for b in range(N_BODY):
         # (y, z, roll, pitch, yaw) and their rates; 0 where the body lacks the DOF
-        d = body_dof[b]
-        q0 = y[d[BQ_Y]] if d[BQ_Y] >= 0 else 0.0
-        q1 = y[d[BQ_Z]] if d[BQ_Z] >= 0 else 0.0
-        q2 = y[d[BQ_ROLL]] if d[BQ_ROLL] >= 0 else 0.0
-        q3 = y[d[BQ_PITCH]] if d[BQ_PITCH] >= 0 else 0.0
-        q4 = y[d[BQ_YAW]] if d[BQ_YAW] >= 0 else 0.0
+        q0 = y[body_dof[b, BQ_Y]] if body_dof[b, BQ_Y] >= 0 else 0.0
+        q1 = y[body_dof[b, BQ_Z]] if body_dof[b, BQ_Z] >= 0 else 0.0
+        q2 = y[body_dof[b, BQ_ROLL]] if body_dof[b, BQ_ROLL] >= 0 else 0.0
+        q3 = y[body_dof[b, BQ_PITCH]] if body_dof[b, BQ_PITCH] >= 0 else 0.0
+        q4 = y[body_dof[b, BQ_YAW]] if body_dof[b, BQ_YAW] >= 0 else 0.0
         cr, sr = math.cos(q2), math.sin(q2)
         cp, sp = math.cos(q3), math.sin(q3)
         cy, sy = math.cos(q4), math.sin(q4)
@@ -162,7 +161,8 @@ def body_frames(y, body_ref, body_dof, frames):
         # in the order of the frame's slots FR_V + 1 .. FR_W + 2
         frames[b, FR_V] = 0.0
         for k in range(N_BQ):
-            frames[b, FR_V + 1 + k] = y[N_DOF + d[k]] if d[k] >= 0 else 0.0
+            d = body_dof[b, k]
+            frames[b, FR_V + 1 + k] = y[N_DOF + d] if d >= 0 else 0.0
 
 
 @kernel
@@ -275,7 +275,7 @@ def rhs(t, y, par, ps, geo, ttab, xtab, body_ref, body_dof, minv, grav, ext0, ex
             track = ((yg, ygd, psi_r, zg_r, zgd_r) if side == 0
                      else (yg, ygd, psi_r, zg_l, zgd_l))
             fy, fz, mx, mz, f_rail, nit, st = wheel_contact(
-                par, geo, ps[i], s, ws, (y[RAIL0 + i], y[N_DOF + RAIL0 + i]), track, work[i])
+                par, geo, ps[i], s, ws, (y[RAIL0 + i], y[N_DOF + RAIL0 + i]), track, work, i)
             nt_iters += nit
             if st > table_flag:
                 table_flag = st

@@ -368,11 +368,12 @@ def contact_state(p, pt, pf, qg):
 
 
 @kernel
-def wheel_contact(par, geo, p_static, s, ws, rail, track, work_row):
+def wheel_contact(par, geo, p_static, s, ws, rail, track, work, i):
     """Everything at one wheel: Eq. 1, 17-18, 22-25, the patches (Eq. 2-3, 9-10), the guard
     (Eq. 19) and the rail (Eq. 36). ``ws`` = (y, z, roll, yaw, y', z', roll', yaw') of the
     wheelset, ``rail`` = (y_r, y_r'), ``track`` = (y_g, y_g', psi_r, z_g, z_g') on this side.
-    Fills ``work_row`` (W_* slots; W_NT and W_NF carry the N-T guesses between calls).
+    Fills row i of ``work`` (W_* slots; W_NT and W_NF carry the N-T guesses between calls;
+    indexed in two dimensions, as a row view would cost a reference count per call).
     Returns (F_y, F_z, M_x, M_z) on the wheelset, the force on the rail, the N-T iterations
     and the table status (TABLE_*)."""
     yw, zw, ph, psi, ywd, zwd, phd, psd = ws
@@ -413,8 +414,8 @@ def wheel_contact(par, geo, p_static, s, ws, rail, track, work_row):
         br = BRANCH_TREAD if part == 0 else BRANCH_FLANGE
         slot = W_NT if part == 0 else W_NF
         n, tx, ty, q, gam, rr, ycw, ycr, nit, cxi, ceta, cspin = patch_forces(
-            par, geo, br, it, wt, load, s, psi_rel, ywd, phd, psd, yrd, work_row[slot])
-        work_row[slot] = n
+            par, geo, br, it, wt, load, s, psi_rel, ywd, phd, psd, yrd, work[i, slot])
+        work[i, slot] = n
         iters += nit
         q_tot += q
         tx_tot += tx
@@ -432,19 +433,19 @@ def wheel_contact(par, geo, p_static, s, ws, rail, track, work_row):
     mx_tot += mx_g
     f_rail = rail_lateral_force(par, s, yr, yrd, yg, ygd, ycr_w / p if p > 0.0 else 0.0, p,
                                 q_tot)
-    work_row[W_P] = p
-    work_row[W_Q] = q_tot
-    work_row[W_QW] = q_tot - qg
-    work_row[W_QG] = qg
-    work_row[W_TX] = tx_tot
-    work_row[W_T] = t_tot
-    work_row[W_YWR] = ywr
-    work_row[W_DZ] = dz
-    work_row[W_PF] = pf
-    work_row[W_GAMMA] = mean[0] / p if p > 0.0 else 0.0
-    work_row[W_XI] = mean[1] / p if p > 0.0 else 0.0
-    work_row[W_ETA] = mean[2] / p if p > 0.0 else 0.0
-    work_row[W_SPIN] = mean[3] / p if p > 0.0 else 0.0
-    work_row[W_LIFT] = dz - p_static / kv if p <= 0.0 else 0.0
-    work_row[W_CONTACT] = contact_state(p, pt, pf, qg)
+    work[i, W_P] = p
+    work[i, W_Q] = q_tot
+    work[i, W_QW] = q_tot - qg
+    work[i, W_QG] = qg
+    work[i, W_TX] = tx_tot
+    work[i, W_T] = t_tot
+    work[i, W_YWR] = ywr
+    work[i, W_DZ] = dz
+    work[i, W_PF] = pf
+    work[i, W_GAMMA] = mean[0] / p if p > 0.0 else 0.0
+    work[i, W_XI] = mean[1] / p if p > 0.0 else 0.0
+    work[i, W_ETA] = mean[2] / p if p > 0.0 else 0.0
+    work[i, W_SPIN] = mean[3] / p if p > 0.0 else 0.0
+    work[i, W_LIFT] = dz - p_static / kv if p <= 0.0 else 0.0
+    work[i, W_CONTACT] = contact_state(p, pt, pf, qg)
     return fy_tot, fz_tot, mx_tot, mz_tot, f_rail, iters, st
