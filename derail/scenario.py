@@ -31,7 +31,9 @@ DEFAULTS = {
     "irregularity": {},
     "solver": {"dt_tread": 1e-3, "fine_steps": 5, "output_dt": 1e-3,
                "stop_on_derailment": True, "grid": 10, "grid_rule": "elongated",
-               "slender_strips": 6, "normal_tolerance": 1e-6,
+               # normal_tolerance: of P / cos(gamma); 100 times below the N error the flange
+               # grid makes through T tan(gamma) (0.017 mu N, docs/contact.md; docs/model.md)
+               "slender_strips": 6, "normal_tolerance": 1e-4,
                "two_point_floor": 2e-5},
     "external": {},
     "derailment": {"criterion": "direct"},

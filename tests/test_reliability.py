@@ -96,10 +96,14 @@ def test_sigint_keeps_only_finished_points_and_resumes_exactly(tmp_path, referen
     cmd = _derail("limit-curve", *CURVE_ARGS, *engine, "--out", str(out))
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                             preexec_fn=_default_sigint)
-    time.sleep(random.Random(" ".join(engine)).uniform(2.5, 4.5))
+    path = out / "limit_curve.h5"
+    # a few seconds in, or at once when the first point is in the file: either way while
+    # points are still to come (the whole curve takes less than that on a fast machine)
+    deadline = time.time() + random.Random(" ".join(engine)).uniform(2.5, 4.5)
+    while time.time() < deadline and not path.exists() and proc.poll() is None:
+        time.sleep(0.01)
     proc.send_signal(signal.SIGINT)
     stdout, stderr = proc.communicate(timeout=120)
-    path = out / "limit_curve.h5"
     assert proc.returncode == 130, (proc.returncode, stderr)
     assert "interrupted" in stderr and "Traceback" not in stderr
     if path.exists():

@@ -180,6 +180,28 @@ def test_two_point_floor_does_not_decide_the_result():
     assert abs(a.derail_time - b.derail_time) < 0.005
 
 
+def test_normal_tolerance_does_not_decide_the_result():
+    """The N-T balance tolerance (default 1e-4 of P / cos gamma, 100 times below the N error
+    that the flange grid's own 0.017 mu N makes through T tan gamma) against 1e-7: the same
+    wheel derails in the same mode within 2 ms (the step test's bound), and two wheels held
+    on their flanges by a steady force carry the same Q and P within 0.1 % of the static
+    load."""
+    sc = {"duration": 3.0, "excitation": {"lateral": WAVE}}
+    a = simulate(sc)
+    b = simulate(load_scenario(sc, {"solver.normal_tolerance": 1e-7}))
+    assert a.derailed and b.derailed
+    assert abs(a.derail_time - b.derail_time) < 0.002
+    assert (a.derail_wheel, a.derail_mode) == (b.derail_wheel, b.derail_mode)
+    flange = {"duration": 0.5, "speed_kmh": 200.0, "external": {"body_y": 8.0e4}}
+    a = simulate(flange)
+    b = simulate(load_scenario(flange, {"solver.normal_tolerance": 1e-7}))
+    on_flange = a.wheel["contact"][-1] >= L.CONTACT_TWO_POINT
+    assert on_flange.sum() >= 2
+    for key in ("Q", "P"):
+        diff = np.abs(a.wheel[key] - b.wheel[key]).max()
+        assert diff < 1e-3 * a.static_wheel_load.max(), key
+
+
 def test_divergence_is_reported_not_hidden(tmp_path):
     """A step far too long for the rail modes blows up: the run says so, with time and
     wheel, and keeps the trajectory up to there."""
