@@ -101,12 +101,13 @@ def test_grid_convergence():
         assert errs[2] < 0.02
 
 
+@pytest.mark.parametrize("ny", [5, 6, 7])  # the kernel marches strips three at a time
 @pytest.mark.parametrize("marching", [True, False])
-def test_kernel_equals_naive_reference(marching):
+def test_kernel_equals_naive_reference(marching, ny):
     a, b = _patch(2.0)
     c11, c22, c23 = kalker_coefficients(a / b, NU)
     l1, l2, l3 = flexibilities(a, b, G, c11, c22, c23)
-    args = (a, b, N, MU, l1, l2, l3, 3e-4, -4e-4, 0.7, 9, 7)
+    args = (a, b, N, MU, l1, l2, l3, 3e-4, -4e-4, 0.7, 9, ny)
     got = fastsim_grid(*args, marching)[:3]
     ref = fastsim_naive(*args, marching=marching)
     np.testing.assert_allclose(got, ref, rtol=1e-6)
