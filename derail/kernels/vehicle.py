@@ -186,21 +186,11 @@ def apply_force(gen, body_dof, b, fx, fy, fz, ax, ay, az):
     mx = ay * fz - az * fy
     my = az * fx - ax * fz
     mz = ax * fy - ay * fx
-    k = body_dof[b, BQ_Y]
-    if k >= 0:
-        gen[k] += fy
-    k = body_dof[b, BQ_Z]
-    if k >= 0:
-        gen[k] += fz
-    k = body_dof[b, BQ_ROLL]
-    if k >= 0:
-        gen[k] += mx
-    k = body_dof[b, BQ_PITCH]
-    if k >= 0:
-        gen[k] += my
-    k = body_dof[b, BQ_YAW]
-    if k >= 0:
-        gen[k] += mz
+    # the generalised forces in the order of the BQ_* slots (y, z, roll, pitch, yaw)
+    for q, value in ((BQ_Y, fy), (BQ_Z, fz), (BQ_ROLL, mx), (BQ_PITCH, my), (BQ_YAW, mz)):
+        k = body_dof[b, q]
+        if k >= 0:
+            gen[k] += value
 
 
 @kernel
