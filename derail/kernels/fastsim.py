@@ -140,7 +140,7 @@ def _strip_triple(x0a, cxa, x0b, cxb, x0c, cxc, nx, bound, eta_l2, phi_2l3, marc
     cx = xi / L1 - phi y / L3). The three recurrences are independent, so the processor overlaps
     their latencies: a saturated element waits on a square root and a division, and one strip
     alone leaves the arithmetic units idle most of the time (FASTSIM on the flange patch ran
-    2.6 times faster this way, benchmarks/RESULTS.md). A strip given x0 = 0 costs little and
+    2.5 times faster this way, benchmarks/RESULTS.md). A strip given x0 = 0 costs little and
     sums to zero. Returns, per strip, the sums over its elements of px, py and x py and the
     count of elements in adhesion."""
     dxa = 2.0 * x0a / nx
