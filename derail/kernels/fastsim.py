@@ -135,102 +135,56 @@ def strip_half_length(a, b, j, ny):
 
 
 @kernel
-def _strip_triple(x0a, cxa, x0b, cxb, x0c, cxc, nx, bound, eta_l2, phi_2l3, marching):
-    """Three strips (a, b, c) marched side by side, each exactly as alone (half-length x0,
-    cx = xi / L1 - phi y / L3). The three recurrences are independent, so the processor overlaps
-    their latencies: a saturated element waits on a square root and a division, and one strip
-    alone leaves the arithmetic units idle most of the time (FASTSIM on the flange patch ran
-    2.5 times faster this way, benchmarks/RESULTS.md). A strip given x0 = 0 costs little and
-    sums to zero. Returns, per strip, the sums over its elements of px, py and x py and the
-    count of elements in adhesion."""
-    dxa = 2.0 * x0a / nx
-    qa = x0a * x0a
-    pxa = 0.0
-    pya = 0.0
-    xpa = x0a
-    sxa = 0.0
-    sya = 0.0
-    sxya = 0.0
-    na = 0
-    dxb = 2.0 * x0b / nx
-    qb = x0b * x0b
-    pxb = 0.0
-    pyb = 0.0
-    xpb = x0b
-    sxb = 0.0
-    syb = 0.0
-    sxyb = 0.0
-    nb = 0
-    dxc = 2.0 * x0c / nx
-    qc = x0c * x0c
-    pxc = 0.0
-    pyc = 0.0
-    xpc = x0c
-    sxc = 0.0
-    syc = 0.0
-    sxyc = 0.0
-    nc = 0
+def _lane_step(lane, k, x0, dx, cx, bound, eta_l2, phi_2l3, marching):
+    """Element k of one strip (half-length x0, element length dx, cx = xi / L1 - phi y / L3):
+    the adhesion traction of Eq. 4, by the march from the previous element (FASTSIM) or in
+    closed form from the leading edge (``marching`` False), clipped to the traction bound.
+    ``lane`` = (px, py, x of the previous element, sums of px, py, x py, elements in
+    adhesion); returns it updated."""
+    px, py, xp, sx, sy, sxy, n_adh = lane
+    x = x0 - (k + 0.5) * dx
+    ref = xp if marching else x0
+    step = x - ref
+    px = (px if marching else 0.0) + cx * step
+    py = (py if marching else 0.0) + step * (eta_l2 + phi_2l3 * (x + ref))
+    g = bound * (x0 * x0 - x * x)
+    p2 = px * px + py * py
+    if p2 > g * g:
+        scale = g / math.sqrt(p2)
+        px *= scale
+        py *= scale
+    else:
+        n_adh += 1
+    return px, py, x, sx + px, sy + py, sxy + x * py, n_adh
+
+
+@kernel
+def _strip_six(x0a, cxa, x0b, cxb, x0c, cxc, x0d, cxd, x0e, cxe, x0f, cxf, nx, bound, eta_l2,
+               phi_2l3, marching):
+    """Six strips (a to f) marched side by side, each exactly as alone (``_lane_step``). The
+    six recurrences are independent, so the processor overlaps their latencies: a saturated
+    element waits on a square root and a division, and one strip alone leaves the arithmetic
+    units idle most of the time (FASTSIM on the 6-strip flange patch ran 3.2 times faster this
+    way than strip by strip, benchmarks/RESULTS.md; three strips at a time gave 2.5). A strip
+    given x0 = 0 costs little and sums to zero. Returns each strip's lane (its sums of px, py
+    and x py and its count of elements in adhesion in slots 3-6). The lanes are six named
+    values, not an array, so that they stay in registers."""
+    la = (0.0, 0.0, x0a, 0.0, 0.0, 0.0, 0)
+    lb = (0.0, 0.0, x0b, 0.0, 0.0, 0.0, 0)
+    lc = (0.0, 0.0, x0c, 0.0, 0.0, 0.0, 0)
+    ld = (0.0, 0.0, x0d, 0.0, 0.0, 0.0, 0)
+    le = (0.0, 0.0, x0e, 0.0, 0.0, 0.0, 0)
+    lf = (0.0, 0.0, x0f, 0.0, 0.0, 0.0, 0)
+    dxa, dxb, dxc = 2.0 * x0a / nx, 2.0 * x0b / nx, 2.0 * x0c / nx
+    dxd, dxe, dxf = 2.0 * x0d / nx, 2.0 * x0e / nx, 2.0 * x0f / nx
     for k in range(nx):
-        xa = x0a - (k + 0.5) * dxa
-        xb = x0b - (k + 0.5) * dxb
-        xc = x0c - (k + 0.5) * dxc
-        if marching:
-            sta = xa - xpa
-            pxa += cxa * sta
-            pya += sta * (eta_l2 + phi_2l3 * (xa + xpa))
-            stb = xb - xpb
-            pxb += cxb * stb
-            pyb += stb * (eta_l2 + phi_2l3 * (xb + xpb))
-            stc = xc - xpc
-            pxc += cxc * stc
-            pyc += stc * (eta_l2 + phi_2l3 * (xc + xpc))
-        else:
-            sta = xa - x0a
-            pxa = cxa * sta
-            pya = sta * (eta_l2 + phi_2l3 * (xa + x0a))
-            stb = xb - x0b
-            pxb = cxb * stb
-            pyb = stb * (eta_l2 + phi_2l3 * (xb + x0b))
-            stc = xc - x0c
-            pxc = cxc * stc
-            pyc = stc * (eta_l2 + phi_2l3 * (xc + x0c))
-        ga = bound * (qa - xa * xa)
-        p2a = pxa * pxa + pya * pya
-        gb = bound * (qb - xb * xb)
-        p2b = pxb * pxb + pyb * pyb
-        gc = bound * (qc - xc * xc)
-        p2c = pxc * pxc + pyc * pyc
-        if p2a > ga * ga:
-            sa = ga / math.sqrt(p2a)
-            pxa *= sa
-            pya *= sa
-        else:
-            na += 1
-        if p2b > gb * gb:
-            sb = gb / math.sqrt(p2b)
-            pxb *= sb
-            pyb *= sb
-        else:
-            nb += 1
-        if p2c > gc * gc:
-            sc = gc / math.sqrt(p2c)
-            pxc *= sc
-            pyc *= sc
-        else:
-            nc += 1
-        sxa += pxa
-        sya += pya
-        sxya += xa * pya
-        xpa = xa
-        sxb += pxb
-        syb += pyb
-        sxyb += xb * pyb
-        xpb = xb
-        sxc += pxc
-        syc += pyc
-        sxyc += xc * pyc
-        xpc = xc
-    return ((sxa, sya, sxya, na), (sxb, syb, sxyb, nb), (sxc, syc, sxyc, nc))
+        la = _lane_step(la, k, x0a, dxa, cxa, bound, eta_l2, phi_2l3, marching)
+        lb = _lane_step(lb, k, x0b, dxb, cxb, bound, eta_l2, phi_2l3, marching)
+        lc = _lane_step(lc, k, x0c, dxc, cxc, bound, eta_l2, phi_2l3, marching)
+        ld = _lane_step(ld, k, x0d, dxd, cxd, bound, eta_l2, phi_2l3, marching)
+        le = _lane_step(le, k, x0e, dxe, cxe, bound, eta_l2, phi_2l3, marching)
+        lf = _lane_step(lf, k, x0f, dxf, cxf, bound, eta_l2, phi_2l3, marching)
+    return la, lb, lc, ld, le, lf
 
 
 @kernel
@@ -238,7 +192,7 @@ def fastsim_grid(a, b, normal_force, mu, l1, l2, l3, xi, eta, phi, nx, ny, march
     """Tangential forces (Tx, Ty) [N], spin moment Mz [N m] and adhesion area fraction [-].
 
     ``marching`` True: Kalker's FASTSIM; False: the paper's element-wise clipped closed form.
-    Strips are marched three at a time (``_strip_triple``) and summed in their order.
+    Strips are marched six at a time (``_strip_six``) and summed in their order.
     """
     if normal_force <= 0.0 or a <= 0.0 or b <= 0.0:
         return 0.0, 0.0, 0.0, 0.0
@@ -259,14 +213,20 @@ def fastsim_grid(a, b, normal_force, mu, l1, l2, l3, xi, eta, phi, nx, ny, march
     mz = 0.0
     area = 0.0
     adh = 0.0
-    for j in range(0, ny, 3):
+    for j in range(0, ny, 6):
         x0a, ya = strip_half_length(a, b, j, ny)
         x0b, yb = strip_half_length(a, b, j + 1, ny) if j + 1 < ny else (0.0, 0.0)
         x0c, yc = strip_half_length(a, b, j + 2, ny) if j + 2 < ny else (0.0, 0.0)
-        sums = _strip_triple(x0a, xi / l1 - phi * ya / l3, x0b, xi / l1 - phi * yb / l3,
-                             x0c, xi / l1 - phi * yc / l3, nx, bound, eta_l2, phi_2l3, marching)
-        for x0, y, (sx, sy, sxy, nadh) in ((x0a, ya, sums[0]), (x0b, yb, sums[1]),
-                                           (x0c, yc, sums[2])):
+        x0d, yd = strip_half_length(a, b, j + 3, ny) if j + 3 < ny else (0.0, 0.0)
+        x0e, ye = strip_half_length(a, b, j + 4, ny) if j + 4 < ny else (0.0, 0.0)
+        x0f, yf = strip_half_length(a, b, j + 5, ny) if j + 5 < ny else (0.0, 0.0)
+        sums = _strip_six(x0a, xi / l1 - phi * ya / l3, x0b, xi / l1 - phi * yb / l3,
+                          x0c, xi / l1 - phi * yc / l3, x0d, xi / l1 - phi * yd / l3,
+                          x0e, xi / l1 - phi * ye / l3, x0f, xi / l1 - phi * yf / l3,
+                          nx, bound, eta_l2, phi_2l3, marching)
+        for x0, y, lane in ((x0a, ya, sums[0]), (x0b, yb, sums[1]), (x0c, yc, sums[2]),
+                            (x0d, yd, sums[3]), (x0e, ye, sums[4]), (x0f, yf, sums[5])):
+            _, _, _, sx, sy, sxy, nadh = lane
             if x0 > 0.0:
                 da = 2.0 * x0 / nx * dy
                 tx += sx * da
