@@ -124,7 +124,10 @@ def patch_grid(a, b, nx, ny, rule, slender=0):
 
 @kernel
 def strip_half_length(a, b, j, ny):
-    """RMS half-length of strip j of ny over the ellipse, and the strip centre y."""
+    """RMS half-length of strip j of ny over the ellipse, and the strip centre y; (0, 0) for
+    j >= ny (no strip: the empty lanes of ``_strip_six``)."""
+    if j >= ny:
+        return 0.0, 0.0
     dy = 2.0 * b / ny
     ylo = -b + j * dy
     yhi = ylo + dy
@@ -166,7 +169,7 @@ def _strip_six(x0a, cxa, x0b, cxb, x0c, cxc, x0d, cxd, x0e, cxe, x0f, cxf, nx, b
     element waits on a square root and a division, and one strip alone leaves the arithmetic
     units idle most of the time (FASTSIM on the 6-strip flange patch ran 3.2 times faster this
     way than strip by strip, benchmarks/RESULTS.md; three strips at a time gave 2.5). A strip
-    given x0 = 0 costs little and sums to zero. Returns each strip's lane (its sums of px, py
+    given x0 = 0 (past the patch's last) sums to zero. Returns each strip's lane (its sums of px, py
     and x py and its count of elements in adhesion in slots 3-6). The lanes are six named
     values, not an array, so that they stay in registers."""
     la = (0.0, 0.0, x0a, 0.0, 0.0, 0.0, 0)
@@ -215,11 +218,11 @@ def fastsim_grid(a, b, normal_force, mu, l1, l2, l3, xi, eta, phi, nx, ny, march
     adh = 0.0
     for j in range(0, ny, 6):
         x0a, ya = strip_half_length(a, b, j, ny)
-        x0b, yb = strip_half_length(a, b, j + 1, ny) if j + 1 < ny else (0.0, 0.0)
-        x0c, yc = strip_half_length(a, b, j + 2, ny) if j + 2 < ny else (0.0, 0.0)
-        x0d, yd = strip_half_length(a, b, j + 3, ny) if j + 3 < ny else (0.0, 0.0)
-        x0e, ye = strip_half_length(a, b, j + 4, ny) if j + 4 < ny else (0.0, 0.0)
-        x0f, yf = strip_half_length(a, b, j + 5, ny) if j + 5 < ny else (0.0, 0.0)
+        x0b, yb = strip_half_length(a, b, j + 1, ny)
+        x0c, yc = strip_half_length(a, b, j + 2, ny)
+        x0d, yd = strip_half_length(a, b, j + 3, ny)
+        x0e, ye = strip_half_length(a, b, j + 4, ny)
+        x0f, yf = strip_half_length(a, b, j + 5, ny)
         sums = _strip_six(x0a, xi / l1 - phi * ya / l3, x0b, xi / l1 - phi * yb / l3,
                           x0c, xi / l1 - phi * yc / l3, x0d, xi / l1 - phi * yd / l3,
                           x0e, xi / l1 - phi * ye / l3, x0f, xi / l1 - phi * yf / l3,
