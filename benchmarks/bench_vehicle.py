@@ -264,8 +264,9 @@ def write_markdown(r) -> None:
         "the suspension loop (4.3 -> 0.8 us per RHS) and FASTSIM strips marched three at a "
         "time (flange patch 5.8 -> 2.3 us per call), bitwise the same results; eight runs at "
         "the default curve's edges 12.8 -> 8.1 s. Six strips at a time: flange patch 2.3 -> "
-        "1.6 us, the eight runs (N-T tolerance 1e-4) 5.21 -> 4.70 s (best of four each, "
-        "alternated), bitwise the same results again.", "",
+        "1.6-1.7 us (microbenchmark and this table's call), the eight runs (N-T tolerance "
+        "1e-4) 5.21 -> 4.70 s (best of four each, alternated), bitwise the same results "
+        "again.", "",
         "One RHS is timed at the run's last state (tread: on the tread; flange: two wheels on "
         "their flanges). Contact (table look-up, creepages, N-T solve, FASTSIM for 8 wheels) "
         f"is the RHS less the suspension: {t['contact_and_rest_us']:.1f} us in tread contact, "

@@ -167,11 +167,11 @@ def _strip_six(x0a, cxa, x0b, cxb, x0c, cxc, x0d, cxd, x0e, cxe, x0f, cxf, nx, b
     """Six strips (a to f) marched side by side, each exactly as alone (``_lane_step``). The
     six recurrences are independent, so the processor overlaps their latencies: a saturated
     element waits on a square root and a division, and one strip alone leaves the arithmetic
-    units idle most of the time (FASTSIM on the 6-strip flange patch ran 3.2 times faster this
-    way than strip by strip, benchmarks/RESULTS.md; three strips at a time gave 2.5). A strip
-    given x0 = 0 (past the patch's last) sums to zero. Returns each strip's lane (its sums of px, py
-    and x py and its count of elements in adhesion in slots 3-6). The lanes are six named
-    values, not an array, so that they stay in registers."""
+    units idle most of the time (FASTSIM on the 6-strip flange patch ran more than 3 times
+    faster this way than strip by strip, benchmarks/RESULTS.md; three strips at a time gave
+    2.5). A strip given x0 = 0 (past the patch's last) sums to zero. Returns each strip's lane
+    (its sums of px, py and x py and its count of elements in adhesion in slots 3-6). The
+    lanes are six named values, not an array, so that they stay in registers."""
     la = (0.0, 0.0, x0a, 0.0, 0.0, 0.0, 0)
     lb = (0.0, 0.0, x0b, 0.0, 0.0, 0.0, 0)
     lc = (0.0, 0.0, x0c, 0.0, 0.0, 0.0, 0)
