@@ -8,18 +8,24 @@ The virtual environment is (re)installed whenever pyproject.toml is newer than i
 and ``paper`` install derail and its dependencies, ``test`` adds the ``dev`` extra. What makes
 a first command from a clean clone fast (benchmarks/RESULTS.md measures it):
 
+* the packages are installed by uv (Astral's installer, itself installed by pip into the venv
+  first, in about 3 s), which downloads them in parallel: pip fetches the 150 MB one file
+  after the other. If uv cannot be installed or fails (a private index in a pip
+  configuration, no binary for the platform), pip does the install; DERAIL_INSTALLER=pip
+  asks for pip from the start;
 * the venv is made without its own copy of pip when the pip that runs this script can install
   into it (``pip --python``, pip 22.3 or later): ensurepip costs seconds for nothing;
-* pip installs without compiling bytecode for every file of every package (scipy, matplotlib
-  and pandas ship thousands the job never imports; pip compiles them one by one), and the
-  modules the command loads then get their bytecode written once, as any first import would
-  write it (also where PYTHONDONTWRITEBYTECODE is set, which would otherwise make every later
-  command compile them again from source).
+* no bytecode is compiled for every file of every package (scipy, matplotlib and pandas ship
+  thousands the job never imports); the modules the commands load get their bytecode written
+  once after the install, as any first import would write it (also where
+  PYTHONDONTWRITEBYTECODE is set, which would otherwise make every later command compile them
+  again from source).
 """
 
 from __future__ import annotations
 
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -28,7 +34,6 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent
 VENV = ROOT / ".venv"
 BIN = VENV / ("Scripts" if os.name == "nt" else "bin")
-STAMP = VENV / ".derail-installed"
 
 
 def _run(cmd: list[str], **kw) -> None:
@@ -66,34 +71,64 @@ def _pip() -> list:
     return [sys.executable, "-m", "pip", "--python", BIN / "python"]
 
 
+def _install_uv() -> Path | None:
+    """uv for the install: one on PATH, else installed into the venv by pip; None (pip does
+    the install) if DERAIL_INSTALLER=pip or uv cannot be had."""
+    if os.environ.get("DERAIL_INSTALLER", "uv") == "pip":
+        return None
+    found = shutil.which("uv")
+    if found:
+        return Path(found)
+    uv = BIN / ("uv.exe" if os.name == "nt" else "uv")
+    if not uv.exists():
+        try:
+            _run([*_pip(), "install", "-q", "--no-compile", "uv>=0.4"])
+        except subprocess.CalledProcessError:
+            print("uv could not be installed; pip installs the packages", flush=True)
+            return None
+    return uv
+
+
+def _install(target: str) -> None:
+    """Install ``target`` (editable) into the venv, by uv or else pip, without bytecode."""
+    uv = _install_uv()
+    if uv is not None:
+        try:
+            _run([uv, "pip", "install", "-q", "--python", BIN / "python", "-e", target])
+            return
+        except subprocess.CalledProcessError:
+            print("uv failed (its message is above); pip installs the packages", flush=True)
+    _run([*_pip(), "install", "-q", "--no-compile", "-e", target])
+
+
 def ensure_venv(extra: str = "") -> None:
     """Create .venv if needed and install derail (with ``extra``) unless already done since
     pyproject.toml last changed."""
     pyproject = ROOT / "pyproject.toml"
-    stamp = VENV / f".derail-installed{'-' + extra if extra else ''}"
-    if stamp.exists() and stamp.stat().st_mtime >= pyproject.stat().st_mtime:
+    stamps = [VENV / f".derail-installed{'-' + x if x else ''}" for x in {"", extra}]
+    if all(st.exists() and st.stat().st_mtime >= pyproject.stat().st_mtime for st in stamps):
         return
     if not (BIN / "python").exists():
         if _outer_pip_can_target():
             _run([sys.executable, "-m", "venv", "--without-pip", VENV])
         else:
             _run([sys.executable, "-m", "venv", VENV])
-    target = f".[{extra}]" if extra else "."
-    _run([*_pip(), "install", "-q", "--no-compile", "-e", target])
+    _install(f".[{extra}]" if extra else ".")
     mods = WARM_IMPORTS[""] + (WARM_IMPORTS[extra] if extra else [])
     env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
     # import what the commands load, so that its bytecode is written
     _run([BIN / "python", "-c", "import importlib, sys\nfor m in sys.argv[1:]: "
           "importlib.import_module(m)", *mods], env=env)
-    stamp.touch()
+    for st in stamps:  # the dev extra includes the runtime
+        st.touch()
 
 
 def main(argv: list[str]) -> int:
     if len(argv) < 1 or argv[0] not in ("run", "test", "paper"):
         print(__doc__)
         return 2
-    ensure_venv("dev" if argv[0] == "test" else "")
     try:
+        ensure_venv("dev" if argv[0] == "test" else "")
         if argv[0] in ("run", "paper"):
             # compiled kernels and contact tables in the project's cache folder: the first
             # command compiles and tabulates once, every later one loads (unless the user
