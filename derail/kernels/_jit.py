@@ -14,3 +14,12 @@ JIT_OPTIONS = {"cache": True, "nogil": True, "fastmath": False, "error_model": "
 def kernel(fn):
     """Compile ``fn`` with the project's options (identity under NUMBA_DISABLE_JIT=1)."""
     return njit(**JIT_OPTIONS)(fn)
+
+
+def typed_kernel(signature):
+    """``kernel`` compiled for one ``signature`` only. For small helpers called with a module
+    constant (a table row or field, an extrapolation rule): Numba types such an argument as
+    the literal value and would compile the helper again for every constant it is called
+    with (eight times each for ``sample_uniform`` and ``table_value``, 3 s of a cold start);
+    with a signature the constants are passed as int64 and the helper is compiled once."""
+    return njit(signature, **JIT_OPTIONS)

@@ -34,7 +34,9 @@ sum to N exactly (so full sliding gives |T| = mu N on any grid).
 
 import math
 
-from ._jit import kernel
+from numba import types as nt
+
+from ._jit import kernel, typed_kernel
 from .kalker import kalker_coefficients
 from .layout import (
     BO_ADH,
@@ -137,7 +139,14 @@ def strip_half_length(a, b, j, ny):
     return a * math.sqrt(mean), 0.5 * (ylo + yhi)
 
 
-@kernel
+#: one strip's running values in ``_strip_six``: px, py, x, the sums of px, py, x py, and the
+#: count of elements in adhesion
+_LANE = nt.Tuple((nt.float64,) * 6 + (nt.int64,))
+
+
+# typed: the lanes start with a literal 0 count, for which Numba would compile it twice
+@typed_kernel(_LANE(_LANE, nt.int64, nt.float64, nt.float64, nt.float64, nt.float64,
+                    nt.float64, nt.float64, nt.boolean))
 def _lane_step(lane, k, x0, dx, cx, bound, eta_l2, phi_2l3, marching):
     """Element k of one strip (half-length x0, element length dx, cx = xi / L1 - phi y / L3):
     the adhesion traction of Eq. 4, by the march from the previous element (FASTSIM) or in

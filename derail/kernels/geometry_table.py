@@ -5,7 +5,7 @@ the branch and field slots ``layout.BRANCH_*`` and ``layout.FIELD_*``; positions
 ``layout.TABLE_*``.
 """
 
-from ._jit import kernel
+from ._jit import kernel, typed_kernel
 from .layout import TABLE_ABOVE, TABLE_BELOW, TABLE_OK
 
 
@@ -21,7 +21,7 @@ def table_position(y, y0, step, n):
     return i, t - i, TABLE_OK
 
 
-@kernel
+@typed_kernel("float64(float64[:, :, ::1], int64, int64, int64, float64)")
 def table_value(table, branch, field, i, w):
     """Linear interpolation of one field at a position from ``table_position``."""
     return (1.0 - w) * table[branch, field, i] + w * table[branch, field, i + 1]

@@ -6,7 +6,7 @@ The rail parameter vector has the slots ``layout.RP_*`` (names ``layout.RAIL_PAR
 
 import math
 
-from ._jit import kernel
+from ._jit import kernel, typed_kernel
 from .layout import (
     EXTRAP_HOLD,
     RP_AR,
@@ -101,7 +101,7 @@ def guard_force(y_out, ydot_out, gap, stiffness, damping):
     return f if f > 0.0 else 0.0
 
 
-@kernel
+@typed_kernel("float64(float64[:, ::1], int64, float64, float64, float64, int64)")
 def sample_uniform(table, row, x0, dx, x, extrap):
     """Linear interpolation of ``table[row]`` sampled at x0 + k dx. Outside the samples:
     ``EXTRAP_ZERO`` gives 0, ``EXTRAP_HOLD`` the nearest end value."""

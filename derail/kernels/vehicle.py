@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 
-from ._jit import kernel
+from ._jit import kernel, typed_kernel
 from .layout import (
     BQ_PITCH,
     BQ_ROLL,
@@ -308,7 +308,9 @@ def needs_fine_step(work):
     return False
 
 
-@kernel
+# typed: called with the literal 0 row count first, for which Numba would compile it twice
+@typed_kernel("int64(int64, float64, float64[::1], float64[:, ::1], float64[::1], "
+              "float64[:, ::1], float64[:, :, ::1])")
 def record(n_out, t, y, work, out_t, out_y, out_w):
     """Store one output row; returns the new row count."""
     out_t[n_out] = t
