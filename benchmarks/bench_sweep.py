@@ -60,25 +60,32 @@ def compare_searches(lc, tmp, freqs, **kw):
 
 
 def clone_run() -> dict:
-    """``python3 tasks.py run`` in a fresh clone: once with everything cold (venv, pip
-    install, Numba cache, contact tables), then ``--fresh`` (the whole curve again on the
-    warm caches), then once more as it is (the finished curve read back)."""
+    """``python3 tasks.py run`` in a fresh clone: once with everything cold (venv, install
+    from the package index with empty pip and uv caches, Numba cache, contact tables), then
+    ``--fresh`` (the whole curve again on the warm caches), then once more as it is (the
+    finished curve read back). Each is split into the set-up and the ``derail limit-curve``
+    command, timed apart (``tasks.py`` prints a line before each command it starts)."""
     d = Path(tempfile.mkdtemp()) / "clone"
     subprocess.run(["git", "clone", "-q", str(ROOT), str(d)], check=True)
-    env = {k: v for k, v in os.environ.items() if k not in ("NUMBA_CACHE_DIR",
-                                                             "DERAIL_CACHE_DIR")}
-    env["HOME"] = str(d.parent)  # no user cache from earlier runs
+    env = {k: v for k, v in os.environ.items() if k not in (
+        "NUMBA_CACHE_DIR", "DERAIL_CACHE_DIR", "XDG_CACHE_HOME", "PIP_CACHE_DIR",
+        "UV_CACHE_DIR")}
+    env["HOME"] = str(d.parent)  # no user cache (pip, uv) from earlier runs
     out = {}
-    for name, extra in (("first_s", []), ("fresh_warm_s", ["--fresh"]), ("again_s", [])):
+    for name, extra in (("first", []), ("fresh_warm", ["--fresh"]), ("again", [])):
         t0 = time.perf_counter()
-        subprocess.run([sys.executable, "tasks.py", "run", "--quiet", *extra], cwd=d, env=env,
-                       check=True, capture_output=True)
-        out[name] = time.perf_counter() - t0
-    # the venv's install alone, for the split
-    t0 = time.perf_counter()
-    subprocess.run([str(d / ".venv" / "bin" / "python"), "-c", "import derail.limit"], env=env,
-                   check=True)
-    out["import_s"] = time.perf_counter() - t0
+        proc = subprocess.Popen([sys.executable, "tasks.py", "run", "--quiet", *extra], cwd=d,
+                                env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                                text=True)
+        t_cmd = None
+        for line in proc.stdout:
+            if line.startswith("+ ") and " limit-curve " in line:
+                t_cmd = time.perf_counter()
+        if proc.wait() != 0:
+            raise RuntimeError(f"tasks.py run {' '.join(extra)} failed in {d}")
+        t1 = time.perf_counter()
+        out[f"{name}_s"] = t1 - t0
+        out[f"{name}_setup_s"] = (t_cmd or t1) - t0
     shutil.rmtree(d.parent, ignore_errors=True)
     return out
 
@@ -185,10 +192,13 @@ def write_markdown(r) -> None:
     if "clone" in r:
         c = r["clone"]
         lines += ["", f"`python3 tasks.py run` in a clean clone (goal 40 s): "
-                      f"{c['first_s']:.0f} s the first time (venv and pip install from the "
-                      "package index with an empty pip cache, Numba compile, contact tables, "
-                      f"the curve); {c['fresh_warm_s']:.0f} s for `tasks.py run --fresh` after "
-                      "it (the whole curve again on the warm caches in the clone's `.cache/`); "
+                      f"**{c['first_s']:.0f} s** the first time: {c['first_setup_s']:.0f} s "
+                      "of set-up (venv, uv, the packages from the package index with empty "
+                      "caches, their bytecode) and "
+                      f"{c['first_s'] - c['first_setup_s']:.0f} s for `derail limit-curve` "
+                      "(Numba compile, contact tables, the curve); "
+                      f"{c['fresh_warm_s']:.0f} s for `tasks.py run --fresh` after it (the "
+                      "whole curve again on the warm caches in the clone's `.cache/`); "
                       f"{c['again_s']:.0f} s for a third `tasks.py run` (the finished curve "
                       "is read back, nothing is recomputed)."]
     lines.append("<!-- /sweep -->")
