@@ -3,12 +3,16 @@
 ``cache=True`` keeps compiled code between runs (point NUMBA_CACHE_DIR at a private folder in
 tests: the cache does not notice edits in other files). ``nogil=True`` lets sweeps run kernels
 in threads. ``fastmath`` stays off: archived results must not depend on reassociation, and the
-NaN checks that report divergence must keep working.
+NaN checks that report divergence must keep working. ``no_cfunc_wrapper``: no kernel is used
+as a first-class function value, so the C-callable wrapper Numba builds by default for every
+function is never called; not building it takes about 1 s off a cold start (13.1-13.5 s
+against 14.0-14.7 s, three pairs alternated, benchmarks/RESULTS.md).
 """
 
 from numba import njit
 
-JIT_OPTIONS = {"cache": True, "nogil": True, "fastmath": False, "error_model": "numpy"}
+JIT_OPTIONS = {"cache": True, "nogil": True, "fastmath": False, "error_model": "numpy",
+               "no_cfunc_wrapper": True}
 
 
 def kernel(fn):
