@@ -252,7 +252,12 @@ def write_markdown(r) -> None:
         f"(tolerance 1e-4), {f6['nt_iterations_per_rhs_run']:.1f} (1e-6). One `creep_forces` "
         f"call: {r['fastsim_us']['tread']:.2f} us on a tread patch (10 x 10), "
         f"{r['fastsim_us']['flange']:.2f} us on a saturated flange patch (6 x 54).", "",
-        f"Shares of one RHS at the flange state: suspension "
+        f"Shares of one RHS: on the tread, FASTSIM about "
+        f"{8 * r['fastsim_us']['tread'] / t['rhs_us']:.0%} (8 calls of the tread patch's "
+        f"{r['fastsim_us']['tread']:.2f} us), suspension {t['suspension_us'] / t['rhs_us']:.0%}, "
+        "the rest (table look-ups, creepages, N-T, the trigonometry and powers of 8 wheels, "
+        f"the bodies) {1 - (8 * r['fastsim_us']['tread'] + t['suspension_us']) / t['rhs_us']:.0%}"
+        "; at the flange state suspension "
         f"{f['suspension_us'] / f['rhs_us']:.0%}, contact and the rest "
         f"{f['contact_and_rest_us'] / f['rhs_us']:.0%}; the 6-strip flange grid takes the "
         f"flange case from {f10['wall_per_sim_s']:.3f} to {f['wall_per_sim_s']:.3f} s per "

@@ -1,0 +1,93 @@
+"""tasks.py's set-up: which installer runs, the fallback to pip, and when nothing is redone.
+
+The commands are recorded, not run (a real install is what .ci/run itself does)."""
+
+import importlib.util
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture
+def tasks(tmp_path, monkeypatch):
+    spec = importlib.util.spec_from_file_location("derail_tasks", ROOT / "tasks.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    venv = tmp_path / ".venv"
+    monkeypatch.setattr(mod, "VENV", venv)
+    monkeypatch.setattr(mod, "BIN", venv / "bin")
+    monkeypatch.setattr(mod.shutil, "which", lambda name: None)  # no uv on PATH
+    monkeypatch.delenv("DERAIL_INSTALLER", raising=False)
+    mod.calls = []
+
+    def fake_run(cmd, **kw):
+        cmd = [str(c) for c in cmd]
+        mod.calls.append((cmd, kw.get("env")))
+        if mod.fail_uv and Path(cmd[0]).name == "uv":
+            raise subprocess.CalledProcessError(2, cmd)
+        if cmd[1:3] == ["-m", "venv"]:
+            (venv / "bin").mkdir(parents=True)
+            (venv / "bin" / "python").touch()
+
+    mod.fail_uv = False
+    monkeypatch.setattr(mod, "_run", fake_run)
+    return mod
+
+
+def _installs(tasks):
+    return [c for c, _ in tasks.calls if "install" in c]
+
+
+def test_uv_installs_without_bytecode_and_the_loaded_modules_get_theirs(tasks):
+    tasks.ensure_venv("dev")
+    cmds = [c for c, _ in tasks.calls]
+    assert cmds[0][1:3] == ["-m", "venv"]
+    inst = _installs(tasks)
+    assert "uv>=0.4" in inst[0] and "--no-compile" in inst[0]  # pip installs uv
+    assert Path(inst[1][0]).name == "uv" and inst[1][-2:] == ["-e", ".[dev]"]
+    warm, env = tasks.calls[-1]
+    assert "pytest" in warm and "derail.cli" in warm
+    assert "PYTHONDONTWRITEBYTECODE" not in env
+    # the dev install covers the runtime: neither command installs again
+    n = len(tasks.calls)
+    tasks.ensure_venv("dev")
+    tasks.ensure_venv("")
+    assert len(tasks.calls) == n
+
+
+def test_a_failing_uv_falls_back_to_pip(tasks):
+    tasks.fail_uv = True
+    tasks.ensure_venv("")
+    inst = _installs(tasks)
+    assert Path(inst[1][0]).name == "uv"
+    pip = inst[2]
+    assert pip[1:3] == ["-m", "pip"] and "--no-compile" in pip and pip[-2:] == ["-e", "."]
+    assert (tasks.VENV / ".derail-installed").exists()
+
+
+def test_derail_installer_pip_never_calls_uv(tasks, monkeypatch):
+    monkeypatch.setenv("DERAIL_INSTALLER", "pip")
+    tasks.ensure_venv("")
+    assert all("uv" not in Path(c[0]).name and "uv>=0.4" not in c for c in _installs(tasks))
+    assert len(_installs(tasks)) == 1
+
+
+def test_a_changed_pyproject_reinstalls(tasks):
+    tasks.ensure_venv("")
+    n = len(tasks.calls)
+    stamp = tasks.VENV / ".derail-installed"
+    old = (ROOT / "pyproject.toml").stat().st_mtime - 10
+    os.utime(stamp, (old, old))
+    tasks.ensure_venv("")
+    assert len(tasks.calls) > n
+
+
+def test_without_a_capable_outer_pip_the_venv_gets_its_own(tasks, monkeypatch):
+    monkeypatch.setattr(tasks, "_outer_pip_can_target", lambda: False)
+    tasks.ensure_venv("")
+    assert tasks.calls[0][0] == [sys.executable, "-m", "venv", str(tasks.VENV)]
