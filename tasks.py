@@ -117,8 +117,8 @@ def ensure_venv(extra: str = "") -> None:
     mods = WARM_IMPORTS[""] + (WARM_IMPORTS[extra] if extra else [])
     env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
     # import what the commands load, so that its bytecode is written
-    _run([BIN / "python", "-c", "import importlib, sys\nfor m in sys.argv[1:]: "
-          "importlib.import_module(m)", *mods], env=env)
+    _run([BIN / "python", "-c", "import importlib, sys; "
+          "[importlib.import_module(m) for m in sys.argv[1:]]", *mods], env=env)
     for st in stamps:  # the dev extra includes the runtime
         st.touch()
 
