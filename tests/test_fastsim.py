@@ -101,7 +101,7 @@ def test_grid_convergence():
         assert errs[2] < 0.02
 
 
-@pytest.mark.parametrize("ny", [5, 6, 7, 10])  # the kernel marches strips six at a time
+@pytest.mark.parametrize("ny", [4, 5, 6, 7, 10, 11])  # six strips at a time, the last four by four
 @pytest.mark.parametrize("marching", [True, False])
 def test_kernel_equals_naive_reference(marching, ny):
     a, b = _patch(2.0)

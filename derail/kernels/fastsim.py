@@ -200,6 +200,24 @@ def _strip_six(x0a, cxa, x0b, cxb, x0c, cxc, x0d, cxd, x0e, cxe, x0f, cxf, nx, b
 
 
 @kernel
+def _strip_four(x0a, cxa, x0b, cxb, x0c, cxc, x0d, cxd, nx, bound, eta_l2, phi_2l3, marching):
+    """``_strip_six`` for the last group of a patch when at most four strips are left (the
+    tread's 10 x 10 grid is marched as 6 + 4): two empty lanes would cost a sixth of the
+    march each for nothing. The same ``_lane_step`` per strip, so the same sums."""
+    la = (0.0, 0.0, x0a, 0.0, 0.0, 0.0, 0)
+    lb = (0.0, 0.0, x0b, 0.0, 0.0, 0.0, 0)
+    lc = (0.0, 0.0, x0c, 0.0, 0.0, 0.0, 0)
+    ld = (0.0, 0.0, x0d, 0.0, 0.0, 0.0, 0)
+    dxa, dxb, dxc, dxd = 2.0 * x0a / nx, 2.0 * x0b / nx, 2.0 * x0c / nx, 2.0 * x0d / nx
+    for k in range(nx):
+        la = _lane_step(la, k, x0a, dxa, cxa, bound, eta_l2, phi_2l3, marching)
+        lb = _lane_step(lb, k, x0b, dxb, cxb, bound, eta_l2, phi_2l3, marching)
+        lc = _lane_step(lc, k, x0c, dxc, cxc, bound, eta_l2, phi_2l3, marching)
+        ld = _lane_step(ld, k, x0d, dxd, cxd, bound, eta_l2, phi_2l3, marching)
+    return la, lb, lc, ld
+
+
+@kernel
 def fastsim_grid(a, b, normal_force, mu, l1, l2, l3, xi, eta, phi, nx, ny, marching):
     """Tangential forces (Tx, Ty) [N], spin moment Mz [N m] and adhesion area fraction [-].
 
@@ -232,10 +250,16 @@ def fastsim_grid(a, b, normal_force, mu, l1, l2, l3, xi, eta, phi, nx, ny, march
         x0d, yd = strip_half_length(a, b, j + 3, ny)
         x0e, ye = strip_half_length(a, b, j + 4, ny)
         x0f, yf = strip_half_length(a, b, j + 5, ny)
-        sums = _strip_six(x0a, xi / l1 - phi * ya / l3, x0b, xi / l1 - phi * yb / l3,
-                          x0c, xi / l1 - phi * yc / l3, x0d, xi / l1 - phi * yd / l3,
-                          x0e, xi / l1 - phi * ye / l3, x0f, xi / l1 - phi * yf / l3,
-                          nx, bound, eta_l2, phi_2l3, marching)
+        if ny - j <= 4:  # lanes e and f are empty (x0 = 0): march four
+            s4 = _strip_four(x0a, xi / l1 - phi * ya / l3, x0b, xi / l1 - phi * yb / l3,
+                             x0c, xi / l1 - phi * yc / l3, x0d, xi / l1 - phi * yd / l3,
+                             nx, bound, eta_l2, phi_2l3, marching)
+            sums = (s4[0], s4[1], s4[2], s4[3], s4[3], s4[3])  # e, f skipped below
+        else:
+            sums = _strip_six(x0a, xi / l1 - phi * ya / l3, x0b, xi / l1 - phi * yb / l3,
+                              x0c, xi / l1 - phi * yc / l3, x0d, xi / l1 - phi * yd / l3,
+                              x0e, xi / l1 - phi * ye / l3, x0f, xi / l1 - phi * yf / l3,
+                              nx, bound, eta_l2, phi_2l3, marching)
         for x0, y, lane in ((x0a, ya, sums[0]), (x0b, yb, sums[1]), (x0c, yc, sums[2]),
                             (x0d, yd, sums[3]), (x0e, ye, sums[4]), (x0f, yf, sums[5])):
             _, _, _, sx, sy, sxy, nadh = lane
