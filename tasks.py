@@ -16,10 +16,10 @@ a first command from a clean clone fast (benchmarks/RESULTS.md measures it):
 * the venv is made without its own copy of pip when the pip that runs this script can install
   into it (``pip --python``, pip 22.3 or later): ensurepip costs seconds for nothing;
 * no bytecode is compiled for every file of every package (scipy, matplotlib and pandas ship
-  thousands the job never imports); the modules the commands load get their bytecode written
-  once after the install, as any first import would write it (also where
+  thousands the job never imports); the third-party modules the commands load get their
+  bytecode written once after the install, as any first import would write it (also where
   PYTHONDONTWRITEBYTECODE is set, which would otherwise make every later command compile them
-  again from source).
+  again from source: 3.7 s per command here).
 """
 
 from __future__ import annotations
@@ -41,11 +41,13 @@ def _run(cmd: list[str], **kw) -> None:
     subprocess.run([str(c) for c in cmd], check=True, cwd=ROOT, **kw)
 
 
-#: modules whose bytecode is written after an install, per extra: what the commands import
+#: third-party modules whose bytecode is written after an install, per extra: what the commands
+#: import (derail's own modules are not in it: its source tree gets no __pycache__ where
+#: PYTHONDONTWRITEBYTECODE asks for none, and they compile in a fraction of a second)
 WARM_IMPORTS = {
-    "": ["derail.cli", "derail.limit", "derail.simulate", "derail.model", "derail.plot",
-         "derail.paper", "scipy.optimize", "scipy.linalg", "h5py", "matplotlib.pyplot",
-         "numba"],
+    "": ["numpy", "numba", "scipy.integrate", "scipy.interpolate", "scipy.linalg",
+         "scipy.optimize", "scipy.signal", "scipy.special", "h5py", "matplotlib.pyplot",
+         "typer"],
     "dev": ["pytest", "xarray", "h5netcdf", "distributed"],
 }
 

@@ -66,7 +66,9 @@ def child(scenario, cache, disable_jit=False):
     return json.loads(out.strip().splitlines()[-1])
 
 
-def steady(scenario, repeat=3):
+def steady(scenario, repeat=7):
+    """The fastest of ``repeat`` runs of the scenario on one model (the host is shared:
+    its speed moves over minutes, and the fastest run is the one least disturbed)."""
     from derail.simulate import build_model, simulate, static_equilibrium
 
     m = static_equilibrium(build_model(scenario))
@@ -200,7 +202,7 @@ def main() -> None:
                      ("flange_10", FLANGE_10), ("flange_tol6", FLANGE_TOL6)):
         if args.quick:
             sc = dict(sc, duration=0.5)
-        r, m = steady(sc, repeat=1 if args.quick else 3)
+        r, m = steady(sc, repeat=1 if args.quick else 7)
         fine = r.info["fine_steps"] / max(1, r.info["fine_steps"] + r.info["coarse_steps"])
         res[name] = {"wall_per_sim_s": r.info["wall_s"] / float(r.time[-1]),
                      "share_fine_steps": fine, "status": r.message,

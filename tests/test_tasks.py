@@ -51,7 +51,8 @@ def test_uv_installs_without_bytecode_and_the_loaded_modules_get_theirs(tasks):
     assert "uv>=0.4" in inst[0] and "--no-compile" in inst[0]  # pip installs uv
     assert Path(inst[1][0]).name == "uv" and inst[1][-2:] == ["-e", ".[dev]"]
     warm, env = tasks.calls[-1]
-    assert "pytest" in warm and "derail.cli" in warm
+    assert "pytest" in warm and "numba" in warm
+    assert not any(m.startswith("derail") for m in warm[3:])  # the source tree is left alone
     assert "PYTHONDONTWRITEBYTECODE" not in env
     # the dev install covers the runtime: neither command installs again
     n = len(tasks.calls)
