@@ -10,9 +10,10 @@ a first command from a clean clone fast (benchmarks/RESULTS.md measures it):
 
 * the packages are installed by uv (Astral's installer, itself installed by pip into the venv
   first, in about 3 s), which downloads them in parallel: pip fetches the 150 MB one file
-  after the other. If uv cannot be installed or fails (a private index in a pip
-  configuration, no binary for the platform), pip does the install; DERAIL_INSTALLER=pip
-  asks for pip from the start;
+  after the other. uv is given pip's configured indexes, find-links and constraints
+  (``pip config list``); if pip is configured with anything else, or uv cannot be installed
+  or fails (no binary for the platform, an index it cannot reach), pip does the install;
+  DERAIL_INSTALLER=pip asks for pip from the start;
 * the venv is made without its own copy of pip when the pip that runs this script can install
   into it (``pip --python``, pip 22.3 or later): ensurepip costs seconds for nothing;
 * no bytecode is compiled for every file of every package (scipy, matplotlib and pandas ship
@@ -73,6 +74,58 @@ def _pip() -> list:
     return [sys.executable, "-m", "pip", "--python", BIN / "python"]
 
 
+#: pip settings (``pip config list`` keys) that uv takes as the same option, so that uv
+#: installs from the same indexes under the same constraints as pip would
+UV_FROM_PIP = {"index-url": "--index-url", "extra-index-url": "--extra-index-url",
+               "find-links": "--find-links", "constraint": "--constraint"}
+#: pip settings that do not change what gets installed (``cert`` is passed to uv as
+#: SSL_CERT_FILE)
+PIP_HARMLESS = {"default-timeout", "timeout", "retries", "disable-pip-version-check", "cert",
+                "progress-bar", "no-warn-script-location", "root-user-action", "quiet",
+                "verbose", "no-input", "no-cache-dir", "cache-dir", "no-color"}
+
+
+def _pip_config() -> dict:
+    """pip's own settings for an install, {key: value} (environment over the [install]
+    section over [global], as pip reads them); {} when pip cannot say."""
+    try:
+        out = subprocess.run([sys.executable, "-m", "pip", "config", "list"], check=True,
+                             capture_output=True, text=True).stdout
+    except (OSError, subprocess.CalledProcessError):
+        return {}
+    rank = {"global": 0, "install": 1, ":env:": 2}
+    found = {}
+    for line in out.splitlines():
+        head, sep, value = line.partition("=")
+        section, dot, key = head.rpartition(".")
+        if not (sep and dot) or section not in rank:
+            continue
+        if key not in found or rank[section] >= found[key][0]:
+            found[key] = (rank[section], value.strip().strip("'\""))
+    return {k: v for k, (_, v) in found.items()}
+
+
+def _uv_options(config: dict) -> tuple[list, dict] | None:
+    """uv's options and environment for pip's ``config``; None if a setting has no uv
+    counterpart here (then pip installs, as configured). uv takes each package from the
+    first index that has it unless told to choose among all of them as pip does (measured
+    here: numba 0.68.0 from a local extra index where pip takes 0.68.1 from PyPI)."""
+    args, env = ["--index-strategy", "unsafe-best-match"], {}
+    for key, value in config.items():
+        if key in UV_FROM_PIP:
+            for item in value.split():
+                args += [UV_FROM_PIP[key], item]
+        elif key == "no-index" and value.lower() in ("1", "true", "yes", "on"):
+            args.append("--no-index")
+        elif key == "cert" and "SSL_CERT_FILE" not in os.environ:
+            env["SSL_CERT_FILE"] = value
+        elif key not in PIP_HARMLESS:
+            print(f"pip is configured with {key!r}, which uv does not follow here; pip "
+                  "installs the packages", flush=True)
+            return None
+    return args, env
+
+
 def _install_uv() -> Path | None:
     """uv for the install: one on PATH, else installed into the venv by pip; None (pip does
     the install) if DERAIL_INSTALLER=pip or uv cannot be had."""
@@ -92,11 +145,17 @@ def _install_uv() -> Path | None:
 
 
 def _install(target: str) -> None:
-    """Install ``target`` (editable) into the venv, by uv or else pip, without bytecode."""
-    uv = _install_uv()
+    """Install ``target`` (editable) into the venv, by uv with pip's indexes and constraints,
+    or else by pip; no bytecode."""
+    opts = None
+    if os.environ.get("DERAIL_INSTALLER", "uv") != "pip":
+        opts = _uv_options(_pip_config())
+    uv = _install_uv() if opts is not None else None
     if uv is not None:
+        args, env = opts
         try:
-            _run([uv, "pip", "install", "-q", "--python", BIN / "python", "-e", target])
+            _run([uv, "pip", "install", "-q", "--python", BIN / "python", *args, "-e",
+                  target], env={**os.environ, **env})
             return
         except subprocess.CalledProcessError:
             print("uv failed (its message is above); pip installs the packages", flush=True)

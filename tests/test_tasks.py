@@ -23,6 +23,7 @@ def tasks(tmp_path, monkeypatch):
     monkeypatch.setattr(mod, "BIN", venv / "bin")
     monkeypatch.setattr(mod.shutil, "which", lambda name: None)  # no uv on PATH
     monkeypatch.delenv("DERAIL_INSTALLER", raising=False)
+    monkeypatch.setattr(mod, "_pip_config", lambda: {})  # pip as it comes
     mod.calls = []
 
     def fake_run(cmd, **kw):
@@ -92,3 +93,39 @@ def test_without_a_capable_outer_pip_the_venv_gets_its_own(tasks, monkeypatch):
     monkeypatch.setattr(tasks, "_outer_pip_can_target", lambda: False)
     tasks.ensure_venv("")
     assert tasks.calls[0][0] == [sys.executable, "-m", "venv", str(tasks.VENV)]
+
+
+def test_uv_gets_pip_indexes_and_constraints(tasks, monkeypatch):
+    """This machine's pip configuration, as ``pip config list`` gives it."""
+    monkeypatch.setattr(tasks, "_pip_config", lambda: {
+        "extra-index-url": "file:///opt/a/simple file:///opt/b/simple",
+        "find-links": "/opt/wheels", "constraint": "/etc/pip/c.txt", "default-timeout": "180",
+        "cert": "/etc/ssl/ca.crt"})
+    tasks.ensure_venv("")
+    uv, env = next((c, e) for c, e in tasks.calls if Path(c[0]).name == "uv")
+    line = " ".join(uv)
+    assert "--index-strategy unsafe-best-match" in line  # choose among indexes as pip does
+    assert ("--extra-index-url file:///opt/a/simple --extra-index-url file:///opt/b/simple"
+            in line)
+    assert "--find-links /opt/wheels" in line and "--constraint /etc/pip/c.txt" in line
+    if "SSL_CERT_FILE" not in os.environ:
+        assert env["SSL_CERT_FILE"] == "/etc/ssl/ca.crt"
+
+
+def test_a_pip_setting_uv_cannot_follow_leaves_the_install_to_pip(tasks, monkeypatch):
+    monkeypatch.setattr(tasks, "_pip_config", lambda: {"trusted-host": "mirror.local"})
+    tasks.ensure_venv("")
+    assert not any(Path(c[0]).name == "uv" or "uv>=0.4" in c for c in _installs(tasks))
+    assert _installs(tasks)[0][1:3] == ["-m", "pip"]
+
+
+def test_pip_config_precedence(monkeypatch):
+    """Environment over [install] over [global], as pip reads its settings."""
+    out = ("global.index-url='https://a/simple'\ninstall.index-url='https://b/simple'\n"
+           ":env:.find-links='/w'\nglobal.find-links='/v'\nnonsense\n")
+    spec = importlib.util.spec_from_file_location("derail_tasks2", ROOT / "tasks.py")
+    fresh = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(fresh)
+    monkeypatch.setattr(subprocess, "run",
+                        lambda *a, **k: subprocess.CompletedProcess(a, 0, stdout=out))
+    assert fresh._pip_config() == {"index-url": "https://b/simple", "find-links": "/w"}
