@@ -128,9 +128,7 @@ def _uv_options(config: dict) -> tuple[list, dict] | None:
 
 def _install_uv() -> Path | None:
     """uv for the install: one on PATH, else installed into the venv by pip; None (pip does
-    the install) if DERAIL_INSTALLER=pip or uv cannot be had."""
-    if os.environ.get("DERAIL_INSTALLER", "uv") == "pip":
-        return None
+    the install) if uv cannot be had."""
     found = shutil.which("uv")
     if found:
         return Path(found)

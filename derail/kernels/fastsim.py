@@ -222,7 +222,8 @@ def fastsim_grid(a, b, normal_force, mu, l1, l2, l3, xi, eta, phi, nx, ny, march
     """Tangential forces (Tx, Ty) [N], spin moment Mz [N m] and adhesion area fraction [-].
 
     ``marching`` True: Kalker's FASTSIM; False: the paper's element-wise clipped closed form.
-    Strips are marched six at a time (``_strip_six``) and summed in their order.
+    Strips are marched six at a time (``_strip_six``; a last group of at most four by
+    ``_strip_four``) and summed in their order.
     """
     if normal_force <= 0.0 or a <= 0.0 or b <= 0.0:
         return 0.0, 0.0, 0.0, 0.0
