@@ -1,7 +1,8 @@
-"""Sweep benchmark (issue 13): the default limit curve with the bracket search beside plain
-bisection (wall, runs per point, limits), the guard variant alike, wall against workers
-(1, 2 threads; a local Dask cluster), wall against the size of a study, the projected time of
-a 1000-point study, and optionally ``tasks.py run`` from a clean clone (cold and warm caches).
+"""Sweep benchmark (issue 13): the default limit curve with the margin search (the default)
+beside the bracket search and plain bisection (wall, runs per point, limits), the guard
+variant alike, wall against workers (1, 2 threads; a local Dask cluster), wall against the
+size of a study, the projected time of a 1000-point study, and optionally ``tasks.py run``
+from a clean clone (cold and warm caches).
 Rewrites its section of RESULTS.md.
 
     python benchmarks/bench_sweep.py [--quick] [--clone]
@@ -52,11 +53,17 @@ def _curve(lc, tmp, name, **kw):
 
 
 def compare_searches(lc, tmp, freqs, **kw):
-    """Bracket and bisection on the same curve; the largest limit difference."""
-    br = _curve(lc, tmp, f"br{len(kw)}", frequencies=freqs, search="bracket", **kw)
-    bi = _curve(lc, tmp, f"bi{len(kw)}", frequencies=freqs, search="bisection", **kw)
-    diff = max(abs(a - b) for a, b in zip(br["limits_mm"], bi["limits_mm"], strict=True))
-    return {"frequencies": freqs, "bracket": br, "bisection": bi, "max_diff_mm": diff}
+    """The three searches on the same curve; the largest limit difference to bisection, and
+    whether the margin and bracket searches (both on the grid) found the same points."""
+    out = {"frequencies": freqs}
+    for search in ("margin", "bracket", "bisection"):
+        out[search] = _curve(lc, tmp, f"{search}{len(kw)}", frequencies=freqs, search=search,
+                             **kw)
+    out["max_diff_mm"] = max(abs(a - b) for a, b in zip(
+        out["margin"]["limits_mm"], out["bisection"]["limits_mm"], strict=True))
+    out["margin_equals_bracket"] = (out["margin"]["limits_mm"] == out["bracket"]["limits_mm"]
+                                    and out["margin"]["modes"] == out["bracket"]["modes"])
+    return out
 
 
 def clone_run() -> dict:
@@ -119,8 +126,8 @@ def main() -> None:
         # the size of a study: the default curve's first 4 points against all 11
         small = _curve(lc, tmp, "small", frequencies=freqs[:4])
         res["size"] = {"points_4_s": small["wall_s"],
-                       "points_11_s": res["default"]["bracket"]["wall_s"]}
-        per_point = res["default"]["bracket"]["run_wall_s"] / len(freqs)
+                       "points_11_s": res["default"]["margin"]["wall_s"]}
+        per_point = res["default"]["margin"]["run_wall_s"] / len(freqs)
         eff = res["subset"]["efficiency_2_threads"]
         res["projection_1000"] = {
             "run_wall_per_point_s": per_point,
@@ -136,11 +143,9 @@ def main() -> None:
 
 
 def _cmp_rows(name, c):
-    br, bi = c["bracket"], c["bisection"]
-    return [f"| {name}, bracket (default) | {br['wall_s']:.1f} s | {br['runs_per_point']:.1f} | "
-            f"{br['run_wall_s']:.0f} s |",
-            f"| {name}, bisection | {bi['wall_s']:.1f} s | {bi['runs_per_point']:.1f} | "
-            f"{bi['run_wall_s']:.0f} s |"]
+    return [f"| {name}, {s}{' (default)' if s == 'margin' else ''} | {c[s]['wall_s']:.1f} s | "
+            f"{c[s]['runs_per_point']:.1f} | {c[s]['run_wall_s']:.0f} s |"
+            for s in ("margin", "bracket", "bisection")]
 
 
 def write_markdown(r) -> None:
@@ -152,20 +157,23 @@ def write_markdown(r) -> None:
         f"Machine: {m['cpu']}, {m['logical_cores']} logical cores; JIT and tables warm; all "
         "numbers from one run of the script, one after the other.", "",
         f"Default curve (0.5 to 3.0 Hz every 0.25 Hz, 1 mm, 2 threads): "
-        f"**{d['bracket']['wall_s']:.0f} s** with the bracket search (goal 20 s), "
-        f"{d['bisection']['wall_s']:.0f} s with plain bisection.", "",
+        f"**{d['margin']['wall_s']:.1f} s** with the margin search (goal 20 s), "
+        f"{d['bracket']['wall_s']:.1f} s with the bracket search, "
+        f"{d['bisection']['wall_s']:.1f} s with plain bisection.", "",
         "| curve, search | wall | runs per point | run time summed over runs |",
         "|---|---|---|---|", *_cmp_rows("default", d), *_cmp_rows("guard", g), "",
-        "Limits [mm], bracket / bisection (the bracket's are on the 1 mm grid, the "
-        "bisection's on its halvings of [0, 1 m]):", "",
+        "Limits [mm], margin / bisection (the margin search's are on the 1 mm grid, the "
+        "bisection's on its halvings of [0, 1 m]); the margin and bracket searches found "
+        f"the same limits and modes: default {d['margin_equals_bracket']}, guard "
+        f"{g['margin_equals_bracket']}:", "",
         "| f [Hz] | " + " | ".join(f"{f:g}" for f in d["frequencies"]) + " |",
         "|---" * (len(d["frequencies"]) + 1) + "|",
         "| default | " + " | ".join(f"{a:g} / {b:g}" for a, b in zip(
-            d["bracket"]["limits_mm"], d["bisection"]["limits_mm"], strict=True)) + " |",
+            d["margin"]["limits_mm"], d["bisection"]["limits_mm"], strict=True)) + " |",
         "| guard | " + " | ".join(f"{a:g} / {b:g}" for a, b in zip(
-            g["bracket"]["limits_mm"], g["bisection"]["limits_mm"], strict=True)) + " |", "",
+            g["margin"]["limits_mm"], g["bisection"]["limits_mm"], strict=True)) + " |", "",
         f"Largest difference: {d['max_diff_mm']:.2f} mm (default), {g['max_diff_mm']:.2f} mm "
-        "(guard). Both searches prove a limit by a derailing run at it and a safe run less "
+        "(guard). All searches prove a limit by a derailing run at it and a safe run less "
         "than 1 mm below, so for a response monotone in the amplitude they differ by less "
         "than 1 mm. A larger difference is a response that is not monotone at that scale: "
         "measured at 1.25 Hz with the guard (before the MIN_CHAINS rule, same paths there), "
@@ -180,7 +188,7 @@ def write_markdown(r) -> None:
         f"| local Dask cluster, 2 processes | {s['dask_local_2proc_s']:.1f} s (includes "
         "cluster start and the model build in each worker) |", "",
         f"Results identical for 1 thread, 2 threads and Dask: {s['identical_1_2_dask']}.", "",
-        f"Wall against the size of a study (bracket, 2 threads): 4 points "
+        f"Wall against the size of a study (margin search, 2 threads): 4 points "
         f"{r['size']['points_4_s']:.1f} s, 11 points {r['size']['points_11_s']:.1f} s (the "
         "low frequencies cost most: their runs are longest).", "",
         f"Projected 1000-point study (vehicles x speeds x frequencies like the default curve's "

@@ -441,11 +441,11 @@ def limit_curve_cmd(
              "above the flange height: the 9DOF model's criterion)")] = "direct",
     grid: Annotated[str | None, typer.Option(help="coarse grid mode: amplitudes [m], comma "
                                                   "list (no bisection)")] = None,
-    search: Annotated[str, typer.Option(help="bracket (from the neighbouring frequency's "
-                                             "limit, on the grid of --tol) | bisection")] = (
-        "bracket"),
-    chain: Annotated[int, typer.Option(help="neighbouring frequencies per chain of the "
-                                            "bracket search (1: every point on its own)")] = 3,
+    search: Annotated[str, typer.Option(help="margin (bracket, steered by the safe runs' "
+                                             "margins) | bracket (from the neighbouring "
+                                             "limit, on the --tol grid) | bisection")] = "margin",
+    chain: Annotated[int, typer.Option(help="neighbouring frequencies per chain of the margin "
+                                            "and bracket searches (1: each alone)")] = 3,
     workers: Annotated[int | None, typer.Option(help="local threads (default: all cores)")] = None,
     scheduler: Annotated[str | None, typer.Option(help="Dask scheduler tcp://HOST:PORT, or "
                                                        "'local' for a local cluster")] = None,

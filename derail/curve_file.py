@@ -15,6 +15,9 @@ import numpy as np
 from . import __version__
 from .errors import InputError
 
+#: each run's safety margins (kernels.layout.MARGIN_NAMES): the largest share of each
+#: derailment threshold it reached, above 1 for the one it derailed on
+RUN_MARGINS = ("margin_climb", "margin_side", "margin_roll", "margin_lift")
 #: what a point keeps of the derailing run at its limit
 POINT_FROM_RUN = ("time_s", "max_q_over_p", "max_q_over_p_15ms", "max_unloading", "mode_load",
                   "max_lift_m")
@@ -165,6 +168,10 @@ class CurveFile:
             for k in ("frequency_hz", "amplitude_m") + POINT_FROM_RUN + ("max_y_wr_m", "wall_s"):
                 d = g.create_dataset(k, data=np.array([r[k] for r in runs], dtype=float))
                 d.attrs["units"] = units[k]
+            for k in RUN_MARGINS:  # NaN for the plane models
+                d = g.create_dataset(k, data=np.array([r.get(k, np.nan) for r in runs],
+                                                      dtype=float))
+                d.attrs["units"] = "1 (of the derailment threshold)"
             g.create_dataset("derailed", data=np.array([r["derailed"] for r in runs],
                                                        dtype=bool))
             g.create_dataset("mode", data=np.array([r["mode"] for r in runs], dtype="S16"))

@@ -2,21 +2,27 @@
 shaking that derails the vehicle (paper section 6(4), Fig. 14; MODEL section 13.4).
 
 Per frequency the limit is proven by a derailing run at it and a safe run within ``tol``
-below (0 by default: the vehicle at rest on ideal track does not derail). Two searches:
+below (0 by default: the vehicle at rest on ideal track does not derail). Three searches
+(``derail.search``):
 
-* ``bracket`` (default): amplitudes on the grid k x tol. The frequencies, sorted, are cut
-  into chains of ``chain`` neighbours; the first point of a chain halves [amp_min, amp_max],
-  each next one grows its first bracket from the previous point's limit (steps of
-  BRACKET_STEP of it, doubling), then bisects on the grid. For a response monotone in the
-  amplitude the limit is the same grid point whatever the first bracket, so seeding changes
-  the cost, not the answer.
+* ``margin`` (default): the ``bracket`` search steered by the safe runs' safety margins (the
+  largest share of each derailment threshold a run reached): the secant through the two
+  highest safe runs predicts where the first margin reaches 1, and the grid points just
+  below and at that prediction are tried first.
+* ``bracket``: amplitudes on the grid k x tol. The frequencies, sorted, are cut into chains
+  of ``chain`` neighbours; the first point of a chain halves [amp_min, amp_max], each next
+  one grows its first bracket from the previous point's limit (steps of BRACKET_STEP of it,
+  doubling), then bisects on the grid. For a response monotone in the amplitude the limit is
+  the same grid point whatever the first bracket or the margins say, so seeding and steering
+  change the cost, not the answer.
 * ``bisection``: halves [amp_min, amp_max] down to ``tol`` for every point on its own.
 
 Each point keeps the mode (jumping/mounting/overturning), the wheel and time of the
 derailment, and the indirect indices of the run at the limit. After the search one run at
 1.5 x the limit (if within ``amp_max``) checks that derailment persists above it; a safe run
-there marks the point non-monotonic (reported, never hidden). The grid mode runs a fixed set of
-amplitudes and draws the paper's safe/derailed diagram.
+there marks the point non-monotonic (reported, never hidden). The margin search takes a run
+it already made between 1.5 and 2 x the limit instead, where it has one. The grid mode runs a
+fixed set of amplitudes and draws the paper's safe/derailed diagram.
 
 Runs share one model: the vehicle's static equilibrium does not depend on the shaking, so a
 task only swaps the track-motion table and runs the compiled loop (which releases the GIL).
@@ -44,18 +50,30 @@ import numpy as np
 
 from . import __version__
 from .cluster import check_scheduler, dask_client, dask_results  # noqa: F401
-from .curve_file import POINT_FROM_RUN, CurveFile, _digest, read_curve, to_csv  # noqa: F401
+from .curve_file import (  # noqa: F401  (the curve file's API, re-exported)
+    POINT_FROM_RUN,
+    RUN_MARGINS,
+    CurveFile,
+    _digest,
+    read_curve,
+    to_csv,
+)
 from .errors import InputError
 from .kernels import layout as L
+from .search import (  # noqa: F401  (BRACKET_STEP, bisect_edge: the searches' API)
+    BRACKET_STEP,
+    bisect_edge,
+    bracket_point,
+    margin_parts,
+    margin_steer,
+    relative_slope,
+)
 
 MODELS = ("39dof", "9dof", "3dof")
 #: bisection: halve [amp_min, amp_max] to tol; bracket: amplitudes on the grid of tol, a first
-#: bracket grown from the limit of the previous frequency of the same chain
-SEARCHES = ("bracket", "bisection")
-#: first step of a bracket grown from a neighbour's limit, as a share of that limit (the
-#: default curve's limits change by 0 to 12 % between frequencies 0.25 Hz apart, except below
-#: 0.75 Hz); it doubles until the bracket closes
-BRACKET_STEP = 0.04
+#: bracket grown from the limit of the previous frequency of the same chain; margin: the
+#: bracket search steered by the safe runs' safety margins (derail.search)
+SEARCHES = ("margin", "bracket", "bisection")
 #: the fastest a rail vehicle has run (574.8 km/h, TGV V150, 2007), rounded up: above it a
 #: speed is a typo, not a study
 MAX_SPEED_KMH = 600.0
@@ -78,7 +96,7 @@ class CurveOptions:
     criterion: str = "direct"
     grid_amplitudes: list | None = None
     check_monotonic: bool = True
-    search: str = "bracket"
+    search: str = "margin"
     chain: int = 3
     scenario: dict = dataclasses.field(default_factory=dict)
 
@@ -223,7 +241,7 @@ class Evaluator:
                     "max_q_over_p_15ms": float("nan"),
                     "max_unloading": r["max_unloading"], "mode_load": float("nan"),
                     "max_lift_m": r["max_lift_m"], "max_y_wr_m": 0.0,
-                    "wall_s": 0.0}
+                    "wall_s": 0.0, **dict.fromkeys(RUN_MARGINS, float("nan"))}
         par = self.model.par.copy()
         par[L.P_T_T0] = t0
         par[L.P_T_DT] = dt
@@ -240,26 +258,15 @@ class Evaluator:
                 "mode_load": float(res.info["mode_load"]) if res.derailed else float("nan"),
                 "max_lift_m": float(np.max(ind["max_lift_m"])),
                 "max_y_wr_m": float(np.max(ind["max_y_wr_m"])),
-                "wall_s": float(res.info["wall_s"])}
+                "wall_s": float(res.info["wall_s"]),
+                **{"margin_" + k: v for k, v in res.info["margins"].items()}}
 
 
-def bisect_edge(run, lo, hi, r_hi, tol):
-    """Halve [lo, hi] (lo safe, hi derailing with run record r_hi) until it is no wider than
-    ``tol``; ``run(x)`` -> run record. Returns (lo, hi, the record at hi)."""
-    while hi - lo > tol:
-        mid = 0.5 * (lo + hi)
-        r = run(mid)
-        if r["derailed"]:
-            hi, r_hi = mid, r
-        else:
-            lo = mid
-    return lo, hi, r_hi
-
-
-def solve_point(evaluate, f: float, opts: CurveOptions, on_run=None, guess=None) -> dict:
-    """Bisection, the bracket search (from ``guess``, a neighbour's limit) or the grid at one
-    frequency; returns the point record with its runs. ``on_run(run record, runs so far)`` is
-    called after every run."""
+def solve_point(evaluate, f: float, opts: CurveOptions, on_run=None, guess=None,
+                slope=None) -> dict:
+    """Bisection, the bracket or margin search (from ``guess``, a neighbour's limit, and
+    ``slope``, its margin's relative slope) or the grid at one frequency; returns the point
+    record with its runs. ``on_run(run record, runs so far)`` is called after every run."""
     runs = []
 
     def run(a):
@@ -279,8 +286,8 @@ def solve_point(evaluate, f: float, opts: CurveOptions, on_run=None, guess=None)
         first = next((r for r in rs if r["derailed"] and r["amplitude_m"] == lim), None)
         nonmono = any((not r["derailed"]) and r["amplitude_m"] > lim for r in rs)
         return _point(f, lim, first, runs, nonmono, "grid")
-    if opts.search == "bracket":
-        return _bracket_point(run, runs, f, opts, guess)
+    if opts.search in ("bracket", "margin"):
+        return _grid_point(run, runs, f, opts, guess, slope)
     lo, hi = opts.amp_min, opts.amp_max
     if lo > 0.0 and run(lo)["derailed"]:
         raise InputError(f"amplitude bracket [{lo * 1e3:g}, {hi * 1e3:g}] mm does not bracket "
@@ -298,12 +305,9 @@ def solve_point(evaluate, f: float, opts: CurveOptions, on_run=None, guess=None)
     return _point(f, hi, r_hi, runs, nonmono, "bisection")
 
 
-def _bracket_point(run, runs, f, opts, guess):
-    """Amplitudes on the grid k tol. The bracket: from ``guess`` (snapped) steps of
-    BRACKET_STEP x guess, doubled until one end derails and the other is safe; without a
-    guess the bisection's own halving of [amp_min, amp_max]. Then bisection on the grid to
-    neighbours k - 1 (safe, or 0) and k (derails). For a response that is monotone in the
-    amplitude the result is the same grid point whatever the first bracket."""
+def _grid_point(run, runs, f, opts, guess, slope):
+    """The bracket or margin search (``derail.search``) on the grid k tol, then the
+    monotonicity check at 1.5 x the limit."""
     tol = opts.tol
     k_lo = math.ceil(opts.amp_min / tol - 1e-9)  # safe by assumption (0) or by a run
     k_max = math.floor(opts.amp_max / tol + 1e-9)
@@ -320,42 +324,16 @@ def _bracket_point(run, runs, f, opts, guess):
 
     if k_lo > 0 and at(k_lo)["derailed"]:
         refuse(f"{k_lo * tol * 1e3:g} mm already derails; lower amp_min")
-    k_hi = None
-    if guess is not None and math.isfinite(guess):
-        g = min(max(int(round(guess / tol)), k_lo + 1), k_max)
-        step = max(1, int(round(BRACKET_STEP * g)))
-        if at(g)["derailed"]:
-            k_hi = g
-            while True:
-                k = max(k_hi - step, k_lo)
-                if k == k_lo or not at(k)["derailed"]:
-                    k_lo = k
-                    break
-                k_hi, step = k, 2 * step
-        else:
-            k_lo = g
-            while k_hi is None:
-                k = min(k_lo + step, k_max)
-                if at(k)["derailed"]:
-                    k_hi = k
-                elif k == k_max:
-                    refuse(f"{k_max * tol * 1e3:g} mm does not derail; raise amp_max")
-                else:
-                    k_lo, step = k, 2 * step
-    else:
-        k_hi = k_max
-        if not at(k_hi)["derailed"]:
-            refuse(f"{k_max * tol * 1e3:g} mm does not derail; raise amp_max")
-    while k_hi - k_lo > 1:
-        mid = (k_lo + k_hi) // 2
-        if at(mid)["derailed"]:
-            k_hi = mid
-        else:
-            k_lo = mid
+    steer = (margin_steer(res, margin_parts(opts.criterion), tol, k_max, slope)
+             if opts.search == "margin" else None)
+    k_hi = bracket_point(at, k_lo, k_max, guess, tol, refuse, steer)
     nonmono = False
-    if opts.check_monotonic and int(round(1.5 * k_hi)) <= k_max:
-        nonmono = not at(int(round(1.5 * k_hi)))["derailed"]
-    return _point(f, k_hi * tol, res[k_hi], runs, nonmono, "bracket")
+    k_check = int(round(1.5 * k_hi))
+    if opts.check_monotonic and k_check <= k_max:
+        if opts.search == "margin":  # a run the search made between 1.5 and 2 x will do
+            k_check = min((k for k in res if k_check <= k <= 2 * k_hi), default=k_check)
+        nonmono = not at(k_check)["derailed"]
+    return _point(f, k_hi * tol, res[k_hi], runs, nonmono, opts.search)
 
 
 #: a study is cut into at least this many chains (when it has as many points), so that a
@@ -378,17 +356,18 @@ def solve_chain(evaluate, chain, opts, known=None, finished=None, on_run=None) -
     limits still seed their successors; ``finished(point)`` after each new one."""
     known = known or {}
     out = []
-    guess = None
+    guess = slope = None
     for f in chain:
         if f in known:
             p = known[f]
         else:
             cb = (lambda r, n, f=f: on_run(f, r, n)) if on_run else None
-            p = solve_point(evaluate, f, opts, cb, guess=guess)  # bisection ignores it
-            out.append(p)
+            p = solve_point(evaluate, f, opts, cb, guess=guess, slope=slope)  # bisection
+            out.append(p)                                                    # ignores them
             if finished is not None:
                 finished(p)
         guess = p["limit_amplitude_m"]
+        slope = relative_slope(p["runs"], margin_parts(opts.criterion))
     return out
 
 
@@ -443,7 +422,8 @@ def limit_curve(opts: CurveOptions, out=None, *, workers: int | None = None,
     # t_start + 5 / f + settle): the workers then finish together instead of one waiting on
     # the slowest at the end. The order changes nothing else: a chain is fixed by the
     # frequencies alone, and the result is sorted by frequency.
-    length = opts.chain if opts.search == "bracket" and opts.grid_amplitudes is None else 1
+    length = (opts.chain if opts.search in ("bracket", "margin") and opts.grid_amplitudes is None
+              else 1)
     tasks = [c for c in chains(opts.frequencies, length) if any(f in todo for f in c)]
     tasks.sort(key=lambda c: -sum(opts.t_start + 5.0 / f + opts.settle for f in c))
     known = dict(points)

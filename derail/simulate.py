@@ -162,6 +162,8 @@ def simulate(scenario, *, duration: float | None = None, initial=None, dof_mask=
               "indices": {k: np.maximum(run.indices[:, c], 0.0).tolist()
                           for c, k in enumerate(L.INDEX_NAMES)},
               "mode_load": float(run.info[L.I_MODE_LOAD]),
+              "margins": {k: float(run.info[s])
+                          for k, s in zip(L.MARGIN_NAMES, L.MARGIN_SLOTS, strict=True)},
               "overturn": L.OVERTURN_NAMES[int(run.info[L.I_OVERTURN])],
               **model.track_info}
     return Result(time=run.out_t[:n].copy(), state=run.out_y[:n].copy(), wheel=wheel,

@@ -136,7 +136,7 @@ def test_bracket_search_lands_on_the_grid_point_whatever_the_seed():
     """On a monotone response the bracket search returns the first derailing grid amplitude,
     from no seed (halving) and from seeds above, below and far off; seeding saves runs."""
     limits = {1.0: 0.1234, 1.25: 0.1302, 1.5: 0.0551}
-    opts = lc.CurveOptions(frequencies=list(limits), tol=1e-3).validated()
+    opts = lc.CurveOptions(frequencies=list(limits), tol=1e-3, search="bracket").validated()
     ev = _fake(limits)
     for f, lim in limits.items():
         expect = math.ceil(lim / 1e-3 - 1e-9) * 1e-3

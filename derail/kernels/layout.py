@@ -202,11 +202,18 @@ CRITERION_DIRECT, CRITERION_LIFT = range(2)
 CRITERION_NAMES = ("direct", "lift")
 # info[I_*] written by kernels.vehicle.run
 (I_STATUS, I_TIME, I_WHEEL, I_MODE, I_N_OUT, I_N_COARSE, I_N_FINE, I_NT_ITER, I_RHS,
- I_BELOW_TABLE, I_MODE_LOAD, I_OVERTURN) = range(12)
+ I_BELOW_TABLE, I_MODE_LOAD, I_OVERTURN, I_MARGIN_CLIMB, I_MARGIN_SIDE, I_MARGIN_ROLL,
+ I_MARGIN_LIFT) = range(16)
 INFO_NAMES = ("status", "time", "wheel", "mode", "n_out", "coarse_steps", "fine_steps",
               "normal_iterations", "rhs_calls", "below_table_steps", "mode_load",
-              "overturn")
-N_INFO = 12
+              "overturn", "margin_climb", "margin_side", "margin_roll", "margin_lift")
+N_INFO = 16
+#: the safety margins (info[I_MARGIN_*]): the largest over the run of each quantity that
+#: kernels.vehicle.derailment compares with its threshold, as a share of it (a run derails
+#: once one passes 1): y_wr / y_tip, one side's lowest lift over the flange height, the car
+#: body's roll over its overturning roll, and (the lift criterion) the largest lift over it
+MARGIN_NAMES = ("climb", "side", "roll", "lift")
+MARGIN_SLOTS = (I_MARGIN_CLIMB, I_MARGIN_SIDE, I_MARGIN_ROLL, I_MARGIN_LIFT)
 # hist[i, H_*]: each wheel's climb since it passed y_J (the integral of P dt and the time)
 HIST_NAMES = ("load_time", "time")
 H_LOAD_T, H_T = range(2)

@@ -52,6 +52,10 @@ from .layout import (
     H_LOAD_T,
     H_T,
     I_BELOW_TABLE,
+    I_MARGIN_CLIMB,
+    I_MARGIN_LIFT,
+    I_MARGIN_ROLL,
+    I_MARGIN_SIDE,
     I_MODE,
     I_MODE_LOAD,
     I_N_COARSE,
@@ -385,6 +389,29 @@ def overturning(y, work, par):
 
 
 @kernel
+def update_margins(y, work, par, info):
+    """The safety margins (info[I_MARGIN_*], layout.MARGIN_NAMES), the largest so far: each
+    quantity derailment() tests against its threshold, as a share of that threshold, so that
+    a run is safe while all stay at or below 1. Never negative (a wheel away from its flange
+    has y_wr < 0)."""
+    climb = 0.0
+    lift = 0.0
+    for i in range(N_WHEEL):
+        climb = max(climb, work[i, W_YWR] / par[P_Y_TIP])
+        lift = max(lift, work[i, W_LIFT] / par[P_LIFT_LIMIT])
+    side = 0.0
+    for s in range(2):
+        low = work[s, W_LIFT]
+        for j in range(1, N_WHEELSET):
+            low = min(low, work[2 * j + s, W_LIFT])
+        side = max(side, low / par[P_LIFT_LIMIT])
+    info[I_MARGIN_CLIMB] = max(info[I_MARGIN_CLIMB], climb)
+    info[I_MARGIN_SIDE] = max(info[I_MARGIN_SIDE], side)
+    info[I_MARGIN_ROLL] = max(info[I_MARGIN_ROLL], abs(y[CB0 + CB_ROLL]) / par[P_ROLL_LIMIT])
+    info[I_MARGIN_LIFT] = max(info[I_MARGIN_LIFT], lift)
+
+
+@kernel
 def derailment(y, work, hist, ps, par):
     """(wheel, MODE_*, climb load share, OVERTURN_*) of a derailment at this step, or
     (-1, MODE_NONE, 0, OVERTURN_NONE). Overturning first (the tables no longer hold once the
@@ -468,6 +495,7 @@ def run(y, t_start, t_end, dt_coarse, n_fine, decimate, stop_on_derail, par, ps,
             below += 1
         update_climb(work, hist, par[P_Y_JUMP], par[P_Y_MODE], dt_coarse)
         update_indices(work, ps, ring, int(round(t / dt_coarse)), indices)
+        update_margins(y, work, par, info)
         if k_step % decimate == 0 and n_out < out_t.shape[0]:
             n_out = record(n_out, t, y, work, out_t, out_y, out_w)
         bad = diverged(y, f1)

@@ -1,0 +1,154 @@
+"""The margin search: whatever the safety margins say, the limit is the first derailing grid
+amplitude of a monotone response, proven by a derailing run at it and a safe run one grid step
+below; the margins only change how many runs it takes."""
+
+import math
+import random
+
+import pytest
+
+from derail import limit as lc
+from derail import search as sr
+from derail.curve_file import POINT_FROM_RUN
+from derail.errors import InputError
+
+TOL = 1e-3
+
+
+def _shapes(lim):
+    """Margin laws below the limit (a run derails iff a >= lim): smooth with a threshold and
+    any convexity, a wheel that jumps (no warning), one that is not monotone, one that says
+    "nearly there" far too early, and one that never rises."""
+    def threshold(p, a0=0.6):
+        return lambda a: 0.0 if a < a0 * lim else min(0.999, ((a - a0 * lim) / (lim - a0 * lim))
+                                                      ** p)
+    return {
+        "threshold p=0.5": threshold(0.5), "threshold p=1": threshold(1.0),
+        "threshold p=2": threshold(2.0), "threshold p=3": threshold(3.0, 0.3),
+        "jump": lambda a: 0.2 * a / lim,
+        "wavy": lambda a: min(0.999, max(0.0, (a / lim) ** 2 + 0.1 * math.sin(60 * a / lim))),
+        "early": lambda a: min(0.999, 3.0 * a / lim),
+        "flat": lambda a: 0.0,
+    }
+
+
+def _fake(limits, law, derails=None):
+    """A stand-in for the vehicle whose side-lift margin follows ``law(a)`` below the limit
+    (and passes 1 at it); ``derails(f, a)`` overrides the monotone outcome."""
+    def evaluate(f, a):
+        d = derails(f, a) if derails else a >= limits[f] - 1e-12
+        m = 1.0 + 1e-3 if d else law(a)
+        return {"frequency_hz": f, "amplitude_m": a, "derailed": d, "status": int(d),
+                "mode": "overturning" if d else "", "wheel": 2 if d else -1,
+                **{k: 0.0 for k in POINT_FROM_RUN if k not in ("mode", "wheel")},
+                "margin_climb": 0.1, "margin_side": m, "margin_roll": 0.2 * a / limits[f],
+                "margin_lift": 0.0}
+    return evaluate
+
+
+def _proof(p):
+    """The limit is a derailing run and a run one grid step below it is safe (or is 0)."""
+    k = round(p["limit_amplitude_m"] / TOL)
+    by_k = {round(r["amplitude_m"] / TOL): r for r in p["runs"]}
+    return by_k[k]["derailed"] and (k == 1 or not by_k[k - 1]["derailed"])
+
+
+@pytest.mark.parametrize("lim", [0.0123, 0.0551, 0.1302, 0.2634, 0.7])
+def test_any_margin_law_gives_the_first_derailing_grid_point(lim):
+    expect = math.ceil(lim / TOL - 1e-9) * TOL
+    opts = lc.CurveOptions(frequencies=[1.0], tol=TOL).validated()
+    for name, law in _shapes(lim).items():
+        ev = _fake({1.0: lim}, law)
+        for guess in (None, lim, 0.9 * lim, 1.2 * lim, 0.01, 0.9):
+            for slope in (None, 0.5, 6.0, 100.0):
+                p = lc.solve_point(ev, 1.0, opts, guess=guess, slope=slope)
+                assert p["limit_amplitude_m"] == pytest.approx(expect, abs=1e-12), (
+                    name, guess, slope)
+                assert _proof(p), (name, guess, slope)
+
+
+def test_a_non_monotone_response_still_gives_a_proven_edge():
+    """Derailing only in bands: the margin search returns some edge, proven like any other."""
+    def derails(f, a):
+        return 0.10 <= a <= 0.2 or a >= 0.35
+
+    for law in _shapes(0.1).values():
+        ev = _fake({1.0: 0.1}, law, derails)
+        for guess in (None, 0.1, 0.25, 0.3, 0.5):
+            p = lc.solve_point(ev, 1.0, lc.CurveOptions(frequencies=[1.0], tol=TOL), guess=guess)
+            assert _proof(p)
+            assert p["limit_amplitude_m"] in (pytest.approx(0.1), pytest.approx(0.35))
+
+
+def test_the_margin_search_takes_fewer_runs_than_the_bracket_search():
+    """Over random limits with a threshold-like margin, from a neighbour's limit 0-15 % off,
+    the margins save runs (the reason the search exists: 366 against 443 when written); where
+    the side-lift margin stays at 0 and only the roll rises (to 0.2 at the limit, so that it
+    predicts far too low), it costs at most 5 % more than the bracket search."""
+    rng = random.Random(7)
+    runs = {"margin": 0, "bracket": 0, "flat": 0}
+    for _ in range(60):
+        lim = rng.uniform(0.03, 0.4)
+        guess = lim * rng.uniform(0.85, 1.15)
+        p_exp = rng.choice([0.7, 1.0, 1.5, 2.5])
+        law = _shapes(lim)[f"threshold p={p_exp:g}"] if p_exp in (0.5, 1.0, 2.0) else (
+            lambda a, lim=lim, q=p_exp: 0.0 if a < 0.5 * lim else min(
+                0.999, ((a - 0.5 * lim) / (0.5 * lim)) ** q))
+        for search, lw in (("margin", law), ("bracket", law), ("flat", lambda a: 0.0)):
+            opts = lc.CurveOptions(frequencies=[1.0], tol=TOL,
+                                   search="bracket" if search == "bracket" else "margin")
+            p = lc.solve_point(_fake({1.0: lim}, lw), 1.0, opts, guess=guess)
+            runs[search] += len(p["runs"])
+    assert runs["margin"] < 0.85 * runs["bracket"], runs
+    assert runs["flat"] <= 1.05 * runs["bracket"], runs
+
+
+def test_refusals():
+    ev = _fake({1.0: 5.0}, lambda a: 0.5 * a)  # nothing derails below 1 m
+    with pytest.raises(InputError, match="1000 mm does not derail"):
+        lc.solve_point(ev, 1.0, lc.CurveOptions(frequencies=[1.0], tol=TOL))
+    with pytest.raises(InputError, match="1000 mm does not derail"):
+        lc.solve_point(ev, 1.0, lc.CurveOptions(frequencies=[1.0], tol=TOL), guess=0.5)
+    ev = _fake({1.0: 0.01}, lambda a: 0.0)
+    with pytest.raises(InputError, match="already derails"):
+        lc.solve_point(ev, 1.0, lc.CurveOptions(frequencies=[1.0], tol=TOL, amp_min=0.02))
+
+
+def test_predict_and_relative_slope():
+    """The secant through two safe runs' margins meets 1 where a straight line does; one run
+    grows at the relative slope given; margins that do not rise predict nothing."""
+    def rec(a, side, climb=0.0):
+        return {"amplitude_m": a, "derailed": False, "margin_side": side,
+                "margin_climb": climb}
+
+    parts = ("climb", "side")
+    assert sr.predict([rec(0.10, 0.2), rec(0.12, 0.6)], parts) == pytest.approx(0.14)
+    assert sr.predict([rec(0.10, 0.5)], parts, slope=2.0) == pytest.approx(
+        0.10 * math.exp(0.25))
+    assert sr.predict([rec(0.10, 0.6), rec(0.12, 0.5)], parts) is None  # falling
+    assert sr.predict([rec(0.10, 0.0), rec(0.12, 0.0)], parts) is None
+    # the nearest crossing wins: climb is predicted to reach 1 first
+    assert sr.predict([rec(0.10, 0.2, 0.5), rec(0.12, 0.6, 0.9)], parts) == pytest.approx(
+        0.125)
+    runs = [rec(0.10, 0.2), rec(0.12, 0.6), {"amplitude_m": 0.13, "derailed": True}]
+    assert sr.relative_slope(runs, parts) == pytest.approx(0.4 / math.log(1.2))
+    assert sr.relative_slope(runs[2:], parts) is None
+
+
+def test_a_runs_margins_say_its_outcome():
+    """The kernel's margins are the shares of the derailment thresholds: a safe run keeps all
+    of them at or below 1, a derailing run has the one of its mode above 1 (side lift or roll
+    for overturning, y_wr for a climb). Three runs of the default curve's wave at 2.5 Hz: well
+    inside, near the limit, far above it."""
+    ev = lc.Evaluator(lc.CurveOptions(frequencies=[2.5]).validated())
+    rs = [ev(2.5, a) for a in (0.03, 0.053, 0.2)]
+    for a, r in zip((0.03, 0.053, 0.2), rs, strict=True):
+        m = {k: r["margin_" + k] for k in ("climb", "side", "roll")}
+        assert all(0.0 <= v < 5.0 for v in m.values()), m
+        if not r["derailed"]:
+            assert max(m.values()) <= 1.0, (a, m)
+        elif r["mode"] == "overturning":
+            assert max(m["side"], m["roll"]) > 1.0, (a, m)
+        else:
+            assert m["climb"] > 1.0, (a, r["mode"], m)
+    assert not rs[0]["derailed"] and rs[2]["derailed"]
