@@ -27,3 +27,16 @@ def typed_kernel(signature):
     with (eight times each for ``sample_uniform`` and ``table_value``, 3 s of a cold start);
     with a signature the constants are passed as int64 and the helper is compiled once."""
     return njit(signature, **JIT_OPTIONS)
+
+
+def inline_kernel(fn):
+    """``kernel`` whose calls from other kernels are inlined into them (Numba IR level,
+    ``inline="always"``). Every compiled function is a library of its own that links in, and
+    optimizes and emits again, the code of everything it calls; the run loop's small helpers
+    (the RK-Gill step, the derailment tests, the indices) cost a library each for nothing:
+    inlined, the first run of a cold start takes 3.8-4.3 s instead of 4.6-5.0 s (three pairs
+    alternated), with bitwise the same runs. Inlining the contact chain into the right-hand
+    side instead (contact, patch, normal-tangential solve, creep, FASTSIM grid) made the
+    right-hand side itself slower to compile by as much as it saved, and inlining every small
+    helper of it took the cold start from 14 to 19 s: the right-hand side keeps its calls."""
+    return njit(inline="always", **JIT_OPTIONS)(fn)

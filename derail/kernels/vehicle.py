@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 
-from ._jit import kernel, typed_kernel
+from ._jit import inline_kernel, kernel, typed_kernel
 from .layout import (
     BQ_PITCH,
     BQ_ROLL,
@@ -290,7 +290,7 @@ def rhs(t, y, par, ps, geo, ttab, xtab, body_ref, body_dof, minv, grav, ext0, ex
     return nt_iters, table_flag
 
 
-@kernel
+@inline_kernel
 def diverged(y, f):
     """STATUS_NAN or STATUS_OVERFLOW when the state or its rate has blown up, else
     STATUS_DONE."""
@@ -302,7 +302,7 @@ def diverged(y, f):
     return STATUS_DONE
 
 
-@kernel
+@inline_kernel
 def needs_fine_step(work):
     """A coarse step is refined while any wheel has flange, two-point or guard contact."""
     for i in range(N_WHEEL):
@@ -326,7 +326,7 @@ def record(n_out, t, y, work, out_t, out_y, out_w):
     return n_out + 1
 
 
-@kernel
+@inline_kernel
 def update_indices(work, ps, ring, k_abs, indices):
     """The indirect indices of every wheel (IX_* slots) with this step's values: largest Q/P,
     largest Q/P held over the ring's length (QP_HOLD), largest unloading 1 - P/P_s, lift and
@@ -347,7 +347,7 @@ def update_indices(work, ps, ring, k_abs, indices):
         indices[i, IX_YWR] = max(indices[i, IX_YWR], work[i, W_YWR])
 
 
-@kernel
+@inline_kernel
 def update_climb(work, hist, y_jump, y_mode, dt):
     """Each wheel's climb (MODEL section 12): the integral of its load and the time it spends
     between the flange take-over y_J and y_mode (two thirds of the flange height), restarted
@@ -362,7 +362,7 @@ def update_climb(work, hist, y_jump, y_mode, dt):
             hist[i, H_T] += dt
 
 
-@kernel
+@inline_kernel
 def climb_load(work, hist, ps, i):
     """Wheel i's mean load over its climb as a share of P_s (its load now if it crossed the
     climb within one step)."""
@@ -371,7 +371,7 @@ def climb_load(work, hist, ps, i):
     return work[i, W_P] / ps[i]
 
 
-@kernel
+@inline_kernel
 def overturning(y, work, par):
     """OVERTURN_ROLL once the car body has rolled past the angle at which its CG passes over
     the lower rail, OVERTURN_SIDE_LIFTED once every wheel of one side is above the flange
@@ -388,7 +388,7 @@ def overturning(y, work, par):
     return OVERTURN_NONE
 
 
-@kernel
+@inline_kernel
 def update_margins(y, work, par, info):
     """The safety margins (info[I_MARGIN_*], layout.MARGIN_NAMES), the largest so far: each
     quantity derailment() tests against its threshold, as a share of that threshold, so that
@@ -411,7 +411,7 @@ def update_margins(y, work, par, info):
     info[I_MARGIN_LIFT] = max(info[I_MARGIN_LIFT], lift)
 
 
-@kernel
+@inline_kernel
 def derailment(y, work, hist, ps, par):
     """(wheel, MODE_*, climb load share, OVERTURN_*) of a derailment at this step, or
     (-1, MODE_NONE, 0, OVERTURN_NONE). Overturning first (the tables no longer hold once the
@@ -435,7 +435,7 @@ def derailment(y, work, hist, ps, par):
     return -1, MODE_NONE, 0.0, OVERTURN_NONE
 
 
-@kernel
+@inline_kernel
 def rk_gill_step(t, h, y, par, ps, geo, ttab, xtab, body_ref, body_dof, minv, grav, ext0,
                  ext1, el_i, el_f, work, frames, ext_buf, f1, f2, f3, f4, tmp):
     """One Runge-Kutta-Gill step of length h from (t, y), with f1 = f(t, y) given; y in
