@@ -66,6 +66,23 @@ def compare_searches(lc, tmp, freqs, **kw):
     return out
 
 
+def settle_share(lc, points, freqs=(0.5, 1.5, 2.5, 3.0)) -> dict:
+    """What stopping a safe run once the wave is over could save at most: the wall of the
+    safe run one grid step below each limit, with the 0.5 s settle and without it (best of 2;
+    a run cannot be called safe before the wave ends, so this bounds any early stop)."""
+    out = {}
+    lim = {p["frequency_hz"]: p["limit_amplitude_m"] for p in points}
+    for f in freqs:
+        a = lim[f] - 1e-3
+        walls = []
+        for settle in (0.5, 0.0):
+            ev = lc.Evaluator(lc.CurveOptions(frequencies=[f], settle=settle).validated())
+            walls.append(min(ev(f, a)["wall_s"] for _ in range(2)))
+        out[f"{f:g}"] = {"amplitude_mm": round(a * 1e3, 1), "with_settle_s": walls[0],
+                         "wave_only_s": walls[1], "share": 1.0 - walls[1] / walls[0]}
+    return out
+
+
 def clone_run() -> dict:
     """``python3 tasks.py run`` in a fresh clone: once with everything cold (venv, install
     from the package index with empty pip and uv caches, Numba cache, contact tables), then
@@ -122,11 +139,13 @@ def main() -> None:
     if not args.quick:
         freqs = lc.parse_frequencies("0.5:3.0:0.25")
         res["default"] = compare_searches(lc, tmp, freqs)
+        res["default"]["points"] = lc.read_curve(tmp / "margin0.h5")["points"]
         res["guard"] = compare_searches(lc, tmp, freqs, guard=True)
         # the size of a study: the default curve's first 4 points against all 11
         small = _curve(lc, tmp, "small", frequencies=freqs[:4])
         res["size"] = {"points_4_s": small["wall_s"],
                        "points_11_s": res["default"]["margin"]["wall_s"]}
+        res["settle"] = settle_share(lc, res["default"].pop("points"))
         per_point = res["default"]["margin"]["run_wall_s"] / len(freqs)
         eff = res["subset"]["efficiency_2_threads"]
         res["projection_1000"] = {
@@ -195,7 +214,14 @@ def write_markdown(r) -> None:
         f"points, {pr['run_wall_per_point_s']:.1f} s of runs per point): "
         f"**{pr['two_cores_h']:.1f} h on 2 cores**, **{pr['cluster_64_h'] * 60:.0f} min on a "
         "64-core cluster** (one chain per core, at this machine's per-core speed and the "
-        "measured parallel efficiency, capped at 100 %).",
+        "measured parallel efficiency, capped at 100 %).", "",
+        "What an early stop of safe runs could save at most (a run cannot be called safe "
+        "before the wave is over, so only the 0.5 s settle after it; the safe run 1 mm below "
+        "each limit, wall with and without the settle): " + "; ".join(
+            f"{f} Hz {v['with_settle_s']:.2f} -> {v['wave_only_s']:.2f} s ({v['share']:.0%})"
+            for f, v in r["settle"].items()) + ". Not built: that share of the safe runs is a "
+        "few per cent of a curve's run time, and a settling rule would have to be shown "
+        "never to call a derailing run safe on whole curves.",
     ]
     if "clone" in r:
         c = r["clone"]
