@@ -20,7 +20,8 @@ a first command from a clean clone fast (benchmarks/RESULTS.md measures it):
   thousands the job never imports); the third-party modules the commands load get their
   bytecode written once after the install, as any first import would write it (also where
   PYTHONDONTWRITEBYTECODE is set, which would otherwise make every later command compile them
-  again from source: 3.7 s per command here).
+  again from source: 3.7 s per command here), Numba's lowering modules included (they load
+  at a process's first compile or cache load: 0.4 s more per command).
 """
 
 from __future__ import annotations
@@ -175,9 +176,12 @@ def ensure_venv(extra: str = "") -> None:
     _install(f".[{extra}]" if extra else ".")
     mods = WARM_IMPORTS[""] + (WARM_IMPORTS[extra] if extra else [])
     env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
-    # import what the commands load, so that its bytecode is written
+    # import what the commands load, so that its bytecode is written; and compile one
+    # trivial function: Numba imports its lowering modules only then (at the first compile
+    # or cache load of every process), 0.4 s of compiling from source per command otherwise
     _run([BIN / "python", "-c", "import importlib, sys; "
-          "[importlib.import_module(m) for m in sys.argv[1:]]", *mods], env=env)
+          "[importlib.import_module(m) for m in sys.argv[1:]]; "
+          "import numba; numba.njit(lambda x: x + 1.0)(1.0)", *mods], env=env)
     for st in stamps:  # the dev extra includes the runtime
         st.touch()
 
