@@ -21,7 +21,9 @@ a first command from a clean clone fast (benchmarks/RESULTS.md measures it):
   bytecode written once after the install, as any first import would write it (also where
   PYTHONDONTWRITEBYTECODE is set, which would otherwise make every later command compile them
   again from source: 3.7 s per command here), Numba's lowering modules included (they load
-  at a process's first compile or cache load: 0.4 s more per command).
+  at a process's first compile or cache load: 0.4 s more per command). This runs beside the
+  first command, on the core its imports and Numba compile leave free (5.6 s of set-up less
+  in a clean clone), and the command waits for it before it returns.
 """
 
 from __future__ import annotations
@@ -41,6 +43,12 @@ BIN = VENV / ("Scripts" if os.name == "nt" else "bin")
 def _run(cmd: list[str], **kw) -> None:
     print("+", " ".join(str(c) for c in cmd), flush=True)
     subprocess.run([str(c) for c in cmd], check=True, cwd=ROOT, **kw)
+
+
+def _start(cmd: list[str], **kw) -> subprocess.Popen:
+    """Start ``cmd`` beside the command that follows (its output is not the command's)."""
+    print("+", " ".join(str(c) for c in cmd), "&", flush=True)
+    return subprocess.Popen([str(c) for c in cmd], cwd=ROOT, stdout=subprocess.DEVNULL, **kw)
 
 
 #: third-party modules whose bytecode is written after an install, per extra: what the commands
@@ -161,13 +169,14 @@ def _install(target: str) -> None:
     _run([*_pip(), "install", "-q", "--no-compile", "-e", target])
 
 
-def ensure_venv(extra: str = "") -> None:
+def ensure_venv(extra: str = "") -> subprocess.Popen | None:
     """Create .venv if needed and install derail (with ``extra``) unless already done since
-    pyproject.toml last changed."""
+    pyproject.toml last changed. After an install, returns the bytecode warm-up it started in
+    the background (the caller waits for it once its command is done), else None."""
     pyproject = ROOT / "pyproject.toml"
     stamps = [VENV / f".derail-installed{'-' + x if x else ''}" for x in {"", extra}]
     if all(st.exists() and st.stat().st_mtime >= pyproject.stat().st_mtime for st in stamps):
-        return
+        return None
     if not (BIN / "python").exists():
         if _outer_pip_can_target():
             _run([sys.executable, "-m", "venv", "--without-pip", VENV])
@@ -176,22 +185,25 @@ def ensure_venv(extra: str = "") -> None:
     _install(f".[{extra}]" if extra else ".")
     mods = WARM_IMPORTS[""] + (WARM_IMPORTS[extra] if extra else [])
     env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
-    # import what the commands load, so that its bytecode is written; and compile one
-    # trivial function: Numba imports its lowering modules only then (at the first compile
-    # or cache load of every process), 0.4 s of compiling from source per command otherwise
-    _run([BIN / "python", "-c", "import importlib, sys; "
-          "[importlib.import_module(m) for m in sys.argv[1:]]; "
-          "import numba; numba.njit(lambda x: x + 1.0)(1.0)", *mods], env=env)
     for st in stamps:  # the dev extra includes the runtime
         st.touch()
+    # import what the commands load, so that its bytecode is written; and compile one
+    # trivial function: Numba imports its lowering modules only then (at the first compile
+    # or cache load of every process), 0.4 s of compiling from source per command otherwise.
+    # In the background: the first command compiles what it imports in memory anyway, and
+    # its first seconds (imports, then Numba compiling on one core) leave a core free
+    return _start([BIN / "python", "-c", "import importlib, sys; "
+                   "[importlib.import_module(m) for m in sys.argv[1:]]; "
+                   "import numba; numba.njit(lambda x: x + 1.0)(1.0)", *mods], env=env)
 
 
 def main(argv: list[str]) -> int:
     if len(argv) < 1 or argv[0] not in ("run", "test", "paper"):
         print(__doc__)
         return 2
+    warm = None
     try:
-        ensure_venv("dev" if argv[0] == "test" else "")
+        warm = ensure_venv("dev" if argv[0] == "test" else "")
         if argv[0] in ("run", "paper"):
             # compiled kernels and contact tables in the project's cache folder: the first
             # command compiles and tabulates once, every later one loads (unless the user
@@ -211,6 +223,9 @@ def main(argv: list[str]) -> int:
             _run([BIN / "python", "-m", "pytest", "-q", *argv[1:]], env=env)
     except subprocess.CalledProcessError as exc:
         return exc.returncode or 1
+    finally:
+        if warm is not None:
+            warm.wait()
     return 0
 
 

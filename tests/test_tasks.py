@@ -35,8 +35,14 @@ def tasks(tmp_path, monkeypatch):
             (venv / "bin").mkdir(parents=True)
             (venv / "bin" / "python").touch()
 
+    def fake_start(cmd, **kw):
+        fake_run(cmd, **kw)
+        mod.started.append([str(c) for c in cmd])
+
     mod.fail_uv = False
+    mod.started = []
     monkeypatch.setattr(mod, "_run", fake_run)
+    monkeypatch.setattr(mod, "_start", fake_start)
     return mod
 
 
@@ -52,6 +58,7 @@ def test_uv_installs_without_bytecode_and_the_loaded_modules_get_theirs(tasks):
     assert "uv>=0.4" in inst[0] and "--no-compile" in inst[0]  # pip installs uv
     assert Path(inst[1][0]).name == "uv" and inst[1][-2:] == ["-e", ".[dev]"]
     warm, env = tasks.calls[-1]
+    assert tasks.started == [warm]  # in the background, beside the command
     assert "pytest" in warm and "numba" in warm
     assert not any(m.startswith("derail") for m in warm[3:])  # the source tree is left alone
     assert "PYTHONDONTWRITEBYTECODE" not in env
@@ -129,3 +136,29 @@ def test_pip_config_precedence(monkeypatch):
     monkeypatch.setattr(subprocess, "run",
                         lambda *a, **k: subprocess.CompletedProcess(a, 0, stdout=out))
     assert fresh._pip_config() == {"index-url": "https://b/simple", "find-links": "/w"}
+
+
+def test_the_warm_up_runs_beside_the_command_and_is_waited_for(tasks, monkeypatch):
+    """The command starts at once; tasks.py returns only once the warm-up has ended, also
+    when the command fails (with the command's exit code)."""
+    events = []
+
+    class Warm:
+        def wait(self):
+            events.append("warm-up waited for")
+
+    monkeypatch.setattr(tasks, "ensure_venv", lambda extra="": Warm())
+    fail = []
+
+    def run(cmd, **kw):
+        events.append(Path(str(cmd[0])).name)
+        if fail:
+            raise subprocess.CalledProcessError(3, cmd)
+
+    monkeypatch.setattr(tasks, "_run", run)
+    assert tasks.main(["run"]) == 0
+    assert events == ["derail", "warm-up waited for"]
+    events.clear()
+    fail.append(True)
+    assert tasks.main(["run"]) == 3
+    assert events == ["derail", "warm-up waited for"]
