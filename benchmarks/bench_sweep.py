@@ -228,7 +228,7 @@ def write_markdown(r) -> None:
         lines += ["", f"`python3 tasks.py run` in a clean clone (goal 40 s): "
                       f"**{c['first_s']:.0f} s** the first time: {c['first_setup_s']:.0f} s "
                       "of set-up (venv, uv, the packages from the package index with empty "
-                      "caches, their bytecode) and "
+                      "caches; their bytecode is written beside the command) and "
                       f"{c['first_s'] - c['first_setup_s']:.0f} s for `derail limit-curve` "
                       "(Numba compile, contact tables, the curve); "
                       f"{c['fresh_warm_s']:.0f} s for `tasks.py run --fresh` after it (the "
