@@ -414,8 +414,11 @@ def limit_curve(opts: CurveOptions, out=None, *, workers: int | None = None,
         report(f"{p['frequency_hz']:g} Hz done: {p['limit_amplitude_m'] * 1e3:.1f} mm")
 
     def on_run(f, r, n):
-        report(f"{f:g} Hz, run {n}: {r['amplitude_m'] * 1e3:.1f} mm "
-               f"{'derails' if r['derailed'] else 'safe'}")
+        m = max((r.get("margin_" + k, math.nan) for k in margin_parts(opts.criterion)),
+                default=math.nan)  # the largest share of a threshold the run reached
+        how = "derails" if r["derailed"] else (
+            f"safe (margin {m:.2f})" if math.isfinite(m) else "safe")
+        report(f"{f:g} Hz, run {n}: {r['amplitude_m'] * 1e3:.1f} mm {how}")
 
     # tasks: chains of neighbouring frequencies (the bracket search seeds each point with
     # the previous one's limit; one point per task otherwise), the longest first (a run lasts
