@@ -14,10 +14,11 @@ import numpy as np
 
 from . import __version__
 from .errors import InputError
+from .kernels.layout import MARGIN_NAMES
 
 #: each run's safety margins (kernels.layout.MARGIN_NAMES): the largest share of each
 #: derailment threshold it reached, above 1 for the one it derailed on
-RUN_MARGINS = ("margin_climb", "margin_side", "margin_roll", "margin_lift")
+RUN_MARGINS = tuple("margin_" + k for k in MARGIN_NAMES)
 #: what a point keeps of the derailing run at its limit
 POINT_FROM_RUN = ("time_s", "max_q_over_p", "max_q_over_p_15ms", "max_unloading", "mode_load",
                   "max_lift_m")

@@ -115,11 +115,11 @@ def bracket_point(at, k_lo, k_max, guess, tol, refuse, steer=None):
     k_hi = None
     streak = [None, 0]  # outcome of the last predicted runs, and how many in a row
 
-    def steered(lo, hi):
-        if steer is None or streak[1] >= MAX_STREAK:
-            streak[1] = 0
-            return None
-        return steer(lo, hi)
+    def steered(lo, hi):  # after MAX_STREAK alike predicted runs, one unsteered step
+        return None if steer is None or streak[1] >= MAX_STREAK else steer(lo, hi)
+
+    def none_derails():
+        refuse(f"{k_max * tol * 1e3:g} mm does not derail; raise amp_max")
 
     def record(r, predicted):
         if not predicted:
@@ -147,7 +147,7 @@ def bracket_point(at, k_lo, k_max, guess, tol, refuse, steer=None):
     else:
         k_hi = k_max
         if steer is None and not at(k_hi)["derailed"]:
-            refuse(f"{k_max * tol * 1e3:g} mm does not derail; raise amp_max")
+            none_derails()
     while k_hi is None or k_hi - k_lo > 1:
         k = steered(k_lo, k_hi)
         predicted = k is not None
@@ -162,11 +162,11 @@ def bracket_point(at, k_lo, k_max, guess, tol, refuse, steer=None):
         if r["derailed"]:
             k_hi = k
         elif k == k_max:
-            refuse(f"{k_max * tol * 1e3:g} mm does not derail; raise amp_max")
+            none_derails()
         else:
             k_lo = k
     if not at(k_hi)["derailed"]:  # k_max, not run yet: every run below it was safe
-        refuse(f"{k_max * tol * 1e3:g} mm does not derail; raise amp_max")
+        none_derails()
     return k_hi
 
 
