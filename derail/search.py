@@ -111,7 +111,8 @@ def bracket_point(at, k_lo, k_max, guess, tol, refuse, steer=None):
     k x tol (memoized by the caller). The bracket search when ``steer`` is None: without a
     guess it first checks that ``k_max`` derails. Else ``steer(k_lo, k_hi)`` -> the grid point
     a prediction proposes (or None), tried first; and without a guess the halving starts at
-    once, ``k_max`` being run only if every run below it is safe."""
+    once, ``k_max`` being run only if the first half's run is safe (then at once: an amp_max
+    that does not derail is refused after two runs)."""
     k_hi = None
     streak = [None, 0]  # outcome of the last predicted runs, and how many in a row
 
@@ -146,8 +147,16 @@ def bracket_point(at, k_lo, k_max, guess, tol, refuse, steer=None):
             k_lo = g
     else:
         k_hi = k_max
-        if steer is None and not at(k_hi)["derailed"]:
-            none_derails()
+        mid = (k_lo + k_max) // 2
+        if steer is None or mid <= k_lo:
+            if not at(k_hi)["derailed"]:
+                none_derails()
+        elif at(mid)["derailed"]:  # the usual case: k_max itself is never needed
+            k_hi = mid
+        else:  # the limit is in the upper half, if there is one: check k_max at once
+            k_lo = mid
+            if not at(k_max)["derailed"]:
+                none_derails()
     while k_hi is None or k_hi - k_lo > 1:
         k = steered(k_lo, k_hi)
         predicted = k is not None
@@ -165,8 +174,6 @@ def bracket_point(at, k_lo, k_max, guess, tol, refuse, steer=None):
             none_derails()
         else:
             k_lo = k
-    if not at(k_hi)["derailed"]:  # k_max, not run yet: every run below it was safe
-        none_derails()
     return k_hi
 
 

@@ -104,9 +104,18 @@ def test_the_margin_search_takes_fewer_runs_than_the_bracket_search():
 
 
 def test_refusals():
-    ev = _fake({1.0: 5.0}, lambda a: 0.5 * a)  # nothing derails below 1 m
+    """An amp_max that does not derail is refused after two runs (its half, then itself),
+    an amp_min that derails after one."""
+    calls = []
+    fake = _fake({1.0: 5.0}, lambda a: 0.5 * a)  # nothing derails below 1 m
+
+    def ev(f, a):
+        calls.append(a)
+        return fake(f, a)
+
     with pytest.raises(InputError, match="1000 mm does not derail"):
         lc.solve_point(ev, 1.0, lc.CurveOptions(frequencies=[1.0], tol=TOL))
+    assert calls == [0.5, 1.0]
     with pytest.raises(InputError, match="1000 mm does not derail"):
         lc.solve_point(ev, 1.0, lc.CurveOptions(frequencies=[1.0], tol=TOL), guess=0.5)
     ev = _fake({1.0: 0.01}, lambda a: 0.0)
