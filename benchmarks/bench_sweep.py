@@ -66,14 +66,14 @@ def compare_searches(lc, tmp, freqs, **kw):
     return out
 
 
-def settle_share(lc, points, freqs=(0.5, 1.5, 2.5, 3.0)) -> dict:
+def settle_share(lc, freqs, limits_mm, at=(0.5, 1.5, 2.5, 3.0)) -> dict:
     """What stopping a safe run once the wave is over could save at most: the wall of the
     safe run one grid step below each limit, with the 0.5 s settle and without it (best of 2;
     a run cannot be called safe before the wave ends, so this bounds any early stop)."""
     out = {}
-    lim = {p["frequency_hz"]: p["limit_amplitude_m"] for p in points}
-    for f in freqs:
-        a = lim[f] - 1e-3
+    lim = dict(zip(freqs, limits_mm, strict=True))
+    for f in at:
+        a = (lim[f] - 1.0) * 1e-3
         walls = []
         for settle in (0.5, 0.0):
             ev = lc.Evaluator(lc.CurveOptions(frequencies=[f], settle=settle).validated())
@@ -139,13 +139,12 @@ def main() -> None:
     if not args.quick:
         freqs = lc.parse_frequencies("0.5:3.0:0.25")
         res["default"] = compare_searches(lc, tmp, freqs)
-        res["default"]["points"] = lc.read_curve(tmp / "margin0.h5")["points"]
         res["guard"] = compare_searches(lc, tmp, freqs, guard=True)
         # the size of a study: the default curve's first 4 points against all 11
         small = _curve(lc, tmp, "small", frequencies=freqs[:4])
         res["size"] = {"points_4_s": small["wall_s"],
                        "points_11_s": res["default"]["margin"]["wall_s"]}
-        res["settle"] = settle_share(lc, res["default"].pop("points"))
+        res["settle"] = settle_share(lc, freqs, res["default"]["margin"]["limits_mm"])
         per_point = res["default"]["margin"]["run_wall_s"] / len(freqs)
         eff = res["subset"]["efficiency_2_threads"]
         res["projection_1000"] = {

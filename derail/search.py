@@ -16,11 +16,11 @@ below. What differs is how many runs they take to get there.
   run there is one of the pair that proves the limit, and its margins sharpen the next
   prediction), then the one at it. With a single safe run the margin is taken to grow like
   the neighbouring point's (its relative slope, d margin / d ln amplitude), or, for the first
-  point of a chain, at FIRST_SLOPE. A prediction is only used inside the
-  current bracket; after two predicted runs in a row with the same outcome, or where no
-  margin rises, the step is the bracket search's (grow, or halve on the grid): a margin that
-  is not monotone, or one that jumps (a wheel that suddenly climbs), costs runs, never the
-  answer.
+  point of a chain, at FIRST_SLOPE. A prediction is only used inside the current bracket;
+  after two predicted runs in a row with the same outcome, or where no margin rises, the
+  step is the bracket search's (grow, or halve on the grid): a margin that is not monotone,
+  or one that jumps (a wheel that suddenly climbs), costs runs, never the answer. A chain's
+  first point starts at half of amp_max and runs amp_max only if that half is safe.
 
 For a response monotone in the amplitude every search on the grid finds the same grid point,
 whatever its path: the margins change the cost, not the result.
@@ -65,6 +65,17 @@ def _value(r, part):
     return v if math.isfinite(v) else 0.0
 
 
+def _rising(safe, part):
+    """(amplitude, value) of the safe runs (sorted by amplitude) where ``part`` is above 0,
+    and the secant crossing of 1 through the two highest, or None if they do not rise to
+    it (a margin at 1 or falling)."""
+    pts = [(r["amplitude_m"], _value(r, part)) for r in safe if _value(r, part) > 0.0]
+    if len(pts) < 2 or pts[-1][1] >= 1.0 or not pts[-1][1] > pts[-2][1]:
+        return pts, None
+    (a1, v1), (a2, v2) = pts[-2], pts[-1]
+    return pts, a2 + (1.0 - v2) * (a2 - a1) / (v2 - v1)
+
+
 def predict(safe, parts, slope=None):
     """The amplitude at which the first margin is predicted to reach 1, from the safe runs
     ``safe`` (records, sorted by amplitude): per margin the secant through the two highest
@@ -72,19 +83,12 @@ def predict(safe, parts, slope=None):
     d ln amplitude; None: FIRST_SLOPE). None where no margin rises."""
     best = math.inf
     for part in parts:
-        pts = [(r["amplitude_m"], _value(r, part)) for r in safe if _value(r, part) > 0.0]
-        if not pts or pts[-1][1] >= 1.0:
-            continue
-        a2, v2 = pts[-1]
-        if len(pts) >= 2:
-            a1, v1 = pts[-2]
-            if not v2 > v1:
-                continue
-            x = a2 + (1.0 - v2) * (a2 - a1) / (v2 - v1)
-        else:
+        pts, x = _rising(safe, part)
+        if len(pts) == 1 and pts[0][1] < 1.0:
             s = slope if slope is not None and slope > 0.0 else FIRST_SLOPE
-            x = a2 * math.exp((1.0 - v2) / s)
-        best = min(best, x)
+            x = pts[0][0] * math.exp((1.0 - pts[0][1]) / s)
+        if x is not None:
+            best = min(best, x)
     return best if math.isfinite(best) else None
 
 
@@ -95,12 +99,9 @@ def relative_slope(runs, parts):
                   key=lambda r: r["amplitude_m"])
     best = None
     for part in parts:
-        pts = [(r["amplitude_m"], _value(r, part)) for r in safe if _value(r, part) > 0.0]
-        if len(pts) < 2 or not pts[-1][1] > pts[-2][1] or pts[-1][1] >= 1.0:
-            continue
-        (a1, v1), (a2, v2) = pts[-2], pts[-1]
-        x = a2 + (1.0 - v2) * (a2 - a1) / (v2 - v1)
-        if best is None or x < best[0]:
+        pts, x = _rising(safe, part)
+        if x is not None and (best is None or x < best[0]):
+            (a1, v1), (a2, v2) = pts[-2], pts[-1]
             best = (x, (v2 - v1) / math.log(a2 / a1))
     return best[1] if best is not None else None
 

@@ -147,11 +147,13 @@ def test_predict_and_relative_slope():
 def test_a_runs_margins_say_its_outcome():
     """The kernel's margins are the shares of the derailment thresholds: a safe run keeps all
     of them at or below 1, a derailing run has the one of its mode above 1 (side lift or roll
-    for overturning, y_wr for a climb). Three runs of the default curve's wave at 2.5 Hz: well
-    inside, near the limit, far above it."""
+    for overturning, y_wr for a climb). Three runs of the default curve's wave at 2.5 Hz: no
+    shaking (the car at rest does not derail: the curve's premise), near the limit, and the
+    default amp_max of 1 m (which every default point must derail at)."""
     ev = lc.Evaluator(lc.CurveOptions(frequencies=[2.5]).validated())
-    rs = [ev(2.5, a) for a in (0.03, 0.053, 0.2)]
-    for a, r in zip((0.03, 0.053, 0.2), rs, strict=True):
+    amps = (0.0, 0.053, 1.0)
+    rs = [ev(2.5, a) for a in amps]
+    for a, r in zip(amps, rs, strict=True):
         m = {k: r["margin_" + k] for k in ("climb", "side", "roll")}
         assert all(0.0 <= v < 5.0 for v in m.values()), m
         if not r["derailed"]:
