@@ -101,7 +101,9 @@ def test_grid_convergence():
         assert errs[2] < 0.02
 
 
-@pytest.mark.parametrize("ny", [4, 5, 6, 7, 10, 11])  # six strips at a time, the last four by four
+# strips are marched in blocks: one block of 8 lanes for at most 8 strips (1, 6 and 8 here), one
+# of 12 for 9 to 12 (9, 10, 12), several blocks of 12 past that, the last partly empty (13, 25)
+@pytest.mark.parametrize("ny", [1, 6, 8, 9, 10, 12, 13, 25])
 @pytest.mark.parametrize("marching", [True, False])
 def test_kernel_equals_naive_reference(marching, ny):
     a, b = _patch(2.0)

@@ -34,9 +34,9 @@ sum to N exactly (so full sliding gives |T| = mu N on any grid).
 
 import math
 
-from numba import types as nt
+import numpy as np
 
-from ._jit import kernel, typed_kernel
+from ._jit import inline_kernel, kernel
 from .kalker import kalker_coefficients
 from .layout import (
     BO_ADH,
@@ -127,7 +127,7 @@ def patch_grid(a, b, nx, ny, rule, slender=0):
 @kernel
 def strip_half_length(a, b, j, ny):
     """RMS half-length of strip j of ny over the ellipse, and the strip centre y; (0, 0) for
-    j >= ny (no strip: the empty lanes of ``_strip_six``)."""
+    j >= ny (no strip: the empty lanes of a block)."""
     if j >= ny:
         return 0.0, 0.0
     dy = 2.0 * b / ny
@@ -139,82 +139,60 @@ def strip_half_length(a, b, j, ny):
     return a * math.sqrt(mean), 0.5 * (ylo + yhi)
 
 
-#: one strip's running values in ``_strip_six``: px, py, x, the sums of px, py, x py, and the
-#: count of elements in adhesion
-_LANE = nt.Tuple((nt.float64,) * 6 + (nt.int64,))
+#: one block's running values, each a row of ``BLOCK_WIDE`` lanes in the flat block array:
+#: the strip's half-length x0, cx = xi / L1 - phi y / L3 and element length; the traction
+#: (px, py) and x of the previous element; the sums of px, py and x py; the elements in
+#: adhesion
+_X0, _CX, _DX, _PX, _PY, _XP, _SX, _SY, _SXY, _NADH = range(10)
+_N_FIELD = 10
+#: strips per block: 8 (two AVX2 vectors) for a patch of at most 8 strips (the flange
+#: patch's 6), else blocks of 12 (the tread's 10 strips in one block)
+BLOCK_NARROW = 8
+BLOCK_WIDE = 12
 
 
-# typed: the lanes start with a literal 0 count, for which Numba would compile it twice
-@typed_kernel(_LANE(_LANE, nt.int64, nt.float64, nt.float64, nt.float64, nt.float64,
-                    nt.float64, nt.float64, nt.boolean))
-def _lane_step(lane, k, x0, dx, cx, bound, eta_l2, phi_2l3, marching):
-    """Element k of one strip (half-length x0, element length dx, cx = xi / L1 - phi y / L3):
-    the adhesion traction of Eq. 4, by the march from the previous element (FASTSIM) or in
-    closed form from the leading edge (``marching`` False), clipped to the traction bound.
-    ``lane`` = (px, py, x of the previous element, sums of px, py, x py, elements in
-    adhesion); returns it updated."""
-    px, py, xp, sx, sy, sxy, n_adh = lane
-    x = x0 - (k + 0.5) * dx
-    ref = xp if marching else x0
+@inline_kernel
+def _cell(st, w, j, k, bound, eta_l2, phi_2l3, marching):
+    """Element k of lane j of a block of w lanes (``st`` at field * w + j): the adhesion
+    traction of Eq. 4, by the march from the previous element (FASTSIM) or in closed form
+    from the leading edge (``marching`` False), clipped to the traction bound; its sums
+    updated. The clip is a select (both sides computed), so that the lane loop has one
+    path and vectorises; where it does not clip, the traction is multiplied by exactly 1."""
+    x0 = st[_X0 * w + j]
+    x = x0 - (k + 0.5) * st[_DX * w + j]
+    ref = st[_XP * w + j] if marching else x0
     step = x - ref
-    px = (px if marching else 0.0) + cx * step
-    py = (py if marching else 0.0) + step * (eta_l2 + phi_2l3 * (x + ref))
+    px = (st[_PX * w + j] if marching else 0.0) + st[_CX * w + j] * step
+    py = (st[_PY * w + j] if marching else 0.0) + step * (eta_l2 + phi_2l3 * (x + ref))
     g = bound * (x0 * x0 - x * x)
     p2 = px * px + py * py
-    if p2 > g * g:
-        scale = g / math.sqrt(p2)
-        px *= scale
-        py *= scale
-    else:
-        n_adh += 1
-    return px, py, x, sx + px, sy + py, sxy + x * py, n_adh
+    clip = p2 > g * g
+    scale = g / math.sqrt(p2) if clip else 1.0
+    px *= scale
+    py *= scale
+    st[_NADH * w + j] += 0.0 if clip else 1.0
+    st[_PX * w + j] = px
+    st[_PY * w + j] = py
+    st[_XP * w + j] = x
+    st[_SX * w + j] += px
+    st[_SY * w + j] += py
+    st[_SXY * w + j] += x * py
 
 
 @kernel
-def _strip_six(x0a, cxa, x0b, cxb, x0c, cxc, x0d, cxd, x0e, cxe, x0f, cxf, nx, bound, eta_l2,
-               phi_2l3, marching):
-    """Six strips (a to f) marched side by side, each exactly as alone (``_lane_step``). The
-    six recurrences are independent, so the processor overlaps their latencies: a saturated
-    element waits on a square root and a division, and one strip alone leaves the arithmetic
-    units idle most of the time (FASTSIM on the 6-strip flange patch ran more than 3 times
-    faster this way than strip by strip, benchmarks/RESULTS.md; three strips at a time gave
-    2.5). A strip given x0 = 0 (past the patch's last) sums to zero. Returns each strip's lane
-    (its sums of px, py and x py and its count of elements in adhesion in slots 3-6). The
-    lanes are six named values, not an array, so that they stay in registers."""
-    la = (0.0, 0.0, x0a, 0.0, 0.0, 0.0, 0)
-    lb = (0.0, 0.0, x0b, 0.0, 0.0, 0.0, 0)
-    lc = (0.0, 0.0, x0c, 0.0, 0.0, 0.0, 0)
-    ld = (0.0, 0.0, x0d, 0.0, 0.0, 0.0, 0)
-    le = (0.0, 0.0, x0e, 0.0, 0.0, 0.0, 0)
-    lf = (0.0, 0.0, x0f, 0.0, 0.0, 0.0, 0)
-    dxa, dxb, dxc = 2.0 * x0a / nx, 2.0 * x0b / nx, 2.0 * x0c / nx
-    dxd, dxe, dxf = 2.0 * x0d / nx, 2.0 * x0e / nx, 2.0 * x0f / nx
+def _march_narrow(st, nx, bound, eta_l2, phi_2l3, marching):
+    """March the BLOCK_NARROW strips of a block side by side (``_cell``)."""
     for k in range(nx):
-        la = _lane_step(la, k, x0a, dxa, cxa, bound, eta_l2, phi_2l3, marching)
-        lb = _lane_step(lb, k, x0b, dxb, cxb, bound, eta_l2, phi_2l3, marching)
-        lc = _lane_step(lc, k, x0c, dxc, cxc, bound, eta_l2, phi_2l3, marching)
-        ld = _lane_step(ld, k, x0d, dxd, cxd, bound, eta_l2, phi_2l3, marching)
-        le = _lane_step(le, k, x0e, dxe, cxe, bound, eta_l2, phi_2l3, marching)
-        lf = _lane_step(lf, k, x0f, dxf, cxf, bound, eta_l2, phi_2l3, marching)
-    return la, lb, lc, ld, le, lf
+        for j in range(BLOCK_NARROW):
+            _cell(st, BLOCK_NARROW, j, k, bound, eta_l2, phi_2l3, marching)
 
 
 @kernel
-def _strip_four(x0a, cxa, x0b, cxb, x0c, cxc, x0d, cxd, nx, bound, eta_l2, phi_2l3, marching):
-    """``_strip_six`` for the last group of a patch when at most four strips are left (the
-    tread's 10 x 10 grid is marched as 6 + 4): two empty lanes would cost a sixth of the
-    march each for nothing. The same ``_lane_step`` per strip, so the same sums."""
-    la = (0.0, 0.0, x0a, 0.0, 0.0, 0.0, 0)
-    lb = (0.0, 0.0, x0b, 0.0, 0.0, 0.0, 0)
-    lc = (0.0, 0.0, x0c, 0.0, 0.0, 0.0, 0)
-    ld = (0.0, 0.0, x0d, 0.0, 0.0, 0.0, 0)
-    dxa, dxb, dxc, dxd = 2.0 * x0a / nx, 2.0 * x0b / nx, 2.0 * x0c / nx, 2.0 * x0d / nx
+def _march_wide(st, nx, bound, eta_l2, phi_2l3, marching):
+    """March the BLOCK_WIDE strips of a block side by side (``_cell``)."""
     for k in range(nx):
-        la = _lane_step(la, k, x0a, dxa, cxa, bound, eta_l2, phi_2l3, marching)
-        lb = _lane_step(lb, k, x0b, dxb, cxb, bound, eta_l2, phi_2l3, marching)
-        lc = _lane_step(lc, k, x0c, dxc, cxc, bound, eta_l2, phi_2l3, marching)
-        ld = _lane_step(ld, k, x0d, dxd, cxd, bound, eta_l2, phi_2l3, marching)
-    return la, lb, lc, ld
+        for j in range(BLOCK_WIDE):
+            _cell(st, BLOCK_WIDE, j, k, bound, eta_l2, phi_2l3, marching)
 
 
 @kernel
@@ -222,8 +200,15 @@ def fastsim_grid(a, b, normal_force, mu, l1, l2, l3, xi, eta, phi, nx, ny, march
     """Tangential forces (Tx, Ty) [N], spin moment Mz [N m] and adhesion area fraction [-].
 
     ``marching`` True: Kalker's FASTSIM; False: the paper's element-wise clipped closed form.
-    Strips are marched six at a time (``_strip_six``; a last group of at most four by
-    ``_strip_four``) and summed in their order.
+
+    The strips are marched in blocks side by side, element k of every strip of a block in one
+    loop over the strips (``_march_narrow``, ``_march_wide``): the recurrences along the
+    strips are independent, and each lane's values sit at a constant offset in one flat
+    array, so LLVM turns the loop over the strips into vector arithmetic, four strips per
+    AVX2 instruction (the square root and division of a saturated element included). Each
+    strip's arithmetic is the same as alone, and the strips are summed in their order: the
+    result is bitwise that of one strip at a time. Lanes past the last strip have x0 = 0 and
+    are not summed.
     """
     if normal_force <= 0.0 or a <= 0.0 or b <= 0.0:
         return 0.0, 0.0, 0.0, 0.0
@@ -239,38 +224,36 @@ def fastsim_grid(a, b, normal_force, mu, l1, l2, l3, xi, eta, phi, nx, ny, march
     bound = mu * normal_force / psum  # traction bound = bound * (x0^2 - x^2)
     eta_l2 = eta / l2
     phi_2l3 = 0.5 * phi / l3
+    w = BLOCK_NARROW if ny <= BLOCK_NARROW else BLOCK_WIDE
+    st = np.empty(_N_FIELD * w)
     tx = 0.0
     ty = 0.0
     mz = 0.0
     area = 0.0
     adh = 0.0
-    for j in range(0, ny, 6):
-        x0a, ya = strip_half_length(a, b, j, ny)
-        x0b, yb = strip_half_length(a, b, j + 1, ny)
-        x0c, yc = strip_half_length(a, b, j + 2, ny)
-        x0d, yd = strip_half_length(a, b, j + 3, ny)
-        x0e, ye = strip_half_length(a, b, j + 4, ny)
-        x0f, yf = strip_half_length(a, b, j + 5, ny)
-        if ny - j <= 4:  # lanes e and f are empty (x0 = 0): march four
-            s4 = _strip_four(x0a, xi / l1 - phi * ya / l3, x0b, xi / l1 - phi * yb / l3,
-                             x0c, xi / l1 - phi * yc / l3, x0d, xi / l1 - phi * yd / l3,
-                             nx, bound, eta_l2, phi_2l3, marching)
-            sums = (s4[0], s4[1], s4[2], s4[3], s4[3], s4[3])  # e, f skipped below
+    for j0 in range(0, ny, w):
+        for q in range(w):
+            x0, y = strip_half_length(a, b, j0 + q, ny)
+            st[_X0 * w + q] = x0
+            st[_CX * w + q] = xi / l1 - phi * y / l3
+            st[_DX * w + q] = 2.0 * x0 / nx
+            st[_XP * w + q] = x0
+            for f in (_PX, _PY, _SX, _SY, _SXY, _NADH):
+                st[f * w + q] = 0.0
+        if w == BLOCK_NARROW:
+            _march_narrow(st, nx, bound, eta_l2, phi_2l3, marching)
         else:
-            sums = _strip_six(x0a, xi / l1 - phi * ya / l3, x0b, xi / l1 - phi * yb / l3,
-                              x0c, xi / l1 - phi * yc / l3, x0d, xi / l1 - phi * yd / l3,
-                              x0e, xi / l1 - phi * ye / l3, x0f, xi / l1 - phi * yf / l3,
-                              nx, bound, eta_l2, phi_2l3, marching)
-        for x0, y, lane in ((x0a, ya, sums[0]), (x0b, yb, sums[1]), (x0c, yc, sums[2]),
-                            (x0d, yd, sums[3]), (x0e, ye, sums[4]), (x0f, yf, sums[5])):
-            _, _, _, sx, sy, sxy, nadh = lane
+            _march_wide(st, nx, bound, eta_l2, phi_2l3, marching)
+        for q in range(w):
+            x0, y = strip_half_length(a, b, j0 + q, ny)
             if x0 > 0.0:
+                sx = st[_SX * w + q]
                 da = 2.0 * x0 / nx * dy
                 tx += sx * da
-                ty += sy * da
-                mz += (sxy - y * sx) * da
+                ty += st[_SY * w + q] * da
+                mz += (st[_SXY * w + q] - y * sx) * da
                 area += nx * da
-                adh += nadh * da
+                adh += st[_NADH * w + q] * da
     return tx, ty, mz, adh / area
 
 
