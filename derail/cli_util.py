@@ -136,8 +136,15 @@ class _CurveProgress:
         return self
 
     def update(self, done, total, note=""):
+        """``done`` of ``total`` finished; ``note`` is the status shown beside the bar. The
+        note goes through the bar's ``current_item``: typer's bundled progress bar takes the
+        steps alone (``update(n_steps)``), and a note without a step is drawn at once."""
         if self.bar is not None:
-            self.bar.update(done - self.n, note)
+            self.bar.current_item = note
+            if done > self.n:
+                self.bar.update(done - self.n)
+            else:
+                self.bar.render_progress()
         self.n = done
 
     def __exit__(self, *exc):

@@ -1,5 +1,6 @@
 """The command line: JSON outputs, one-line errors with a non-zero exit code."""
 
+import io
 import json
 import subprocess
 import sys
@@ -155,3 +156,26 @@ def test_help_shows_the_units():
     assert "[m]" in res.stdout and "[Pa]" in res.stdout
     res = runner.invoke(app, ["limit-curve", "--help"])
     assert "[km/h]" in res.stdout and "[Hz]" in res.stdout
+
+
+class _Terminal(io.StringIO):
+    def isatty(self):
+        return True
+
+
+def test_progress_bar_on_a_terminal(monkeypatch):
+    """The sweeps' progress bar on a terminal (the test runner's stderr is not one, so no other
+    test draws it): typer's bundled bar takes the steps alone, and the status note (the point
+    and run in hand) must still be shown, with and without a step."""
+    from derail.cli_util import _CurveProgress
+
+    term = _Terminal()
+    monkeypatch.setattr(sys, "stderr", term)
+    with _CurveProgress(3, enabled=True) as bar:
+        bar.update(0, 3, "0.5 Hz: run 1 at 0.5 m")
+        bar.update(1, 3, "0.75 Hz: safe (margin 0.93)")
+        bar.update(3, 3, "")
+    out = term.getvalue()
+    assert "0.5 Hz: run 1 at 0.5 m" in out
+    assert "0.75 Hz: safe (margin 0.93)" in out
+    assert "3/3" in out
