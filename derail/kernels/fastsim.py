@@ -139,12 +139,12 @@ def strip_half_length(a, b, j, ny):
     return a * math.sqrt(mean), 0.5 * (ylo + yhi)
 
 
-#: one block's running values, each a row of ``BLOCK_WIDE`` lanes in the flat block array:
-#: the strip's half-length x0, cx = xi / L1 - phi y / L3 and element length; the traction
-#: (px, py) and x of the previous element; the sums of px, py and x py; the elements in
-#: adhesion
-_X0, _CX, _DX, _PX, _PY, _XP, _SX, _SY, _SXY, _NADH = range(10)
-_N_FIELD = 10
+#: a block's values in the patch's flat array: each field a row of the block's lanes (strips):
+#: the strip's half-length x0 and centre y, cx = xi / L1 - phi y / L3 and element length; the
+#: traction (px, py) and x of the previous element; the sums of px, py and x py; the elements
+#: in adhesion. Block b of w lanes starts at b * _N_FIELD * w.
+_X0, _Y, _CX, _DX, _PX, _PY, _XP, _SX, _SY, _SXY, _NADH = range(11)
+_N_FIELD = 11
 #: strips per block: 8 (two AVX2 vectors) for a patch of at most 8 strips (the flange
 #: patch's 6), else blocks of 12 (the tread's 10 strips in one block)
 BLOCK_NARROW = 8
@@ -156,8 +156,9 @@ def _cell(st, w, j, k, bound, eta_l2, phi_2l3, marching):
     """Element k of lane j of a block of w lanes (``st`` at field * w + j): the adhesion
     traction of Eq. 4, by the march from the previous element (FASTSIM) or in closed form
     from the leading edge (``marching`` False), clipped to the traction bound; its sums
-    updated. The clip is a select (both sides computed), so that the lane loop has one
-    path and vectorises; where it does not clip, the traction is multiplied by exactly 1."""
+    updated. ``w`` is a constant in each caller, so every field's offset is one too. The
+    clip is a select (both sides computed), so that the lane loop has one path and
+    vectorises; where it does not clip, the traction is multiplied by exactly 1."""
     x0 = st[_X0 * w + j]
     x = x0 - (k + 0.5) * st[_DX * w + j]
     ref = st[_XP * w + j] if marching else x0
@@ -207,53 +208,55 @@ def fastsim_grid(a, b, normal_force, mu, l1, l2, l3, xi, eta, phi, nx, ny, march
     array, so LLVM turns the loop over the strips into vector arithmetic, four strips per
     AVX2 instruction (the square root and division of a saturated element included). Each
     strip's arithmetic is the same as alone, and the strips are summed in their order: the
-    result is bitwise that of one strip at a time. Lanes past the last strip have x0 = 0 and
-    are not summed.
+    result is bitwise that of one strip at a time. Each strip's geometry is computed once,
+    with the pressure sum, into the array of all blocks; each block is marched on a view of
+    its part (an offset computed at run time in the lane loop's index would keep LLVM from
+    vectorising it). Lanes past the last strip stay 0 and are not summed.
     """
     if normal_force <= 0.0 or a <= 0.0 or b <= 0.0:
         return 0.0, 0.0, 0.0, 0.0
     dy = 2.0 * b / ny
     corr = 4.0 / 3.0 + 2.0 / (3.0 * nx * nx)  # sum over a strip of (x0^2 - x_k^2) dx / x0^3
+    w = BLOCK_NARROW if ny <= BLOCK_NARROW else BLOCK_WIDE
+    size = _N_FIELD * w
+    n_block = (ny + w - 1) // w
+    st = np.zeros(n_block * size)  # lanes past the last strip stay 0
     psum = 0.0
     for j in range(ny):
-        x0, _ = strip_half_length(a, b, j, ny)
+        x0, y = strip_half_length(a, b, j, ny)
         psum += x0 * x0 * x0 * corr
+        o = (j // w) * size + j % w
+        st[o + _X0 * w] = x0
+        st[o + _Y * w] = y
+        st[o + _CX * w] = xi / l1 - phi * y / l3
+        st[o + _DX * w] = 2.0 * x0 / nx
+        st[o + _XP * w] = x0
     psum *= dy
     if psum <= 0.0:
         return 0.0, 0.0, 0.0, 0.0
     bound = mu * normal_force / psum  # traction bound = bound * (x0^2 - x^2)
     eta_l2 = eta / l2
     phi_2l3 = 0.5 * phi / l3
-    w = BLOCK_NARROW if ny <= BLOCK_NARROW else BLOCK_WIDE
-    st = np.empty(_N_FIELD * w)
+    for blk in range(n_block):
+        if w == BLOCK_NARROW:
+            _march_narrow(st[blk * size:(blk + 1) * size], nx, bound, eta_l2, phi_2l3, marching)
+        else:
+            _march_wide(st[blk * size:(blk + 1) * size], nx, bound, eta_l2, phi_2l3, marching)
     tx = 0.0
     ty = 0.0
     mz = 0.0
     area = 0.0
     adh = 0.0
-    for j0 in range(0, ny, w):
-        for q in range(w):
-            x0, y = strip_half_length(a, b, j0 + q, ny)
-            st[_X0 * w + q] = x0
-            st[_CX * w + q] = xi / l1 - phi * y / l3
-            st[_DX * w + q] = 2.0 * x0 / nx
-            st[_XP * w + q] = x0
-            for f in (_PX, _PY, _SX, _SY, _SXY, _NADH):
-                st[f * w + q] = 0.0
-        if w == BLOCK_NARROW:
-            _march_narrow(st, nx, bound, eta_l2, phi_2l3, marching)
-        else:
-            _march_wide(st, nx, bound, eta_l2, phi_2l3, marching)
-        for q in range(w):
-            x0, y = strip_half_length(a, b, j0 + q, ny)
-            if x0 > 0.0:
-                sx = st[_SX * w + q]
-                da = 2.0 * x0 / nx * dy
-                tx += sx * da
-                ty += st[_SY * w + q] * da
-                mz += (st[_SXY * w + q] - y * sx) * da
-                area += nx * da
-                adh += st[_NADH * w + q] * da
+    for j in range(ny):
+        o = (j // w) * size + j % w
+        if st[o + _X0 * w] > 0.0:
+            sx = st[o + _SX * w]
+            da = st[o + _DX * w] * dy
+            tx += sx * da
+            ty += st[o + _SY * w] * da
+            mz += (st[o + _SXY * w] - st[o + _Y * w] * sx) * da
+            area += nx * da
+            adh += st[o + _NADH * w] * da
     return tx, ty, mz, adh / area
 
 
