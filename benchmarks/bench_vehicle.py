@@ -273,7 +273,12 @@ def write_markdown(r) -> None:
         "the default curve's edges 12.8 -> 8.1 s. Six strips at a time: flange patch 2.3 -> "
         "1.6-1.7 us (microbenchmark and this table's call), the eight runs (N-T tolerance "
         "1e-4) 5.21 -> 4.70 s (best of four each, alternated), bitwise the same results "
-        "again.", "",
+        "again. Then (issue 13, fifth step) the strips marched in blocks of 8 or 12 lanes in "
+        "one flat array, which LLVM vectorises (AVX2: four strips per square root and "
+        "division): saturated flange patch 2.2 -> 1.2 us, tread patch 0.59 -> 0.54 us "
+        "(microbenchmark, alternated), the flange case 0.218-0.223 -> 0.189-0.191 s per "
+        "simulated second and the tread case 0.0345-0.0360 -> 0.0326-0.0339 (three runs each, "
+        "old code from `git stash`, one sitting), bitwise the same results.", "",
         "One RHS is timed at the run's last state (tread: on the tread; flange: two wheels on "
         "their flanges). Contact (table look-up, creepages, N-T solve, FASTSIM for 8 wheels) "
         f"is the RHS less the suspension: {t['contact_and_rest_us']:.1f} us in tread contact, "
