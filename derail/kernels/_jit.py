@@ -35,8 +35,11 @@ def inline_kernel(fn):
     optimizes and emits again, the code of everything it calls; the run loop's small helpers
     (the RK-Gill step, the derailment tests, the indices) cost a library each for nothing:
     inlined, the first run of a cold start takes 3.8-4.3 s instead of 4.6-5.0 s (three pairs
-    alternated), with bitwise the same runs. Inlining the contact chain into the right-hand
-    side instead (contact, patch, normal-tangential solve, creep, FASTSIM grid) made the
-    right-hand side itself slower to compile by as much as it saved, and inlining every small
-    helper of it took the cold start from 14 to 19 s: the right-hand side keeps its calls."""
+    alternated), with bitwise the same runs. In the contact chain, the patch and its
+    normal-tangential solve (one call site each) are inlined into the wheel's contact: the
+    right-hand side compiles in 6.0-6.1 s instead of 6.9-7.4 and the flange case runs 3-5 %
+    faster (two pairs alternated; bitwise the same runs). Inlining the wheel's contact into
+    the right-hand side as well, or the creep forces into the solve, compiled slower again
+    (6.5-6.7 s) for no runtime gain beyond the noise, and inlining every small helper of the
+    right-hand side took the cold start from 14 to 19 s: the rest keeps its calls."""
     return njit(inline="always", **JIT_OPTIONS)(fn)

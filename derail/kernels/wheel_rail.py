@@ -10,7 +10,7 @@ otherwise. Nothing here raises.
 
 import math
 
-from ._jit import kernel
+from ._jit import inline_kernel, kernel
 from .fastsim import creep_forces, patch_grid
 from .geometry_table import table_position, table_value
 from .layout import (
@@ -203,7 +203,7 @@ def creep_slope_share(t, mu_n):
     return 1.0 - (1.0 - r) * r * r / phi
 
 
-@kernel
+@inline_kernel
 def normal_tangential(load, gamma, ka, kb, mu, g, nu, xi, eta, spin, method, nx, ny, rule,
                       tol, guess, slender=0):
     """Eq. 9-10: the normal force N of a patch carrying the vertical load ``load`` at contact
@@ -268,7 +268,7 @@ def outward_force(n, t, gamma):
     return n * math.sin(gamma) - t * math.cos(gamma)
 
 
-@kernel
+@inline_kernel
 def patch_forces(par, geo, branch, it, wt, load, s, psi_rel, ywd, phd, psd, yrd, guess):
     """One contact patch (tread or flange) carrying the vertical load ``load``: table values
     at the wheel's position, Eq. 3, Eq. 9-10. Returns (N, Tx, T, Q, gamma, rolling radius,
