@@ -278,7 +278,11 @@ def write_markdown(r) -> None:
         "division): saturated flange patch 2.2 -> 1.2 us, tread patch 0.59 -> 0.54 us "
         "(microbenchmark, alternated), the flange case 0.218-0.223 -> 0.189-0.191 s per "
         "simulated second and the tread case 0.0345-0.0360 -> 0.0326-0.0339 (three runs each, "
-        "old code from `git stash`, one sitting), bitwise the same results.", "",
+        "old code from `git stash`, one sitting), bitwise the same results; each strip's "
+        "geometry computed once into one array of all blocks: flange 0.186-0.187 -> "
+        "0.158-0.161, tread 0.0329-0.0331 -> 0.0286-0.0288; the patch and its N-T solve "
+        "inlined into the wheel's contact: flange 0.164 -> 0.151-0.158, tread 0.0287 -> "
+        "0.0274-0.0277 (two runs each, twice alternated), bitwise the same results again.", "",
         "One RHS is timed at the run's last state (tread: on the tread; flange: two wheels on "
         "their flanges). Contact (table look-up, creepages, N-T solve, FASTSIM for 8 wheels) "
         f"is the RHS less the suspension: {t['contact_and_rest_us']:.1f} us in tread contact, "
