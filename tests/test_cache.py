@@ -1,0 +1,51 @@
+"""Compiled code is cached per version of the kernels (``kernels._jit.KERNEL_DIGEST``): Numba
+checks a cached function against its own file only, so an edit of a module whose functions it
+has compiled in must not leave the old code running."""
+
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numba
+
+import derail
+from derail.kernels import _jit
+
+SNIPPET = ("import derail.kernels.fastsim as f; print(f.__file__); "
+           "print(repr(f.creep_forces(0, 0.006, 0.004, 1e5, 0.3, 8.2e10, 0.28, 2e-4, -3e-4, 0.4, "
+           "10, 10)[1]))")
+
+
+def _lateral_force(pkg, cache):
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(cache), PYTHONPATH=str(pkg))
+    out = subprocess.run([sys.executable, "-c", SNIPPET],
+                         env=env, capture_output=True, text=True, check=True, cwd=pkg)
+    where, value = out.stdout.strip().splitlines()[-2:]
+    assert Path(where).resolve().is_relative_to(pkg.resolve())  # the copy, not the checkout
+    return float(value)
+
+
+def test_cache_folder_is_named_by_the_kernels_digest():
+    assert numba.config.CACHE_DIR.endswith(f"derail-{_jit.KERNEL_DIGEST}")
+    assert len(_jit.KERNEL_DIGEST) == 16
+
+
+def test_an_edited_callee_is_not_served_from_the_cache(tmp_path):
+    """creep_forces (fastsim.py) compiles Kalker's coefficients (kalker.py) in. Doubling C22 in
+    kalker.py alone must change the lateral force the next process computes on the same
+    cache folder; without the digest Numba would load the stale creep_forces."""
+    pkg = tmp_path / "pkg"
+    shutil.copytree(Path(derail.__file__).resolve().parent, pkg / "derail",
+                    ignore=shutil.ignore_patterns("__pycache__"))
+    cache = tmp_path / "numba"
+    before = _lateral_force(pkg, cache)
+    assert _lateral_force(pkg, cache) == before  # a second process loads the same code
+    kalker = pkg / "derail" / "kernels" / "kalker.py"
+    text = kalker.read_text()
+    edited = text.replace("    return out0, out1, out2\n", "    return out0, 2.0 * out1, out2\n")
+    assert edited != text
+    kalker.write_text(edited)
+    after = _lateral_force(pkg, cache)
+    assert after != before
