@@ -1,4 +1,4 @@
-"""Compiled code is cached per version of the kernels (``kernels._jit.KERNEL_DIGEST``): Numba
+"""Compiled code is cached per version of the kernels (``derail._numba_cache``): Numba
 checks a cached function against its own file only, so an edit of a module whose functions it
 has compiled in must not leave the old code running."""
 
@@ -11,7 +11,7 @@ from pathlib import Path
 import numba
 
 import derail
-from derail.kernels import _jit
+from derail import _numba_cache
 
 SNIPPET = ("import derail.kernels.fastsim as f; print(f.__file__); "
            "print(repr(f.creep_forces(0, 0.006, 0.004, 1e5, 0.3, 8.2e10, 0.28, 2e-4, -3e-4, 0.4, "
@@ -28,8 +28,12 @@ def _lateral_force(pkg, cache):
 
 
 def test_cache_folder_is_named_by_the_kernels_digest():
-    assert numba.config.CACHE_DIR.endswith(f"derail-{_jit.KERNEL_DIGEST}")
-    assert len(_jit.KERNEL_DIGEST) == 16
+    assert Path(numba.config.CACHE_DIR).name == f"derail-{_numba_cache.KERNEL_DIGEST}"
+    assert len(_numba_cache.KERNEL_DIGEST) == 16
+    # a child process that inherits the folder keeps it, another base gets its own
+    here = numba.config.CACHE_DIR
+    assert _numba_cache.cache_dir(here) == here
+    assert Path(_numba_cache.cache_dir("/x")) == Path("/x") / _numba_cache.FOLDER
 
 
 def test_an_edited_callee_is_not_served_from_the_cache(tmp_path):

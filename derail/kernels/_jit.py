@@ -1,55 +1,17 @@
-"""The one place that owns the Numba decorator options and where compiled code is cached.
+"""The one place that owns the Numba decorator options.
 
-``cache=True`` keeps compiled code between runs. Numba checks a cached function against its
-own source file only, not against the files of the functions it calls and has compiled in:
-an edit of ``fastsim.py`` leaves the cached run loop of ``vehicle.py`` with the old FASTSIM,
-and after an update a run would silently compute with the old kernels (measured: after
-issue 13 changed the FASTSIM march, a warm ``derail limit-curve`` on the old cache still
-spent the old march's 36 s in its runs, not the new one's 26 s). So the
-cache goes into a folder named by a digest of every kernel module's source and the Numba
-version (``KERNEL_DIGEST``): under NUMBA_CACHE_DIR when it is set, else in this package's
-``__pycache__`` (or the user's cache folder where that is not writable). Changed kernels
-compile afresh; a folder of an older version is simply no longer read.
-
-``nogil=True`` lets sweeps run kernels in threads. ``fastmath`` stays off: archived results
-must not depend on reassociation, and the NaN checks that report divergence must keep
-working. ``no_cfunc_wrapper``: no kernel is used as a first-class function value, so the
-C-callable wrapper Numba builds by default for every function is never called; not building
-it takes about 1 s off a cold start (13.1-13.5 s against 14.0-14.7 s, three pairs
-alternated, benchmarks/RESULTS.md).
+``cache=True`` keeps compiled code between runs, in a folder per version of the kernels'
+source (``derail._numba_cache``, set up when the package is imported: Numba alone would not
+notice an edit of a file whose functions a cached one has compiled in). ``nogil=True`` lets
+sweeps run kernels
+in threads. ``fastmath`` stays off: archived results must not depend on reassociation, and the
+NaN checks that report divergence must keep working. ``no_cfunc_wrapper``: no kernel is used
+as a first-class function value, so the C-callable wrapper Numba builds by default for every
+function is never called; not building it takes about 1 s off a cold start (13.1-13.5 s
+against 14.0-14.7 s, three pairs alternated, benchmarks/RESULTS.md).
 """
 
-import hashlib
-import os
-from pathlib import Path
-
-import numba
 from numba import njit
-
-
-def _kernel_digest() -> str:
-    """sha256 of the Numba version and every kernel module's name and source, 16 hex digits."""
-    h = hashlib.sha256(numba.__version__.encode())
-    for p in sorted(Path(__file__).resolve().parent.glob("*.py")):
-        h.update(p.name.encode())
-        h.update(p.read_bytes())
-    return h.hexdigest()[:16]
-
-
-KERNEL_DIGEST = _kernel_digest()
-
-
-def _cache_base() -> Path:
-    if numba.config.CACHE_DIR:
-        return Path(numba.config.CACHE_DIR)
-    here = Path(__file__).resolve().parent
-    if os.access(here, os.W_OK):
-        return here / "__pycache__"
-    return Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "derail" / "numba"
-
-
-# read by each cached dispatcher when it is decorated, so it is set before any kernel exists
-numba.config.CACHE_DIR = str(_cache_base() / f"derail-{KERNEL_DIGEST}")
 
 JIT_OPTIONS = {"cache": True, "nogil": True, "fastmath": False, "error_model": "numpy",
                "no_cfunc_wrapper": True}

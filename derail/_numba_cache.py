@@ -1,0 +1,63 @@
+"""Where Numba caches derail's compiled kernels: one folder per version of their source.
+
+Numba checks a cached function against its own source file only, not against the files of
+the functions it has compiled in. After an edit of ``kernels/fastsim.py`` (or an update of
+derail) the cached run loop of ``kernels/vehicle.py`` would keep the old FASTSIM and a run
+would silently compute with the old kernels; measured in issue 13: after the FASTSIM march
+changed, a warm ``derail limit-curve`` on the old cache still spent the old march's 36 s in
+its runs, not the new one's 26 s. So the cache folder is named by a digest of every kernel
+module's source and the Numba version: changed kernels compile afresh, and the folder of an
+older version is no longer read (``tests/test_cache.py``).
+
+``configure()`` runs when the ``derail`` package is imported, before any kernel module (and
+its ``cache=True`` dispatchers) exists: the folder goes under NUMBA_CACHE_DIR when that is
+set (``tasks.py`` sets the project's ``.cache/numba``), else into the kernels'
+``__pycache__``, or the user's cache folder where that is not writable.
+"""
+
+import hashlib
+import os
+import sys
+from importlib import metadata
+from pathlib import Path
+
+KERNELS = Path(__file__).resolve().parent / "kernels"
+
+
+def kernel_digest() -> str:
+    """sha256 of the Numba version and every kernel module's name and source (16 hex)."""
+    h = hashlib.sha256(metadata.version("numba").encode())
+    for p in sorted(KERNELS.glob("*.py")):
+        h.update(p.name.encode())
+        h.update(p.read_bytes())
+    return h.hexdigest()[:16]
+
+
+KERNEL_DIGEST = kernel_digest()
+FOLDER = f"derail-{KERNEL_DIGEST}"
+
+
+def cache_dir(base: str | None) -> str:
+    """This version's folder under ``base`` (kept as it is if it is that folder already, as
+    in a child process that inherited it)."""
+    if base:
+        b = Path(base)
+        return str(b if b.name == FOLDER else b / FOLDER)
+    if os.access(KERNELS, os.W_OK):
+        return str(KERNELS / "__pycache__" / FOLDER)
+    user = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache")
+    return str(user / "derail" / "numba" / FOLDER)
+
+
+def configure() -> str:
+    """Point Numba's cache at this version's folder; returns it. Numba reads NUMBA_CACHE_DIR
+    when it is imported, so before that the variable is set (child processes inherit it),
+    and after it Numba's config itself."""
+    numba = sys.modules.get("numba")
+    config = getattr(numba, "config", None)
+    if config is not None:
+        config.CACHE_DIR = cache_dir(config.CACHE_DIR)
+        return config.CACHE_DIR
+    path = cache_dir(os.environ.get("NUMBA_CACHE_DIR"))
+    os.environ["NUMBA_CACHE_DIR"] = path
+    return path
