@@ -6,8 +6,9 @@ derail) the cached run loop of ``kernels/vehicle.py`` would keep the old FASTSIM
 would silently compute with the old kernels; measured in issue 13: after the FASTSIM march
 changed, a warm ``derail limit-curve`` on the old cache still spent the old march's 36 s in
 its runs, not the new one's 26 s. So the cache folder is named by a digest of every kernel
-module's source and the Numba version: changed kernels compile afresh, and the folder of an
-older version is no longer read (``tests/test_cache.py``).
+module's source: changed kernels compile afresh, and the folder of an older version is no
+longer read (``tests/test_cache.py``). Numba's own index already refuses entries written by
+another Numba version.
 
 ``configure()`` runs when the ``derail`` package is imported, before any kernel module (and
 its ``cache=True`` dispatchers) exists: the folder goes under NUMBA_CACHE_DIR when that is
@@ -18,15 +19,15 @@ set (``tasks.py`` sets the project's ``.cache/numba``), else into the kernels'
 import hashlib
 import os
 import sys
-from importlib import metadata
 from pathlib import Path
 
 KERNELS = Path(__file__).resolve().parent / "kernels"
 
 
 def kernel_digest() -> str:
-    """sha256 of the Numba version and every kernel module's name and source (16 hex)."""
-    h = hashlib.sha256(metadata.version("numba").encode())
+    """sha256 of every kernel module's name and source (16 hex digits). Cheap (well under a
+    millisecond), as it runs in every process that imports derail, Dask's workers included."""
+    h = hashlib.sha256()
     for p in sorted(KERNELS.glob("*.py")):
         h.update(p.name.encode())
         h.update(p.read_bytes())
