@@ -3,12 +3,12 @@
 ``cache=True`` keeps compiled code between runs, in a folder per version of the kernels'
 source (``derail._numba_cache``, set up when the package is imported: Numba alone would not
 notice an edit of a file whose functions a cached one has compiled in). ``nogil=True`` lets
-sweeps run kernels
-in threads. ``fastmath`` stays off: archived results must not depend on reassociation, and the
-NaN checks that report divergence must keep working. ``no_cfunc_wrapper``: no kernel is used
-as a first-class function value, so the C-callable wrapper Numba builds by default for every
-function is never called; not building it takes about 1 s off a cold start (13.1-13.5 s
-against 14.0-14.7 s, three pairs alternated, benchmarks/RESULTS.md).
+sweeps run kernels in threads. ``fastmath`` stays off: archived results must not depend on
+reassociation, and the NaN checks that report divergence must keep working.
+``no_cfunc_wrapper``: no kernel is used as a first-class function value, so the C-callable
+wrapper Numba builds by default for every function is never called; not building it takes
+about 1 s off a cold start (13.1-13.5 s against 14.0-14.7 s, three pairs alternated,
+benchmarks/RESULTS.md).
 """
 
 from numba import njit

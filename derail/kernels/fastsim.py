@@ -126,10 +126,7 @@ def patch_grid(a, b, nx, ny, rule, slender=0):
 
 @kernel
 def strip_half_length(a, b, j, ny):
-    """RMS half-length of strip j of ny over the ellipse, and the strip centre y; (0, 0) for
-    j >= ny (no strip: the empty lanes of a block)."""
-    if j >= ny:
-        return 0.0, 0.0
+    """RMS half-length of strip j (0 <= j < ny) over the ellipse, and the strip centre y."""
     dy = 2.0 * b / ny
     ylo = -b + j * dy
     yhi = ylo + dy
