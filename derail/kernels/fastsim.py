@@ -124,9 +124,10 @@ def patch_grid(a, b, nx, ny, rule, slender=0):
     return nx, ny
 
 
-@kernel
+@inline_kernel
 def strip_half_length(a, b, j, ny):
-    """RMS half-length of strip j (0 <= j < ny) over the ellipse, and the strip centre y."""
+    """RMS half-length of strip j (0 <= j < ny) over the ellipse, and the strip centre y
+    (inlined: ``_strip`` evaluates it for a whole block of lanes at once)."""
     dy = 2.0 * b / ny
     ylo = -b + j * dy
     yhi = ylo + dy
@@ -193,6 +194,36 @@ def _march_wide(st, nx, bound, eta_l2, phi_2l3, marching):
             _cell(st, BLOCK_WIDE, j, k, bound, eta_l2, phi_2l3, marching)
 
 
+@inline_kernel
+def _strip(st, w, q, j, a, b, ny, nx, xi_l1, phi, l3):
+    """Lane q of a block of w lanes: strip j's half-length and centre, its cx and element
+    length; zeros past the last strip. Branch-free, so that the loop over a block's lanes
+    vectorises (the square root and the divisions of its strips four at a time)."""
+    x0, y = strip_half_length(a, b, j, ny)
+    real = j < ny
+    x0 = x0 if real else 0.0
+    y = y if real else 0.0
+    st[_X0 * w + q] = x0
+    st[_Y * w + q] = y
+    st[_CX * w + q] = xi_l1 - phi * y / l3 if real else 0.0
+    st[_DX * w + q] = 2.0 * x0 / nx
+    st[_XP * w + q] = x0
+
+
+@kernel
+def _strips_narrow(st, j0, a, b, ny, nx, xi_l1, phi, l3):
+    """The geometry of the BLOCK_NARROW strips from j0 (``_strip``)."""
+    for q in range(BLOCK_NARROW):
+        _strip(st, BLOCK_NARROW, q, j0 + q, a, b, ny, nx, xi_l1, phi, l3)
+
+
+@kernel
+def _strips_wide(st, j0, a, b, ny, nx, xi_l1, phi, l3):
+    """The geometry of the BLOCK_WIDE strips from j0 (``_strip``)."""
+    for q in range(BLOCK_WIDE):
+        _strip(st, BLOCK_WIDE, q, j0 + q, a, b, ny, nx, xi_l1, phi, l3)
+
+
 @kernel
 def fastsim_grid(a, b, normal_force, mu, l1, l2, l3, xi, eta, phi, nx, ny, marching):
     """Tangential forces (Tx, Ty) [N], spin moment Mz [N m] and adhesion area fraction [-].
@@ -205,10 +236,11 @@ def fastsim_grid(a, b, normal_force, mu, l1, l2, l3, xi, eta, phi, nx, ny, march
     array, so LLVM turns the loop over the strips into vector arithmetic, four strips per
     AVX2 instruction (the square root and division of a saturated element included). Each
     strip's arithmetic is the same as alone, and the strips are summed in their order: the
-    result is bitwise that of one strip at a time. Each strip's geometry is computed once,
-    with the pressure sum, into the array of all blocks; each block is marched on a view of
-    its part (an offset computed at run time in the lane loop's index would keep LLVM from
-    vectorising it). Lanes past the last strip stay 0 and are not summed.
+    result is bitwise that of one strip at a time. Each strip's geometry is computed once
+    into the array of all blocks, a block's strips side by side like the march (``_strip``),
+    and the pressure sum is then added over the strips in their order; each block is worked
+    on through a view of its part (an offset computed at run time in the lane loop's index
+    would keep LLVM from vectorising it). Lanes past the last strip are 0 and not summed.
     """
     if normal_force <= 0.0 or a <= 0.0 or b <= 0.0:
         return 0.0, 0.0, 0.0, 0.0
@@ -218,16 +250,16 @@ def fastsim_grid(a, b, normal_force, mu, l1, l2, l3, xi, eta, phi, nx, ny, march
     size = _N_FIELD * w
     n_block = (ny + w - 1) // w
     st = np.zeros(n_block * size)  # lanes past the last strip stay 0
+    xi_l1 = xi / l1
+    for blk in range(n_block):
+        if w == BLOCK_NARROW:
+            _strips_narrow(st[blk * size:(blk + 1) * size], blk * w, a, b, ny, nx, xi_l1, phi, l3)
+        else:
+            _strips_wide(st[blk * size:(blk + 1) * size], blk * w, a, b, ny, nx, xi_l1, phi, l3)
     psum = 0.0
     for j in range(ny):
-        x0, y = strip_half_length(a, b, j, ny)
+        x0 = st[(j // w) * size + j % w + _X0 * w]
         psum += x0 * x0 * x0 * corr
-        o = (j // w) * size + j % w
-        st[o + _X0 * w] = x0
-        st[o + _Y * w] = y
-        st[o + _CX * w] = xi / l1 - phi * y / l3
-        st[o + _DX * w] = 2.0 * x0 / nx
-        st[o + _XP * w] = x0
     psum *= dy
     if psum <= 0.0:
         return 0.0, 0.0, 0.0, 0.0
