@@ -282,7 +282,9 @@ def write_markdown(r) -> None:
         "geometry computed once into one array of all blocks: flange 0.186-0.187 -> "
         "0.158-0.161, tread 0.0329-0.0331 -> 0.0286-0.0288; the patch and its N-T solve "
         "inlined into the wheel's contact: flange 0.164 -> 0.151-0.158, tread 0.0287 -> "
-        "0.0274-0.0277 (two runs each, twice alternated), bitwise the same results again.", "",
+        "0.0274-0.0277 (two runs each, twice alternated); each block's strip geometry "
+        "vectorised like the march: tread 0.0272-0.0275 -> 0.0262-0.0270, flange within "
+        "noise (nine runs each, three times alternated); bitwise the same results again.", "",
         "One RHS is timed at the run's last state (tread: on the tread; flange: two wheels on "
         "their flanges). Contact (table look-up, creepages, N-T solve, FASTSIM for 8 wheels) "
         f"is the RHS less the suspension: {t['contact_and_rest_us']:.1f} us in tread contact, "
