@@ -126,8 +126,9 @@ def patch_grid(a, b, nx, ny, rule, slender=0):
 
 @inline_kernel
 def strip_half_length(a, b, j, ny):
-    """RMS half-length of strip j (0 <= j < ny) over the ellipse, and the strip centre y
-    (inlined: ``_strip`` evaluates it for a whole block of lanes at once)."""
+    """RMS half-length of strip j over the ellipse, and the strip centre y, for 0 <= j < ny
+    (inlined: ``_strip`` evaluates it for a whole block of lanes at once and drops the lanes
+    past the last strip)."""
     dy = 2.0 * b / ny
     ylo = -b + j * dy
     yhi = ylo + dy
@@ -249,7 +250,7 @@ def fastsim_grid(a, b, normal_force, mu, l1, l2, l3, xi, eta, phi, nx, ny, march
     w = BLOCK_NARROW if ny <= BLOCK_NARROW else BLOCK_WIDE
     size = _N_FIELD * w
     n_block = (ny + w - 1) // w
-    st = np.zeros(n_block * size)  # lanes past the last strip stay 0
+    st = np.zeros(n_block * size)  # the tractions and the sums start at 0
     xi_l1 = xi / l1
     for blk in range(n_block):
         if w == BLOCK_NARROW:
