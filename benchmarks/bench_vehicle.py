@@ -87,6 +87,7 @@ def split(model, y, t, n=2000):
 
     from derail.kernels import layout as L
     from derail.kernels import vehicle as kv
+    from derail.kernels.fastsim import GRID_SCRATCH
 
     @njit
     def loop_rhs(n, t, y, par, ps, geo, ttab, xtab, body_ref, body_dof, minv, grav, ext0, ext1,
@@ -95,11 +96,13 @@ def split(model, y, t, n=2000):
         work = np.zeros((L.N_WHEEL, L.N_WORK))
         frames = np.zeros((L.N_BODY, L.N_FRAME))
         ext = np.zeros(el_i.shape[0])
+        gen = np.empty(L.N_DOF)
+        grid = np.empty(GRID_SCRATCH)
         it = 0
         for _ in range(n):
             y[L.WS0 + L.WS_Y] += 1e-12  # a new state each call
             a, _ = kv.rhs(t, y, par, ps, geo, ttab, xtab, body_ref, body_dof, minv, grav,
-                          ext0, ext1, el_i, el_f, dydt, work, frames, ext)
+                          ext0, ext1, el_i, el_f, dydt, work, frames, ext, gen, grid)
             it += a
         return it
 
@@ -162,15 +165,18 @@ def solve_ivp_baseline(model, t_end=0.1):
 
     from derail.kernels import layout as L
     from derail.kernels import vehicle as kv
+    from derail.kernels.fastsim import GRID_SCRATCH
 
     work = np.zeros((L.N_WHEEL, L.N_WORK))
     frames = np.zeros((L.N_BODY, L.N_FRAME))
     ext = np.zeros(model.el_i.shape[0])
+    gen = np.empty(L.N_DOF)
+    grid = np.empty(GRID_SCRATCH)
     args = model.kernel_args()
 
     def fun(t, y):
         dydt = np.zeros(L.N_STATE)
-        kv.rhs(t, y, *args, dydt, work, frames, ext)
+        kv.rhs(t, y, *args, dydt, work, frames, ext, gen, grid)
         return dydt
 
     fun(0.0, model.y_static.copy())

@@ -262,13 +262,14 @@ def _preload(par, geo, i0, body_ref, body_dof, el_i, el_f, grav, carriers, rail,
 def evaluate(model: Model, y, t: float = 0.0):
     """(dy/dt, per-wheel work array) at one state: the kernel's right-hand side."""
     from .kernels import vehicle as kv
+    from .kernels.fastsim import GRID_SCRATCH
 
     dydt = np.zeros(L.N_STATE)
     work = np.zeros((L.N_WHEEL, L.N_WORK))
     frames = np.zeros((L.N_BODY, L.N_FRAME))
     ext = np.zeros(model.el_i.shape[0])
     kv.rhs(t, np.ascontiguousarray(y, dtype=float), *model.kernel_args(), dydt, work, frames,
-           ext)
+           ext, np.empty(L.N_DOF), np.empty(GRID_SCRATCH))
     return dydt, work
 
 

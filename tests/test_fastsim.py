@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from derail.creep import creep_force
-from derail.kernels.fastsim import creep_forces, fastsim_grid, flexibilities
+from derail.kernels.fastsim import GRID_SCRATCH, creep_forces, fastsim_grid, flexibilities
 from derail.kernels.kalker import kalker_coefficients
 from derail.kernels.layout import METHOD_FASTSIM, METHOD_LINEAR, METHOD_PAPER
 
@@ -113,6 +113,24 @@ def test_kernel_equals_naive_reference(marching, ny):
     got = fastsim_grid(*args, marching)[:3]
     ref = fastsim_naive(*args, marching=marching)
     np.testing.assert_allclose(got, ref, rtol=1e-6)
+
+
+@pytest.mark.parametrize("ny", [6, 10, 25])
+def test_a_reused_work_array_gives_the_same_bits(ny):
+    """The run loop hands every patch one array to work in, left as the last patch wrote it:
+    nothing of it may leak into the next. Filled with NaN (any value read before it is
+    written would spread), too short (the kernel then allocates its own), and the size the
+    run loop gives, the result must be bitwise that of a fresh array."""
+    a, b = _patch(2.0)
+    c11, c22, c23 = kalker_coefficients(a / b, NU)
+    l1, l2, l3 = flexibilities(a, b, G, c11, c22, c23)
+    args = (a, b, N, MU, l1, l2, l3, 3e-4, -4e-4, 0.7, 9, ny, True)
+    fresh = fastsim_grid(*args)
+    for scratch in (np.full(GRID_SCRATCH, np.nan), np.full(3, np.nan)):
+        assert fastsim_grid(*args, scratch) == fresh
+    assert creep_forces(METHOD_FASTSIM, a, b, N, MU, G, NU, 3e-4, -4e-4, 0.7, 9, ny,
+                        np.full(GRID_SCRATCH, np.nan)) == creep_forces(
+        METHOD_FASTSIM, a, b, N, MU, G, NU, 3e-4, -4e-4, 0.7, 9, ny)
 
 
 def test_linear_method_is_kalker_linear_theory():

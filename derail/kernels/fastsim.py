@@ -148,6 +148,8 @@ _N_FIELD = 11
 #: patch's 6), else blocks of 12 (the tread's 10 strips in one block)
 BLOCK_NARROW = 8
 BLOCK_WIDE = 12
+#: values of the array a patch of up to MAX_GRID strips works in (``fastsim_grid``)
+GRID_SCRATCH = _N_FIELD * BLOCK_WIDE * ((MAX_GRID + BLOCK_WIDE - 1) // BLOCK_WIDE)
 
 
 @inline_kernel
@@ -202,7 +204,8 @@ def _march_wide(st, nx, bound, eta_l2, phi_2l3, marching):
 def _strip(st, w, q, j, a, b, ny, nx, xi_l1, phi, l3):
     """Lane q of a block of w lanes: strip j's half-length and centre, its cx and element
     length; zeros past the last strip. Branch-free, so that the loop over a block's lanes
-    vectorises (the square root and the divisions of its strips four at a time)."""
+    vectorises (the square root and the divisions of its strips four at a time). Every field
+    of the lane is written, so the array may come uninitialised (a reused scratch buffer)."""
     x0, y = strip_half_length(a, b, j, ny)
     real = j < ny
     x0 = x0 if real else 0.0
@@ -212,6 +215,12 @@ def _strip(st, w, q, j, a, b, ny, nx, xi_l1, phi, l3):
     st[_CX * w + q] = xi_l1 - phi * y / l3 if real else 0.0
     st[_DX * w + q] = 2.0 * x0 / nx
     st[_XP * w + q] = x0
+    st[_PX * w + q] = 0.0  # the tractions and the sums start at 0
+    st[_PY * w + q] = 0.0
+    st[_SX * w + q] = 0.0
+    st[_SY * w + q] = 0.0
+    st[_SXY * w + q] = 0.0
+    st[_NADH * w + q] = 0.0
 
 
 @kernel
@@ -229,7 +238,8 @@ def _strips_wide(st, j0, a, b, ny, nx, xi_l1, phi, l3):
 
 
 @kernel
-def fastsim_grid(a, b, normal_force, mu, l1, l2, l3, xi, eta, phi, nx, ny, marching):
+def fastsim_grid(a, b, normal_force, mu, l1, l2, l3, xi, eta, phi, nx, ny, marching,
+                 scratch=None):
     """Tangential forces (Tx, Ty) [N], spin moment Mz [N m] and adhesion area fraction [-].
 
     ``marching`` True: Kalker's FASTSIM; False: the paper's element-wise clipped closed form.
@@ -245,6 +255,11 @@ def fastsim_grid(a, b, normal_force, mu, l1, l2, l3, xi, eta, phi, nx, ny, march
     and the pressure sum is then added over the strips in their order; each block is worked
     on through a view of its part (an offset computed at run time in the lane loop's index
     would keep LLVM from vectorising it). Lanes past the last strip are 0 and not summed.
+
+    ``scratch``: a float array of at least ``GRID_SCRATCH`` values to work in (the run loop
+    passes one down, so that no patch allocates); without it, or if it is too short, the
+    array is allocated. A patch of one block (at most 12 strips: the default grids) is worked
+    on in the array itself, without a view: a view is a reference count taken and dropped.
     """
     if normal_force <= 0.0 or a <= 0.0 or b <= 0.0:
         return 0.0, 0.0, 0.0, 0.0
@@ -253,13 +268,27 @@ def fastsim_grid(a, b, normal_force, mu, l1, l2, l3, xi, eta, phi, nx, ny, march
     w = BLOCK_NARROW if ny <= BLOCK_NARROW else BLOCK_WIDE
     size = _N_FIELD * w
     n_block = (ny + w - 1) // w
-    st = np.zeros(n_block * size)  # the tractions and the sums start at 0
+    need = n_block * size
+    if scratch is None:
+        st = np.empty(need)
+    elif scratch.size < need:
+        st = np.empty(need)
+    else:
+        st = scratch
     xi_l1 = xi / l1
-    for blk in range(n_block):
+    if n_block == 1:
         if w == BLOCK_NARROW:
-            _strips_narrow(st[blk * size:(blk + 1) * size], blk * w, a, b, ny, nx, xi_l1, phi, l3)
+            _strips_narrow(st, 0, a, b, ny, nx, xi_l1, phi, l3)
         else:
-            _strips_wide(st[blk * size:(blk + 1) * size], blk * w, a, b, ny, nx, xi_l1, phi, l3)
+            _strips_wide(st, 0, a, b, ny, nx, xi_l1, phi, l3)
+    else:
+        for blk in range(n_block):
+            if w == BLOCK_NARROW:
+                _strips_narrow(st[blk * size:(blk + 1) * size], blk * w, a, b, ny, nx, xi_l1,
+                               phi, l3)
+            else:
+                _strips_wide(st[blk * size:(blk + 1) * size], blk * w, a, b, ny, nx, xi_l1,
+                             phi, l3)
     psum = 0.0
     for j in range(ny):
         x0 = st[(j // w) * size + j % w + _X0 * w]
@@ -270,11 +299,19 @@ def fastsim_grid(a, b, normal_force, mu, l1, l2, l3, xi, eta, phi, nx, ny, march
     bound = mu * normal_force / psum  # traction bound = bound * (x0^2 - x^2)
     eta_l2 = eta / l2
     phi_2l3 = 0.5 * phi / l3
-    for blk in range(n_block):
+    if n_block == 1:
         if w == BLOCK_NARROW:
-            _march_narrow(st[blk * size:(blk + 1) * size], nx, bound, eta_l2, phi_2l3, marching)
+            _march_narrow(st, nx, bound, eta_l2, phi_2l3, marching)
         else:
-            _march_wide(st[blk * size:(blk + 1) * size], nx, bound, eta_l2, phi_2l3, marching)
+            _march_wide(st, nx, bound, eta_l2, phi_2l3, marching)
+    else:
+        for blk in range(n_block):
+            if w == BLOCK_NARROW:
+                _march_narrow(st[blk * size:(blk + 1) * size], nx, bound, eta_l2, phi_2l3,
+                              marching)
+            else:
+                _march_wide(st[blk * size:(blk + 1) * size], nx, bound, eta_l2, phi_2l3,
+                            marching)
     tx = 0.0
     ty = 0.0
     mz = 0.0
@@ -304,8 +341,10 @@ def linear_creep(a, b, shear_modulus, c11, c22, c23, l2, l3, xi, eta, phi):
 
 
 @kernel
-def creep_forces(method, a, b, normal_force, mu, shear_modulus, nu, xi, eta, phi, nx, ny):
-    """One patch, end to end: Kalker coefficients, flexibilities, then the chosen method.
+def creep_forces(method, a, b, normal_force, mu, shear_modulus, nu, xi, eta, phi, nx, ny,
+                 scratch=None):
+    """One patch, end to end: Kalker coefficients, flexibilities, then the chosen method
+    (``scratch``: see ``fastsim_grid``).
 
     Returns (Tx [N], Ty [N], Mz [N m], adhesion fraction [-]) on the wheel.
     """
@@ -317,17 +356,19 @@ def creep_forces(method, a, b, normal_force, mu, shear_modulus, nu, xi, eta, phi
         l1, l2, l3 = blended_flexibilities(a, b, normal_force, mu, shear_modulus, c11, c22,
                                            c23, l1, l2, l3, xi, eta, phi)
     return fastsim_grid(a, b, normal_force, mu, l1, l2, l3, xi, eta, phi, nx, ny,
-                        method == METHOD_FASTSIM or method == METHOD_CLASSIC)
+                        method == METHOD_FASTSIM or method == METHOD_CLASSIC, scratch)
 
 
 @kernel
 def creep_forces_batch(method, params, nx, ny, out):
     """``creep_forces`` for every row of ``params`` (columns ``layout.BATCH_COLUMNS``) into
-    ``out`` (columns ``layout.BATCH_OUT_COLUMNS``). One compiled loop: no Python per patch."""
+    ``out`` (columns ``layout.BATCH_OUT_COLUMNS``). One compiled loop: no Python per patch,
+    and one array to work in for all."""
+    scratch = np.empty(GRID_SCRATCH)
     for k in range(params.shape[0]):
         p = params[k]
         r = creep_forces(method, p[BT_A], p[BT_B], p[BT_N], p[BT_MU], p[BT_G], p[BT_NU],
-                         p[BT_XI], p[BT_ETA], p[BT_PHI], nx, ny)
+                         p[BT_XI], p[BT_ETA], p[BT_PHI], nx, ny, scratch)
         out[k, BO_TX] = r[0]
         out[k, BO_TY] = r[1]
         out[k, BO_MZ] = r[2]

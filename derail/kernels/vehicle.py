@@ -13,6 +13,7 @@ import math
 import numpy as np
 
 from ._jit import inline_kernel, kernel, typed_kernel
+from .fastsim import GRID_SCRATCH
 from .layout import (
     BQ_PITCH,
     BQ_ROLL,
@@ -242,10 +243,13 @@ def suspension_forces(frames, body_dof, el_i, el_f, gen, extension):
 
 @kernel
 def rhs(t, y, par, ps, geo, ttab, xtab, body_ref, body_dof, minv, grav, ext0, ext1, el_i,
-        el_f, dydt, work, frames, ext_buf):
+        el_f, dydt, work, frames, ext_buf, gen, grid):
     """dy/dt at (t, y); per-wheel quantities into ``work``. Returns the number of N-T
-    iterations and the worst table status of the eight wheels (TABLE_*)."""
-    gen = np.zeros(N_DOF)
+    iterations and the worst table status of the eight wheels (TABLE_*). ``frames``,
+    ``ext_buf``, ``gen`` (N_DOF) and ``grid`` (``fastsim.GRID_SCRATCH``) are arrays to work
+    in, given by the caller so that no evaluation allocates."""
+    for d in range(N_DOF):
+        gen[d] = 0.0
     body_frames(y, body_ref, body_dof, frames)
     suspension_forces(frames, body_dof, el_i, el_f, gen, ext_buf)
     t0 = par[P_T_T0]
@@ -269,7 +273,8 @@ def rhs(t, y, par, ps, geo, ttab, xtab, body_ref, body_dof, minv, grav, ext0, ex
             track = ((yg, ygd, psi_r, zg_r, zgd_r) if side == 0
                      else (yg, ygd, psi_r, zg_l, zgd_l))
             fy, fz, mx, mz, f_rail, nit, st = wheel_contact(
-                par, geo, ps[i], s, ws, (y[RAIL0 + i], y[N_DOF + RAIL0 + i]), track, work, i)
+                par, geo, ps[i], s, ws, (y[RAIL0 + i], y[N_DOF + RAIL0 + i]), track, work, i,
+                grid)
             nt_iters += nit
             if st > table_flag:
                 table_flag = st
@@ -437,18 +442,18 @@ def derailment(y, work, hist, ps, par):
 
 @inline_kernel
 def rk_gill_step(t, h, y, par, ps, geo, ttab, xtab, body_ref, body_dof, minv, grav, ext0,
-                 ext1, el_i, el_f, work, frames, ext_buf, f1, f2, f3, f4, tmp):
+                 ext1, el_i, el_f, work, frames, ext_buf, gen, grid, f1, f2, f3, f4, tmp):
     """One Runge-Kutta-Gill step of length h from (t, y), with f1 = f(t, y) given; y in
     place. Returns the N-T iterations of the three further evaluations."""
     gill_stage2(y, h, f1, tmp)
     it2, _ = rhs(t + 0.5 * h, tmp, par, ps, geo, ttab, xtab, body_ref, body_dof, minv, grav,
-                 ext0, ext1, el_i, el_f, f2, work, frames, ext_buf)
+                 ext0, ext1, el_i, el_f, f2, work, frames, ext_buf, gen, grid)
     gill_stage3(y, h, f1, f2, tmp)
     it3, _ = rhs(t + 0.5 * h, tmp, par, ps, geo, ttab, xtab, body_ref, body_dof, minv, grav,
-                 ext0, ext1, el_i, el_f, f3, work, frames, ext_buf)
+                 ext0, ext1, el_i, el_f, f3, work, frames, ext_buf, gen, grid)
     gill_stage4(y, h, f2, f3, tmp)
     it4, _ = rhs(t + h, tmp, par, ps, geo, ttab, xtab, body_ref, body_dof, minv, grav, ext0,
-                 ext1, el_i, el_f, f4, work, frames, ext_buf)
+                 ext1, el_i, el_f, f4, work, frames, ext_buf, gen, grid)
     gill_update(y, h, f1, f2, f3, f4)
     return it2 + it3 + it4
 
@@ -466,6 +471,8 @@ def run(y, t_start, t_end, dt_coarse, n_fine, decimate, stop_on_derail, par, ps,
     n = y.size
     frames = np.zeros((N_BODY, N_FRAME))
     ext_buf = np.zeros(el_i.shape[0])
+    gen = np.empty(N_DOF)
+    grid = np.empty(GRID_SCRATCH)
     f1 = np.empty(n)
     f2 = np.empty(n)
     f3 = np.empty(n)
@@ -488,7 +495,7 @@ def run(y, t_start, t_end, dt_coarse, n_fine, decimate, stop_on_derail, par, ps,
     while True:
         # evaluate at the start of the coarse step: outputs, contact state, k1
         it_, flag = rhs(t, y, par, ps, geo, ttab, xtab, body_ref, body_dof, minv, grav, ext0,
-                        ext1, el_i, el_f, f1, work, frames, ext_buf)
+                        ext1, el_i, el_f, f1, work, frames, ext_buf, gen, grid)
         nt_total += it_
         n_rhs += 1
         if flag == TABLE_BELOW:
@@ -524,12 +531,13 @@ def run(y, t_start, t_end, dt_coarse, n_fine, decimate, stop_on_derail, par, ps,
         for sub in range(m):
             if sub > 0:
                 it_, flag = rhs(t, y, par, ps, geo, ttab, xtab, body_ref, body_dof, minv,
-                                grav, ext0, ext1, el_i, el_f, f1, work, frames, ext_buf)
+                                grav, ext0, ext1, el_i, el_f, f1, work, frames, ext_buf, gen,
+                                grid)
                 nt_total += it_
                 n_rhs += 1
             nt_total += rk_gill_step(t, h, y, par, ps, geo, ttab, xtab, body_ref, body_dof,
                                      minv, grav, ext0, ext1, el_i, el_f, work, frames, ext_buf,
-                                     f1, f2, f3, f4, tmp)
+                                     gen, grid, f1, f2, f3, f4, tmp)
             n_rhs += 3
             t += h
         k_step += 1

@@ -205,7 +205,7 @@ def creep_slope_share(t, mu_n):
 
 @inline_kernel
 def normal_tangential(load, gamma, ka, kb, mu, g, nu, xi, eta, spin, method, nx, ny, rule,
-                      tol, guess, slender=0):
+                      tol, guess, slender=0, scratch=None):
     """Eq. 9-10: the normal force N of a patch carrying the vertical load ``load`` at contact
     angle gamma, from P = N cos gamma + T sin gamma, i.e. g(N) = N - P / cos gamma + T(N) tan
     gamma = 0 with T(N) from the creep ``method`` (METHOD_*) on the Hertz patch
@@ -216,7 +216,8 @@ def normal_tangential(load, gamma, ka, kb, mu, g, nu, xi, eta, spin, method, nx,
     ones are secants. A step whose slope error can move g by no more than ``tol`` P / cos
     gamma is taken without a further creep evaluation, with T carried along the same line,
     so that the returned (N, T) balance the load exactly and T is within tol P / sin gamma
-    of the creep law at N. Returns (N, Tx, T, creep evaluations)."""
+    of the creep law at N. ``scratch``: the creep law's work array (``fastsim_grid``).
+    Returns (N, Tx, T, creep evaluations)."""
     cg = math.cos(gamma)
     tg = math.sin(gamma) / cg
     n0 = load / cg
@@ -231,7 +232,7 @@ def normal_tangential(load, gamma, ka, kb, mu, g, nu, xi, eta, spin, method, nx,
     for k in range(20):
         c = n ** (1.0 / 3.0)
         gx, gy = patch_grid(ka * c, kb * c, nx, ny, rule, slender)
-        r = creep_forces(method, ka * c, kb * c, n, mu, g, nu, xi, eta, spin, gx, gy)
+        r = creep_forces(method, ka * c, kb * c, n, mu, g, nu, xi, eta, spin, gx, gy, scratch)
         tx = r[0]
         ty = r[1]
         iters += 1
@@ -269,7 +270,8 @@ def outward_force(n, t, gamma):
 
 
 @inline_kernel
-def patch_forces(par, geo, branch, it, wt, load, s, psi_rel, ywd, phd, psd, yrd, guess):
+def patch_forces(par, geo, branch, it, wt, load, s, psi_rel, ywd, phd, psd, yrd, guess,
+                 scratch):
     """One contact patch (tread or flange) carrying the vertical load ``load``: table values
     at the wheel's position, Eq. 3, Eq. 9-10. Returns (N, Tx, T, Q, gamma, rolling radius,
     y_cw, y_cr, iterations, xi, eta, spin)."""
@@ -286,7 +288,8 @@ def patch_forces(par, geo, branch, it, wt, load, s, psi_rel, ywd, phd, psd, yrd,
     n, tx, ty, iters = normal_tangential(load, gamma, ka, kb, par[P_MU], par[P_G], par[P_NU],
                                          xi, eta, spin, int(par[P_CREEP_METHOD]),
                                          int(par[P_NX]), int(par[P_NY]), int(par[P_GRID_RULE]),
-                                         par[P_NT_TOL], guess, int(par[P_GRID_SLENDER]))
+                                         par[P_NT_TOL], guess, int(par[P_GRID_SLENDER]),
+                                         scratch)
     q = outward_force(n, ty, gamma)
     return n, tx, ty, q, gamma, r0 + dr, y_cw, y_cr, iters, xi, eta, spin
 
@@ -368,12 +371,13 @@ def contact_state(p, pt, pf, qg):
 
 
 @kernel
-def wheel_contact(par, geo, p_static, s, ws, rail, track, work, i):
+def wheel_contact(par, geo, p_static, s, ws, rail, track, work, i, scratch=None):
     """Everything at one wheel: Eq. 1, 17-18, 22-25, the patches (Eq. 2-3, 9-10), the guard
     (Eq. 19) and the rail (Eq. 36). ``ws`` = (y, z, roll, yaw, y', z', roll', yaw') of the
     wheelset, ``rail`` = (y_r, y_r'), ``track`` = (y_g, y_g', psi_r, z_g, z_g') on this side.
     Fills row i of ``work`` (W_* slots; W_NT and W_NF carry the N-T guesses between calls;
-    indexed in two dimensions, as a row view would cost a reference count per call).
+    indexed in two dimensions, as a row view would cost a reference count per call);
+    ``scratch`` is the creep law's work array (``fastsim_grid``).
     Returns (F_y, F_z, M_x, M_z) on the wheelset, the force on the rail, the N-T iterations
     and the table status (TABLE_*)."""
     yw, zw, ph, psi, ywd, zwd, phd, psd = ws
@@ -414,7 +418,7 @@ def wheel_contact(par, geo, p_static, s, ws, rail, track, work, i):
         br = BRANCH_TREAD if part == 0 else BRANCH_FLANGE
         slot = W_NT if part == 0 else W_NF
         n, tx, ty, q, gam, rr, ycw, ycr, nit, cxi, ceta, cspin = patch_forces(
-            par, geo, br, it, wt, load, s, psi_rel, ywd, phd, psd, yrd, work[i, slot])
+            par, geo, br, it, wt, load, s, psi_rel, ywd, phd, psd, yrd, work[i, slot], scratch)
         work[i, slot] = n
         iters += nit
         q_tot += q
