@@ -181,7 +181,7 @@ def _cell(st, w, j, k, bound, eta_l2, phi_2l3, marching):
     st[_SXY * w + j] += x * py
 
 
-@kernel
+@inline_kernel
 def _march_narrow(st, nx, bound, eta_l2, phi_2l3, marching):
     """March the BLOCK_NARROW strips of a block side by side (``_cell``). This and
     ``_march_wide`` (and ``_strips_narrow`` / ``_strips_wide``) differ only in the width, kept
@@ -192,7 +192,7 @@ def _march_narrow(st, nx, bound, eta_l2, phi_2l3, marching):
             _cell(st, BLOCK_NARROW, j, k, bound, eta_l2, phi_2l3, marching)
 
 
-@kernel
+@inline_kernel
 def _march_wide(st, nx, bound, eta_l2, phi_2l3, marching):
     """March the BLOCK_WIDE strips of a block side by side (``_cell``)."""
     for k in range(nx):
@@ -223,14 +223,14 @@ def _strip(st, w, q, j, a, b, ny, nx, xi_l1, phi, l3):
     st[_NADH * w + q] = 0.0
 
 
-@kernel
+@inline_kernel
 def _strips_narrow(st, j0, a, b, ny, nx, xi_l1, phi, l3):
     """The geometry of the BLOCK_NARROW strips from j0 (``_strip``)."""
     for q in range(BLOCK_NARROW):
         _strip(st, BLOCK_NARROW, q, j0 + q, a, b, ny, nx, xi_l1, phi, l3)
 
 
-@kernel
+@inline_kernel
 def _strips_wide(st, j0, a, b, ny, nx, xi_l1, phi, l3):
     """The geometry of the BLOCK_WIDE strips from j0 (``_strip``)."""
     for q in range(BLOCK_WIDE):
@@ -259,7 +259,10 @@ def fastsim_grid(a, b, normal_force, mu, l1, l2, l3, xi, eta, phi, nx, ny, march
     ``scratch``: a float array of at least ``GRID_SCRATCH`` values to work in (the run loop
     passes one down, so that no patch allocates); without it, or if it is too short, the
     array is allocated. A patch of one block (at most 12 strips: the default grids) is worked
-    on in the array itself, without a view: a view is a reference count taken and dropped.
+    on in the array itself, without a view, and the block functions are inlined here: a view,
+    or an array passed to a function that is called, is a reference count taken and dropped
+    (two atomic operations). Inlined, the flange case ran 5 % faster (0.140 against 0.147 s
+    per simulated second, medians of 15 runs alternated), for about 0.5 s more compile.
     """
     if normal_force <= 0.0 or a <= 0.0 or b <= 0.0:
         return 0.0, 0.0, 0.0, 0.0
