@@ -290,7 +290,15 @@ def write_markdown(r) -> None:
         "inlined into the wheel's contact: flange 0.164 -> 0.151-0.158, tread 0.0287 -> "
         "0.0274-0.0277 (two runs each, twice alternated); each block's strip geometry "
         "vectorised like the march: tread 0.0272-0.0275 -> 0.0262-0.0270, flange within "
-        "noise (nine runs each, three times alternated); bitwise the same results again.", "",
+        "noise (nine runs each, three times alternated); bitwise the same results again. "
+        "Then (issue 13, sixth step, old code from `git stash`, alternated) no allocation in "
+        "the right-hand side (every patch works in one array the run loop hands down): flange "
+        "0.150-0.156 -> 0.145-0.150 (three runs each, three times alternated); FASTSIM's "
+        "block functions inlined into the grid (a call took and dropped a reference count "
+        "of the array): flange median 0.147 -> 0.140, tread 0.0260 -> 0.0253 (15 and 9 "
+        "runs); bitwise the same results again. Inlining the grid into `creep_forces` "
+        "(flange median 0.140 -> 0.135) or the wheel's contact into the RHS (0.142 -> 0.139) "
+        "was faster too, but each added 4-6 s to a cold start's compile, and was dropped.", "",
         "One RHS is timed at the run's last state (tread: on the tread; flange: two wheels on "
         "their flanges). Contact (table look-up, creepages, N-T solve, FASTSIM for 8 wheels) "
         f"is the RHS less the suspension: {t['contact_and_rest_us']:.1f} us in tread contact, "
