@@ -148,8 +148,8 @@ _N_FIELD = 11
 #: patch's 6), else blocks of 12 (the tread's 10 strips in one block)
 BLOCK_NARROW = 8
 BLOCK_WIDE = 12
-#: values of the array a patch of up to MAX_GRID strips works in (``fastsim_grid``)
-GRID_SCRATCH = _N_FIELD * BLOCK_WIDE * ((MAX_GRID + BLOCK_WIDE - 1) // BLOCK_WIDE)
+#: values of the array a patch works in (``fastsim_grid``): one block of the wider kind
+GRID_SCRATCH = _N_FIELD * BLOCK_WIDE
 
 
 @inline_kernel
@@ -223,14 +223,14 @@ def _strip(st, w, q, j, a, b, ny, nx, xi_l1, phi, l3):
     st[_NADH * w + q] = 0.0
 
 
-@inline_kernel
+@kernel
 def _strips_narrow(st, j0, a, b, ny, nx, xi_l1, phi, l3):
     """The geometry of the BLOCK_NARROW strips from j0 (``_strip``)."""
     for q in range(BLOCK_NARROW):
         _strip(st, BLOCK_NARROW, q, j0 + q, a, b, ny, nx, xi_l1, phi, l3)
 
 
-@inline_kernel
+@kernel
 def _strips_wide(st, j0, a, b, ny, nx, xi_l1, phi, l3):
     """The geometry of the BLOCK_WIDE strips from j0 (``_strip``)."""
     for q in range(BLOCK_WIDE):
@@ -250,86 +250,72 @@ def fastsim_grid(a, b, normal_force, mu, l1, l2, l3, xi, eta, phi, nx, ny, march
     array, so LLVM turns the loop over the strips into vector arithmetic, four strips per
     AVX2 instruction (the square root and division of a saturated element included). Each
     strip's arithmetic is the same as alone, and the strips are summed in their order: the
-    result is bitwise that of one strip at a time. Each strip's geometry is computed once
-    into the array of all blocks, a block's strips side by side like the march (``_strip``),
-    and the pressure sum is then added over the strips in their order; each block is worked
-    on through a view of its part (an offset computed at run time in the lane loop's index
-    would keep LLVM from vectorising it). Lanes past the last strip are 0 and not summed.
+    result is bitwise that of one strip at a time. A block's strip geometry is computed side
+    by side like the march (``_strip``), its share of the pressure sum added in the strips'
+    order. Every block is worked on in the same array, from its start: an offset computed
+    at run time in the lane loop's index, or a view of the block's part, would keep LLVM from
+    vectorising the loop (3.9 against 1.0 us) or take and drop a reference count (two atomic
+    operations per view). The traction bound needs the pressure sum over all blocks, so a
+    patch of several blocks (more than 12 strips) computes each block's geometry again
+    before its march; the default grids are one block. Lanes past the last strip are 0 and
+    not summed. The march is inlined here: a call took and dropped a reference count of the
+    array too (the flange case ran 5 % faster inlined).
 
     ``scratch``: a float array of at least ``GRID_SCRATCH`` values to work in (the run loop
     passes one down, so that no patch allocates); without it, or if it is too short, the
-    array is allocated. A patch of one block (at most 12 strips: the default grids) is worked
-    on in the array itself, without a view, and the block functions are inlined here: a view,
-    or an array passed to a function that is called, is a reference count taken and dropped
-    (two atomic operations). Inlined, the flange case ran 5 % faster (0.140 against 0.147 s
-    per simulated second, medians of 15 runs alternated), for about 0.5 s more compile.
+    array is allocated.
     """
     if normal_force <= 0.0 or a <= 0.0 or b <= 0.0:
         return 0.0, 0.0, 0.0, 0.0
     dy = 2.0 * b / ny
     corr = 4.0 / 3.0 + 2.0 / (3.0 * nx * nx)  # sum over a strip of (x0^2 - x_k^2) dx / x0^3
     w = BLOCK_NARROW if ny <= BLOCK_NARROW else BLOCK_WIDE
-    size = _N_FIELD * w
     n_block = (ny + w - 1) // w
-    need = n_block * size
     if scratch is None:
-        st = np.empty(need)
-    elif scratch.size < need:
-        st = np.empty(need)
+        st = np.empty(GRID_SCRATCH)
+    elif scratch.size < GRID_SCRATCH:
+        st = np.empty(GRID_SCRATCH)
     else:
         st = scratch
     xi_l1 = xi / l1
-    if n_block == 1:
-        if w == BLOCK_NARROW:
-            _strips_narrow(st, 0, a, b, ny, nx, xi_l1, phi, l3)
-        else:
-            _strips_wide(st, 0, a, b, ny, nx, xi_l1, phi, l3)
-    else:
-        for blk in range(n_block):
-            if w == BLOCK_NARROW:
-                _strips_narrow(st[blk * size:(blk + 1) * size], blk * w, a, b, ny, nx, xi_l1,
-                               phi, l3)
-            else:
-                _strips_wide(st[blk * size:(blk + 1) * size], blk * w, a, b, ny, nx, xi_l1,
-                             phi, l3)
     psum = 0.0
-    for j in range(ny):
-        x0 = st[(j // w) * size + j % w + _X0 * w]
-        psum += x0 * x0 * x0 * corr
+    for blk in range(n_block):
+        if w == BLOCK_NARROW:
+            _strips_narrow(st, blk * w, a, b, ny, nx, xi_l1, phi, l3)
+        else:
+            _strips_wide(st, blk * w, a, b, ny, nx, xi_l1, phi, l3)
+        for q in range(min(w, ny - blk * w)):
+            x0 = st[_X0 * w + q]
+            psum += x0 * x0 * x0 * corr
     psum *= dy
     if psum <= 0.0:
         return 0.0, 0.0, 0.0, 0.0
     bound = mu * normal_force / psum  # traction bound = bound * (x0^2 - x^2)
     eta_l2 = eta / l2
     phi_2l3 = 0.5 * phi / l3
-    if n_block == 1:
-        if w == BLOCK_NARROW:
-            _march_narrow(st, nx, bound, eta_l2, phi_2l3, marching)
-        else:
-            _march_wide(st, nx, bound, eta_l2, phi_2l3, marching)
-    else:
-        for blk in range(n_block):
-            if w == BLOCK_NARROW:
-                _march_narrow(st[blk * size:(blk + 1) * size], nx, bound, eta_l2, phi_2l3,
-                              marching)
-            else:
-                _march_wide(st[blk * size:(blk + 1) * size], nx, bound, eta_l2, phi_2l3,
-                            marching)
     tx = 0.0
     ty = 0.0
     mz = 0.0
     area = 0.0
     adh = 0.0
-    for j in range(ny):
-        o = (j // w) * size + j % w
-        if st[o + _X0 * w] > 0.0:
-            sx = st[o + _SX * w]
-            da = st[o + _DX * w] * dy
-            tx += sx * da
-            ty += st[o + _SY * w] * da
-            mz += (st[o + _SXY * w] - st[o + _Y * w] * sx) * da
-            area += nx * da
-            adh += st[o + _NADH * w] * da
+    for blk in range(n_block):
+        if w == BLOCK_NARROW:
+            if n_block > 1:
+                _strips_narrow(st, blk * w, a, b, ny, nx, xi_l1, phi, l3)
+            _march_narrow(st, nx, bound, eta_l2, phi_2l3, marching)
+        else:
+            if n_block > 1:
+                _strips_wide(st, blk * w, a, b, ny, nx, xi_l1, phi, l3)
+            _march_wide(st, nx, bound, eta_l2, phi_2l3, marching)
+        for q in range(min(w, ny - blk * w)):
+            if st[_X0 * w + q] > 0.0:
+                sx = st[_SX * w + q]
+                da = st[_DX * w + q] * dy
+                tx += sx * da
+                ty += st[_SY * w + q] * da
+                mz += (st[_SXY * w + q] - st[_Y * w + q] * sx) * da
+                area += nx * da
+                adh += st[_NADH * w + q] * da
     return tx, ty, mz, adh / area
 
 
