@@ -44,6 +44,6 @@ def inline_kernel(fn):
     the right-hand side as well, or the creep forces into the solve, compiled slower again
     (6.5-6.7 s) for no runtime gain beyond the noise, and inlining every small helper of the
     right-hand side took the cold start from 14 to 19 s: the rest keeps its calls. FASTSIM's
-    block functions are inlined into its grid, where each call cost a reference count of the
-    array (``fastsim_grid``)."""
+    march is inlined into its grid, where each call cost a reference count of the array
+    (``fastsim_grid``)."""
     return njit(inline="always", **JIT_OPTIONS)(fn)
