@@ -100,6 +100,10 @@ class CurveOptions:
     chain: int = 3
     scenario: dict = dataclasses.field(default_factory=dict)
 
+    def run_duration(self, f: float) -> float:
+        """Simulated time of a run at f [Hz]: the lead-in, the wave's five cycles, the settle."""
+        return self.t_start + 5.0 / f + self.settle
+
     def validated(self) -> CurveOptions:
         f = [float(x) for x in self.frequencies]
         if not f:
@@ -210,9 +214,6 @@ class Evaluator:
             return
         self.model = static_equilibrium(model)
 
-    def duration(self, f: float) -> float:
-        return self.opts.t_start + 5.0 / f + self.opts.settle
-
     def __call__(self, f: float, a: float) -> dict:
         from . import excitation as ex
         from .simulate import RunInterrupted, simulate
@@ -220,7 +221,7 @@ class Evaluator:
         if self.stop.is_set():
             raise RunInterrupted("the sweep is stopping")
         o = self.opts
-        dur = self.duration(f)
+        dur = o.run_duration(f)
         make = ex.artificial_wave if o.wave == "artificial" else None
         if make is not None:
             lat = make(a, f, dt=1e-3, t_start=o.t_start, duration=dur + 1.0)
@@ -428,7 +429,7 @@ def limit_curve(opts: CurveOptions, out=None, *, workers: int | None = None,
     length = (opts.chain if opts.search in ("bracket", "margin") and opts.grid_amplitudes is None
               else 1)
     tasks = [c for c in chains(opts.frequencies, length) if any(f in todo for f in c)]
-    tasks.sort(key=lambda c: -sum(opts.t_start + 5.0 / f + opts.settle for f in c))
+    tasks.sort(key=lambda c: -sum(opts.run_duration(f) for f in c))
     known = dict(points)
     if tasks:
         if scheduler:
