@@ -324,8 +324,7 @@ def run(
     structure_period: Annotated[float | None, typer.Option(
         help="a viaduct deck between ground and track: natural period [s]")] = None,
     structure_damping: Annotated[float | None, typer.Option(help="its damping ratio")] = None,
-    overwrite: Annotated[bool, typer.Option(help="replace OUTPUT (and its figure) if they "
-                                                 "exist")] = False,
+    overwrite: Annotated[bool, typer.Option(help="replace OUTPUT and its figure")] = False,
     quiet: Annotated[bool, typer.Option(help="no progress bar")] = False,
     as_json: Annotated[bool, typer.Option("--json", help="print a JSON summary")] = False,
 ):
@@ -380,8 +379,9 @@ def run(
         _fail(f"cannot write {output}: {exc.strerror or exc}")
     if as_json:
         _echo_json({"derailed": res.derailed, "derail_mode": res.derail_mode,
-                    "derail_time_s": res.derail_time, "derail_wheel": res.derail_wheel,
-                    "status": res.status, "message": res.message, "output": str(output)})
+                    "rocking": res.derail_rocking, "derail_time_s": res.derail_time,
+                    "derail_wheel": res.derail_wheel, "status": res.status,
+                    "message": res.message, "output": str(output)})
     else:
         typer.echo(res.message)
         typer.echo(f"wrote {output}" + (f", {fig}" if fig else "")
@@ -439,6 +439,8 @@ def limit_curve_cmd(
     criterion: Annotated[str, typer.Option(
         help="direct (flange tip over the crown, or overturning) | lift (also a wheel lifted "
              "above the flange height: the 9DOF model's criterion)")] = "direct",
+    qp_limit: Annotated[float | None, typer.Option(help="plane models: Q/P alone above this "
+                                                        "derails (the paper's 3DOF: 2)")] = None,
     grid: Annotated[str | None, typer.Option(help="coarse grid mode: amplitudes [m], comma "
                                                   "list (no bisection)")] = None,
     search: Annotated[str, typer.Option(help="margin (bracket, steered by the safe runs' "
@@ -476,7 +478,7 @@ def limit_curve_cmd(
             tol=1e-2 if quick else tol, wave=wave, speed_kmh=speed, guard=guard,
             vertical_ratio=vertical_ratio, model=model, creep_method=creep_method,
             criterion=criterion, grid_amplitudes=_amplitudes(grid),
-            check_monotonic=not quick, search=search, chain=chain,
+            check_monotonic=not quick, search=search, chain=chain, qp_limit=qp_limit,
             scenario={"vehicle": {"name": vehicle},
                       "track": {"wheel": wheel, "rail": rail}})
         # every input is checked before any output, progress bar or run
@@ -506,9 +508,8 @@ def limit_curve_cmd(
     except OSError as exc:
         _fail(f"cannot write to {out}: {exc.strerror or exc}")
     if as_json:
-        _echo_json({"frequency_hz": [p["frequency_hz"] for p in points],
-                    "limit_amplitude_m": [p["limit_amplitude_m"] for p in points],
-                    "mode": [p["mode"] for p in points]})
+        _echo_json({k: [p[k] for p in points] for k in ("frequency_hz", "limit_amplitude_m",
+                                                         "mode", "rocking")})
         return
     _curve_table(points)
     typer.echo(f"wrote {path}, {out / 'limit_curve.csv'}, {fig} ({wall:.1f} s)")
@@ -576,8 +577,7 @@ def mounting(
     typer.echo(f"wrote {out / 'mounting.h5'}" + "".join(f", {f}" for f in figs))
 
 
-# the study commands (paper, record-limit, safety-diagram, sensitivity) live in cli_studies
-from .cli_studies import register  # noqa: E402
+from .cli_studies import register  # noqa: E402  (paper, the seismic studies, modes)
 
 register(app)
 

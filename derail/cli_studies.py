@@ -273,3 +273,6 @@ def register(app) -> None:
                 short_help="Critical scale against the deck's period.")(safety_diagram_cmd)
     app.command(short_help="The limit at one frequency against scaled vehicle values.")(
         sensitivity)
+    from .cli_modes import modes
+
+    app.command(short_help="Natural frequencies and damping of the linearised vehicle.")(modes)

@@ -13,8 +13,9 @@ from the instant it crosses: over its climb, from the flange take-over y_J until
 CLIMB_HEIGHT_SHARE of the flange height, a wheel that carried less than JUMP_LOAD_SHARE of its
 static load on average jumped (it was lifted or nearly unloaded when its flange reached the
 rail); one that carried more mounted (it climbed its flange in contact). Overturning is a third
-outcome: the car body rolled past the angle at which its CG passes over the lower rail, or all
-wheels of one side are above the flange height.
+outcome: the car body rolled past the angle at which its CG passes over the lower rail. All
+wheels of one side above the flange height is the car rocking, not an outcome: the run goes
+on, and a derailment that it preceded is flagged rocking.
 """
 
 from __future__ import annotations

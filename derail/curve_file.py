@@ -21,7 +21,7 @@ from .kernels.layout import MARGIN_NAMES
 RUN_MARGINS = tuple("margin_" + k for k in MARGIN_NAMES)
 #: what a point keeps of the derailing run at its limit
 POINT_FROM_RUN = ("time_s", "max_q_over_p", "max_q_over_p_15ms", "max_unloading", "mode_load",
-                  "max_lift_m")
+                  "max_lift_m", "side_lift_m")
 
 
 def _digest(text) -> str:
@@ -90,7 +90,8 @@ class CurveFile:
     FIELDS = ("frequency_hz", "limit_amplitude_m") + POINT_FROM_RUN
     UNITS = {"frequency_hz": "Hz", "limit_amplitude_m": "m", "time_s": "s", "max_q_over_p": "1",
              "max_q_over_p_15ms": "1", "max_unloading": "1", "mode_load": "1 (of P_s)",
-             "max_lift_m": "m", "amplitude_m": "m", "max_y_wr_m": "m", "wall_s": "s"}
+             "max_lift_m": "m", "amplitude_m": "m", "max_y_wr_m": "m", "wall_s": "s",
+             "side_lift_m": "m (the higher side's lowest wheel)"}
 
     def __init__(self, path, opts):
         self.path = Path(path)
@@ -164,6 +165,8 @@ class CurveFile:
             h.create_dataset("mode", data=np.array([p["mode"] for p in pts], dtype="S16"))
             h.create_dataset("non_monotonic",
                              data=np.array([p["non_monotonic"] for p in pts], dtype=bool))
+            h.create_dataset("rocking", data=np.array([p.get("rocking", False) for p in pts],
+                                                      dtype=bool))
             runs = [r for p in pts for r in p["runs"]]
             g = h.create_group("runs")
             for k in ("frequency_hz", "amplitude_m") + POINT_FROM_RUN + ("max_y_wr_m", "wall_s"):
@@ -173,8 +176,8 @@ class CurveFile:
                 d = g.create_dataset(k, data=np.array([r.get(k, np.nan) for r in runs],
                                                       dtype=float))
                 d.attrs["units"] = "1 (of the derailment threshold)"
-            g.create_dataset("derailed", data=np.array([r["derailed"] for r in runs],
-                                                       dtype=bool))
+            for k in ("derailed", "rocking"):
+                g.create_dataset(k, data=np.array([r.get(k, False) for r in runs], dtype=bool))
             g.create_dataset("mode", data=np.array([r["mode"] for r in runs], dtype="S16"))
 
 
@@ -199,12 +202,13 @@ def to_csv(points, path) -> None:
     """The curve as a table; the wheel as the paper counts it ("wheelset 2 right")."""
     from .result import WHEEL_LABELS
 
-    cols = ("frequency_hz", "limit_amplitude_m", "mode", "wheel") + POINT_FROM_RUN + (
-        "non_monotonic",)
+    cols = ("frequency_hz", "limit_amplitude_m", "mode", "rocking", "wheel") + (
+        POINT_FROM_RUN + ("non_monotonic",))
     lines = [",".join(cols)]
     for p in points:
         w = int(p["wheel"])
         row = [f"{p['frequency_hz']:.6g}", f"{p['limit_amplitude_m']:.6g}", p["mode"],
+               str(int(p.get("rocking", False))),
                WHEEL_LABELS[w] if 0 <= w < len(WHEEL_LABELS) else ""]
         row += [f"{p.get(k, float('nan')):.6g}" for k in POINT_FROM_RUN]
         row.append(str(int(p["non_monotonic"])))

@@ -98,6 +98,8 @@ class CurveOptions:
     check_monotonic: bool = True
     search: str = "margin"
     chain: int = 3
+    #: the plane models' Q/P criterion as the paper states it (``plane._qp_criterion``)
+    qp_limit: float | None = None
     scenario: dict = dataclasses.field(default_factory=dict)
 
     def run_duration(self, f: float) -> float:
@@ -146,6 +148,12 @@ class CurveOptions:
         if not (isinstance(self.chain, int) and 1 <= self.chain <= 1000):
             raise InputError(f"--chain must be a whole number of frequencies, 1 or more, got "
                              f"{self.chain!r}")
+        if self.qp_limit is not None and (
+                isinstance(self.qp_limit, bool) or not isinstance(self.qp_limit, (int, float))
+                or not 0.0 < self.qp_limit < 100.0 or self.model == "39dof"):
+            raise InputError(f"--qp-limit is a Q/P ratio above 0 for --model 3dof or 9dof "
+                             f"(the 39dof model detects the derailment itself), got "
+                             f"{self.qp_limit!r} with --model {self.model}")
         if self.grid_amplitudes is not None:
             a = [float(x) for x in self.grid_amplitudes]
             if not a or any(x < 0 for x in a):
@@ -210,7 +218,8 @@ class Evaluator:
             from .plane import build3, build9
 
             _check_plane_options(opts)
-            self.model = build3(model) if opts.model == "3dof" else build9(model)
+            build = build3 if opts.model == "3dof" else build9
+            self.model = build(model, opts.qp_limit)
             return
         self.model = static_equilibrium(model)
 
@@ -241,8 +250,9 @@ class Evaluator:
                     "time_s": r["time_s"], "max_q_over_p": r["max_q_over_p"],
                     "max_q_over_p_15ms": float("nan"),
                     "max_unloading": r["max_unloading"], "mode_load": float("nan"),
-                    "max_lift_m": r["max_lift_m"], "max_y_wr_m": 0.0,
-                    "wall_s": 0.0, **dict.fromkeys(RUN_MARGINS, float("nan"))}
+                    "max_lift_m": r["max_lift_m"], "max_y_wr_m": 0.0, "rocking": False,
+                    "side_lift_m": float("nan"), "wall_s": 0.0,
+                    **dict.fromkeys(RUN_MARGINS, float("nan"))}
         par = self.model.par.copy()
         par[L.P_T_T0] = t0
         par[L.P_T_DT] = dt
@@ -259,6 +269,8 @@ class Evaluator:
                 "mode_load": float(res.info["mode_load"]) if res.derailed else float("nan"),
                 "max_lift_m": float(np.max(ind["max_lift_m"])),
                 "max_y_wr_m": float(np.max(ind["max_y_wr_m"])),
+                "rocking": bool(res.info["rocking"]),
+                "side_lift_m": float(max(res.info["side_lift_m"])),
                 "wall_s": float(res.info["wall_s"]),
                 **{"margin_" + k: v for k, v in res.info["margins"].items()}}
 
@@ -375,8 +387,9 @@ def solve_chain(evaluate, chain, opts, known=None, finished=None, on_run=None) -
 def _point(f, lim, r, runs, nonmono, method):
     pt = {"frequency_hz": f, "limit_amplitude_m": lim,
           "mode": r["mode"] if r else "", "wheel": r["wheel"] if r else -1,
+          "rocking": bool(r.get("rocking", False)) if r else False,
           "non_monotonic": bool(nonmono), "method": method, "runs": runs}
-    pt.update({k: r[k] if r else float("nan") for k in POINT_FROM_RUN})
+    pt.update({k: r.get(k, float("nan")) if r else float("nan") for k in POINT_FROM_RUN})
     return pt
 
 

@@ -148,6 +148,7 @@ def irregularity_study(out: Path, quick: bool) -> Study:
 
 def kobe_study(out: Path, quick: bool) -> Study:
     from .result import wheel_label
+    from .simulate import outcome_name
 
     st = Study("kobe", "1995 Hyogo-ken Nanbu record, JMA Kobe NS + UD, 200 km/h (6(3))",
                "Figs. 12-13", explained_in="docs/model.md")
@@ -159,17 +160,24 @@ def kobe_study(out: Path, quick: bool) -> Study:
         wheel = wheel_label(res.derail_wheel) if res.derailed else "none"
         st.rows += [
             Row(f"polarity {pol:+d}: outcome", "jumping derailment",
-                res.derail_mode or "no derailment",
+                outcome_name(res.derail_mode, res.derail_rocking) or (
+                    "no derailment" + (f" (rocked {max(res.info['side_lift_m']) * 1e3:.0f} mm"
+                                       ", landed)" if res.info["rocking"] else "")),
                 "agree" if res.derail_mode == "jumping" else "differ"),
             Row(f"polarity {pol:+d}: wheel", "the right wheel of wheelset 2", wheel,
                 "agree" if wheel == "the right wheel of wheelset 2" else "differ"),
             Row(f"polarity {pol:+d}: time on the paper's axis", "near 5.3 s",
-                res.derail_time - KOBE_PAPER_AXIS_S, _within(
-                    res.derail_time - KOBE_PAPER_AXIS_S, 5.3, 0.1) if res.derailed else "differ",
+                res.derail_time - KOBE_PAPER_AXIS_S if res.derailed else "no derailment",
+                _within(res.derail_time - KOBE_PAPER_AXIS_S, 5.3, 0.1) if res.derailed
+                else "differ",
                 "s", f"within 10 %; ours is the PEER record's time less "
                      f"{KOBE_PAPER_AXIS_S:g} s (docs/model.md)"),
         ]
     return st
+
+
+#: the paper's criterion for its 3DOF model: "only the ratio of Q/P (< 2)"
+QP_LIMIT_3DOF = 2.0
 
 
 def _curve(out: Path, name: str, quick: bool, **kw):
@@ -188,11 +196,11 @@ def limit_curve_study(out: Path, quick: bool) -> Study:
     base = _curve(out, "39dof", quick)
     guard = _curve(out, "guard", quick, guard=True)
     nine = _curve(out, "9dof", quick, model="9dof")
-    three = _curve(out, "3dof", quick, model="3dof")
+    three = _curve(out, "3dof", quick, model="3dof", qp_limit=QP_LIMIT_3DOF)
     limit_curve_figure(base, out / "fig14_limit_curve.png",
                        title="derailment limit: 39-DOF model, guard, 9DOF and 3DOF",
                        others={"39-DOF with guard": guard, "9DOF plane model": nine,
-                               "3DOF plane model": three})
+                               f"3DOF plane model (Q/P > {QP_LIMIT_3DOF:g})": three})
     st.figures.append("fig14_limit_curve.png")
     tol = 0.01 if quick else 1e-3
 
@@ -206,13 +214,20 @@ def limit_curve_study(out: Path, quick: bool) -> Study:
     helped = [p["frequency_hz"] for p, g in zip(base, guard, strict=True)
               if g["limit_amplitude_m"] > p["limit_amplitude_m"] + tol]
     where = (f"{min(helped):g} to {max(helped):g} Hz" if helped else "nowhere")
+    rocked = sum(1 for p in base if p.get("rocking"))
     st.rows += [
+        Row("criteria of the curves", "39DOF direct; 3DOF only Q/P (< 2)",
+            f"39DOF and guard: direct (flange tip past the crown, overturning by the body's "
+            f"roll); 9DOF: Nadal's Q/P held 15 ms or lift over the flange height; 3DOF: Q/P "
+            f"above {QP_LIMIT_3DOF:g} held 15 ms (zero load with Q counts)", "no value"),
         Row("mode below 1.2 Hz", "jumping", low, "agree" if low == "jumping" else "differ"),
         Row("mode above 1.5 Hz", "mounting", high, "agree" if high == "mounting" else "differ"),
         Row("limit at 1.5 Hz", "about 80 mm", at15, _within(at15, 80.0, 0.15), "mm",
             "within 15 %"),
         Row("where the guard raises the limit", "1.2 to 2.1 Hz only", where,
             "agree" if helped and min(helped) >= 1.2 and max(helped) <= 2.1 else "differ"),
+        Row("limits a whole side's lift preceded (rocking)", "no value (no such outcome)",
+            f"{rocked} of {len(base)}", "no value"),
     ]
     low9 = [(p["limit_amplitude_m"], q["limit_amplitude_m"])
             for p, q in zip(base, nine, strict=True) if p["frequency_hz"] < 1.5]

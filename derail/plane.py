@@ -61,8 +61,19 @@ def _head(par, model, nadal, ps):
     par[L.PL_T_T0] = model.par[L.P_T_T0]
 
 
-def build3(model) -> PlaneModel:
-    """Matsui's 3DOF model from a built 39-DOF ``Model``."""
+def _qp_criterion(par, qp_limit) -> None:
+    """The paper's criterion for a plane model (``qp_limit``, e.g. 2.0): Q/P above the limit
+    alone, unloading not counted, and a wheel at zero load pushed toward its flange above any
+    limit. None keeps the model's default (Nadal's value, and unloading for the 3DOF)."""
+    if qp_limit is None:
+        return
+    par[L.PL_QP_LIMIT] = qp_limit
+    par[L.PL_UNLOADING] = 0.0
+    par[L.PL_QP_ZERO_LOAD] = 1.0
+
+
+def build3(model, qp_limit: float | None = None) -> PlaneModel:
+    """Matsui's 3DOF model from a built 39-DOF ``Model`` (``qp_limit``: ``_qp_criterion``)."""
     veh = model.vehicle
     t = model.tables
     nadal = nadal_limit(t.flange_angle, float(model.par[L.P_MU]))
@@ -90,11 +101,12 @@ def build3(model) -> PlaneModel:
     q[L.P3_CPHI] = 2.0 * veh["secondary.vertical_damping"] * bs * bs
     q[L.P3_KP] = 4.0 * veh["primary.lateral_stiffness"]
     q[L.P3_G] = GRAVITY
+    _qp_criterion(q, qp_limit)
     return PlaneModel(L.PLANE_3DOF, q, nadal, t.flange_angle, DT_3DOF)
 
 
-def build9(model) -> PlaneModel:
-    """The 9DOF plane model from a built 39-DOF ``Model``."""
+def build9(model, qp_limit: float | None = None) -> PlaneModel:
+    """The 9DOF plane model from a built 39-DOF ``Model`` (``qp_limit``: ``_qp_criterion``)."""
     from .kernels.kalker import kalker_coefficients
 
     veh = model.vehicle
@@ -148,6 +160,7 @@ def build9(model) -> PlaneModel:
     r[L.P9_CFL] = 2.0 * float(model.par[L.P_CRY])
     r[L.P9_F0S] = 0.5 * r[L.P9_MB] * GRAVITY
     r[L.P9_F0P] = 0.5 * (r[L.P9_MB] + r[L.P9_MT]) * GRAVITY
+    _qp_criterion(r, qp_limit)
     return PlaneModel(L.PLANE_9DOF, r, nadal, t.flange_angle, DT_9DOF)
 
 

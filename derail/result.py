@@ -97,6 +97,8 @@ class Result:
     scenario: dict
     parameters: dict
     track: dict = dataclasses.field(default_factory=dict)
+    #: a whole side was lifted above the flange height before the derailment (MODEL 12)
+    derail_rocking: bool = False
 
     def column(self, name: str) -> np.ndarray:
         """One state column by name (layout.STATE_NAMES)."""
@@ -115,6 +117,7 @@ class Result:
                 "max_unloading": np.array(ix["max_unloading"]),
                 "max_lift_m": np.array(ix["max_lift"]),
                 "max_y_wr_m": np.array(ix["max_y_wr"]),
+                "max_wheel_load_N": np.array(ix.get("max_wheel_load", [np.nan] * 8)),
                 "nadal_Q_over_P": nadal_limit(g, mu),
                 "flange_height_m": self.parameters["flange_height_m"]}
 
@@ -135,6 +138,7 @@ class Result:
             h.attrs["derail_mode"] = self.derail_mode
             h.attrs["derail_time_s"] = self.derail_time
             h.attrs["derail_wheel"] = self.derail_wheel
+            h.attrs["derail_rocking"] = bool(self.derail_rocking)
             h.attrs["status"] = self.status
             h.attrs["message"] = self.message
             h.attrs["scenario"] = json.dumps(self.scenario)
@@ -208,6 +212,7 @@ def _read(h) -> Result:
                   derail_mode=str(h.attrs["derail_mode"]),
                   derail_time=float(h.attrs["derail_time_s"]),
                   derail_wheel=int(h.attrs["derail_wheel"]),
+                  derail_rocking=bool(h.attrs.get("derail_rocking", False)),
                   message=str(h.attrs["message"]), info=json.loads(h.attrs["info"]),
                   static_state=h["static_state"][()],
                   static_wheel_load=h["static_wheel_load"][()],

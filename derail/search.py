@@ -8,8 +8,8 @@ below. What differs is how many runs they take to get there.
   neighbouring frequency's limit, then bisection on the grid (``bracket_point``).
 * ``margin`` (default) is the bracket search steered by what a safe run measured on the way:
   its safety margins (``kernels.layout.MARGIN_NAMES``), the largest share of each derailment
-  threshold the run reached (y_wr / y_tip, the lower side's lift over the flange height, the
-  body's roll over its overturning roll; and with the lift criterion the largest lift). A safe
+  threshold the run reached (y_wr / y_tip, the body's roll over its overturning roll; and with
+  the lift criterion the largest lift; the side lift is an index, never a threshold). A safe
   run has all of them at or below 1 and a derailing run one above it, so the limit is where the
   first of them reaches 1. The secant through the two highest safe runs' values of each margin
   predicts that crossing (``predict``); the search tries the grid point just below it (a safe
@@ -57,7 +57,7 @@ def bisect_edge(run, lo, hi, r_hi, tol):
 
 def margin_parts(criterion: str) -> tuple:
     """The margins the criterion derails on (run records hold them as ``margin_<name>``)."""
-    return ("climb", "side", "roll") + (("lift",) if criterion == "lift" else ())
+    return ("climb", "roll") + (("lift",) if criterion == "lift" else ())
 
 
 def _value(r, part):

@@ -126,6 +126,7 @@ class RecordEvaluator:
                              f"(status {res.status}); reduce solver.dt_tread")
         return {"scale": scale, "polarity": polarity, "derailed": bool(res.derailed),
                 "mode": res.derail_mode, "wheel": int(res.derail_wheel),
+                "rocking": bool(res.derail_rocking),
                 "time_s": float(res.derail_time) if res.derailed else float("nan"),
                 "max_q_over_p": float(np.max(res.indices()["max_Q_over_P"]))}
 
@@ -145,13 +146,14 @@ def critical_scale(run, polarity: int, o: RecordOptions, on_run=None) -> dict:
     hi_r = go(o.scale_max)
     if not hi_r["derailed"]:
         return {"polarity": polarity, "critical_scale": float("inf"), "mode": "",
-                "wheel": -1, "time_s": float("nan"), "runs": runs,
+                "rocking": False, "wheel": -1, "time_s": float("nan"), "runs": runs,
                 "note": f"no derailment up to scale {o.scale_max:g} (raise --scale-max)"}
     from .limit import bisect_edge
 
     lo, hi, hi_r = bisect_edge(go, 0.0, o.scale_max, hi_r, o.tol)
     return {"polarity": polarity, "critical_scale": hi, "safe_scale": lo,
-            "mode": hi_r["mode"], "wheel": hi_r["wheel"], "time_s": hi_r["time_s"],
+            "mode": hi_r["mode"], "rocking": hi_r["rocking"], "wheel": hi_r["wheel"],
+            "time_s": hi_r["time_s"],
             "runs": runs, "note": ""}
 
 

@@ -95,20 +95,40 @@ def _integrate(model: Model, y, t_end, progress, stop) -> _Run:
     return run
 
 
+def outcome_name(mode: str, rocking: bool) -> str:
+    """A derailment's outcome as reported: its mode, and "(rocking)" when a whole side's lift
+    preceded it ("jumping (rocking)")."""
+    return f"{mode} (rocking)" if rocking and mode else mode
+
+
+def _side_lift_note(info) -> str:
+    """What the side lift reached, for a message: the side that rose highest."""
+    lifts = [info[L.I_SIDE_LIFT_RIGHT], info[L.I_SIDE_LIFT_LEFT]]
+    times = [info[L.I_SIDE_LIFTED_TIME_RIGHT], info[L.I_SIDE_LIFTED_TIME_LEFT]]
+    s = int(np.argmax(lifts))
+    return (f"the {L.SIDE_NAMES[s]} side rocked {lifts[s] * 1e3:.0f} mm off its rails for "
+            f"{times[s]:.3f} s")
+
+
 def _message(run: _Run, t_end, wheel_i, mode, t_stop, track_info) -> str:
+    rocking = bool(run.info[L.I_ROCKING])
     if run.status == L.STATUS_DERAILED:
-        how = mode
+        notes = []
         if mode == "overturning":
-            how += ": " + L.OVERTURN_NAMES[int(run.info[L.I_OVERTURN])]
+            notes.append(L.OVERTURN_NAMES[int(run.info[L.I_OVERTURN])])
         elif mode in ("jumping", "mounting"):
-            how += f", mean load over the climb {run.info[L.I_MODE_LOAD]:.2f} P_s"
-        shock = ""
+            notes.append(f"mean load over the climb {run.info[L.I_MODE_LOAD]:.2f} P_s")
+        if rocking:
+            notes.append(_side_lift_note(run.info) + " before")
         if "lateral_peak_time_s" in track_info:
             tp = track_info["lateral_peak_time_s"]
-            shock = f"; {t_stop - tp:+.3f} s from the input's peak acceleration at {tp:.3f} s"
-        return f"derailed ({how}) at t = {t_stop:.4f} s: {wheel_label(wheel_i)}{shock}"
+            notes.append(f"{t_stop - tp:+.3f} s from the input's peak acceleration at "
+                         f"{tp:.3f} s")
+        head = f"derailed: {outcome_name(mode, rocking)} of {wheel_label(wheel_i)}"
+        return (f"{head} at {t_stop:.4f} s" + (f" ({'; '.join(notes)})" if notes else ""))
     if run.status == L.STATUS_DONE:
-        return f"completed {t_end:g} s without derailment"
+        rocked = f"; {_side_lift_note(run.info)} and landed" if rocking else ""
+        return f"completed {t_end:g} s without derailment{rocked}"
     bad = ""
     if run.n:
         worst = int(np.argmax(np.abs(run.out_w[run.n - 1][:, L.W_YWR])))
@@ -165,12 +185,18 @@ def simulate(scenario, *, duration: float | None = None, initial=None, dof_mask=
               "margins": {k: float(run.info[s])
                           for k, s in zip(L.MARGIN_NAMES, L.MARGIN_SLOTS, strict=True)},
               "overturn": L.OVERTURN_NAMES[int(run.info[L.I_OVERTURN])],
+              "rocking": bool(run.info[L.I_ROCKING]),
+              "side_lift_m": [float(run.info[L.I_SIDE_LIFT_RIGHT + s]) for s in (0, 1)],
+              "side_lifted_time_s": [float(run.info[L.I_SIDE_LIFTED_TIME_RIGHT + s])
+                                     for s in (0, 1)],
+              "landing_steps": int(run.info[L.I_LANDING_STEPS]),
               **model.track_info}
     return Result(time=run.out_t[:n].copy(), state=run.out_y[:n].copy(), wheel=wheel,
                   status=run.status, derailed=derailed,
                   derail_mode=mode if derailed else "",
                   derail_time=t_stop if derailed else float("nan"),
                   derail_wheel=wheel_i if derailed else -1,
+                  derail_rocking=derailed and bool(run.info[L.I_ROCKING]),
                   message=_message(run, t_end, wheel_i, mode, t_stop, model.track_info),
                   info=info_d,
                   static_state=model.y_static.copy(), static_wheel_load=model.ps.copy(),

@@ -135,7 +135,8 @@ def test_limit_curve_cli_json_and_errors(tmp_path):
                               "--tol", "0.01", "--out", str(out), "--json"])
     assert res.exit_code == 0, res.output
     doc = json.loads(res.stdout)
-    assert set(doc) == {"frequency_hz", "limit_amplitude_m", "mode"}
+    assert set(doc) == {"frequency_hz", "limit_amplitude_m", "mode", "rocking"}
+    assert all(isinstance(r, bool) for r in doc["rocking"])
     assert doc["frequency_hz"] == [1.0, 2.0] and all(a > 0 for a in doc["limit_amplitude_m"])
     for name in ("limit_curve.h5", "limit_curve.csv", "limit_curve.png"):
         assert (out / name).exists()

@@ -1,6 +1,8 @@
 """The plane models: statics, a quasi-static hand calculation, the shared statics, and the
 options that reach them from the 39-DOF model they are built from."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -143,3 +145,44 @@ def test_3dof_and_9dof_agree_on_quasi_static_lateral_force(model, m39):
     q3 = np.mean(r3["Q"][-2000:, 0])
     net9 = np.mean(r9["Q"][-4000:, 0] - r9["Q"][-4000:, 1]) / 2  # per wheelset, net lateral
     assert net9 == pytest.approx(q3, rel=0.03)
+
+
+def test_the_papers_qp_criterion_for_the_plane_models(m39):
+    """--qp-limit: the paper's 3DOF criterion, "only the ratio of Q/P (< 2)": the limit
+    replaces Nadal's and unloading alone no longer derails (the artificial wave at 1.5 Hz,
+    250 mm, derails the default 3DOF, and not with Q/P > 2; 1 m derails it by Q/P), and a
+    wheel at zero load pushed toward its flange counts as above any limit: with the static
+    load cut to 1 N (so that a wheel's load is at or below zero whenever it unloads), a
+    limit of 99 still derails on the first such instant, as Q/P, and does not without the
+    rule. The 39-DOF model refuses the option (it detects the derailment itself)."""
+    from derail import excitation as ex
+    from derail import limit as lc
+
+    base = build3(m39)
+    paper = build3(m39, qp_limit=2.0)
+    assert paper.par[L.PL_QP_LIMIT] == 2.0 and paper.par[L.PL_UNLOADING] == 0.0
+    assert paper.par[L.PL_QP_ZERO_LOAD] == 1.0 and base.par[L.PL_QP_ZERO_LOAD] == 0.0
+    assert build9(m39, qp_limit=2.0).par[L.PL_QP_LIMIT] == 2.0
+
+    def wave(pm, a, par=None):
+        lat = ex.artificial_wave(a, 1.5, dt=1e-3, t_start=0.3, duration=4.5)
+        t0, dt, ttab = ex.time_table(lat, None, 1e-3, 4.5)
+        if par is not None:
+            pm = dataclasses.replace(pm, par=par)
+        return simulate_plane(pm, ttab, 3.8, t0=t0, dt_table=dt)
+
+    assert wave(base, 0.25)["derailed"] and not wave(paper, 0.25)["derailed"]
+    assert wave(paper, 1.0)["mode"] == "Q/P"
+    light = build3(m39, qp_limit=99.0).par.copy()
+    light[L.PL_PS] = 1.0
+    r = wave(paper, 0.1, light)
+    assert r["derailed"] and r["mode"] == "Q/P"
+    k = int(np.searchsorted(r["time"], r["time_s"]))
+    assert r["P"][k, r["wheel"]] <= 0.0 < r["Q"][k, r["wheel"]]
+    light[L.PL_QP_ZERO_LOAD] = 0.0
+    assert not wave(paper, 0.1, light)["derailed"]
+    with pytest.raises(InputError, match="qp-limit"):
+        lc.CurveOptions(frequencies=[1.5], qp_limit=2.0).validated()
+    with pytest.raises(InputError, match="qp-limit"):
+        lc.CurveOptions(frequencies=[1.5], model="3dof", qp_limit=-1.0).validated()
+    lc.CurveOptions(frequencies=[1.5], model="3dof", qp_limit=2.0).validated()

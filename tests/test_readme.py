@@ -43,7 +43,7 @@ SHORT = {"limit-curve": ["--frequencies", "3.0", "--tol", "0.1", "--amp-max", "0
 def test_the_readme_lists_the_commands():
     names = {c[0] for c in _commands()}
     assert {"limit-curve", "mounting", "run", "plot", "excitation", "geometry", "creep",
-            "rail", "paper", "record-limit", "safety-diagram", "sensitivity"} <= names
+            "rail", "paper", "record-limit", "safety-diagram", "sensitivity", "modes"} <= names
 
 
 @pytest.fixture(scope="module")

@@ -33,15 +33,15 @@ def _shapes(lim):
 
 
 def _fake(limits, law, derails=None):
-    """A stand-in for the vehicle whose side-lift margin follows ``law(a)`` below the limit
+    """A stand-in for the vehicle whose climb margin follows ``law(a)`` below the limit
     (and passes 1 at it); ``derails(f, a)`` overrides the monotone outcome."""
     def evaluate(f, a):
         d = derails(f, a) if derails else a >= limits[f] - 1e-12
         m = 1.0 + 1e-3 if d else law(a)
         return {"frequency_hz": f, "amplitude_m": a, "derailed": d, "status": int(d),
-                "mode": "overturning" if d else "", "wheel": 2 if d else -1,
+                "mode": "mounting" if d else "", "wheel": 2 if d else -1,
                 **{k: 0.0 for k in POINT_FROM_RUN if k not in ("mode", "wheel")},
-                "margin_climb": 0.1, "margin_side": m, "margin_roll": 0.2 * a / limits[f],
+                "margin_climb": m, "margin_roll": 0.2 * a / limits[f],
                 "margin_lift": 0.0}
     return evaluate
 
@@ -83,7 +83,7 @@ def test_a_non_monotone_response_still_gives_a_proven_edge():
 def test_the_margin_search_takes_fewer_runs_than_the_bracket_search():
     """Over random limits with a threshold-like margin, from a neighbour's limit 0-15 % off,
     the margins save runs (the reason the search exists: 366 against 443 when written); where
-    the side-lift margin stays at 0 and only the roll rises (to 0.2 at the limit, so that it
+    the climb margin stays at 0 and only the roll rises (to 0.2 at the limit, so that it
     predicts far too low), it costs at most 5 % more than the bracket search."""
     rng = random.Random(7)
     runs = {"margin": 0, "bracket": 0, "flat": 0}
@@ -126,11 +126,11 @@ def test_refusals():
 def test_predict_and_relative_slope():
     """The secant through two safe runs' margins meets 1 where a straight line does; one run
     grows at the relative slope given; margins that do not rise predict nothing."""
-    def rec(a, side, climb=0.0):
-        return {"amplitude_m": a, "derailed": False, "margin_side": side,
+    def rec(a, roll, climb=0.0):
+        return {"amplitude_m": a, "derailed": False, "margin_roll": roll,
                 "margin_climb": climb}
 
-    parts = ("climb", "side")
+    parts = ("climb", "roll")
     assert sr.predict([rec(0.10, 0.2), rec(0.12, 0.6)], parts) == pytest.approx(0.14)
     assert sr.predict([rec(0.10, 0.5)], parts, slope=2.0) == pytest.approx(
         0.10 * math.exp(0.25))
@@ -146,20 +146,22 @@ def test_predict_and_relative_slope():
 
 def test_a_runs_margins_say_its_outcome():
     """The kernel's margins are the shares of the derailment thresholds: a safe run keeps all
-    of them at or below 1, a derailing run has the one of its mode above 1 (side lift or roll
-    for overturning, y_wr for a climb). Three runs of the default curve's wave at 2.5 Hz: no
-    shaking (the car at rest does not derail: the curve's premise), near the limit, and the
-    default amp_max of 1 m (which every default point must derail at)."""
+    of them at or below 1, a derailing run has the one of its mode above 1 (the roll for
+    overturning, y_wr for a climb); the side lift is no margin (a side may lift above the
+    flange height and land: rocking, MODEL section 12). Three runs of the default curve's
+    wave at 2.5 Hz: no shaking (the car at rest does not derail: the curve's premise), near
+    the limit, and the default amp_max of 1 m (which every default point must derail at)."""
     ev = lc.Evaluator(lc.CurveOptions(frequencies=[2.5]).validated())
     amps = (0.0, 0.053, 1.0)
     rs = [ev(2.5, a) for a in amps]
     for a, r in zip(amps, rs, strict=True):
-        m = {k: r["margin_" + k] for k in ("climb", "side", "roll")}
+        assert "margin_side" not in r
+        m = {k: r["margin_" + k] for k in ("climb", "roll")}
         assert all(0.0 <= v < 5.0 for v in m.values()), m
         if not r["derailed"]:
             assert max(m.values()) <= 1.0, (a, m)
         elif r["mode"] == "overturning":
-            assert max(m["side"], m["roll"]) > 1.0, (a, m)
+            assert m["roll"] > 1.0, (a, m)
         else:
             assert m["climb"] > 1.0, (a, r["mode"], m)
     assert not rs[0]["derailed"] and rs[2]["derailed"]

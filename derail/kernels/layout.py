@@ -195,35 +195,51 @@ STATUS_NAMES = ("completed", "derailed", "diverged (NaN)", "diverged (overflow)"
 # car overturning, or (criterion "lift") a wheel lifted above the flange height
 MODE_NONE, MODE_JUMPING, MODE_MOUNTING, MODE_OVERTURNING, MODE_LIFT = range(5)
 MODE_NAMES = ("", "jumping", "mounting", "overturning", "lift")
-OVERTURN_NONE, OVERTURN_ROLL, OVERTURN_SIDE_LIFTED = range(3)
-OVERTURN_NAMES = ("", "car-body roll past its CG over the lower rail",
-                  "all wheels of one side above the flange height")
+OVERTURN_NONE, OVERTURN_ROLL = range(2)
+OVERTURN_NAMES = ("", "car-body roll past its CG over the lower rail")
 CRITERION_DIRECT, CRITERION_LIFT = range(2)
 CRITERION_NAMES = ("direct", "lift")
 # info[I_*] written by kernels.vehicle.run
 (I_STATUS, I_TIME, I_WHEEL, I_MODE, I_N_OUT, I_N_COARSE, I_N_FINE, I_NT_ITER, I_RHS,
- I_BELOW_TABLE, I_MODE_LOAD, I_OVERTURN, I_MARGIN_CLIMB, I_MARGIN_SIDE, I_MARGIN_ROLL,
- I_MARGIN_LIFT) = range(16)
+ I_BELOW_TABLE, I_MODE_LOAD, I_OVERTURN, I_MARGIN_CLIMB, I_MARGIN_ROLL, I_MARGIN_LIFT,
+ I_ROCKING, I_SIDE_LIFT_RIGHT, I_SIDE_LIFT_LEFT, I_SIDE_LIFTED_TIME_RIGHT,
+ I_SIDE_LIFTED_TIME_LEFT, I_LANDING_STEPS) = range(21)
 INFO_NAMES = ("status", "time", "wheel", "mode", "n_out", "coarse_steps", "fine_steps",
               "normal_iterations", "rhs_calls", "below_table_steps", "mode_load",
-              "overturn", "margin_climb", "margin_side", "margin_roll", "margin_lift")
-N_INFO = 16
+              "overturn", "margin_climb", "margin_roll", "margin_lift", "rocking",
+              "side_lift_right", "side_lift_left", "side_lifted_time_right",
+              "side_lifted_time_left", "landing_steps")
+# I_LANDING_STEPS: coarse steps refined because a wheel in the air was about to land
+N_INFO = 21
 #: the safety margins (info[I_MARGIN_*]): the largest over the run of each quantity that
 #: kernels.vehicle.derailment compares with its threshold, as a share of it (a run derails
-#: once one passes 1): y_wr / y_tip, one side's lowest lift over the flange height, the car
-#: body's roll over its overturning roll, and (the lift criterion) the largest lift over it
-MARGIN_NAMES = ("climb", "side", "roll", "lift")
-MARGIN_SLOTS = (I_MARGIN_CLIMB, I_MARGIN_SIDE, I_MARGIN_ROLL, I_MARGIN_LIFT)
-# hist[i, H_*]: each wheel's climb since it passed y_J (the integral of P dt and the time)
-HIST_NAMES = ("load_time", "time")
-H_LOAD_T, H_T = range(2)
-N_HIST = 2
+#: once one passes 1): y_wr / y_tip, the car body's roll over its overturning roll, and (the
+#: lift criterion) the largest lift over the flange height
+MARGIN_NAMES = ("climb", "roll", "lift")
+MARGIN_SLOTS = (I_MARGIN_CLIMB, I_MARGIN_ROLL, I_MARGIN_LIFT)
+#: the side lift, an indirect index and never a threshold (MODEL section 12): per side
+#: (I_SIDE_LIFT_RIGHT + side, side 0 right, 1 left) the largest lift of that side's lowest
+#: wheel, and (I_SIDE_LIFTED_TIME_RIGHT + side) the time it spent with every wheel above the
+#: flange height. I_ROCKING is 1 once a whole side has been above the flange height (the car
+#: rocking), frozen at a derailment: a derailment it preceded is flagged rocking.
+SIDE_NAMES = ("right", "left")
+# hist[i, H_*]: each wheel's climb since it passed y_J (the integral of P dt and the time), and
+# its lift at the previous coarse step (to see a landing coming)
+HIST_NAMES = ("load_time", "time", "lift_before", "impact_steps")
+H_LOAD_T, H_T, H_LIFT_BEFORE, H_IMPACT = range(4)
+N_HIST = 4
+#: a wheel in the air whose lift, falling as over the last coarse step, reaches the rail within
+#: this many coarse steps is landing: the step is refined before its contact is made ...
+LANDING_STEPS = 2.0
+#: ... and for this many coarse steps after it touches down (the impact on the Hertz spring
+#: lasts a few milliseconds; its ring-down a few more)
+IMPACT_STEPS = 10.0
 # indices[i, IX_*]: the indirect indices of each wheel over the run (MODEL section 12)
 INDEX_NAMES = ("max_q_over_p", "max_q_over_p_15ms", "max_unloading", "max_lift",
-               "max_y_wr")
-INDEX_UNITS = ("1", "1", "1", "m", "m")
-IX_QP, IX_QP15, IX_UNLOAD, IX_LIFT, IX_YWR = range(5)
-N_INDEX = 5
+               "max_y_wr", "max_wheel_load")
+INDEX_UNITS = ("1", "1", "1", "m", "m", "N")
+IX_QP, IX_QP15, IX_UNLOAD, IX_LIFT, IX_YWR, IX_P_MAX = range(6)
+N_INDEX = 6
 #: the duration over which Q/P must hold to count (Japanese practice; also the plane models)
 QP_HOLD = 0.015
 
@@ -265,9 +281,12 @@ N_RAIL_PAR = 12
 # then their own slots. PL_PS is the static load of one output "wheel" (3DOF: a wheel; 9DOF:
 # the truck's two wheels of one side, lumped).
 PLANE_3DOF, PLANE_9DOF = 3, 9
-PL_HEAD_NAMES = ("qp_limit", "lift_limit", "unloading_derails", "t_t0", "t_dt", "ps")
-PL_QP_LIMIT, PL_LIFT_LIMIT, PL_UNLOADING, PL_T_T0, PL_T_DT, PL_PS = range(6)
-N_PL_HEAD = 6
+# qp_zero_load 1: a wheel at zero load with a lateral force toward its flange counts as above
+# any Q/P limit (the Q/P criterion as the paper states it for the 3DOF model, --qp-limit)
+PL_HEAD_NAMES = ("qp_limit", "lift_limit", "unloading_derails", "t_t0", "t_dt", "ps",
+                 "qp_zero_load")
+PL_QP_LIMIT, PL_LIFT_LIMIT, PL_UNLOADING, PL_T_T0, PL_T_DT, PL_PS, PL_QP_ZERO_LOAD = range(7)
+N_PL_HEAD = 7
 # 3DOF (Matsui): half a car over one truck
 P3_NAMES = PL_HEAD_NAMES + ("mb", "ib", "mt", "mw", "hb", "ht", "hs", "r0", "b", "ksy", "csy",
                             "gap", "kstop", "kphi", "cphi", "kp", "g", "gap2", "kstop2")

@@ -98,6 +98,7 @@ from .layout import (
     PL_LIFT_LIMIT,
     PL_PS,
     PL_QP_LIMIT,
+    PL_QP_ZERO_LOAD,
     PL_T_DT,
     PL_T_T0,
     PL_UNLOADING,
@@ -316,7 +317,8 @@ def run_plane(kind, x, t_end, dt, decimate, par, ttab, out_t, out_w, info):
     """Either plane model (``kind`` PLANE_3DOF or PLANE_9DOF) by RK-Gill at a fixed step.
     Derailed when a wheel unloads fully (if PL_UNLOADING; jumping by unloading, the 3DOF
     criterion), lifts by more than PL_LIFT_LIMIT (the 9DOF one), or its Q/P stays above
-    PL_QP_LIMIT for QP_DURATION. ``info`` in PI_* slots."""
+    PL_QP_LIMIT for QP_DURATION (with PL_QP_ZERO_LOAD, a wheel at zero load pushed toward its
+    flange counts as above the limit). ``info`` in PI_* slots."""
     n = x.size
     f1 = np.empty(n)
     f2 = np.empty(n)
@@ -351,7 +353,9 @@ def run_plane(kind, x, t_end, dt, decimate, par, ttab, out_t, out_w, info):
             lift_max = max(lift_max, lift)
             if p > 0.0 and qq / p > qp_max:
                 qp_max = qq / p
-            over[side] = over[side] + dt if (p > 0.0 and qq / p > par[PL_QP_LIMIT]) else 0.0
+            above = (p > 0.0 and qq / p > par[PL_QP_LIMIT]) or (
+                par[PL_QP_ZERO_LOAD] > 0.0 and p <= 0.0 and qq > 0.0)
+            over[side] = over[side] + dt if above else 0.0
             mode = 0
             if par[PL_UNLOADING] > 0.0 and p <= 0.0:
                 mode = PLANE_MODE_UNLOADING

@@ -50,13 +50,15 @@ from .layout import (
     FR_X,
     FR_Y,
     FR_Z,
+    H_IMPACT,
+    H_LIFT_BEFORE,
     H_LOAD_T,
     H_T,
     I_BELOW_TABLE,
+    I_LANDING_STEPS,
     I_MARGIN_CLIMB,
     I_MARGIN_LIFT,
     I_MARGIN_ROLL,
-    I_MARGIN_SIDE,
     I_MODE,
     I_MODE_LOAD,
     I_N_COARSE,
@@ -65,14 +67,20 @@ from .layout import (
     I_NT_ITER,
     I_OVERTURN,
     I_RHS,
+    I_ROCKING,
+    I_SIDE_LIFT_RIGHT,
+    I_SIDE_LIFTED_TIME_RIGHT,
     I_STATUS,
     I_TIME,
     I_WHEEL,
+    IMPACT_STEPS,
     IX_LIFT,
+    IX_P_MAX,
     IX_QP,
     IX_QP15,
     IX_UNLOAD,
     IX_YWR,
+    LANDING_STEPS,
     MODE_JUMPING,
     MODE_LIFT,
     MODE_MOUNTING,
@@ -87,7 +95,6 @@ from .layout import (
     N_WORK,
     OVERTURN_NONE,
     OVERTURN_ROLL,
-    OVERTURN_SIDE_LIFTED,
     P_CRITERION,
     P_EXT_T0,
     P_EXT_T1,
@@ -317,6 +324,29 @@ def needs_fine_step(work):
     return False
 
 
+@inline_kernel
+def landing_ahead(work, hist):
+    """True when a wheel in the air, its lift falling as it fell over the last coarse step,
+    reaches its rail within LANDING_STEPS coarse steps, and for IMPACT_STEPS coarse steps after
+    a wheel has touched down (MODEL section 12: the fine step is taken before a landing's
+    contact is made, not after, and holds through the impact). Keeps each wheel's lift and
+    impact countdown for the next call."""
+    ahead = False
+    for i in range(N_WHEEL):
+        lift = work[i, W_LIFT]
+        before = hist[i, H_LIFT_BEFORE]
+        fall = before - lift
+        if lift > 0.0 and fall > 0.0 and lift <= LANDING_STEPS * fall:
+            ahead = True
+        if before > 0.0 and lift <= 0.0:
+            hist[i, H_IMPACT] = IMPACT_STEPS
+        if hist[i, H_IMPACT] > 0.0:
+            hist[i, H_IMPACT] -= 1.0
+            ahead = True
+        hist[i, H_LIFT_BEFORE] = lift
+    return ahead
+
+
 # typed: called with the literal 0 row count first, for which Numba would compile it twice
 @typed_kernel("int64(int64, float64, float64[::1], float64[:, ::1], float64[::1], "
               "float64[:, ::1], float64[:, :, ::1])")
@@ -350,6 +380,15 @@ def update_indices(work, ps, ring, k_abs, indices):
         indices[i, IX_UNLOAD] = max(indices[i, IX_UNLOAD], 1.0 - p / ps[i])
         indices[i, IX_LIFT] = max(indices[i, IX_LIFT], work[i, W_LIFT])
         indices[i, IX_YWR] = max(indices[i, IX_YWR], work[i, W_YWR])
+        indices[i, IX_P_MAX] = max(indices[i, IX_P_MAX], p)
+
+
+@inline_kernel
+def update_peak_load(work, indices):
+    """The largest wheel load also at the start of every fine step (a landing's impact lasts
+    a few milliseconds)."""
+    for i in range(N_WHEEL):
+        indices[i, IX_P_MAX] = max(indices[i, IX_P_MAX], work[i, W_P])
 
 
 @inline_kernel
@@ -377,20 +416,28 @@ def climb_load(work, hist, ps, i):
 
 
 @inline_kernel
-def overturning(y, work, par):
+def overturning(y, par):
     """OVERTURN_ROLL once the car body has rolled past the angle at which its CG passes over
-    the lower rail, OVERTURN_SIDE_LIFTED once every wheel of one side is above the flange
-    height, else OVERTURN_NONE (MODEL section 12)."""
+    the lower rail, else OVERTURN_NONE (MODEL section 12). A whole side lifted is rocking,
+    not overturning (``update_rocking``)."""
     if abs(y[CB0 + CB_ROLL]) > par[P_ROLL_LIMIT]:
         return OVERTURN_ROLL
-    for side in range(2):
-        lifted = 0
-        for j in range(N_WHEELSET):
-            if work[2 * j + side, W_LIFT] > par[P_LIFT_LIMIT]:
-                lifted += 1
-        if lifted == N_WHEELSET:
-            return OVERTURN_SIDE_LIFTED
     return OVERTURN_NONE
+
+
+@inline_kernel
+def update_rocking(work, par, info, dt):
+    """The side lift (MODEL section 12), an indirect index: per side the largest lift of its
+    lowest wheel and the time every wheel of the side spent above the flange height; the
+    rocking flag once a whole side has been above it."""
+    for side in range(2):
+        low = work[side, W_LIFT]
+        for j in range(1, N_WHEELSET):
+            low = min(low, work[2 * j + side, W_LIFT])
+        info[I_SIDE_LIFT_RIGHT + side] = max(info[I_SIDE_LIFT_RIGHT + side], low)
+        if low > par[P_LIFT_LIMIT]:
+            info[I_SIDE_LIFTED_TIME_RIGHT + side] += dt
+            info[I_ROCKING] = 1.0
 
 
 @inline_kernel
@@ -404,14 +451,7 @@ def update_margins(y, work, par, info):
     for i in range(N_WHEEL):
         climb = max(climb, work[i, W_YWR] / par[P_Y_TIP])
         lift = max(lift, work[i, W_LIFT] / par[P_LIFT_LIMIT])
-    side = 0.0
-    for s in range(2):
-        low = work[s, W_LIFT]
-        for j in range(1, N_WHEELSET):
-            low = min(low, work[2 * j + s, W_LIFT])
-        side = max(side, low / par[P_LIFT_LIMIT])
     info[I_MARGIN_CLIMB] = max(info[I_MARGIN_CLIMB], climb)
-    info[I_MARGIN_SIDE] = max(info[I_MARGIN_SIDE], side)
     info[I_MARGIN_ROLL] = max(info[I_MARGIN_ROLL], abs(y[CB0 + CB_ROLL]) / par[P_ROLL_LIMIT])
     info[I_MARGIN_LIFT] = max(info[I_MARGIN_LIFT], lift)
 
@@ -423,7 +463,7 @@ def derailment(y, work, hist, ps, par):
     car rolls over); then the first wheel whose flange tip has passed its rail's crown
     (y_wr > y_tip): jumping if it carried less than P_JUMP_LOAD of its static load over its
     climb, mounting if more; with the lift criterion also a wheel above the flange height."""
-    kind = overturning(y, work, par)
+    kind = overturning(y, par)
     if kind != OVERTURN_NONE:
         worst = 0
         for i in range(1, N_WHEEL):
@@ -503,6 +543,8 @@ def run(y, t_start, t_end, dt_coarse, n_fine, decimate, stop_on_derail, par, ps,
         update_climb(work, hist, par[P_Y_JUMP], par[P_Y_MODE], dt_coarse)
         update_indices(work, ps, ring, int(round(t / dt_coarse)), indices)
         update_margins(y, work, par, info)
+        if status != STATUS_DERAILED:
+            update_rocking(work, par, info, dt_coarse)
         if k_step % decimate == 0 and n_out < out_t.shape[0]:
             n_out = record(n_out, t, y, work, out_t, out_y, out_w)
         bad = diverged(y, f1)
@@ -525,7 +567,10 @@ def run(y, t_start, t_end, dt_coarse, n_fine, decimate, stop_on_derail, par, ps,
             break
         if k_step >= n_steps:
             break
-        fine = needs_fine_step(work)
+        landing = landing_ahead(work, hist)
+        fine = needs_fine_step(work) or landing
+        if landing:
+            info[I_LANDING_STEPS] += 1.0
         m = n_fine if fine else 1
         h = dt_coarse / m
         for sub in range(m):
@@ -535,6 +580,7 @@ def run(y, t_start, t_end, dt_coarse, n_fine, decimate, stop_on_derail, par, ps,
                                 grid)
                 nt_total += it_
                 n_rhs += 1
+                update_peak_load(work, indices)
             nt_total += rk_gill_step(t, h, y, par, ps, geo, ttab, xtab, body_ref, body_dof,
                                      minv, grav, ext0, ext1, el_i, el_f, work, frames, ext_buf,
                                      gen, grid, f1, f2, f3, f4, tmp)
