@@ -2,6 +2,7 @@
 
     python3 tasks.py run    # create .venv if needed, install derail, run the main job
     python3 tasks.py test   # create .venv if needed, install derail[dev], run ruff and pytest
+                            # (--fast: without the tests marked slow)
     python3 tasks.py paper  # every study of the paper -> results/paper/report.md (--quick)
 
 The virtual environment is (re)installed whenever pyproject.toml is newer than it: ``run``
@@ -197,6 +198,12 @@ def ensure_venv(extra: str = "") -> subprocess.Popen | None:
                    "import numba; numba.njit(lambda x: x + 1.0)(1.0)", *mods], env=env)
 
 
+def _pytest_args(args: list[str]) -> list[str]:
+    """``--fast`` (a developer's loop) leaves out the tests marked slow; CI and the README run
+    everything."""
+    return ["-m", "not slow", *(a for a in args if a != "--fast")] if "--fast" in args else args
+
+
 def main(argv: list[str]) -> int:
     if len(argv) < 1 or argv[0] not in ("run", "test", "paper"):
         print(__doc__)
@@ -220,7 +227,7 @@ def main(argv: list[str]) -> int:
             env = dict(os.environ)
             env["NUMBA_CACHE_DIR"] = tempfile.mkdtemp(prefix="derail-numba-")
             _run([BIN / "ruff", "check", "."], env=env)
-            _run([BIN / "python", "-m", "pytest", "-q", *argv[1:]], env=env)
+            _run([BIN / "python", "-m", "pytest", "-q", *_pytest_args(argv[1:])], env=env)
     except subprocess.CalledProcessError as exc:
         return exc.returncode or 1
     finally:

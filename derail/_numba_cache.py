@@ -3,12 +3,10 @@
 Numba checks a cached function against its own source file only, not against the files of
 the functions it has compiled in. After an edit of ``kernels/fastsim.py`` (or an update of
 derail) the cached run loop of ``kernels/vehicle.py`` would keep the old FASTSIM and a run
-would silently compute with the old kernels; measured in issue 13: after the FASTSIM march
-changed, a warm ``derail limit-curve`` on the old cache still spent the old march's 36 s in
-its runs, not the new one's 26 s. So the cache folder is named by a digest of every kernel
-module's source: changed kernels compile afresh, and the folder of an older version is no
-longer read (``tests/test_cache.py``). Numba's own index already refuses entries written by
-another Numba version.
+would silently compute with the old kernels. So the cache folder is named by a digest of
+every kernel module's source: changed kernels compile afresh, and the folder of an older
+version is no longer read (``tests/test_cache.py``). Numba's own index already refuses
+entries written by another Numba version.
 
 ``configure()`` runs when the ``derail`` package is imported, before any kernel module (and
 its ``cache=True`` dispatchers) exists: the folder goes under NUMBA_CACHE_DIR when that is

@@ -7,12 +7,12 @@ from __future__ import annotations
 import dataclasses
 import functools
 import math
-from pathlib import Path
 
+from ._data import DATA
 from .errors import InputError
 from .io import read_toml
 
-MATERIAL_DIR = Path(__file__).resolve().parents[1] / "data" / "materials"
+MATERIAL_DIR = DATA / "materials"
 _FIELDS = {"youngs_modulus": "Pa", "poisson": "1"}
 
 

@@ -88,7 +88,7 @@ def build(case: MountingCase):
                     "creep_method": case.creep_method},
           "solver": {"output_dt": 2e-3, "stop_on_derailment": True}}
     mask = np.zeros(N_DOF, dtype=bool)
-    for name in ("wheelset0_y", "wheelset0_z", "wheelset0_roll", "rail0_y", "rail1_y"):
+    for name in ("wheelset1_y", "wheelset1_z", "wheelset1_roll", "rail1_y", "rail2_y"):
         mask[DOF_NAMES.index(name)] = True
     vehicle = build_model(sc, dof_mask=mask)
     veh = vehicle.vehicle
@@ -155,7 +155,7 @@ def run_case(case: MountingCase) -> dict:
             "nadal_q_over_p": nadal_limit(g, case.mu),
             "message": res.message,
             "time": res.time, "q_over_p": qp, "y_wr": ywr,
-            "lateral_m": res.column("wheelset0_y") - y0[DOF_NAMES.index("wheelset0_y")],
+            "lateral_m": res.column("wheelset1_y") - y0[DOF_NAMES.index("wheelset1_y")],
             "contact": res.wheel["contact"][:, 0]}
 
 

@@ -24,10 +24,10 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from ._data import DATA
 from .curve_file import _digest, code_digest
 from .errors import InputError
 
-DATA = Path(__file__).resolve().parent.parent / "data"
 #: the paper's time axis of the Kobe run starts about this far into the PEER record (judged
 #: by the main pulse, docs/model.md "The Kobe run")
 KOBE_PAPER_AXIS_S = 3.0
@@ -255,7 +255,7 @@ STUDIES = {"geometry": geometry_study, "mounting": mounting_study,
 
 # --------------------------------------------------------------------------- driver
 def _inputs_digest(key: str, quick: bool) -> str:
-    files = sorted(p for p in DATA.rglob("*") if p.is_file())
+    files = sorted(p for p in DATA.rglob("*") if p.is_file() and p.suffix not in (".py", ".pyc"))
     h = [key, quick, code_digest()] + [(str(p.relative_to(DATA)), _digest(p.read_bytes()))
                                         for p in files]
     return _digest(json.dumps(h, default=str))
@@ -315,10 +315,11 @@ def _fmt(v) -> str:
 
 
 def docs_link(page: str, out: Path | None = None) -> str:
-    """``page`` (relative to the project) as seen from the report's folder."""
+    """``page`` (relative to the project) as seen from the report's folder; as it is named
+    where there is no checkout beside the package (an installed wheel has no docs/)."""
     import os
 
-    if out is None:
+    if out is None or not (DATA.parent / page).exists():
         return page
     return os.path.relpath(DATA.parent / page, Path(out).resolve())
 

@@ -139,10 +139,10 @@ def trajectory_figure(result, path, wheelset: int | None = None) -> Path:
     j = int(wheelset)
     par = result.parameters
     fig, axes = plt.subplots(5, 1, figsize=(10, 12), sharex=True)
-    yw = result.state[:, STATE_NAMES.index(f"wheelset{j}_y")]
+    yw = result.state[:, STATE_NAMES.index(f"wheelset{j + 1}_y")]
     axes[0].plot(t, yw * 1000, label=f"wheelset {j + 1} lateral")
-    ax_rail = 0.5 * (result.state[:, STATE_NAMES.index(f"rail{2 * j + 1}_y")]
-                     - result.state[:, STATE_NAMES.index(f"rail{2 * j}_y")])
+    ax_rail = 0.5 * (result.state[:, STATE_NAMES.index(f"rail{2 * j + 2}_y")]
+                     - result.state[:, STATE_NAMES.index(f"rail{2 * j + 1}_y")])
     axes[0].plot(t, ax_rail * 1000, lw=0.8, label="rails (mean, left +)")
     axes[0].set_ylabel("lateral [mm]")
     axes[0].legend(loc="upper left")

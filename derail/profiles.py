@@ -27,9 +27,10 @@ from pathlib import Path
 
 import numpy as np
 
+from ._data import DATA
 from .errors import InputError
 
-PROFILE_DIR = Path(__file__).resolve().parents[1] / "data" / "profiles"
+PROFILE_DIR = DATA / "profiles"
 MIN_POINTS = 20
 #: plausible lateral extents of a profile [mm] by kind
 WIDTH_RANGE_MM = {"wheel": (60.0, 250.0), "rail": (30.0, 200.0)}

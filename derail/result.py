@@ -101,7 +101,15 @@ class Result:
     derail_rocking: bool = False
 
     def column(self, name: str) -> np.ndarray:
-        """One state column by name (layout.STATE_NAMES)."""
+        """One state column by name (layout.STATE_NAMES: ``wheelset1_y`` is the front
+        wheelset's lateral displacement, ``body_roll_dot`` the car body's roll rate)."""
+        if name not in STATE_NAMES:
+            import difflib
+
+            near = difflib.get_close_matches(str(name), STATE_NAMES, n=3)
+            hint = f"did you mean {', '.join(near)}? " if near else ""
+            raise InputError(f"no state column {name!r}: {hint}the columns are "
+                             f"{', '.join(STATE_NAMES[:L.N_DOF])} and each with _dot")
         return self.state[:, STATE_NAMES.index(name)]
 
     def indices(self) -> dict:

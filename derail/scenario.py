@@ -12,11 +12,12 @@ from pathlib import Path
 
 import numpy as np
 
+from ._data import DATA
 from .errors import InputError
 from .io import read_toml
 from .kernels import layout as L
 
-SCENARIO_DIR = Path(__file__).resolve().parents[1] / "data" / "scenarios"
+SCENARIO_DIR = DATA / "scenarios"
 
 DEFAULTS = {
     "name": "",
@@ -95,11 +96,13 @@ def load_scenario(spec, overrides: dict | None = None) -> Scenario:
                              f"{sorted(DEFAULTS)}", path=str(path))
         sc = Scenario(merge(DEFAULTS, raw), str(path))
     for key, value in (overrides or {}).items():
+        _check_override(key)
         node = sc.data
         parts = key.split(".")
         for p in parts[:-1]:
             if not isinstance(node.get(p), dict):
-                raise InputError(f"scenario has no section {key.rsplit('.', 1)[0]!r}")
+                raise InputError(f"--set {key}: the scenario has no section "
+                                 f"{key.rsplit('.', 1)[0]!r}")
             node = node[p]
         node[parts[-1]] = value
     _validate(sc)
@@ -120,6 +123,22 @@ ALLOWED = {
                "grid_rule", "slender_strips", "normal_tolerance", "two_point_floor"},
 }
 ALLOWED["excitation.vertical"] = ALLOWED["excitation.lateral"]
+
+
+def _check_override(key: str) -> None:
+    """An override's key (``--set KEY=VALUE``) names a key a scenario may have: a typo is the
+    override's error, not the scenario file's."""
+    section, _, leaf = str(key).rpartition(".")
+    if not section and leaf not in DEFAULTS:
+        raise InputError(f"--set {key}: no such scenario key; expected one of "
+                         f"{sorted(DEFAULTS)} or SECTION.KEY")
+    if section in ALLOWED and leaf not in ALLOWED[section]:
+        raise InputError(f"--set {key}: [{section}] has no key {leaf!r}; expected one of "
+                         f"{sorted(ALLOWED[section])}")
+    top = section.split(".")[0]
+    if section and top not in DEFAULTS:
+        raise InputError(f"--set {key}: the scenario has no section {top!r}; expected one "
+                         f"of {sorted(k for k in DEFAULTS if isinstance(DEFAULTS[k], dict))}")
 ALLOWED["derailment"] = {"criterion"}
 ALLOWED["structure"] = {"period", "damping", "vertical_period"}
 

@@ -1,4 +1,4 @@
-"""Seismic running-safety studies (issue 15; docs/seismic.md).
+"""Seismic running-safety studies (docs/seismic.md).
 
 * ``record_limit``: the smallest scale factor of a ground-motion record that derails the car,
   per polarity (the record's lateral component along +y or -y of the track).

@@ -1,4 +1,4 @@
-"""A structure between the ground and the track (issue 15): the deck of a viaduct as a linear
+"""A structure between the ground and the track: the deck of a viaduct as a linear
 single-degree-of-freedom oscillator of natural period T and damping ratio zeta, driven at its
 base by the ground motion. The track moves with the deck, so the vehicle sees the deck's
 absolute motion.

@@ -13,12 +13,13 @@ from pathlib import Path
 
 import numpy as np
 
+from ._data import DATA
 from .errors import InputError
 from .io import read_toml
 from .kernels import layout as L
 from .kernels.layout import DOF_NAMES, DOF_UNITS, N_DOF, STATE_NAMES  # noqa: F401 (re-export)
 
-VEHICLE_DIR = Path(__file__).resolve().parents[1] / "data" / "vehicles"
+VEHICLE_DIR = DATA / "vehicles"
 #: standard gravity [m/s^2] (CGPM 1901)
 GRAVITY = 9.80665
 

@@ -60,14 +60,14 @@ def test_state_layout():
     assert len(L.DOF_NAMES) == L.N_DOF
     for j in range(L.N_WHEELSET):
         for q, name in enumerate(L.WS_Q_NAMES):
-            assert L.DOF_NAMES[L.wheelset_dof(j, q)] == f"wheelset{j}_{name}"
+            assert L.DOF_NAMES[L.wheelset_dof(j, q)] == f"wheelset{j + 1}_{name}"
     for k in range(L.N_TRUCK):
         for q, name in enumerate(L.TR_Q_NAMES):
-            assert L.DOF_NAMES[L.truck_dof(k, q)] == f"truck{k}_{name}"
+            assert L.DOF_NAMES[L.truck_dof(k, q)] == f"truck{k + 1}_{name}"
     for q, name in enumerate(L.TR_Q_NAMES):
         assert L.DOF_NAMES[L.body_dof_slot(q)] == f"body_{name}"
     for i in range(L.N_WHEEL):
-        assert L.DOF_NAMES[L.rail_dof(i)] == f"rail{i}_y"
+        assert L.DOF_NAMES[L.rail_dof(i)] == f"rail{i + 1}_y"
     assert L.BODY_NAMES[L.BODY_CAR] == "body" and len(L.BODY_NAMES) == L.N_BODY
     assert len(L.FRAME_NAMES) == L.N_FRAME
 
@@ -118,5 +118,5 @@ def test_trajectory_file_labels_the_kernel_parameters(tmp_path):
         assert set(g) == set(L.PAR_NAMES)
         assert g["speed"][()] == pytest.approx(200 / 3.6)
         assert g["kry"].attrs["units"] == "N/m"
-        assert h["state"].attrs["columns"][L.wheelset_dof(1, L.WS_YAW)] == "wheelset1_yaw"
+        assert h["state"].attrs["columns"][L.wheelset_dof(1, L.WS_YAW)] == "wheelset2_yaw"
     assert read_result(path).parameters["par"]["y_tip"] == res.parameters["y_tip_m"]

@@ -61,7 +61,7 @@ def test_mirror_symmetry():
     wave = dict(WAVE, amplitude=0.03)
     a = simulate({"duration": 1.5, "excitation": {"lateral": wave}})
     b = simulate({"duration": 1.5, "excitation": {"lateral": dict(wave, amplitude=-0.03)}})
-    assert np.max(np.abs(a.column("wheelset0_y"))) > 1e-3
+    assert np.max(np.abs(a.column("wheelset1_y"))) > 1e-3
     assert a.time.size == b.time.size > 1000
     mb = np.array([_mirror(s) for s in b.state])
     scale = np.max(np.abs(a.state), axis=0) + 1e-12
@@ -83,9 +83,9 @@ def test_klingel_wavelength():
     mask[L.TR0:L.RAIL0] = False  # trucks and car body held: only the wheelsets move
     model = static_equilibrium(build_model(sc, dof_mask=mask))
     init = np.zeros(2 * N_DOF)
-    init[DOF_NAMES.index("wheelset0_y")] = 2e-4
+    init[DOF_NAMES.index("wheelset1_y")] = 2e-4
     res = simulate(sc, model=model, initial=init)
-    y = res.column("wheelset0_y") - model.y_static[L.wheelset_dof(0, L.WS_Y)]
+    y = res.column("wheelset1_y") - model.y_static[L.wheelset_dof(0, L.WS_Y)]
     t = res.time
     k = np.flatnonzero(np.diff(np.sign(y)) != 0)
     zc = t[k] - y[k] * (t[k + 1] - t[k]) / (y[k + 1] - y[k])
@@ -153,10 +153,10 @@ def test_no_hunting_at_250_kmh():
     """Straight track, 250 km/h, default vehicle: a 3 mm lateral kick on the front wheelset
     dies away."""
     init = np.zeros(2 * N_DOF)
-    init[DOF_NAMES.index("wheelset0_y")] = 0.003
+    init[DOF_NAMES.index("wheelset1_y")] = 0.003
     res = simulate({"duration": 5.0, "speed_kmh": 250.0}, initial=init)
     assert not res.derailed
-    y = res.column("wheelset0_y") - res.static_state[L.wheelset_dof(0, L.WS_Y)]
+    y = res.column("wheelset1_y") - res.static_state[L.wheelset_dof(0, L.WS_Y)]
     late = res.time > 4.0
     assert np.max(np.abs(y[late])) < 0.1 * 0.003
 

@@ -186,7 +186,7 @@ def _march_narrow(st, nx, bound, eta_l2, phi_2l3, marching):
     """March the BLOCK_NARROW strips of a block side by side (``_cell``). This and
     ``_march_wide`` (and ``_strips_narrow`` / ``_strips_wide``) differ only in the width, kept
     a constant in each: a width known only at run time puts the fields at run-time offsets,
-    which keeps LLVM from vectorising the lane loop (3.9 against 1.0 us on a flange patch)."""
+    which keeps LLVM from vectorising the lane loop (benchmarks/RESULTS.md)."""
     for k in range(nx):
         for j in range(BLOCK_NARROW):
             _cell(st, BLOCK_NARROW, j, k, bound, eta_l2, phi_2l3, marching)

@@ -61,11 +61,11 @@ def wheel_index(j: int, side: int) -> int:
 def _dof_names():
     names = []
     for j in range(N_WHEELSET):
-        names += [f"wheelset{j}_{q}" for q in WS_Q_NAMES]
+        names += [f"wheelset{j + 1}_{q}" for q in WS_Q_NAMES]
     for k in range(N_TRUCK):
-        names += [f"truck{k}_{q}" for q in TR_Q_NAMES]
+        names += [f"truck{k + 1}_{q}" for q in TR_Q_NAMES]
     names += [f"body_{q}" for q in TR_Q_NAMES]
-    names += [f"rail{i}_y" for i in range(N_WHEEL)]
+    names += [f"rail{i + 1}_y" for i in range(N_WHEEL)]
     return tuple(names)
 
 
@@ -82,8 +82,8 @@ BODY_WHEELSET0 = 0
 BODY_TRUCK0 = BODY_WHEELSET0 + N_WHEELSET   # 4
 BODY_CAR = BODY_TRUCK0 + N_TRUCK            # 6
 N_BODY = BODY_CAR + 1
-BODY_NAMES = tuple([f"wheelset{j}" for j in range(N_WHEELSET)]
-                   + [f"truck{k}" for k in range(N_TRUCK)] + ["body"])
+BODY_NAMES = tuple([f"wheelset{j + 1}" for j in range(N_WHEELSET)]
+                   + [f"truck{k + 1}" for k in range(N_TRUCK)] + ["body"])
 BQ_Y, BQ_Z, BQ_ROLL, BQ_PITCH, BQ_YAW = range(5)
 BODY_Q_NAMES = TR_Q_NAMES
 N_BQ = 5
