@@ -9,6 +9,7 @@ import sys
 from pathlib import Path
 
 import numba
+import pytest
 
 import derail
 from derail import _numba_cache
@@ -36,6 +37,7 @@ def test_cache_folder_is_named_by_the_kernels_digest():
     assert Path(_numba_cache.cache_dir("/x")) == Path("/x") / _numba_cache.FOLDER
 
 
+@pytest.mark.slow
 def test_an_edited_callee_is_not_served_from_the_cache(tmp_path):
     """creep_forces (fastsim.py) compiles Kalker's coefficients (kalker.py) in. Doubling C22 in
     kalker.py alone must change the lateral force the next process computes on the same

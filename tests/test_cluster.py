@@ -16,6 +16,8 @@ import pytest
 
 from derail import limit as lc
 
+pytestmark = pytest.mark.slow  # whole commands, reports and clusters
+
 pytest.importorskip("distributed")
 DASK = Path(sys.executable).with_name("dask")
 

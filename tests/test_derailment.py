@@ -194,6 +194,7 @@ def test_creep_method_and_criterion_are_checked():
     assert m.par[L.P_CREEP_METHOD] == L.METHOD_PAPER
 
 
+@pytest.mark.slow
 def test_mode_is_stable_above_the_limit():
     """At every default frequency the climb's label at the limit is the label at the limit +
     1, 2 and 5 mm (MODEL section 12: jumping and mounting must not swap a few millimetres above

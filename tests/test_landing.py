@@ -60,6 +60,7 @@ def test_drop_converges_with_the_step(lateral):
     assert res.info["landing_steps"] > 0  # the fine step was taken for the landing
 
 
+@pytest.mark.slow
 def test_kobe_outcome_does_not_depend_on_the_step(records):
     """The paper's Kobe run (NS + UD, 200 km/h) with the default steps and with both halved:
     the same outcome, the same rocking, and (if it derails) the same wheel within 10 ms."""

@@ -71,6 +71,7 @@ def test_resume_equals_uninterrupted(baseline, tmp_path):
     assert _strip(resumed) == _strip(points)
 
 
+@pytest.mark.slow
 def test_two_workers_and_dask_give_identical_results(baseline, tmp_path):
     points, _ = baseline
     two = lc.limit_curve(_opts(), tmp_path / "two.h5", workers=2)

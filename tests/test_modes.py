@@ -102,6 +102,7 @@ def test_modes_command_json(tmp_path):
     assert r.exit_code == 2 and "--speeds" in r.output
 
 
+@pytest.mark.slow
 def test_a_higher_cg_lowers_the_quasi_static_limit():
     """At 0.5 Hz the car is near its quasi-static limit: the wave's peak acceleration at the
     default limit (0.37 g) is close to the overturning acceleration g b / h_cg (0.47 g), and

@@ -10,6 +10,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 CHILD = r"""
 import json
@@ -71,6 +72,7 @@ def _run(disable):
     return json.loads(out.strip().splitlines()[-1])
 
 
+@pytest.mark.slow
 def test_same_numbers_with_and_without_jit():
     jit, plain = _run(False), _run(True)
     np.testing.assert_allclose(plain["creep"], jit["creep"], rtol=1e-12)

@@ -9,6 +9,8 @@ import pytest
 from derail.errors import InputError
 from derail.paper import STUDIES, run_report
 
+pytestmark = pytest.mark.slow  # whole commands, reports and clusters
+
 SECTIONS = ("(Figs. 2-3)", "(Figs. 8-10)", "(Fig. 11)", "(Figs. 12-13)", "(Fig. 14)")
 
 

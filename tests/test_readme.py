@@ -15,6 +15,8 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 README = (ROOT / "README.md").read_text()
 
+pytestmark = pytest.mark.slow  # whole commands, reports and clusters
+
 
 def _block(lang):
     """The README's code block after '## Using it' in that language."""

@@ -67,6 +67,7 @@ def _children(pid):
     return out
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("after", [0.0, 1.0])
 def test_sigint_while_the_local_cluster_starts_is_clean(tmp_path, after):
     """Ctrl-C while the local Dask cluster is starting (``after`` s from its first worker
@@ -91,6 +92,7 @@ def test_sigint_while_the_local_cluster_starts_is_clean(tmp_path, after):
 @pytest.mark.parametrize("engine", [["--workers", "1"], ["--workers", "2"],
                                     ["--scheduler", "local"]], ids=["1 thread", "2 threads",
                                                                     "dask"])
+@pytest.mark.slow
 def test_sigint_keeps_only_finished_points_and_resumes_exactly(tmp_path, reference, engine):
     out = tmp_path / "curve"
     cmd = _derail("limit-curve", *CURVE_ARGS, *engine, "--out", str(out))

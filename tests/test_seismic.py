@@ -96,6 +96,7 @@ def test_record_limit_command_prints_one_json_line(tmp_path):
         assert (tmp_path / f).stat().st_size > 0
 
 
+@pytest.mark.slow
 def test_diagram_on_dask_equals_threads(plus_limit, tmp_path):
     o = RecordOptions(str(NS), **FAST)
     pts = safety_diagram(o, [0.0], tmp_path / "d.h5", polarities=(1,), scheduler="local")
