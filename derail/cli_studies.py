@@ -123,10 +123,11 @@ def record_limit_cmd(
             h.create_dataset("critical_scale", data=[p["critical_scale"] for p in pts])
         with open(files[1], "w", newline="") as f:
             w = csv.writer(f)
-            w.writerow(["polarity", "critical_scale", "mode", "wheel", "time_s", "runs"])
+            w.writerow(["polarity", "critical_scale", "mode", "rocking", "wheel", "time_s",
+                        "runs"])
             for p in pts:
                 w.writerow([p["polarity"], f"{p['critical_scale']:.6g}", p["mode"],
-                            _label(p["wheel"]),
+                            int(bool(p.get("rocking"))), _label(p["wheel"]),
                             f"{p['time_s']:.4f}", len(p["runs"])])
         record_limit_figure(_ground(o), pts, files[2], title=f"{record.name}: critical run"
                             + (f" on a deck T = {structure_period:g} s"
@@ -136,6 +137,7 @@ def record_limit_cmd(
                     "critical_scale": [p["critical_scale"] if math.isfinite(
                         p["critical_scale"]) else None for p in pts],
                     "mode": [p["mode"] for p in pts],
+                    "rocking": [bool(p.get("rocking")) for p in pts],
                     "wheel": [_label(p["wheel"]) or None for p in pts],
                     "time_s": [p["time_s"] if p["mode"] else None for p in pts]})
         return
@@ -184,11 +186,12 @@ def safety_diagram_cmd(
                                  progress=lambda d, n, note: bar.update(d, n, note))
         with open(out / "safety_diagram.csv", "w", newline="") as f:
             w = csv.writer(f)
-            w.writerow(["period_s", "polarity", "critical_scale", "mode", "wheel", "time_s",
-                        "ground_pga_m_s2", "deck_pga_m_s2"])
+            w.writerow(["period_s", "polarity", "critical_scale", "mode", "rocking", "wheel",
+                        "time_s", "ground_pga_m_s2", "deck_pga_m_s2"])
             for p in pts:
                 w.writerow([p["period_s"], p["polarity"], f"{p['critical_scale']:.6g}",
-                            p["mode"], _label(p["wheel"]), f"{p['time_s']:.4f}",
+                            p["mode"], int(bool(p.get("rocking"))), _label(p["wheel"]),
+                            f"{p['time_s']:.4f}",
                             f"{p['ground_pga_m_s2']:.5g}", f"{p['deck_pga_m_s2']:.5g}"])
         safety_diagram_figure(pts, out / "safety_diagram.png",
                               title=f"running-safety diagram: {record.name}, damping "
