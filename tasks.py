@@ -199,8 +199,9 @@ def ensure_venv(extra: str = "") -> subprocess.Popen | None:
 
 
 def _pytest_args(args: list[str]) -> list[str]:
-    """``--fast`` (a developer's loop) leaves out the tests marked slow; CI and the README run
-    everything."""
+    """``--fast`` (a developer's loop) leaves out the tests marked slow and keeps the compiled
+    kernels between runs (``.cache/numba-test``); CI and the README run everything, compiled
+    afresh."""
     return ["-m", "not slow", *(a for a in args if a != "--fast")] if "--fast" in args else args
 
 
@@ -226,6 +227,8 @@ def main(argv: list[str]) -> int:
         else:
             env = dict(os.environ)
             env["NUMBA_CACHE_DIR"] = tempfile.mkdtemp(prefix="derail-numba-")
+            if "--fast" in argv[1:]:  # a developer's loop keeps its compiled kernels
+                env["DERAIL_TEST_NUMBA_CACHE"] = str(ROOT / ".cache" / "numba-test")
             _run([BIN / "ruff", "check", "."], env=env)
             _run([BIN / "python", "-m", "pytest", "-q", *_pytest_args(argv[1:])], env=env)
     except subprocess.CalledProcessError as exc:

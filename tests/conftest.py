@@ -5,8 +5,12 @@ import os
 import tempfile
 from pathlib import Path
 
-# before numba is imported anywhere: the cache does not notice edits in other files
-os.environ["NUMBA_CACHE_DIR"] = tempfile.mkdtemp(prefix="derail-test-numba-")
+# before numba is imported anywhere. A fresh compiled-code cache for every run (CI, the
+# README's command), or the one DERAIL_TEST_NUMBA_CACHE names (tasks.py test --fast, a
+# developer's loop: derail._numba_cache keys its folders by the kernels' source, so edited
+# kernels compile afresh there too)
+os.environ["NUMBA_CACHE_DIR"] = (os.environ.get("DERAIL_TEST_NUMBA_CACHE")
+                                 or tempfile.mkdtemp(prefix="derail-test-numba-"))
 os.environ["DERAIL_CACHE_DIR"] = tempfile.mkdtemp(prefix="derail-test-cache-")
 
 import pytest  # noqa: E402

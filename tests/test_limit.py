@@ -34,6 +34,7 @@ def baseline(tmp_path_factory):
     return lc.limit_curve(_opts(), path, workers=1), path
 
 
+@pytest.mark.slow
 def test_end_to_end_coarse_curve(baseline, tmp_path):
     points, path = baseline
     assert [p["frequency_hz"] for p in points] == FREQS
@@ -58,6 +59,7 @@ def test_end_to_end_coarse_curve(baseline, tmp_path):
         assert h["mode"].shape == (2,)
 
 
+@pytest.mark.slow
 def test_resume_equals_uninterrupted(baseline, tmp_path):
     points, _ = baseline
     path = tmp_path / "r.h5"

@@ -10,6 +10,8 @@ from derail.cli import app
 from derail.errors import InputError
 from derail.mounting import MountingCase, preset_forces, run_case
 
+pytestmark = pytest.mark.slow  # record and mounting studies: many runs each
+
 
 @pytest.fixture(scope="module")
 def cases():

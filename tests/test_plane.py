@@ -104,6 +104,7 @@ def test_quasi_static_q_over_p_by_hand(model):
     assert qp == pytest.approx(q_hand / p_right, rel=0.03)
 
 
+@pytest.mark.slow
 def test_3dof_curve_below_the_39dof_curve():
     """The paper: direct simulation gives higher limits than the indirect plane model."""
     from derail import limit as lc

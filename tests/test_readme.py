@@ -12,10 +12,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+pytestmark = pytest.mark.slow  # whole commands, reports and clusters
+
 ROOT = Path(__file__).resolve().parents[1]
 README = (ROOT / "README.md").read_text()
-
-pytestmark = pytest.mark.slow  # whole commands, reports and clusters
 
 
 def _block(lang):

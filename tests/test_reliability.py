@@ -121,6 +121,7 @@ def test_sigint_keeps_only_finished_points_and_resumes_exactly(tmp_path, referen
     assert _comparable(lc.read_curve(path)["points"]) == reference
 
 
+@pytest.mark.slow
 def test_sigkill_leaves_a_valid_file_with_every_finished_point(tmp_path, reference):
     out = tmp_path / "curve"
     path = out / "limit_curve.h5"
@@ -274,6 +275,7 @@ def test_json_is_strict():
     assert doc["k_rz_prime_N_m"] is None and doc["non_finite"]["k_rz_prime_N_m"] == "inf"
 
 
+@pytest.mark.slow
 def test_unexpected_errors_are_one_line_with_a_debug_hint(tmp_path):
     bad = tmp_path / "x.h5"
     with h5py.File(bad, "w") as h:  # a trajectory file whose parameters lack what plot needs

@@ -16,6 +16,8 @@ from derail.kernels import layout as L
 from derail.scenario import SCENARIO_DIR, load_scenario
 from derail.seismic import RecordOptions, base_value, record_limit, safety_diagram, sensitivity
 
+pytestmark = pytest.mark.slow  # record and mounting studies: many runs each
+
 RECORDS = SCENARIO_DIR.parent / "records" / "kobe_kjma_rsn1106"
 NS = RECORDS / "RSN1106_KOBE_KJM000.AT2"
 # the strong motion and the derailment (about 8.4 s) lie in the first 9 s
@@ -90,7 +92,8 @@ def test_record_limit_command_prints_one_json_line(tmp_path):
                                  str(tmp_path)])
     assert r.exit_code == 0, r.output
     doc = json.loads(r.output.strip().splitlines()[-1])
-    assert set(doc) == {"polarity", "critical_scale", "mode", "wheel", "time_s"}
+    assert set(doc) == {"polarity", "critical_scale", "mode", "rocking", "wheel", "time_s"}
+    assert all(isinstance(r, bool) for r in doc["rocking"])
     assert doc["polarity"] == [1] and math.isfinite(doc["critical_scale"][0])
     for f in ("record_limit.h5", "record_limit.csv", "record_limit.png"):
         assert (tmp_path / f).stat().st_size > 0
