@@ -168,7 +168,7 @@ def test_progress_bar_on_a_terminal(monkeypatch):
     """The sweeps' progress bar on a terminal (the test runner's stderr is not one, so no other
     test draws it): typer's bundled bar takes the steps alone, and the status note (the point
     and run in hand) must still be shown, with and without a step."""
-    from derail.cli_util import _CurveProgress
+    from derail.cli.util import _CurveProgress
 
     term = _Terminal()
     monkeypatch.setattr(sys, "stderr", term)
@@ -180,3 +180,21 @@ def test_progress_bar_on_a_terminal(monkeypatch):
     assert "0.5 Hz: run 1 at 0.5 m" in out
     assert "0.75 Hz: safe (margin 0.93)" in out
     assert "3/3" in out
+
+
+def test_creep_and_rail_write_their_result_with_out(tmp_path):
+    """Every command takes -o/--out: creep and rail write their result as strict JSON, the
+    same numbers as --json prints, and refuse to replace a file without --overwrite."""
+    args = ["creep", "--a", "0.006", "--b", "0.004", "--normal-force", "1e5", "--eta", "1e-3"]
+    printed = json.loads(CliRunner().invoke(app, [*args, "--json"]).output.strip())
+    out = tmp_path / "creep.json"
+    r = CliRunner().invoke(app, [*args, "-o", str(out)])
+    assert r.exit_code == 0, r.output
+    assert json.loads(out.read_text()) == printed
+    r = CliRunner().invoke(app, [*args, "-o", str(out)])
+    assert r.exit_code == 2 and "--overwrite" in r.output
+    rail = tmp_path / "rail.json"
+    r = CliRunner().invoke(app, ["rail", "-o", str(rail)])
+    assert r.exit_code == 0, r.output
+    doc = json.loads(rail.read_text())
+    assert doc["k_ry_N_m"] > 0 and not list(tmp_path.glob("*.tmp"))

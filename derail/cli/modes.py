@@ -1,5 +1,5 @@
 """``derail modes``: the vehicle's linearised natural modes (``derail.modes``). Registered on
-``derail.cli.app`` by ``derail.cli_studies.register``."""
+``derail.cli.app`` when imported."""
 
 from __future__ import annotations
 
@@ -9,12 +9,13 @@ from typing import Annotated
 
 import typer
 
-from .cli_util import _CurveProgress, _echo_json, _fail, _refuse_overwrite
-from .errors import DerailError
+from ..errors import DerailError
+from ._app import app
+from .util import _CurveProgress, _echo_json, _fail, _refuse_overwrite
 
 
 def _speeds(text: str) -> list:
-    from .limit import parse_frequencies  # the same START:STOP:STEP or comma list
+    from ..limit import parse_frequencies  # the same START:STOP:STEP or comma list
 
     try:
         vals = parse_frequencies(text)
@@ -41,8 +42,8 @@ def modes(
     """Natural frequencies, damping ratios and shapes of the vehicle linearised at its static
     equilibrium on ideal track (tread contact, linear creep): a table, modes.csv and a figure
     of the car body's sway/roll shapes; with --speeds, the least-damped mode against speed."""
-    from .modes import linear_model, natural_modes, speed_sweep
-    from .plot import modes_figure
+    from ..modes import linear_model, natural_modes, speed_sweep
+    from ..plot import modes_figure
 
     files = [out / "modes.csv", out / "modes.png"] + (
         [out / "modes_speed.csv"] if speeds else [])
@@ -105,3 +106,6 @@ def modes(
                                          f"none between {sweep_speeds[0]:g} and "
                                          f"{sweep_speeds[-1]:g} km/h"))
     typer.echo(f"wrote {', '.join(str(f) for f in files)}")
+
+
+app.command(short_help="Natural frequencies and damping of the linearised vehicle.")(modes)

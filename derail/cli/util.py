@@ -9,8 +9,11 @@ from pathlib import Path
 
 import typer
 
-from .errors import DerailError
+from ..errors import DerailError
 
+CREEP_HELP = ("creep forces in the vehicle: fastsim (Kalker's FASTSIM with blended "
+              "flexibilities, closest to exact theory) | paper (the paper's direct variant, "
+              "reproduces its figures) | fastsim-classic (three flexibilities)")
 
 def _fail(exc: Exception) -> None:
     typer.echo(f"error: {exc}", err=True)
@@ -103,7 +106,7 @@ def _interrupted_curve(path: Path) -> None:
     n = 0
     if path.exists():
         try:
-            from .limit import read_curve
+            from ..limit import read_curve
 
             n = len(read_curve(path)["points"])
         except DerailError:

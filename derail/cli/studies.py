@@ -1,5 +1,5 @@
 """The study commands of ``derail``: the paper report, and the seismic studies (record limit,
-running-safety diagram, parameter sensitivity). Registered on ``derail.cli.app``."""
+running-safety diagram, parameter sensitivity). Registered on ``derail.cli.app`` when imported."""
 
 from __future__ import annotations
 
@@ -12,9 +12,10 @@ from typing import Annotated
 
 import typer
 
-from .cli_util import _CurveProgress, _echo_json, _fail, _refuse_overwrite, _wheel_short
-from .errors import DerailError
-from .result import WHEEL_LABELS
+from ..errors import DerailError
+from ..result import WHEEL_LABELS
+from ._app import app
+from .util import _CurveProgress, _echo_json, _fail, _refuse_overwrite, _wheel_short
 
 RECORD_HELP = "ground-motion record (lateral): PEER .AT2, K-NET/KiK-net ASCII or CSV"
 POLARITY_HELP = "both | + | -: the record's lateral component along +y or -y of the track"
@@ -66,7 +67,7 @@ def paper(
 ):
     """Run the paper's studies (Figs. 2-3, 8-10, 11, 12-13, 14) and write OUT/report.md with
     its figures; studies already run with the same inputs and code are read back."""
-    from .paper import run_report
+    from ..paper import run_report
 
     def progress(k, n, note):
         if not quiet:
@@ -101,9 +102,9 @@ def record_limit_cmd(
 ):
     """Bisection on the record's scale factor, per polarity: a derailing run at the critical
     scale, a safe run within --tol below it. Writes HDF5, CSV and the critical run's figure."""
-    from .io import atomic_hdf5
-    from .plot_seismic import record_limit_figure
-    from .seismic import RecordOptions, _ground, record_limit
+    from ..io import atomic_hdf5
+    from ..plot_seismic import record_limit_figure
+    from ..seismic import RecordOptions, _ground, record_limit
 
     files = [out / "record_limit.h5", out / "record_limit.csv", out / "record_limit.png"]
     with _study_errors(out):
@@ -171,8 +172,8 @@ def safety_diagram_cmd(
 ):
     """The running-safety diagram: per structure period and polarity the critical scale of the
     record (saved as each finishes; a rerun resumes), the ground's and deck's PGA there."""
-    from .plot_seismic import safety_diagram_figure
-    from .seismic import RecordOptions, parse_periods, safety_diagram
+    from ..plot_seismic import safety_diagram_figure
+    from ..seismic import RecordOptions, parse_periods, safety_diagram
 
     with _study_errors(out):
         o = RecordOptions(str(record), str(vertical) if vertical else None, speed_kmh=speed,
@@ -229,9 +230,9 @@ def sensitivity(
 ):
     """Derailment limit at one frequency with each named vehicle value scaled by each factor:
     a tornado figure sorted by effect, HDF5 and CSV."""
-    from .io import atomic_hdf5
-    from .plot_seismic import tornado_figure
-    from .seismic import sensitivity as run_sensitivity
+    from ..io import atomic_hdf5
+    from ..plot_seismic import tornado_figure
+    from ..seismic import sensitivity as run_sensitivity
 
     files = [out / "sensitivity.h5", out / "sensitivity.csv", out / "sensitivity.png"]
     with _study_errors(out):
@@ -267,7 +268,7 @@ def sensitivity(
 
 
 def register(app) -> None:
-    """Add the study commands to the ``derail`` app."""
+    """Add the study commands to the ``derail`` app (done on import, below)."""
     app.command(short_help="Every study of the paper, our numbers beside its statements.")(
         paper)
     app.command(name="record-limit",
@@ -276,6 +277,6 @@ def register(app) -> None:
                 short_help="Critical scale against the deck's period.")(safety_diagram_cmd)
     app.command(short_help="The limit at one frequency against scaled vehicle values.")(
         sensitivity)
-    from .cli_modes import modes
 
-    app.command(short_help="Natural frequencies and damping of the linearised vehicle.")(modes)
+
+register(app)

@@ -1,0 +1,5 @@
+"""``python -m derail.cli``."""
+
+from . import main
+
+main()

@@ -1,0 +1,190 @@
+"""Commands that sweep runs: the derailment-limit curve and the single-wheelset mounting
+study."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from ..errors import DerailError
+from ._app import app
+from .util import (
+    CREEP_HELP,
+    _amplitudes,
+    _curve_label,
+    _curve_table,
+    _CurveProgress,
+    _echo_json,
+    _fail,
+    _finite_json,
+    _interrupted_curve,
+)
+
+DEFAULT_CURVE_OUT = Path("results/limit-curve")
+QUICK_CURVE_OUT = Path("results/limit-curve-quick")
+
+
+@app.command(name="limit-curve", short_help="Derailment-limit curve against frequency (Fig. 14).")
+def limit_curve_cmd(
+    frequencies: Annotated[str, typer.Option(help="START:STOP:STEP or a comma list [Hz]")] = (
+        "0.5:3.0:0.25"),
+    amp_min: Annotated[float, typer.Option(help="safe end of the bracket [m]")] = 0.0,
+    amp_max: Annotated[float, typer.Option(help="derailing end of the bracket [m]")] = 1.0,
+    tol: Annotated[float, typer.Option(help="bisection tolerance [m]")] = 1e-3,
+    wave: Annotated[str, typer.Option(help="artificial | sine")] = "artificial",
+    speed: Annotated[float, typer.Option("--speed-kmh", help="running speed [km/h] (the unit "
+                                         "is in the name: railway practice)")] = 200.0,
+    guard: Annotated[bool, typer.Option(help="anti-derailment guard (paper's values)")] = False,
+    vertical_ratio: Annotated[float, typer.Option(help="vertical shaking as a share of the "
+                                                      "lateral amplitude")] = 0.0,
+    vehicle: Annotated[str, typer.Option(help="vehicle name or TOML file")] = "shinkansen",
+    wheel: Annotated[str, typer.Option(help="wheel profile")] = "shinkansen",
+    rail: Annotated[str, typer.Option(help="rail profile")] = "jis60",
+    model: Annotated[str, typer.Option(help="39dof (direct), 9dof or 3dof (plane models, "
+                                            "indirect criteria)")] = "39dof",
+    creep_method: Annotated[str, typer.Option(help=CREEP_HELP)] = "fastsim",
+    criterion: Annotated[str, typer.Option(
+        help="direct (flange tip over the crown, or overturning) | lift (also a wheel lifted "
+             "above the flange height: the 9DOF model's criterion)")] = "direct",
+    qp_limit: Annotated[float | None, typer.Option(help="plane models: Q/P alone above this "
+                                                        "derails (the paper's 3DOF: 2)")] = None,
+    grid: Annotated[str | None, typer.Option(help="coarse grid mode: amplitudes [m], comma "
+                                                  "list (no bisection)")] = None,
+    search: Annotated[str, typer.Option(help="margin (bracket, steered by the safe runs' "
+                                             "margins) | bracket (from the neighbouring "
+                                             "limit, on the --tol grid) | bisection")] = "margin",
+    chain: Annotated[int, typer.Option(help="neighbouring frequencies per chain of the margin "
+                                            "and bracket searches (1: each alone)")] = 3,
+    workers: Annotated[int | None, typer.Option(help="local threads (default: all cores)")] = None,
+    scheduler: Annotated[str | None, typer.Option(help="Dask scheduler tcp://HOST:PORT, or "
+                                                       "'local' for a local cluster")] = None,
+    out: Annotated[Path, typer.Option("-o", "--out", help="output folder")] = (
+        DEFAULT_CURVE_OUT),
+    compare: Annotated[list[Path] | None, typer.Option(
+        metavar="FILE", help="another limit_curve.h5 to draw beside (repeatable)")] = None,
+    quick: Annotated[bool, typer.Option(help="coarse curve: 1.0, 1.5, 2.0 Hz to 10 mm, into "
+                                             f"{QUICK_CURVE_OUT} by default")] = False,
+    fresh: Annotated[bool, typer.Option(help="start over: replace OUT/limit_curve.h5 even if "
+                                             "it holds other inputs")] = False,
+    quiet: Annotated[bool, typer.Option(help="no progress bar")] = False,
+    as_json: Annotated[bool, typer.Option("--json", help="print the curve as JSON")] = False,
+):
+    """Derailment-limit curve: per frequency the smallest derailing amplitude (Figure 14)."""
+    import time as _t
+
+    from .. import limit as lc
+    from ..plot import limit_curve_figure
+
+    if quick and out == DEFAULT_CURVE_OUT:
+        out = QUICK_CURVE_OUT  # a first look never replaces the full curve
+    path = out / "limit_curve.h5"
+    try:
+        freqs = lc.parse_frequencies("1.0,1.5,2.0" if quick else frequencies)
+        opts = lc.CurveOptions(
+            frequencies=freqs, amp_min=amp_min, amp_max=amp_max,
+            tol=1e-2 if quick else tol, wave=wave, speed_kmh=speed, guard=guard,
+            vertical_ratio=vertical_ratio, model=model, creep_method=creep_method,
+            criterion=criterion, grid_amplitudes=_amplitudes(grid),
+            check_monotonic=not quick, search=search, chain=chain, qp_limit=qp_limit,
+            scenario={"vehicle": {"name": vehicle},
+                      "track": {"wheel": wheel, "rail": rail}})
+        # every input is checked before any output, progress bar or run
+        opts.validated()
+        if workers is not None and workers < 1:
+            raise DerailError(f"--workers must be 1 or more, got {workers}")
+        lc.check_scheduler(scheduler)
+        others = {}
+        for c in compare or []:
+            doc = lc.read_curve(c)
+            others[_curve_label(doc["options"], c)] = doc["points"]
+        out.mkdir(parents=True, exist_ok=True)
+        t0 = _t.perf_counter()
+        with _CurveProgress(len(freqs), enabled=not (as_json or quiet)) as bar:
+            points = lc.limit_curve(opts, path, workers=workers, scheduler=scheduler,
+                                    progress=bar.update, resume=not fresh)
+        lc.to_csv(points, out / "limit_curve.csv")
+        fig = limit_curve_figure(
+            points, out / "limit_curve.png", others=others,
+            title=(f"derailment limit: {vehicle}, {wheel} wheel on {rail} rail, {wave} wave, "
+                   f"{speed:g} km/h, {_curve_label(dataclasses.asdict(opts), None)}"))
+        wall = _t.perf_counter() - t0
+    except KeyboardInterrupt:
+        _interrupted_curve(path)
+    except DerailError as exc:
+        _fail(exc)
+    except OSError as exc:
+        _fail(f"cannot write to {out}: {exc.strerror or exc}")
+    if as_json:
+        _echo_json({k: [p[k] for p in points] for k in ("frequency_hz", "limit_amplitude_m",
+                                                         "mode", "rocking")})
+        return
+    _curve_table(points)
+    typer.echo(f"wrote {path}, {out / 'limit_curve.csv'}, {fig} ({wall:.1f} s)")
+
+
+@app.command(short_help="Single-wheelset flange mounting (Figs. 8-10).")
+def mounting(
+    attack_angle: Annotated[float | None, typer.Option(help="one attack angle [rad]")] = None,
+    mu: Annotated[float | None, typer.Option(help="one friction coefficient")] = None,
+    attack_angles: Annotated[str, typer.Option(help="sweep: START:STOP:STEP or list [rad]")] = (
+        "-0.05:0.05:0.01"),
+    mus: Annotated[str, typer.Option(help="sweep: friction coefficients, comma list")] = (
+        "0.1,0.25"),
+    speed: Annotated[float, typer.Option("--speed-kmh", help="running speed [km/h] (the unit "
+                                         "is in the name: railway practice)")] = 200.0,
+    creep_method: Annotated[str, typer.Option(help=CREEP_HELP)] = "fastsim",
+    workers: Annotated[int | None, typer.Option(help="threads (default: all cores)")] = None,
+    quiet: Annotated[bool, typer.Option(help="no progress bar")] = False,
+    out: Annotated[Path, typer.Option("-o", "--out", help="output folder")] = (
+        Path("results/mounting")),
+    as_json: Annotated[bool, typer.Option("--json", help="print JSON")] = False,
+):
+    """Single-wheelset flange mounting under ramped loads (the paper's Figures 8 to 10)."""
+    from .. import mounting as mt
+    from ..limit import parse_frequencies
+    from ..plot import mounting_figures
+
+    try:
+        if attack_angle is not None or mu is not None:
+            angles = [attack_angle if attack_angle is not None else 0.0]
+            mu_list = [mu if mu is not None else 0.25]
+        else:
+            angles = parse_frequencies(attack_angles)  # START:STOP:STEP or a list
+            try:
+                mu_list = [float(x) for x in mus.split(",")]
+            except ValueError:
+                raise DerailError(f"--mus takes friction coefficients as a comma list, like "
+                                  f"0.1,0.25; got {mus!r}") from None
+        out.mkdir(parents=True, exist_ok=True)
+        with _CurveProgress(len(angles) * len(mu_list), enabled=not (quiet or as_json),
+                            label="mounting cases") as bar:
+            recs = mt.sweep(angles, mu_list, workers=workers, out=out / "mounting.h5",
+                            speed_kmh=speed, creep_method=creep_method,
+                            progress=lambda d, n: bar.update(d, n, f"{d} of {n} cases"))
+        figs = mounting_figures(recs, out) if len(recs) > 1 else []
+    except DerailError as exc:
+        _fail(exc)
+    except (ValueError, OSError) as exc:
+        _fail(exc)
+    if as_json:
+        keys = ("limit_q_over_p", "mounted", "flange_angle_rad", "nadal_q_over_p",
+                "attack_angle_rad", "mu", "q_over_p_at_start", "mounting_time_s")
+        docs = [{k: r[k] for k in keys} for r in recs]
+        if len(docs) == 1:
+            _echo_json(docs[0])
+        else:
+            typer.echo(json.dumps([_finite_json(d) for d in docs], allow_nan=False))
+        return
+    typer.echo(f"{'attack [rad]':>12} {'mu':>5} {'mounted':>8} {'limit Q/P':>9} "
+               f"{'Q/P start':>9} {'Nadal':>6}")
+    for r in recs:
+        typer.echo(f"{r['attack_angle_rad']:12.3f} {r['mu']:5.2f} {str(r['mounted']):>8} "
+                   f"{r['limit_q_over_p']:9.3f} {r['q_over_p_at_start']:9.3f} "
+                   f"{r['nadal_q_over_p']:6.3f}")
+    typer.echo(f"wrote {out / 'mounting.h5'}" + "".join(f", {f}" for f in figs))
+
+

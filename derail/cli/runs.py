@@ -1,0 +1,129 @@
+"""Commands for one run: simulate a scenario, draw a trajectory file."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from ..errors import DerailError
+from ._app import app
+from .util import (
+    CREEP_HELP,
+    _echo_json,
+    _fail,
+    _parse_sets,
+    _refuse_overwrite,
+)
+
+
+@app.command(short_help="Simulate a scenario to derailment; write HDF5.")
+def run(
+    scenario: Annotated[Path, typer.Argument(help="scenario TOML file")],
+    output: Annotated[Path, typer.Option("-o", "--out", "--output",
+                                         help="trajectory file (HDF5)")] = Path("results/run.h5"),
+    duration: Annotated[float | None, typer.Option(help="override the duration [s]")] = None,
+    set_: Annotated[list[str] | None, typer.Option(
+        "--set", metavar="KEY=VALUE",
+        help="override a scenario value: solver.dt_tread=5e-4 (repeatable)")] = None,
+    creep_method: Annotated[str | None, typer.Option(
+        help=CREEP_HELP + "; default: the scenario's track.creep_method")] = None,
+    plot: Annotated[bool, typer.Option(help="also write OUTPUT.png")] = True,
+    structure_period: Annotated[float | None, typer.Option(
+        help="a viaduct deck between ground and track: natural period [s]")] = None,
+    structure_damping: Annotated[float | None, typer.Option(help="its damping ratio")] = None,
+    overwrite: Annotated[bool, typer.Option(help="replace OUTPUT and its figure")] = False,
+    quiet: Annotated[bool, typer.Option(help="no progress bar")] = False,
+    as_json: Annotated[bool, typer.Option("--json", help="print a JSON summary")] = False,
+):
+    """Simulate a scenario to its end or to derailment; write the trajectory to HDF5."""
+    from ..simulate import build_model, load_scenario, simulate, static_equilibrium
+
+    try:
+        _refuse_overwrite([output] + ([output.with_suffix(".png")] if plot else []), overwrite)
+        if duration is not None and not (duration > 0 and duration < 1e5):
+            raise DerailError(f"--duration must be a number of seconds > 0, got {duration}")
+        sets = _parse_sets(set_)
+        if creep_method is not None:
+            sets["track.creep_method"] = creep_method
+        for key, v in (("period", structure_period), ("damping", structure_damping)):
+            if v is not None:
+                sets[f"structure.{key}"] = v
+        sc = load_scenario(scenario, sets)
+        if duration is not None:
+            sc.data["duration"] = duration
+        model = static_equilibrium(build_model(sc))
+        t_end = float(sc.data["duration"])
+        bar = None
+        if not quiet and not as_json and t_end > 1.0 and sys.stderr.isatty():
+            bar = typer.progressbar(length=1000, label="simulating", file=sys.stderr)
+            bar.__enter__()
+            state = {"done": 0}
+
+            def progress(t, total):
+                k = int(1000 * t / total)
+                bar.update(k - state["done"])
+                state["done"] = k
+        else:
+            progress = None
+        try:
+            res = simulate(sc, model=model, progress=progress)
+        finally:
+            if bar is not None:
+                bar.__exit__(None, None, None)
+        res.to_hdf5(output)
+        fig = None
+        if plot:
+            from ..plot import trajectory_figure
+
+            fig = trajectory_figure(res, output.with_suffix(".png"))
+    except KeyboardInterrupt:
+        typer.echo("interrupted: no trajectory written (an interrupted run is not a result)",
+                   err=True)
+        raise typer.Exit(130) from None
+    except DerailError as exc:
+        _fail(exc)
+    except OSError as exc:
+        _fail(f"cannot write {output}: {exc.strerror or exc}")
+    if as_json:
+        _echo_json({"derailed": res.derailed, "derail_mode": res.derail_mode,
+                    "rocking": res.derail_rocking, "derail_time_s": res.derail_time,
+                    "derail_wheel": res.derail_wheel, "status": res.status,
+                    "message": res.message, "output": str(output)})
+    else:
+        typer.echo(res.message)
+        typer.echo(f"wrote {output}" + (f", {fig}" if fig else "")
+                   + f" ({res.info['wall_s']:.2f} s wall)")
+    if res.status not in (0, 1):
+        raise typer.Exit(3)
+
+
+@app.command(name="plot", short_help="Figures of a run (the paper's Figs. 11-13).")
+def plot_cmd(
+    trajectory: Annotated[Path, typer.Argument(help="trajectory file from derail run")],
+    wheelset: Annotated[int | None, typer.Option(help="wheelset to show, 1 to 4 (1 the front, "
+                                                      "as the paper counts)")] = None,
+    output: Annotated[Path | None, typer.Option("-o", "--out", "--output",
+                                                help="figure file")] = None,
+    overwrite: Annotated[bool, typer.Option(help="replace the figure if it exists")] = False,
+):
+    """Figures of a run, like the paper's Figures 11 to 13."""
+    from ..plot import trajectory_figure
+    from ..simulate import read_result
+
+    target = output or trajectory.with_suffix(".png")
+    try:
+        if wheelset is not None and not 1 <= wheelset <= 4:
+            raise DerailError(f"--wheelset must be 1 to 4 (1 the front), got {wheelset}")
+        res = read_result(trajectory)
+        _refuse_overwrite([target], overwrite)
+        fig = trajectory_figure(res, target, None if wheelset is None else wheelset - 1)
+    except DerailError as exc:
+        _fail(exc)
+    except OSError as exc:
+        _fail(f"cannot write {target}: {exc.strerror or exc}")
+    typer.echo(f"wrote {fig}")
+
+
