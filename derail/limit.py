@@ -506,6 +506,19 @@ def _run_dask(opts, tasks, known, scheduler, finished):
                 finished(p)
 
 
+def parse_values(text: str, option: str, unit: str, ok, expect: str) -> list:
+    """A list option (START:STOP:STEP or a comma list, as ``parse_frequencies``) whose every
+    value passes ``ok``; the error names the option, the unit and what is ``expect``-ed."""
+    try:
+        vals = parse_frequencies(text)
+    except InputError:
+        raise InputError(f"{option} must be START:STOP:STEP or a comma list of {unit}, got "
+                         f"{text!r}") from None
+    if not vals or not all(ok(v) for v in vals):
+        raise InputError(f"{option} must be {expect}, got {text!r}")
+    return vals
+
+
 def parse_frequencies(text: str) -> list:
     """'0.5:3.0:0.25' (start:stop:step, stop included) or '0.8,1.2,1.5'."""
     text = str(text).strip()

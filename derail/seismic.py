@@ -230,16 +230,10 @@ class PointStore:
 
 
 def parse_periods(text: str) -> list:
-    from .limit import parse_frequencies
+    from .limit import parse_values
 
-    try:
-        ps = parse_frequencies(text)
-    except InputError:
-        raise InputError(f"--periods must be START:STOP:STEP or a comma list of seconds, got "
-                         f"{text!r}") from None
-    if not ps or any(not (0.0 <= p <= 20.0) for p in ps):
-        raise InputError(f"--periods must be from 0 (no structure) to 20 s, got {text!r}")
-    return ps
+    return parse_values(text, "--periods", "seconds", lambda p: 0.0 <= p <= 20.0,
+                        "from 0 (no structure) to 20 s")
 
 
 def _diagram_arrays(pts):

@@ -9,22 +9,15 @@ from typing import Annotated
 
 import typer
 
-from ..errors import DerailError
 from ._app import app
-from .util import _CurveProgress, _echo_json, _fail, _refuse_overwrite
+from .util import _CurveProgress, _echo_json, _refuse_overwrite, command_errors
 
 
 def _speeds(text: str) -> list:
-    from ..limit import parse_frequencies  # the same START:STOP:STEP or comma list
+    from ..limit import parse_values
 
-    try:
-        vals = parse_frequencies(text)
-    except DerailError:
-        raise DerailError(f"--speeds must be START:STOP:STEP or a comma list of km/h, got "
-                          f"{text!r}") from None
-    if not vals or any(not v > 0 for v in vals):
-        raise DerailError(f"--speeds must list positive speeds in km/h, got {text!r}")
-    return vals
+    return parse_values(text, "--speeds", "km/h", lambda v: 0.0 < v <= 1000.0,
+                        "positive speeds up to 1000 km/h")
 
 
 def modes(
@@ -47,7 +40,7 @@ def modes(
 
     files = [out / "modes.csv", out / "modes.png"] + (
         [out / "modes_speed.csv"] if speeds else [])
-    try:
+    with command_errors(out, "interrupted: nothing written"):
         sweep_speeds = _speeds(speeds) if speeds else None
         _refuse_overwrite(files, overwrite)
         sc = {"vehicle": ({"file": vehicle} if vehicle.endswith(".toml")
@@ -77,13 +70,6 @@ def modes(
                     w.writerow([f"{r['speed_kmh']:g}", f"{r['frequency_hz']:.6g}",
                                 f"{r['damping_ratio']:.6g}", r["name"]])
         modes_figure(m, files[1], sweep=sweep)
-    except KeyboardInterrupt:
-        typer.echo("interrupted: nothing written", err=True)
-        raise typer.Exit(130) from None
-    except DerailError as exc:
-        _fail(exc)
-    except OSError as exc:
-        _fail(f"cannot write to {out}: {exc.strerror or exc}")
     if as_json:
         doc = {"frequency_hz": m.frequency_hz.tolist(),
                "damping_ratio": m.damping_ratio.tolist(), "name": m.name,

@@ -6,7 +6,6 @@ from __future__ import annotations
 import csv
 import json
 import math
-from contextlib import contextmanager
 from pathlib import Path
 from typing import Annotated
 
@@ -15,7 +14,14 @@ import typer
 from ..errors import DerailError
 from ..result import WHEEL_LABELS
 from ._app import app
-from .util import _CurveProgress, _echo_json, _fail, _refuse_overwrite, _wheel_short
+from .util import (
+    PAPER_INTERRUPTED,
+    _CurveProgress,
+    _echo_json,
+    _refuse_overwrite,
+    _wheel_short,
+    command_errors,
+)
 
 RECORD_HELP = "ground-motion record (lateral): PEER .AT2, K-NET/KiK-net ASCII or CSV"
 POLARITY_HELP = "both | + | -: the record's lateral component along +y or -y of the track"
@@ -31,27 +37,6 @@ def _polarities(text: str):
 def _label(i) -> str:
     """The wheel as the paper counts it ("wheelset 2 right"), '' for none."""
     return WHEEL_LABELS[i] if 0 <= i < len(WHEEL_LABELS) else ""
-
-
-RUNS_INTERRUPTED = ("interrupted: the runs in flight are not kept (an interrupted run is not "
-                    "a result)")
-PAPER_INTERRUPTED = ("interrupted: the study in flight is not kept; finished studies are "
-                     "cached and a rerun goes on from them")
-
-
-@contextmanager
-def _study_errors(out, interrupted=RUNS_INTERRUPTED):
-    """A study command's endings: Ctrl-C exits 130 saying what is kept, bad input and
-    unwritable output exit 2 with one line."""
-    try:
-        yield
-    except KeyboardInterrupt:
-        typer.echo(interrupted, err=True)
-        raise typer.Exit(130) from None
-    except DerailError as exc:
-        _fail(exc)
-    except OSError as exc:
-        _fail(f"cannot write to {out}: {exc.strerror or exc}")
 
 
 def paper(
@@ -73,7 +58,7 @@ def paper(
         if not quiet:
             typer.echo(f"[{k}/{n}] {note}", err=True)
 
-    with _study_errors(out, PAPER_INTERRUPTED):
+    with command_errors(out, PAPER_INTERRUPTED):
         rep = run_report(out, quick=quick, only=only, progress=progress)
     n = {v: sum(r.verdict == v for st in rep["studies"] for r in st.rows)
          for v in ("agree", "differ", "no value")}
@@ -107,7 +92,7 @@ def record_limit_cmd(
     from ..seismic import RecordOptions, _ground, record_limit
 
     files = [out / "record_limit.h5", out / "record_limit.csv", out / "record_limit.png"]
-    with _study_errors(out):
+    with command_errors(out):
         _refuse_overwrite(files, overwrite)
         o = RecordOptions(str(record), str(vertical) if vertical else None, speed_kmh=speed,
                           duration=duration, scale_max=scale_max, tol=tol,
@@ -175,7 +160,7 @@ def safety_diagram_cmd(
     from ..plot_seismic import safety_diagram_figure
     from ..seismic import RecordOptions, parse_periods, safety_diagram
 
-    with _study_errors(out):
+    with command_errors(out):
         o = RecordOptions(str(record), str(vertical) if vertical else None, speed_kmh=speed,
                           duration=duration, scale_max=scale_max, tol=tol,
                           structure_damping=damping)
@@ -235,7 +220,7 @@ def sensitivity(
     from ..seismic import sensitivity as run_sensitivity
 
     files = [out / "sensitivity.h5", out / "sensitivity.csv", out / "sensitivity.png"]
-    with _study_errors(out):
+    with command_errors(out):
         _refuse_overwrite(files, overwrite)
         try:
             fs = [float(x) for x in factors.split(",") if x.strip()]

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import sys
+from contextlib import contextmanager
 from pathlib import Path
 
 import typer
@@ -175,3 +176,24 @@ def _curve_table(points) -> None:
                    f"{p['max_q_over_p']:5.2f} {p.get('max_q_over_p_15ms', float('nan')):8.2f} "
                    f"{p.get('max_unloading', float('nan')):6.2f} "
                    f"{p['max_lift_m'] * 1e3:9.1f} {len(p['runs']):4d}{flag}")
+
+
+RUNS_INTERRUPTED = ("interrupted: the runs in flight are not kept (an interrupted run is not "
+                    "a result)")
+PAPER_INTERRUPTED = ("interrupted: the study in flight is not kept; finished studies are "
+                     "cached and a rerun goes on from them")
+
+
+@contextmanager
+def command_errors(out, interrupted=RUNS_INTERRUPTED):
+    """A command's endings: Ctrl-C exits 130 saying what is kept, bad input and
+    unwritable output exit 2 with one line."""
+    try:
+        yield
+    except KeyboardInterrupt:
+        typer.echo(interrupted, err=True)
+        raise typer.Exit(130) from None
+    except DerailError as exc:
+        _fail(exc)
+    except OSError as exc:
+        _fail(f"cannot write to {out}: {exc.strerror or exc}")
