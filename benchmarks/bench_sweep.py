@@ -199,9 +199,10 @@ def write_markdown(r) -> None:
         "(guard). All searches prove a limit by a derailing run at it and a safe run less "
         "than 1 mm below, so for a response monotone in the amplitude they differ by less "
         "than 1 mm. A larger difference is a response that is not monotone at that scale: "
-        "measured at 1.25 Hz with the guard (before the MIN_CHAINS rule, same paths there), "
-        "152.0 mm derails (overturning) and 152.34 mm does not; the edge is ragged by about "
-        "a millimetre there, and each search reports a proven edge within it.", "",
+        "measured at 1.25 Hz with the guard (0.2.0, runs one by one), 152 mm is safe, 153 to "
+        "180 mm derail, 187.5 mm is safe again and 188.5 mm derails: bisection from [0, 1 m] "
+        "lands on the upper edge, the margin and bracket searches, climbing from below, on "
+        "the lower one; each is proven by its own runs, and the lower is the limit.", "",
         f"Wall against workers, subset {s['frequencies']} Hz at {s['tol_m'] * 1e3:g} mm "
         f"({s['runs']} runs):", "",
         "| engine | wall |", "|---|---|",
