@@ -212,7 +212,7 @@ INFO_NAMES = ("status", "time", "wheel", "mode", "n_out", "coarse_steps", "fine_
 # I_LANDING_STEPS: coarse steps refined because a wheel in the air was about to land
 N_INFO = 21
 #: the safety margins (info[I_MARGIN_*]): the largest over the run of each quantity that
-#: kernels.vehicle.derailment compares with its threshold, as a share of it (a run derails
+#: kernels.outcome.derailment compares with its threshold, as a share of it (a run derails
 #: once one passes 1): y_wr / y_tip, the car body's roll over its overturning roll, and (the
 #: lift criterion) the largest lift over the flange height
 MARGIN_NAMES = ("climb", "roll", "lift")
