@@ -111,7 +111,7 @@ def _side_lift_note(info) -> str:
 
 
 def _message(run: _Run, t_end, wheel_i, mode, t_stop, track_info) -> str:
-    rocking = bool(run.info[L.I_ROCKING])
+    rocking = L.rocked(run.info)
     if run.status == L.STATUS_DERAILED:
         notes = []
         if mode == "overturning":
@@ -185,7 +185,7 @@ def simulate(scenario, *, duration: float | None = None, initial=None, dof_mask=
               "margins": {k: float(run.info[s])
                           for k, s in zip(L.MARGIN_NAMES, L.MARGIN_SLOTS, strict=True)},
               "overturn": L.OVERTURN_NAMES[int(run.info[L.I_OVERTURN])],
-              "rocking": bool(run.info[L.I_ROCKING]),
+              "rocking": L.rocked(run.info),
               "side_lift_m": [float(run.info[L.I_SIDE_LIFT_RIGHT + s]) for s in (0, 1)],
               "side_lifted_time_s": [float(run.info[L.I_SIDE_LIFTED_TIME_RIGHT + s])
                                      for s in (0, 1)],
@@ -196,7 +196,7 @@ def simulate(scenario, *, duration: float | None = None, initial=None, dof_mask=
                   derail_mode=mode if derailed else "",
                   derail_time=t_stop if derailed else float("nan"),
                   derail_wheel=wheel_i if derailed else -1,
-                  derail_rocking=derailed and bool(run.info[L.I_ROCKING]),
+                  derail_rocking=derailed and L.rocked(run.info),
                   message=_message(run, t_end, wheel_i, mode, t_stop, model.track_info),
                   info=info_d,
                   static_state=model.y_static.copy(), static_wheel_load=model.ps.copy(),

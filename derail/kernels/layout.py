@@ -202,15 +202,15 @@ CRITERION_NAMES = ("direct", "lift")
 # info[I_*] written by kernels.vehicle.run
 (I_STATUS, I_TIME, I_WHEEL, I_MODE, I_N_OUT, I_N_COARSE, I_N_FINE, I_NT_ITER, I_RHS,
  I_BELOW_TABLE, I_MODE_LOAD, I_OVERTURN, I_MARGIN_CLIMB, I_MARGIN_ROLL, I_MARGIN_LIFT,
- I_ROCKING, I_SIDE_LIFT_RIGHT, I_SIDE_LIFT_LEFT, I_SIDE_LIFTED_TIME_RIGHT,
- I_SIDE_LIFTED_TIME_LEFT, I_LANDING_STEPS) = range(21)
+ I_SIDE_LIFT_RIGHT, I_SIDE_LIFT_LEFT, I_SIDE_LIFTED_TIME_RIGHT, I_SIDE_LIFTED_TIME_LEFT,
+ I_LANDING_STEPS) = range(20)
 INFO_NAMES = ("status", "time", "wheel", "mode", "n_out", "coarse_steps", "fine_steps",
               "normal_iterations", "rhs_calls", "below_table_steps", "mode_load",
-              "overturn", "margin_climb", "margin_roll", "margin_lift", "rocking",
-              "side_lift_right", "side_lift_left", "side_lifted_time_right",
-              "side_lifted_time_left", "landing_steps")
+              "overturn", "margin_climb", "margin_roll", "margin_lift", "side_lift_right",
+              "side_lift_left", "side_lifted_time_right", "side_lifted_time_left",
+              "landing_steps")
 # I_LANDING_STEPS: coarse steps refined because a wheel in the air was about to land
-N_INFO = 21
+N_INFO = 20
 #: the safety margins (info[I_MARGIN_*]): the largest over the run of each quantity that
 #: kernels.outcome.derailment compares with its threshold, as a share of it (a run derails
 #: once one passes 1): y_wr / y_tip, the car body's roll over its overturning roll, and (the
@@ -220,9 +220,16 @@ MARGIN_SLOTS = (I_MARGIN_CLIMB, I_MARGIN_ROLL, I_MARGIN_LIFT)
 #: the side lift, an indirect index and never a threshold (MODEL section 12): per side
 #: (I_SIDE_LIFT_RIGHT + side, side 0 right, 1 left) the largest lift of that side's lowest
 #: wheel, and (I_SIDE_LIFTED_TIME_RIGHT + side) the time it spent with every wheel above the
-#: flange height. I_ROCKING is 1 once a whole side has been above the flange height (the car
-#: rocking), frozen at a derailment: a derailment it preceded is flagged rocking.
+#: flange height; both stop at a derailment. The car rocked (``rocked``), and a derailment
+#: is flagged rocking, once a side has spent time with every wheel above the flange height.
 SIDE_NAMES = ("right", "left")
+
+
+def rocked(info) -> bool:
+    """A whole side has been above the flange height (before any derailment)."""
+    return bool(info[I_SIDE_LIFTED_TIME_RIGHT] > 0.0 or info[I_SIDE_LIFTED_TIME_LEFT] > 0.0)
+
+
 # hist[i, H_*]: each wheel's climb since it passed y_J (the integral of P dt and the time), and
 # its lift at the previous coarse step (to see a landing coming)
 HIST_NAMES = ("load_time", "time", "lift_before", "impact_steps")

@@ -19,7 +19,6 @@ from .layout import (
     I_MARGIN_CLIMB,
     I_MARGIN_LIFT,
     I_MARGIN_ROLL,
-    I_ROCKING,
     I_SIDE_LIFT_RIGHT,
     I_SIDE_LIFTED_TIME_RIGHT,
     IMPACT_STEPS,
@@ -157,8 +156,8 @@ def overturning(y, par):
 @inline_kernel
 def update_rocking(work, par, info, dt):
     """The side lift (MODEL section 12), an indirect index: per side the largest lift of its
-    lowest wheel and the time every wheel of the side spent above the flange height; the
-    rocking flag once a whole side has been above it."""
+    lowest wheel and the time every wheel of the side spent above the flange height (the car
+    rocked once that time is above 0: ``layout.rocked``)."""
     for side in range(2):
         low = work[side, W_LIFT]
         for j in range(1, N_WHEELSET):
@@ -166,7 +165,6 @@ def update_rocking(work, par, info, dt):
         info[I_SIDE_LIFT_RIGHT + side] = max(info[I_SIDE_LIFT_RIGHT + side], low)
         if low > par[P_LIFT_LIMIT]:
             info[I_SIDE_LIFTED_TIME_RIGHT + side] += dt
-            info[I_ROCKING] = 1.0
 
 
 @inline_kernel
