@@ -244,3 +244,28 @@ def test_mode_is_stable_above_the_limit():
         warnings.warn(f"outcome changes above the limit: {other}; close calls: {exempt}; "
                       f"rocking climbs relabelled: {rocking}", stacklevel=1)
     assert not bad, f"the climb's label swapped above the limit: {bad}"
+
+
+def test_the_rocking_flag_is_in_every_output(tmp_path):
+    """The rocking flag travels with a derailment into the trajectory file, the curve's
+    points, its HDF5 datasets and its CSV: the default car at 2.5 Hz, where the limit's
+    derailment follows a whole side's lift (docs/limit-curves.md), on a coarse grid."""
+    import csv
+
+    import h5py
+
+    from derail.curve_file import read_curve, to_csv
+    from derail.result import read_result
+
+    res = simulate(_wave_scenario(0.070, frequency=2.5))
+    assert res.derailed and res.derail_rocking and "(rocking)" in res.message
+    assert read_result(res.to_hdf5(tmp_path / "run.h5")).derail_rocking
+    opts = lc.CurveOptions(frequencies=[2.5], tol=0.01, amp_max=0.2, check_monotonic=False)
+    points = lc.limit_curve(opts, tmp_path / "curve.h5", workers=1)
+    assert points[0]["rocking"] is True
+    with h5py.File(tmp_path / "curve.h5") as h:
+        assert bool(h["rocking"][0]) and h["runs/rocking"].shape == h["runs/derailed"].shape
+    assert read_curve(tmp_path / "curve.h5")["points"][0]["rocking"] is True
+    to_csv(points, tmp_path / "curve.csv")
+    row = next(csv.DictReader(open(tmp_path / "curve.csv")))
+    assert row["rocking"] == "1" and row["mode"] in ("jumping", "mounting")
