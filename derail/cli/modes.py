@@ -71,10 +71,7 @@ def modes(
                                 f"{r['damping_ratio']:.6g}", r["name"]])
         modes_figure(m, files[1], sweep=sweep)
     if as_json:
-        doc = {"frequency_hz": m.frequency_hz.tolist(),
-               "damping_ratio": m.damping_ratio.tolist(), "name": m.name,
-               "damped_frequency_hz": m.damped_frequency_hz.tolist(),
-               "speed_kmh": speed_kmh, "overdamped": m.n_overdamped}
+        doc = m.to_dict()
         if sweep:
             doc["speeds"] = sweep["speeds"]
             doc["critical_speed_kmh"] = sweep["critical_speed_kmh"]
