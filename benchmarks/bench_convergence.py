@@ -21,7 +21,7 @@ TOL = 1e-3
 
 
 def curve(dt: float):
-    from derail.limit import CurveOptions, limit_curve
+    from derail.studies.limit_curve import CurveOptions, limit_curve
 
     opts = CurveOptions(frequencies=list(FREQS), tol=TOL,
                         scenario={"solver": {"dt_tread": dt, "output_dt": 5e-3}})
@@ -31,8 +31,8 @@ def curve(dt: float):
 
 
 def kobe(dt: float):
-    from derail.scenario import SCENARIO_DIR, load_scenario
-    from derail.simulate import simulate
+    from derail.run.scenario import SCENARIO_DIR, load_scenario
+    from derail.run.simulate import simulate
 
     res = simulate(load_scenario(SCENARIO_DIR / "kobe_200kmh.toml", {"solver.dt_tread": dt}))
     return res

@@ -125,7 +125,7 @@ def main() -> None:
     args = ap.parse_args()
     from _machine import machine_info
 
-    from derail import limit as lc
+    from derail.studies import limit_curve as lc
 
     res = {"machine": machine_info()}
     tmp = Path(tempfile.mkdtemp())

@@ -43,7 +43,7 @@ PATCHES = {"tread": (6e-3, 5e-3, 7e4, 1e-4, 2e-4, 0.05),
 CHILD = r"""
 import json, sys, time
 t0 = time.perf_counter()
-from derail.simulate import simulate, build_model, static_equilibrium
+from derail.run.simulate import simulate, build_model, static_equilibrium
 t_import = time.perf_counter() - t0
 sc = json.loads(sys.argv[1])
 t0 = time.perf_counter()
@@ -69,7 +69,7 @@ def child(scenario, cache, disable_jit=False):
 def steady(scenario, repeat=7):
     """The fastest of ``repeat`` runs of the scenario on one model (the host is shared:
     its speed moves over minutes, and the fastest run is the one least disturbed)."""
-    from derail.simulate import build_model, simulate, static_equilibrium
+    from derail.run.simulate import build_model, simulate, static_equilibrium
 
     m = static_equilibrium(build_model(scenario))
     simulate(dict(scenario, duration=0.05), model=m)
@@ -85,8 +85,8 @@ def split(model, y, t, n=2000):
     """Per right-hand side: total, suspension and kinematics only, and the rest (contact)."""
     from numba import njit
 
+    from derail.kernels import dynamics as kv
     from derail.kernels import layout as L
-    from derail.kernels import vehicle as kv
     from derail.kernels.fastsim import GRID_SCRATCH
 
     @njit
@@ -163,8 +163,8 @@ def fastsim_per_call(n=100000):
 def solve_ivp_baseline(model, t_end=0.1):
     from scipy.integrate import solve_ivp
 
+    from derail.kernels import dynamics as kv
     from derail.kernels import layout as L
-    from derail.kernels import vehicle as kv
     from derail.kernels.fastsim import GRID_SCRATCH
 
     work = np.zeros((L.N_WHEEL, L.N_WORK))
@@ -308,7 +308,7 @@ def write_markdown(r) -> None:
         f"is the RHS less the suspension: {t['contact_and_rest_us']:.1f} us in tread contact, "
         f"{f['contact_and_rest_us']:.1f} us with flange contact.", "",
         "| start-up (fresh process, 0.05 s run) | empty cache | warm cache |", "|---|---|---|",
-        f"| import derail.simulate | {r['cold']['import_s']:.2f} s | "
+        f"| import derail.run.simulate | {r['cold']['import_s']:.2f} s | "
         f"{r['warm']['import_s']:.2f} s |",
         f"| build model + static equilibrium | {r['cold']['build_static_s']:.2f} s | "
         f"{r['warm']['build_static_s']:.2f} s |",

@@ -2,7 +2,7 @@
 
 Numba checks a cached function against its own source file only, not against the files of
 the functions it has compiled in. After an edit of ``kernels/fastsim.py`` (or an update of
-derail) the cached run loop of ``kernels/vehicle.py`` would keep the old FASTSIM and a run
+derail) the cached run loop of ``kernels/dynamics.py`` would keep the old FASTSIM and a run
 would silently compute with the old kernels. So the cache folder is named by a digest of
 every kernel module's source: changed kernels compile afresh, and the folder of an older
 version is no longer read (``tests/test_cache.py``). Numba's own index already refuses

@@ -7,7 +7,7 @@ import os
 import tempfile
 from pathlib import Path
 
-from .errors import InputError
+from derail.errors import InputError
 
 
 @contextlib.contextmanager

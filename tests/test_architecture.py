@@ -50,7 +50,7 @@ def test_module_and_function_sizes():
 
 
 def test_rhs_is_short():
-    tree = ast.parse((KERNELS / "vehicle.py").read_text())
+    tree = ast.parse((KERNELS / "dynamics.py").read_text())
     sizes = {fn.name: lines for fn, lines in _functions(tree)}
     assert sizes["rhs"] < MAX_RHS_LINES
 

@@ -9,7 +9,7 @@ import pytest
 from typer.testing import CliRunner
 
 from derail.cli import app
-from derail.creep import creep_force
+from derail.contact.creep import creep_force
 
 runner = CliRunner()
 BASE = ["creep", "--a", "0.006", "--b", "0.004", "--normal-force", "1e5", "--mu", "0.3"]

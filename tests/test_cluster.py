@@ -14,7 +14,7 @@ from pathlib import Path
 
 import pytest
 
-from derail import limit as lc
+from derail.studies import limit_curve as lc
 
 pytestmark = pytest.mark.slow  # whole commands, reports and clusters
 

@@ -9,14 +9,14 @@ import math
 import numpy as np
 import pytest
 
-from derail import limit as lc
-from derail.criteria import JUMP_LOAD_SHARE, climb_end, overturning_roll
 from derail.errors import InputError
 from derail.kernels import layout as L
-from derail.kernels.vehicle import stopper_force
-from derail.model import build_model, static_equilibrium
-from derail.simulate import simulate
-from derail.vehicle import GRAVITY, load_vehicle
+from derail.kernels.dynamics import stopper_force
+from derail.run.assembly import build_model, static_equilibrium
+from derail.run.simulate import simulate
+from derail.studies import limit_curve as lc
+from derail.vehicle.criteria import JUMP_LOAD_SHARE, climb_end, overturning_roll
+from derail.vehicle.parameters import GRAVITY, load_vehicle
 
 WAVE = {"type": "artificial", "frequency": 1.5, "t_start": 0.3}
 
@@ -254,8 +254,8 @@ def test_the_rocking_flag_is_in_every_output(tmp_path):
 
     import h5py
 
-    from derail.curve_file import read_curve, to_csv
-    from derail.result import read_result
+    from derail.run.result import read_result
+    from derail.studies.store import read_curve, to_csv
 
     res = simulate(_wave_scenario(0.070, frequency=2.5))
     assert res.derailed and res.derail_rocking and "(rocking)" in res.message

@@ -5,10 +5,10 @@ import math
 import numpy as np
 import pytest
 
-from derail import excitation as ex
 from derail.errors import InputError
 from derail.kernels.layout import EXTRAP_HOLD, EXTRAP_ZERO
-from derail.kernels.track import sample_uniform
+from derail.kernels.trackside import sample_uniform
+from derail.track import excitation as ex
 
 KOBE = "kobe_kjma_rsn1106/RSN1106_KOBE_KJM000.AT2"
 

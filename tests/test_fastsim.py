@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from derail.creep import creep_force
+from derail.contact.creep import creep_force
 from derail.kernels.fastsim import GRID_SCRATCH, creep_forces, fastsim_grid, flexibilities
 from derail.kernels.kalker import kalker_coefficients
 from derail.kernels.layout import METHOD_FASTSIM, METHOD_LINEAR, METHOD_PAPER

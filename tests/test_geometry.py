@@ -6,11 +6,11 @@ import h5py
 import numpy as np
 import pytest
 
+from derail.contact.geometry import BRANCHES, FIELDS, TrackSetup, build_tables, contact_tables
+from derail.contact.shapes import s1002_radius_offset
 from derail.errors import InputError
-from derail.geometry import BRANCHES, FIELDS, TrackSetup, build_tables, contact_tables
 from derail.kernels import geometry_table as gt
 from derail.kernels import layout as L
-from derail.profile_shapes import s1002_radius_offset
 
 # S1002 facts (EN 13715): flange back at S = -70 mm, flank line F = -AE - BE S (section E)
 AE, BE = 93.576667419, 2.747477419
@@ -50,7 +50,7 @@ def test_flange_take_over_vs_brute_force(s1002_uic60):
     5 um, the wheel lowered onto the rail by the largest vertical overlap). Both must see the
     rigid contact jump onto the 70 deg flank (S1002 section E, S < -38.43 mm) at the same
     y_wr."""
-    from derail.profile_shapes import uic60
+    from derail.contact.shapes import uic60
 
     th = math.atan(0.025)
     y, z = uic60(0.005)

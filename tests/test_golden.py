@@ -11,7 +11,7 @@ GOLDEN = Path(__file__).resolve().parent / "golden" / "default_curve.json"
 
 
 def _curve():
-    from derail import limit as lc
+    from derail.studies import limit_curve as lc
 
     opts = lc.CurveOptions(frequencies=lc.parse_frequencies("0.5:3.0:0.25"))
     return lc.limit_curve(opts, workers=2)

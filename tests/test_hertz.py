@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
+from derail.contact.hertz import MIN_B_OVER_A, contact_modulus, hertz_patch, shape_factors
 from derail.errors import InputError
-from derail.hertz import MIN_B_OVER_A, contact_modulus, hertz_patch, shape_factors
 
 E, NU = 2.1e11, 0.28
 

@@ -7,7 +7,7 @@ import pytest
 from scipy import signal
 
 from derail.errors import InputError
-from derail.irregularity import (
+from derail.track.irregularity import (
     SPECTRA,
     make_irregularity,
     read_irregularity_csv,

@@ -1,6 +1,6 @@
 """Landing (MODEL section 12): a wheel coming down from above the flange height lands on its
 tread, its flange or the rail's top, and the step is refined before its contact is made
-(``kernels.vehicle.landing_ahead``), so the impact does not depend on the step.
+(``kernels.dynamics.landing_ahead``), so the impact does not depend on the step.
 
 The drop: one wheelset, free only in bounce (its truck and the rest frozen), its primary
 suspension reduced to its static force (1 N/m springs and stops, 1 N s/m dampers), so that
@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from derail.kernels import layout as L
-from derail.simulate import simulate
+from derail.run.simulate import simulate
 
 HEIGHT = 0.05
 
@@ -64,7 +64,7 @@ def test_drop_converges_with_the_step(lateral):
 def test_kobe_outcome_does_not_depend_on_the_step(records):
     """The paper's Kobe run (NS + UD, 200 km/h) with the default steps and with both halved:
     the same outcome, the same rocking, and (if it derails) the same wheel within 10 ms."""
-    from derail.scenario import SCENARIO_DIR, load_scenario
+    from derail.run.scenario import SCENARIO_DIR, load_scenario
 
     path = SCENARIO_DIR / "kobe_200kmh.toml"
     base = simulate(load_scenario(path))

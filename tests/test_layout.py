@@ -85,7 +85,8 @@ def test_code_names_in_their_order():
 
 
 def test_the_modules_use_the_layout_tuples():
-    from derail import creep, excitation, geometry, irregularity, rail
+    from derail.contact import creep, geometry
+    from derail.track import excitation, irregularity, rail
 
     assert geometry.FIELDS is L.FIELD_NAMES and geometry.BRANCHES is L.BRANCH_NAMES
     assert rail.RAIL_PARAM_NAMES is L.RAIL_PARAM_NAMES
@@ -98,7 +99,7 @@ def test_the_modules_use_the_layout_tuples():
 
 
 def test_geometry_table_rows_follow_the_field_names():
-    from derail.geometry import TrackSetup, contact_tables
+    from derail.contact.geometry import TrackSetup, contact_tables
 
     t = contact_tables(TrackSetup(wheel="shinkansen", rail="jis60", wheel_radius=0.43,
                                   y_min=-0.01))
@@ -109,7 +110,7 @@ def test_geometry_table_rows_follow_the_field_names():
 
 
 def test_trajectory_file_labels_the_kernel_parameters(tmp_path):
-    from derail.simulate import read_result, simulate
+    from derail.run.simulate import read_result, simulate
 
     res = simulate({"duration": 0.01})
     path = res.to_hdf5(tmp_path / "run.h5")

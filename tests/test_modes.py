@@ -1,4 +1,4 @@
-"""The linearised natural modes (``derail.modes``) against analytic cases: a body on springs
+"""The linearised natural modes (``derail.studies.modes``) against analytic cases: a body on springs
 (bounce at sqrt(k/m) / 2 pi, damping c / 2 sqrt(k m)), the free wheelset's kinematic
 oscillation (Klingel), and the mirror symmetry every mode of a symmetric car must have."""
 
@@ -11,8 +11,8 @@ from typer.testing import CliRunner
 
 from derail.cli import app
 from derail.kernels import layout as L
-from derail.modes import linear_model, natural_modes
-from derail.vehicle import load_vehicle
+from derail.studies.modes import linear_model, natural_modes
+from derail.vehicle.parameters import load_vehicle
 
 
 @pytest.fixture(scope="module")
@@ -109,7 +109,7 @@ def test_a_higher_cg_lowers_the_quasi_static_limit():
     the car body rolls far before a wheel leaves its rail. Raising the CG lowers that
     acceleration, so a CG a quarter higher must lower the limit (by more than the search's
     tolerance), whatever it does above the car's sway/roll modes (docs/limit-curves.md)."""
-    from derail import limit as lc
+    from derail.studies import limit_curve as lc
 
     def limit(factor):
         sc = {"vehicle": {"overrides": {"car_body.cg_height": 1.6 * factor}}}

@@ -8,7 +8,7 @@ from typer.testing import CliRunner
 
 from derail.cli import app
 from derail.errors import InputError
-from derail.mounting import MountingCase, preset_forces, run_case
+from derail.studies.mounting import MountingCase, preset_forces, run_case
 
 pytestmark = pytest.mark.slow  # record and mounting studies: many runs each
 

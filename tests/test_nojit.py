@@ -17,11 +17,11 @@ import json
 import numpy as np
 from derail.kernels import layout as L
 from derail.kernels.fastsim import creep_forces
-from derail.kernels import track as tk
-from derail.model import build_model, evaluate, static_equilibrium
-from derail.plane import build3, build9, simulate_plane
-from derail.simulate import simulate
-from derail.rail import RAIL_60KG
+from derail.kernels import trackside as tk
+from derail.run.assembly import build_model, evaluate, static_equilibrium
+from derail.vehicle.plane_models import build3, build9, simulate_plane
+from derail.run.simulate import simulate
+from derail.track.rail import RAIL_60KG
 
 out = {}
 out["creep"] = list(creep_forces(0, 0.006, 0.004, 1e5, 0.3, 8.2e10, 0.28, 2e-4, -3e-4, 0.4,

@@ -7,7 +7,7 @@ import re
 import pytest
 
 from derail.errors import InputError
-from derail.paper import STUDIES, run_report
+from derail.studies.paper import STUDIES, run_report
 
 pytestmark = pytest.mark.slow  # whole commands, reports and clusters
 

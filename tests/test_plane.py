@@ -9,9 +9,9 @@ import pytest
 from derail.errors import InputError
 from derail.kernels import layout as L
 from derail.kernels import plane as kp
-from derail.model import build_model
-from derail.plane import build3, build9, simulate_plane
-from derail.vehicle import GRAVITY, load_vehicle
+from derail.run.assembly import build_model
+from derail.vehicle.parameters import GRAVITY, load_vehicle
+from derail.vehicle.plane_models import build3, build9, simulate_plane
 
 
 @pytest.fixture(scope="module")
@@ -58,7 +58,7 @@ def test_options_reach_the_plane_models():
 @pytest.mark.parametrize("kw, text", [({"guard": True}, "guard"),
                                       ({"vertical_ratio": 0.5}, "vertical")])
 def test_plane_models_refuse_options_they_would_ignore(kw, text):
-    from derail import limit as lc
+    from derail.studies import limit_curve as lc
 
     with pytest.raises(InputError, match=text):
         lc.Evaluator(lc.CurveOptions(frequencies=[1.5], model="3dof", **kw))
@@ -107,7 +107,7 @@ def test_quasi_static_q_over_p_by_hand(model):
 @pytest.mark.slow
 def test_3dof_curve_below_the_39dof_curve():
     """The paper: direct simulation gives higher limits than the indirect plane model."""
-    from derail import limit as lc
+    from derail.studies import limit_curve as lc
 
     opts = dict(frequencies=[1.5], tol=0.01, amp_max=0.4, check_monotonic=False)
     p3 = lc.limit_curve(lc.CurveOptions(model="3dof", **opts), workers=1)[0]
@@ -156,8 +156,8 @@ def test_the_papers_qp_criterion_for_the_plane_models(m39):
     load cut to 1 N (so that a wheel's load is at or below zero whenever it unloads), a
     limit of 99 still derails on the first such instant, as Q/P, and does not without the
     rule. The 39-DOF model refuses the option (it detects the derailment itself)."""
-    from derail import excitation as ex
-    from derail import limit as lc
+    from derail.studies import limit_curve as lc
+    from derail.track import excitation as ex
 
     base = build3(m39)
     paper = build3(m39, qp_limit=2.0)

@@ -5,15 +5,15 @@ import math
 import numpy as np
 import pytest
 
-from derail.errors import InputError
-from derail.profile_shapes import GENERATORS, s1002_radius_offset, shinkansen, uic60
-from derail.profiles import (
+from derail.contact.profiles import (
     PROFILE_DIR,
     load_profile,
     read_csv_profile,
     read_simpack_profile,
     write_csv_profile,
 )
+from derail.contact.shapes import GENERATORS, s1002_radius_offset, shinkansen, uic60
+from derail.errors import InputError
 
 
 def _simpack_points(path):

@@ -5,8 +5,8 @@ import math
 import pytest
 
 from derail.errors import InputError
-from derail.kernels.track import anti_tilt, guard_force, torsional_compliance
-from derail.rail import PAPER_GUARD, RAIL_60KG, Guard, RailParameters
+from derail.kernels.trackside import anti_tilt, guard_force, torsional_compliance
+from derail.track.rail import PAPER_GUARD, RAIL_60KG, Guard, RailParameters
 
 # the paper's section 6 values, typed again here in kN and m as printed
 KN = 1e3

@@ -77,8 +77,8 @@ def test_the_readme_python_runs(clone_dir):
 
 @pytest.fixture(scope="module")
 def kobe_file(tmp_path_factory):
-    from derail.scenario import SCENARIO_DIR
-    from derail.simulate import load_scenario, simulate
+    from derail.run.scenario import SCENARIO_DIR
+    from derail.run.simulate import load_scenario, simulate
 
     path = tmp_path_factory.mktemp("kobe") / "kobe.h5"
     res = simulate(load_scenario(SCENARIO_DIR / "kobe_200kmh.toml"), duration=3.0)
@@ -102,7 +102,7 @@ def test_trajectory_opens_in_xarray_by_name(kobe_file):
 
 def test_trajectory_replays_its_run_alone(kobe_file, tmp_path):
     """The file holds the track input it used: its run replays without the record files."""
-    from derail.simulate import rerun
+    from derail.run.simulate import rerun
 
     path, res = kobe_file
     alone = tmp_path / "elsewhere" / "kobe.h5"

@@ -14,10 +14,10 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from derail import limit as lc
 from derail.cli import app
-from derail.creep import creep_force
+from derail.contact.creep import creep_force
 from derail.errors import InputError
+from derail.studies import limit_curve as lc
 
 from .test_limit import _strip
 
@@ -145,7 +145,7 @@ def _one_frequency(vehicle):
 
 
 def test_changed_vehicle_file_is_detected(tmp_path):
-    from derail.vehicle import VEHICLE_DIR
+    from derail.vehicle.parameters import VEHICLE_DIR
 
     veh = tmp_path / "car.toml"
     text = (VEHICLE_DIR / "shinkansen.toml").read_text()
@@ -203,7 +203,7 @@ def _scenario(tmp_path, amplitude):
 
 
 def _cut_profile(tmp_path):
-    from derail.profiles import PROFILE_DIR
+    from derail.contact.profiles import PROFILE_DIR
 
     lines = (PROFILE_DIR / "jis60.csv").read_text().splitlines()
     p = tmp_path / "cut.csv"
@@ -212,7 +212,7 @@ def _cut_profile(tmp_path):
 
 
 def _no_wheel_p(tmp_path):
-    from derail.simulate import simulate
+    from derail.run.simulate import simulate
 
     p = tmp_path / "t.h5"
     simulate({"duration": 0.01}).to_hdf5(p)

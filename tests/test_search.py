@@ -7,10 +7,10 @@ import random
 
 import pytest
 
-from derail import limit as lc
-from derail import search as sr
-from derail.curve_file import POINT_FROM_RUN
 from derail.errors import InputError
+from derail.studies import limit_curve as lc
+from derail.studies import search as sr
+from derail.studies.store import POINT_FROM_RUN
 
 TOL = 1e-3
 

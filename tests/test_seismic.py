@@ -9,12 +9,18 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from derail import excitation as ex
 from derail.cli import app
 from derail.errors import InputError
 from derail.kernels import layout as L
-from derail.scenario import SCENARIO_DIR, load_scenario
-from derail.seismic import RecordOptions, base_value, record_limit, safety_diagram, sensitivity
+from derail.run.scenario import SCENARIO_DIR, load_scenario
+from derail.studies.seismic import (
+    RecordOptions,
+    base_value,
+    record_limit,
+    safety_diagram,
+    sensitivity,
+)
+from derail.track import excitation as ex
 
 pytestmark = pytest.mark.slow  # record and mounting studies: many runs each
 
@@ -46,7 +52,7 @@ def test_diagram_on_the_ground_is_the_record_limit_and_resumes(plus_limit, tmp_p
     pts = safety_diagram(o, [0.0], out, polarities=(1,))
     assert pts[0]["critical_scale"] == plus_limit["critical_scale"]
     assert pts[0]["deck_pga_m_s2"] == pytest.approx(pts[0]["ground_pga_m_s2"])
-    import derail.seismic as sm
+    import derail.studies.seismic as sm
 
     def no_run(self, scale, polarity):
         raise AssertionError("a finished point was run again")
@@ -72,8 +78,8 @@ def test_unknown_parameter_names_its_neighbours():
 
 
 def test_scenario_structure_moves_the_track_with_the_deck():
-    from derail.model import build_model
-    from derail.structure import deck_motion
+    from derail.run.assembly import build_model
+    from derail.track.structure import deck_motion
 
     sc = load_scenario(SCENARIO_DIR / "kobe_200kmh.toml",
                        {"structure.period": 0.8, "duration": 2.0})

@@ -1,4 +1,4 @@
-"""The viaduct deck (derail.structure): the piecewise-exact SDOF recurrence against the
+"""The viaduct deck (derail.track.structure): the piecewise-exact SDOF recurrence against the
 closed-form steady state of a harmonic ground motion, against an independent integrator
 (Newmark's average acceleration on a 20 times finer grid) on the Kobe record's response
 spectrum, and the rigid limit T -> 0."""
@@ -8,10 +8,10 @@ import math
 import numpy as np
 import pytest
 
-from derail import excitation as ex
 from derail.errors import InputError
-from derail.scenario import SCENARIO_DIR
-from derail.structure import (
+from derail.run.scenario import SCENARIO_DIR
+from derail.track import excitation as ex
+from derail.track.structure import (
     check_structure,
     deck_motion,
     pseudo_spectral_acceleration,

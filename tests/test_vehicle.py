@@ -9,7 +9,7 @@ import pytest
 
 from derail.errors import InputError
 from derail.kernels import layout as L
-from derail.simulate import (
+from derail.run.simulate import (
     build_model,
     evaluate,
     load_scenario,
@@ -17,7 +17,7 @@ from derail.simulate import (
     simulate,
     static_equilibrium,
 )
-from derail.vehicle import DOF_NAMES, GRAVITY, N_DOF, STATE_NAMES, load_vehicle
+from derail.vehicle.parameters import DOF_NAMES, GRAVITY, N_DOF, STATE_NAMES, load_vehicle
 
 WAVE = {"type": "artificial", "amplitude": 0.2, "frequency": 1.5, "t_start": 0.3}
 
@@ -256,7 +256,7 @@ def test_trajectory_file(tmp_path):
 def test_kobe_scenario_runs():
     """The paper's earthquake scenario runs from the repository as it stands (its records are
     in data/records) to its end or to a derailment."""
-    from derail.simulate import SCENARIO_DIR
+    from derail.run.simulate import SCENARIO_DIR
 
     res = simulate(load_scenario(SCENARIO_DIR / "kobe_200kmh.toml"))
     assert res.status in (0, 1)
@@ -270,7 +270,7 @@ def test_kobe_scenario_runs():
     (None, "does not use"),
 ])
 def test_bad_vehicle_files(tmp_path, text, message):
-    from derail.vehicle import VEHICLE_DIR
+    from derail.vehicle.parameters import VEHICLE_DIR
 
     good = (VEHICLE_DIR / "shinkansen.toml").read_text()
     if text is None and message == "unit must be":

@@ -10,9 +10,9 @@ import math
 import numpy as np
 import pytest
 
-from derail.criteria import nadal_limit
 from derail.kernels import layout as L
 from derail.kernels import wheel_rail as wr
+from derail.vehicle.criteria import nadal_limit
 
 R0, B = 0.43, 0.75
 V = 200 / 3.6
@@ -256,7 +256,7 @@ def test_wheel_contact_resolves_the_static_wheel():
     """One wheel of the built vehicle at rest on its rail: it carries P_s, and the work row
     satisfies both force resolutions of Eq. 9 (P = N cos + T sin, Q = N sin - T cos) on the
     tread, with T from the cone's spin."""
-    from derail.model import build_model
+    from derail.run.assembly import build_model
 
     m = build_model({"duration": 0.1})
     rows = np.zeros((2, L.N_WORK))

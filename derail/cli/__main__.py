@@ -1,5 +1,5 @@
 """``python -m derail.cli``."""
 
-from . import main
+from derail.cli import main
 
 main()

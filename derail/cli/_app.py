@@ -16,7 +16,7 @@ _DEBUG = {"on": False}
 
 def _version(value: bool) -> None:
     if value:
-        from .. import __version__
+        from derail import __version__
 
         typer.echo(f"derail {__version__}")
         raise typer.Exit()

@@ -10,7 +10,8 @@ from typing import Annotated
 
 import typer
 
-from ..errors import DerailError
+from derail.errors import DerailError
+
 from ._app import app
 from .util import (
     CREEP_HELP,
@@ -76,8 +77,8 @@ def limit_curve_cmd(
     """Derailment-limit curve: per frequency the smallest derailing amplitude (Figure 14)."""
     import time as _t
 
-    from .. import limit as lc
-    from ..plot import limit_curve_figure
+    from derail.plot.figures import limit_curve_figure
+    from derail.studies import limit_curve as lc
 
     if quick and out == DEFAULT_CURVE_OUT:
         out = QUICK_CURVE_OUT  # a first look never replaces the full curve
@@ -144,9 +145,9 @@ def mounting(
     as_json: Annotated[bool, typer.Option("--json", help="print JSON")] = False,
 ):
     """Single-wheelset flange mounting under ramped loads (the paper's Figures 8 to 10)."""
-    from .. import mounting as mt
-    from ..limit import parse_frequencies
-    from ..plot import mounting_figures
+    from derail.plot.figures import mounting_figures
+    from derail.studies import mounting as mt
+    from derail.studies.limit_curve import parse_frequencies
 
     try:
         if attack_angle is not None or mu is not None:

@@ -9,7 +9,8 @@ from typing import Annotated
 
 import typer
 
-from ..errors import DerailError
+from derail.errors import DerailError
+
 from ._app import app
 from .util import _echo_json, _fail, _finite_json, _refuse_overwrite
 
@@ -39,8 +40,8 @@ def creep(
     as_json: Annotated[bool, typer.Option("--json", help="print one JSON line")] = False,
 ):
     """Creep forces on one elliptic contact patch (Kalker's simplified theory)."""
-    from ..creep import creep_force
-    from ..materials import STEEL
+    from derail.contact.creep import creep_force
+    from derail.contact.materials import STEEL
 
     shear_modulus = STEEL.shear_modulus if shear_modulus is None else shear_modulus
     poisson = STEEL.poisson if poisson is None else poisson
@@ -82,7 +83,7 @@ def geometry(
     as_json: Annotated[bool, typer.Option("--json", help="print the tables as JSON")] = False,
 ):
     """Contact geometry tables for a wheel/rail pair: HDF5, CSV and a figure."""
-    from ..geometry import TrackSetup, contact_tables
+    from derail.contact.geometry import TrackSetup, contact_tables
 
     try:
         setup = TrackSetup(wheel=wheel, rail=rail, inclination=inclination, gauge=gauge,
@@ -93,7 +94,7 @@ def geometry(
         tables.to_csv(out / "geometry.csv")
         fig = None
         if plot:
-            from ..plot import geometry_figure
+            from derail.plot.figures import geometry_figure
 
             fig = geometry_figure(tables, out / "geometry.png")
     except DerailError as exc:
@@ -128,7 +129,7 @@ def geometry(
 def _record_input(record, highpass, window, scale_pga, scale_pgd, structure):
     """The processed record (on the deck of ``structure`` = (T, zeta) if T > 0: the track's
     input) and its summary (the ground's peaks, and the deck's)."""
-    from .. import excitation as ex
+    from derail.track import excitation as ex
 
     rec = ex.read_record(record)
     lo, hi = window
@@ -140,7 +141,7 @@ def _record_input(record, highpass, window, scale_pga, scale_pgd, structure):
     summary = {"npts": rec.npts, "dt_s": rec.dt, **{k: v for k, v in th.summary().items()
                                                       if k in ("pga_m_s2", "pgd_m", "pgv_m_s")}}
     if structure[0]:
-        from ..structure import deck_motion
+        from derail.track.structure import deck_motion
 
         th = deck_motion(th, *structure)
         summary.update(deck_pga_m_s2=th.summary()["pga_m_s2"], deck_pgd_m=th.summary()["pgd_m"])
@@ -180,8 +181,8 @@ def excitation(
     """Preview a track input: time history and spectrum (figure, CSV, JSON summary)."""
     import numpy as np
 
-    from .. import excitation as ex
-    from ..plot import excitation_figure, irregularity_figure
+    from derail.plot.figures import excitation_figure, irregularity_figure
+    from derail.track import excitation as ex
 
     try:
         if record is not None or wave == "record":
@@ -197,11 +198,11 @@ def excitation(
                 th = ex.sine(amplitude, frequency, duration or 5.0 / frequency, dt)
             summary = th.summary()
         elif wave == "irregularity":
-            from ..irregularity import synthesize
+            from derail.track.irregularity import synthesize
 
             x, v, slope = synthesize(spectrum, length, dx, (min_wavelength, max_wavelength),
                                      seed)
-            from ..irregularity import Irregularity
+            from derail.track.irregularity import Irregularity
 
             irr = Irregularity(dx, v, np.zeros_like(v), np.zeros_like(v), slope)
             out.mkdir(parents=True, exist_ok=True)
@@ -255,7 +256,7 @@ def rail(
     """Equivalent rail springs of the paper's 60 kg rail track and their frequencies."""
     import math
 
-    from ..rail import RAIL_60KG
+    from derail.track.rail import RAIL_60KG
 
     if not (math.isfinite(wheel_mass) and 0 < wheel_mass <= 1e5):
         _fail(DerailError(f"--wheel-mass must be a mass in kg, > 0 and at most 1e5, got "

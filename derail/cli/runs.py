@@ -8,7 +8,8 @@ from typing import Annotated
 
 import typer
 
-from ..errors import DerailError
+from derail.errors import DerailError
+
 from ._app import app
 from .util import (
     CREEP_HELP,
@@ -39,7 +40,7 @@ def run(
     as_json: Annotated[bool, typer.Option("--json", help="print a JSON summary")] = False,
 ):
     """Simulate a scenario to its end or to derailment; write the trajectory to HDF5."""
-    from ..simulate import build_model, load_scenario, simulate, static_equilibrium
+    from derail.run.simulate import build_model, load_scenario, simulate, static_equilibrium
 
     try:
         _refuse_overwrite([output] + ([output.with_suffix(".png")] if plot else []), overwrite)
@@ -76,7 +77,7 @@ def run(
         res.to_hdf5(output)
         fig = None
         if plot:
-            from ..plot import trajectory_figure
+            from derail.plot.figures import trajectory_figure
 
             fig = trajectory_figure(res, output.with_suffix(".png"))
     except KeyboardInterrupt:
@@ -110,8 +111,8 @@ def plot_cmd(
     overwrite: Annotated[bool, typer.Option(help="replace the figure if it exists")] = False,
 ):
     """Figures of a run, like the paper's Figures 11 to 13."""
-    from ..plot import trajectory_figure
-    from ..simulate import read_result
+    from derail.plot.figures import trajectory_figure
+    from derail.run.simulate import read_result
 
     target = output or trajectory.with_suffix(".png")
     try:

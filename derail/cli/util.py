@@ -10,7 +10,7 @@ from pathlib import Path
 
 import typer
 
-from ..errors import DerailError
+from derail.errors import DerailError
 
 CREEP_HELP = ("creep forces in the vehicle: fastsim (Kalker's FASTSIM with blended "
               "flexibilities, closest to exact theory) | paper (the paper's direct variant, "
@@ -107,7 +107,7 @@ def _interrupted_curve(path: Path) -> None:
     n = 0
     if path.exists():
         try:
-            from ..limit import read_curve
+            from derail.studies.limit_curve import read_curve
 
             n = len(read_curve(path)["points"])
         except DerailError:

@@ -99,7 +99,7 @@ FRAME_NAMES = (("x", "y", "z") + tuple(f"r{r}{c}" for r in (1, 2, 3) for c in (1
                + ("vx", "vy", "vz", "wx", "wy", "wz"))
 
 # ----------------------------------------------------------------------------- parameters
-# par[P_*]: scalars of the 39-DOF kernel, filled by derail.model.build_model
+# par[P_*]: scalars of the 39-DOF kernel, filled by derail.run.assembly.build_model
 PAR_NAMES = (
     "speed", "r0", "bw", "kv", "cv", "mu", "g", "nu", "kry", "cry", "rail_d", "h0",
     "guard_on", "guard_gap", "guard_k", "guard_c", "geo_y0", "geo_step", "y_jump", "y_tip",
@@ -199,7 +199,7 @@ OVERTURN_NONE, OVERTURN_ROLL = range(2)
 OVERTURN_NAMES = ("", "car-body roll past its CG over the lower rail")
 CRITERION_DIRECT, CRITERION_LIFT = range(2)
 CRITERION_NAMES = ("direct", "lift")
-# info[I_*] written by kernels.vehicle.run
+# info[I_*] written by kernels.dynamics.run
 (I_STATUS, I_TIME, I_WHEEL, I_MODE, I_N_OUT, I_N_COARSE, I_N_FINE, I_NT_ITER, I_RHS,
  I_BELOW_TABLE, I_MODE_LOAD, I_OVERTURN, I_MARGIN_CLIMB, I_MARGIN_ROLL, I_MARGIN_LIFT,
  I_SIDE_LIFT_RIGHT, I_SIDE_LIFT_LEFT, I_SIDE_LIFTED_TIME_RIGHT, I_SIDE_LIFTED_TIME_LEFT,
@@ -265,18 +265,18 @@ FIELD_UNITS = ("m", "rad", "m", "m", "m", "m", "1/m", "1/m", "m", "m N^-1/3", "m
 TABLE_OK, TABLE_BELOW, TABLE_ABOVE = range(3)
 
 # ----------------------------------------------------------------------------- track inputs
-# ttab[TT_*, k]: track motion in time (derail.excitation.time_table)
+# ttab[TT_*, k]: track motion in time (derail.track.excitation.time_table)
 TIME_ROWS = ("y_gd", "ydot_gd", "z_gd", "zdot_gd")
 TT_LAT, TT_LAT_V, TT_VER, TT_VER_V = range(4)
 N_TT = 4
-# xtab[XT_*, k]: irregularity in space and its slopes (derail.irregularity)
+# xtab[XT_*, k]: irregularity in space and its slopes (derail.track.irregularity)
 SPACE_ROWS = ("y_gs", "dy_gs", "z_gs_left", "dz_gs_left", "z_gs_right", "dz_gs_right")
 XT_LAT, XT_LAT_SLOPE, XT_VL, XT_VL_SLOPE, XT_VR, XT_VR_SLOPE = range(6)
 N_XT = 6
 EXTRAP_ZERO, EXTRAP_HOLD = range(2)
 
 # ----------------------------------------------------------------------------- rail
-# derail.rail.RailParameters.kernel_params(): the fastening and torsion parameters
+# derail.track.rail.RailParameters.kernel_params(): the fastening and torsion parameters
 RAIL_PARAM_NAMES = ("k1r", "k2r", "b1r", "b2r", "a_r", "n", "C", "Cw", "h0", "h2r", "K_y",
                     "EI_y")
 (RP_K1R, RP_K2R, RP_B1R, RP_B2R, RP_AR, RP_N, RP_C, RP_CW, RP_H0, RP_H2R, RP_KY,

@@ -1,7 +1,7 @@
 """What a run records and decides at each coarse step (MODEL section 12): the step's size
 (fine in flange, two-point or guard contact and around a landing), the indirect indices, each
 wheel's climb, the side lift (rocking) and the safety margins, and the derailment test with its
-mode (jumping, mounting, overturning). Called by the run loop of ``kernels.vehicle``."""
+mode (jumping, mounting, overturning). Called by the run loop of ``kernels.dynamics``."""
 
 
 from ._jit import inline_kernel

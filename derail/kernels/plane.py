@@ -1,7 +1,7 @@
 """Reduced plane models for comparison (MODEL section 13.4): Matsui's 3DOF model and the
 9DOF plane model, sharing one run loop (``run_plane``). Slots are those of
 ``derail.kernels.layout`` (PL_* head, P3_*/P9_* parameters, X3_*/X9_* states, PO_* outputs,
-PI_* info); ``derail.plane`` fills them from the 39-DOF model.
+PI_* info); ``derail.vehicle.plane_models`` fills them from the 39-DOF model.
 
 3DOF state (y_b, phi_b, y_t and rates) for half a car (one truck): car body lateral and roll,
 truck lateral; the wheelsets move with the track.
@@ -28,6 +28,7 @@ import math
 import numpy as np
 
 from ._jit import kernel
+from .dynamics import stopper_force
 from .layout import (
     EXTRAP_HOLD,
     EXTRAP_ZERO,
@@ -130,8 +131,7 @@ from .layout import (
     X9_ZW,
 )
 from .rk_gill import gill_stage2, gill_stage3, gill_stage4, gill_update
-from .track import sample_uniform
-from .vehicle import stopper_force
+from .trackside import sample_uniform
 
 #: Q/P must stay above its limit this long to count (Japanese practice judges the derailment
 #: coefficient over its duration of action; a landing wheel's Q/P spikes for a moment)
@@ -142,7 +142,7 @@ DIVERGED_DISPLACEMENT = 10.0
 
 @kernel
 def spring_force(k, c, d, dd, gap, k2, gap2, k3):
-    """Force of a spring-damper with a stopper (kernels.vehicle.stopper_force: k2 past
+    """Force of a spring-damper with a stopper (kernels.dynamics.stopper_force: k2 past
     +-gap, k3 more past +-gap2)."""
     return k * d + c * dd + stopper_force(d, gap, k2, gap2, k3)
 

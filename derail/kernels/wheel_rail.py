@@ -2,7 +2,7 @@
 sections 5-7, 9-12; paper Eq. 1-3, 9-10, 17-25, 36).
 
 Each function is named for what it computes and carries its equation number; ``wheel_contact``
-strings them together for one wheel, and ``kernels.vehicle.rhs`` calls that for all eight.
+strings them together for one wheel, and ``kernels.dynamics.rhs`` calls that for all eight.
 Signs: s = -1 for the right wheel, +1 for the left; y_wr and Q are outward (toward the field
 side of that wheel's rail); forces are those of the rail on the wheel unless a name says
 otherwise. Nothing here raises.
@@ -88,7 +88,7 @@ from .layout import (
     XT_VR,
     XT_VR_SLOPE,
 )
-from .track import guard_force, sample_uniform
+from .trackside import guard_force, sample_uniform
 
 
 @kernel

@@ -1,0 +1,2 @@
+"""Wheel/rail contact: profiles and their shapes, contact geometry tables, Hertz, creep forces,
+materials."""

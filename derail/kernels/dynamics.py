@@ -1,0 +1,413 @@
+"""The 39-DOF vehicle on 8 lateral rail masses: body kinematics, the suspension, the
+right-hand side and the compiled run loop (MODEL sections 2, 5-7, 9-12; paper Eq. 1-39).
+
+Every slot of the flat arrays (state, par, frames, work, info, suspension rows) is a constant
+of ``derail.kernels.layout``; the wheel/rail equations are the functions of
+``derail.kernels.wheel_rail``, which ``rhs`` calls for each of the eight wheels; what the run
+loop records and decides at each coarse step is in ``derail.kernels.outcome``. Rotations
+R = Rz(yaw) Ry(pitch) Rx(roll), angular velocity (roll', pitch', yaw').
+Nothing here raises: the run returns a status.
+"""
+
+import math
+
+import numpy as np
+
+from ._jit import inline_kernel, kernel, typed_kernel
+from .fastsim import GRID_SCRATCH
+from .layout import (
+    BQ_PITCH,
+    BQ_ROLL,
+    BQ_Y,
+    BQ_YAW,
+    BQ_Z,
+    EF_AX,
+    EF_AY,
+    EF_AZ,
+    EF_BX,
+    EF_BY,
+    EF_BZ,
+    EF_C,
+    EF_F0,
+    EF_GAP,
+    EF_GAP2,
+    EF_K,
+    EF_K2,
+    EF_K3,
+    EF_L0,
+    EI_A,
+    EI_AXIS,
+    EI_B,
+    EXTRAP_HOLD,
+    EXTRAP_ZERO,
+    FR_R,
+    FR_V,
+    FR_W,
+    FR_X,
+    FR_Y,
+    FR_Z,
+    I_BELOW_TABLE,
+    I_MODE,
+    I_MODE_LOAD,
+    I_N_COARSE,
+    I_N_FINE,
+    I_N_OUT,
+    I_NT_ITER,
+    I_OVERTURN,
+    I_RHS,
+    I_STATUS,
+    I_TIME,
+    I_WHEEL,
+    MODE_NONE,
+    N_BODY,
+    N_BQ,
+    N_DOF,
+    N_FRAME,
+    N_WHEEL,
+    N_WHEELSET,
+    N_WORK,
+    OVERTURN_NONE,
+    P_EXT_T0,
+    P_EXT_T1,
+    P_L0,
+    P_SPEED,
+    P_T_DT,
+    P_T_T0,
+    RAIL0,
+    STATUS_DERAILED,
+    STATUS_DONE,
+    STATUS_LEFT_TABLE,
+    STATUS_NAN,
+    STATUS_OVERFLOW,
+    TABLE_ABOVE,
+    TABLE_BELOW,
+    TT_LAT,
+    TT_LAT_V,
+    TT_VER,
+    TT_VER_V,
+    WS0,
+    WS_NQ,
+    WS_ROLL,
+    WS_Y,
+    WS_YAW,
+    WS_Z,
+)
+from .outcome import (
+    derailment,
+    landing_ahead,
+    needs_fine_step,
+    update_peak_load,
+    update_records,
+)
+from .rk_gill import gill_stage2, gill_stage3, gill_stage4, gill_update
+from .trackside import sample_uniform
+from .wheel_rail import track_at_wheelset, wheel_contact
+
+#: no body of a running vehicle moves this far off its place [m, rad] or this fast across the
+#: track [m/s, rad/s]: past that the integration has blown up
+DIVERGED_DISPLACEMENT = 10.0
+DIVERGED_VELOCITY = 50.0
+
+
+@kernel
+def body_frames(y, body_ref, body_dof, frames):
+    """frames[b] (FR_* slots) of every body from the state: centre, rotation, velocities."""
+    for b in range(N_BODY):
+        # (y, z, roll, pitch, yaw) and their rates; 0 where the body lacks the DOF
+        q0 = y[body_dof[b, BQ_Y]] if body_dof[b, BQ_Y] >= 0 else 0.0
+        q1 = y[body_dof[b, BQ_Z]] if body_dof[b, BQ_Z] >= 0 else 0.0
+        q2 = y[body_dof[b, BQ_ROLL]] if body_dof[b, BQ_ROLL] >= 0 else 0.0
+        q3 = y[body_dof[b, BQ_PITCH]] if body_dof[b, BQ_PITCH] >= 0 else 0.0
+        q4 = y[body_dof[b, BQ_YAW]] if body_dof[b, BQ_YAW] >= 0 else 0.0
+        cr, sr = math.cos(q2), math.sin(q2)
+        cp, sp = math.cos(q3), math.sin(q3)
+        cy, sy = math.cos(q4), math.sin(q4)
+        frames[b, FR_X] = body_ref[b, 0]
+        frames[b, FR_Y] = body_ref[b, 1] + q0
+        frames[b, FR_Z] = body_ref[b, 2] + q1
+        # R = Rz Ry Rx, row-major
+        frames[b, FR_R + 0] = cy * cp
+        frames[b, FR_R + 1] = cy * sp * sr - sy * cr
+        frames[b, FR_R + 2] = cy * sp * cr + sy * sr
+        frames[b, FR_R + 3] = sy * cp
+        frames[b, FR_R + 4] = sy * sp * sr + cy * cr
+        frames[b, FR_R + 5] = sy * sp * cr - cy * sr
+        frames[b, FR_R + 6] = -sp
+        frames[b, FR_R + 7] = cp * sr
+        frames[b, FR_R + 8] = cp * cr
+        # velocity (0, y', z') and angular velocity (roll', pitch', yaw'): the body-DOF rates
+        # in the order of the frame's slots FR_V + 1 .. FR_W + 2
+        frames[b, FR_V] = 0.0
+        for k in range(N_BQ):
+            d = body_dof[b, k]
+            frames[b, FR_V + 1 + k] = y[N_DOF + d] if d >= 0 else 0.0
+
+
+@kernel
+def body_point(frames, b, rx, ry, rz):
+    """Global position and velocity of body point r (body frame) and its arm R r. (Indexes
+    ``frames`` in two dimensions: a row view would cost a reference count per call.)"""
+    ax = frames[b, FR_R + 0] * rx + frames[b, FR_R + 1] * ry + frames[b, FR_R + 2] * rz
+    ay = frames[b, FR_R + 3] * rx + frames[b, FR_R + 4] * ry + frames[b, FR_R + 5] * rz
+    az = frames[b, FR_R + 6] * rx + frames[b, FR_R + 7] * ry + frames[b, FR_R + 8] * rz
+    wx, wy, wz = frames[b, FR_W], frames[b, FR_W + 1], frames[b, FR_W + 2]
+    vx = frames[b, FR_V] + wy * az - wz * ay
+    vy = frames[b, FR_V + 1] + wz * ax - wx * az
+    vz = frames[b, FR_V + 2] + wx * ay - wy * ax
+    return (frames[b, FR_X] + ax, frames[b, FR_Y] + ay, frames[b, FR_Z] + az, vx, vy, vz,
+            ax, ay, az)
+
+
+@kernel
+def apply_force(gen, body_dof, b, fx, fy, fz, ax, ay, az):
+    """Add force F at arm a (from the body centre) to body b's generalised forces."""
+    mx = ay * fz - az * fy
+    my = az * fx - ax * fz
+    mz = ax * fy - ay * fx
+    # the generalised forces in the order of the BQ_* slots (y, z, roll, pitch, yaw)
+    for q, value in ((BQ_Y, fy), (BQ_Z, fz), (BQ_ROLL, mx), (BQ_PITCH, my), (BQ_YAW, mz)):
+        k = body_dof[b, q]
+        if k >= 0:
+            gen[k] += value
+
+
+@kernel
+def stopper_force(d, gap, k2, gap2, k3):
+    """Eq. 33, with a stiff end: k2 (|d| - gap) past the gap, plus k3 (|d| - gap2) past the
+    stop's travel gap2, against the extension d."""
+    f = 0.0
+    if k2 != 0.0 and abs(d) > gap:
+        f += k2 * (d - gap if d > 0.0 else d + gap)
+    if k3 != 0.0 and abs(d) > gap2:
+        f += k3 * (d - gap2 if d > 0.0 else d + gap2)
+    return f
+
+
+@kernel
+def suspension_forces(frames, body_dof, el_i, el_f, gen, extension):
+    """Forces of all suspension elements added to gen; ``extension[e]`` gets each element's
+    extension (raw, minus its L0)."""
+    for e in range(el_i.shape[0]):
+        a = el_i[e, EI_A]
+        b = el_i[e, EI_B]
+        axis = el_i[e, EI_AXIS]
+        pa = body_point(frames, a, el_f[e, EF_AX], el_f[e, EF_AY], el_f[e, EF_AZ])
+        pb = body_point(frames, b, el_f[e, EF_BX], el_f[e, EF_BY], el_f[e, EF_BZ])
+        if axis == 0:
+            dlt = pb[0] - pa[0]
+            dd = pb[3] - pa[3]
+        elif axis == 1:
+            dlt = pb[1] - pa[1]
+            dd = pb[4] - pa[4]
+        else:
+            dlt = pb[2] - pa[2]
+            dd = pb[5] - pa[5]
+        dlt -= el_f[e, EF_L0]
+        extension[e] = dlt
+        force = el_f[e, EF_K] * dlt + el_f[e, EF_C] * dd + el_f[e, EF_F0]
+        force += stopper_force(dlt, el_f[e, EF_GAP], el_f[e, EF_K2], el_f[e, EF_GAP2],
+                               el_f[e, EF_K3])
+        fx = force if axis == 0 else 0.0
+        fy = force if axis == 1 else 0.0
+        fz = force if axis == 2 else 0.0
+        apply_force(gen, body_dof, a, fx, fy, fz, pa[6], pa[7], pa[8])
+        apply_force(gen, body_dof, b, -fx, -fy, -fz, pb[6], pb[7], pb[8])
+
+
+@kernel
+def rhs(t, y, par, ps, geo, ttab, xtab, body_ref, body_dof, minv, grav, ext0, ext1, el_i,
+        el_f, dydt, work, frames, ext_buf, gen, grid):
+    """dy/dt at (t, y); per-wheel quantities into ``work``. Returns the number of N-T
+    iterations and the worst table status of the eight wheels (TABLE_*). ``frames``,
+    ``ext_buf``, ``gen`` (N_DOF) and ``grid`` (``fastsim.GRID_SCRATCH``) are arrays to work
+    in, given by the caller so that no evaluation allocates."""
+    for d in range(N_DOF):
+        gen[d] = 0.0
+    body_frames(y, body_ref, body_dof, frames)
+    suspension_forces(frames, body_dof, el_i, el_f, gen, ext_buf)
+    t0 = par[P_T_T0]
+    tdt = par[P_T_DT]
+    lat = sample_uniform(ttab, TT_LAT, t0, tdt, t, EXTRAP_HOLD)
+    lat_v = sample_uniform(ttab, TT_LAT_V, t0, tdt, t, EXTRAP_ZERO)
+    ver = sample_uniform(ttab, TT_VER, t0, tdt, t, EXTRAP_HOLD)
+    ver_v = sample_uniform(ttab, TT_VER_V, t0, tdt, t, EXTRAP_ZERO)
+    nt_iters = 0
+    table_flag = 0
+    for j in range(N_WHEELSET):
+        x_j = par[P_SPEED] * t - par[P_L0 + j]
+        yg, ygd, psi_r, zg_l, zgd_l, zg_r, zgd_r = track_at_wheelset(par, xtab, x_j, lat,
+                                                                     lat_v, ver, ver_v)
+        q = WS0 + WS_NQ * j
+        ws = (y[q + WS_Y], y[q + WS_Z], y[q + WS_ROLL], y[q + WS_YAW], y[N_DOF + q + WS_Y],
+              y[N_DOF + q + WS_Z], y[N_DOF + q + WS_ROLL], y[N_DOF + q + WS_YAW])
+        for side in range(2):
+            i = 2 * j + side
+            s = -1.0 if side == 0 else 1.0
+            track = ((yg, ygd, psi_r, zg_r, zgd_r) if side == 0
+                     else (yg, ygd, psi_r, zg_l, zgd_l))
+            fy, fz, mx, mz, f_rail, nit, st = wheel_contact(
+                par, geo, ps[i], s, ws, (y[RAIL0 + i], y[N_DOF + RAIL0 + i]), track, work, i,
+                grid)
+            nt_iters += nit
+            if st > table_flag:
+                table_flag = st
+            gen[q + WS_Y] += fy
+            gen[q + WS_Z] += fz
+            gen[q + WS_ROLL] += mx
+            gen[q + WS_YAW] += mz
+            gen[RAIL0 + i] += f_rail
+    # external forces: ext0 + alpha ext1, alpha = (t - t0) / t1 from t0 on
+    alpha = 0.0
+    if par[P_EXT_T1] > 0.0 and t > par[P_EXT_T0]:
+        alpha = (t - par[P_EXT_T0]) / par[P_EXT_T1]
+    for d in range(N_DOF):
+        dydt[d] = y[N_DOF + d]
+        dydt[N_DOF + d] = minv[d] * (gen[d] + grav[d] + ext0[d] + alpha * ext1[d])
+        if minv[d] == 0.0:
+            dydt[d] = 0.0
+    return nt_iters, table_flag
+
+
+@inline_kernel
+def diverged(y, f):
+    """STATUS_NAN or STATUS_OVERFLOW when the state or its rate has blown up, else
+    STATUS_DONE."""
+    for k in range(y.size):
+        if not math.isfinite(y[k]) or not math.isfinite(f[k]):
+            return STATUS_NAN
+        if abs(y[k]) > (DIVERGED_DISPLACEMENT if k < N_DOF else DIVERGED_VELOCITY):
+            return STATUS_OVERFLOW
+    return STATUS_DONE
+
+
+# typed: called with the literal 0 row count first, for which Numba would compile it twice
+@typed_kernel("int64(int64, float64, float64[::1], float64[:, ::1], float64[::1], "
+              "float64[:, ::1], float64[:, :, ::1])")
+def record(n_out, t, y, work, out_t, out_y, out_w):
+    """Store one output row; returns the new row count."""
+    out_t[n_out] = t
+    for k in range(y.size):
+        out_y[n_out, k] = y[k]
+    for i in range(N_WHEEL):
+        for k in range(N_WORK):
+            out_w[n_out, i, k] = work[i, k]
+    return n_out + 1
+
+
+@inline_kernel
+def rk_gill_step(t, h, y, par, ps, geo, ttab, xtab, body_ref, body_dof, minv, grav, ext0,
+                 ext1, el_i, el_f, work, frames, ext_buf, gen, grid, f1, f2, f3, f4, tmp):
+    """One Runge-Kutta-Gill step of length h from (t, y), with f1 = f(t, y) given; y in
+    place. Returns the N-T iterations of the three further evaluations."""
+    gill_stage2(y, h, f1, tmp)
+    it2, _ = rhs(t + 0.5 * h, tmp, par, ps, geo, ttab, xtab, body_ref, body_dof, minv, grav,
+                 ext0, ext1, el_i, el_f, f2, work, frames, ext_buf, gen, grid)
+    gill_stage3(y, h, f1, f2, tmp)
+    it3, _ = rhs(t + 0.5 * h, tmp, par, ps, geo, ttab, xtab, body_ref, body_dof, minv, grav,
+                 ext0, ext1, el_i, el_f, f3, work, frames, ext_buf, gen, grid)
+    gill_stage4(y, h, f2, f3, tmp)
+    it4, _ = rhs(t + h, tmp, par, ps, geo, ttab, xtab, body_ref, body_dof, minv, grav, ext0,
+                 ext1, el_i, el_f, f4, work, frames, ext_buf, gen, grid)
+    gill_update(y, h, f1, f2, f3, f4)
+    return it2 + it3 + it4
+
+
+@kernel
+def run(y, t_start, t_end, dt_coarse, n_fine, decimate, stop_on_derail, par, ps, geo, ttab,
+        xtab, body_ref, body_dof, minv, grav, ext0, ext1, el_i, el_f, work, hist, ring, indices,
+        out_t, out_y, out_w, info):
+    """Integrate y from t_start to t_end with Runge-Kutta-Gill: step ``dt_coarse`` while every
+    wheel is in tread contact or in the air, ``dt_coarse / n_fine`` otherwise; record every
+    ``decimate`` coarse steps (the first record at t_start); stop at t_end, on derailment (if
+    asked), NaN or overflow. ``work`` (the N-T guesses), ``hist`` (each wheel's climb), ``ring``
+    and ``indices`` (the indirect indices) carry over between calls, so a run may be cut into
+    chunks. Counters and the outcome go to ``info`` (I_* slots)."""
+    n = y.size
+    frames = np.zeros((N_BODY, N_FRAME))
+    ext_buf = np.zeros(el_i.shape[0])
+    gen = np.empty(N_DOF)
+    grid = np.empty(GRID_SCRATCH)
+    f1 = np.empty(n)
+    f2 = np.empty(n)
+    f3 = np.empty(n)
+    f4 = np.empty(n)
+    tmp = np.empty(n)
+    n_out = 0
+    n_coarse = 0
+    n_fine_steps = 0
+    nt_total = 0
+    n_rhs = 0
+    below = 0
+    status = STATUS_DONE
+    t = t_start
+    k_step = 0
+    n_steps = int(round((t_end - t_start) / dt_coarse))
+    info[I_WHEEL] = -1
+    info[I_MODE] = MODE_NONE
+    info[I_MODE_LOAD] = 0.0
+    info[I_OVERTURN] = OVERTURN_NONE
+    while True:
+        # evaluate at the start of the coarse step: outputs, contact state, k1
+        it_, flag = rhs(t, y, par, ps, geo, ttab, xtab, body_ref, body_dof, minv, grav, ext0,
+                        ext1, el_i, el_f, f1, work, frames, ext_buf, gen, grid)
+        nt_total += it_
+        n_rhs += 1
+        if flag == TABLE_BELOW:
+            below += 1
+        update_records(y, work, hist, ps, par, ring, indices, info, t, dt_coarse,
+                       status == STATUS_DERAILED)
+        if k_step % decimate == 0 and n_out < out_t.shape[0]:
+            n_out = record(n_out, t, y, work, out_t, out_y, out_w)
+        bad = diverged(y, f1)
+        if bad != STATUS_DONE:
+            status = bad
+            break
+        if status != STATUS_DERAILED:
+            wheel, mode, share, kind = derailment(y, work, hist, ps, par)
+            if wheel >= 0:
+                status = STATUS_DERAILED
+                info[I_WHEEL] = wheel
+                info[I_MODE] = mode
+                info[I_MODE_LOAD] = share
+                info[I_OVERTURN] = kind
+                info[I_TIME] = t
+                if stop_on_derail:
+                    break
+        if flag == TABLE_ABOVE and status != STATUS_DERAILED:
+            status = STATUS_LEFT_TABLE
+            break
+        if k_step >= n_steps:
+            break
+        fine = landing_ahead(work, hist, info) or needs_fine_step(work)  # landing first: it
+        # keeps each wheel's lift for the next step
+        m = n_fine if fine else 1
+        h = dt_coarse / m
+        for sub in range(m):
+            if sub > 0:
+                it_, flag = rhs(t, y, par, ps, geo, ttab, xtab, body_ref, body_dof, minv,
+                                grav, ext0, ext1, el_i, el_f, f1, work, frames, ext_buf, gen,
+                                grid)
+                nt_total += it_
+                n_rhs += 1
+                update_peak_load(work, indices)
+            nt_total += rk_gill_step(t, h, y, par, ps, geo, ttab, xtab, body_ref, body_dof,
+                                     minv, grav, ext0, ext1, el_i, el_f, work, frames, ext_buf,
+                                     gen, grid, f1, f2, f3, f4, tmp)
+            n_rhs += 3
+            t += h
+        k_step += 1
+        t = t_start + k_step * dt_coarse  # keep the coarse grid exact
+        if fine:
+            n_fine_steps += 1
+        else:
+            n_coarse += 1
+    info[I_STATUS] = status
+    if status != STATUS_DERAILED:
+        info[I_TIME] = t
+    info[I_N_OUT] = n_out
+    info[I_N_COARSE] = n_coarse
+    info[I_N_FINE] = n_fine_steps
+    info[I_NT_ITER] = nt_total
+    info[I_RHS] = n_rhs
+    info[I_BELOW_TABLE] = below
+    return status

@@ -1,0 +1,352 @@
+"""Figures (matplotlib, Agg backend: files only, no screen needed)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+
+def _plt():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _save(fig, path, dpi=110) -> Path:
+    """Lay out, write and close a figure."""
+    plt = _plt()
+    fig.tight_layout()
+    path = Path(path)
+    fig.savefig(path, dpi=dpi)
+    plt.close(fig)
+    return path
+
+
+def geometry_figure(tables, path) -> Path:
+    """Contact geometry like the paper's Figs. 2-3: Delta R, contact points, contact angle and
+    ellipse ratio a/b against y_wr for both branches, with y_jump and y_tip marked."""
+    plt = _plt()
+    y = tables.y_wr * 1e3
+    fig, axes = plt.subplots(2, 2, figsize=(11, 7.5), sharex=True)
+    styles = {"tread": dict(color="C0", label="tread"), "flange": dict(color="C3",
+                                                                     label="flange")}
+    for b, st in styles.items():
+        br = tables.branches[b]
+        ok = br["valid"] > 0
+        yy = np.where(ok, y, np.nan)
+        axes[0, 0].plot(yy, br["delta_r"] * 1e3, **st)
+        axes[0, 1].plot(yy, br["y_cr"] * 1e3, **st)
+        axes[0, 1].plot(yy, br["y_cw"] * 1e3, ls="--", color=st["color"])
+        axes[1, 0].plot(yy, np.degrees(br["gamma"]), **st)
+        axes[1, 1].plot(yy, br["ka"] / br["kb"], **st)
+    axes[0, 0].set_ylabel("rolling-radius increment ΔR [mm]")
+    axes[0, 1].set_ylabel("contact point y [mm]\n(solid: on rail, dashed: on wheel)")
+    axes[1, 0].set_ylabel("contact angle γ [deg]")
+    axes[1, 1].set_ylabel("ellipse ratio a/b [-]")
+    axes[1, 1].set_yscale("log")
+    for ax in axes.flat:
+        ax.axvline(tables.y_jump * 1e3, color="k", ls=":", lw=1)
+        ax.axvline(tables.y_tip * 1e3, color="k", ls="-.", lw=1)
+        ax.grid(alpha=0.3)
+    for ax in axes[1]:
+        ax.set_xlabel("wheel/rail lateral displacement y_wr [mm] (outward +)")
+    axes[0, 0].legend(loc="upper left")
+    axes[0, 0].text(tables.y_jump * 1e3, axes[0, 0].get_ylim()[1], " y_J", va="top")
+    axes[0, 0].text(tables.y_tip * 1e3, axes[0, 0].get_ylim()[1], " y_tip", va="top")
+    s = tables.setup
+    fig.suptitle(f"{s['wheel']} on {s['rail']}, inclination {s['inclination']:g}, gauge "
+                 f"{s['gauge'] * 1e3:g} mm, back-to-back {s['back_to_back'] * 1e3:g} mm: "
+                 f"y_J = {tables.y_jump * 1e3:.2f} mm, y_tip = {tables.y_tip * 1e3:.2f} mm")
+    return _save(fig, path)
+
+
+def excitation_figure(th, path, title="") -> Path:
+    """Time history (acceleration, velocity, displacement) and the Fourier amplitude spectrum
+    of the displacement and acceleration."""
+    plt = _plt()
+    t = th.time
+    fig, axes = plt.subplots(4, 1, figsize=(10, 9))
+    for ax, v, lab in zip(axes[:3], (th.acc, th.vel * 100, th.disp * 1000),
+                          ("acceleration [m/s²]", "velocity [cm/s]", "displacement [mm]"),
+                          strict=True):
+        ax.plot(t, v, lw=0.8)
+        ax.set_ylabel(lab)
+        ax.grid(alpha=0.3)
+    axes[2].set_xlabel("time [s]")
+    n = th.acc.size
+    f = np.fft.rfftfreq(n, th.dt)
+    fa = np.abs(np.fft.rfft(th.acc)) * th.dt
+    fd = np.abs(np.fft.rfft(th.disp)) * th.dt
+    ax = axes[3]
+    ax.loglog(f[1:], fa[1:], lw=0.8, label="acceleration [m/s]")
+    ax.loglog(f[1:], fd[1:], lw=0.8, label="displacement [m s]")
+    ax.set_xlabel("frequency [Hz]")
+    ax.set_ylabel("Fourier amplitude")
+    ax.set_xlim(max(f[1], 0.01), min(f[-1], 50.0))
+    ax.grid(alpha=0.3, which="both")
+    ax.legend()
+    s = th.summary()
+    fig.suptitle(title or f"{th.name}: PGA {s['pga_m_s2']:.3g} m/s², PGD "
+                 f"{s['pgd_m'] * 100:.3g} cm")
+    return _save(fig, path)
+
+
+def irregularity_figure(irr, spectra: dict, path) -> Path:
+    """Irregularity against distance and its Welch PSD beside the target spectra."""
+    from scipy import signal
+
+    from derail.track.irregularity import target_psd
+
+    plt = _plt()
+    x = irr.x
+    fig, axes = plt.subplots(2, 1, figsize=(10, 7.5))
+    series = {"lateral": irr.lateral, "vertical (left rail)": irr.vertical_left,
+              "vertical (right rail)": irr.vertical_right}
+    for lab, v in series.items():
+        if np.any(v):
+            axes[0].plot(x, v * 1000, lw=0.7, label=lab)
+    axes[0].set_xlabel("distance x [m]")
+    axes[0].set_ylabel("irregularity [mm]")
+    axes[0].legend()
+    axes[0].grid(alpha=0.3)
+    ax = axes[1]
+    for k, (lab, (name, v)) in enumerate(spectra.items()):
+        f, p = signal.welch(v, fs=1.0 / irr.dx, nperseg=min(v.size, 4096))
+        ax.loglog(f[1:], p[1:], color=f"C{k}", lw=0.8, label=f"{lab} (synthesised)")
+        ax.loglog(f[1:], target_psd(name, f[1:]), color=f"C{k}", ls="--", label=f"{name}")
+    ax.set_xlabel("spatial frequency [1/m]")
+    ax.set_ylabel("PSD [m²/(1/m)]")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=8)
+    return _save(fig, path)
+
+
+def trajectory_figure(result, path, wheelset: int | None = None) -> Path:
+    """A run at a glance, like the paper's Figs. 11-13: lateral motion of a wheelset and of
+    the track, car-body lateral acceleration over the front truck, wheel loads, Q/P and the
+    wheel/rail displacement y_wr against the flange (y_J) and tip (y_tip) lines. ``wheelset``
+    is the array index 0..3; labels count from 1, front first, as the paper does."""
+    from derail.vehicle.parameters import STATE_NAMES
+
+    plt = _plt()
+    t = result.time
+    if wheelset is None:
+        wheelset = result.derail_wheel // 2 if result.derailed else 1
+    j = int(wheelset)
+    par = result.parameters
+    fig, axes = plt.subplots(5, 1, figsize=(10, 12), sharex=True)
+    yw = result.state[:, STATE_NAMES.index(f"wheelset{j + 1}_y")]
+    axes[0].plot(t, yw * 1000, label=f"wheelset {j + 1} lateral")
+    ax_rail = 0.5 * (result.state[:, STATE_NAMES.index(f"rail{2 * j + 2}_y")]
+                     - result.state[:, STATE_NAMES.index(f"rail{2 * j + 1}_y")])
+    axes[0].plot(t, ax_rail * 1000, lw=0.8, label="rails (mean, left +)")
+    axes[0].set_ylabel("lateral [mm]")
+    axes[0].legend(loc="upper left")
+    if t.size > 2:
+        l_half = par["vehicle"]["truck.half_centre_distance"]
+        vy = (result.state[:, STATE_NAMES.index("body_y_dot")]
+              + l_half * result.state[:, STATE_NAMES.index("body_yaw_dot")])
+        axes[1].plot(t, np.gradient(vy, t) / 9.80665, lw=0.8)
+    axes[1].set_ylabel("car body lateral\nacc. over truck 1 [g]")
+    for side, i, st in (("right", 2 * j, "C0"), ("left", 2 * j + 1, "C3")):
+        p = result.wheel["P"][:, i]
+        q = result.wheel["Q"][:, i]
+        axes[2].plot(t, p / 1000, color=st, label=f"{side} wheel")
+        with np.errstate(divide="ignore", invalid="ignore"):
+            axes[3].plot(t, np.where(p > 1.0, q / p, np.nan), color=st)
+        axes[4].plot(t, result.wheel["y_wr"][:, i] * 1000, color=st)
+    axes[2].axhline(float(np.mean(result.static_wheel_load)) / 1000, color="k", lw=0.6, ls=":",
+                    label="static wheel load P_s")
+    axes[2].set_ylabel("wheel load P [kN]")
+    axes[2].legend(loc="upper left")
+    axes[3].set_ylabel("Q/P [-]")
+    axes[3].axhline(0.8, color="k", lw=0.6, ls=":", label="Q/P 0.8 (Japanese limit)")
+    axes[3].legend(loc="upper left", fontsize=8)
+    axes[4].axhline(par["y_jump_m"] * 1000, color="k", lw=0.8, ls=":", label="flange y_J")
+    axes[4].axhline(par["y_tip_m"] * 1000, color="k", lw=0.8, ls="-.", label="tip y_tip")
+    axes[4].set_ylabel("y_wr [mm]\n(outward +)")
+    axes[4].legend(loc="upper left")
+    axes[4].set_xlabel("time [s]")
+    for ax in axes:
+        ax.grid(alpha=0.3)
+        if result.derailed:
+            ax.axvline(result.derail_time, color="r", lw=0.8)
+    fig.suptitle(f"{result.scenario.get('name') or 'run'}: {result.message}", fontsize=10)
+    return _save(fig, path, dpi=100)
+
+
+def limit_curve_figure(points, path, title="", others=None) -> Path:
+    """Limit amplitude against frequency like the paper's Fig. 14: the limit line, every run
+    as safe (open) or derailed (filled, marker by mode), and comparison curves."""
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(11.5, 6))
+    f = np.array([p["frequency_hz"] for p in points])
+    lim = np.array([p["limit_amplitude_m"] for p in points]) * 1000
+    ax.plot(f, lim, "k-", lw=1.5, label="derailment limit (this run)", zorder=3)
+    marks = {"jumping": ("^", "C3"), "mounting": ("s", "C0"), "overturning": ("D", "C1"),
+             "lift": ("v", "C4"), "unloading": ("x", "C5"), "Q/P": ("P", "C6"),
+             "": ("o", "C2")}
+    seen = set()
+    for p in points:
+        for r in p["runs"]:
+            fr, am = r["frequency_hz"], r["amplitude_m"] * 1000
+            if r["derailed"]:
+                m, c = marks.get(r["mode"], ("x", "k"))
+                lab = f"derailed, {r['mode']}" if r["mode"] not in seen else None
+                seen.add(r["mode"])
+                ax.scatter(fr, am, marker=m, color=c, s=18, label=lab, zorder=2)
+            else:
+                lab = "safe" if "safe" not in seen else None
+                seen.add("safe")
+                ax.scatter(fr, am, marker="o", facecolors="none", edgecolors="0.5", s=18,
+                           label=lab, zorder=2)
+        if p.get("rocking"):
+            ax.annotate("rocking", (p["frequency_hz"], p["limit_amplitude_m"] * 1000),
+                        xytext=(0, 6), textcoords="offset points", ha="center", fontsize=7,
+                        color="C4")
+        if p["non_monotonic"]:
+            ax.annotate("non-monotonic", (p["frequency_hz"], p["limit_amplitude_m"] * 1000),
+                        fontsize=7, color="C1")
+    for name, pts in (others or {}).items():
+        ax.plot([p["frequency_hz"] for p in pts],
+                [p["limit_amplitude_m"] * 1000 for p in pts], "--", label=name)
+    ax.set_xlabel("frequency of the track's lateral shaking [Hz]")
+    ax.set_ylabel("amplitude [mm]")
+    ax.grid(alpha=0.3)
+    # beside the axes, so that it hides no point
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
+    ax.set_title(title or "derailment limit", fontsize=10)
+    return _save(fig, path)
+
+
+def mounting_figures(recs, folder) -> list:
+    """Figs. 8-10 of the paper: Q/P in time (contact state marked), Q/P against the lateral
+    displacement for three attack angles, and the mounting-limit Q/P against attack angle with
+    Nadal's value."""
+    plt = _plt()
+    folder = Path(folder)
+    paths = []
+    # Fig. 8: the zero-angle case of the largest mu (else the first)
+    mus = sorted({r["mu"] for r in recs})
+    pick = min(recs, key=lambda r: (abs(r["attack_angle_rad"]), -r["mu"]))
+    fig, ax = plt.subplots(figsize=(9, 4.5))
+    t, qp, c = pick["time"], pick["q_over_p"], pick["contact"]
+    ax.plot(t, qp, "k-", lw=0.8, label="Q/P, right wheel")
+    for code, col, lab in ((2, "C1", "two-point contact"), (3, "C3", "flange contact")):
+        m = c == code
+        if m.any():
+            ax.scatter(t[m], np.full(m.sum(), -0.15), marker="|", color=col, s=30, label=lab)
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("Q/P [-]")
+    ax.set_title(f"Q/P in time, attack angle {pick['attack_angle_rad']:g} rad, "
+                 f"mu {pick['mu']:g} ({pick['message']})", fontsize=9)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    paths.append(_save(fig, folder / "mounting_q_over_p_time.png"))
+    # Fig. 9
+    fig, ax = plt.subplots(figsize=(7, 5))
+    for target in (-0.03, 0.0, 0.03):
+        cand = [r for r in recs if abs(r["attack_angle_rad"] - target) < 1e-9]
+        if not cand:
+            continue
+        r = max(cand, key=lambda r: r["mu"])
+        ax.plot(-r["lateral_m"] * 1000, r["q_over_p"], lw=0.9,
+                label=f"attack angle {target:+.2f} rad, mu {r['mu']:g}")
+    ax.set_xlabel("lateral displacement of the wheelset toward the right rail [mm]")
+    ax.set_ylabel("Q/P, right wheel [-]")
+    ax.set_title(f"single wheelset: Q/P against lateral displacement (Fig. 9), "
+                 f"{_method(recs)}", fontsize=9)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    paths.append(_save(fig, folder / "mounting_q_over_p_displacement.png"))
+    # Fig. 10
+    fig, ax = plt.subplots(figsize=(7, 5))
+    for k, mu in enumerate(mus):
+        rs = sorted((r for r in recs if r["mu"] == mu), key=lambda r: r["attack_angle_rad"])
+        ax.plot([r["attack_angle_rad"] for r in rs], [r["limit_q_over_p"] for r in rs], "o-",
+                color=f"C{k}", label=f"mounting limit, mu = {mu:g}")
+        ax.axhline(rs[0]["nadal_q_over_p"], color=f"C{k}", ls="--", lw=0.8,
+                   label=f"Nadal, mu = {mu:g}")
+    ax.set_xlabel("attack angle [rad]")
+    ax.set_ylabel("mounting-limit Q/P [-]")
+    ax.set_title(f"single wheelset: mounting-limit Q/P against attack angle (Fig. 10), "
+                 f"{_method(recs)}", fontsize=9)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    paths.append(_save(fig, folder / "mounting_limit.png"))
+    return paths
+
+
+def _method(recs) -> str:
+    """The creep method of a set of mounting cases, for a title."""
+    methods = sorted({r.get("creep_method", "fastsim") for r in recs})
+    return ", ".join(methods) + " creep"
+
+
+def _end_view(ax, shape, scale, style):
+    """The car body, the front truck and wheelset in an end view (y left, z up), moved by a
+    mode's real shape times ``scale`` (lateral y - h roll at height h above each CG)."""
+    from derail.kernels import layout as L
+
+    boxes = ((L.CB0, 1.6, 3.4, 2.8), (L.TR0, 0.6, 2.5, 0.5), (L.WS0, 0.43, 1.5, 0.1))
+    for slot, zc, width, height in boxes:
+        y = (shape[slot] * scale).real
+        z = (shape[slot + 1] * scale).real
+        phi = (shape[slot + 2] * scale).real
+        w, h = width / 2, height / 2
+        cs = np.array([[-w, -h], [w, -h], [w, h], [-w, h], [-w, -h]])
+        py = y + cs[:, 0] * np.cos(phi) - cs[:, 1] * np.sin(phi)
+        pz = zc + z + cs[:, 0] * np.sin(phi) + cs[:, 1] * np.cos(phi)
+        ax.plot(py, pz, **style)
+
+
+def modes_figure(modes, path, sweep=None, n_lateral=4) -> Path:
+    """The lowest car-body sway/roll modes in an end view (rest outline grey, the shape in
+    colour, the roll centre marked), and with a speed sweep the least-damped mode's damping
+    ratio against speed."""
+    from derail.kernels import layout as L
+
+    plt = _plt()
+    picks = [k for k, n in enumerate(modes.name) if "sway" in n][:n_lateral]
+    cols = max(1, len(picks)) + (1 if sweep else 0)
+    fig, axes = plt.subplots(1, cols, figsize=(3.2 * cols + 0.6, 4.2), squeeze=False)
+    axes = axes[0]
+    zero = np.zeros(L.N_DOF)
+    for ax, k in zip(axes, picks, strict=False):
+        shape = modes.shapes[k]
+        lat = max(abs(shape[L.CB0 + L.CB_Y]), abs(shape[L.CB0 + L.CB_ROLL]) * 1.5, 1e-12)
+        scale = 0.35 / lat
+        _end_view(ax, zero, 0.0, {"color": "0.7", "lw": 1})
+        _end_view(ax, shape, scale, {"color": "C0", "lw": 1.5})
+        phi = shape[L.CB0 + L.CB_ROLL]
+        if abs(phi) > 1e-12:
+            hc = 1.6 + (shape[L.CB0 + L.CB_Y] / phi).real
+            if -1.0 < hc < 6.0:
+                ax.plot([0.0], [hc], "x", color="C3", label=f"roll centre {hc:.2f} m")
+                ax.legend(loc="lower center", fontsize=7, frameon=False)
+        ax.set_title(f"{modes.name[k]}\n{modes.frequency_hz[k]:.2f} Hz, "
+                     f"zeta {modes.damping_ratio[k]:.2f}", fontsize=9)
+        ax.set_aspect("equal")
+        ax.set_xlim(-2.8, 2.8)
+        ax.set_ylim(-1.2, 3.6)
+        ax.set_xlabel("y [m] (left +)")
+    axes[0].set_ylabel("height above rail [m]")
+    if sweep:
+        ax = axes[-1]
+        v = [r["speed_kmh"] for r in sweep["speeds"]]
+        ax.plot(v, [r["damping_ratio"] for r in sweep["speeds"]], "o-")
+        ax.axhline(0.0, color="k", lw=0.8)
+        crit = sweep["critical_speed_kmh"]
+        if crit is not None:
+            ax.axvline(crit, color="C3", ls="--", label=f"critical {crit:.0f} km/h")
+            ax.legend(fontsize=8)
+        ax.set_xlabel("speed [km/h]")
+        ax.set_ylabel("least damping ratio [-]")
+        ax.set_title("least-damped mode against speed", fontsize=9)
+        ax.grid(alpha=0.3)
+    fig.suptitle(f"natural modes at {modes.speed_kmh:g} km/h (shapes scaled)", fontsize=10)
+    return _save(fig, path)

@@ -1,0 +1,305 @@
+"""The model: a scenario assembled into the flat arrays the kernels take (slots of
+``derail.kernels.layout``), its statics, and one evaluation of the right-hand side.
+
+``build_model(scenario) -> Model`` and ``static_equilibrium(model) -> Model`` (a new model with
+``y_static`` set) never change a model they are given; derive variants with
+``dataclasses.replace``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+
+from derail.contact.geometry import TrackSetup, contact_tables
+from derail.contact.materials import Material
+from derail.errors import DerailError, InputError
+from derail.kernels import layout as L
+from derail.run.scenario import (
+    Scenario,
+    excitation_history,
+    irregularity_for,
+    kmh_to_m_s,
+    load_scenario,
+)
+from derail.track.rail import Guard, RailParameters
+from derail.vehicle.criteria import JUMP_LOAD_SHARE, climb_end, overturning_roll
+from derail.vehicle.parameters import (
+    DOF_NAMES,
+    N_DOF,
+    body_layout,
+    gravity_vector,
+    load_vehicle,
+    mass_vector,
+    suspension_elements,
+)
+
+
+@dataclasses.dataclass(frozen=True)
+class Model:
+    """Everything the kernel takes, plus what it was built from."""
+
+    par: np.ndarray
+    ps: np.ndarray
+    geo: np.ndarray
+    ttab: np.ndarray
+    xtab: np.ndarray
+    body_ref: np.ndarray
+    body_dof: np.ndarray
+    minv: np.ndarray
+    grav: np.ndarray
+    ext0: np.ndarray
+    ext1: np.ndarray
+    el_i: np.ndarray
+    el_f: np.ndarray
+    labels: list
+    tables: object
+    vehicle: object
+    rail: RailParameters
+    scenario: Scenario
+    masses: np.ndarray
+    y_static: np.ndarray | None = None
+    track_info: dict = dataclasses.field(default_factory=dict)
+
+    def kernel_args(self):
+        return (self.par, self.ps, self.geo, self.ttab, self.xtab, self.body_ref,
+                self.body_dof, self.minv, self.grav, self.ext0, self.ext1, self.el_i,
+                self.el_f)
+
+    def named_parameters(self) -> dict:
+        """``par`` by slot name (layout.PAR_NAMES)."""
+        return dict(zip(L.PAR_NAMES, self.par.tolist(), strict=True))
+
+
+def _kernel_parameters(d, veh, tables, rail, guard, offsets) -> np.ndarray:
+    """The par vector (P_* slots) from the scenario, vehicle, tables, rail and guard."""
+    tr = d["track"]
+    meta = tables.meta
+    it = int(np.searchsorted(tables.y_wr, tables.y_jump))
+    fl = tables.branches["flange"]
+    k_rail_f = fl["k_rail"][it]
+    steel = Material(tables.setup["youngs_modulus"], tables.setup["poisson"])
+    par = np.zeros(L.N_PAR)
+    par[L.P_SPEED] = kmh_to_m_s(d["speed_kmh"])
+    par[L.P_R0] = veh["wheelset.wheel_radius"]
+    par[L.P_BW] = meta["rail_origin_track_y_m"] + meta["y_offset_wheel_in_rail_m"]
+    par[L.P_ROLL_ARM] = tables.b_contact
+    par[L.P_MU] = tr["friction"]
+    par[L.P_G] = steel.shear_modulus   # the same E and nu as the tables' Hertz factors
+    par[L.P_NU] = steel.poisson
+    d_rail = rail.torsional_compliance()
+    par[L.P_KRY] = rail.lateral_stiffness(d_rail)
+    par[L.P_CRY] = rail.lateral_damping()
+    par[L.P_RAIL_D] = d_rail
+    par[L.P_H0] = rail.h0
+    par[L.P_GUARD_ON] = 1.0 if guard.enabled else 0.0
+    par[L.P_GUARD_GAP] = guard.gap
+    par[L.P_GUARD_K] = guard.stiffness
+    par[L.P_GUARD_C] = guard.damping
+    par[L.P_GUARD_ARM] = tr["back_to_back"] / 2.0
+    par[L.P_GEO_Y0] = tables.y_wr[0]
+    par[L.P_GEO_STEP] = tables.step
+    par[L.P_Y_JUMP] = tables.y_jump
+    par[L.P_Y_TIP] = tables.y_tip
+    par[L.P_YE_FLOOR] = d["solver"]["two_point_floor"]
+    par[L.P_YE_RF] = 1.0 / k_rail_f if k_rail_f > 1.0 else 1.0
+    par[L.P_YE_GAMMA] = fl["gamma"][it + 1]
+    par[L.P_YE_KB] = fl["kb"][it + 1]
+    grid = d["solver"]["grid"]
+    par[L.P_NX] = grid[1] if isinstance(grid, list) else grid
+    par[L.P_NY] = grid[0] if isinstance(grid, list) else grid
+    par[L.P_NT_TOL] = d["solver"]["normal_tolerance"]
+    par[L.P_CREEP_METHOD] = L.CREEP_METHOD_NAMES.index(tr["creep_method"])
+    par[L.P_GRID_RULE] = L.GRID_RULE_NAMES.index(d["solver"]["grid_rule"])
+    par[L.P_GRID_SLENDER] = d["solver"]["slender_strips"]
+    # derailment (MODEL section 12; derail.vehicle.criteria)
+    par[L.P_Y_MODE] = climb_end(tables)
+    par[L.P_ROLL_LIMIT] = overturning_roll(tables.b_contact, veh["car_body.cg_height"])
+    par[L.P_LIFT_LIMIT] = tables.height_tip
+    par[L.P_CRITERION] = L.CRITERION_NAMES.index(d["derailment"]["criterion"])
+    par[L.P_JUMP_LOAD] = JUMP_LOAD_SHARE
+    par[L.P_L0:L.P_L0 + L.N_WHEELSET] = offsets
+    return par
+
+
+def _external_forces(d, par):
+    """External forces of the scenario per DOF name (tests, single-wheelset studies): constant
+    ``NAME = F`` and ramped ``"NAME:ramp" = F`` from ``ramp_start`` over ``ramp_time``."""
+    ext0 = np.zeros(N_DOF)
+    ext1 = np.zeros(N_DOF)
+    spec = d.get("external") or {}
+    for key, val in spec.items():
+        if key in ("ramp_start", "ramp_time"):
+            continue
+        name, _, kind = key.partition(":")
+        if name not in DOF_NAMES:
+            raise InputError(f"external: unknown DOF {name!r}")
+        (ext1 if kind == "ramp" else ext0)[DOF_NAMES.index(name)] = float(val)
+    par[L.P_EXT_T0] = float(spec.get("ramp_start", 0.0))
+    par[L.P_EXT_T1] = float(spec.get("ramp_time", 0.0))
+    return ext0, ext1
+
+
+def _track_tables(sc, par, offsets):
+    """The track-motion table in time and the irregularity table in space (and their slots)."""
+    from derail.track.excitation import time_table
+
+    duration = float(sc.data["duration"])
+    lat = excitation_history(sc, "lateral")
+    ver = excitation_history(sc, "vertical")
+    par[L.P_T_T0], par[L.P_T_DT], ttab = time_table(lat, ver, 1e-3, duration + 1.0)
+    info = {}
+    if lat is not None and lat.acc.size:
+        # the main shock: the lateral input's largest acceleration, on its own time axis
+        info["lateral_peak_time_s"] = float(lat.time[int(np.argmax(np.abs(lat.acc)))])
+    irr = irregularity_for(sc, par[L.P_SPEED] * (duration + 1.0) + offsets[-1] + 20.0,
+                           -offsets[-1] - 10.0)
+    if irr is None:
+        xtab = np.zeros((L.N_XT, 2))
+        par[L.P_USE_IRR] = 0.0
+        par[L.P_X_DX] = 1.0
+    else:
+        par[L.P_X_X0], par[L.P_X_DX], xtab = irr.space_table()
+        par[L.P_USE_IRR] = 1.0
+    return ttab, xtab, info
+
+
+def build_model(scenario, dof_mask=None) -> Model:
+    """Assemble the kernel arrays for a scenario (``dof_mask``: 39 booleans, False freezes)."""
+    sc = load_scenario(scenario)
+    d = sc.data
+    veh = load_vehicle(d["vehicle"].get("file") or d["vehicle"]["name"],
+                       d["vehicle"].get("overrides") or {})
+    tr = d["track"]
+    tables = contact_tables(TrackSetup(wheel=tr["wheel"], rail=tr["rail"],
+                                       inclination=tr["inclination"], gauge=tr["gauge"],
+                                       back_to_back=tr["back_to_back"],
+                                       wheel_radius=veh["wheelset.wheel_radius"],
+                                       step=tr["table_step"], y_min=-0.03))
+    try:
+        rail = RailParameters(**(tr.get("rail_parameters") or {}))
+        guard = Guard(**(tr.get("guard") or {}))
+    except TypeError as exc:
+        raise InputError(f"track.rail_parameters / track.guard: {exc}") from None
+    ref, dof, offsets = body_layout(veh)
+    el_i, el_f, labels, carriers = suspension_elements(veh, ref)
+    masses = mass_vector(veh, rail.m_r)
+    minv = 1.0 / masses
+    if dof_mask is not None:
+        minv = np.where(np.asarray(dof_mask, dtype=bool), minv, 0.0)
+    grav = gravity_vector(veh)
+    par = _kernel_parameters(d, veh, tables, rail, guard, offsets)
+    ext0, ext1 = _external_forces(d, par)
+    ttab, xtab, track_info = _track_tables(sc, par, offsets)
+    geo = np.ascontiguousarray(tables.kernel_array())
+    i0 = int(np.argmin(np.abs(tables.y_wr)))  # the centred tread
+    ps = _preload(par, geo, i0, ref, dof, el_i, el_f, grav, carriers, rail, veh)
+    return Model(par, ps, geo, ttab, xtab, ref, dof, minv, grav, ext0, ext1, el_i, el_f,
+                 labels, tables, veh, rail, sc, masses, track_info=track_info)
+
+
+def _unit_forces(body_ref, body_dof, el_i, el_f):
+    from derail.kernels import dynamics as kv
+
+    frames = np.zeros((L.N_BODY, L.N_FRAME))
+    gen = np.zeros(N_DOF)
+    ext = np.zeros(el_f.shape[0])
+    kv.body_frames(np.zeros(L.N_STATE), body_ref, body_dof, frames)
+    kv.suspension_forces(frames, body_dof, el_i, el_f, gen, ext)
+    return gen, ext
+
+
+def _preload(par, geo, i0, body_ref, body_dof, el_i, el_f, grav, carriers, rail, veh):
+    """Fill the arrays under construction: element lengths at the reference state, the static
+    forces of the weight-carrying elements and the static wheel loads P_s by least squares
+    (minimum norm: a symmetric vehicle shares its weight symmetrically), and the vertical
+    contact's parameters. Returns P_s."""
+    from derail.kernels.wheel_rail import vertical_contact
+
+    unit = el_f.copy()
+    unit[:, L.EF_K:L.EF_F0 + 1] = 0.0
+    _, raw = _unit_forces(body_ref, body_dof, el_i, unit)
+    el_f[:, L.EF_L0] = raw
+    unit[:, L.EF_L0] = raw
+    cols = []
+    idx = np.flatnonzero(carriers)
+    for e in idx:
+        f = unit.copy()
+        f[e, L.EF_F0] = 1.0
+        cols.append(_unit_forces(body_ref, body_dof, el_i, f)[0])
+    b = par[L.P_ROLL_ARM]
+    for i in range(L.N_WHEEL):
+        col = np.zeros(N_DOF)
+        j, s = i // 2, (-1.0 if i % 2 == 0 else 1.0)
+        col[L.wheelset_dof(j, L.WS_Z)] = 1.0
+        col[L.wheelset_dof(j, L.WS_ROLL)] = s * b  # roll moment of a vertical force at s b
+        cols.append(col)
+    a = np.array(cols).T
+    rows = [k for k, name in enumerate(DOF_NAMES)
+            if name.rsplit("_", 1)[-1] in ("z", "roll", "pitch")]
+    sol, *_ = np.linalg.lstsq(a[rows], -grav[rows], rcond=None)
+    resid = a @ sol + grav
+    if np.max(np.abs(resid)) > 1e-6 * np.max(np.abs(grav)):
+        raise DerailError("the suspension cannot carry the weight statically (check the "
+                          "vehicle's vertical springs)")
+    el_f[idx, L.EF_F0] = sol[:idx.size]
+    ps = sol[idx.size:].copy()
+    if np.any(ps <= 0):
+        raise DerailError(f"static wheel loads are not all positive: {ps}")
+    # vertical contact: Hertz in series with the rail, per contact in the kernel
+    # (kernels.wheel_rail.vertical_contact); here the centred value for the record
+    kp = rail.vertical_bending_stiffness()
+    par[L.P_RAIL_CZ] = 0.0 if math.isinf(kp) else 1.0 / kp
+    par[L.P_ZETA_V] = rail.contact_damping_ratio
+    par[L.P_M_WHEEL] = 0.5 * veh["wheelset.mass"]
+    par[L.P_KV], par[L.P_CV] = vertical_contact(par, geo, L.BRANCH_TREAD, i0, 0.0,
+                                                float(ps[0]))
+    return ps
+
+
+def evaluate(model: Model, y, t: float = 0.0):
+    """(dy/dt, per-wheel work array) at one state: the kernel's right-hand side."""
+    from derail.kernels import dynamics as kv
+    from derail.kernels.fastsim import GRID_SCRATCH
+
+    dydt = np.zeros(L.N_STATE)
+    work = np.zeros((L.N_WHEEL, L.N_WORK))
+    frames = np.zeros((L.N_BODY, L.N_FRAME))
+    ext = np.zeros(model.el_i.shape[0])
+    kv.rhs(t, np.ascontiguousarray(y, dtype=float), *model.kernel_args(), dydt, work, frames,
+           ext, np.empty(L.N_DOF), np.empty(GRID_SCRATCH))
+    return dydt, work
+
+
+def static_equilibrium(model: Model) -> Model:
+    """A new model whose ``y_static`` is the state at rest on ideal track where every
+    acceleration vanishes (Newton, from the reference). External forces of the scenario are
+    loads of the run: they act from t = 0 on and are left out here."""
+    from scipy.optimize import root
+
+    unloaded = dataclasses.replace(model, ext0=np.zeros_like(model.ext0),
+                                   ext1=np.zeros_like(model.ext1))
+    active = np.flatnonzero(model.minv > 0)
+    y = np.zeros(L.N_STATE)
+    scale = model.masses[active]
+
+    def f(x):
+        y[:] = 0.0
+        y[active] = x
+        dydt, _ = evaluate(unloaded, y)
+        return dydt[N_DOF + active] * scale / 1e4
+
+    sol = root(f, np.zeros(active.size), method="hybr", tol=1e-14)
+    y[:] = 0.0
+    y[active] = sol.x
+    acc = evaluate(unloaded, y)[0][N_DOF:]
+    if not sol.success and np.max(np.abs(acc)) > 1e-6:
+        raise DerailError(f"static equilibrium not found: {sol.message}")
+    return dataclasses.replace(model, y_static=y.copy())
+
+
+def with_statics(model: Model) -> Model:
+    """``model`` if it has its statics, else ``static_equilibrium(model)``."""
+    return model if model.y_static is not None else static_equilibrium(model)

@@ -1,0 +1,302 @@
+"""Scenarios: TOML files (examples in ``data/scenarios/``) or dicts of the same shape, merged
+over DEFAULTS, checked for unknown keys and bad values, and the track inputs they describe
+(shaking in time, irregularity in space).
+"""
+
+from __future__ import annotations
+
+import copy
+import dataclasses
+import math
+from pathlib import Path
+
+import numpy as np
+
+from derail._data import DATA
+from derail.errors import InputError
+from derail.io import read_toml
+from derail.kernels import layout as L
+
+SCENARIO_DIR = DATA / "scenarios"
+
+DEFAULTS = {
+    "name": "",
+    "duration": 5.0,
+    "speed_kmh": 200.0,
+    "vehicle": {"name": "shinkansen", "overrides": {}},
+    "track": {"wheel": "shinkansen", "rail": "jis60", "inclination": 0.025, "gauge": 1.435,
+              "back_to_back": 1.360, "friction": 0.25, "table_step": 2e-5,
+              "creep_method": "fastsim",
+              "rail_parameters": {}, "guard": {"enabled": False}},
+    "excitation": {"lateral": {"type": "none"}, "vertical": {"type": "none"}},
+    "irregularity": {},
+    "solver": {"dt_tread": 1e-3, "fine_steps": 5, "output_dt": 1e-3,
+               "stop_on_derailment": True, "grid": 10, "grid_rule": "elongated",
+               # normal_tolerance: of P / cos(gamma); 100 times below the N error the flange
+               # grid makes through T tan(gamma) (0.017 mu N, docs/contact.md; docs/model.md)
+               "slender_strips": 6, "normal_tolerance": 1e-4,
+               "two_point_floor": 2e-5},
+    "external": {},
+    "derailment": {"criterion": "direct"},
+    # a viaduct deck between the ground and the track (derail.track.structure): period 0 = none
+    "structure": {"period": 0.0, "damping": 0.05, "vertical_period": 0.0},
+}
+#: tables whose keys are free (names of vehicle values, rail parameters): replaced whole
+OPAQUE = ("overrides", "rail_parameters")
+
+
+def merge(base: dict, over: dict) -> dict:
+    """A deep copy of ``base`` with ``over`` merged in: nested tables merge key by key, other
+    values (and the OPAQUE tables) replace."""
+    out = copy.deepcopy(base)
+    for k, v in over.items():
+        if isinstance(v, dict) and isinstance(out.get(k), dict) and k not in OPAQUE:
+            out[k] = merge(out[k], v)
+        else:
+            out[k] = copy.deepcopy(v)
+    return out
+
+
+def kmh_to_m_s(speed_kmh: float) -> float:
+    """km/h to m/s."""
+    return float(speed_kmh) / 3.6
+
+
+@dataclasses.dataclass
+class Scenario:
+    data: dict
+    path: str = ""
+
+    @property
+    def base_dir(self) -> Path:
+        return Path(self.path).parent if self.path else Path.cwd()
+
+    def get(self, dotted: str):
+        node = self.data
+        for part in dotted.split("."):
+            node = node[part]
+        return node
+
+
+def load_scenario(spec, overrides: dict | None = None) -> Scenario:
+    """A scenario from a TOML path, a name in data/scenarios, or a dict; ``overrides`` maps
+    dotted keys to values (``{"solver.dt_tread": 5e-4}``)."""
+    if isinstance(spec, Scenario):
+        sc = Scenario(copy.deepcopy(spec.data), spec.path)
+    elif isinstance(spec, dict):
+        sc = Scenario(merge(DEFAULTS, spec))
+    else:
+        path = Path(spec)
+        if not path.exists() and not path.suffix:
+            path = SCENARIO_DIR / f"{spec}.toml"
+        raw = read_toml(path, "no such scenario file")
+        unknown = set(raw) - set(DEFAULTS)
+        if unknown:
+            raise InputError(f"unknown top-level keys {sorted(unknown)}; expected "
+                             f"{sorted(DEFAULTS)}", path=str(path))
+        sc = Scenario(merge(DEFAULTS, raw), str(path))
+    for key, value in (overrides or {}).items():
+        _check_override(key)
+        node = sc.data
+        parts = key.split(".")
+        for p in parts[:-1]:
+            if not isinstance(node.get(p), dict):
+                raise InputError(f"--set {key}: the scenario has no section "
+                                 f"{key.rsplit('.', 1)[0]!r}")
+            node = node[p]
+        node[parts[-1]] = value
+    _validate(sc)
+    return sc
+
+
+ALLOWED = {
+    "vehicle": {"name", "file", "overrides"},
+    "track": {"wheel", "rail", "inclination", "gauge", "back_to_back", "friction", "table_step",
+              "rail_parameters", "guard", "creep_method"},
+    "excitation": {"lateral", "vertical"},
+    "excitation.lateral": {"type", "amplitude", "frequency", "t_start", "dt", "file",
+                           "highpass_hz", "window", "scale_pga", "scale_pgd", "factor",
+                           "polarity"},
+    "irregularity": {"lateral", "vertical", "cross_level", "seed", "band", "dx", "file",
+                     "fade_in_m"},
+    "solver": {"dt_tread", "fine_steps", "output_dt", "stop_on_derailment", "grid",
+               "grid_rule", "slender_strips", "normal_tolerance", "two_point_floor"},
+}
+ALLOWED["excitation.vertical"] = ALLOWED["excitation.lateral"]
+
+
+def _check_override(key: str) -> None:
+    """An override's key (``--set KEY=VALUE``) names a key a scenario may have: a typo is the
+    override's error, not the scenario file's."""
+    section, _, leaf = str(key).rpartition(".")
+    if not section and leaf not in DEFAULTS:
+        raise InputError(f"--set {key}: no such scenario key; expected one of "
+                         f"{sorted(DEFAULTS)} or SECTION.KEY")
+    if section in ALLOWED and leaf not in ALLOWED[section]:
+        raise InputError(f"--set {key}: [{section}] has no key {leaf!r}; expected one of "
+                         f"{sorted(ALLOWED[section])}")
+    top = section.split(".")[0]
+    if section and top not in DEFAULTS:
+        raise InputError(f"--set {key}: the scenario has no section {top!r}; expected one "
+                         f"of {sorted(k for k in DEFAULTS if isinstance(DEFAULTS[k], dict))}")
+ALLOWED["derailment"] = {"criterion"}
+ALLOWED["structure"] = {"period", "damping", "vertical_period"}
+
+
+def _check_keys(sc: Scenario) -> None:
+    """A misspelt key would be ignored and the run silently use a default: refuse it."""
+    for section, allowed in ALLOWED.items():
+        try:
+            node = sc.get(section)
+        except KeyError:
+            continue
+        if not isinstance(node, dict):
+            raise InputError(f"[{section}] must be a table", path=sc.path or None)
+        unknown = sorted(set(node) - allowed)
+        if unknown:
+            raise InputError(f"[{section}] has unknown keys {unknown}; expected some of "
+                             f"{sorted(allowed)}", path=sc.path or None)
+
+
+def _validate(sc: Scenario) -> None:
+    d = sc.data
+    where = sc.path or None
+    _check_keys(sc)
+
+    def num(key, lo=0.0, strict=True):
+        v = sc.get(key)
+        if not isinstance(v, (int, float)) or isinstance(v, bool) or not math.isfinite(v):
+            raise InputError(f"{key} must be a number, got {v!r}", path=where)
+        if (v <= lo) if strict else (v < lo):
+            raise InputError(f"{key} must be {'>' if strict else '>='} {lo}, got {v}",
+                             path=where)
+        return float(v)
+
+    def choice(key, allowed):
+        v = sc.get(key)
+        if v not in allowed:
+            raise InputError(f"{key} must be one of {', '.join(allowed)}, got {v!r}", path=where)
+
+    num("duration")
+    num("speed_kmh")
+    num("track.friction", strict=False)
+    num("solver.dt_tread")
+    num("solver.output_dt")
+    ratio = d["solver"]["output_dt"] / d["solver"]["dt_tread"]
+    if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
+        raise InputError("solver.output_dt must be a whole multiple of solver.dt_tread",
+                         path=where)
+    fs = d["solver"]["fine_steps"]
+    if not isinstance(fs, int) or fs < 1:
+        raise InputError(f"solver.fine_steps must be an integer >= 1, got {fs!r}", path=where)
+    choice("track.creep_method", L.VEHICLE_CREEP_METHODS)
+    choice("solver.grid_rule", L.GRID_RULE_NAMES)
+    ss = d["solver"]["slender_strips"]
+    if not isinstance(ss, int) or isinstance(ss, bool) or not 0 <= ss <= 400:
+        raise InputError(f"solver.slender_strips must be an integer from 0 (the base grid's) "
+                         f"to 400, got {ss!r}", path=where)
+    choice("derailment.criterion", L.CRITERION_NAMES)
+    from derail.track.structure import check_structure
+
+    st = d.get("structure") or {}
+    label = f"{sc.path or 'scenario'} [structure]"
+    check_structure(st.get("period", 0.0), st.get("damping", 0.05), label)
+    check_structure(st.get("vertical_period", 0.0), st.get("damping", 0.05), label)
+    for side in ("lateral", "vertical"):
+        ex = d["excitation"].get(side, {"type": "none"})
+        if ex.get("type", "none") not in ("none", "sine", "artificial", "record"):
+            raise InputError(f"excitation.{side}.type must be none, sine, artificial or record,"
+                             f" got {ex.get('type')!r}", path=where)
+        for key in ("amplitude", "frequency", "t_start", "dt", "highpass_hz", "scale_pga",
+                    "scale_pgd", "factor"):
+            if key in ex and ex[key] is not None:
+                v = ex[key]
+                if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+                    raise InputError(f"excitation.{side}.{key} must be a finite number, got "
+                                     f"{v!r}", path=where)
+        pol = ex.get("polarity", 1)
+        if isinstance(pol, bool) or pol not in (1, -1):
+            raise InputError(f"excitation.{side}.polarity must be 1 or -1 (the sign of the "
+                             f"record's component along the track's axis), got {pol!r}",
+                             path=where)
+
+
+def excitation_history(sc: Scenario, side: str):
+    """The scenario's track motion on one axis (``excitation.lateral`` or ``.vertical``) as a
+    TimeHistory in the track's frame (``polarity`` -1 flips it: the orientation of a record's
+    component to the track's y, left, or z, up), or None."""
+    spec = dict(sc.data["excitation"].get(side, {}))
+    if spec.get("type", "none") == "none":
+        return None
+    th = _history(sc, side, spec)
+    st = sc.data.get("structure") or {}
+    period = st.get("period", 0.0) if side == "lateral" else st.get("vertical_period", 0.0)
+    if period:
+        from derail.track.structure import deck_motion
+
+        th = deck_motion(th, period, st.get("damping", 0.05))
+    polarity = spec.get("polarity", 1)
+    return th if polarity == 1 else th.scaled(-1.0)
+
+
+def _history(sc: Scenario, side: str, spec: dict):
+    from derail.track import excitation as ex
+
+    kind = spec.get("type", "none")
+    key = f"excitation.{side}"
+    try:
+        if kind == "artificial":
+            return ex.artificial_wave(float(spec["amplitude"]), float(spec["frequency"]),
+                                      dt=float(spec.get("dt", 1e-3)),
+                                      t_start=float(spec.get("t_start", 0.5)),
+                                      duration=float(sc.data["duration"]) + 1.0)
+        if kind == "sine":
+            return ex.sine(float(spec["amplitude"]), float(spec["frequency"]),
+                           float(sc.data["duration"]) + 1.0, float(spec.get("dt", 1e-3)),
+                           float(spec.get("t_start", 0.0)))
+        path = Path(spec["file"])
+        if not path.is_absolute():
+            path = sc.base_dir / path
+        rec = ex.read_record(path)
+        window = tuple(spec["window"]) if "window" in spec else None
+        return ex.process_record(rec, highpass_hz=spec.get("highpass_hz", 0.05) or None,
+                                 window=window, scale_pga=spec.get("scale_pga"),
+                                 scale_pgd=spec.get("scale_pgd"),
+                                 factor=float(spec.get("factor", 1.0)))
+    except KeyError as exc:
+        raise InputError(f"{key}: missing {exc.args[0]!r} for type {kind!r}",
+                         path=sc.path or None) from None
+
+
+def irregularity_for(sc: Scenario, length: float, x0: float):
+    """The scenario's irregularity over ``length`` metres from ``x0``, faded in, or None."""
+    from derail.track.irregularity import make_irregularity, read_irregularity_csv
+
+    spec = sc.data.get("irregularity") or {}
+    if not spec:
+        return None
+    if "file" in spec:
+        path = Path(spec["file"])
+        if not path.is_absolute():
+            path = sc.base_dir / path
+        return read_irregularity_csv(path)
+    irr = make_irregularity(length, float(spec.get("dx", 0.05)), lateral=spec.get("lateral"),
+                            vertical=spec.get("vertical"), cross_level=spec.get("cross_level"),
+                            band=tuple(spec.get("band", (2.0, 100.0))),
+                            seed=int(spec.get("seed", 0)))
+    irr.x0 = x0
+    # fade in over the first metres that the leading wheelset runs: the vehicle starts in
+    # static equilibrium on ideal track (every wheelset at x <= 0) and runs into the
+    # irregularity smoothly
+    ramp = float(spec.get("fade_in_m", 20.0))
+    x = irr.x
+    w = np.clip(x / ramp, 0.0, 1.0) if ramp > 0 else (x >= 0).astype(float)
+    taper = 0.5 * (1.0 - np.cos(np.pi * w))
+    dtaper = np.where((x > 0) & (x < ramp), 0.5 * np.pi / ramp * np.sin(np.pi * w), 0.0)
+    for val, slope in (("lateral", "lateral_slope"), ("vertical_left", "vertical_left_slope"),
+                       ("vertical_right", "vertical_right_slope")):
+        v0 = getattr(irr, val)
+        s0 = getattr(irr, slope)
+        setattr(irr, slope, taper * s0 + dtaper * v0)
+        setattr(irr, val, taper * v0)
+    return irr

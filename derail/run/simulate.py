@@ -1,0 +1,230 @@
+"""The run driver: ``simulate(scenario) -> Result`` is the Python API, ``derail run SCENARIO -o
+OUT.h5`` the CLI. A scenario is a TOML file (examples in ``data/scenarios/``) or a dict of the
+same shape (``derail.run.scenario``); ``derail.run.assembly`` assembles it, ``derail.run.result``
+holds and writes what the run gives.
+
+The names of those modules that users call are re-exported here.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time as _time
+
+import numpy as np
+
+from derail.errors import InputError
+from derail.kernels import layout as L
+from derail.run.assembly import Model, build_model, evaluate, static_equilibrium, with_statics
+from derail.run.result import WHEEL_FIELDS, Result, read_result, wheel_label
+from derail.run.scenario import SCENARIO_DIR, Scenario, load_scenario
+
+__all__ = ["Model", "Result", "RunInterrupted", "SCENARIO_DIR", "Scenario", "build_model",
+           "evaluate", "load_scenario", "read_result", "rerun", "simulate",
+           "static_equilibrium", "with_statics"]
+
+
+class RunInterrupted(KeyboardInterrupt):
+    """A run stopped before its end by Ctrl-C or by its ``stop`` event: never a result (nothing
+    of it is returned, counted or written)."""
+
+
+@dataclasses.dataclass
+class _Run:
+    """What the chunked run loop accumulates."""
+
+    out_t: np.ndarray
+    out_y: np.ndarray
+    out_w: np.ndarray
+    info: np.ndarray
+    indices: np.ndarray
+    n: int = 0
+    status: int = L.STATUS_DONE
+    totals: dict = dataclasses.field(default_factory=lambda: dict.fromkeys(
+        ("coarse_steps", "fine_steps", "rhs_calls", "normal_iterations", "below_table_steps"),
+        0))
+
+
+_TOTAL_SLOTS = {"coarse_steps": L.I_N_COARSE, "fine_steps": L.I_N_FINE,
+                "rhs_calls": L.I_RHS, "normal_iterations": L.I_NT_ITER,
+                "below_table_steps": L.I_BELOW_TABLE}
+
+
+def _integrate(model: Model, y, t_end, progress, stop) -> _Run:
+    """Run the compiled loop in chunks of whole output intervals (about 1 s of simulated time
+    each), so that a progress bar moves and Ctrl-C or ``stop`` (a threading.Event) ends the run
+    within a chunk: then RunInterrupted is raised and nothing of the run is kept."""
+    from derail.kernels import dynamics as kv
+
+    sv = model.scenario.data["solver"]
+    dt = float(sv["dt_tread"])
+    dec = int(round(sv["output_dt"] / dt))
+    n_steps = int(round(t_end / dt))
+    n_out = n_steps // dec + 1
+    run = _Run(np.zeros(n_out), np.zeros((n_out, L.N_STATE)),
+               np.zeros((n_out, L.N_WHEEL, L.N_WORK)), np.zeros(L.N_INFO),
+               np.full((L.N_WHEEL, L.N_INDEX), -np.inf))
+    work = np.zeros((L.N_WHEEL, L.N_WORK))
+    hist = np.zeros((L.N_WHEEL, L.N_HIST))
+    ring = np.zeros((L.N_WHEEL, max(1, int(round(L.QP_HOLD / dt)))))
+    chunk = max(1, int(round(1.0 / (dt * dec)))) * dec
+    k0 = 0
+    while True:
+        k1 = min(k0 + chunk, n_steps)
+        if stop is not None and stop.is_set():
+            raise RunInterrupted(f"stopped at t = {k0 * dt:.3f} s")
+        try:
+            kv.run(y, k0 * dt, k1 * dt, dt, int(sv["fine_steps"]), dec,
+                   bool(sv["stop_on_derailment"]), *model.kernel_args(), work, hist, ring,
+                   run.indices, run.out_t[run.n:], run.out_y[run.n:], run.out_w[run.n:],
+                   run.info)
+        except KeyboardInterrupt:
+            raise RunInterrupted(f"interrupted near t = {k0 * dt:.3f} s") from None
+        got = int(run.info[L.I_N_OUT])
+        run.status = int(run.info[L.I_STATUS])
+        for key, slot in _TOTAL_SLOTS.items():
+            run.totals[key] += int(run.info[slot])
+        last = k1 < n_steps and run.status == L.STATUS_DONE
+        # the last record of a chunk is the first of the next: keep it once
+        run.n += got - 1 if last else got
+        if progress is not None:
+            progress(min(k1 * dt, t_end), t_end)
+        if not last:
+            break
+        k0 = k1
+    return run
+
+
+def outcome_name(mode: str, rocking: bool) -> str:
+    """A derailment's outcome as reported: its mode, and "(rocking)" when a whole side's lift
+    preceded it ("jumping (rocking)")."""
+    return f"{mode} (rocking)" if rocking and mode else mode
+
+
+def _side_lift_note(info) -> str:
+    """What the side lift reached, for a message: the side that rose highest."""
+    lifts = [info[L.I_SIDE_LIFT_RIGHT], info[L.I_SIDE_LIFT_LEFT]]
+    times = [info[L.I_SIDE_LIFTED_TIME_RIGHT], info[L.I_SIDE_LIFTED_TIME_LEFT]]
+    s = int(np.argmax(lifts))
+    return (f"the {L.SIDE_NAMES[s]} side rocked {lifts[s] * 1e3:.0f} mm off its rails for "
+            f"{times[s]:.3f} s")
+
+
+def _message(run: _Run, t_end, wheel_i, mode, t_stop, track_info) -> str:
+    rocking = L.rocked(run.info)
+    if run.status == L.STATUS_DERAILED:
+        notes = []
+        if mode == "overturning":
+            notes.append(L.OVERTURN_NAMES[int(run.info[L.I_OVERTURN])])
+        elif mode in ("jumping", "mounting"):
+            notes.append(f"mean load over the climb {run.info[L.I_MODE_LOAD]:.2f} P_s")
+        if rocking:
+            notes.append(_side_lift_note(run.info) + " before")
+        if "lateral_peak_time_s" in track_info:
+            tp = track_info["lateral_peak_time_s"]
+            notes.append(f"{t_stop - tp:+.3f} s from the input's peak acceleration at "
+                         f"{tp:.3f} s")
+        head = f"derailed: {outcome_name(mode, rocking)} of {wheel_label(wheel_i)}"
+        return (f"{head} at {t_stop:.4f} s" + (f" ({'; '.join(notes)})" if notes else ""))
+    if run.status == L.STATUS_DONE:
+        rocked = f"; {_side_lift_note(run.info)} and landed" if rocking else ""
+        return f"completed {t_end:g} s without derailment{rocked}"
+    bad = ""
+    if run.n:
+        worst = int(np.argmax(np.abs(run.out_w[run.n - 1][:, L.W_YWR])))
+        bad = f", largest |y_wr| on {wheel_label(worst)}"
+    return f"{L.STATUS_NAMES[run.status]} at t = {t_stop:.4f} s{bad}; partial trajectory kept"
+
+
+def _parameters(model: Model) -> dict:
+    """The run's parameters for the record: derived values by name, the vehicle with its
+    sources, the suspension rows by column name, and the kernel's par by slot name."""
+    t = model.tables
+    p = model.named_parameters()
+    return {"speed_m_s": p["speed"], "friction": model.scenario.data["track"]["friction"],
+            "y_jump_m": t.y_jump, "y_tip_m": t.y_tip, "flange_angle_rad": t.flange_angle,
+            "b_contact_m": t.b_contact, "flange_height_m": t.height_tip,
+            "creep_method": model.scenario.data["track"]["creep_method"],
+            "criterion": model.scenario.data["derailment"]["criterion"],
+            "k_ry_N_m": p["kry"], "c_ry_Ns_m": p["cry"],
+            "k_v_N_m": p["kv"], "c_v_Ns_m": p["cv"], "vehicle": model.vehicle.values,
+            "vehicle_sources": model.vehicle.sources, "elements": model.labels,
+            "element_columns_f": list(L.EF_NAMES), "element_columns_i": list(L.EI_NAMES),
+            "element_rows_f": model.el_f.tolist(), "element_rows_i": model.el_i.tolist(),
+            "tables_setup": t.setup, "rail": dataclasses.asdict(model.rail), "par": p}
+
+
+def simulate(scenario, *, duration: float | None = None, initial=None, dof_mask=None,
+             progress=None, model: Model | None = None, stop=None) -> Result:
+    """Run a scenario from its static equilibrium (plus ``initial``, a 78-vector added to it).
+
+    ``progress(t_done, t_end)`` is called between chunks of simulated time. Ctrl-C, or
+    ``stop.set()`` on the threading.Event ``stop`` from another thread, raises RunInterrupted:
+    an interrupted run returns nothing.
+    """
+    model = with_statics(model if model is not None else build_model(scenario, dof_mask))
+    t_end = float(duration if duration is not None else model.scenario.data["duration"])
+    if not t_end > 0:
+        raise InputError(f"duration must be > 0 s, got {t_end}")
+    y = model.y_static.copy()
+    if initial is not None:
+        y += np.asarray(initial, dtype=float)
+    t_wall = _time.perf_counter()
+    run = _integrate(model, y, t_end, progress, stop)
+    wall = _time.perf_counter() - t_wall
+    n = run.n
+    wheel = {k: run.out_w[:n, :, L.WORK_NAMES.index(k)].copy() for k in WHEEL_FIELDS}
+    derailed = run.status == L.STATUS_DERAILED
+    t_stop = float(run.info[L.I_TIME])
+    wheel_i = int(run.info[L.I_WHEEL])
+    mode = L.MODE_NAMES[int(run.info[L.I_MODE])]
+    info_d = {"n_out": n, **run.totals, "wall_s": wall, "duration_s": t_end,
+              "indices": {k: np.maximum(run.indices[:, c], 0.0).tolist()
+                          for c, k in enumerate(L.INDEX_NAMES)},
+              "mode_load": float(run.info[L.I_MODE_LOAD]),
+              "margins": {k: float(run.info[s])
+                          for k, s in zip(L.MARGIN_NAMES, L.MARGIN_SLOTS, strict=True)},
+              "overturn": L.OVERTURN_NAMES[int(run.info[L.I_OVERTURN])],
+              "rocking": L.rocked(run.info),
+              "side_lift_m": [float(run.info[L.I_SIDE_LIFT_RIGHT + s]) for s in (0, 1)],
+              "side_lifted_time_s": [float(run.info[L.I_SIDE_LIFTED_TIME_RIGHT + s])
+                                     for s in (0, 1)],
+              "landing_steps": int(run.info[L.I_LANDING_STEPS]),
+              **model.track_info}
+    return Result(time=run.out_t[:n].copy(), state=run.out_y[:n].copy(), wheel=wheel,
+                  status=run.status, derailed=derailed,
+                  derail_mode=mode if derailed else "",
+                  derail_time=t_stop if derailed else float("nan"),
+                  derail_wheel=wheel_i if derailed else -1,
+                  derail_rocking=derailed and L.rocked(run.info),
+                  message=_message(run, t_end, wheel_i, mode, t_stop, model.track_info),
+                  info=info_d,
+                  static_state=model.y_static.copy(), static_wheel_load=model.ps.copy(),
+                  scenario=model.scenario.data, parameters=_parameters(model),
+                  track=_track(model))
+
+
+def _track(model: Model) -> dict:
+    p = model.par
+    return {"t0": p[L.P_T_T0], "dt": p[L.P_T_DT], "x0": p[L.P_X_X0], "dx": p[L.P_X_DX],
+            "use_irregularity": p[L.P_USE_IRR], "ttab": model.ttab, "xtab": model.xtab}
+
+
+def rerun(path) -> Result:
+    """Replay a trajectory file's run from the file alone: its scenario, with the track input
+    it stored instead of the record or irregularity files it named (which need not exist)."""
+    res = read_result(path)
+    if not res.track:
+        raise InputError("this trajectory file holds no track input (written by an older "
+                         "derail): rerun its scenario instead", path=str(path))
+    data = dict(res.scenario)
+    data["excitation"] = {"lateral": {"type": "none"}, "vertical": {"type": "none"}}
+    data["irregularity"] = {}
+    model = build_model(data)
+    par = model.par.copy()
+    tr = res.track
+    par[L.P_T_T0], par[L.P_T_DT] = tr["t0"], tr["dt"]
+    par[L.P_X_X0], par[L.P_X_DX], par[L.P_USE_IRR] = tr["x0"], tr["dx"], tr["use_irregularity"]
+    model = dataclasses.replace(model, par=par, ttab=np.ascontiguousarray(tr["ttab"]),
+                                xtab=np.ascontiguousarray(tr["xtab"]))
+    return simulate(data, model=model, duration=res.info.get("duration_s"))

@@ -1,0 +1,536 @@
+"""Derailment-limit curves: per frequency the smallest amplitude of the track's lateral
+shaking that derails the vehicle (paper section 6(4), Fig. 14; MODEL section 13.4).
+
+Per frequency the limit is proven by a derailing run at it and a safe run within ``tol``
+below (0 by default: the vehicle at rest on ideal track does not derail). Three searches
+(``derail.studies.search``):
+
+* ``margin`` (default): the ``bracket`` search steered by the safe runs' safety margins (the
+  largest share of each derailment threshold a run reached): the secant through the two
+  highest safe runs predicts where the first margin reaches 1, and the grid points just
+  below and at that prediction are tried first.
+* ``bracket``: amplitudes on the grid k x tol. The frequencies, sorted, are cut into chains
+  of ``chain`` neighbours; the first point of a chain halves [amp_min, amp_max], each next
+  one grows its first bracket from the previous point's limit (steps of BRACKET_STEP of it,
+  doubling), then bisects on the grid. For a response monotone in the amplitude the limit is
+  the same grid point whatever the first bracket or the margins say, so seeding and steering
+  change the cost, not the answer.
+* ``bisection``: halves [amp_min, amp_max] down to ``tol`` for every point on its own.
+
+Each point keeps the mode (jumping/mounting/overturning), the wheel and time of the
+derailment, and the indirect indices of the run at the limit. After the search one run at
+1.5 x the limit (if within ``amp_max``) checks that derailment persists above it; a safe run
+there marks the point non-monotonic (reported, never hidden). The margin search takes a run
+it already made between 1.5 and 2 x the limit instead, where it has one. The grid mode runs a
+fixed set of amplitudes and draws the paper's safe/derailed diagram.
+
+Runs share one model: the vehicle's static equilibrium does not depend on the shaking, so a
+task only swaps the track-motion table and runs the compiled loop (which releases the GIL).
+Parallel: threads over those runs on the local cores (default; measured faster than processes,
+``benchmarks/bench_sweep.py``), or Dask distributed (``scheduler="tcp://HOST:PORT"`` or
+``"local"``) with one task per chain. Chains are fixed by the frequencies alone, so results
+are identical for any engine and number of workers.
+
+Results are written after every finished point (atomically) to an HDF5 file, in every engine;
+a rerun with the same inputs resumes from it. Ctrl-C stops every run in flight (they are
+never counted or written) and keeps the finished points. The resume key covers everything that
+changes a number (``provenance``): a file of other inputs is never resumed nor silently
+replaced.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+import os
+import threading
+
+import numpy as np
+
+from derail import __version__
+from derail.errors import InputError
+from derail.kernels import layout as L
+from derail.studies.executor import check_scheduler, dask_client, dask_results  # noqa: F401
+from derail.studies.search import (  # noqa: F401  (BRACKET_STEP, bisect_edge: the searches' API)
+    BRACKET_STEP,
+    bisect_edge,
+    bracket_point,
+    margin_parts,
+    margin_steer,
+    relative_slope,
+)
+from derail.studies.store import (  # noqa: F401  (the curve file's API, re-exported)
+    POINT_FROM_RUN,
+    RUN_MARGINS,
+    CurveFile,
+    _digest,
+    read_curve,
+    to_csv,
+)
+
+MODELS = ("39dof", "9dof", "3dof")
+#: bisection: halve [amp_min, amp_max] to tol; bracket: amplitudes on the grid of tol, a first
+#: bracket grown from the limit of the previous frequency of the same chain; margin: the
+#: bracket search steered by the safe runs' safety margins (derail.studies.search)
+SEARCHES = ("margin", "bracket", "bisection")
+#: the fastest a rail vehicle has run (574.8 km/h, TGV V150, 2007), rounded up: above it a
+#: speed is a typo, not a study
+MAX_SPEED_KMH = 600.0
+
+
+@dataclasses.dataclass
+class CurveOptions:
+    frequencies: list
+    amp_min: float = 0.0
+    amp_max: float = 1.0
+    tol: float = 1e-3
+    wave: str = "artificial"
+    t_start: float = 0.3
+    settle: float = 0.5
+    speed_kmh: float = 200.0
+    guard: bool = False
+    vertical_ratio: float = 0.0
+    model: str = "39dof"
+    creep_method: str = "fastsim"
+    criterion: str = "direct"
+    grid_amplitudes: list | None = None
+    check_monotonic: bool = True
+    search: str = "margin"
+    chain: int = 3
+    #: the plane models' Q/P criterion as the paper states it (``plane._qp_criterion``)
+    qp_limit: float | None = None
+    scenario: dict = dataclasses.field(default_factory=dict)
+
+    def run_duration(self, f: float) -> float:
+        """Simulated time of a run at f [Hz]: the lead-in, the wave's five cycles, the settle."""
+        return self.t_start + 5.0 / f + self.settle
+
+    def validated(self) -> CurveOptions:
+        f = [float(x) for x in self.frequencies]
+        if not f:
+            raise InputError("the frequency range is empty: give at least one frequency")
+        if any(not (x > 0 and math.isfinite(x)) for x in f):
+            raise InputError(f"frequencies must be > 0 Hz, got {f}")
+        self.frequencies = f
+        for name, v in (("--amp-min", self.amp_min), ("--amp-max", self.amp_max),
+                         ("--tol", self.tol), ("--vertical-ratio", self.vertical_ratio),
+                         ("--speed-kmh", self.speed_kmh), ("t_start", self.t_start),
+                         ("settle", self.settle)):
+            if not isinstance(v, (int, float)) or isinstance(v, bool) or not math.isfinite(v):
+                raise InputError(f"{name} must be a finite number, got {v!r}")
+        if not (0.0 <= self.amp_min < self.amp_max <= 10.0):
+            raise InputError(f"amplitude bracket must satisfy 0 <= --amp-min < --amp-max <= "
+                             f"10 m, got [{self.amp_min}, {self.amp_max}] m")
+        if not self.tol > 0:
+            raise InputError(f"--tol must be > 0 m, got {self.tol}")
+        if not 0.0 <= self.vertical_ratio <= 10.0:
+            raise InputError(f"--vertical-ratio is a share of the lateral amplitude, 0 to 10, "
+                             f"got {self.vertical_ratio}")
+        if not 0.0 < self.speed_kmh <= MAX_SPEED_KMH:
+            raise InputError(f"--speed-kmh must be between 0 and {MAX_SPEED_KMH:g} km/h, got "
+                             f"{self.speed_kmh:g}")
+        if self.t_start < 0 or self.settle < 0:
+            raise InputError("t_start and settle must be >= 0 s")
+        if self.wave not in ("artificial", "sine"):
+            raise InputError(f"wave must be artificial or sine, got {self.wave!r}")
+        if self.model not in MODELS:
+            raise InputError(f"model must be one of {', '.join(MODELS)}, got {self.model!r}")
+        if self.creep_method not in L.VEHICLE_CREEP_METHODS:
+            raise InputError(f"creep method must be one of {', '.join(L.VEHICLE_CREEP_METHODS)}"
+                             f", got {self.creep_method!r}")
+        if self.criterion not in L.CRITERION_NAMES:
+            raise InputError(f"criterion must be one of {', '.join(L.CRITERION_NAMES)}, got "
+                             f"{self.criterion!r}")
+        if self.search not in SEARCHES:
+            raise InputError(f"--search must be one of {', '.join(SEARCHES)}, got "
+                             f"{self.search!r}")
+        if not (isinstance(self.chain, int) and 1 <= self.chain <= 1000):
+            raise InputError(f"--chain must be a whole number of frequencies, 1 or more, got "
+                             f"{self.chain!r}")
+        if self.qp_limit is not None and (
+                isinstance(self.qp_limit, bool) or not isinstance(self.qp_limit, (int, float))
+                or not 0.0 < self.qp_limit < 100.0 or self.model == "39dof"):
+            raise InputError(f"--qp-limit is a Q/P ratio above 0 for --model 3dof or 9dof "
+                             f"(the 39dof model detects the derailment itself), got "
+                             f"{self.qp_limit!r} with --model {self.model}")
+        if self.grid_amplitudes is not None:
+            a = [float(x) for x in self.grid_amplitudes]
+            if not a or any(x < 0 for x in a):
+                raise InputError("grid amplitudes must be a non-empty list of values >= 0 m")
+            self.grid_amplitudes = a
+        return self
+
+    def key(self) -> str:
+        """A digest of the options (not of the files they name: ``provenance``)."""
+        return _digest(json.dumps([self.options_dict(), __version__], sort_keys=True,
+                                  default=str))
+
+    def options_dict(self) -> dict:
+        d = dataclasses.asdict(self)
+        d.pop("frequencies")
+        return d
+
+
+def base_scenario(opts: CurveOptions) -> dict:
+    """The scenario every run of the curve shares (the shaking is swapped in per run)."""
+    from derail.run.scenario import merge
+
+    sc = {"name": "limit curve", "duration": 1.0, "speed_kmh": opts.speed_kmh,
+          "track": {"guard": {"enabled": bool(opts.guard)}, "creep_method": opts.creep_method},
+          "solver": {"output_dt": 5e-3, "stop_on_derailment": True},
+          "derailment": {"criterion": opts.criterion}}
+    return merge(sc, opts.scenario or {})
+
+
+def _check_plane_options(opts: CurveOptions) -> None:
+    """The plane models have no guard, and the 3DOF model no vertical motion: refuse what they
+    would silently ignore."""
+    if opts.guard:
+        raise InputError(f"the {opts.model} model has no anti-derailment guard; drop --guard "
+                         "or use --model 39dof")
+    if opts.model == "3dof" and opts.vertical_ratio:
+        raise InputError("the 3dof model has no vertical motion; drop --vertical-ratio or use "
+                         "--model 9dof or 39dof")
+    if (opts.scenario or {}).get("irregularity"):
+        raise InputError(f"the {opts.model} model runs on the shaking alone; it takes no "
+                         "irregularity")
+    if opts.creep_method != "fastsim":
+        raise InputError(f"the {opts.model} model has no FASTSIM patch (its creep force is a "
+                         "saturating linear law); drop --creep-method")
+    if opts.model == "3dof" and opts.criterion == "lift":
+        raise InputError("the 3dof model has no vertical motion and no lift; its criterion "
+                         "is Q/P or unloading (use --model 9dof or 39dof with --criterion "
+                         "lift)")
+
+
+class Evaluator:
+    """Runs one shaking case on a shared model (thread-safe: a task swaps in its own
+    track-motion table)."""
+
+    def __init__(self, opts: CurveOptions):
+        from derail.run.assembly import build_model, static_equilibrium
+
+        self.opts = opts
+        self.stop = threading.Event()  # set: every run in flight ends (RunInterrupted)
+        model = build_model(base_scenario(opts))
+        if opts.model in ("3dof", "9dof"):
+            from derail.vehicle.plane_models import build3, build9
+
+            _check_plane_options(opts)
+            build = build3 if opts.model == "3dof" else build9
+            self.model = build(model, opts.qp_limit)
+            return
+        self.model = static_equilibrium(model)
+
+    def __call__(self, f: float, a: float) -> dict:
+        from derail.run.simulate import RunInterrupted, simulate
+        from derail.track import excitation as ex
+
+        if self.stop.is_set():
+            raise RunInterrupted("the sweep is stopping")
+        o = self.opts
+        dur = o.run_duration(f)
+        make = ex.artificial_wave if o.wave == "artificial" else None
+        if make is not None:
+            lat = make(a, f, dt=1e-3, t_start=o.t_start, duration=dur + 1.0)
+            ver = (make(a * o.vertical_ratio, f, dt=1e-3, t_start=o.t_start,
+                        duration=dur + 1.0) if o.vertical_ratio else None)
+        else:
+            lat = ex.sine(a, f, dur + 1.0, 1e-3, o.t_start)
+            ver = ex.sine(a * o.vertical_ratio, f, dur + 1.0, 1e-3, o.t_start) \
+                if o.vertical_ratio else None
+        t0, dt, ttab = ex.time_table(lat, ver, 1e-3, dur + 1.0)
+        if o.model in ("3dof", "9dof"):
+            from derail.vehicle.plane_models import simulate_plane
+
+            r = simulate_plane(self.model, ttab, dur, t0=t0, dt_table=dt)
+            return {"frequency_hz": f, "amplitude_m": a, "derailed": r["derailed"],
+                    "status": r["status"], "mode": r["mode"], "wheel": r["wheel"],
+                    "time_s": r["time_s"], "max_q_over_p": r["max_q_over_p"],
+                    "max_q_over_p_15ms": float("nan"),
+                    "max_unloading": r["max_unloading"], "mode_load": float("nan"),
+                    "max_lift_m": r["max_lift_m"], "max_y_wr_m": 0.0, "rocking": False,
+                    "side_lift_m": float("nan"), "wall_s": 0.0,
+                    **dict.fromkeys(RUN_MARGINS, float("nan"))}
+        par = self.model.par.copy()
+        par[L.P_T_T0] = t0
+        par[L.P_T_DT] = dt
+        model = dataclasses.replace(self.model, ttab=ttab, par=par)
+        res = simulate(model.scenario, model=model, duration=dur, stop=self.stop)
+        ind = res.indices()
+        return {"frequency_hz": f, "amplitude_m": a, "derailed": bool(res.derailed),
+                "status": int(res.status), "mode": res.derail_mode,
+                "wheel": int(res.derail_wheel),
+                "time_s": float(res.derail_time) if res.derailed else float("nan"),
+                "max_q_over_p": float(np.max(ind["max_Q_over_P"])),
+                "max_q_over_p_15ms": float(np.max(ind["max_Q_over_P_15ms"])),
+                "max_unloading": float(np.max(ind["max_unloading"])),
+                "mode_load": float(res.info["mode_load"]) if res.derailed else float("nan"),
+                "max_lift_m": float(np.max(ind["max_lift_m"])),
+                "max_y_wr_m": float(np.max(ind["max_y_wr_m"])),
+                "rocking": bool(res.info["rocking"]),
+                "side_lift_m": float(max(res.info["side_lift_m"])),
+                "wall_s": float(res.info["wall_s"]),
+                **{"margin_" + k: v for k, v in res.info["margins"].items()}}
+
+
+def solve_point(evaluate, f: float, opts: CurveOptions, on_run=None, guess=None,
+                slope=None) -> dict:
+    """Bisection, the bracket or margin search (from ``guess``, a neighbour's limit, and
+    ``slope``, its margin's relative slope) or the grid at one frequency; returns the point
+    record with its runs. ``on_run(run record, runs so far)`` is called after every run."""
+    runs = []
+
+    def run(a):
+        r = evaluate(f, a)
+        if r["status"] not in (0, 1):
+            raise InputError(f"the run at {f:g} Hz, {a * 1e3:g} mm diverged (status "
+                             f"{r['status']}); reduce solver.dt_tread")
+        runs.append(r)
+        if on_run is not None:
+            on_run(r, len(runs))
+        return r
+
+    if opts.grid_amplitudes is not None:
+        rs = [run(a) for a in opts.grid_amplitudes]
+        der = [r for r in rs if r["derailed"]]
+        lim = min((r["amplitude_m"] for r in der), default=float("nan"))
+        first = next((r for r in rs if r["derailed"] and r["amplitude_m"] == lim), None)
+        nonmono = any((not r["derailed"]) and r["amplitude_m"] > lim for r in rs)
+        return _point(f, lim, first, runs, nonmono, "grid")
+    if opts.search in ("bracket", "margin"):
+        return _grid_point(run, runs, f, opts, guess, slope)
+    lo, hi = opts.amp_min, opts.amp_max
+    if lo > 0.0 and run(lo)["derailed"]:
+        raise InputError(f"amplitude bracket [{lo * 1e3:g}, {hi * 1e3:g}] mm does not bracket "
+                         f"the limit at {f:g} Hz: {lo * 1e3:g} mm already derails; lower "
+                         "amp_min")
+    r_hi = run(hi)
+    if not r_hi["derailed"]:
+        raise InputError(f"amplitude bracket [{lo * 1e3:g}, {hi * 1e3:g}] mm does not bracket "
+                         f"the limit at {f:g} Hz: {hi * 1e3:g} mm does not derail; raise "
+                         "amp_max")
+    lo, hi, r_hi = bisect_edge(run, lo, hi, r_hi, opts.tol)
+    nonmono = False
+    if opts.check_monotonic and 1.5 * hi < opts.amp_max:
+        nonmono = not run(1.5 * hi)["derailed"]
+    return _point(f, hi, r_hi, runs, nonmono, "bisection")
+
+
+def _grid_point(run, runs, f, opts, guess, slope):
+    """The bracket or margin search (``derail.studies.search``) on the grid k tol, then the
+    monotonicity check at 1.5 x the limit."""
+    tol = opts.tol
+    k_lo = math.ceil(opts.amp_min / tol - 1e-9)  # safe by assumption (0) or by a run
+    k_max = math.floor(opts.amp_max / tol + 1e-9)
+    res = {}
+
+    def at(k):
+        if k not in res:
+            res[k] = run(k * tol)
+        return res[k]
+
+    def refuse(what):
+        raise InputError(f"amplitude bracket [{opts.amp_min * 1e3:g}, {opts.amp_max * 1e3:g}] "
+                         f"mm does not bracket the limit at {f:g} Hz: {what}")
+
+    if k_lo > 0 and at(k_lo)["derailed"]:
+        refuse(f"{k_lo * tol * 1e3:g} mm already derails; lower amp_min")
+    steer = (margin_steer(res, margin_parts(opts.criterion), tol, k_max, slope)
+             if opts.search == "margin" else None)
+    k_hi = bracket_point(at, k_lo, k_max, guess, tol, refuse, steer)
+    nonmono = False
+    k_check = int(round(1.5 * k_hi))
+    if opts.check_monotonic and k_check <= k_max:
+        if opts.search == "margin":  # a run the search made between 1.5 and 2 x will do
+            k_check = min((k for k in res if k_check <= k <= 2 * k_hi), default=k_check)
+        nonmono = not at(k_check)["derailed"]
+    return _point(f, k_hi * tol, res[k_hi], runs, nonmono, opts.search)
+
+
+#: a study is cut into at least this many chains (when it has as many points), so that a
+#: small study still keeps several workers busy
+MIN_CHAINS = 4
+
+
+def chains(freqs, length: int) -> list:
+    """The frequencies, sorted, cut into runs of at most ``length`` neighbours (and into at
+    least MIN_CHAINS runs): within a chain each point's search starts from the previous
+    point's limit. Fixed by the frequencies alone, so every engine and worker count follows
+    the same paths."""
+    fs = sorted(freqs)
+    length = max(1, min(length, math.ceil(len(fs) / MIN_CHAINS)))
+    return [fs[k:k + length] for k in range(0, len(fs), length)]
+
+
+def solve_chain(evaluate, chain, opts, known=None, finished=None, on_run=None) -> list:
+    """The points of one chain in order; ``known`` {f: point} already done (read back), whose
+    limits still seed their successors; ``finished(point)`` after each new one."""
+    known = known or {}
+    out = []
+    guess = slope = None
+    for f in chain:
+        if f in known:
+            p = known[f]
+        else:
+            cb = (lambda r, n, f=f: on_run(f, r, n)) if on_run else None
+            p = solve_point(evaluate, f, opts, cb, guess=guess, slope=slope)  # bisection
+            out.append(p)                                                    # ignores them
+            if finished is not None:
+                finished(p)
+        guess = p["limit_amplitude_m"]
+        slope = relative_slope(p["runs"], margin_parts(opts.criterion))
+    return out
+
+
+def _point(f, lim, r, runs, nonmono, method):
+    pt = {"frequency_hz": f, "limit_amplitude_m": lim,
+          "mode": r["mode"] if r else "", "wheel": r["wheel"] if r else -1,
+          "rocking": bool(r.get("rocking", False)) if r else False,
+          "non_monotonic": bool(nonmono), "method": method, "runs": runs}
+    pt.update({k: r.get(k, float("nan")) if r else float("nan") for k in POINT_FROM_RUN})
+    return pt
+
+
+# ------------------------------------------------------------------------- driving
+def limit_curve(opts: CurveOptions, out=None, *, workers: int | None = None,
+                scheduler: str | None = None, progress=None, resume: bool = True) -> list:
+    """Compute the curve; returns the points sorted by frequency (and writes ``out`` after
+    every finished point). ``resume`` False (``--fresh``) starts over and replaces ``out``.
+    ``progress(points done, points, note)`` is called as points and runs finish (from worker
+    threads too: it is called under a lock)."""
+    opts = opts.validated()
+    if workers is not None and workers < 1:
+        raise InputError(f"--workers must be 1 or more, got {workers}")
+    check_scheduler(scheduler)
+    store = CurveFile(out, opts) if out is not None else None
+    done = store.load_finished(fresh=not resume) if store is not None else 0
+    todo = [f for f in opts.frequencies
+            if store is None or f not in store.points]
+    points = {f: store.points[f] for f in opts.frequencies
+              if store is not None and f in store.points}
+    lock = threading.Lock()
+    total = len(opts.frequencies)
+
+    def report(note):
+        if progress is not None:
+            with lock:
+                progress(len(points), total, note)
+
+    report(f"{done} of {total} points read back" if done else "")
+
+    def finished(p):
+        with lock:
+            points[p["frequency_hz"]] = p
+        if store is not None:
+            store.add(p)
+        report(f"{p['frequency_hz']:g} Hz done: {p['limit_amplitude_m'] * 1e3:.1f} mm")
+
+    def on_run(f, r, n):
+        m = max((r.get("margin_" + k, math.nan) for k in margin_parts(opts.criterion)),
+                default=math.nan)  # the largest share of a threshold the run reached
+        how = "derails" if r["derailed"] else (
+            f"safe (margin {m:.2f})" if math.isfinite(m) else "safe")
+        report(f"{f:g} Hz, run {n}: {r['amplitude_m'] * 1e3:.1f} mm {how}")
+
+    # tasks: chains of neighbouring frequencies (the bracket search seeds each point with
+    # the previous one's limit; one point per task otherwise), the longest first (a run lasts
+    # t_start + 5 / f + settle): the workers then finish together instead of one waiting on
+    # the slowest at the end. The order changes nothing else: a chain is fixed by the
+    # frequencies alone, and the result is sorted by frequency.
+    length = (opts.chain if opts.search in ("bracket", "margin") and opts.grid_amplitudes is None
+              else 1)
+    tasks = [c for c in chains(opts.frequencies, length) if any(f in todo for f in c)]
+    tasks.sort(key=lambda c: -sum(opts.run_duration(f) for f in c))
+    known = dict(points)
+    if tasks:
+        if scheduler:
+            _run_dask(opts, tasks, known, scheduler, finished)
+        else:
+            _run_threads(opts, tasks, known, workers or os.cpu_count() or 1, finished,
+                         on_run)
+    if store is not None and not todo:
+        store.write()
+    return [points[f] for f in sorted(points)]
+
+
+def _run_threads(opts, tasks, known, workers, finished, on_run):
+    """Chains in threads sharing one model; each point is saved as it finishes. On Ctrl-C or
+    an error every run in flight is stopped (never counted) before the exception goes on."""
+    from concurrent.futures import ThreadPoolExecutor, as_completed, wait
+
+    ev = Evaluator(opts)
+
+    def solve(chain):
+        return solve_chain(ev, chain, opts, known, finished, on_run)
+
+    if workers <= 1:
+        for c in tasks:
+            solve(c)
+        return
+    with ThreadPoolExecutor(max_workers=workers) as pool:
+        futs = [pool.submit(solve, c) for c in tasks]
+        try:
+            for fu in as_completed(futs):
+                fu.result()
+        except BaseException:
+            ev.stop.set()
+            for fu in futs:
+                fu.cancel()
+            wait(futs)  # the runs in flight end at their next chunk (RunInterrupted)
+            raise
+
+
+_WORKER_EVALUATORS: dict = {}
+
+
+def _dask_task(opts_dict, chain, known):
+    """One Dask task: a chain of frequencies on a worker-cached model; returns its new
+    points (``known``: the chain's points read back, which seed their successors)."""
+    opts = CurveOptions(**opts_dict)
+    key = opts.key()
+    ev = _WORKER_EVALUATORS.get(key)
+    if ev is None:
+        ev = _WORKER_EVALUATORS[key] = Evaluator(opts)
+    return solve_chain(ev, chain, opts, known)
+
+
+def _run_dask(opts, tasks, known, scheduler, finished):
+    with dask_client(scheduler) as client:
+        od = dataclasses.asdict(opts)
+        futs = [client.submit(_dask_task, od, c, {f: known[f] for f in c if f in known},
+                              pure=False) for c in tasks]
+        for _, points in dask_results(client, futs):
+            for p in points:
+                finished(p)
+
+
+def parse_values(text: str, option: str, unit: str, ok, expect: str) -> list:
+    """A list option (START:STOP:STEP or a comma list, as ``parse_frequencies``) whose every
+    value passes ``ok``; the error names the option, the unit and what is ``expect``-ed."""
+    try:
+        vals = parse_frequencies(text)
+    except InputError:
+        raise InputError(f"{option} must be START:STOP:STEP or a comma list of {unit}, got "
+                         f"{text!r}") from None
+    if not vals or not all(ok(v) for v in vals):
+        raise InputError(f"{option} must be {expect}, got {text!r}")
+    return vals
+
+
+def parse_frequencies(text: str) -> list:
+    """'0.5:3.0:0.25' (start:stop:step, stop included) or '0.8,1.2,1.5'."""
+    text = str(text).strip()
+    try:
+        if ":" in text:
+            parts = [float(x) for x in text.split(":")]
+            if len(parts) != 3 or parts[2] <= 0:
+                raise ValueError
+            a, b, s = parts
+            n = int(math.floor((b - a) / s + 1e-9)) + 1
+            return [round(a + k * s, 10) for k in range(max(n, 0))]
+        return [float(x) for x in text.split(",") if x.strip()]
+    except ValueError:
+        raise InputError(f"frequencies must be START:STOP:STEP or a comma list, got "
+                         f"{text!r}") from None

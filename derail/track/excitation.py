@@ -1,0 +1,371 @@
+"""Track motion in time: sine, the paper's artificial wave, recorded ground motion
+(MODEL section 3; paper section 6(3)-(4)).
+
+Everything ends as a ``TimeHistory`` (displacement, velocity, acceleration on a uniform time
+grid, SI units) and, for the kernels, as one flat array (``time_table``) that
+``derail.kernels.trackside.sample_uniform`` interpolates: no Python inside the time loop.
+
+Records: PEER NGA ``.AT2`` (units of g), K-NET / KiK-net ASCII (counts with a scale factor,
+gal), and two-column CSV (``time_s`` and ``acc_m_s2``, ``acc_g`` or ``acc_gal``). Processing
+(``process_record``): optional time window, then ``integrate``: removal of the mean, an optional
+zero-phase Butterworth high-pass (default corner 0.05 Hz), integration from rest and removal of
+a quadratic-plus-cubic displacement baseline, so that the track starts at rest and the
+displacement does not drift away; then optional scaling to a target peak acceleration or
+displacement.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import re
+from pathlib import Path
+
+import numpy as np
+
+from derail.errors import InputError, require_finite, require_positive
+from derail.io import read_lines
+from derail.kernels import layout
+
+G = 9.80665  # m/s^2 per g
+GAL = 0.01   # m/s^2 per gal
+
+
+@dataclasses.dataclass
+class Record:
+    """A recorded acceleration on a uniform time grid."""
+
+    acc: np.ndarray  # m/s^2
+    dt: float        # s
+    name: str
+    source: str
+    component: str = ""
+
+    @property
+    def npts(self) -> int:
+        return int(self.acc.size)
+
+    @property
+    def pga(self) -> float:
+        return float(np.max(np.abs(self.acc)))
+
+
+@dataclasses.dataclass
+class TimeHistory:
+    """Displacement [m], velocity [m/s], acceleration [m/s^2] at t0 + k dt."""
+
+    disp: np.ndarray
+    vel: np.ndarray
+    acc: np.ndarray
+    dt: float
+    t0: float = 0.0
+    name: str = ""
+    meta: dict = dataclasses.field(default_factory=dict)
+
+    @property
+    def time(self) -> np.ndarray:
+        return self.t0 + self.dt * np.arange(self.disp.size)
+
+    @property
+    def t_end(self) -> float:
+        return self.t0 + self.dt * (self.disp.size - 1)
+
+    def summary(self) -> dict:
+        return {"npts": int(self.disp.size), "dt_s": self.dt,
+                "pga_m_s2": float(np.max(np.abs(self.acc))),
+                "pgv_m_s": float(np.max(np.abs(self.vel))),
+                "pgd_m": float(np.max(np.abs(self.disp))),
+                "duration_s": self.dt * (self.disp.size - 1)}
+
+    def scaled(self, factor: float) -> TimeHistory:
+        return dataclasses.replace(self, disp=self.disp * factor, vel=self.vel * factor,
+                                   acc=self.acc * factor, meta={**self.meta, "scale": factor})
+
+
+# ------------------------------------------------------------------------ analytic inputs
+def sine(amplitude: float, frequency: float, duration: float, dt: float = 1e-3,
+         t_start: float = 0.0) -> TimeHistory:
+    """y = A sin(2 pi f (t - t_start)) for t >= t_start (zero before)."""
+    require_positive("frequency", frequency, "Hz")
+    require_positive("duration", duration, "s")
+    require_positive("dt", dt, "s")
+    a = require_finite("amplitude", amplitude, "m")
+    require_finite("t_start", t_start, "s")
+    t = dt * np.arange(int(round((t_start + duration) / dt)) + 1)
+    w = 2 * math.pi * frequency
+    tau = np.maximum(t - t_start, 0.0)
+    on = t >= t_start
+    return TimeHistory(np.where(on, a * np.sin(w * tau), 0.0),
+                       np.where(on, a * w * np.cos(w * tau), 0.0),
+                       np.where(on, -a * w * w * np.sin(w * tau), 0.0), dt,
+                       name=f"sine {frequency:g} Hz", meta={"kind": "sine", "amplitude_m": a,
+                                                            "frequency_hz": frequency})
+
+
+def artificial_wave(amplitude: float, frequency: float, dt: float = 1e-3, t_start: float = 0.0,
+                    duration: float | None = None) -> TimeHistory:
+    """The paper's artificial wave (section 6(4)): 5 periods of a sine under a half sine whose
+    period is 10 fundamental periods,
+
+        y = A sin(w tau) sin(w tau / 10),  w = 2 pi f,  tau = t - t_start in [0, 5/f], else 0.
+
+    The envelope peaks at A after 2.5 periods; |y| peaks at 0.988 A near 2.25 and 2.75 periods
+    (where the carrier peaks). ``amplitude`` is this A, the paper's amplitude. Displacement
+    and velocity are zero at both ends. ``duration`` (default: the
+    wave plus 2 s) sets the length of the record.
+    """
+    require_positive("frequency", frequency, "Hz")
+    require_positive("dt", dt, "s")
+    a = require_finite("amplitude", amplitude, "m")
+    require_finite("t_start", t_start, "s")
+    if duration is None:
+        duration = t_start + 5.0 / frequency + 2.0
+    require_positive("duration", duration, "s")
+    t = dt * np.arange(int(round(duration / dt)) + 1)
+    w = 2 * math.pi * frequency
+    tau = t - t_start
+    on = (tau >= 0.0) & (tau <= 5.0 / frequency)
+    s1, c1 = np.sin(w * tau), np.cos(w * tau)
+    s2, c2 = np.sin(w * tau / 10), np.cos(w * tau / 10)
+    w2 = w / 10
+    disp = a * s1 * s2
+    vel = a * (w * c1 * s2 + w2 * s1 * c2)
+    acc = a * (-(w * w + w2 * w2) * s1 * s2 + 2 * w * w2 * c1 * c2)
+    z = np.zeros_like(t)
+    return TimeHistory(np.where(on, disp, z), np.where(on, vel, z), np.where(on, acc, z), dt,
+                       name=f"artificial wave {frequency:g} Hz",
+                       meta={"kind": "artificial", "amplitude_m": a, "frequency_hz": frequency,
+                             "t_start_s": t_start})
+
+
+# ------------------------------------------------------------------------ record readers
+def _numbers(lines, first_line_no, where):
+    vals = []
+    for k, line in enumerate(lines):
+        for tok in line.replace(",", " ").split():
+            try:
+                vals.append(float(tok))
+            except ValueError:
+                raise InputError(f"not a number: {tok!r}", path=where,
+                                 line=first_line_no + k) from None
+    return np.asarray(vals)
+
+
+def read_at2(path) -> Record:
+    """PEER NGA .AT2: 4 header lines (the 4th ``NPTS= n, DT= dt SEC``), values in g."""
+    path = Path(path)
+    where = str(path)
+    lines = read_lines(path, "record")
+    if len(lines) < 5:
+        raise InputError("too short for a PEER AT2 file (4 header lines, then values)",
+                         path=where)
+    if "G" not in lines[2].upper().split():
+        raise InputError(f"expected 'UNITS OF G' on line 3, got {lines[2].strip()!r}",
+                         path=where, line=3)
+    m = re.search(r"NPTS\s*=\s*([0-9]+)\s*,?\s*DT\s*=\s*([-+0-9.eE]+)", lines[3], re.I)
+    if not m:
+        raise InputError(f"expected 'NPTS= n, DT= dt SEC' on line 4, got {lines[3].strip()!r}",
+                         path=where, line=4)
+    npts, dt = int(m.group(1)), float(m.group(2))
+    if not dt > 0.0:
+        raise InputError(f"DT must be > 0 s, got {dt}", path=where, line=4)
+    vals = _numbers(lines[4:], 5, where)
+    if vals.size < npts:
+        raise InputError(f"NPTS = {npts} but only {vals.size} values: truncated file?",
+                         path=where, line=len(lines))
+    if vals.size > npts:
+        raise InputError(f"NPTS = {npts} but {vals.size} values follow", path=where, line=4)
+    if not np.all(np.isfinite(vals)):
+        k = int(np.flatnonzero(~np.isfinite(vals))[0])
+        raise InputError(f"value {k + 1} is not finite", path=where)
+    return Record(vals * G, dt, name=lines[1].strip(), source=where,
+                  component=lines[1].rsplit(",", 1)[-1].strip())
+
+
+def read_knet(path) -> Record:
+    """K-NET / KiK-net ASCII (``Sampling Freq(Hz)``, ``Scale Factor  a(gal)/b``, ``Memo.``
+    header, then counts); the mean is removed as the format requires."""
+    path = Path(path)
+    where = str(path)
+    lines = read_lines(path, "record")
+    fs = scale = None
+    comp = ""
+    start = None
+    for k, line in enumerate(lines):
+        low = line.lower()
+        if low.startswith("sampling freq"):
+            m = re.search(r"([0-9.]+)\s*hz", low[len("sampling freq(hz)"):])
+            if not m:
+                raise InputError(f"cannot read the sampling frequency in {line.strip()!r}",
+                                 path=where, line=k + 1)
+            fs = float(m.group(1))
+        elif low.startswith("scale factor"):
+            m = re.search(r"([0-9.eE+-]+)\s*\(gal\)\s*/\s*([0-9.eE+-]+)", line)
+            if not m:
+                raise InputError(f"cannot read the scale factor in {line.strip()!r}",
+                                 path=where, line=k + 1)
+            scale = float(m.group(1)) / float(m.group(2))
+        elif low.startswith("dir."):
+            comp = line[4:].strip()
+        elif low.startswith("memo"):
+            start = k + 1
+            break
+    if fs is None or scale is None or start is None:
+        raise InputError("not a K-NET/KiK-net ASCII file (Sampling Freq, Scale Factor and "
+                         "Memo. lines expected)", path=where)
+    if not fs > 0.0:
+        raise InputError(f"sampling frequency must be > 0 Hz, got {fs}", path=where)
+    counts = _numbers(lines[start:], start + 1, where)
+    if counts.size < 10:
+        raise InputError("fewer than 10 samples after the header: truncated file?", path=where)
+    acc = (counts * scale - np.mean(counts * scale)) * GAL
+    return Record(acc, 1.0 / fs, name=path.stem, source=where, component=comp)
+
+
+def read_csv_record(path) -> Record:
+    """Two columns with a header: ``time_s`` and one of ``acc_m_s2``, ``acc_g``, ``acc_gal``;
+    uniform time steps."""
+    path = Path(path)
+    where = str(path)
+    lines = read_lines(path, "record")
+    body = [(k + 1, ln) for k, ln in enumerate(lines) if ln.strip() and not ln.startswith("#")]
+    if not body:
+        raise InputError("empty record file", path=where)
+    header_no, header = body[0]
+    cols = [c.strip().lower() for c in header.split(",")]
+    units = {"acc_m_s2": 1.0, "acc_g": G, "acc_gal": GAL}
+    if len(cols) != 2 or cols[0] != "time_s" or cols[1] not in units:
+        raise InputError(f"header must be 'time_s,acc_m_s2' (or acc_g, acc_gal), got "
+                         f"{header.strip()!r}", path=where, line=header_no)
+    t, a = [], []
+    for no, ln in body[1:]:
+        parts = ln.split(",")
+        if len(parts) != 2:
+            raise InputError(f"expected two values, got {ln.strip()!r}", path=where, line=no)
+        try:
+            t.append(float(parts[0]))
+            a.append(float(parts[1]))
+        except ValueError:
+            raise InputError(f"not a number in {ln.strip()!r}", path=where, line=no) from None
+        if not (math.isfinite(t[-1]) and math.isfinite(a[-1])):
+            raise InputError("value is not finite", path=where, line=no)
+    if len(t) < 10:
+        raise InputError(f"at least 10 samples needed, found {len(t)}", path=where)
+    t = np.asarray(t)
+    d = np.diff(t)
+    dt = float(np.mean(d))
+    if not dt > 0.0:
+        raise InputError("time must increase (dt > 0)", path=where)
+    bad = np.flatnonzero(np.abs(d - dt) > 1e-6 * dt + 1e-9)
+    if bad.size:
+        raise InputError(f"time step is not uniform at t = {t[bad[0] + 1]:g} s", path=where,
+                         line=body[1 + bad[0] + 1][0])
+    return Record(np.asarray(a) * units[cols[1]], dt, name=path.stem, source=where)
+
+
+def read_record(path) -> Record:
+    """Any supported record, told apart by its content."""
+    path = Path(path)
+    if not path.exists():
+        raise InputError("no such record file", path=str(path))
+    head = path.read_text(errors="replace")[:2000]
+    if "PEER" in head.upper().splitlines()[0] if head else False:
+        return read_at2(path)
+    if path.suffix.upper() == ".AT2" or re.search(r"NPTS\s*=", head, re.I):
+        return read_at2(path)
+    if re.search(r"^sampling freq", head, re.I | re.M):
+        return read_knet(path)
+    return read_csv_record(path)
+
+
+# ------------------------------------------------------------------------ processing
+def integrate(acc: np.ndarray, dt: float, highpass_hz: float | None = 0.05,
+              order: int = 4) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Baseline-corrected acceleration, velocity and displacement, starting at rest.
+
+    1. remove the mean; 2. if ``highpass_hz``, a zero-phase Butterworth high-pass of ``order``
+    on the record padded with zeros (Boore & Bommer 2005); 3. trapezoidal integration from rest;
+    4. least-squares removal of c2 t^2 + c3 t^3 from the displacement (and the matching terms
+    from velocity and acceleration), which keeps d(0) = v(0) = 0 and takes out the drift.
+    """
+    from scipy import signal
+    from scipy.integrate import cumulative_trapezoid
+
+    a = np.asarray(acc, dtype=float) - float(np.mean(acc))
+    if highpass_hz:
+        nyq = 0.5 / dt
+        if not 0.0 < highpass_hz < nyq:
+            raise InputError(f"high-pass corner must be between 0 and {nyq:g} Hz, got "
+                             f"{highpass_hz}")
+        npad = int(math.ceil(1.5 * order / highpass_hz / dt))
+        padded = np.concatenate([np.zeros(npad), a, np.zeros(npad)])
+        sos = signal.butter(order, highpass_hz, "highpass", fs=1.0 / dt, output="sos")
+        a = signal.sosfiltfilt(sos, padded)[npad:npad + a.size]
+    v = cumulative_trapezoid(a, dx=dt, initial=0.0)
+    d = cumulative_trapezoid(v, dx=dt, initial=0.0)
+    t = dt * np.arange(a.size)
+    T = t[-1]
+    # c2 t^2 + c3 t^3 with the record's end displacement and velocity: the track ends at rest
+    c = np.linalg.solve(np.array([[T * T, T**3], [2 * T, 3 * T * T]]), np.array([d[-1], v[-1]]))
+    d = d - (c[0] * t**2 + c[1] * t**3)
+    v = v - (2 * c[0] * t + 3 * c[1] * t**2)
+    a = a - (2 * c[0] + 6 * c[1] * t)
+    return a, v, d
+
+
+def process_record(record: Record, *, highpass_hz: float | None = 0.05,
+                   window: tuple[float, float] | None = None, scale_pga: float | None = None,
+                   scale_pgd: float | None = None, factor: float = 1.0) -> TimeHistory:
+    """Window, baseline-correct and integrate a record, then scale it.
+
+    ``scale_pga`` [m/s^2] or ``scale_pgd`` [m] scale to a target peak (not both); ``factor``
+    multiplies after that (e.g. -1 to flip a direction).
+    """
+    acc = record.acc
+    t0 = 0.0
+    if window is not None:
+        lo, hi = window
+        if not (0.0 <= lo < hi):
+            raise InputError(f"time window must satisfy 0 <= start < end, got {window}")
+        i0 = int(round(lo / record.dt))
+        i1 = min(int(round(hi / record.dt)) + 1, acc.size)
+        if i1 - i0 < 10:
+            raise InputError(f"time window {window} s holds fewer than 10 samples of "
+                             f"{record.source} ({record.npts} samples, dt {record.dt} s)")
+        acc = acc[i0:i1]
+        t0 = 0.0  # the window starts the clock
+    a, v, d = integrate(acc, record.dt, highpass_hz)
+    th = TimeHistory(d, v, a, record.dt, t0, name=record.name,
+                     meta={"kind": "record", "source": record.source,
+                           "component": record.component, "highpass_hz": highpass_hz or 0.0,
+                           "window_s": list(window) if window else []})
+    if scale_pga is not None and scale_pgd is not None:
+        raise InputError("give either a target PGA or a target PGD, not both")
+    s = 1.0
+    if scale_pga is not None:
+        s = require_positive("target PGA", scale_pga, "m/s^2") / th.summary()["pga_m_s2"]
+    elif scale_pgd is not None:
+        s = require_positive("target PGD", scale_pgd, "m") / th.summary()["pgd_m"]
+    s *= factor
+    return th.scaled(s) if s != 1.0 else th
+
+
+# ------------------------------------------------------------------------ kernel table
+TIME_ROWS = layout.TIME_ROWS
+
+
+def time_table(lateral: TimeHistory | None, vertical: TimeHistory | None, dt: float,
+               t_end: float):
+    """Sample track motion on a uniform grid for the kernels: ``(t0, dt, table[4, n])`` with
+    rows TIME_ROWS. Past its end a history holds its displacement and has zero velocity."""
+    require_positive("table dt", dt, "s")
+    n = int(math.ceil(t_end / dt)) + 1
+    t = dt * np.arange(n)
+    table = np.zeros((layout.N_TT, n))
+    for kd, kv, th in ((layout.TT_LAT, layout.TT_LAT_V, lateral),
+                       (layout.TT_VER, layout.TT_VER_V, vertical)):
+        if th is None:
+            continue
+        table[kd] = np.interp(t, th.time, th.disp, left=0.0, right=th.disp[-1])
+        table[kv] = np.interp(t, th.time, th.vel, left=0.0, right=0.0)
+    return 0.0, dt, np.ascontiguousarray(table)

@@ -1,0 +1,1 @@
+"""The vehicle: parameter files, derailment criteria, the reduced plane models."""

@@ -1,0 +1,252 @@
+"""The vehicle as data: parameters from TOML, the suspension as elements, the flat arrays the
+kernel takes, and the static equilibrium (MODEL sections 2, 11, 15).
+
+Units SI. Frames: x forward, y left, z up; the vehicle frame's origin is the car body centre at
+rail level; truck 0 and wheelsets 0, 1 are at the front.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from pathlib import Path
+
+import numpy as np
+
+from derail._data import DATA
+from derail.errors import InputError
+from derail.io import read_toml
+from derail.kernels import layout as L
+from derail.kernels.layout import DOF_NAMES, DOF_UNITS, N_DOF, STATE_NAMES  # noqa: F401 (re-export)
+
+VEHICLE_DIR = DATA / "vehicles"
+#: standard gravity [m/s^2] (CGPM 1901)
+GRAVITY = 9.80665
+
+#: required parameters: section -> key -> unit
+REQUIRED = {
+    "car_body": {"mass": "kg", "roll_inertia": "kg m2", "pitch_inertia": "kg m2",
+                 "yaw_inertia": "kg m2", "cg_height": "m"},
+    "truck": {"mass": "kg", "roll_inertia": "kg m2", "pitch_inertia": "kg m2",
+              "yaw_inertia": "kg m2", "cg_height": "m", "half_wheelbase": "m",
+              "half_centre_distance": "m"},
+    "wheelset": {"mass": "kg", "roll_inertia": "kg m2", "yaw_inertia": "kg m2",
+                 "wheel_radius": "m"},
+    "primary": {"vertical_stiffness": "N/m", "vertical_damping": "N s/m",
+                "lateral_stiffness": "N/m", "longitudinal_stiffness": "N/m",
+                "half_spacing": "m", "vertical_stopper_gap": "m",
+                "vertical_stopper_stiffness": "N/m"},
+    "secondary": {"vertical_stiffness": "N/m", "vertical_damping": "N s/m",
+                  "lateral_stiffness": "N/m", "longitudinal_stiffness": "N/m",
+                  "half_spacing": "m", "height": "m", "vertical_stopper_gap": "m",
+                  "vertical_stopper_stiffness": "N/m"},
+    "lateral_damper": {"damping": "N s/m", "height": "m"},
+    "lateral_stopper": {"gap": "m", "stiffness": "N/m", "stiff_gap": "m",
+                        "stiff_stiffness": "N/m"},
+    "yaw_damper": {"damping": "N s/m", "half_spacing": "m", "height": "m"},
+    "bolster_anchor": {"stiffness": "N/m", "half_spacing": "m", "height": "m"},
+}
+MAY_BE_ZERO = {"lateral_damper.damping", "yaw_damper.damping", "bolster_anchor.stiffness",
+               "lateral_stopper.stiffness", "secondary.vertical_stopper_stiffness",
+               "secondary.longitudinal_stiffness", "primary.vertical_damping",
+               "secondary.vertical_damping", "primary.vertical_stopper_stiffness",
+               "lateral_stopper.stiff_stiffness"}
+
+
+@dataclasses.dataclass
+class Vehicle:
+    name: str
+    values: dict       # "section.key" -> float (SI)
+    sources: dict      # "section.key" -> provenance
+    path: str = ""
+
+    def __getitem__(self, key: str) -> float:
+        return self.values[key]
+
+    def replace(self, **changes) -> Vehicle:
+        """A copy with some values changed: ``replace(**{"primary.lateral_stiffness": 1e6})``."""
+        vals = dict(self.values)
+        for k, v in changes.items():
+            if k not in vals:
+                raise InputError(f"vehicle has no parameter {k!r}")
+            vals[k] = float(v)
+        return dataclasses.replace(self, values=vals)
+
+
+def load_vehicle(spec="shinkansen", overrides: dict | None = None) -> Vehicle:
+    """A vehicle by name (``data/vehicles/NAME.toml``) or TOML path, validated."""
+    path = Path(spec)
+    if not path.suffix:
+        path = VEHICLE_DIR / f"{spec}.toml"
+    where = str(path)
+    doc = read_toml(path, "no such vehicle file (give a name from data/vehicles or a path)")
+    values, sources = {}, {}
+    for section, keys in REQUIRED.items():
+        sec = doc.get(section)
+        if not isinstance(sec, dict):
+            raise InputError(f"missing section [{section}]", path=where)
+        extra = sorted(set(sec) - set(keys))
+        if extra:
+            raise InputError(f"[{section}] has keys the model does not use: {extra} (expected "
+                             f"{sorted(keys)})", path=where)
+        for key, unit in keys.items():
+            full = f"{section}.{key}"
+            entry = sec.get(key)
+            if not isinstance(entry, dict) or "value" not in entry:
+                raise InputError(f"missing {full} = {{ value = ..., unit = \"{unit}\", "
+                                 f"source = \"...\" }}", path=where)
+            if entry.get("unit") != unit:
+                raise InputError(f"{full}: unit must be {unit!r}, got {entry.get('unit')!r}",
+                                 path=where)
+            if not entry.get("source"):
+                raise InputError(f"{full}: every value needs a source (provenance)",
+                                 path=where)
+            v = entry["value"]
+            if not isinstance(v, (int, float)) or isinstance(v, bool) or not math.isfinite(v):
+                raise InputError(f"{full}: value must be a finite number, got {v!r}",
+                                 path=where)
+            if v < 0 or (v == 0 and full not in MAY_BE_ZERO):
+                raise InputError(f"{full}: value must be > 0, got {v}", path=where)
+            values[full] = float(v)
+            sources[full] = str(entry["source"])
+    veh = Vehicle(name=str(doc.get("meta", {}).get("name", path.stem)), values=values,
+                  sources=sources, path=where)
+    if overrides:
+        veh = veh.replace(**overrides)
+    if veh["truck.half_centre_distance"] <= veh["truck.half_wheelbase"]:
+        raise InputError("truck.half_centre_distance must exceed truck.half_wheelbase",
+                         path=where)
+    if veh["lateral_stopper.stiff_gap"] <= veh["lateral_stopper.gap"]:
+        raise InputError("lateral_stopper.stiff_gap (where the stop's stiff end begins) must "
+                         "exceed lateral_stopper.gap", path=where)
+    return veh
+
+
+# ------------------------------------------------------------------------- assembly
+def body_layout(veh: Vehicle):
+    """Reference CG positions [N_BODY, 3], the DOF slots [N_BODY, N_BQ] of (y, z, roll, pitch,
+    yaw) (-1 where a body lacks one) and each wheelset's distance L_j behind wheelset 0."""
+    a = veh["truck.half_wheelbase"]
+    l = veh["truck.half_centre_distance"]
+    r0 = veh["wheelset.wheel_radius"]
+    x_truck = (l, -l)
+    x_ws = (l + a, l - a, -l + a, -l - a)
+    ref = np.zeros((L.N_BODY, 3))
+    dof = -np.ones((L.N_BODY, L.N_BQ), dtype=np.int64)
+    for j in range(L.N_WHEELSET):
+        ref[L.BODY_WHEELSET0 + j] = (x_ws[j], 0.0, r0)
+        dof[L.BODY_WHEELSET0 + j] = (L.wheelset_dof(j, L.WS_Y), L.wheelset_dof(j, L.WS_Z),
+                                     L.wheelset_dof(j, L.WS_ROLL), -1,
+                                     L.wheelset_dof(j, L.WS_YAW))
+    for k in range(L.N_TRUCK):
+        ref[L.BODY_TRUCK0 + k] = (x_truck[k], 0.0, veh["truck.cg_height"])
+        dof[L.BODY_TRUCK0 + k] = [L.truck_dof(k, q) for q in range(L.TR_NQ)]
+    ref[L.BODY_CAR] = (0.0, 0.0, veh["car_body.cg_height"])
+    dof[L.BODY_CAR] = [L.body_dof_slot(q) for q in range(L.CB_NQ)]
+    offsets = np.array([x_ws[0] - x for x in x_ws])  # L_j: distance behind wheelset 0
+    return ref, dof, offsets
+
+
+def suspension_elements(veh: Vehicle, ref):
+    """The suspension as rows: (body A, body B, axis) and (rA, rB, k, c, gap, k2, f0, L0),
+    points in each body's frame relative to its CG; plus a label per element and a flag of the
+    elements that carry the static weight (vertical springs)."""
+    rows_i, rows_f, labels, carriers = [], [], [], []
+
+    def add(label, a, ra, b, rb, axis, k=0.0, c=0.0, gap=0.0, k2=0.0, carrier=False,
+            gap2=0.0, k3=0.0):
+        ri = np.zeros(L.N_EI, dtype=np.int64)
+        ri[[L.EI_A, L.EI_B, L.EI_AXIS]] = (a, b, axis)
+        rf = np.zeros(L.N_EF)  # f0 and l0 are set by the statics
+        rf[[L.EF_AX, L.EF_AY, L.EF_AZ]] = ra
+        rf[[L.EF_BX, L.EF_BY, L.EF_BZ]] = rb
+        rf[[L.EF_K, L.EF_C, L.EF_GAP, L.EF_K2, L.EF_GAP2, L.EF_K3]] = (k, c, gap, k2, gap2, k3)
+        rows_i.append(ri)
+        rows_f.append(rf)
+        labels.append(label)
+        carriers.append(carrier)
+
+    r0 = veh["wheelset.wheel_radius"]
+    ht = veh["truck.cg_height"]
+    hb = veh["car_body.cg_height"]
+    bp = veh["primary.half_spacing"]
+    bs = veh["secondary.half_spacing"]
+    hs = veh["secondary.height"]
+    for k in range(L.N_TRUCK):
+        t = L.BODY_TRUCK0 + k
+        xt = ref[t, 0]
+        for j in (2 * k, 2 * k + 1):
+            dx = ref[j, 0] - xt
+            for s, side in ((-1, "right"), (1, "left")):
+                ra = (dx, s * bp, r0 - ht)
+                rb = (0.0, s * bp, 0.0)
+                w = L.BODY_WHEELSET0 + j
+                add(f"primary x ws{j} {side}", t, ra, w, rb, L.AXIS_X,
+                    veh["primary.longitudinal_stiffness"])
+                add(f"primary y ws{j} {side}", t, ra, w, rb, L.AXIS_Y,
+                    veh["primary.lateral_stiffness"])
+                add(f"primary z ws{j} {side}", t, ra, w, rb, L.AXIS_Z,
+                    veh["primary.vertical_stiffness"], veh["primary.vertical_damping"],
+                    veh["primary.vertical_stopper_gap"],
+                    veh["primary.vertical_stopper_stiffness"], carrier=True)
+        for s, side in ((-1, "right"), (1, "left")):
+            ra = (xt, s * bs, hs - hb)
+            rb = (0.0, s * bs, hs - ht)
+            add(f"air spring z truck{k} {side}", L.BODY_CAR, ra, t, rb, L.AXIS_Z,
+                veh["secondary.vertical_stiffness"], veh["secondary.vertical_damping"],
+                veh["secondary.vertical_stopper_gap"], veh["secondary.vertical_stopper_stiffness"],
+                carrier=True)
+            add(f"air spring y truck{k} {side}", L.BODY_CAR, ra, t, rb, L.AXIS_Y,
+                veh["secondary.lateral_stiffness"])
+            add(f"air spring x truck{k} {side}", L.BODY_CAR, ra, t, rb, L.AXIS_X,
+                veh["secondary.longitudinal_stiffness"])
+            hy = veh["yaw_damper.height"]
+            by = veh["yaw_damper.half_spacing"]
+            add(f"yaw damper truck{k} {side}", L.BODY_CAR, (xt, s * by, hy - hb), t,
+                (0.0, s * by, hy - ht), L.AXIS_X, 0.0, veh["yaw_damper.damping"])
+            ha = veh["bolster_anchor.height"]
+            ba = veh["bolster_anchor.half_spacing"]
+            add(f"bolster anchor truck{k} {side}", L.BODY_CAR, (xt, s * ba, ha - hb), t,
+                (0.0, s * ba, ha - ht), L.AXIS_X, veh["bolster_anchor.stiffness"])
+        hl = veh["lateral_damper.height"]
+        seat_b, seat_t = (xt, 0.0, hl - hb), (0.0, 0.0, hl - ht)
+        add(f"lateral damper truck{k}", L.BODY_CAR, seat_b, t, seat_t, L.AXIS_Y, 0.0,
+            veh["lateral_damper.damping"])
+        add(f"lateral stopper truck{k}", L.BODY_CAR, seat_b, t, seat_t, L.AXIS_Y, 0.0, 0.0,
+            veh["lateral_stopper.gap"], veh["lateral_stopper.stiffness"],
+            gap2=veh["lateral_stopper.stiff_gap"], k3=veh["lateral_stopper.stiff_stiffness"])
+    return (np.array(rows_i, dtype=np.int64), np.array(rows_f, dtype=float), labels,
+            np.array(carriers))
+
+
+def mass_vector(veh: Vehicle, rail_mass: float) -> np.ndarray:
+    """Mass or inertia of every DOF [kg, kg m^2]."""
+    m = np.zeros(N_DOF)
+    ws = (veh["wheelset.mass"], veh["wheelset.mass"], veh["wheelset.roll_inertia"],
+          veh["wheelset.yaw_inertia"])
+    for j in range(L.N_WHEELSET):
+        for q in range(L.WS_NQ):
+            m[L.wheelset_dof(j, q)] = ws[q]
+    tr = (veh["truck.mass"], veh["truck.mass"], veh["truck.roll_inertia"],
+          veh["truck.pitch_inertia"], veh["truck.yaw_inertia"])
+    for k in range(L.N_TRUCK):
+        for q in range(L.TR_NQ):
+            m[L.truck_dof(k, q)] = tr[q]
+    cb = (veh["car_body.mass"], veh["car_body.mass"], veh["car_body.roll_inertia"],
+          veh["car_body.pitch_inertia"], veh["car_body.yaw_inertia"])
+    for q in range(L.CB_NQ):
+        m[L.body_dof_slot(q)] = cb[q]
+    for i in range(L.N_WHEEL):
+        m[L.rail_dof(i)] = rail_mass
+    return m
+
+
+def gravity_vector(veh: Vehicle) -> np.ndarray:
+    """Weights as generalised forces [N] (on the vertical DOFs)."""
+    g = np.zeros(N_DOF)
+    for j in range(L.N_WHEELSET):
+        g[L.wheelset_dof(j, L.WS_Z)] = -veh["wheelset.mass"] * GRAVITY
+    for k in range(L.N_TRUCK):
+        g[L.truck_dof(k, L.TR_Z)] = -veh["truck.mass"] * GRAVITY
+    g[L.body_dof_slot(L.CB_Z)] = -veh["car_body.mass"] * GRAVITY
+    return g
