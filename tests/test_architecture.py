@@ -1,12 +1,20 @@
-"""The layering and size rules: kernels import only numpy, numba, math and each other; no
-module of derail/ over 600 lines, no function over 100 lines, the right-hand side under 80."""
+"""The layering and size rules. The import contract is read from pyproject.toml
+(``[tool.importlinter]``: imports run down the layers cli, studies, plot, run, then contact |
+track | vehicle, io, errors, kernels) and checked by import-linter; grimp's import graph (every
+import, those inside functions too) shows that the kernels import only numpy, numba, math and
+each other and that no module imports one that imports it back. Sizes: no module of derail/
+over 600 lines, no function over 100 lines, the right-hand side under 80."""
 
 import ast
 from pathlib import Path
 
+import grimp
+import pytest
+
 import derail
 
 PACKAGE = Path(derail.__file__).parent
+ROOT = PACKAGE.parent
 KERNELS = PACKAGE / "kernels"
 ALLOWED = {"numpy", "numba", "math"}
 MAX_MODULE_LINES = 600
@@ -14,20 +22,45 @@ MAX_FUNCTION_LINES = 100
 MAX_RHS_LINES = 80
 
 
-def test_kernels_import_only_numeric_modules():
-    for path in KERNELS.glob("*.py"):
-        tree = ast.parse(path.read_text())
-        for node in ast.walk(tree):
-            if isinstance(node, ast.Import):
-                names = [a.name.split(".")[0] for a in node.names]
-            elif isinstance(node, ast.ImportFrom):
-                if node.level > 0:
-                    continue  # relative import inside derail.kernels
-                names = [node.module.split(".")[0]]
-            else:
-                continue
-            bad = [n for n in names if n not in ALLOWED]
-            assert not bad, f"{path.name} imports {bad}"
+@pytest.fixture(scope="module")
+def graph():
+    return grimp.build_graph("derail", include_external_packages=True)
+
+
+def test_import_contract_is_kept():
+    from importlinter.api import read_configuration  # noqa: F401  (import-linter installed)
+    from importlinter.cli import lint_imports
+
+    assert lint_imports(config_filename=str(ROOT / "pyproject.toml")) == 0
+
+
+def test_kernels_import_only_numeric_modules(graph):
+    bad = {}
+    for m in sorted(graph.modules):
+        if not m.startswith("derail.kernels"):
+            continue
+        out = [i for i in graph.find_modules_directly_imported_by(m)
+               if not i.startswith("derail.kernels") and i.split(".")[0] not in ALLOWED]
+        if out:
+            bad[m] = sorted(out)
+    assert not bad, bad
+
+
+def test_no_module_imports_one_that_imports_it_back(graph):
+    ours = sorted(m for m in graph.modules if m.startswith("derail"))
+    cycles = sorted({tuple(sorted((a, b))) for a in ours
+                     for b in graph.find_modules_directly_imported_by(a)
+                     if b.startswith("derail") and b != "derail"
+                     and graph.chain_exists(importer=b, imported=a)})
+    assert not cycles, cycles
+
+
+def test_subpackages_show_the_layers():
+    subs = {p.name for p in PACKAGE.iterdir() if (p / "__init__.py").exists()}
+    assert subs >= {"cli", "contact", "kernels", "plot", "run", "studies", "track", "vehicle"}
+    names = [p.stem for p in PACKAGE.rglob("*.py") if p.stem != "__init__"]
+    dup = sorted({n for n in names if names.count(n) > 1} | (set(names) & subs))
+    assert not dup, f"two modules (or a module and a subpackage) named {dup}"
 
 
 def _functions(tree):

@@ -255,7 +255,7 @@ def test_the_rocking_flag_is_in_every_output(tmp_path):
     import h5py
 
     from derail.run.result import read_result
-    from derail.studies.store import read_curve, to_csv
+    from derail.studies.curve_file import read_curve, to_csv
 
     res = simulate(_wave_scenario(0.070, frequency=2.5))
     assert res.derailed and res.derail_rocking and "(rocking)" in res.message

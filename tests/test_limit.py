@@ -125,7 +125,7 @@ def test_non_monotonic_is_reported():
 
 def _fake(limits):
     """A monotone stand-in for the vehicle: at f, amplitude a derails iff a >= limits[f]."""
-    from derail.studies.store import POINT_FROM_RUN
+    from derail.studies.curve_file import POINT_FROM_RUN
 
     def evaluate(f, a):
         d = a >= limits[f] - 1e-12

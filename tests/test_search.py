@@ -10,7 +10,7 @@ import pytest
 from derail.errors import InputError
 from derail.studies import limit_curve as lc
 from derail.studies import search as sr
-from derail.studies.store import POINT_FROM_RUN
+from derail.studies.curve_file import POINT_FROM_RUN
 
 TOL = 1e-3
 

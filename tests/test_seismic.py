@@ -13,13 +13,8 @@ from derail.cli import app
 from derail.errors import InputError
 from derail.kernels import layout as L
 from derail.run.scenario import SCENARIO_DIR, load_scenario
-from derail.studies.seismic import (
-    RecordOptions,
-    base_value,
-    record_limit,
-    safety_diagram,
-    sensitivity,
-)
+from derail.studies.record_limit import RecordOptions, record_limit, safety_diagram
+from derail.studies.sensitivity import base_value, sensitivity
 from derail.track import excitation as ex
 
 pytestmark = pytest.mark.slow  # record and mounting studies: many runs each
@@ -52,7 +47,7 @@ def test_diagram_on_the_ground_is_the_record_limit_and_resumes(plus_limit, tmp_p
     pts = safety_diagram(o, [0.0], out, polarities=(1,))
     assert pts[0]["critical_scale"] == plus_limit["critical_scale"]
     assert pts[0]["deck_pga_m_s2"] == pytest.approx(pts[0]["ground_pga_m_s2"])
-    import derail.studies.seismic as sm
+    import derail.studies.record_limit as sm
 
     def no_run(self, scale, polarity):
         raise AssertionError("a finished point was run again")

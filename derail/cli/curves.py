@@ -79,6 +79,7 @@ def limit_curve_cmd(
 
     from derail.plot.figures import limit_curve_figure
     from derail.studies import limit_curve as lc
+    from derail.studies.executor import check_scheduler
 
     if quick and out == DEFAULT_CURVE_OUT:
         out = QUICK_CURVE_OUT  # a first look never replaces the full curve
@@ -97,7 +98,7 @@ def limit_curve_cmd(
         opts.validated()
         if workers is not None and workers < 1:
             raise DerailError(f"--workers must be 1 or more, got {workers}")
-        lc.check_scheduler(scheduler)
+        check_scheduler(scheduler)
         others = {}
         for c in compare or []:
             doc = lc.read_curve(c)

@@ -88,9 +88,8 @@ def record_limit_cmd(
 ):
     """Bisection on the record's scale factor, per polarity: a derailing run at the critical
     scale, a safe run within --tol below it. Writes HDF5, CSV and the critical run's figure."""
-    from derail.io import atomic_hdf5
     from derail.plot.seismic import record_limit_figure
-    from derail.studies.seismic import RecordOptions, _ground, record_limit
+    from derail.studies.record_limit import RecordOptions, _ground, record_limit
 
     files = [out / "record_limit.h5", out / "record_limit.csv", out / "record_limit.png"]
     with command_errors(out):
@@ -102,12 +101,7 @@ def record_limit_cmd(
         pols = _polarities(polarity)
         res = record_limit(o, pols, workers=workers)
         pts = res["points"]
-        with atomic_hdf5(files[0]) as h:
-            h.attrs["format"] = "derail record limit"
-            h.attrs["options"] = json.dumps(o.__dict__, default=str)
-            h.attrs["points"] = json.dumps(pts, default=float)
-            h.create_dataset("polarity", data=[p["polarity"] for p in pts])
-            h.create_dataset("critical_scale", data=[p["critical_scale"] for p in pts])
+        _write_record_limit(files[0], o, pols, pts)
         with open(files[1], "w", newline="") as f:
             w = csv.writer(f)
             w.writerow(["polarity", "critical_scale", "mode", "rocking", "wheel", "time_s",
@@ -159,7 +153,7 @@ def safety_diagram_cmd(
     """The running-safety diagram: per structure period and polarity the critical scale of the
     record (saved as each finishes; a rerun resumes), the ground's and deck's PGA there."""
     from derail.plot.seismic import safety_diagram_figure
-    from derail.studies.seismic import RecordOptions, parse_periods, safety_diagram
+    from derail.studies.record_limit import RecordOptions, parse_periods, safety_diagram
 
     with command_errors(out):
         o = RecordOptions(str(record), str(vertical) if vertical else None, speed_kmh=speed,
@@ -216,9 +210,8 @@ def sensitivity(
 ):
     """Derailment limit at one frequency with each named vehicle value scaled by each factor:
     a tornado figure sorted by effect, HDF5 and CSV."""
-    from derail.io import atomic_hdf5
     from derail.plot.seismic import tornado_figure
-    from derail.studies.seismic import sensitivity as run_sensitivity
+    from derail.studies.sensitivity import sensitivity as run_sensitivity
 
     files = [out / "sensitivity.h5", out / "sensitivity.csv", out / "sensitivity.png"]
     with command_errors(out):
@@ -233,9 +226,7 @@ def sensitivity(
                             label="cases") as bar:
             res = run_sensitivity(frequency, names, fs, tol=tol, workers=workers,
                                   progress=lambda d, n, note: bar.update(d, n, note))
-        with atomic_hdf5(files[0]) as h:
-            h.attrs["format"] = "derail sensitivity"
-            h.attrs["result"] = json.dumps(res, default=float)
+        _write_sensitivity(files[0], res)
         with open(files[1], "w", newline="") as f:
             w = csv.writer(f)
             w.writerow(["parameter", "base_value", "factor", "limit_m"])
@@ -251,6 +242,37 @@ def sensitivity(
     for name, by_f in res["parameters"].items():
         typer.echo(f"  {name}: " + ", ".join(f"x{k} {v * 1e3:.1f} mm" for k, v in by_f.items()))
     typer.echo("wrote " + ", ".join(str(f) for f in files))
+
+
+def _write_record_limit(path, o, pols, pts) -> None:
+    """The record limit as a study store: the points (with their runs) and their columns."""
+    import dataclasses
+
+    from derail.studies.store import Store
+
+    def layout(h, points):
+        h.create_dataset("polarity", data=[p["polarity"] for p in points])
+        h.create_dataset("critical_scale", data=[p["critical_scale"] for p in points])
+
+    store = Store(path, "record limit", o.provenance(), key=lambda p: pols.index(p["polarity"]),
+                  options=dataclasses.asdict(o), layout=layout)
+    store.points = {pols.index(p["polarity"]): p for p in pts}
+    store.write()
+
+
+def _write_sensitivity(path, res) -> None:
+    """The sensitivity study as a store: one point per (parameter, factor) case."""
+    from derail.provenance import code_digest, scenario_inputs
+    from derail.studies.store import Store
+
+    def layout(h, points):
+        h.attrs["result"] = json.dumps(res, default=float)
+
+    store = Store(path, "sensitivity", {**scenario_inputs({}), "package code": code_digest()},
+                  key=lambda p: (p["parameter"], p["factor"]),
+                  options={"frequency_hz": res["frequency_hz"]}, layout=layout)
+    store.points = {(p["parameter"], p["factor"]): p for p in res["points"]}
+    store.write()
 
 
 def register(app) -> None:

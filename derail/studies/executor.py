@@ -1,12 +1,99 @@
-"""Dask for the sweeps (limit curves, the safety diagram): a client on a scheduler or on a
-local cluster, results as they finish, and clean endings on Ctrl-C."""
+"""The one executor of every study: its tasks on one thread, on the local cores (threads:
+the compiled run loop releases the GIL), or as Dask tasks (a scheduler, or "local": a cluster
+of one process per core), results as they finish. On Ctrl-C or an error every run in flight
+is stopped (``stop``; the runs end at their next chunk with RunInterrupted and are never
+counted), the tasks not started are cancelled, and the exception goes on."""
 
 from __future__ import annotations
 
 import os
+import threading
 from contextlib import contextmanager
 
 from derail.errors import InputError
+
+
+class Cache:
+    """Objects a study builds once and its tasks share (the models of the evaluators), made
+    under a lock the first time a key is asked for."""
+
+    def __init__(self):
+        self._items: dict = {}
+        self._lock = threading.Lock()
+
+    def get(self, key, make):
+        with self._lock:
+            if key not in self._items:
+                self._items[key] = make()
+            return self._items[key]
+
+
+#: the cache of a Dask worker process: what its tasks of one study share
+WORKER_CACHE = Cache()
+
+
+class Executor:
+    """Runs ``fn(task)`` for every task and yields ``(task, result)`` as they finish.
+
+    ``workers``: threads on this machine (default: one per core; 1 runs the tasks in order on
+    the calling thread). ``scheduler``: None, "local" or tcp://HOST:PORT for Dask; a Dask task
+    calls ``remote(task)`` = (function, *args), a module-level function the workers can
+    import. ``stop`` is the event the study's runs watch; it is set on Ctrl-C or an error.
+    """
+
+    def __init__(self, workers: int | None = None, scheduler: str | None = None):
+        if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int)
+                                    or workers < 1):
+            raise InputError(f"--workers must be 1 or more (a whole number), got {workers!r}")
+        check_scheduler(scheduler)
+        self.workers = workers or os.cpu_count() or 1
+        self.scheduler = scheduler
+        self.stop = threading.Event()
+
+    @property
+    def remote(self) -> bool:
+        """True when the tasks run as Dask tasks (in other processes)."""
+        return bool(self.scheduler)
+
+    def map(self, fn, tasks, remote=None):
+        tasks = list(tasks)
+        if not tasks:
+            return
+        if self.remote:
+            if remote is None:
+                raise InputError("this study runs on this machine only; drop --scheduler")
+            yield from self._dask(tasks, remote)
+        elif self.workers <= 1 or len(tasks) == 1:
+            for t in tasks:
+                if self.stop.is_set():
+                    return
+                yield t, fn(t)
+        else:
+            yield from self._threads(tasks, fn)
+
+    def _threads(self, tasks, fn):
+        from concurrent.futures import ThreadPoolExecutor, as_completed, wait
+
+        with ThreadPoolExecutor(max_workers=min(self.workers, len(tasks))) as pool:
+            futs = {pool.submit(fn, t): k for k, t in enumerate(tasks)}
+            try:
+                for fu in as_completed(futs):
+                    yield tasks[futs[fu]], fu.result()
+            except BaseException:
+                self.stop.set()
+                for fu in futs:
+                    fu.cancel()
+                wait(list(futs))  # the runs in flight end at their next chunk
+                raise
+
+    def _dask(self, tasks, remote):
+        with dask_client(self.scheduler) as client:
+            futs = {}
+            for k, t in enumerate(tasks):
+                fn, *args = remote(t)
+                futs[client.submit(fn, *args, pure=False)] = k
+            for fu, res in dask_results(client, futs):
+                yield tasks[futs[fu]], res
 
 
 @contextmanager

@@ -41,17 +41,30 @@ replaced.
 from __future__ import annotations
 
 import dataclasses
-import json
 import math
-import os
 import threading
 
 import numpy as np
 
-from derail import __version__
 from derail.errors import InputError
 from derail.kernels import layout as L
-from derail.studies.executor import check_scheduler, dask_client, dask_results  # noqa: F401
+from derail.studies.curve_file import (  # noqa: F401  (the curve file's API)
+    POINT_FROM_RUN,
+    RUN_MARGINS,
+    open_store,
+    read_curve,
+    to_csv,
+)
+from derail.studies.executor import WORKER_CACHE, Cache, Executor
+from derail.studies.options import (  # noqa: F401  (the options' API)
+    MODELS,
+    SEARCHES,
+    CurveOptions,
+    _check_plane_options,
+    base_scenario,
+    parse_frequencies,
+    parse_values,
+)
 from derail.studies.search import (  # noqa: F401  (BRACKET_STEP, bisect_edge: the searches' API)
     BRACKET_STEP,
     bisect_edge,
@@ -60,159 +73,17 @@ from derail.studies.search import (  # noqa: F401  (BRACKET_STEP, bisect_edge: t
     margin_steer,
     relative_slope,
 )
-from derail.studies.store import (  # noqa: F401  (the curve file's API, re-exported)
-    POINT_FROM_RUN,
-    RUN_MARGINS,
-    CurveFile,
-    _digest,
-    read_curve,
-    to_csv,
-)
-
-MODELS = ("39dof", "9dof", "3dof")
-#: bisection: halve [amp_min, amp_max] to tol; bracket: amplitudes on the grid of tol, a first
-#: bracket grown from the limit of the previous frequency of the same chain; margin: the
-#: bracket search steered by the safe runs' safety margins (derail.studies.search)
-SEARCHES = ("margin", "bracket", "bisection")
-#: the fastest a rail vehicle has run (574.8 km/h, TGV V150, 2007), rounded up: above it a
-#: speed is a typo, not a study
-MAX_SPEED_KMH = 600.0
-
-
-@dataclasses.dataclass
-class CurveOptions:
-    frequencies: list
-    amp_min: float = 0.0
-    amp_max: float = 1.0
-    tol: float = 1e-3
-    wave: str = "artificial"
-    t_start: float = 0.3
-    settle: float = 0.5
-    speed_kmh: float = 200.0
-    guard: bool = False
-    vertical_ratio: float = 0.0
-    model: str = "39dof"
-    creep_method: str = "fastsim"
-    criterion: str = "direct"
-    grid_amplitudes: list | None = None
-    check_monotonic: bool = True
-    search: str = "margin"
-    chain: int = 3
-    #: the plane models' Q/P criterion as the paper states it (``plane._qp_criterion``)
-    qp_limit: float | None = None
-    scenario: dict = dataclasses.field(default_factory=dict)
-
-    def run_duration(self, f: float) -> float:
-        """Simulated time of a run at f [Hz]: the lead-in, the wave's five cycles, the settle."""
-        return self.t_start + 5.0 / f + self.settle
-
-    def validated(self) -> CurveOptions:
-        f = [float(x) for x in self.frequencies]
-        if not f:
-            raise InputError("the frequency range is empty: give at least one frequency")
-        if any(not (x > 0 and math.isfinite(x)) for x in f):
-            raise InputError(f"frequencies must be > 0 Hz, got {f}")
-        self.frequencies = f
-        for name, v in (("--amp-min", self.amp_min), ("--amp-max", self.amp_max),
-                         ("--tol", self.tol), ("--vertical-ratio", self.vertical_ratio),
-                         ("--speed-kmh", self.speed_kmh), ("t_start", self.t_start),
-                         ("settle", self.settle)):
-            if not isinstance(v, (int, float)) or isinstance(v, bool) or not math.isfinite(v):
-                raise InputError(f"{name} must be a finite number, got {v!r}")
-        if not (0.0 <= self.amp_min < self.amp_max <= 10.0):
-            raise InputError(f"amplitude bracket must satisfy 0 <= --amp-min < --amp-max <= "
-                             f"10 m, got [{self.amp_min}, {self.amp_max}] m")
-        if not self.tol > 0:
-            raise InputError(f"--tol must be > 0 m, got {self.tol}")
-        if not 0.0 <= self.vertical_ratio <= 10.0:
-            raise InputError(f"--vertical-ratio is a share of the lateral amplitude, 0 to 10, "
-                             f"got {self.vertical_ratio}")
-        if not 0.0 < self.speed_kmh <= MAX_SPEED_KMH:
-            raise InputError(f"--speed-kmh must be between 0 and {MAX_SPEED_KMH:g} km/h, got "
-                             f"{self.speed_kmh:g}")
-        if self.t_start < 0 or self.settle < 0:
-            raise InputError("t_start and settle must be >= 0 s")
-        if self.wave not in ("artificial", "sine"):
-            raise InputError(f"wave must be artificial or sine, got {self.wave!r}")
-        if self.model not in MODELS:
-            raise InputError(f"model must be one of {', '.join(MODELS)}, got {self.model!r}")
-        if self.creep_method not in L.VEHICLE_CREEP_METHODS:
-            raise InputError(f"creep method must be one of {', '.join(L.VEHICLE_CREEP_METHODS)}"
-                             f", got {self.creep_method!r}")
-        if self.criterion not in L.CRITERION_NAMES:
-            raise InputError(f"criterion must be one of {', '.join(L.CRITERION_NAMES)}, got "
-                             f"{self.criterion!r}")
-        if self.search not in SEARCHES:
-            raise InputError(f"--search must be one of {', '.join(SEARCHES)}, got "
-                             f"{self.search!r}")
-        if not (isinstance(self.chain, int) and 1 <= self.chain <= 1000):
-            raise InputError(f"--chain must be a whole number of frequencies, 1 or more, got "
-                             f"{self.chain!r}")
-        if self.qp_limit is not None and (
-                isinstance(self.qp_limit, bool) or not isinstance(self.qp_limit, (int, float))
-                or not 0.0 < self.qp_limit < 100.0 or self.model == "39dof"):
-            raise InputError(f"--qp-limit is a Q/P ratio above 0 for --model 3dof or 9dof "
-                             f"(the 39dof model detects the derailment itself), got "
-                             f"{self.qp_limit!r} with --model {self.model}")
-        if self.grid_amplitudes is not None:
-            a = [float(x) for x in self.grid_amplitudes]
-            if not a or any(x < 0 for x in a):
-                raise InputError("grid amplitudes must be a non-empty list of values >= 0 m")
-            self.grid_amplitudes = a
-        return self
-
-    def key(self) -> str:
-        """A digest of the options (not of the files they name: ``provenance``)."""
-        return _digest(json.dumps([self.options_dict(), __version__], sort_keys=True,
-                                  default=str))
-
-    def options_dict(self) -> dict:
-        d = dataclasses.asdict(self)
-        d.pop("frequencies")
-        return d
-
-
-def base_scenario(opts: CurveOptions) -> dict:
-    """The scenario every run of the curve shares (the shaking is swapped in per run)."""
-    from derail.run.scenario import merge
-
-    sc = {"name": "limit curve", "duration": 1.0, "speed_kmh": opts.speed_kmh,
-          "track": {"guard": {"enabled": bool(opts.guard)}, "creep_method": opts.creep_method},
-          "solver": {"output_dt": 5e-3, "stop_on_derailment": True},
-          "derailment": {"criterion": opts.criterion}}
-    return merge(sc, opts.scenario or {})
-
-
-def _check_plane_options(opts: CurveOptions) -> None:
-    """The plane models have no guard, and the 3DOF model no vertical motion: refuse what they
-    would silently ignore."""
-    if opts.guard:
-        raise InputError(f"the {opts.model} model has no anti-derailment guard; drop --guard "
-                         "or use --model 39dof")
-    if opts.model == "3dof" and opts.vertical_ratio:
-        raise InputError("the 3dof model has no vertical motion; drop --vertical-ratio or use "
-                         "--model 9dof or 39dof")
-    if (opts.scenario or {}).get("irregularity"):
-        raise InputError(f"the {opts.model} model runs on the shaking alone; it takes no "
-                         "irregularity")
-    if opts.creep_method != "fastsim":
-        raise InputError(f"the {opts.model} model has no FASTSIM patch (its creep force is a "
-                         "saturating linear law); drop --creep-method")
-    if opts.model == "3dof" and opts.criterion == "lift":
-        raise InputError("the 3dof model has no vertical motion and no lift; its criterion "
-                         "is Q/P or unloading (use --model 9dof or 39dof with --criterion "
-                         "lift)")
 
 
 class Evaluator:
     """Runs one shaking case on a shared model (thread-safe: a task swaps in its own
     track-motion table)."""
 
-    def __init__(self, opts: CurveOptions):
+    def __init__(self, opts: CurveOptions, stop: threading.Event | None = None):
         from derail.run.assembly import build_model, static_equilibrium
 
         self.opts = opts
-        self.stop = threading.Event()  # set: every run in flight ends (RunInterrupted)
+        self.stop = stop or threading.Event()  # set: every run in flight ends (RunInterrupted)
         model = build_model(base_scenario(opts))
         if opts.model in ("3dof", "9dof"):
             from derail.vehicle.plane_models import build3, build9
@@ -401,15 +272,12 @@ def limit_curve(opts: CurveOptions, out=None, *, workers: int | None = None,
     ``progress(points done, points, note)`` is called as points and runs finish (from worker
     threads too: it is called under a lock)."""
     opts = opts.validated()
-    if workers is not None and workers < 1:
-        raise InputError(f"--workers must be 1 or more, got {workers}")
-    check_scheduler(scheduler)
-    store = CurveFile(out, opts) if out is not None else None
-    done = store.load_finished(fresh=not resume) if store is not None else 0
-    todo = [f for f in opts.frequencies
-            if store is None or f not in store.points]
+    executor = Executor(workers, scheduler)
+    store = open_store(out, opts) if out is not None else None
+    done = store.load(fresh=not resume) if store is not None else 0
     points = {f: store.points[f] for f in opts.frequencies
               if store is not None and f in store.points}
+    todo = [f for f in opts.frequencies if f not in points]
     lock = threading.Lock()
     total = len(opts.frequencies)
 
@@ -441,96 +309,31 @@ def limit_curve(opts: CurveOptions, out=None, *, workers: int | None = None,
     # frequencies alone, and the result is sorted by frequency.
     length = (opts.chain if opts.search in ("bracket", "margin") and opts.grid_amplitudes is None
               else 1)
-    tasks = [c for c in chains(opts.frequencies, length) if any(f in todo for f in c)]
+    tasks = [tuple(c) for c in chains(opts.frequencies, length) if any(f in todo for f in c)]
     tasks.sort(key=lambda c: -sum(opts.run_duration(f) for f in c))
     known = dict(points)
-    if tasks:
-        if scheduler:
-            _run_dask(opts, tasks, known, scheduler, finished)
-        else:
-            _run_threads(opts, tasks, known, workers or os.cpu_count() or 1, finished,
-                         on_run)
+    cache = Cache()
+
+    def solve(chain):  # on this machine: each point is saved as it finishes
+        ev = cache.get("curve", lambda: Evaluator(opts, stop=executor.stop))
+        return solve_chain(ev, chain, opts, known, finished, on_run)
+
+    def remote(chain):
+        return (_chain_task, dataclasses.asdict(opts), chain,
+                {f: known[f] for f in chain if f in known})
+
+    for _, new in executor.map(solve, tasks, remote):
+        if executor.remote:  # a Dask task's points come back when its chain is done
+            for p in new:
+                finished(p)
     if store is not None and not todo:
         store.write()
     return [points[f] for f in sorted(points)]
 
 
-def _run_threads(opts, tasks, known, workers, finished, on_run):
-    """Chains in threads sharing one model; each point is saved as it finishes. On Ctrl-C or
-    an error every run in flight is stopped (never counted) before the exception goes on."""
-    from concurrent.futures import ThreadPoolExecutor, as_completed, wait
-
-    ev = Evaluator(opts)
-
-    def solve(chain):
-        return solve_chain(ev, chain, opts, known, finished, on_run)
-
-    if workers <= 1:
-        for c in tasks:
-            solve(c)
-        return
-    with ThreadPoolExecutor(max_workers=workers) as pool:
-        futs = [pool.submit(solve, c) for c in tasks]
-        try:
-            for fu in as_completed(futs):
-                fu.result()
-        except BaseException:
-            ev.stop.set()
-            for fu in futs:
-                fu.cancel()
-            wait(futs)  # the runs in flight end at their next chunk (RunInterrupted)
-            raise
-
-
-_WORKER_EVALUATORS: dict = {}
-
-
-def _dask_task(opts_dict, chain, known):
-    """One Dask task: a chain of frequencies on a worker-cached model; returns its new
-    points (``known``: the chain's points read back, which seed their successors)."""
+def _chain_task(opts_dict, chain, known):
+    """One Dask task: a chain of frequencies on the worker's model of these options; returns
+    its new points (``known``: the chain's points read back, which seed their successors)."""
     opts = CurveOptions(**opts_dict)
-    key = opts.key()
-    ev = _WORKER_EVALUATORS.get(key)
-    if ev is None:
-        ev = _WORKER_EVALUATORS[key] = Evaluator(opts)
+    ev = WORKER_CACHE.get(("curve", opts.key()), lambda: Evaluator(opts))
     return solve_chain(ev, chain, opts, known)
-
-
-def _run_dask(opts, tasks, known, scheduler, finished):
-    with dask_client(scheduler) as client:
-        od = dataclasses.asdict(opts)
-        futs = [client.submit(_dask_task, od, c, {f: known[f] for f in c if f in known},
-                              pure=False) for c in tasks]
-        for _, points in dask_results(client, futs):
-            for p in points:
-                finished(p)
-
-
-def parse_values(text: str, option: str, unit: str, ok, expect: str) -> list:
-    """A list option (START:STOP:STEP or a comma list, as ``parse_frequencies``) whose every
-    value passes ``ok``; the error names the option, the unit and what is ``expect``-ed."""
-    try:
-        vals = parse_frequencies(text)
-    except InputError:
-        raise InputError(f"{option} must be START:STOP:STEP or a comma list of {unit}, got "
-                         f"{text!r}") from None
-    if not vals or not all(ok(v) for v in vals):
-        raise InputError(f"{option} must be {expect}, got {text!r}")
-    return vals
-
-
-def parse_frequencies(text: str) -> list:
-    """'0.5:3.0:0.25' (start:stop:step, stop included) or '0.8,1.2,1.5'."""
-    text = str(text).strip()
-    try:
-        if ":" in text:
-            parts = [float(x) for x in text.split(":")]
-            if len(parts) != 3 or parts[2] <= 0:
-                raise ValueError
-            a, b, s = parts
-            n = int(math.floor((b - a) / s + 1e-9)) + 1
-            return [round(a + k * s, 10) for k in range(max(n, 0))]
-        return [float(x) for x in text.split(",") if x.strip()]
-    except ValueError:
-        raise InputError(f"frequencies must be START:STOP:STEP or a comma list, got "
-                         f"{text!r}") from None

@@ -25,7 +25,6 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
-import os
 from pathlib import Path
 
 import numpy as np
@@ -167,31 +166,31 @@ SERIES_UNITS = {"time": "s", "q_over_p": "1", "y_wr": "m", "lateral_m": "m",
 def sweep(angles, mus, *, workers: int | None = None, out=None, progress=None, **kw) -> list:
     """All (attack angle, mu) cases, in parallel threads (the run loop releases the GIL);
     ``progress(done, total)`` after each case. The file is written once all are done."""
-    from concurrent.futures import ThreadPoolExecutor, as_completed
+    from derail.studies.executor import Executor
 
     cases = [MountingCase(attack_angle=float(a), mu=float(m), **kw).validated()
              for m in mus for a in angles]
     if not cases:
         raise InputError("no cases: give at least one attack angle and one mu")
-    n = workers or os.cpu_count() or 1
     recs = [None] * len(cases)
-    with ThreadPoolExecutor(max_workers=max(1, n)) as pool:
-        futs = {pool.submit(run_case, c): k for k, c in enumerate(cases)}
-        for done, fu in enumerate(as_completed(futs), start=1):
-            recs[futs[fu]] = fu.result()
-            if progress is not None:
-                progress(done, len(cases))
+    done = 0
+    for k, rec in Executor(workers).map(lambda k: run_case(cases[k]), range(len(cases))):
+        recs[k] = rec
+        done += 1
+        if progress is not None:
+            progress(done, len(cases))
     if out is not None:
-        write(recs, out)
+        write(recs, out, cases)
     return recs
 
 
-def write(recs, path) -> Path:
-    from derail.io import atomic_hdf5
+def write(recs, path, cases=None) -> Path:
+    """The study's file (a ``Store`` of kind "mounting study"): a summary per case in its
+    JSON, the summary columns and every case's time series as datasets."""
+    from derail.provenance import code_digest, scenario_inputs
+    from derail.studies.store import Store
 
-    with atomic_hdf5(path) as h:
-        h.attrs["format"] = "derail mounting study"
-        h.attrs["derail_version"] = __version__
+    def layout(h, _points):
         for k, unit in (("attack_angle_rad", "rad"), ("mu", "1"), ("f_v_N", "N"),
                         ("f_h_N", "N"), ("limit_q_over_p", "1"), ("q_over_p_at_start", "1"),
                         ("nadal_q_over_p", "1"), ("mounting_time_s", "s"),
@@ -202,9 +201,22 @@ def write(recs, path) -> Path:
         d.attrs["units"] = "flag"
         for i, r in enumerate(recs):
             g = h.create_group(f"case{i:03d}")
-            g.attrs["summary"] = json.dumps({k: v for k, v in r.items() if k not in SERIES},
-                                            default=float)
+            g.attrs["summary"] = json.dumps(summary(r), default=float)
             for k in SERIES:
                 d = g.create_dataset(k, data=r[k], compression="gzip")
                 d.attrs["units"] = SERIES_UNITS[k]
+
+    first = cases[0] if cases else MountingCase()
+    prov = {**scenario_inputs({"track": {"wheel": first.wheel, "rail": first.rail}}),
+            "package code": code_digest(), "derail version": __version__}
+    store = Store(path, "mounting study", prov, key=lambda p: p["case"],
+                  options={"cases": [dataclasses.asdict(c) for c in cases or ()]},
+                  layout=layout)
+    store.points = {i: {"case": i, **summary(r)} for i, r in enumerate(recs)}
+    store.write()
     return Path(path)
+
+
+def summary(rec: dict) -> dict:
+    """A case's record without its time series."""
+    return {k: v for k, v in rec.items() if k not in SERIES}

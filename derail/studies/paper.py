@@ -26,7 +26,7 @@ from pathlib import Path
 
 from derail._data import DATA
 from derail.errors import InputError
-from derail.studies.store import _digest, code_digest
+from derail.provenance import code_digest, digest
 
 #: the paper's time axis of the Kobe run starts about this far into the PEER record (judged
 #: by the main pulse, docs/model.md "The Kobe run")
@@ -254,28 +254,42 @@ STUDIES = {"geometry": geometry_study, "mounting": mounting_study,
 
 
 # --------------------------------------------------------------------------- driver
-def _inputs_digest(key: str, quick: bool) -> str:
+def _inputs(key: str, quick: bool) -> dict:
+    """What a study's numbers depend on: its name and size, the package's code, every data
+    file (profiles, vehicles, materials, scenarios, records)."""
     files = sorted(p for p in DATA.rglob("*") if p.is_file() and p.suffix not in (".py", ".pyc"))
-    h = [key, quick, code_digest()] + [(str(p.relative_to(DATA)), _digest(p.read_bytes()))
-                                        for p in files]
-    return _digest(json.dumps(h, default=str))
+    return {"study": key, "quick": str(bool(quick)), "package code": code_digest(),
+            "data files": digest(*[x for p in files
+                                   for x in (str(p.relative_to(DATA)), p.read_bytes())])}
 
 
-def _load(path: Path):
+def _store(path: Path, inputs: dict):
+    from derail.studies.store import Store
+
+    return Store(path, "paper study", inputs, key=lambda p: p["key"])
+
+
+def _load(path: Path, inputs: dict):
+    """The study cached in ``path``, or None (absent, damaged, or of other inputs)."""
+    store = _store(path, inputs)
     try:
-        d = json.loads(path.read_text())
-        d["rows"] = [Row(**r) for r in d["rows"]]
-        return Study(**{**d, "cached": True})
-    except (OSError, ValueError, TypeError, KeyError):
+        store.load()
+    except InputError:
+        return None
+    d = store.points.get(inputs["study"])
+    if d is None:
+        return None
+    try:
+        d = {**d, "rows": [Row(**r) for r in d["rows"]], "cached": True}
+        return Study(**d)
+    except (TypeError, KeyError):
         return None
 
 
-def _save(st: Study, path: Path) -> None:
+def _save(st: Study, path: Path, inputs: dict) -> None:
     import dataclasses
 
-    tmp = path.with_suffix(".tmp")
-    tmp.write_text(json.dumps(dataclasses.asdict(st), default=float))
-    tmp.replace(path)
+    _store(path, inputs).add(dataclasses.asdict(st))
 
 
 def run_report(out, *, quick: bool = False, only=None, progress=None) -> dict:
@@ -290,15 +304,16 @@ def run_report(out, *, quick: bool = False, only=None, progress=None) -> dict:
     t0 = time.perf_counter()
     studies = []
     for k, name in enumerate(names):
-        cache = out / "cache" / f"{name}-{_inputs_digest(name, quick)}.json"
-        st = _load(cache) if cache.exists() else None
+        inputs = _inputs(name, quick)
+        cache = out / "cache" / f"{name}-{digest(json.dumps(inputs, sort_keys=True))}.h5"
+        st = _load(cache, inputs)
         if st is None:
             if progress is not None:
                 progress(k, len(names), f"running {name}")
             t1 = time.perf_counter()
             st = STUDIES[name](out, quick)
             st.wall_s = time.perf_counter() - t1
-            _save(st, cache)
+            _save(st, cache, inputs)
         studies.append(st)
         if progress is not None:
             progress(k + 1, len(names), f"{name} done")

@@ -1,216 +1,118 @@
-"""The limit-curve file and what a curve's numbers depend on: points written whole and
-atomically after every finished point, read back only for the same inputs (``provenance``),
-and the CSV table."""
+"""The one resumable store of every study: its finished points in an HDF5 file, rewritten whole
+and atomically after every point, with what the numbers depend on (``provenance``, digests
+of the options, the files and the code). A rerun with the same provenance reads the points
+back; a file of other inputs is never resumed nor silently replaced (``fresh`` replaces it),
+and the refusal says what differs."""
 
 from __future__ import annotations
 
-import dataclasses
-import hashlib
 import json
 import threading
 from pathlib import Path
 
-import numpy as np
-
 from derail import __version__
 from derail.errors import InputError
-from derail.kernels.layout import MARGIN_NAMES
 
-#: each run's safety margins (kernels.layout.MARGIN_NAMES): the largest share of each
-#: derailment threshold it reached, above 1 for the one it derailed on
-RUN_MARGINS = tuple("margin_" + k for k in MARGIN_NAMES)
-#: what a point keeps of the derailing run at its limit
-POINT_FROM_RUN = ("time_s", "max_q_over_p", "max_q_over_p_15ms", "max_unloading", "mode_load",
-                  "max_lift_m", "side_lift_m")
+HINT = "rerun with --fresh to replace it, or give another --out"
 
 
-def _digest(text) -> str:
-    data = text if isinstance(text, bytes) else str(text).encode()
-    return hashlib.sha256(data).hexdigest()[:16]
+class Store:
+    """Points of one study (``kind``: "limit curve", "safety diagram", ...) in ``path``.
 
+    ``key(point)`` is a point's place (its frequency, its period and polarity); ``options``
+    (a JSON-able dict) is written beside the provenance so that a refusal can name the
+    options that changed (``grows``: options a study may extend, such as the frequencies, are
+    not named); ``layout(h5file, points)`` adds the study's datasets to each write.
+    """
 
-def _file_digest(path) -> str:
-    try:
-        return _digest(Path(path).read_bytes())
-    except OSError as exc:
-        raise InputError(f"cannot read: {exc.strerror}", path=str(path)) from None
-
-
-_CODE_DIGEST: list = []
-
-
-def code_digest() -> str:
-    """A digest of the package's source files: a change of code is a change of numbers."""
-    if not _CODE_DIGEST:
-        root = Path(__file__).resolve().parent.parent  # the derail package
-        h = hashlib.sha256()
-        for p in sorted(root.rglob("*.py")):
-            h.update(str(p.relative_to(root)).encode())
-            h.update(p.read_bytes())
-        _CODE_DIGEST.append(h.hexdigest()[:16])
-    return _CODE_DIGEST[0]
-
-
-def _named_files(node, where="scenario"):
-    """Every ``file = ...`` in a scenario dict, with its dotted place."""
-    if isinstance(node, dict):
-        for k, v in node.items():
-            if k == "file" and isinstance(v, str):
-                yield where, v
-            else:
-                yield from _named_files(v, f"{where}.{k}")
-
-
-def provenance(opts) -> dict:
-    """What the curve's numbers depend on, each by a digest: the options, the contents of the
-    vehicle, profile, material and any other named file, the package's code and version."""
-    from derail.contact.materials import MATERIAL_DIR
-    from derail.contact.profiles import load_profile
-    from derail.studies.limit_curve import base_scenario
-    from derail.vehicle.parameters import load_vehicle
-
-    sc = base_scenario(opts)
-    veh = sc.get("vehicle", {})
-    vehicle = load_vehicle(veh.get("file") or veh.get("name", "shinkansen"))
-    tr = sc.get("track", {})
-    out = {"options": opts.key(), "vehicle file": _file_digest(vehicle.path),
-           "wheel profile": load_profile(tr.get("wheel", "shinkansen"), "wheel").digest(),
-           "rail profile": load_profile(tr.get("rail", "jis60"), "rail").digest(),
-           "material file": _file_digest(MATERIAL_DIR / "steel.toml"),
-           "package code": code_digest(), "derail version": __version__}
-    for where, f in _named_files(opts.scenario or {}):
-        out[f"{where} file"] = _file_digest(f)
-    return out
-
-
-# ------------------------------------------------------------------------- storage
-class CurveFile:
-    """The result file: written whole, atomically, after every point."""
-
-    FIELDS = ("frequency_hz", "limit_amplitude_m") + POINT_FROM_RUN
-    UNITS = {"frequency_hz": "Hz", "limit_amplitude_m": "m", "time_s": "s", "max_q_over_p": "1",
-             "max_q_over_p_15ms": "1", "max_unloading": "1", "mode_load": "1 (of P_s)",
-             "max_lift_m": "m", "amplitude_m": "m", "max_y_wr_m": "m", "wall_s": "s",
-             "side_lift_m": "m (the higher side's lowest wheel)"}
-
-    def __init__(self, path, opts):
+    def __init__(self, path, kind: str, provenance: dict, *, key, options=None, grows=(),
+                 layout=None):
         self.path = Path(path)
-        self.opts = opts
-        self.provenance = provenance(opts)
-        self.points: dict[float, dict] = {}
-        self.lock = threading.Lock()
+        self.kind = kind
+        self.provenance = dict(provenance)
+        self.options = options or {}
+        self.grows = tuple(grows)
+        self.key = key
+        self.layout = layout
+        self.points: dict = {}
+        self._lock = threading.Lock()
 
-    def load_finished(self, fresh: bool = False) -> int:
-        """Read back the finished points of the same inputs. A file of other inputs, or one
-        that cannot be read, stops the command with a message saying what differs, unless
-        ``fresh`` (then it is replaced when the first point finishes)."""
-        import h5py
+    @property
+    def format(self) -> str:
+        return f"derail {self.kind}"
 
+    def load(self, fresh: bool = False) -> int:
+        """Read back the finished points of the same provenance; returns how many."""
         if fresh or not self.path.exists():
             return 0
-        hint = "rerun with --fresh to replace it, or give another --out"
-        try:
-            with h5py.File(self.path, "r") as h:
-                if h.attrs.get("format") != "derail limit curve":
-                    raise InputError(f"not a derail limit-curve file; {hint}", path=str(self.path))
-                stored = json.loads(h.attrs.get("provenance", "{}"))
-                options = json.loads(h.attrs["options"])
-                points = json.loads(h.attrs["points"])
-        except (OSError, KeyError, ValueError) as exc:
-            raise InputError(f"cannot read this limit-curve file ({type(exc).__name__}: "
-                             f"damaged or truncated?); {hint}", path=str(self.path)) from None
-        changed = [k for k in sorted(set(stored) | set(self.provenance))
-                   if stored.get(k) != self.provenance.get(k)]
+        stored = read(self.path, self.kind, hint=HINT)
+        changed = [k for k in sorted(set(stored["provenance"]) | set(self.provenance))
+                   if stored["provenance"].get(k) != self.provenance.get(k)]
         if changed:
-            what = []
-            for k in changed:
-                if k == "options":
-                    now = self.opts.options_dict()
-                    options.pop("frequencies", None)  # a curve may grow by frequencies
-                    diff = sorted(o for o in set(now) | set(options)
-                                  if json.dumps(now.get(o), default=str)
-                                  != json.dumps(options.get(o), default=str))
-                    what.append(f"options changed ({', '.join(diff) or 'version'})")
-                else:
-                    what.append(f"{k} changed")
-            raise InputError(f"holds a curve of other inputs ({'; '.join(what)}); {hint}",
+            raise InputError(f"holds a {self.kind} of other inputs "
+                             f"({'; '.join(self._what(k, stored) for k in changed)}); {HINT}",
                              path=str(self.path))
-        for p in points:
-            self.points[float(p["frequency_hz"])] = p
+        self.points = {self.key(p): p for p in stored["points"]}
         return len(self.points)
 
+    def _what(self, k: str, stored) -> str:
+        if k != "options":
+            return f"{k} changed"
+        old, now = stored["options"], self.options
+
+        def same(o):
+            return (json.dumps(now.get(o), default=str, sort_keys=True)
+                    == json.dumps(old.get(o), default=str, sort_keys=True))
+
+        diff = sorted(o for o in set(now) | set(old) if o not in self.grows and not same(o))
+        return f"options changed ({', '.join(diff) or 'version'})"
+
     def add(self, point: dict) -> None:
-        with self.lock:
-            self.points[float(point["frequency_hz"])] = point
+        """Keep a finished point and rewrite the file (thread-safe)."""
+        with self._lock:
+            self.points[self.key(point)] = point
             self.write()
 
-    def sorted_points(self):
-        return [self.points[f] for f in sorted(self.points)]
+    def sorted_points(self) -> list:
+        return [self.points[k] for k in sorted(self.points)]
 
     def write(self) -> None:
         from derail.io import atomic_hdf5
 
         pts = self.sorted_points()
-        units = self.UNITS
         with atomic_hdf5(self.path) as h:
-            h.attrs["format"] = "derail limit curve"
+            h.attrs["format"] = self.format
             h.attrs["derail_version"] = __version__
-            h.attrs["options_key"] = self.opts.key()
             h.attrs["provenance"] = json.dumps(self.provenance)
-            h.attrs["options"] = json.dumps(dataclasses.asdict(self.opts), default=str)
+            h.attrs["options"] = json.dumps(self.options, default=str)
             h.attrs["points"] = json.dumps(pts, default=float)
-            for k in self.FIELDS:
-                d = h.create_dataset(k, data=np.array([p[k] for p in pts], dtype=float))
-                d.attrs["units"] = units[k]
-            h.create_dataset("mode", data=np.array([p["mode"] for p in pts], dtype="S16"))
-            h.create_dataset("non_monotonic",
-                             data=np.array([p["non_monotonic"] for p in pts], dtype=bool))
-            h.create_dataset("rocking", data=np.array([p.get("rocking", False) for p in pts],
-                                                      dtype=bool))
-            runs = [r for p in pts for r in p["runs"]]
-            g = h.create_group("runs")
-            for k in ("frequency_hz", "amplitude_m") + POINT_FROM_RUN + ("max_y_wr_m", "wall_s"):
-                d = g.create_dataset(k, data=np.array([r[k] for r in runs], dtype=float))
-                d.attrs["units"] = units[k]
-            for k in RUN_MARGINS:  # NaN for the plane models
-                d = g.create_dataset(k, data=np.array([r.get(k, np.nan) for r in runs],
-                                                      dtype=float))
-                d.attrs["units"] = "1 (of the derailment threshold)"
-            for k in ("derailed", "rocking"):
-                g.create_dataset(k, data=np.array([r.get(k, False) for r in runs], dtype=bool))
-            g.create_dataset("mode", data=np.array([r["mode"] for r in runs], dtype="S16"))
+            if self.layout is not None:
+                self.layout(h, pts)
 
 
-def read_curve(path) -> dict:
-    """Points of a curve file (for comparison plots and CSV)."""
+def read(path, kind: str, hint: str = "") -> dict:
+    """{"points", "options", "provenance"} of a store file of ``kind``, or an InputError
+    naming the file (missing, another kind, damaged)."""
     import h5py
 
-    if not Path(path).exists():
-        raise InputError("no such limit-curve file", path=str(path))
+    path = Path(path)
+    tail = f"; {hint}" if hint else ""
+    label = kind.replace(" ", "-")  # "no such limit-curve file"
+    if not path.exists():
+        raise InputError(f"no such {label} file", path=str(path))
     try:
         with h5py.File(path, "r") as h:
-            if h.attrs.get("format") != "derail limit curve":
-                raise InputError("not a derail limit-curve file", path=str(path))
-            return {"points": json.loads(h.attrs["points"]),
-                    "options": json.loads(h.attrs["options"])}
-    except (OSError, KeyError, ValueError):
-        raise InputError("cannot read the limit-curve file (damaged or truncated?)",
-                         path=str(path)) from None
-
-
-def to_csv(points, path) -> None:
-    """The curve as a table; the wheel as the paper counts it ("wheelset 2 right")."""
-    from derail.run.result import WHEEL_LABELS
-
-    cols = ("frequency_hz", "limit_amplitude_m", "mode", "rocking", "wheel") + (
-        POINT_FROM_RUN + ("non_monotonic",))
-    lines = [",".join(cols)]
-    for p in points:
-        w = int(p["wheel"])
-        row = [f"{p['frequency_hz']:.6g}", f"{p['limit_amplitude_m']:.6g}", p["mode"],
-               str(int(p.get("rocking", False))),
-               WHEEL_LABELS[w] if 0 <= w < len(WHEEL_LABELS) else ""]
-        row += [f"{p.get(k, float('nan')):.6g}" for k in POINT_FROM_RUN]
-        row.append(str(int(p["non_monotonic"])))
-        lines.append(",".join(row))
-    Path(path).write_text("\n".join(lines) + "\n")
+            fmt = h.attrs.get("format")
+            attrs = {k: h.attrs.get(k) for k in ("points", "options", "provenance")}
+    except OSError as exc:
+        raise InputError(f"cannot read this {label} file ({type(exc).__name__}: damaged or "
+                         f"truncated?){tail}", path=str(path)) from None
+    if fmt != f"derail {kind}":
+        raise InputError(f"not a derail {label} file{tail}", path=str(path))
+    try:
+        return {"points": json.loads(attrs["points"]),
+                "options": json.loads(attrs["options"] or "{}"),
+                "provenance": json.loads(attrs["provenance"] or "{}")}
+    except (TypeError, ValueError) as exc:
+        raise InputError(f"cannot read this {label} file ({type(exc).__name__}: damaged or "
+                         f"truncated?){tail}", path=str(path)) from None

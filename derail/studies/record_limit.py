@@ -4,8 +4,8 @@
   per polarity (the record's lateral component along +y or -y of the track).
 * ``safety_diagram``: that critical scale against the natural period of a viaduct deck between
   the ground and the track (derail.track.structure), the running-safety diagram.
-* ``sensitivity``: the limit amplitude of the artificial wave at one frequency when one value
-  of the vehicle file is scaled by each factor: which estimate the answer hangs on.
+(``derail.studies.sensitivity`` holds the third seismic study: the limit at one frequency
+against scaled vehicle values.)
 
 Every limit is proven as the limit curve's are: a derailing run at the critical scale and a
 safe run within ``tol`` below it (0 is safe: the vehicle at rest on ideal track does not
@@ -19,7 +19,6 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
-import os
 import threading
 from pathlib import Path
 
@@ -27,6 +26,8 @@ import numpy as np
 
 from derail.errors import InputError
 from derail.kernels import layout as L
+from derail.provenance import code_digest, digest, file_digest, scenario_inputs
+from derail.studies.executor import WORKER_CACHE, Cache, Executor
 
 POLARITIES = (1, -1)
 
@@ -63,12 +64,22 @@ class RecordOptions:
         return self
 
     def key(self) -> str:
+        """A digest of the options (not of the files they name: ``provenance``)."""
         from derail import __version__
-        from derail.studies.store import _digest, _file_digest, code_digest
 
-        files = [_file_digest(p) for p in (self.record, self.vertical) if p]
-        return _digest(json.dumps([dataclasses.asdict(self), files, code_digest(),
-                                   __version__], sort_keys=True, default=str))
+        return digest(json.dumps([dataclasses.asdict(self), __version__], sort_keys=True,
+                                 default=str))
+
+    def provenance(self) -> dict:
+        """What the numbers depend on: the options, the record files, the vehicle, profiles
+        and material, the package's code and version."""
+        from derail import __version__
+
+        out = {"options": self.key(), "record file": file_digest(self.record)}
+        if self.vertical:
+            out["vertical record file"] = file_digest(self.vertical)
+        return {**out, **scenario_inputs(scenario_for(self)), "package code": code_digest(),
+                "derail version": __version__}
 
 
 def arias_end(acc, dt, share=0.95) -> float:
@@ -148,7 +159,7 @@ def critical_scale(run, polarity: int, o: RecordOptions, on_run=None) -> dict:
         return {"polarity": polarity, "critical_scale": float("inf"), "mode": "",
                 "rocking": False, "wheel": -1, "time_s": float("nan"), "runs": runs,
                 "note": f"no derailment up to scale {o.scale_max:g} (raise --scale-max)"}
-    from derail.studies.limit_curve import bisect_edge
+    from derail.studies.search import bisect_edge
 
     lo, hi, hi_r = bisect_edge(go, 0.0, o.scale_max, hi_r, o.tol)
     return {"polarity": polarity, "critical_scale": hi, "safe_scale": lo,
@@ -157,86 +168,31 @@ def critical_scale(run, polarity: int, o: RecordOptions, on_run=None) -> dict:
             "runs": runs, "note": ""}
 
 
-def _threads(tasks, fn, workers, stop):
-    """fn(task) for every task in threads; on an error or Ctrl-C every run in flight stops."""
-    from concurrent.futures import ThreadPoolExecutor, as_completed, wait
-
-    n = max(1, min(workers or os.cpu_count() or 1, len(tasks)))
-    with ThreadPoolExecutor(max_workers=n) as pool:
-        futs = {pool.submit(fn, t): t for t in tasks}
-        try:
-            for fu in as_completed(futs):
-                yield futs[fu], fu.result()
-        except BaseException:
-            stop.set()
-            for fu in futs:
-                fu.cancel()
-            wait(list(futs))
-            raise
-
-
 def record_limit(o: RecordOptions, polarities=POLARITIES, *, workers=None,
                  progress=None) -> dict:
-    """The critical scale per polarity; {"polarity": {...}, "duration_s", "ground": th}."""
+    """The critical scale per polarity; {"points": [...], "duration_s"}."""
     o = o.validated()
-    ev = RecordEvaluator(o)
+    executor = Executor(workers)
+    ev = RecordEvaluator(o, stop=executor.stop)
 
     def one(p):
         return critical_scale(ev, p, o, progress)
 
-    out = dict(_threads(list(polarities), one, workers, ev.stop))
+    out = dict(executor.map(one, list(polarities)))
     return {"points": [out[p] for p in polarities], "duration_s": ev.duration}
 
 
 # ------------------------------------------------------------------------ safety diagram
-class PointStore:
-    """Finished points of a study in an HDF5 file, rewritten atomically after each one and
-    read back by a rerun with the same key; a file of another key is never resumed nor
-    replaced (``fresh`` replaces it)."""
-
-    def __init__(self, path, key: str, kind: str):
-        self.path, self.key, self.kind = Path(path), key, kind
-        self.points: dict = {}
-
-    def load(self, fresh: bool) -> int:
-        import h5py
-
-        if fresh or not self.path.exists():
-            return 0
-        try:
-            with h5py.File(self.path, "r") as h:
-                kind, key = h.attrs.get("format"), h.attrs.get("key")
-                pts = json.loads(h.attrs["points"])
-        except (OSError, KeyError, ValueError):
-            raise InputError("cannot read this file to resume it (damaged?); use --fresh",
-                             path=str(self.path)) from None
-        if kind != self.kind or key != self.key:
-            raise InputError(f"holds a {kind} of other inputs; not resumed nor replaced "
-                             "(use --fresh or another --out)", path=str(self.path))
-        self.points = {tuple(p["task"]): p for p in pts}
-        return len(self.points)
-
-    def add(self, task, point, arrays=None) -> None:
-        from derail.io import atomic_hdf5
-
-        self.points[tuple(task)] = {**point, "task": list(task)}
-        pts = [self.points[k] for k in sorted(self.points)]
-        with atomic_hdf5(self.path) as h:
-            h.attrs["format"] = self.kind
-            h.attrs["key"] = self.key
-            h.attrs["points"] = json.dumps(pts, default=float)
-            for name, col in (arrays or (lambda p: {}))(pts).items():
-                h.create_dataset(name, data=np.asarray(col, dtype=float))
-
-
 def parse_periods(text: str) -> list:
-    from derail.studies.limit_curve import parse_values
+    from derail.studies.options import parse_values
 
     return parse_values(text, "--periods", "seconds", lambda p: 0.0 <= p <= 20.0,
                         "from 0 (no structure) to 20 s")
 
 
-def _diagram_arrays(pts):
+def _diagram_layout(h, pts) -> None:
+    """The critical scales as columns by period (the points, with their runs, are in the
+    store's JSON)."""
     rows = {}
     for p in pts:
         rows.setdefault(p["period_s"], {})[p["polarity"]] = p
@@ -245,26 +201,16 @@ def _diagram_arrays(pts):
     for pol, name in ((1, "plus"), (-1, "minus")):
         col[f"critical_scale_{name}"] = [rows[t].get(pol, {}).get("critical_scale", math.nan)
                                          for t in per]
-    return col
+    for name, values in col.items():
+        h.create_dataset(name, data=np.asarray(values, dtype=float))
 
 
-_WORKER_RECORDS: dict = {}
-
-
-def diagram_point(o: RecordOptions, period: float, polarity: int, evs=None, lock=None,
+def diagram_point(o: RecordOptions, period: float, polarity: int, cache: Cache = WORKER_CACHE,
                   stop=None) -> dict:
-    """One point of the diagram on an evaluator cached per period (in ``evs``, or per Dask
-    worker process)."""
-    from contextlib import nullcontext
-
-    evs = _WORKER_RECORDS if evs is None else evs
-    key = (o.key(), period)
-    with lock or nullcontext():
-        ev = evs.get(key)
-    if ev is None:
-        ev = RecordEvaluator(o, period=period, stop=stop)
-        with lock or nullcontext():
-            evs[key] = ev
+    """One point of the diagram on an evaluator made once per period (in ``cache``: the
+    study's, or the Dask worker's)."""
+    ev = cache.get(("record", o.key(), period),
+                   lambda: RecordEvaluator(o, period=period, stop=stop))
     pt = critical_scale(ev, polarity, o)
     s = _finite(pt["critical_scale"])
     pt.update(period_s=period, ground_pga_m_s2=_ground_pga(o) * s,
@@ -274,19 +220,8 @@ def diagram_point(o: RecordOptions, period: float, polarity: int, evs=None, lock
 
 
 def _diagram_task(opts_dict, period, polarity):
-    """One Dask task: one (period, polarity) on a worker-cached evaluator."""
+    """One Dask task: one (period, polarity) on the worker's evaluator of that period."""
     return diagram_point(RecordOptions(**opts_dict), period, polarity)
-
-
-def _dask_points(o, tasks, scheduler):
-    """(task, point) as the cluster finishes them; Ctrl-C drops the tasks in flight."""
-    from derail.studies.executor import dask_client, dask_results
-
-    with dask_client(scheduler) as client:
-        od = dataclasses.asdict(o)
-        futs = {client.submit(_diagram_task, od, t, p, pure=False): (t, p) for t, p in tasks}
-        for fu, pt in dask_results(client, futs):
-            yield futs[fu], pt
 
 
 def safety_diagram(o: RecordOptions, periods, out, *, workers=None, fresh=False,
@@ -294,23 +229,29 @@ def safety_diagram(o: RecordOptions, periods, out, *, workers=None, fresh=False,
     """The critical scale for every (period, polarity), saved as each finishes; the ground's
     and the deck's PGA at the critical scale. Threads on this machine, or Dask tasks
     (``scheduler`` "local" or tcp://HOST:PORT). Returns the points sorted by period."""
+    from derail.studies.store import Store
+
     o = o.validated()
-    store = PointStore(out, _digest_of(o, periods), "derail safety diagram")
+    executor = Executor(workers, scheduler)
+    prov = {**o.provenance(), "periods": digest(json.dumps([float(t) for t in periods]))}
+    store = Store(out, "safety diagram", prov, key=lambda p: (p["period_s"], p["polarity"]),
+                  options={**dataclasses.asdict(o), "periods": list(periods)},
+                  layout=_diagram_layout)
     store.load(fresh)
     tasks = [(t, p) for t in periods for p in polarities if (t, p) not in store.points]
-    stop = threading.Event()
-    evs, lock = {}, threading.Lock()
     # the longest structure period first: the slowest runs start first
     tasks.sort(key=lambda tp: (-tp[0], -tp[1]))
+    cache = Cache()
 
     def one(task):
-        return diagram_point(o, task[0], task[1], evs, lock, stop)
+        return diagram_point(o, task[0], task[1], cache, executor.stop)
+
+    def remote(task):
+        return (_diagram_task, dataclasses.asdict(o), task[0], task[1])
 
     done = len(store.points)
-    results = (_dask_points(o, tasks, scheduler) if scheduler and tasks
-               else _threads(tasks, one, workers, stop))
-    for task, pt in results:
-        store.add(task, pt, _diagram_arrays)
+    for task, pt in executor.map(one, tasks, remote):
+        store.add(pt)
         done += 1
         if progress is not None:
             progress(done, len(periods) * len(polarities),
@@ -323,12 +264,6 @@ def safety_diagram(o: RecordOptions, periods, out, *, workers=None, fresh=False,
 
 def _finite(x):
     return x if math.isfinite(x) else math.nan
-
-
-def _digest_of(o, periods):
-    from derail.studies.store import _digest
-
-    return _digest(json.dumps([o.key(), list(periods)]))
 
 
 def _ground(o):
@@ -355,66 +290,3 @@ def _deck_pga(o, period) -> float:
     from derail.track.structure import deck_motion
 
     return float(np.max(np.abs(deck_motion(_ground(o), period, o.structure_damping).acc)))
-
-
-# ------------------------------------------------------------------------ sensitivity
-def base_value(name: str, vehicle: str = "shinkansen") -> float:
-    from derail.vehicle.parameters import load_vehicle
-
-    veh = load_vehicle(vehicle)
-    if name not in veh.values:
-        close = sorted(k for k in veh.values if k.split(".")[-1] == name.split(".")[-1])
-        raise InputError(f"the vehicle has no value {name!r}"
-                         + (f"; did you mean {', '.join(close)}?" if close else
-                            "; names are SECTION.KEY as in data/vehicles/shinkansen.toml"))
-    return veh.values[name]
-
-
-def sensitivity(frequency: float, parameters, factors, *, tol=1e-3, workers=None,
-                progress=None, **curve_kw) -> dict:
-    """The limit amplitude at ``frequency`` with each parameter scaled by each factor (and
-    the base). {"base_limit_m", "parameters": {name: {factor: limit_m}}, "points": [...]}"""
-    from derail.studies.limit_curve import CurveOptions, Evaluator, solve_point
-
-    if not parameters:
-        raise InputError("give at least one --parameter SECTION.KEY")
-    if not factors or any(not (f > 0 and math.isfinite(f)) for f in factors):
-        raise InputError(f"--factors must be positive numbers, got {factors}")
-    from derail.vehicle.parameters import load_vehicle
-
-    tasks = [(p, f) for p in parameters for f in factors]
-    bases = {p: base_value(p) for p in parameters}
-    for name, fac in tasks:  # every case's vehicle is checked before any run
-        try:
-            load_vehicle("shinkansen", {name: bases[name] * fac})
-        except InputError as exc:
-            raise InputError(f"{name} x {fac:g} = {bases[name] * fac:g} is not a valid "
-                             f"vehicle: {exc}") from None
-    stop = threading.Event()
-    seed = {}
-
-    def one(task):
-        name, fac = task
-        sc = {"vehicle": {"overrides": {name: bases[name] * fac}}} if name else {}
-        o = CurveOptions(frequencies=[frequency], tol=tol, scenario=sc, **curve_kw).validated()
-        ev = Evaluator(o)
-        ev.stop = stop
-        # the bracket search starts from the base limit (the first bracket only: the limit
-        # is proven by its own runs)
-        return solve_point(ev, frequency, o, guess=seed.get("base"))
-
-    res = {("", 1.0): one(("", 1.0))}
-    seed["base"] = res[("", 1.0)]["limit_amplitude_m"]
-    if progress is not None:
-        progress(1, 1 + len(tasks), f"base: {seed['base'] * 1e3:.1f} mm")
-    for k, (task, pt) in enumerate(_threads(tasks, one, workers, stop), start=2):
-        res[task] = pt
-        if progress is not None:
-            progress(k, 1 + len(tasks), f"{task[0]} x {task[1]:g}: "
-                                        f"{pt['limit_amplitude_m'] * 1e3:.1f} mm")
-    out = {"frequency_hz": frequency, "base_limit_m": res[("", 1.0)]["limit_amplitude_m"],
-           "parameters": {p: {f"{f:g}": res[(p, f)]["limit_amplitude_m"] for f in factors}
-                          for p in parameters},
-           "base_values": bases, "modes": {f"{t[0] or 'base'}@{t[1]:g}": r["mode"]
-                                           for t, r in res.items()}}
-    return out

@@ -1,0 +1,178 @@
+"""The options of a limit curve (``CurveOptions``), validated with errors that name the
+flag, the scenario all its runs share, and the parsers of list flags (frequencies, speeds,
+periods)."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+
+from derail import __version__
+from derail.errors import InputError
+from derail.kernels import layout as L
+from derail.provenance import digest
+
+MODELS = ("39dof", "9dof", "3dof")
+#: bisection: halve [amp_min, amp_max] to tol; bracket: amplitudes on the grid of tol, a first
+#: bracket grown from the limit of the previous frequency of the same chain; margin: the
+#: bracket search steered by the safe runs' safety margins (derail.studies.search)
+SEARCHES = ("margin", "bracket", "bisection")
+#: the fastest a rail vehicle has run (574.8 km/h, TGV V150, 2007), rounded up: above it a
+#: speed is a typo, not a study
+MAX_SPEED_KMH = 600.0
+
+
+@dataclasses.dataclass
+class CurveOptions:
+    frequencies: list
+    amp_min: float = 0.0
+    amp_max: float = 1.0
+    tol: float = 1e-3
+    wave: str = "artificial"
+    t_start: float = 0.3
+    settle: float = 0.5
+    speed_kmh: float = 200.0
+    guard: bool = False
+    vertical_ratio: float = 0.0
+    model: str = "39dof"
+    creep_method: str = "fastsim"
+    criterion: str = "direct"
+    grid_amplitudes: list | None = None
+    check_monotonic: bool = True
+    search: str = "margin"
+    chain: int = 3
+    #: the plane models' Q/P criterion as the paper states it (``plane._qp_criterion``)
+    qp_limit: float | None = None
+    scenario: dict = dataclasses.field(default_factory=dict)
+
+    def run_duration(self, f: float) -> float:
+        """Simulated time of a run at f [Hz]: the lead-in, the wave's five cycles, the settle."""
+        return self.t_start + 5.0 / f + self.settle
+
+    def validated(self) -> CurveOptions:
+        f = [float(x) for x in self.frequencies]
+        if not f:
+            raise InputError("the frequency range is empty: give at least one frequency")
+        if any(not (x > 0 and math.isfinite(x)) for x in f):
+            raise InputError(f"frequencies must be > 0 Hz, got {f}")
+        self.frequencies = f
+        for name, v in (("--amp-min", self.amp_min), ("--amp-max", self.amp_max),
+                         ("--tol", self.tol), ("--vertical-ratio", self.vertical_ratio),
+                         ("--speed-kmh", self.speed_kmh), ("t_start", self.t_start),
+                         ("settle", self.settle)):
+            if not isinstance(v, (int, float)) or isinstance(v, bool) or not math.isfinite(v):
+                raise InputError(f"{name} must be a finite number, got {v!r}")
+        if not (0.0 <= self.amp_min < self.amp_max <= 10.0):
+            raise InputError(f"amplitude bracket must satisfy 0 <= --amp-min < --amp-max <= "
+                             f"10 m, got [{self.amp_min}, {self.amp_max}] m")
+        if not self.tol > 0:
+            raise InputError(f"--tol must be > 0 m, got {self.tol}")
+        if not 0.0 <= self.vertical_ratio <= 10.0:
+            raise InputError(f"--vertical-ratio is a share of the lateral amplitude, 0 to 10, "
+                             f"got {self.vertical_ratio}")
+        if not 0.0 < self.speed_kmh <= MAX_SPEED_KMH:
+            raise InputError(f"--speed-kmh must be between 0 and {MAX_SPEED_KMH:g} km/h, got "
+                             f"{self.speed_kmh:g}")
+        if self.t_start < 0 or self.settle < 0:
+            raise InputError("t_start and settle must be >= 0 s")
+        if self.wave not in ("artificial", "sine"):
+            raise InputError(f"wave must be artificial or sine, got {self.wave!r}")
+        if self.model not in MODELS:
+            raise InputError(f"model must be one of {', '.join(MODELS)}, got {self.model!r}")
+        if self.creep_method not in L.VEHICLE_CREEP_METHODS:
+            raise InputError(f"creep method must be one of {', '.join(L.VEHICLE_CREEP_METHODS)}"
+                             f", got {self.creep_method!r}")
+        if self.criterion not in L.CRITERION_NAMES:
+            raise InputError(f"criterion must be one of {', '.join(L.CRITERION_NAMES)}, got "
+                             f"{self.criterion!r}")
+        if self.search not in SEARCHES:
+            raise InputError(f"--search must be one of {', '.join(SEARCHES)}, got "
+                             f"{self.search!r}")
+        if not (isinstance(self.chain, int) and 1 <= self.chain <= 1000):
+            raise InputError(f"--chain must be a whole number of frequencies, 1 or more, got "
+                             f"{self.chain!r}")
+        if self.qp_limit is not None and (
+                isinstance(self.qp_limit, bool) or not isinstance(self.qp_limit, (int, float))
+                or not 0.0 < self.qp_limit < 100.0 or self.model == "39dof"):
+            raise InputError(f"--qp-limit is a Q/P ratio above 0 for --model 3dof or 9dof "
+                             f"(the 39dof model detects the derailment itself), got "
+                             f"{self.qp_limit!r} with --model {self.model}")
+        if self.grid_amplitudes is not None:
+            a = [float(x) for x in self.grid_amplitudes]
+            if not a or any(x < 0 for x in a):
+                raise InputError("grid amplitudes must be a non-empty list of values >= 0 m")
+            self.grid_amplitudes = a
+        return self
+
+    def key(self) -> str:
+        """A digest of the options (not of the files they name: ``provenance``)."""
+        return digest(json.dumps([self.options_dict(), __version__], sort_keys=True,
+                                 default=str))
+
+    def options_dict(self) -> dict:
+        d = dataclasses.asdict(self)
+        d.pop("frequencies")
+        return d
+
+
+def base_scenario(opts: CurveOptions) -> dict:
+    """The scenario every run of the curve shares (the shaking is swapped in per run)."""
+    from derail.run.scenario import merge
+
+    sc = {"name": "limit curve", "duration": 1.0, "speed_kmh": opts.speed_kmh,
+          "track": {"guard": {"enabled": bool(opts.guard)}, "creep_method": opts.creep_method},
+          "solver": {"output_dt": 5e-3, "stop_on_derailment": True},
+          "derailment": {"criterion": opts.criterion}}
+    return merge(sc, opts.scenario or {})
+
+
+def _check_plane_options(opts: CurveOptions) -> None:
+    """The plane models have no guard, and the 3DOF model no vertical motion: refuse what they
+    would silently ignore."""
+    if opts.guard:
+        raise InputError(f"the {opts.model} model has no anti-derailment guard; drop --guard "
+                         "or use --model 39dof")
+    if opts.model == "3dof" and opts.vertical_ratio:
+        raise InputError("the 3dof model has no vertical motion; drop --vertical-ratio or use "
+                         "--model 9dof or 39dof")
+    if (opts.scenario or {}).get("irregularity"):
+        raise InputError(f"the {opts.model} model runs on the shaking alone; it takes no "
+                         "irregularity")
+    if opts.creep_method != "fastsim":
+        raise InputError(f"the {opts.model} model has no FASTSIM patch (its creep force is a "
+                         "saturating linear law); drop --creep-method")
+    if opts.model == "3dof" and opts.criterion == "lift":
+        raise InputError("the 3dof model has no vertical motion and no lift; its criterion "
+                         "is Q/P or unloading (use --model 9dof or 39dof with --criterion "
+                         "lift)")
+
+
+def parse_values(text: str, option: str, unit: str, ok, expect: str) -> list:
+    """A list option (START:STOP:STEP or a comma list, as ``parse_frequencies``) whose every
+    value passes ``ok``; the error names the option, the unit and what is ``expect``-ed."""
+    try:
+        vals = parse_frequencies(text)
+    except InputError:
+        raise InputError(f"{option} must be START:STOP:STEP or a comma list of {unit}, got "
+                         f"{text!r}") from None
+    if not vals or not all(ok(v) for v in vals):
+        raise InputError(f"{option} must be {expect}, got {text!r}")
+    return vals
+
+
+def parse_frequencies(text: str) -> list:
+    """'0.5:3.0:0.25' (start:stop:step, stop included) or '0.8,1.2,1.5'."""
+    text = str(text).strip()
+    try:
+        if ":" in text:
+            parts = [float(x) for x in text.split(":")]
+            if len(parts) != 3 or parts[2] <= 0:
+                raise ValueError
+            a, b, s = parts
+            n = int(math.floor((b - a) / s + 1e-9)) + 1
+            return [round(a + k * s, 10) for k in range(max(n, 0))]
+        return [float(x) for x in text.split(",") if x.strip()]
+    except ValueError:
+        raise InputError(f"frequencies must be START:STOP:STEP or a comma list, got "
+                         f"{text!r}") from None
