@@ -14,7 +14,6 @@ set (``tasks.py`` sets the project's ``.cache/numba``), else into the kernels'
 ``__pycache__``, or the user's cache folder where that is not writable.
 """
 
-import hashlib
 import os
 import sys
 from pathlib import Path
@@ -23,13 +22,11 @@ KERNELS = Path(__file__).resolve().parent / "kernels"
 
 
 def kernel_digest() -> str:
-    """sha256 of every kernel module's name and source (16 hex digits). Cheap (well under a
-    millisecond), as it runs in every process that imports derail, Dask's workers included."""
-    h = hashlib.sha256()
-    for p in sorted(KERNELS.glob("*.py")):
-        h.update(p.name.encode())
-        h.update(p.read_bytes())
-    return h.hexdigest()[:16]
+    """The digest of every kernel module's name and source (16 hex digits). Cheap (well under
+    a millisecond), as it runs in every process that imports derail, Dask's workers included."""
+    from derail.provenance import tree_digest
+
+    return tree_digest(KERNELS, "*.py", recursive=False)
 
 
 KERNEL_DIGEST = kernel_digest()

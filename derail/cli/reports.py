@@ -262,7 +262,8 @@ def _write_record_limit(path, o, pols, pts) -> None:
 
 def _write_sensitivity(path, res) -> None:
     """The sensitivity study as a store: one point per (parameter, factor) case."""
-    from derail.provenance import code_digest, scenario_inputs
+    from derail.provenance import code_digest
+    from derail.run.scenario import scenario_inputs
     from derail.studies.store import Store
 
     def layout(h, points):

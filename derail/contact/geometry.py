@@ -31,7 +31,6 @@ the largest flange contact angle (for Nadal's limit).
 from __future__ import annotations
 
 import dataclasses
-import hashlib
 import json
 import math
 import os
@@ -46,6 +45,7 @@ from derail.contact.materials import STEEL
 from derail.contact.profiles import load_profile
 from derail.errors import InputError, require_nonnegative, require_positive
 from derail.kernels import layout
+from derail.provenance import digest
 
 TABLE_VERSION = 1
 BRANCHES = layout.BRANCH_NAMES
@@ -462,11 +462,9 @@ def cache_dir() -> Path:
 def cache_key(setup: TrackSetup) -> str:
     wheel = load_profile(setup.wheel, "wheel")
     rail = load_profile(setup.rail, "rail")
-    h = hashlib.sha256()
-    h.update(json.dumps([TABLE_VERSION, wheel.digest(), rail.digest(),
-                         {k: v for k, v in dataclasses.asdict(setup).items()
-                          if k not in ("wheel", "rail")}], sort_keys=True).encode())
-    return h.hexdigest()[:24]
+    return digest(json.dumps([TABLE_VERSION, wheel.digest(), rail.digest(),
+                              {k: v for k, v in dataclasses.asdict(setup).items()
+                               if k not in ("wheel", "rail")}], sort_keys=True), length=24)
 
 
 def contact_tables(setup: TrackSetup | None = None, *, use_cache: bool = True,

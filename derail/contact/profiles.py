@@ -20,7 +20,6 @@ strictly increasing.
 from __future__ import annotations
 
 import dataclasses
-import hashlib
 import math
 import re
 from pathlib import Path
@@ -52,12 +51,10 @@ class Profile:
 
     def digest(self) -> str:
         """Content hash, for table cache keys."""
-        h = hashlib.sha256()
-        h.update(self.kind.encode())
-        h.update(np.ascontiguousarray(self.y).tobytes())
-        h.update(np.ascontiguousarray(self.z).tobytes())
-        h.update(repr((self.flange_back, self.gauge_depth, self.inclined)).encode())
-        return h.hexdigest()
+        from derail.provenance import digest
+
+        return digest(self.kind, self.y, self.z,
+                      repr((self.flange_back, self.gauge_depth, self.inclined)), length=64)
 
 
 def validate_points(y_mm, z_mm, kind: str, where: str, lines=None) -> None:

@@ -300,3 +300,23 @@ def irregularity_for(sc: Scenario, length: float, x0: float):
         setattr(irr, slope, taper * s0 + dtaper * v0)
         setattr(irr, val, taper * v0)
     return irr
+
+
+def scenario_inputs(scenario: dict) -> dict:
+    """The digests of what a scenario dict reads: its vehicle file, its wheel and rail
+    profiles, the material file and every other file it names."""
+    from derail.contact.materials import MATERIAL_DIR
+    from derail.contact.profiles import load_profile
+    from derail.provenance import file_digest, named_files
+    from derail.vehicle.parameters import load_vehicle
+
+    veh = scenario.get("vehicle", {})
+    vehicle = load_vehicle(veh.get("file") or veh.get("name", "shinkansen"))
+    tr = scenario.get("track", {})
+    out = {"vehicle file": file_digest(vehicle.path),
+           "wheel profile": load_profile(tr.get("wheel", "shinkansen"), "wheel").digest(),
+           "rail profile": load_profile(tr.get("rail", "jis60"), "rail").digest(),
+           "material file": file_digest(MATERIAL_DIR / "steel.toml")}
+    for where, f in named_files(scenario):
+        out[f"{where} file"] = file_digest(f)
+    return out

@@ -11,7 +11,8 @@ import numpy as np
 
 from derail import __version__
 from derail.kernels.layout import MARGIN_NAMES
-from derail.provenance import code_digest, scenario_inputs
+from derail.provenance import code_digest
+from derail.run.scenario import scenario_inputs
 from derail.studies import store
 from derail.studies.options import base_scenario
 

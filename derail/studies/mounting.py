@@ -187,7 +187,8 @@ def sweep(angles, mus, *, workers: int | None = None, out=None, progress=None, *
 def write(recs, path, cases=None) -> Path:
     """The study's file (a ``Store`` of kind "mounting study"): a summary per case in its
     JSON, the summary columns and every case's time series as datasets."""
-    from derail.provenance import code_digest, scenario_inputs
+    from derail.provenance import code_digest
+    from derail.run.scenario import scenario_inputs
     from derail.studies.store import Store
 
     def layout(h, _points):

@@ -26,7 +26,8 @@ import numpy as np
 
 from derail.errors import InputError
 from derail.kernels import layout as L
-from derail.provenance import code_digest, digest, file_digest, scenario_inputs
+from derail.provenance import code_digest, digest, file_digest
+from derail.run.scenario import scenario_inputs
 from derail.studies.executor import WORKER_CACHE, Cache, Executor
 
 POLARITIES = (1, -1)
