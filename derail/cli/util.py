@@ -37,6 +37,8 @@ def _finite_json(value):
     missing = {}
 
     def walk(v, where):
+        if hasattr(v, "to_dict"):  # a study's record (derail.studies.records)
+            v = v.to_dict()
         if isinstance(v, float) and not math.isfinite(v):
             missing[where] = "nan" if v != v else ("inf" if v > 0 else "-inf")
             return None

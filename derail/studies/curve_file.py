@@ -10,11 +10,13 @@ from pathlib import Path
 import numpy as np
 
 from derail import __version__
+from derail.errors import InputError
 from derail.kernels.layout import MARGIN_NAMES
 from derail.provenance import code_digest
 from derail.run.scenario import scenario_inputs
 from derail.studies import store
 from derail.studies.options import base_scenario
+from derail.studies.records import CurvePoint
 
 KIND = "limit curve"
 #: each run's safety margins (kernels.layout.MARGIN_NAMES): the largest share of each
@@ -41,7 +43,7 @@ def open_store(path, opts) -> store.Store:
     """The store of the curve of ``opts`` in ``path`` (a curve may grow by frequencies)."""
     return store.Store(path, KIND, provenance(opts), key=lambda p: float(p["frequency_hz"]),
                        options=dataclasses.asdict(opts), grows=("frequencies",),
-                       layout=_layout)
+                       layout=_layout, record=CurvePoint)
 
 
 def _layout(h, pts) -> None:
@@ -69,7 +71,12 @@ def _layout(h, pts) -> None:
 def read_curve(path) -> dict:
     """Points and options of a curve file (for comparison plots and CSV)."""
     d = store.read(path, KIND)
-    return {"points": d["points"], "options": d["options"]}
+    try:
+        points = [CurvePoint.from_dict(p) for p in d["points"]]
+    except (TypeError, ValueError) as exc:
+        raise InputError(f"holds points this version cannot read ({exc}); recompute it",
+                         path=str(path)) from None
+    return {"points": points, "options": d["options"]}
 
 
 def to_csv(points, path) -> None:

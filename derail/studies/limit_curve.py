@@ -65,6 +65,7 @@ from derail.studies.options import (  # noqa: F401  (the options' API)
     parse_frequencies,
     parse_values,
 )
+from derail.studies.records import CurvePoint, CurveRun
 from derail.studies.search import (  # noqa: F401  (BRACKET_STEP, bisect_edge: the searches' API)
     BRACKET_STEP,
     bisect_edge,
@@ -94,7 +95,7 @@ class Evaluator:
             return
         self.model = static_equilibrium(model)
 
-    def __call__(self, f: float, a: float) -> dict:
+    def __call__(self, f: float, a: float) -> CurveRun:
         from derail.run.simulate import RunInterrupted, simulate
         from derail.track import excitation as ex
 
@@ -116,21 +117,21 @@ class Evaluator:
             from derail.vehicle.plane_models import simulate_plane
 
             r = simulate_plane(self.model, ttab, dur, t0=t0, dt_table=dt)
-            return {"frequency_hz": f, "amplitude_m": a, "derailed": r["derailed"],
+            return CurveRun(**{"frequency_hz": f, "amplitude_m": a, "derailed": r["derailed"],
                     "status": r["status"], "mode": r["mode"], "wheel": r["wheel"],
                     "time_s": r["time_s"], "max_q_over_p": r["max_q_over_p"],
                     "max_q_over_p_15ms": float("nan"),
                     "max_unloading": r["max_unloading"], "mode_load": float("nan"),
                     "max_lift_m": r["max_lift_m"], "max_y_wr_m": 0.0, "rocking": False,
                     "side_lift_m": float("nan"), "wall_s": 0.0,
-                    **dict.fromkeys(RUN_MARGINS, float("nan"))}
+                    **dict.fromkeys(RUN_MARGINS, float("nan"))})
         par = self.model.par.copy()
         par[L.P_T_T0] = t0
         par[L.P_T_DT] = dt
         model = dataclasses.replace(self.model, ttab=ttab, par=par)
         res = simulate(model.scenario, model=model, duration=dur, stop=self.stop)
         ind = res.indices()
-        return {"frequency_hz": f, "amplitude_m": a, "derailed": bool(res.derailed),
+        return CurveRun(**{"frequency_hz": f, "amplitude_m": a, "derailed": bool(res.derailed),
                 "status": int(res.status), "mode": res.derail_mode,
                 "wheel": int(res.derail_wheel),
                 "time_s": float(res.derail_time) if res.derailed else float("nan"),
@@ -143,11 +144,11 @@ class Evaluator:
                 "rocking": bool(res.info["rocking"]),
                 "side_lift_m": float(max(res.info["side_lift_m"])),
                 "wall_s": float(res.info["wall_s"]),
-                **{"margin_" + k: v for k, v in res.info["margins"].items()}}
+                **{"margin_" + k: float(v) for k, v in res.info["margins"].items()}})
 
 
 def solve_point(evaluate, f: float, opts: CurveOptions, on_run=None, guess=None,
-                slope=None) -> dict:
+                slope=None) -> CurvePoint:
     """Bisection, the bracket or margin search (from ``guess``, a neighbour's limit, and
     ``slope``, its margin's relative slope) or the grid at one frequency; returns the point
     record with its runs. ``on_run(run record, runs so far)`` is called after every run."""
@@ -261,7 +262,7 @@ def _point(f, lim, r, runs, nonmono, method):
           "rocking": bool(r.get("rocking", False)) if r else False,
           "non_monotonic": bool(nonmono), "method": method, "runs": runs}
     pt.update({k: r.get(k, float("nan")) if r else float("nan") for k in POINT_FROM_RUN})
-    return pt
+    return CurvePoint(**pt)
 
 
 # ------------------------------------------------------------------------- driving

@@ -29,6 +29,7 @@ from derail.kernels import layout as L
 from derail.provenance import code_digest, digest, file_digest
 from derail.run.scenario import scenario_inputs
 from derail.studies.executor import WORKER_CACHE, Cache, Executor
+from derail.studies.records import ScalePoint, ScaleRun
 
 POLARITIES = (1, -1)
 
@@ -123,7 +124,7 @@ class RecordEvaluator:
         self.duration = float(sc.data["duration"])
         self.model = static_equilibrium(build_model(sc))
 
-    def __call__(self, scale: float, polarity: int) -> dict:
+    def __call__(self, scale: float, polarity: int) -> ScaleRun:
         from derail.run.simulate import RunInterrupted, simulate
 
         if self.stop.is_set():
@@ -136,14 +137,14 @@ class RecordEvaluator:
         if res.status not in (0, 1):
             raise InputError(f"the run at scale {scale:g}, polarity {polarity:+d} diverged "
                              f"(status {res.status}); reduce solver.dt_tread")
-        return {"scale": scale, "polarity": polarity, "derailed": bool(res.derailed),
-                "mode": res.derail_mode, "wheel": int(res.derail_wheel),
-                "rocking": bool(res.derail_rocking),
-                "time_s": float(res.derail_time) if res.derailed else float("nan"),
-                "max_q_over_p": float(np.max(res.indices()["max_Q_over_P"]))}
+        return ScaleRun(scale=scale, polarity=polarity, derailed=bool(res.derailed),
+                        mode=res.derail_mode, wheel=int(res.derail_wheel),
+                        rocking=bool(res.derail_rocking),
+                        time_s=float(res.derail_time) if res.derailed else float("nan"),
+                        max_q_over_p=float(np.max(res.indices()["max_Q_over_P"])))
 
 
-def critical_scale(run, polarity: int, o: RecordOptions, on_run=None) -> dict:
+def critical_scale(run, polarity: int, o: RecordOptions, on_run=None) -> ScalePoint:
     """Bisection on the scale factor: a derailing run at the result, a safe run within
     ``o.tol`` below (or 0). ``run(scale, polarity)`` -> run record."""
     runs = []
@@ -157,16 +158,15 @@ def critical_scale(run, polarity: int, o: RecordOptions, on_run=None) -> dict:
 
     hi_r = go(o.scale_max)
     if not hi_r["derailed"]:
-        return {"polarity": polarity, "critical_scale": float("inf"), "mode": "",
-                "rocking": False, "wheel": -1, "time_s": float("nan"), "runs": runs,
-                "note": f"no derailment up to scale {o.scale_max:g} (raise --scale-max)"}
+        return ScalePoint(polarity=polarity, critical_scale=float("inf"), mode="",
+                          rocking=False, wheel=-1, time_s=float("nan"), runs=runs,
+                          note=f"no derailment up to scale {o.scale_max:g} (raise "
+                               "--scale-max)")
     from derail.studies.search import bisect_edge
 
     lo, hi, hi_r = bisect_edge(go, 0.0, o.scale_max, hi_r, o.tol)
-    return {"polarity": polarity, "critical_scale": hi, "safe_scale": lo,
-            "mode": hi_r["mode"], "rocking": hi_r["rocking"], "wheel": hi_r["wheel"],
-            "time_s": hi_r["time_s"],
-            "runs": runs, "note": ""}
+    return ScalePoint(polarity=polarity, critical_scale=hi, safe_scale=lo, mode=hi_r.mode,
+                      rocking=hi_r.rocking, wheel=hi_r.wheel, time_s=hi_r.time_s, runs=runs)
 
 
 def record_limit(o: RecordOptions, polarities=POLARITIES, *, workers=None,
@@ -207,17 +207,16 @@ def _diagram_layout(h, pts) -> None:
 
 
 def diagram_point(o: RecordOptions, period: float, polarity: int, cache: Cache = WORKER_CACHE,
-                  stop=None) -> dict:
+                  stop=None) -> ScalePoint:
     """One point of the diagram on an evaluator made once per period (in ``cache``: the
     study's, or the Dask worker's)."""
     ev = cache.get(("record", o.key(), period),
                    lambda: RecordEvaluator(o, period=period, stop=stop))
     pt = critical_scale(ev, polarity, o)
-    s = _finite(pt["critical_scale"])
-    pt.update(period_s=period, ground_pga_m_s2=_ground_pga(o) * s,
-              deck_pgd_m=float(np.max(np.abs(ev.model.ttab[L.TT_LAT]))) * s,
-              deck_pga_m_s2=_deck_pga(o, period) * s)
-    return pt
+    s = _finite(pt.critical_scale)
+    return dataclasses.replace(pt, period_s=period, ground_pga_m_s2=_ground_pga(o) * s,
+                               deck_pgd_m=float(np.max(np.abs(ev.model.ttab[L.TT_LAT]))) * s,
+                               deck_pga_m_s2=_deck_pga(o, period) * s)
 
 
 def _diagram_task(opts_dict, period, polarity):
@@ -237,7 +236,7 @@ def safety_diagram(o: RecordOptions, periods, out, *, workers=None, fresh=False,
     prov = {**o.provenance(), "periods": digest(json.dumps([float(t) for t in periods]))}
     store = Store(out, "safety diagram", prov, key=lambda p: (p["period_s"], p["polarity"]),
                   options={**dataclasses.asdict(o), "periods": list(periods)},
-                  layout=_diagram_layout)
+                  layout=_diagram_layout, record=ScalePoint)
     store.load(fresh)
     tasks = [(t, p) for t in periods for p in polarities if (t, p) not in store.points]
     # the longest structure period first: the slowest runs start first

@@ -22,11 +22,12 @@ class Store:
     ``key(point)`` is a point's place (its frequency, its period and polarity); ``options``
     (a JSON-able dict) is written beside the provenance so that a refusal can name the
     options that changed (``grows``: options a study may extend, such as the frequencies, are
-    not named); ``layout(h5file, points)`` adds the study's datasets to each write.
+    not named); ``layout(h5file, points)`` adds the study's datasets to each write;
+    ``record`` (a ``records.Record`` class) is what the points read back are made into.
     """
 
     def __init__(self, path, kind: str, provenance: dict, *, key, options=None, grows=(),
-                 layout=None):
+                 layout=None, record=None):
         self.path = Path(path)
         self.kind = kind
         self.provenance = dict(provenance)
@@ -34,6 +35,7 @@ class Store:
         self.grows = tuple(grows)
         self.key = key
         self.layout = layout
+        self.record = record
         self.points: dict = {}
         self._lock = threading.Lock()
 
@@ -52,7 +54,14 @@ class Store:
             raise InputError(f"holds a {self.kind} of other inputs "
                              f"({'; '.join(self._what(k, stored) for k in changed)}); {HINT}",
                              path=str(self.path))
-        self.points = {self.key(p): p for p in stored["points"]}
+        pts = stored["points"]
+        if self.record is not None:
+            try:
+                pts = [self.record.from_dict(p) for p in pts]
+            except (TypeError, ValueError) as exc:
+                raise InputError(f"holds points this version cannot read ({exc}); {HINT}",
+                                 path=str(self.path)) from None
+        self.points = {self.key(p): p for p in pts}
         return len(self.points)
 
     def _what(self, k: str, stored) -> str:
@@ -85,7 +94,7 @@ class Store:
             h.attrs["derail_version"] = __version__
             h.attrs["provenance"] = json.dumps(self.provenance)
             h.attrs["options"] = json.dumps(self.options, default=str)
-            h.attrs["points"] = json.dumps(pts, default=float)
+            h.attrs["points"] = json.dumps([_plain(p) for p in pts], default=float)
             if self.layout is not None:
                 self.layout(h, pts)
 
@@ -116,3 +125,8 @@ def read(path, kind: str, hint: str = "") -> dict:
     except (TypeError, ValueError) as exc:
         raise InputError(f"cannot read this {label} file ({type(exc).__name__}: damaged or "
                          f"truncated?){tail}", path=str(path)) from None
+
+
+def _plain(point):
+    """A point as plain JSON values (a record as its dict)."""
+    return point.to_dict() if hasattr(point, "to_dict") else point
