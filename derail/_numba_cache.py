@@ -57,3 +57,12 @@ def configure() -> str:
     path = cache_dir(os.environ.get("NUMBA_CACHE_DIR"))
     os.environ["NUMBA_CACHE_DIR"] = path
     return path
+
+
+def has_compiled(stem: str = "dynamics") -> bool:
+    """True when this version's cache folder holds compiled code of ``kernels/<stem>.py``
+    (False on the first run after an install or an edit of a kernel: it will compile)."""
+    folder = os.environ.get("NUMBA_CACHE_DIR")
+    if not folder or os.environ.get("NUMBA_DISABLE_JIT", "0") == "1":
+        return True
+    return any(Path(folder).rglob(f"{stem}.*.nbi"))

@@ -17,6 +17,9 @@ PACKAGE = Path(derail.__file__).parent
 ROOT = PACKAGE.parent
 KERNELS = PACKAGE / "kernels"
 ALLOWED = {"numpy", "numba", "math"}
+#: the decorator module reads NUMBA_DISABLE_JIT to give plain functions without importing
+#: Numba (``derail creep``); no kernel does I/O
+ALSO_ALLOWED = {"derail.kernels._jit": {"os"}}
 MAX_MODULE_LINES = 600
 MAX_FUNCTION_LINES = 100
 MAX_RHS_LINES = 80
@@ -39,8 +42,9 @@ def test_kernels_import_only_numeric_modules(graph):
     for m in sorted(graph.modules):
         if not m.startswith("derail.kernels"):
             continue
+        ok = ALLOWED | ALSO_ALLOWED.get(m, set())
         out = [i for i in graph.find_modules_directly_imported_by(m)
-               if not i.startswith("derail.kernels") and i.split(".")[0] not in ALLOWED]
+               if not i.startswith("derail.kernels") and i.split(".")[0] not in ok]
         if out:
             bad[m] = sorted(out)
     assert not bad, bad

@@ -32,7 +32,22 @@ def _options(debug: Annotated[bool, typer.Option(
     _DEBUG["on"] = debug
 
 
+#: commands that evaluate a kernel a handful of times: their process runs the kernels' Python
+#: source as it is (NUMBA_DISABLE_JIT=1, the same code and numbers, tests/test_nojit.py).
+#: Importing Numba and loading a compiled kernel costs more than a second; one patch by the
+#: interpreted FASTSIM takes milliseconds.
+PLAIN_KERNEL_COMMANDS = ("creep",)
+
+
+def _command(argv) -> str | None:
+    return next((a for a in argv[1:] if not a.startswith("-")), None)
+
+
 def main() -> None:
+    if _command(sys.argv) in PLAIN_KERNEL_COMMANDS and "numba" not in sys.modules:
+        import os
+
+        os.environ.setdefault("NUMBA_DISABLE_JIT", "1")
     try:
         app()
     except KeyboardInterrupt:

@@ -23,6 +23,7 @@ from .util import (
     _fail,
     _finite_json,
     _interrupted_curve,
+    note_first_compile,
 )
 
 DEFAULT_CURVE_OUT = Path("results/limit-curve")
@@ -104,6 +105,7 @@ def limit_curve_cmd(
             doc = lc.read_curve(c)
             others[_curve_label(doc["options"], c)] = doc["points"]
         out.mkdir(parents=True, exist_ok=True)
+        note_first_compile(quiet)
         t0 = _t.perf_counter()
         with _CurveProgress(len(freqs), enabled=not (as_json or quiet)) as bar:
             points = lc.limit_curve(opts, path, workers=workers, scheduler=scheduler,
@@ -162,6 +164,7 @@ def mounting(
                 raise DerailError(f"--mus takes friction coefficients as a comma list, like "
                                   f"0.1,0.25; got {mus!r}") from None
         out.mkdir(parents=True, exist_ok=True)
+        note_first_compile(quiet)
         with _CurveProgress(len(angles) * len(mu_list), enabled=not (quiet or as_json),
                             label="mounting cases") as bar:
             recs = mt.sweep(angles, mu_list, workers=workers, out=out / "mounting.h5",

@@ -12,7 +12,6 @@ from typing import Annotated
 import typer
 
 from derail.errors import DerailError
-from derail.run.result import WHEEL_LABELS
 
 from ._app import app
 from .util import (
@@ -37,6 +36,8 @@ def _polarities(text: str):
 
 def _label(i) -> str:
     """The wheel as the paper counts it ("wheelset 2 right"), '' for none."""
+    from derail.run.result import WHEEL_LABELS
+
     return WHEEL_LABELS[i] if 0 <= i < len(WHEEL_LABELS) else ""
 
 
@@ -59,7 +60,7 @@ def paper(
         if not quiet:
             typer.echo(f"[{k}/{n}] {note}", err=True)
 
-    with command_errors(out, PAPER_INTERRUPTED):
+    with command_errors(out, PAPER_INTERRUPTED, quiet=quiet):
         rep = run_report(out, quick=quick, only=only, progress=progress)
     n = {v: sum(r.verdict == v for st in rep["studies"] for r in st.rows)
          for v in ("agree", "differ", "no value")}
@@ -155,7 +156,7 @@ def safety_diagram_cmd(
     from derail.plot.seismic import safety_diagram_figure
     from derail.studies.record_limit import RecordOptions, parse_periods, safety_diagram
 
-    with command_errors(out):
+    with command_errors(out, quiet=quiet):
         o = RecordOptions(str(record), str(vertical) if vertical else None, speed_kmh=speed,
                           duration=duration, scale_max=scale_max, tol=tol,
                           structure_damping=damping)
@@ -214,7 +215,7 @@ def sensitivity(
     from derail.studies.sensitivity import sensitivity as run_sensitivity
 
     files = [out / "sensitivity.h5", out / "sensitivity.csv", out / "sensitivity.png"]
-    with command_errors(out):
+    with command_errors(out, quiet=quiet):
         _refuse_overwrite(files, overwrite)
         try:
             fs = [float(x) for x in factors.split(",") if x.strip()]

@@ -17,6 +17,7 @@ from .util import (
     _fail,
     _parse_sets,
     _refuse_overwrite,
+    note_first_compile,
 )
 
 
@@ -55,6 +56,7 @@ def run(
         sc = load_scenario(scenario, sets)
         if duration is not None:
             sc.data["duration"] = duration
+        note_first_compile(quiet)
         model = static_equilibrium(build_model(sc))
         t_end = float(sc.data["duration"])
         bar = None

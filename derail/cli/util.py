@@ -186,10 +186,28 @@ PAPER_INTERRUPTED = ("interrupted: the study in flight is not kept; finished stu
                      "cached and a rerun goes on from them")
 
 
+#: what a cold start costs (benchmarks/RESULTS.md, "Vehicle": compile and first run)
+FIRST_COMPILE_NOTE = ("compiling the vehicle's kernels: the first run after an install or "
+                      "an update takes 15-30 s more; later runs load them from the cache")
+
+
+def note_first_compile(quiet: bool = False) -> None:
+    """Say so on a terminal's stderr when this command's runs will compile the kernels
+    first (a log or a pipe gets no note, as it gets no progress bar)."""
+    import sys
+
+    from derail._numba_cache import has_compiled
+
+    if not quiet and sys.stderr.isatty() and not has_compiled("dynamics"):
+        typer.echo(FIRST_COMPILE_NOTE, err=True)
+
+
 @contextmanager
-def command_errors(out, interrupted=RUNS_INTERRUPTED):
+def command_errors(out, interrupted=RUNS_INTERRUPTED, quiet: bool = False):
     """A command's endings: Ctrl-C exits 130 saying what is kept, bad input and
-    unwritable output exit 2 with one line."""
+    unwritable output exit 2 with one line. First, a note when its runs will compile the
+    kernels."""
+    note_first_compile(quiet)
     try:
         yield
     except KeyboardInterrupt:

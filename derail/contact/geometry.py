@@ -37,7 +37,6 @@ import os
 from pathlib import Path
 
 import numpy as np
-from scipy.interpolate import CubicSpline
 
 from derail import __version__
 from derail.contact.hertz import contact_modulus, shape_factors
@@ -212,6 +211,8 @@ def _monotone_run(y, z, keep_index):
 
 
 def _spline(y, z):
+    from scipy.interpolate import CubicSpline  # only to compute tables, not to read them
+
     return CubicSpline(y, z, bc_type="natural", extrapolate=False)
 
 

@@ -25,7 +25,6 @@ asymptotes) and reports which entries were clamped.
 from __future__ import annotations
 
 import numpy as np
-from scipy.special import ellipe, ellipk
 
 from derail.contact.materials import STEEL
 from derail.errors import InputError
@@ -40,6 +39,8 @@ def contact_modulus(youngs_modulus: float, poisson: float) -> float:
 
 
 def _ratio_of_m(m):
+    from scipy.special import ellipe, ellipk  # imported when a table is computed
+
     k = ellipk(m)
     e = ellipe(m)
     return (e / (1.0 - m) - k) / (k - e)
@@ -81,6 +82,8 @@ def shape_factors(A, B, e_star):
     rho = large / small
     sphere = rho < 1.0 + 1e-9
     m = np.where(sphere, 0.0, _solve_m(np.where(sphere, 2.0, rho)))
+    from scipy.special import ellipe, ellipk
+
     k = ellipk(m)
     e = ellipe(m)
     # (K - E) / m -> pi/4 as m -> 0

@@ -12,7 +12,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.optimize import brentq
 
 # --------------------------------------------------------------------------------------------
 # S1002 wheel (EN 13715 / UIC 510-2), piecewise analytic definition in S [mm], F(S) [mm]
@@ -149,6 +148,8 @@ def jis60(step_mm: float = 0.1):
     def width_err(y2):
         yh, zh = _arc_head(JIS60_CROWN_R, JIS60_Y1, JIS60_R2, y2, JIS60_R3, 1.0 / 20.0, 40.0, 0.05)
         return 2.0 * _half_width_at(yh, zh, 14.0) - JIS60_WIDTH_AT_14
+
+    from scipy.optimize import brentq
 
     y2 = brentq(width_err, 15.0, 30.0, xtol=1e-6)
     return _mirror(*_arc_head(JIS60_CROWN_R, JIS60_Y1, JIS60_R2, y2, JIS60_R3, 1.0 / 20.0, 40.0,

@@ -11,7 +11,17 @@ about 1 s off a cold start (13.1-13.5 s against 14.0-14.7 s, three pairs alterna
 benchmarks/RESULTS.md).
 """
 
-from numba import njit
+import os
+
+if os.environ.get("NUMBA_DISABLE_JIT", "0") == "1":
+    # the kernels as plain Python (as Numba itself leaves them under NUMBA_DISABLE_JIT=1),
+    # without importing Numba: what a one-patch command needs (``derail creep``)
+    def njit(*args, **_options):
+        if len(args) == 1 and callable(args[0]):
+            return args[0]
+        return lambda fn: fn
+else:
+    from numba import njit
 
 JIT_OPTIONS = {"cache": True, "nogil": True, "fastmath": False, "error_model": "numpy",
                "no_cfunc_wrapper": True}
@@ -33,17 +43,8 @@ def typed_kernel(signature):
 
 def inline_kernel(fn):
     """``kernel`` whose calls from other kernels are inlined into them (Numba IR level,
-    ``inline="always"``). Every compiled function is a library of its own that links in, and
-    optimizes and emits again, the code of everything it calls; the run loop's small helpers
-    (the RK-Gill step, the derailment tests, the indices) cost a library each for nothing:
-    inlined, the first run of a cold start takes 3.8-4.3 s instead of 4.6-5.0 s (three pairs
-    alternated), with bitwise the same runs. In the contact chain, the patch and its
-    normal-tangential solve (one call site each) are inlined into the wheel's contact: the
-    right-hand side compiles in 6.0-6.1 s instead of 6.9-7.4 and the flange case runs 3-5 %
-    faster (two pairs alternated; bitwise the same runs). Inlining the wheel's contact into
-    the right-hand side as well, or the creep forces into the solve, compiled slower again
-    (6.5-6.7 s) for no runtime gain beyond the noise, and inlining every small helper of the
-    right-hand side took the cold start from 14 to 19 s: the rest keeps its calls. FASTSIM's
-    march is inlined into its grid, where each call cost a reference count of the array
-    (``fastsim_grid``)."""
+    ``inline="always"``): a compiled function is a library of its own that links in, and
+    optimizes and emits again, the code of everything it calls, so a helper with one call
+    site, or one called in a loop, is cheaper inlined. Which helpers are inlined, and what
+    each choice measured, is in benchmarks/RESULTS.md ("Inlined kernels")."""
     return njit(inline="always", **JIT_OPTIONS)(fn)

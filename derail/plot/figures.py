@@ -7,22 +7,27 @@ from pathlib import Path
 import numpy as np
 
 
+class _Figures:
+    """Figures without pyplot: a ``matplotlib.figure.Figure`` drawn by Agg when saved (no
+    global figure manager to import, no window, nothing to close)."""
+
+    @staticmethod
+    def subplots(*args, figsize=None, **kw):
+        from matplotlib.figure import Figure
+
+        fig = Figure(figsize=figsize)
+        return fig, fig.subplots(*args, **kw)
+
+
 def _plt():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
+    return _Figures
 
 
 def _save(fig, path, dpi=110) -> Path:
-    """Lay out, write and close a figure."""
-    plt = _plt()
+    """Lay out and write a figure."""
     fig.tight_layout()
     path = Path(path)
     fig.savefig(path, dpi=dpi)
-    plt.close(fig)
     return path
 
 
