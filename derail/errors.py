@@ -19,6 +19,15 @@ class InputError(DerailError, ValueError):
         super().__init__(where + message)
 
 
+class OutputError(DerailError, OSError):
+    """An output that could not be written (a full disk, a file-size limit, an I/O error):
+    names the file and the cause; the previous file is kept and no temporary file is left."""
+
+    def __init__(self, message: str, *, path: str | None = None):
+        self.path = path
+        super().__init__(f"{path}: {message}" if path is not None else message)
+
+
 def require_positive(name: str, value: float, unit: str) -> float:
     """Return ``value`` as float or raise InputError naming ``name`` if it is not finite and > 0."""
     v = float(value)

@@ -5,33 +5,65 @@ from __future__ import annotations
 import contextlib
 import os
 import tempfile
+import threading
 from pathlib import Path
 
-from derail.errors import InputError
+from derail.errors import InputError, OutputError
 
 
 @contextlib.contextmanager
 def atomic_hdf5(path):
-    """Open a temporary HDF5 file beside ``path`` for writing; rename it over ``path`` only
-    when the block finishes, so a reader never sees a half-written file and an interrupted
-    write leaves the old file in place."""
+    """An HDF5 file to fill in the block, written to ``path`` only when the block finishes:
+    HDF5 builds it in memory, then its bytes go to a temporary file beside ``path`` that is
+    renamed over it. A reader never sees a half-written file; an interrupted block or a
+    failed write (full disk, file-size limit: an ``OutputError`` naming the file and the
+    cause) leaves the old file in place and no temporary file. HDF5 itself never writes to
+    the disk, so a refused write cannot leave it in a broken state."""
+    import io
+
     import h5py
 
     path = Path(path)
+    buf = io.BytesIO()
+    with h5py.File(buf, "w") as h:
+        yield h
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
-    os.close(fd)
     try:
-        with h5py.File(tmp, "w") as h:
-            yield h
+        with os.fdopen(fd, "wb") as f:
+            f.write(buf.getbuffer())
+            f.flush()
+            os.fsync(f.fileno())
         # mkstemp makes the file private (0600); give it the permissions of any new file
         mask = os.umask(0)
         os.umask(mask)
         os.chmod(tmp, 0o666 & ~mask)
         os.replace(tmp, path)
-    except BaseException:
+    except BaseException as exc:
         Path(tmp).unlink(missing_ok=True)
+        reason = write_failure(exc)
+        if reason is not None:
+            raise OutputError(f"cannot write: {reason}; the previous file (if any) is kept",
+                              path=str(path)) from None
         raise
+
+
+def write_failure(exc: BaseException) -> str | None:
+    """The cause, when ``exc`` is a failed write (a full disk, a file-size limit, an I/O
+    error, a quota) from the OS or from HDF5 (which reports the errno in its message)."""
+    import errno as _errno
+    import re
+
+    if isinstance(exc, OSError) and exc.errno in (_errno.ENOSPC, _errno.EFBIG, _errno.EIO,
+                                                  _errno.EDQUOT, _errno.EROFS):
+        return exc.strerror or os.strerror(exc.errno)
+    if isinstance(exc, OSError | RuntimeError):
+        m = re.search(r"errno = (\d+), error message = '([^']*)'", str(exc))
+        if m:
+            return f"{m.group(2)} (errno {m.group(1)})"
+        if "write failed" in str(exc) or "Can't write data" in str(exc):
+            return "the file system refused the write"
+    return None
 
 
 def read_toml(path, missing: str) -> dict:
@@ -56,3 +88,97 @@ def read_lines(path, what: str) -> list[str]:
         return Path(path).read_text(errors="replace").splitlines()
     except OSError as exc:
         raise InputError(f"cannot read {what}: {exc.strerror}", path=str(path)) from None
+
+
+# ------------------------------------------------------------------ one writer per output
+_HELD: dict = {}  # resolved output path -> [lock descriptor, depth, folders made]
+_HELD_GUARD = threading.Lock()
+
+
+def _lock_path(path: Path) -> Path:
+    return path.with_name(path.name + ".lock")
+
+
+def _holder(lock: Path) -> str:
+    try:
+        pid = lock.read_text().strip()
+    except OSError:
+        pid = ""
+    return f" (pid {pid})" if pid.isdigit() else ""
+
+
+def acquire_output(path) -> None:
+    """Take ``path`` for this process: an advisory lock (flock) on ``PATH.lock`` beside it,
+    held until ``release_output``. Another derail command holding it stops this one at once;
+    a lock whose process died is free (the kernel drops it with the process). Temporary files
+    a killed writer left beside ``path`` are removed. Re-entrant within a process."""
+    import fcntl
+
+    path = Path(path)
+    key = str(path.resolve())
+    with _HELD_GUARD:
+        if key in _HELD:
+            _HELD[key][1] += 1
+            return
+        made = []  # folders made for the lock: removed again if the command writes nothing
+        for d in reversed([path.parent, *path.parent.parents]):
+            if not d.exists():
+                d.mkdir()
+                made.append(d)
+        lock = _lock_path(path)
+        while True:
+            fd = os.open(lock, os.O_RDWR | os.O_CREAT, 0o666)
+            try:
+                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except BlockingIOError:
+                os.close(fd)
+                _remove_empty(made)
+                raise InputError(f"is in use by another derail command{_holder(lock)}; wait "
+                                 "for it to finish, or give another --out",
+                                 path=str(path)) from None
+            try:  # the file may have been removed and made anew while we waited for it
+                same = os.fstat(fd).st_ino == os.stat(lock).st_ino
+            except FileNotFoundError:
+                same = False
+            if same:
+                break
+            os.close(fd)
+        os.ftruncate(fd, 0)
+        os.write(fd, str(os.getpid()).encode())
+        for stale in path.parent.glob(path.name + ".*.tmp"):  # a killed writer's
+            stale.unlink(missing_ok=True)
+        _HELD[key] = [fd, 1, made]
+
+
+def release_output(path) -> None:
+    """Give ``path`` back (the last release removes the lock file)."""
+    key = str(Path(path).resolve())
+    with _HELD_GUARD:
+        held = _HELD.get(key)
+        if held is None:
+            return
+        held[1] -= 1
+        if held[1] > 0:
+            return
+        del _HELD[key]
+        _lock_path(Path(path)).unlink(missing_ok=True)
+        os.close(held[0])  # closing the descriptor drops the lock
+        _remove_empty(held[2])
+
+
+def _remove_empty(folders) -> None:
+    for d in reversed(folders):
+        try:
+            d.rmdir()
+        except OSError:  # not empty: the command wrote something there
+            break
+
+
+@contextlib.contextmanager
+def output_lock(path):
+    """``acquire_output`` for the block."""
+    acquire_output(path)
+    try:
+        yield Path(path)
+    finally:
+        release_output(path)

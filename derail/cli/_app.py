@@ -43,16 +43,33 @@ def _command(argv) -> str | None:
     return next((a for a in argv[1:] if not a.startswith("-")), None)
 
 
+_TERMINATED = {"on": False}
+
+
+def _terminate(signum, frame) -> None:
+    """SIGTERM ends a command as Ctrl-C does (runs in flight stopped and never counted,
+    finished points kept, the same message), then exits 143."""
+    _TERMINATED["on"] = True
+    raise KeyboardInterrupt
+
+
 def main() -> None:
+    import signal
+
     if _command(sys.argv) in PLAIN_KERNEL_COMMANDS and "numba" not in sys.modules:
         import os
 
         os.environ.setdefault("NUMBA_DISABLE_JIT", "1")
+    signal.signal(signal.SIGTERM, _terminate)
     try:
         app()
+    except SystemExit as exc:
+        if _TERMINATED["on"] and exc.code == 130:
+            sys.exit(143)
+        raise
     except KeyboardInterrupt:
         typer.echo("interrupted", err=True)
-        sys.exit(130)
+        sys.exit(143 if _TERMINATED["on"] else 130)
     except Exception as exc:  # an error we did not foresee: one line, the traceback on ask
         if _DEBUG["on"]:
             raise

@@ -3,6 +3,7 @@ study."""
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import json
 from pathlib import Path
@@ -11,6 +12,7 @@ from typing import Annotated
 import typer
 
 from derail.errors import DerailError
+from derail.io import output_lock
 
 from ._app import app
 from .util import (
@@ -85,7 +87,9 @@ def limit_curve_cmd(
     if quick and out == DEFAULT_CURVE_OUT:
         out = QUICK_CURVE_OUT  # a first look never replaces the full curve
     path = out / "limit_curve.h5"
+    held = contextlib.ExitStack()
     try:
+        held.enter_context(output_lock(path))  # one command per curve, for its whole life
         freqs = lc.parse_frequencies("1.0,1.5,2.0" if quick else frequencies)
         opts = lc.CurveOptions(
             frequencies=freqs, amp_min=amp_min, amp_max=amp_max,
@@ -100,10 +104,7 @@ def limit_curve_cmd(
         if workers is not None and workers < 1:
             raise DerailError(f"--workers must be 1 or more, got {workers}")
         check_scheduler(scheduler)
-        others = {}
-        for c in compare or []:
-            doc = lc.read_curve(c)
-            others[_curve_label(doc["options"], c)] = doc["points"]
+        others = _compared(compare)
         out.mkdir(parents=True, exist_ok=True)
         note_first_compile(quiet)
         t0 = _t.perf_counter()
@@ -122,6 +123,8 @@ def limit_curve_cmd(
         _fail(exc)
     except OSError as exc:
         _fail(f"cannot write to {out}: {exc.strerror or exc}")
+    finally:
+        held.close()
     if as_json:
         _echo_json({k: [p[k] for p in points] for k in ("frequency_hz", "limit_amplitude_m",
                                                          "mode", "rocking")})
@@ -152,7 +155,9 @@ def mounting(
     from derail.studies import mounting as mt
     from derail.studies.limit_curve import parse_frequencies
 
+    held = contextlib.ExitStack()
     try:
+        held.enter_context(output_lock(out / "mounting.h5"))
         if attack_angle is not None or mu is not None:
             angles = [attack_angle if attack_angle is not None else 0.0]
             mu_list = [mu if mu is not None else 0.25]
@@ -175,6 +180,8 @@ def mounting(
         _fail(exc)
     except (ValueError, OSError) as exc:
         _fail(exc)
+    finally:
+        held.close()
     if as_json:
         keys = ("limit_q_over_p", "mounted", "flange_angle_rad", "nadal_q_over_p",
                 "attack_angle_rad", "mu", "q_over_p_at_start", "mounting_time_s")
@@ -193,3 +200,12 @@ def mounting(
     typer.echo(f"wrote {out / 'mounting.h5'}" + "".join(f", {f}" for f in figs))
 
 
+def _compared(files) -> dict:
+    """The curves of ``--compare`` files, by their label."""
+    from derail.studies.curve_file import read_curve
+
+    out = {}
+    for c in files or []:
+        doc = read_curve(c)
+        out[_curve_label(doc["options"], c)] = doc["points"]
+    return out

@@ -40,7 +40,7 @@ def modes(
 
     files = [out / "modes.csv", out / "modes.png"] + (
         [out / "modes_speed.csv"] if speeds else [])
-    with command_errors(out, "interrupted: nothing written", quiet=quiet):
+    with command_errors(out, "interrupted: nothing written", quiet=quiet, lock=files[0]):
         sweep_speeds = _speeds(speeds) if speeds else None
         _refuse_overwrite(files, overwrite)
         sc = {"vehicle": ({"file": vehicle} if vehicle.endswith(".toml")

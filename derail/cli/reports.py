@@ -60,7 +60,7 @@ def paper(
         if not quiet:
             typer.echo(f"[{k}/{n}] {note}", err=True)
 
-    with command_errors(out, PAPER_INTERRUPTED, quiet=quiet):
+    with command_errors(out, PAPER_INTERRUPTED, quiet=quiet, lock=out / "report.md"):
         rep = run_report(out, quick=quick, only=only, progress=progress)
     n = {v: sum(r.verdict == v for st in rep["studies"] for r in st.rows)
          for v in ("agree", "differ", "no value")}
@@ -93,7 +93,7 @@ def record_limit_cmd(
     from derail.studies.record_limit import RecordOptions, _ground, record_limit
 
     files = [out / "record_limit.h5", out / "record_limit.csv", out / "record_limit.png"]
-    with command_errors(out):
+    with command_errors(out, lock=files[0]):
         _refuse_overwrite(files, overwrite)
         o = RecordOptions(str(record), str(vertical) if vertical else None, speed_kmh=speed,
                           duration=duration, scale_max=scale_max, tol=tol,
@@ -156,7 +156,7 @@ def safety_diagram_cmd(
     from derail.plot.seismic import safety_diagram_figure
     from derail.studies.record_limit import RecordOptions, parse_periods, safety_diagram
 
-    with command_errors(out, quiet=quiet):
+    with command_errors(out, quiet=quiet, lock=out / "safety_diagram.h5"):
         o = RecordOptions(str(record), str(vertical) if vertical else None, speed_kmh=speed,
                           duration=duration, scale_max=scale_max, tol=tol,
                           structure_damping=damping)
@@ -215,7 +215,7 @@ def sensitivity(
     from derail.studies.sensitivity import sensitivity as run_sensitivity
 
     files = [out / "sensitivity.h5", out / "sensitivity.csv", out / "sensitivity.png"]
-    with command_errors(out, quiet=quiet):
+    with command_errors(out, quiet=quiet, lock=files[0]):
         _refuse_overwrite(files, overwrite)
         try:
             fs = [float(x) for x in factors.split(",") if x.strip()]

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import sys
 from pathlib import Path
 from typing import Annotated
@@ -9,6 +10,7 @@ from typing import Annotated
 import typer
 
 from derail.errors import DerailError
+from derail.io import output_lock
 
 from ._app import app
 from .util import (
@@ -43,7 +45,9 @@ def run(
     """Simulate a scenario to its end or to derailment; write the trajectory to HDF5."""
     from derail.run.simulate import build_model, load_scenario, simulate, static_equilibrium
 
+    held = contextlib.ExitStack()
     try:
+        held.enter_context(output_lock(output))  # one command per output
         _refuse_overwrite([output] + ([output.with_suffix(".png")] if plot else []), overwrite)
         if duration is not None and not (duration > 0 and duration < 1e5):
             raise DerailError(f"--duration must be a number of seconds > 0, got {duration}")
@@ -90,6 +94,8 @@ def run(
         _fail(exc)
     except OSError as exc:
         _fail(f"cannot write {output}: {exc.strerror or exc}")
+    finally:
+        held.close()
     if as_json:
         _echo_json({"derailed": res.derailed, "derail_mode": res.derail_mode,
                     "rocking": res.derail_rocking, "derail_time_s": res.derail_time,

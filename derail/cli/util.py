@@ -203,12 +203,20 @@ def note_first_compile(quiet: bool = False) -> None:
 
 
 @contextmanager
-def command_errors(out, interrupted=RUNS_INTERRUPTED, quiet: bool = False):
+def command_errors(out, interrupted=RUNS_INTERRUPTED, quiet: bool = False, lock=None):
     """A command's endings: Ctrl-C exits 130 saying what is kept, bad input and
-    unwritable output exit 2 with one line. First, a note when its runs will compile the
-    kernels."""
-    note_first_compile(quiet)
+    unwritable output exit 2 with one line. First the output ``lock`` is taken for the
+    command's life (``derail.io.output_lock``: a second command on it stops at once), and a
+    note is given when its runs will compile the kernels."""
+    from contextlib import ExitStack
+
+    from derail.io import output_lock
+
+    held = ExitStack()
     try:
+        if lock is not None:
+            held.enter_context(output_lock(lock))
+        note_first_compile(quiet)
         yield
     except KeyboardInterrupt:
         typer.echo(interrupted, err=True)
@@ -217,3 +225,5 @@ def command_errors(out, interrupted=RUNS_INTERRUPTED, quiet: bool = False):
         _fail(exc)
     except OSError as exc:
         _fail(f"cannot write to {out}: {exc.strerror or exc}")
+    finally:
+        held.close()

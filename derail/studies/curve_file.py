@@ -5,6 +5,7 @@ reader and its CSV table."""
 from __future__ import annotations
 
 import dataclasses
+import math
 from pathlib import Path
 
 import numpy as np
@@ -43,7 +44,31 @@ def open_store(path, opts) -> store.Store:
     """The store of the curve of ``opts`` in ``path`` (a curve may grow by frequencies)."""
     return store.Store(path, KIND, provenance(opts), key=lambda p: float(p["frequency_hz"]),
                        options=dataclasses.asdict(opts), grows=("frequencies",),
-                       layout=_layout, record=CurvePoint)
+                       layout=_layout, record=CurvePoint,
+                       verify=lambda p: unproven(p, opts))
+
+
+def unproven(p: CurvePoint, opts) -> str | None:
+    """What is wrong with a stored point, judged by its own runs (None: nothing): every run
+    inside the bracket; at the limit a derailing run, and below it a safe run within ``tol``
+    (or the bracket's safe end, 0); a grid point's limit its smallest derailing amplitude."""
+    f = f"{p.frequency_hz:g} Hz"
+    eps = 1e-9 * max(opts.amp_max, 1.0)
+    lim = p.limit_amplitude_m
+    if any(not opts.amp_min - eps <= r.amplitude_m <= opts.amp_max + eps for r in p.runs):
+        return f"{f}: a run outside the bracket"
+    derailing = [r.amplitude_m for r in p.runs if r.derailed]
+    if p.method == "grid":
+        if derailing and abs(min(derailing) - lim) > eps or not derailing and lim == lim:
+            return f"{f}: the limit is not the smallest derailing amplitude of its runs"
+        return None
+    if not any(abs(a - lim) <= eps for a in derailing):
+        return f"{f}: no derailing run at the stored limit"
+    safe = [r.amplitude_m for r in p.runs if not r.derailed and r.amplitude_m < lim - eps]
+    below = max(safe, default=0.0 if opts.amp_min == 0.0 else math.nan)
+    if not lim - below <= opts.tol * (1.0 + 1e-6):
+        return f"{f}: no safe run within tol below the stored limit"
+    return None
 
 
 def _layout(h, pts) -> None:

@@ -276,6 +276,15 @@ def limit_curve(opts: CurveOptions, out=None, *, workers: int | None = None,
     executor = Executor(workers, scheduler)
     store = open_store(out, opts) if out is not None else None
     done = store.load(fresh=not resume) if store is not None else 0
+    try:
+        return _sweep(opts, executor, store, done, progress)
+    finally:
+        if store is not None:
+            store.close()
+
+
+def _sweep(opts, executor, store, done, progress) -> list:
+    """The curve's points still to do, in chains on the executor, into the store."""
     points = {f: store.points[f] for f in opts.frequencies
               if store is not None and f in store.points}
     todo = [f for f in opts.frequencies if f not in points]

@@ -237,7 +237,12 @@ def safety_diagram(o: RecordOptions, periods, out, *, workers=None, fresh=False,
     store = Store(out, "safety diagram", prov, key=lambda p: (p["period_s"], p["polarity"]),
                   options={**dataclasses.asdict(o), "periods": list(periods)},
                   layout=_diagram_layout, record=ScalePoint)
-    store.load(fresh)
+    with store:
+        store.load(fresh)
+        return _diagram(o, periods, polarities, executor, store, progress)
+
+
+def _diagram(o, periods, polarities, executor, store, progress) -> list:
     tasks = [(t, p) for t in periods for p in polarities if (t, p) not in store.points]
     # the longest structure period first: the slowest runs start first
     tasks.sort(key=lambda tp: (-tp[0], -tp[1]))

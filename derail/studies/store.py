@@ -12,6 +12,7 @@ from pathlib import Path
 
 from derail import __version__
 from derail.errors import InputError
+from derail.provenance import digest
 
 HINT = "rerun with --fresh to replace it, or give another --out"
 
@@ -23,11 +24,13 @@ class Store:
     (a JSON-able dict) is written beside the provenance so that a refusal can name the
     options that changed (``grows``: options a study may extend, such as the frequencies, are
     not named); ``layout(h5file, points)`` adds the study's datasets to each write;
-    ``record`` (a ``records.Record`` class) is what the points read back are made into.
+    ``record`` (a ``records.Record`` class) is what the points read back are made into;
+    ``verify(point)`` says what is wrong with a point read back (None: it is proven by its
+    own runs). Every write stores a digest of the points, checked on reading back.
     """
 
     def __init__(self, path, kind: str, provenance: dict, *, key, options=None, grows=(),
-                 layout=None, record=None):
+                 layout=None, record=None, verify=None):
         self.path = Path(path)
         self.kind = kind
         self.provenance = dict(provenance)
@@ -36,7 +39,9 @@ class Store:
         self.key = key
         self.layout = layout
         self.record = record
+        self.verify = verify
         self.points: dict = {}
+        self._held = False
         self._lock = threading.Lock()
 
     @property
@@ -44,7 +49,35 @@ class Store:
         return f"derail {self.kind}"
 
     def load(self, fresh: bool = False) -> int:
-        """Read back the finished points of the same provenance; returns how many."""
+        """Take the file for this process (``derail.io.acquire_output``: another command on it
+        stops at once; ``close`` gives it back), then read back the finished points of the
+        same provenance; returns how many."""
+        from derail.io import acquire_output
+
+        if not self._held:
+            acquire_output(self.path)
+            self._held = True
+        try:
+            return self._read_back(fresh)
+        except BaseException:
+            self.close()
+            raise
+
+    def close(self) -> None:
+        """Give the file back (after the study, also when it failed or was interrupted)."""
+        from derail.io import release_output
+
+        if self._held:
+            self._held = False
+            release_output(self.path)
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    def _read_back(self, fresh: bool) -> int:
         if fresh or not self.path.exists():
             return 0
         stored = read(self.path, self.kind, hint=HINT)
@@ -61,6 +94,11 @@ class Store:
             except (TypeError, ValueError) as exc:
                 raise InputError(f"holds points this version cannot read ({exc}); {HINT}",
                                  path=str(self.path)) from None
+        if self.verify is not None:
+            bad = [w for w in (self.verify(p) for p in pts) if w]
+            if bad:
+                raise InputError(f"holds points that their own runs do not prove "
+                                 f"({'; '.join(bad[:3])}); {HINT}", path=str(self.path))
         self.points = {self.key(p): p for p in pts}
         return len(self.points)
 
@@ -86,15 +124,17 @@ class Store:
         return [self.points[k] for k in sorted(self.points)]
 
     def write(self) -> None:
-        from derail.io import atomic_hdf5
+        from derail.io import atomic_hdf5, output_lock
 
         pts = self.sorted_points()
-        with atomic_hdf5(self.path) as h:
+        with output_lock(self.path), atomic_hdf5(self.path) as h:
             h.attrs["format"] = self.format
             h.attrs["derail_version"] = __version__
             h.attrs["provenance"] = json.dumps(self.provenance)
             h.attrs["options"] = json.dumps(self.options, default=str)
-            h.attrs["points"] = json.dumps([_plain(p) for p in pts], default=float)
+            text = json.dumps([_plain(p) for p in pts], default=float)
+            h.attrs["points"] = text
+            h.attrs["points_digest"] = digest(text)
             if self.layout is not None:
                 self.layout(h, pts)
 
@@ -112,12 +152,17 @@ def read(path, kind: str, hint: str = "") -> dict:
     try:
         with h5py.File(path, "r") as h:
             fmt = h.attrs.get("format")
-            attrs = {k: h.attrs.get(k) for k in ("points", "options", "provenance")}
+            attrs = {k: h.attrs.get(k) for k in ("points", "options", "provenance",
+                                                  "points_digest")}
     except OSError as exc:
         raise InputError(f"cannot read this {label} file ({type(exc).__name__}: damaged or "
                          f"truncated?){tail}", path=str(path)) from None
     if fmt != f"derail {kind}":
         raise InputError(f"not a derail {label} file{tail}", path=str(path))
+    if attrs["points_digest"] is not None and digest(attrs["points"] or "") != attrs[
+            "points_digest"]:
+        raise InputError(f"its points do not match their stored digest (edited or "
+                         f"damaged){tail}", path=str(path))
     try:
         return {"points": json.loads(attrs["points"]),
                 "options": json.loads(attrs["options"] or "{}"),
