@@ -122,6 +122,10 @@ def acquire_output(path) -> None:
             return
         made = []  # folders made for the lock: removed again if the command writes nothing
         for d in reversed([path.parent, *path.parent.parents]):
+            if d.exists() and not d.is_dir():
+                _remove_empty(made)
+                raise InputError(f"{d} is a file, not a folder: give an output path in a "
+                                 "folder", path=str(path))
             if not d.exists():
                 d.mkdir()
                 made.append(d)

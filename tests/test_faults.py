@@ -225,3 +225,135 @@ def test_an_altered_stored_limit_is_refused_not_resumed(tmp_path, redigest, why)
     _edit_points(path, halve, redigest)
     with pytest.raises(InputError, match=why + ".*--fresh"):
         lc.limit_curve(opts(), path, workers=1)
+
+
+#: one wrong value per kind, as a dotted key: a string for a switch, an int for a switch, a
+#: string for a number, a NaN vehicle value, a table given as a number
+WRONG = [("track.guard.enabled", "false", "true or false"),
+         ("solver.stop_on_derailment", 1, "true or false"),
+         ("track.friction", "0.3", "must be a number"),
+         ("track.gauge", -1.0, "must be > 0"),
+         ("vehicle.overrides", {"car_body.mass": float("nan")}, "finite number"),
+         ("vehicle.overrides", {"car_body.mass": -5.0}, "must be > 0")]
+
+
+def _nested(key, value):
+    out = node = {}
+    parts = key.split(".")
+    for p in parts[:-1]:
+        node[p] = {}
+        node = node[p]
+    node[parts[-1]] = value
+    return out
+
+
+def _toml_value(v):
+    if isinstance(v, dict):
+        return "{ " + ", ".join(f'"{k}" = {_toml_value(x)}' for k, x in v.items()) + " }"
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, str):
+        return f'"{v}"'
+    return "nan" if v != v else repr(v)
+
+
+@pytest.mark.parametrize("key, value, why", WRONG)
+def test_every_path_into_a_model_refuses_the_same_wrong_values(tmp_path, key, value, why):
+    from derail.run.scenario import load_scenario
+    from derail.vehicle.parameters import load_vehicle
+
+    with pytest.raises(InputError, match=why):  # the API's dict
+        load_scenario(_nested(key, value))
+    section, _, leaf = key.rpartition(".")
+    f = tmp_path / "s.toml"
+    f.write_text(f"[{section}]\n{leaf} = {_toml_value(value)}\n")
+    with pytest.raises(InputError, match=why):  # a file
+        load_scenario(str(f))
+    if not isinstance(value, dict):
+        with pytest.raises(InputError, match=why):  # --set
+            load_scenario({}, {key: value})
+    else:
+        with pytest.raises(InputError, match=why):  # the vehicle's own overrides
+            load_vehicle("shinkansen", value)
+
+
+def _server(reply: bytes | None):
+    """A TCP server on localhost that accepts and then stays silent (``reply`` None) or
+    answers ``reply`` to whatever it is sent."""
+    import socket
+    import threading
+
+    srv = socket.socket()
+    srv.bind(("127.0.0.1", 0))
+    srv.listen(8)
+    conns = []
+
+    def serve():
+        while True:
+            try:
+                c, _ = srv.accept()
+            except OSError:
+                return
+            conns.append(c)
+            if reply is not None:
+                try:
+                    c.recv(4096)
+                    c.sendall(reply)
+                except OSError:
+                    pass
+
+    threading.Thread(target=serve, daemon=True).start()
+    return srv, conns
+
+
+@pytest.mark.parametrize("reply, why", [(None, "did not answer within 2 s"),
+                                        (b"\xff" * 64, "answered, but not as a Dask")])
+def test_a_scheduler_that_does_not_speak_dask_is_refused_on_time(tmp_path, monkeypatch,
+                                                                  reply, why):
+    from derail.studies import executor
+
+    monkeypatch.setattr(executor, "CONNECT_TIMEOUT", 2.0)
+    srv, conns = _server(reply)
+    addr = f"tcp://127.0.0.1:{srv.getsockname()[1]}"
+    out = tmp_path / "curve"
+    t0 = time.perf_counter()
+    res = runner.invoke(app, ["limit-curve", "--frequencies", "2.0", "--scheduler", addr,
+                              "-o", str(out)])
+    wall = time.perf_counter() - t0
+    srv.close()
+    for c in conns:
+        c.close()
+    assert res.exit_code == 2, res.output
+    assert why in res.output and addr in res.output
+    assert wall < 2.0 + 5.0
+    assert not out.exists()  # a refused command leaves no folder
+
+
+def test_a_run_too_long_for_the_memory_is_refused_before_it_starts(tmp_path):
+    from derail.run.assembly import available_memory, output_bytes
+
+    n = 99999 * 1000 + 1  # --duration 99999 at the default output step (1 ms)
+    assert output_bytes(n) > available_memory()  # this machine cannot hold it
+    t0 = time.perf_counter()
+    res = runner.invoke(app, ["run", str(SCENARIO), "-o", str(tmp_path / "r.h5"),
+                              "--duration", "99999", "--no-plot"])
+    assert res.exit_code == 2, res.output
+    assert "GiB for its trajectory" in res.output and "raise solver.output_dt" in res.output
+    assert time.perf_counter() - t0 < 30.0 and list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("make, args, says", [
+    (lambda d: (d / "rec").mkdir(), ["excitation", "--record", "{d}/rec", "-o", "{d}/o"],
+     "is a folder, not a record file"),
+    (lambda d: (d / "afile").write_text("x"),
+     ["run", str(SCENARIO), "-o", "{d}/afile/x.h5"], "afile is a file, not a folder"),
+    (lambda d: None, ["limit-curve", "--frequencies", "2", "--tol", "5", "-o", "{d}/c"],
+     "--tol (5 m) must not exceed the amplitude bracket"),
+])
+def test_messages_name_the_real_cause(tmp_path, make, args, says):
+    make(tmp_path)
+    before = sorted(p.name for p in tmp_path.iterdir())
+    res = runner.invoke(app, [a.format(d=tmp_path) for a in args])
+    assert res.exit_code == 2, res.output
+    assert says in res.output and res.output.count("\n") == 1, res.output
+    assert sorted(p.name for p in tmp_path.iterdir()) == before  # nothing written

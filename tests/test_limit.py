@@ -91,7 +91,7 @@ def test_errors():
     assert lc.parse_frequencies("0.5:1.5:0.5") == [0.5, 1.0, 1.5]
     assert lc.parse_frequencies("2.0:1.0:0.5") == []
     with pytest.raises(InputError, match="does not bracket"):
-        lc.limit_curve(_opts(frequencies=[2.0], amp_max=0.01), workers=1)
+        lc.limit_curve(_opts(frequencies=[2.0], amp_max=0.01, tol=0.005), workers=1)
     with pytest.raises(InputError, match="--amp-min < --amp-max"):
         lc.limit_curve(_opts(amp_min=0.3, amp_max=0.2))
 

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from pathlib import Path
 
 import numpy as np
 
@@ -166,10 +167,51 @@ def _track_tables(sc, par, offsets):
     return ttab, xtab, info
 
 
+#: the share of the memory available now that one run's output may take
+MEMORY_SHARE = 0.5
+
+
+#: the track-motion table is sampled at this step [s] (``excitation.time_table``): its four
+#: rows (L.TIME_ROWS) and about as many for the histories it is made from
+TABLE_DT = 1e-3
+TABLE_ROWS = 8
+
+
+def output_bytes(n_out: int) -> int:
+    """The memory a run's output takes: time, state and the wheel series per sample, and
+    about as much again to write the trajectory file."""
+    return 2 * 8 * n_out * (1 + L.N_STATE + L.N_WHEEL * L.N_WORK)
+
+
+def available_memory() -> int | None:
+    """The memory available now [bytes] (Linux MemAvailable; None where unknown)."""
+    try:
+        for line in Path("/proc/meminfo").read_text().splitlines():
+            if line.startswith("MemAvailable:"):
+                return int(line.split()[1]) * 1024
+    except (OSError, ValueError, IndexError):
+        pass
+    return None
+
+
+def check_memory(t_end: float, output_dt: float, n_out: int | None = None) -> None:
+    """Refuse a run whose output and track tables would not fit in memory, before anything
+    is built for it."""
+    n_out = int(t_end / output_dt) + 1 if n_out is None else n_out
+    need = output_bytes(n_out) + 8 * TABLE_ROWS * int(t_end / TABLE_DT)
+    have = available_memory()
+    if have is not None and need > MEMORY_SHARE * have:
+        raise InputError(f"a run of {t_end:g} s with output every {output_dt:g} s needs about "
+                         f"{need / 2**30:.1f} GiB for its trajectory; this machine has "
+                         f"{have / 2**30:.1f} GiB available: shorten the duration or raise "
+                         "solver.output_dt")
+
+
 def build_model(scenario, dof_mask=None) -> Model:
     """Assemble the kernel arrays for a scenario (``dof_mask``: 39 booleans, False freezes)."""
     sc = load_scenario(scenario)
     d = sc.data
+    check_memory(float(d["duration"]), float(d["solver"]["output_dt"]))
     veh = load_vehicle(d["vehicle"].get("file") or d["vehicle"]["name"],
                        d["vehicle"].get("overrides") or {})
     tr = d["track"]

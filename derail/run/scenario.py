@@ -8,6 +8,7 @@ from __future__ import annotations
 import copy
 import dataclasses
 import math
+import os
 from pathlib import Path
 
 import numpy as np
@@ -83,17 +84,15 @@ def load_scenario(spec, overrides: dict | None = None) -> Scenario:
     dotted keys to values (``{"solver.dt_tread": 5e-4}``)."""
     if isinstance(spec, Scenario):
         sc = Scenario(copy.deepcopy(spec.data), spec.path)
-    elif isinstance(spec, dict):
+    elif isinstance(spec, dict):  # the API's dict: the same checks as a file's
+        _check_top(spec, None)
         sc = Scenario(merge(DEFAULTS, spec))
     else:
         path = Path(spec)
         if not path.exists() and not path.suffix:
             path = SCENARIO_DIR / f"{spec}.toml"
         raw = read_toml(path, "no such scenario file")
-        unknown = set(raw) - set(DEFAULTS)
-        if unknown:
-            raise InputError(f"unknown top-level keys {sorted(unknown)}; expected "
-                             f"{sorted(DEFAULTS)}", path=str(path))
+        _check_top(raw, str(path))
         sc = Scenario(merge(DEFAULTS, raw), str(path))
     for key, value in (overrides or {}).items():
         _check_override(key)
@@ -108,6 +107,25 @@ def load_scenario(spec, overrides: dict | None = None) -> Scenario:
     _validate(sc)
     return sc
 
+
+def _check_top(raw: dict, where) -> None:
+    unknown = set(raw) - set(DEFAULTS)
+    if unknown:
+        raise InputError(f"unknown top-level keys {sorted(unknown)}; expected "
+                         f"{sorted(DEFAULTS)}", path=where)
+    for k, v in raw.items():
+        if isinstance(DEFAULTS[k], dict) and not isinstance(v, dict):
+            raise InputError(f"[{k}] must be a table, got {v!r}", path=where)
+
+
+#: the scenario's switches: a boolean only (a string "false" would be taken as true)
+BOOLEANS = ("track.guard.enabled", "solver.stop_on_derailment")
+#: the scenario's other numbers (key, lower bound, bound excluded)
+NUMBERS = (("track.inclination", 0.0, False), ("track.gauge", 0.0, True),
+           ("track.back_to_back", 0.0, True), ("track.table_step", 0.0, True),
+           ("solver.normal_tolerance", 0.0, True), ("solver.two_point_floor", 0.0, False))
+#: names of files or of the package's data: text only
+TEXTS = ("name", "vehicle.name", "track.wheel", "track.rail")
 
 ALLOWED = {
     "vehicle": {"name", "file", "overrides"},
@@ -158,6 +176,13 @@ def _check_keys(sc: Scenario) -> None:
                              f"{sorted(allowed)}", path=sc.path or None)
 
 
+def _leaf(sc: Scenario, key: str):
+    try:
+        return sc.get(key)
+    except (KeyError, TypeError):
+        return None
+
+
 def _validate(sc: Scenario) -> None:
     d = sc.data
     where = sc.path or None
@@ -177,6 +202,22 @@ def _validate(sc: Scenario) -> None:
         if v not in allowed:
             raise InputError(f"{key} must be one of {', '.join(allowed)}, got {v!r}", path=where)
 
+    for key in BOOLEANS:
+        v = _leaf(sc, key)
+        if v is not None and not isinstance(v, bool):
+            raise InputError(f"{key} must be true or false, got {v!r}", path=where)
+    for key, lo, strict in NUMBERS:
+        if _leaf(sc, key) is not None:
+            num(key, lo, strict)
+    for key in TEXTS:
+        v = _leaf(sc, key)
+        if v is not None and not isinstance(v, str | os.PathLike):
+            raise InputError(f"{key} must be a name or a file path (text), got {v!r}",
+                             path=where)
+    from derail.vehicle.parameters import check_value
+
+    for k, v in (d["vehicle"].get("overrides") or {}).items():
+        check_value(f"vehicle.overrides.{k}", v, where)  # as the vehicle file's own values
     num("duration")
     num("speed_kmh")
     num("track.friction", strict=False)

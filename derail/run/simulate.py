@@ -15,7 +15,14 @@ import numpy as np
 
 from derail.errors import InputError
 from derail.kernels import layout as L
-from derail.run.assembly import Model, build_model, evaluate, static_equilibrium, with_statics
+from derail.run.assembly import (
+    Model,
+    build_model,
+    check_memory,
+    evaluate,
+    static_equilibrium,
+    with_statics,
+)
 from derail.run.result import WHEEL_FIELDS, Result, read_result, wheel_label
 from derail.run.scenario import SCENARIO_DIR, Scenario, load_scenario
 
@@ -61,6 +68,7 @@ def _integrate(model: Model, y, t_end, progress, stop) -> _Run:
     dec = int(round(sv["output_dt"] / dt))
     n_steps = int(round(t_end / dt))
     n_out = n_steps // dec + 1
+    check_memory(t_end, float(sv["output_dt"]), n_out)
     run = _Run(np.zeros(n_out), np.zeros((n_out, L.N_STATE)),
                np.zeros((n_out, L.N_WHEEL, L.N_WORK)), np.zeros(L.N_INFO),
                np.full((L.N_WHEEL, L.N_INDEX), -np.inf))

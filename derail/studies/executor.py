@@ -120,10 +120,7 @@ def dask_client(scheduler):
             _abandon_local_clusters()
             raise
     else:
-        try:
-            client = Client(scheduler, timeout=20)
-        except OSError as exc:
-            raise InputError(f"cannot reach the Dask scheduler at {scheduler}: {exc}") from None
+        client = _connect(Client, scheduler)
     try:
         yield client
     finally:
@@ -134,6 +131,39 @@ def dask_client(scheduler):
             except BaseException:
                 _abandon_local_clusters()
                 raise
+
+
+#: how long a scheduler may take to answer [s]; the wait holds whatever the peer does
+CONNECT_TIMEOUT = 20.0
+
+
+def _connect(client_class, scheduler):
+    """A Client on ``scheduler``, or an InputError within CONNECT_TIMEOUT (+ a second):
+    a peer that accepts and stays silent, or answers another protocol, cannot hang the
+    command (the connection is made in a daemon thread that is abandoned on time out)."""
+    result = {}
+
+    def connect():
+        try:
+            result["client"] = client_class(scheduler, timeout=CONNECT_TIMEOUT)
+        except BaseException as exc:  # noqa: BLE001  (reported below, whatever it was)
+            result["error"] = exc
+
+    th = threading.Thread(target=connect, daemon=True, name="derail-dask-connect")
+    th.start()
+    th.join(CONNECT_TIMEOUT + 1.0)
+    if "client" in result:
+        return result["client"]
+    if th.is_alive():
+        raise InputError(f"the Dask scheduler at {scheduler} did not answer within "
+                         f"{CONNECT_TIMEOUT:g} s (expected a Dask scheduler there: "
+                         "dask scheduler, or --scheduler local)")
+    exc = result.get("error")
+    if isinstance(exc, OSError | TimeoutError):
+        raise InputError(f"cannot reach the Dask scheduler at {scheduler}: {exc}") from None
+    raise InputError(f"{scheduler} answered, but not as a Dask scheduler "
+                     f"({type(exc).__name__}); expected one there (dask scheduler, or "
+                     "--scheduler local)") from None
 
 
 def _abandon_local_clusters() -> None:

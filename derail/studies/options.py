@@ -68,6 +68,10 @@ class CurveOptions:
                              f"10 m, got [{self.amp_min}, {self.amp_max}] m")
         if not self.tol > 0:
             raise InputError(f"--tol must be > 0 m, got {self.tol}")
+        if self.grid_amplitudes is None and self.tol > self.amp_max - self.amp_min:
+            raise InputError(f"--tol ({self.tol:g} m) must not exceed the amplitude "
+                             f"bracket [--amp-min, --amp-max] = [{self.amp_min:g}, "
+                             f"{self.amp_max:g}] m")
         if not 0.0 <= self.vertical_ratio <= 10.0:
             raise InputError(f"--vertical-ratio is a share of the lateral amplitude, 0 to 10, "
                              f"got {self.vertical_ratio}")

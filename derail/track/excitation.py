@@ -268,7 +268,13 @@ def read_record(path) -> Record:
     path = Path(path)
     if not path.exists():
         raise InputError("no such record file", path=str(path))
-    head = path.read_text(errors="replace")[:2000]
+    if not path.is_file():
+        raise InputError("is a folder, not a record file (give the .AT2, K-NET or CSV file)",
+                         path=str(path))
+    try:
+        head = path.read_text(errors="replace")[:2000]
+    except OSError as exc:
+        raise InputError(f"cannot read the record: {exc.strerror}", path=str(path)) from None
     if "PEER" in head.upper().splitlines()[0] if head else False:
         return read_at2(path)
     if path.suffix.upper() == ".AT2" or re.search(r"NPTS\s*=", head, re.I):

@@ -69,8 +69,18 @@ class Vehicle:
         for k, v in changes.items():
             if k not in vals:
                 raise InputError(f"vehicle has no parameter {k!r}")
-            vals[k] = float(v)
+            vals[k] = check_value(k, v, "vehicle override")
         return dataclasses.replace(self, values=vals)
+
+
+def check_value(full: str, v, where: str) -> float:
+    """A vehicle value as the file and an override must give it: a finite number, > 0 (>= 0
+    for MAY_BE_ZERO)."""
+    if not isinstance(v, (int, float)) or isinstance(v, bool) or not math.isfinite(v):
+        raise InputError(f"{full}: value must be a finite number, got {v!r}", path=where)
+    if v < 0 or (v == 0 and full not in MAY_BE_ZERO):
+        raise InputError(f"{full}: value must be > 0, got {v}", path=where)
+    return float(v)
 
 
 def load_vehicle(spec="shinkansen", overrides: dict | None = None) -> Vehicle:
@@ -101,13 +111,7 @@ def load_vehicle(spec="shinkansen", overrides: dict | None = None) -> Vehicle:
             if not entry.get("source"):
                 raise InputError(f"{full}: every value needs a source (provenance)",
                                  path=where)
-            v = entry["value"]
-            if not isinstance(v, (int, float)) or isinstance(v, bool) or not math.isfinite(v):
-                raise InputError(f"{full}: value must be a finite number, got {v!r}",
-                                 path=where)
-            if v < 0 or (v == 0 and full not in MAY_BE_ZERO):
-                raise InputError(f"{full}: value must be > 0, got {v}", path=where)
-            values[full] = float(v)
+            values[full] = check_value(full, entry["value"], where)
             sources[full] = str(entry["source"])
     veh = Vehicle(name=str(doc.get("meta", {}).get("name", path.stem)), values=values,
                   sources=sources, path=where)
