@@ -90,11 +90,11 @@ def test_trajectory_opens_in_xarray_by_name(kobe_file):
     """P of the right wheel of the 2nd wheelset, by its name, through h5netcdf."""
     xr = pytest.importorskip("xarray")
     path, res = kobe_file
-    wheels = xr.open_dataset(path, engine="h5netcdf", group="wheel", phony_dims="sort")
+    wheels = xr.open_dataset(path, engine="h5netcdf", group="wheel")
     p = wheels["P"].sel(wheel="wheelset 2 right")
     assert p.dims == ("time",) and wheels["P"].attrs["units"] == "N"
     np.testing.assert_array_equal(p.values, res.wheel["P"][:, 2])
-    root = xr.open_dataset(path, engine="h5netcdf", phony_dims="sort")
+    root = xr.open_dataset(path, engine="h5netcdf")
     assert root["state"].dims == ("time", "state_name")
     np.testing.assert_array_equal(root["state"].sel(state_name="wheelset1_y").values,
                                   res.column("wheelset1_y"))

@@ -136,3 +136,42 @@ def plot_cmd(
     typer.echo(f"wrote {fig}")
 
 
+@app.command(short_help="A run's time series as CSV (or MATLAB .mat).")
+def export(
+    trajectory: Annotated[Path, typer.Argument(help="trajectory file from derail run")],
+    csv: Annotated[Path | None, typer.Option("-o", "--out", "--csv",
+                                             help="CSV file to write")] = None,
+    mat: Annotated[Path | None, typer.Option("--mat", help="MATLAB .mat file to write")] = None,
+    columns: Annotated[str | None, typer.Option(
+        help="comma list of columns (default: all): time, state names such as wheelset1_y, "
+             "per wheel FIELD_JS such as P_2R, q_over_p_1L, y_wr_4L")] = None,
+    overwrite: Annotated[bool, typer.Option(help="replace the files if they exist")] = False,
+):
+    """Export a run's time series: one column per series, the unit in the CSV header
+    ("wheelset1_y [m]"), every value at full precision."""
+    import numpy as np
+
+    from derail.run.simulate import read_result
+
+    targets = [f for f in (csv, mat) if f is not None]
+    try:
+        if not targets:
+            raise DerailError("give --csv OUT.csv and/or --mat OUT.mat")
+        res = read_result(trajectory)
+        names = [c.strip() for c in columns.split(",") if c.strip()] if columns else None
+        names, units, data = res.table(names)
+        _refuse_overwrite(targets, overwrite)
+        if csv is not None:
+            header = ",".join(f"{n} [{u}]" for n, u in zip(names, units, strict=True))
+            np.savetxt(csv, data, delimiter=",", header=header, comments="", fmt="%.17g")
+        if mat is not None:
+            from scipy.io import savemat
+
+            savemat(mat, {n: data[:, k] for k, n in enumerate(names)} |
+                    {"units": np.array(units, dtype=object)})
+    except DerailError as exc:
+        _fail(exc)
+    except OSError as exc:
+        _fail(f"cannot write {targets[0]}: {exc.strerror or exc}")
+    typer.echo(f"wrote {', '.join(str(f) for f in targets)}: {len(names)} columns, "
+               f"{data.shape[0]} samples")

@@ -123,18 +123,26 @@ def _interrupted_curve(path: Path) -> None:
 
 
 class _CurveProgress:
-    """A progress bar over the points that shows the point and run in hand (a status line
-    on stderr), advanced from worker threads under the sweep's lock."""
+    """Progress over the points: on a terminal a bar with the point and run in hand (a status
+    line on stderr); in a log or a pipe one line per finished point with the elapsed time and
+    an estimate of the rest, so that a CI log shows the sweep moving. Advanced from worker
+    threads under the sweep's lock."""
 
     def __init__(self, total, enabled, label="limit curve"):
         self.total = total
         self.label = label
-        self.enabled = enabled and sys.stderr.isatty()
+        self.enabled = enabled
+        self.tty = enabled and sys.stderr.isatty()
         self.bar = None
         self.n = 0
+        self.t0 = None
+        self.first = 0
 
     def __enter__(self):
-        if self.enabled:
+        import time
+
+        self.t0 = time.perf_counter()
+        if self.tty:
             self.bar = typer.progressbar(length=self.total, label=self.label,
                                          file=sys.stderr, show_eta=True, show_pos=True,
                                          item_show_func=lambda note: note)
@@ -151,7 +159,24 @@ class _CurveProgress:
                 self.bar.update(done - self.n)
             else:
                 self.bar.render_progress()
+        elif self.enabled and not self.tty:
+            self._log(done, total, note)
         self.n = done
+
+    def _log(self, done, total, note) -> None:
+        import time
+
+        el = time.perf_counter() - self.t0
+        if "read back" in note:  # resumed points: not part of the pace
+            self.first = done
+            typer.echo(f"{self.label}: {note}", err=True)
+            return
+        if done <= self.n:
+            return  # a run's note: only finished points are logged
+        fresh = done - self.first
+        eta = (f", about {el / fresh * (total - done):.0f} s to go"
+               if fresh > 0 and done < total else "")
+        typer.echo(f"{self.label}: {done}/{total} {note} ({el:.0f} s{eta})", err=True)
 
     def __exit__(self, *exc):
         if self.bar is not None:

@@ -19,11 +19,23 @@ from derail.vehicle.criteria import nadal_limit
 WHEEL_FIELDS = ("P", "Q", "Tx", "T", "y_wr", "lift", "contact", "Q_guard", "Q_wheel",
                 "gamma")
 WHEEL_UNITS = {k: L.WORK_UNITS[L.WORK_NAMES.index(k)] for k in WHEEL_FIELDS}
+WHEEL_UNITS["contact"] = "1"  # a flag: its codes are the files' flag_values / flag_meanings
 
 
 #: the wheels as the paper counts them (wheelset 1 at the front; its right wheel first)
 WHEEL_LABELS = tuple(f"wheelset {j + 1} {side}" for j in range(L.N_WHEELSET)
                      for side in ("right", "left"))
+
+
+#: what each per-wheel series is (the files' long_name)
+WHEEL_LONG_NAMES = {
+    "P": "wheel load (vertical contact force)", "Q": "lateral force on the rail",
+    "Tx": "longitudinal creep force", "T": "lateral creep force",
+    "y_wr": "wheel/rail lateral displacement (outward +)",
+    "lift": "wheel lift off the rail", "contact": "contact state",
+    "Q_guard": "lateral force of the anti-derailment guard",
+    "Q_wheel": "lateral force of the wheel's contacts", "gamma": "contact angle",
+    "q_over_p": "derailment coefficient Q/P (NaN where P < 1 N)"}
 
 
 def wheel_label(i: int) -> str:
@@ -37,6 +49,7 @@ def _labels(h, name, labels):
 
     d = h.create_dataset(name, data=np.array(labels, dtype=object), dtype=h5py.string_dtype())
     d.make_scale(name)
+    d.attrs["long_name"] = name.replace("_", " ")
     return d
 
 
@@ -55,9 +68,19 @@ def _write_track(h, track: dict) -> None:
     for name, rows, units, key in (("time_table", L.TIME_ROWS, ("m", "m/s", "m", "m/s"), "ttab"),
                                    ("space_table", L.SPACE_ROWS,
                                     ("m", "1", "m", "1", "m", "1"), "xtab")):
-        d = g.create_dataset(name, data=np.asarray(track[key]), compression="gzip")
+        data = np.asarray(track[key])
+        row_dim, sample_dim = f"{name}_row", f"{name}_sample"
+        rd = _labels(g, row_dim, rows)
+        sd = g.create_dataset(sample_dim, data=np.arange(data.shape[1], dtype=np.int64))
+        sd.make_scale(sample_dim)
+        sd.attrs["long_name"] = "sample index (from t0 every dt, or x0 every dx)"
+        d = g.create_dataset(name, data=data, compression="gzip")
         d.attrs["rows"] = list(rows)
         d.attrs["units"] = list(units)
+        d.attrs["long_name"] = ("the shaking the kernel sampled, by row" if key == "ttab" else
+                                "the irregularity the kernel sampled, by row")
+        d.dims[0].attach_scale(rd)
+        d.dims[1].attach_scale(sd)
 
 
 def _read_track(h) -> dict:
@@ -78,6 +101,7 @@ def _write_kernel_parameters(h, named: dict) -> None:
             d = g.create_dataset(name, data=float(named[name]))
             d.attrs["units"] = unit
             d.attrs["meaning"] = L.PAR_MEANING[name]
+            d.attrs["long_name"] = L.PAR_MEANING[name]
 
 
 @dataclasses.dataclass
@@ -129,6 +153,46 @@ class Result:
                 "nadal_Q_over_P": nadal_limit(g, mu),
                 "flange_height_m": self.parameters["flange_height_m"]}
 
+    def columns(self) -> dict:
+        """Every time series of the run by its column name, with its unit: ``time``, the
+        state (``wheelset1_y``, ``body_roll_dot``, ...) and per wheel ``FIELD_JS`` (field of
+        WHEEL_FIELDS or q_over_p, wheelset J from 1, side R or L: ``P_2R``)."""
+        out = {"time": (self.time, "s")}
+        for i, name in enumerate(STATE_NAMES):
+            out[name] = (self.state[:, i], STATE_UNITS[i])
+        for k, data in self._wheel_series():
+            for w in range(L.N_WHEEL):
+                j, side = divmod(w, 2)
+                out[f"{k}_{j + 1}{'RL'[side]}"] = (data[:, w], WHEEL_UNITS.get(k, "1"))
+        return out
+
+    def table(self, names=None) -> tuple[list, list, np.ndarray]:
+        """(names, units, samples x columns) of the chosen columns (default: all); an
+        unknown name is an InputError listing close ones."""
+        cols = self.columns()
+        names = list(cols) if not names else list(names)
+        bad = [n for n in names if n not in cols]
+        if bad:
+            import difflib
+
+            near = difflib.get_close_matches(bad[0], list(cols), n=3)
+            raise InputError(f"no column {bad[0]!r}" + (f"; did you mean {', '.join(near)}?"
+                                                        if near else "") +
+                             " (columns: time, the state names such as wheelset1_y, and per "
+                             "wheel FIELD_JS such as P_2R or q_over_p_1L)")
+        data = np.column_stack([np.asarray(cols[n][0], dtype=float) for n in names])
+        return names, [cols[n][1] for n in names], data
+
+    def _wheel_series(self):
+        """The per-wheel series as written: the kernel's fields (the contact state as int8
+        flags), and Q/P."""
+        for k in WHEEL_FIELDS:
+            v = self.wheel[k]
+            yield k, (np.rint(v).astype(np.int8) if k == "contact" else v)
+        p, q = self.wheel["P"], self.wheel["Q"]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            yield "q_over_p", np.where(p > 1.0, q / p, np.nan)
+
     def to_hdf5(self, path) -> Path:
         """Atomic write (temporary file, then rename), chunked and compressed. The file holds
         the track input the run used (``/track``) and labels its dimensions (HDF5 dimension
@@ -157,6 +221,7 @@ class Result:
             t = h.create_dataset("time", data=self.time, chunks=(rows,) if n else None,
                                  **packed)
             t.attrs["units"] = "s"
+            t.attrs["long_name"] = "time"
             t.make_scale("time")
             names = _labels(h, "state_name", STATE_NAMES)
             d = h.create_dataset("state", data=self.state,
@@ -165,11 +230,17 @@ class Result:
             d.attrs["units"] = list(STATE_UNITS)
             d.dims[0].attach_scale(t)
             d.dims[1].attach_scale(names)
+            d.attrs["long_name"] = "state: the 39 DOF and their rates (columns state_name)"
             d = h.create_dataset("static_state", data=self.static_state)
             d.attrs["columns"] = list(STATE_NAMES)
             d.attrs["units"] = list(STATE_UNITS)
+            d.attrs["long_name"] = "static equilibrium state (columns state_name)"
+            d.dims[0].attach_scale(names)
+            root_wheels = _labels(h, "wheel_name", WHEEL_LABELS)  # /wheel is the group
             d = h.create_dataset("static_wheel_load", data=self.static_wheel_load)
             d.attrs["units"] = "N"
+            d.attrs["long_name"] = "static wheel load P_s"
+            d.dims[0].attach_scale(root_wheels)
             g = h.create_group("wheel")
             g.attrs["order"] = ("index i = 2 (j - 1) + side of wheelset j = 1..4 (front first), "
                                 "side 0 right, 1 left: the labels of /wheel/wheel; forces on "
@@ -177,11 +248,16 @@ class Result:
             wheels = _labels(g, "wheel", WHEEL_LABELS)
             gt = g.create_dataset("time", data=self.time)  # the group's own time axis
             gt.attrs["units"] = "s"
+            gt.attrs["long_name"] = "time"
             gt.make_scale("time")
-            for k in WHEEL_FIELDS:
-                d = g.create_dataset(k, data=self.wheel[k], chunks=(rows, 8) if n else None,
-                                     **packed)
-                d.attrs["units"] = WHEEL_UNITS[k]
+            for k, data in self._wheel_series():
+                d = g.create_dataset(k, data=data, chunks=(rows, 8) if n else None, **packed)
+                d.attrs["units"] = WHEEL_UNITS.get(k, "1")
+                d.attrs["long_name"] = WHEEL_LONG_NAMES[k]
+                if k == "contact":
+                    d.attrs["flag_values"] = np.arange(len(L.CONTACT_NAMES), dtype=np.int8)
+                    d.attrs["flag_meanings"] = " ".join(c.replace("-", "_")
+                                                        for c in L.CONTACT_NAMES)
                 d.dims[0].attach_scale(gt)
                 d.dims[1].attach_scale(wheels)
             _write_kernel_parameters(h, self.parameters.get("par", {}))
@@ -215,7 +291,7 @@ def _read(h) -> Result:
     if missing:
         raise KeyError(", ".join(missing))
     return Result(time=h["time"][()], state=h["state"][()],
-                  wheel={k: h["wheel"][k][()] for k in WHEEL_FIELDS},
+                  wheel={k: np.asarray(h["wheel"][k][()], dtype=float) for k in WHEEL_FIELDS},
                   status=int(h.attrs["status"]), derailed=bool(h.attrs["derailed"]),
                   derail_mode=str(h.attrs["derail_mode"]),
                   derail_time=float(h.attrs["derail_time_s"]),

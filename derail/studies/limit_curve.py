@@ -303,7 +303,9 @@ def _sweep(opts, executor, store, done, progress) -> list:
             points[p["frequency_hz"]] = p
         if store is not None:
             store.add(p)
-        report(f"{p['frequency_hz']:g} Hz done: {p['limit_amplitude_m'] * 1e3:.1f} mm")
+        report(f"{p['frequency_hz']:g} Hz done: {p['limit_amplitude_m'] * 1e3:.1f} mm, "
+               f"{p['mode'] or 'no derailment'}{' (rocking)' if p['rocking'] else ''}, "
+               f"{len(p['runs'])} runs")
 
     def on_run(f, r, n):
         m = max((r.get("margin_" + k, math.nan) for k in margin_parts(opts.criterion)),
