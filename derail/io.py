@@ -186,3 +186,37 @@ def output_lock(path):
         yield Path(path)
     finally:
         release_output(path)
+
+
+# ------------------------------------------------------------------ labelled HDF5 columns
+def hdf5_axis(group, name: str, values, units: str, long_name: str):
+    """A dimension scale ``name`` in ``group`` (text values as UTF-8 strings), so that
+    xarray and netCDF readers see a named dimension instead of a phony one."""
+    d = _hdf5_data(group, name, values)
+    d.attrs["units"] = units
+    d.attrs["long_name"] = long_name
+    d.make_scale(name)
+    return d
+
+
+def hdf5_column(group, name: str, values, axis, units: str, long_name: str, **attrs):
+    """A 1-D dataset along ``axis`` (a scale from ``hdf5_axis``) with its units and
+    long_name (text values as UTF-8 strings)."""
+    d = _hdf5_data(group, name, values)
+    d.attrs["units"] = units
+    d.attrs["long_name"] = long_name
+    for k, v in attrs.items():
+        d.attrs[k] = v
+    d.dims[0].attach_scale(axis)
+    return d
+
+
+def _hdf5_data(group, name, values):
+    import h5py
+    import numpy as np
+
+    values = list(values) if not hasattr(values, "dtype") else values
+    if len(values) and isinstance(values[0], str):
+        return group.create_dataset(name, data=np.array(values, dtype=object),
+                                    dtype=h5py.string_dtype())
+    return group.create_dataset(name, data=np.asarray(values))

@@ -105,3 +105,71 @@ def test_export_round_trips_the_columns_to_csv(short_run, tmp_path):
                                    "--columns", "wheelset0_y"])
     assert bad.exit_code == 2 and "no column 'wheelset0_y'" in bad.output
     assert not (tmp_path / "b.csv").exists()
+
+
+def _opens_cleanly(path):
+    """Every group of ``path`` opens in xarray without a made-up dimension, and every
+    variable has units and a long_name."""
+    import warnings
+
+    import h5py
+
+    xr = pytest.importorskip("xarray")
+    with h5py.File(path) as h:
+        groups = list(_groups(h))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        for g in groups:
+            ds = xr.open_dataset(path, engine="h5netcdf", group=g)
+            assert not [d for d in ds.dims if str(d).startswith("phony")], (path, g, ds.dims)
+            for v in ds.variables:
+                assert "long_name" in ds[v].attrs and "units" in ds[v].attrs, (path, g, v)
+    return groups
+
+
+def test_every_file_the_studies_write_opens_in_xarray(tmp_path):
+    import math
+
+    from derail.cli.reports import _write_record_limit
+    from derail.contact.geometry import TrackSetup, contact_tables
+    from derail.io import atomic_hdf5
+    from derail.run.scenario import SCENARIO_DIR
+    from derail.studies import limit_curve as lc
+    from derail.studies.record_limit import RecordOptions, _diagram_layout
+    from derail.studies.records import ScalePoint, ScaleRun
+
+    tables = contact_tables(TrackSetup(wheel="shinkansen", rail="jis60", wheel_radius=0.43))
+    tables.to_hdf5(tmp_path / "geometry.h5")
+    assert set(_opens_cleanly(tmp_path / "geometry.h5")) == {"/", "/tread", "/flange"}
+    pts = lc.limit_curve(lc.CurveOptions(frequencies=[3.0], tol=0.1, amp_max=0.2,
+                                         check_monotonic=False), tmp_path / "c.h5", workers=1)
+    assert _opens_cleanly(tmp_path / "c.h5") == ["/", "/runs"]
+    import xarray as xr
+
+    c = xr.open_dataset(tmp_path / "c.h5", engine="h5netcdf")
+    assert c["limit_amplitude_m"].dims == ("frequency_hz",)
+    assert c["mode"].values.tolist() == [pts[0].mode]  # text, not fixed bytes
+    runs = [ScaleRun(scale=s, polarity=p, derailed=s > 1.0, mode="jumping" if s > 1 else "",
+                     wheel=3, rocking=False, time_s=1.0, max_q_over_p=0.5)
+            for p in (1, -1) for s in (0.5, 1.5)]
+    scale = [ScalePoint(polarity=p, critical_scale=1.5, safe_scale=0.5, mode="jumping",
+                        rocking=False, wheel=3, time_s=1.0, runs=runs[:2], period_s=t)
+             for t in (0.0, 0.5) for p in (1, -1)]
+    with atomic_hdf5(tmp_path / "sd.h5") as h:
+        _diagram_layout(h, scale)
+    _opens_cleanly(tmp_path / "sd.h5")
+    record = SCENARIO_DIR.parent / "records" / "kobe_kjma_rsn1106" / "RSN1106_KOBE_KJM000.AT2"
+    _write_record_limit(tmp_path / "rl.h5", RecordOptions(str(record)), (1, -1), scale[:2])
+    rl = xr.open_dataset(tmp_path / "rl.h5", engine="h5netcdf")
+    assert rl["critical_scale"].dims == ("polarity",) and not math.isnan(
+        float(rl["critical_scale"][0]))
+    _opens_cleanly(tmp_path / "rl.h5")
+
+
+@pytest.mark.slow
+def test_the_mounting_file_opens_in_xarray(tmp_path):
+    from derail.studies.mounting import sweep
+
+    sweep([0.0, 0.01], [0.25], workers=1, out=tmp_path / "m.h5", duration=6.0)
+    groups = _opens_cleanly(tmp_path / "m.h5")
+    assert groups == ["/", "/case000", "/case001"]

@@ -114,8 +114,7 @@ def limit_curve_cmd(
         lc.to_csv(points, out / "limit_curve.csv")
         fig = limit_curve_figure(
             points, out / "limit_curve.png", others=others,
-            title=(f"derailment limit: {vehicle}, {wheel} wheel on {rail} rail, {wave} wave, "
-                   f"{speed:g} km/h, {_curve_label(dataclasses.asdict(opts), None)}"))
+            title=_curve_title(vehicle, wheel, rail, wave, speed, opts))
         wall = _t.perf_counter() - t0
     except KeyboardInterrupt:
         _interrupted_curve(path)
@@ -209,3 +208,12 @@ def _compared(files) -> dict:
         doc = read_curve(c)
         out[_curve_label(doc["options"], c)] = doc["points"]
     return out
+
+
+def _curve_title(vehicle, wheel, rail, wave, speed, opts) -> str:
+    """The curve figure's title, each input once: 'derailment limit: shinkansen car, its wheel
+    on jis60 rail, artificial wave, 200 km/h, 39dof, direct'."""
+    wheel_part = "its own wheel" if wheel == vehicle else f"{wheel} wheel"
+    model = _curve_label({**dataclasses.asdict(opts), "speed_kmh": 200.0, "scenario": {}})
+    return (f"derailment limit: {vehicle} car, {wheel_part} on {rail} rail, {wave} wave, "
+            f"{speed:g} km/h, {model}")

@@ -252,8 +252,14 @@ def _write_record_limit(path, o, pols, pts) -> None:
     from derail.studies.store import Store
 
     def layout(h, points):
-        h.create_dataset("polarity", data=[p["polarity"] for p in points])
-        h.create_dataset("critical_scale", data=[p["critical_scale"] for p in points])
+        import numpy as np
+
+        from derail.io import hdf5_axis, hdf5_column
+
+        axis = hdf5_axis(h, "polarity", np.array([p["polarity"] for p in points], np.int8),
+                         "1", "sign of the record's lateral component along the track's y")
+        hdf5_column(h, "critical_scale", np.array([p["critical_scale"] for p in points]),
+                    axis, "1", "smallest scale of the record that derails the car")
 
     store = Store(path, "record limit", o.provenance(), key=lambda p: pols.index(p["polarity"]),
                   options=dataclasses.asdict(o), layout=layout)

@@ -153,7 +153,7 @@ class ContactTables:
 
     # ---------------------------------------------------------------- HDF5 and CSV
     def to_hdf5(self, path) -> None:
-        from derail.io import atomic_hdf5
+        from derail.io import atomic_hdf5, hdf5_axis
 
         with atomic_hdf5(path) as h:
             h.attrs["format"] = "derail contact geometry tables"
@@ -163,13 +163,16 @@ class ContactTables:
             h.attrs["meta"] = json.dumps(self.meta)
             for k, v in self.summary().items():
                 h.attrs[k] = v
-            d = h.create_dataset("y_wr", data=self.y_wr)
-            d.attrs["units"] = "m"
+            hdf5_axis(h, "y_wr", self.y_wr, "m", "wheel/rail lateral displacement (outward +)")
             for b in BRANCHES:
                 g = h.create_group(b)
+                y = hdf5_axis(g, "y_wr", self.y_wr, "m",  # the group's own axis
+                              "wheel/rail lateral displacement (outward +)")
                 for f in FIELDS:
                     d = g.create_dataset(f, data=self.branches[b][f], compression="gzip")
                     d.attrs["units"] = FIELD_UNITS[f]
+                    d.attrs["long_name"] = f"{b} contact: {f}"
+                    d.dims[0].attach_scale(y)
 
     @classmethod
     def from_hdf5(cls, path) -> ContactTables:

@@ -184,47 +184,85 @@ def trajectory_figure(result, path, wheelset: int | None = None) -> Path:
     return _save(fig, path, dpi=100)
 
 
+#: markers and colours of the derailment modes (also readable in greyscale by the marker)
+MODE_MARKS = {"jumping": ("^", "C3"), "mounting": ("s", "C0"), "overturning": ("D", "C1"),
+              "lift": ("v", "C4"), "unloading": ("x", "C5"), "Q/P": ("P", "C6"),
+              "": ("o", "C2")}
+#: line styles of the --compare curves: told apart in greyscale print
+COMPARE_STYLES = ("--", ":", "-.", (0, (5, 1, 1, 1, 1, 1)), (0, (1, 3)))
+G = 9.80665
+
+
 def limit_curve_figure(points, path, title="", others=None) -> Path:
-    """Limit amplitude against frequency like the paper's Fig. 14: the limit line, every run
-    as safe (open) or derailed (filled, marker by mode), and comparison curves."""
+    """Limit amplitude against frequency like the paper's Fig. 14: the limit as a line with
+    its points as filled markers by mode (rocking ringed), the search's runs faint (those above
+    the plot as arrows at its top edge), comparison curves in greyscale-safe styles, and the
+    limit's peak acceleration (2 pi f)^2 A in g on a second axis."""
     plt = _plt()
     fig, ax = plt.subplots(figsize=(11.5, 6))
     f = np.array([p["frequency_hz"] for p in points])
     lim = np.array([p["limit_amplitude_m"] for p in points]) * 1000
-    ax.plot(f, lim, "k-", lw=1.5, label="derailment limit (this run)", zorder=3)
-    marks = {"jumping": ("^", "C3"), "mounting": ("s", "C0"), "overturning": ("D", "C1"),
-             "lift": ("v", "C4"), "unloading": ("x", "C5"), "Q/P": ("P", "C6"),
-             "": ("o", "C2")}
+    curves = [lim] + [np.array([q["limit_amplitude_m"] for q in pts]) * 1000
+                      for pts in (others or {}).values()]
+    finite = np.concatenate([c[np.isfinite(c)] for c in curves] + [np.zeros(1)])
+    top = 1.3 * max(float(finite.max()), 1.0)
+    ax.plot(f, lim, "k-", lw=1.5, label="derailment limit (this run)", zorder=4)
     seen = set()
     for p in points:
+        m, c = MODE_MARKS.get(p["mode"], ("x", "k"))
+        lab = f"limit: {p['mode'] or 'none'}" if ("limit", p["mode"]) not in seen else None
+        seen.add(("limit", p["mode"]))
+        y = p["limit_amplitude_m"] * 1000
+        edge = {} if m in ("x", "+", "|", "_") else {"edgecolors": "k"}  # unfilled: no edge
+        ax.scatter(p["frequency_hz"], y, marker=m, color=c, s=55, linewidths=0.6, label=lab,
+                   zorder=5, **edge)
+        if p.get("rocking"):
+            lab = "rocked before it derailed" if "rocking" not in seen else None
+            seen.add("rocking")
+            ax.scatter(p["frequency_hz"], y, marker="o", s=170, facecolors="none",
+                       edgecolors="C4", linewidths=1.0, label=lab, zorder=5)
+        if p["non_monotonic"]:
+            ax.annotate("non-monotonic", (p["frequency_hz"], y), xytext=(4, -10),
+                        textcoords="offset points", fontsize=7, color="C1")
         for r in p["runs"]:
             fr, am = r["frequency_hz"], r["amplitude_m"] * 1000
-            if r["derailed"]:
-                m, c = marks.get(r["mode"], ("x", "k"))
-                lab = f"derailed, {r['mode']}" if r["mode"] not in seen else None
-                seen.add(r["mode"])
-                ax.scatter(fr, am, marker=m, color=c, s=18, label=lab, zorder=2)
-            else:
-                lab = "safe" if "safe" not in seen else None
-                seen.add("safe")
-                ax.scatter(fr, am, marker="o", facecolors="none", edgecolors="0.5", s=18,
-                           label=lab, zorder=2)
-        if p.get("rocking"):
-            ax.annotate("rocking", (p["frequency_hz"], p["limit_amplitude_m"] * 1000),
-                        xytext=(0, 6), textcoords="offset points", ha="center", fontsize=7,
-                        color="C4")
-        if p["non_monotonic"]:
-            ax.annotate("non-monotonic", (p["frequency_hz"], p["limit_amplitude_m"] * 1000),
-                        fontsize=7, color="C1")
-    for name, pts in (others or {}).items():
-        ax.plot([p["frequency_hz"] for p in pts],
-                [p["limit_amplitude_m"] * 1000 for p in pts], "--", label=name)
+            if am > top:  # a probe above the plot: an arrow at its top edge
+                lab = "run above the plot" if "above" not in seen else None
+                seen.add("above")
+                ax.scatter(fr, top * 0.985, marker="^", s=16, color="0.6", label=lab,
+                           zorder=2, clip_on=False)
+                continue
+            key = "run derailed" if r["derailed"] else "run safe"
+            lab = f"{key} (search)" if key not in seen else None
+            seen.add(key)
+            ax.scatter(fr, am, marker="o", s=14, zorder=2, label=lab, alpha=0.5,
+                       facecolors="0.55" if r["derailed"] else "none", edgecolors="0.55")
+    for k, (name, pts) in enumerate((others or {}).items()):
+        ax.plot([q["frequency_hz"] for q in pts], [q["limit_amplitude_m"] * 1000 for q in pts],
+                color="0.3", ls=COMPARE_STYLES[k % len(COMPARE_STYLES)], lw=1.3, label=name,
+                zorder=3)
+    ax.set_ylim(0.0, top)
     ax.set_xlabel("frequency of the track's lateral shaking [Hz]")
-    ax.set_ylabel("amplitude [mm]")
+    ax.set_ylabel("amplitude of the shaking (0-peak) [mm]")
     ax.grid(alpha=0.3)
-    # beside the axes, so that it hides no point
-    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
-    ax.set_title(title or "derailment limit", fontsize=10)
+    if f.size:  # the limit's peak acceleration (2 pi f)^2 A, in g
+        acc = (2 * np.pi * f) ** 2 * lim / 1000 / G
+        ax2 = ax.twinx()
+        ax2.plot(f, acc, color="C7", lw=0.9, ls=(0, (2, 2)), label="peak acceleration at the "
+                 "limit")
+        ax2.set_ylabel("peak acceleration at the limit [g]", color="C7")
+        ax2.set_ylim(0.0, 1.3 * max(float(np.nanmax(acc)) if np.isfinite(acc).any() else 1.0,
+                                    1e-3))
+        ax2.tick_params(axis="y", colors="C7")
+        h1, l1 = ax.get_legend_handles_labels()
+        h2, l2 = ax2.get_legend_handles_labels()
+        handles, labels = h1 + h2, l1 + l2
+    else:
+        handles, labels = ax.get_legend_handles_labels()
+    # beside the axes (and the second axis' labels), so that it hides no point
+    ax.legend(handles, labels, fontsize=8, loc="upper left", bbox_to_anchor=(1.1, 1.0),
+              borderaxespad=0.0)
+    ax.set_title(title or "derailment limit", fontsize=10, wrap=True)
     return _save(fig, path)
 
 

@@ -61,7 +61,9 @@ def safety_diagram_figure(points, path, title="") -> Path:
 
 
 def tornado_figure(result, path) -> Path:
-    """Change of the limit from the base for each parameter's factors, sorted by effect."""
+    """Change of the limit from the base for each parameter's factors, sorted by effect: one
+    bar per factor (side by side in a parameter's row), its value beside its end inside the
+    axes, the legend outside them."""
     plt = _plt()
     base = result["base_limit_m"] * 1e3
     rows = []
@@ -69,19 +71,29 @@ def tornado_figure(result, path) -> Path:
         d = {f: v * 1e3 - base for f, v in by_f.items()}
         rows.append((max(abs(x) for x in d.values()), name, d))
     rows.sort()
-    fig, ax = plt.subplots(figsize=(9, 1.0 + 0.55 * len(rows)))
+    n_f = max((len(r[2]) for r in rows), default=1)
+    h = 0.8 / n_f
+    fig, ax = plt.subplots(figsize=(10, 1.2 + 0.6 * len(rows) * max(1, n_f / 2)))
+    span = max((abs(x) for r in rows for x in r[2].values()), default=1.0) or 1.0
+    seen = set()
     for k, (_, _name, d) in enumerate(rows):
         for j, (f, x) in enumerate(sorted(d.items(), key=lambda kv: float(kv[0]))):
-            ax.barh(k, x, color=f"C{j}", height=0.6, alpha=0.8,
-                    label=f"factor {f}" if k == len(rows) - 1 else None)
-            ax.annotate(f"x{f}: {x:+.1f}", (x, k), fontsize=7, va="center",
+            y = k + (j - (n_f - 1) / 2) * h
+            lowered = float(f) < 1.0
+            kind = "value lowered (factor < 1)" if lowered else "value raised (factor > 1)"
+            ax.barh(y, x, color="C0" if lowered else "C1", height=h * 0.9, alpha=0.8,
+                    label=kind if kind not in seen else None)
+            seen.add(kind)
+            ax.annotate(f"x{f}: {x:+.1f}", (x, y), fontsize=7, va="center",
                         xytext=(3 if x >= 0 else -3, 0), textcoords="offset points",
                         ha="left" if x >= 0 else "right")
+    ax.set_xlim(-1.6 * span, 1.6 * span)  # room for the values beside the bars
+    ax.set_ylim(-0.6, len(rows) - 0.4)
     ax.set_yticks(np.arange(len(rows)), [r[1] for r in rows], fontsize=8)
     ax.axvline(0, color="k", lw=0.8)
     ax.set_xlabel(f"change of the derailment limit at {result['frequency_hz']:g} Hz [mm] "
                   f"(base {base:.1f} mm)")
-    ax.legend(fontsize=8, loc="lower right")
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
     ax.grid(alpha=0.3, axis="x")
     ax.set_title("which estimate the limit hangs on", fontsize=10)
     return _save(fig, path)

@@ -71,26 +71,50 @@ def unproven(p: CurvePoint, opts) -> str | None:
     return None
 
 
+LONG_NAMES = {"frequency_hz": "frequency of the shaking",
+              "limit_amplitude_m": "limit amplitude (0-peak) of the lateral shaking",
+              "time_s": "time of the derailment at the limit",
+              "max_q_over_p": "largest Q/P of the run at the limit",
+              "max_q_over_p_15ms": "largest Q/P held 15 ms of the run at the limit",
+              "max_unloading": "largest unloading of the run at the limit",
+              "mode_load": "mean load over the climb (of P_s) at the limit",
+              "max_lift_m": "largest wheel lift of the run at the limit",
+              "side_lift_m": "largest lift of a whole side of the run at the limit",
+              "amplitude_m": "amplitude (0-peak) of the run", "max_y_wr_m": "largest y_wr",
+              "wall_s": "wall time of the run"}
+
+
 def _layout(h, pts) -> None:
-    for k in FIELDS:
-        d = h.create_dataset(k, data=np.array([p[k] for p in pts], dtype=float))
-        d.attrs["units"] = UNITS[k]
-    h.create_dataset("mode", data=np.array([p["mode"] for p in pts], dtype="S16"))
-    h.create_dataset("non_monotonic", data=np.array([p["non_monotonic"] for p in pts],
-                                                    dtype=bool))
-    h.create_dataset("rocking", data=np.array([p.get("rocking", False) for p in pts],
-                                              dtype=bool))
+    from derail.io import hdf5_axis, hdf5_column
+
+    f = hdf5_axis(h, "frequency_hz", np.array([p["frequency_hz"] for p in pts], dtype=float),
+                  "Hz", LONG_NAMES["frequency_hz"])
+    for k in FIELDS[1:]:
+        hdf5_column(h, k, np.array([p[k] for p in pts], dtype=float), f, UNITS[k],
+                    LONG_NAMES[k])
+    hdf5_column(h, "mode", [p["mode"] or "none" for p in pts], f, "1",
+                "derailment mode at the limit (jumping, mounting, overturning; none)")
+    hdf5_column(h, "non_monotonic", np.array([p["non_monotonic"] for p in pts], dtype=np.int8),
+                f, "1", "a larger amplitude was safe", flag_values=np.array([0, 1], np.int8),
+                flag_meanings="monotonic non_monotonic")
+    hdf5_column(h, "rocking", np.array([p.get("rocking", False) for p in pts], dtype=np.int8),
+                f, "1", "a side rocked off its rails before the derailment",
+                flag_values=np.array([0, 1], np.int8), flag_meanings="no rocking")
     runs = [r for p in pts for r in p["runs"]]
     g = h.create_group("runs")
+    n = hdf5_axis(g, "run", np.arange(len(runs), dtype=np.int64), "1",
+                  "run of the searches, point by point")
     for k in ("frequency_hz", "amplitude_m") + POINT_FROM_RUN + ("max_y_wr_m", "wall_s"):
-        d = g.create_dataset(k, data=np.array([r[k] for r in runs], dtype=float))
-        d.attrs["units"] = UNITS[k]
+        hdf5_column(g, k, np.array([r[k] for r in runs], dtype=float), n, UNITS[k],
+                    LONG_NAMES[k].replace(" at the limit", "").replace(" of the run", ""))
     for k in RUN_MARGINS:  # NaN for the plane models
-        d = g.create_dataset(k, data=np.array([r.get(k, np.nan) for r in runs], dtype=float))
-        d.attrs["units"] = "1 (of the derailment threshold)"
-    for k in ("derailed", "rocking"):
-        g.create_dataset(k, data=np.array([r.get(k, False) for r in runs], dtype=bool))
-    g.create_dataset("mode", data=np.array([r["mode"] for r in runs], dtype="S16"))
+        hdf5_column(g, k, np.array([r.get(k, np.nan) for r in runs], dtype=float), n,
+                    "1 (of the derailment threshold)",
+                    f"largest share of the {k[7:]} threshold the run reached")
+    for k, what in (("derailed", "the run derailed"), ("rocking", "the run rocked")):
+        hdf5_column(g, k, np.array([r.get(k, False) for r in runs], dtype=np.int8), n, "1",
+                    what, flag_values=np.array([0, 1], np.int8), flag_meanings=f"no {k}")
+    hdf5_column(g, "mode", [r["mode"] or "none" for r in runs], n, "1", "derailment mode")
 
 
 def read_curve(path) -> dict:

@@ -288,7 +288,7 @@ def _sweep(opts, executor, store, done, progress) -> list:
     points = {f: store.points[f] for f in opts.frequencies
               if store is not None and f in store.points}
     todo = [f for f in opts.frequencies if f not in points]
-    lock = threading.Lock()
+    lock = threading.RLock()  # a point is counted and reported in one step
     total = len(opts.frequencies)
 
     def report(note):
@@ -299,13 +299,13 @@ def _sweep(opts, executor, store, done, progress) -> list:
     report(f"{done} of {total} points read back" if done else "")
 
     def finished(p):
-        with lock:
-            points[p["frequency_hz"]] = p
         if store is not None:
-            store.add(p)
-        report(f"{p['frequency_hz']:g} Hz done: {p['limit_amplitude_m'] * 1e3:.1f} mm, "
-               f"{p['mode'] or 'no derailment'}{' (rocking)' if p['rocking'] else ''}, "
-               f"{len(p['runs'])} runs")
+            store.add(p)  # saved before it is counted
+        with lock:  # counted and reported together: a run's note cannot take its count
+            points[p["frequency_hz"]] = p
+            report(f"{p['frequency_hz']:g} Hz done: {p['limit_amplitude_m'] * 1e3:.1f} mm, "
+                   f"{p['mode'] or 'no derailment'}{' (rocking)' if p['rocking'] else ''}, "
+                   f"{len(p['runs'])} runs")
 
     def on_run(f, r, n):
         m = max((r.get("margin_" + k, math.nan) for k in margin_parts(opts.criterion)),

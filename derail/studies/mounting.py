@@ -192,20 +192,32 @@ def write(recs, path, cases=None) -> Path:
     from derail.studies.store import Store
 
     def layout(h, _points):
+        from derail.io import hdf5_axis, hdf5_column
+
+        case = hdf5_axis(h, "case", np.arange(len(recs), dtype=np.int64), "1",
+                         "case (attack angle, mu); its series in group caseNNN")
         for k, unit in (("attack_angle_rad", "rad"), ("mu", "1"), ("f_v_N", "N"),
                         ("f_h_N", "N"), ("limit_q_over_p", "1"), ("q_over_p_at_start", "1"),
                         ("nadal_q_over_p", "1"), ("mounting_time_s", "s"),
                         ("flange_angle_rad", "rad")):
-            d = h.create_dataset(k, data=np.array([r[k] for r in recs], dtype=float))
-            d.attrs["units"] = unit
-        d = h.create_dataset("mounted", data=np.array([r["mounted"] for r in recs]))
-        d.attrs["units"] = "flag"
+            hdf5_column(h, k, np.array([r[k] for r in recs], dtype=float), case, unit,
+                        k.replace("_", " "))
+        hdf5_column(h, "mounted", np.array([r["mounted"] for r in recs], dtype=np.int8), case,
+                    "1", "the wheel mounted the rail", flag_values=np.array([0, 1], np.int8),
+                    flag_meanings="not_mounted mounted")
         for i, r in enumerate(recs):
             g = h.create_group(f"case{i:03d}")
             g.attrs["summary"] = json.dumps(summary(r), default=float)
-            for k in SERIES:
+            t = hdf5_axis(g, "time", np.asarray(r["time"]), "s", "time")
+            for k in SERIES[1:]:
                 d = g.create_dataset(k, data=r[k], compression="gzip")
                 d.attrs["units"] = SERIES_UNITS[k]
+                d.attrs["long_name"] = k.replace("_", " ")
+                if k == "contact":
+                    d.attrs["units"] = "1"
+                    d.attrs["flag_values"] = np.arange(4, dtype=np.int8)
+                    d.attrs["flag_meanings"] = "air tread two_point flange"
+                d.dims[0].attach_scale(t)
 
     first = cases[0] if cases else MountingCase()
     prov = {**scenario_inputs({"track": {"wheel": first.wheel, "rail": first.rail}}),

@@ -202,8 +202,15 @@ def _diagram_layout(h, pts) -> None:
     for pol, name in ((1, "plus"), (-1, "minus")):
         col[f"critical_scale_{name}"] = [rows[t].get(pol, {}).get("critical_scale", math.nan)
                                          for t in per]
+    from derail.io import hdf5_axis, hdf5_column
+
+    axis = hdf5_axis(h, "period_s", np.asarray(per, dtype=float), "s",
+                     "natural period of the viaduct deck (0: no structure)")
     for name, values in col.items():
-        h.create_dataset(name, data=np.asarray(values, dtype=float))
+        if name != "period_s":
+            side = "+y" if name.endswith("plus") else "-y"
+            hdf5_column(h, name, np.asarray(values, dtype=float), axis, "1",
+                        f"critical scale of the record, lateral component along {side}")
 
 
 def diagram_point(o: RecordOptions, period: float, polarity: int, cache: Cache = WORKER_CACHE,

@@ -1,0 +1,130 @@
+"""Figures a reader can read (issue 29): no text leaves the figure and no two labels overlap.
+Each figure is drawn as the CLI draws it and its text artists measured against the figure's
+bounding box and against each other (matplotlib's get_window_extent)."""
+
+import itertools
+
+import numpy as np
+import pytest
+
+from derail.plot import figures, seismic
+
+
+def text_problems(fig) -> list:
+    """What is wrong with a figure's text: a label outside the figure, or two labels on top
+    of each other (by more than 2 px each way)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    FigureCanvasAgg(fig)
+    fig.canvas.draw()
+    r = fig.canvas.get_renderer()
+    box = fig.bbox
+    texts = [t for t in _drawn_texts(fig) if t.get_visible() and t.get_text().strip()
+             and t.get_window_extent(r).width > 0]
+    out = []
+    boxes = []
+    for t in texts:
+        b = t.get_window_extent(r)
+        if b.x0 < box.x0 - 1 or b.y0 < box.y0 - 1 or b.x1 > box.x1 + 1 or b.y1 > box.y1 + 1:
+            out.append(f"outside the figure: {t.get_text()!r}")
+        boxes.append((t, b.padded(-2)))
+    for (t1, b1), (t2, b2) in itertools.combinations(boxes, 2):
+        if b1.overlaps(b2):
+            out.append(f"overlap: {t1.get_text()!r} / {t2.get_text()!r}")
+    return out
+
+
+def _drawn_texts(fig):
+    """The text artists a figure draws: its own texts, and per axes the titles, axis labels,
+    annotations, legend and the tick labels of the ticks inside the view (matplotlib keeps
+    labels of ticks outside it, which it does not draw)."""
+    out = list(fig.texts)  # the suptitle among them
+    for legend in fig.legends:
+        out += legend.get_texts()
+    for ax in fig.axes:
+        out += [ax.title, ax._left_title, ax._right_title, ax.xaxis.label, ax.yaxis.label]
+        out += ax.texts
+        if ax.get_legend() is not None:
+            out += ax.get_legend().get_texts()
+        for axis in (ax.xaxis, ax.yaxis):
+            if not axis.get_visible():
+                continue
+            for tick in axis._update_ticks():
+                out += [lab for lab, on in ((tick.label1, tick.label1.get_visible()),
+                                            (tick.label2, tick.label2.get_visible())) if on]
+    return list({id(t): t for t in out}.values())
+
+
+@pytest.fixture
+def drawn(monkeypatch, tmp_path):
+    """The figures drawn in the test, kept instead of closed."""
+    figs = []
+    save = figures._save
+
+    def keep(fig, path, dpi=110):
+        figs.append(fig)
+        return save(fig, path, dpi)
+
+    monkeypatch.setattr(figures, "_save", keep)
+    monkeypatch.setattr(seismic, "_save", keep)
+    return figs
+
+
+def _check(figs):
+    assert figs
+    problems = {i: text_problems(f) for i, f in enumerate(figs)}
+    assert not any(problems.values()), problems
+
+
+def test_geometry_and_limit_curve_figures(drawn, tmp_path):
+    from derail.contact.geometry import TrackSetup, contact_tables
+    from derail.studies.records import CurvePoint, CurveRun
+
+    figures.geometry_figure(contact_tables(TrackSetup(wheel="shinkansen", rail="jis60",
+                                                      wheel_radius=0.43)), tmp_path / "g.png")
+    run = dict(derailed=True, status=1, mode="jumping", wheel=3, time_s=1.4,
+               max_q_over_p=2.0, max_q_over_p_15ms=1.8, max_unloading=1.0, mode_load=0.0,
+               max_lift_m=0.05, max_y_wr_m=0.02, rocking=True, side_lift_m=0.06, wall_s=0.8)
+    pts = []
+    for f, lim in ((0.5, 0.37), (1.0, 0.16), (1.5, 0.13), (2.0, 0.07), (3.0, 0.06)):
+        runs = [CurveRun(frequency_hz=f, amplitude_m=a, **{**run, "derailed": a >= lim})
+                for a in (0.5, 1.0, lim, lim - 0.001)]
+        pts.append(CurvePoint(frequency_hz=f, limit_amplitude_m=lim, mode="jumping", wheel=3,
+                              rocking=f > 1.0, non_monotonic=f == 1.0, method="margin",
+                              runs=runs))
+    other = [CurvePoint(**{**p.to_dict(), "limit_amplitude_m": p.limit_amplitude_m * 0.8,
+                           "runs": []}) for p in pts]
+    figures.limit_curve_figure(pts, tmp_path / "c.png", others={"3dof": other},
+                               title="derailment limit: shinkansen car, its own wheel on "
+                                     "jis60 rail, artificial wave, 200 km/h, 39dof")
+    _check(drawn)
+
+
+@pytest.mark.slow
+def test_run_figure(drawn, tmp_path):
+    from derail.run.simulate import simulate
+
+    figures.trajectory_figure(simulate("artificial_wave", duration=1.0), tmp_path / "r.png")
+    _check(drawn)
+
+
+def test_tornado_figure(drawn, tmp_path):
+    res = {"frequency_hz": 1.5, "base_limit_m": 0.13,
+           "parameters": {"car_body.cg_height": {"0.8": 0.15, "1.25": 0.11},
+                          "lateral_damper.damping": {"0.5": 0.12, "2": 0.14}},
+           "base_values": {"car_body.cg_height": 1.7, "lateral_damper.damping": 3e4}}
+    seismic.tornado_figure(res, tmp_path / "t.png")
+    _check(drawn)
+
+
+def test_the_checker_sees_a_clipped_title():
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(3, 2))
+    ax = fig.subplots()
+    ax.set_title("a title far too long for so small a figure, cut at both of its sides")
+    assert any("outside" in p for p in text_problems(fig))
+    ax.set_title("")
+    ax.text(0.5, 0.5, "here")
+    ax.text(0.5, 0.5, "here too")
+    assert any("overlap" in p for p in text_problems(fig))
+    assert np.isfinite(fig.dpi)
