@@ -28,6 +28,18 @@ class OutputError(DerailError, OSError):
         super().__init__(f"{path}: {message}" if path is not None else message)
 
 
+class PlausibilityWarning(UserWarning):
+    """A value far outside what the field uses: taken as given, and said once."""
+
+
+def implausible(name: str, value, usual: str, hint: str = "") -> None:
+    """Warn (one line) that ``name`` = ``value`` is far outside ``usual``."""
+    import warnings
+
+    warnings.warn(f"{name} = {value:g} is far outside what is usual ({usual})"
+                  + (f"; {hint}" if hint else ""), PlausibilityWarning, stacklevel=3)
+
+
 def require_positive(name: str, value: float, unit: str) -> float:
     """Return ``value`` as float or raise InputError naming ``name`` if it is not finite and > 0."""
     v = float(value)

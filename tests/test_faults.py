@@ -357,3 +357,31 @@ def test_messages_name_the_real_cause(tmp_path, make, args, says):
     assert res.exit_code == 2, res.output
     assert says in res.output and res.output.count("\n") == 1, res.output
     assert sorted(p.name for p in tmp_path.iterdir()) == before  # nothing written
+
+
+def test_implausible_values_are_said_not_refused():
+    from derail.errors import PlausibilityWarning
+    from derail.run.scenario import load_scenario
+    from derail.studies.options import CurveOptions
+    from derail.vehicle.parameters import load_vehicle
+
+    with pytest.warns(PlausibilityWarning, match="track.friction = 1.5"):
+        load_scenario({"track": {"friction": 1.5}})
+    with pytest.warns(PlausibilityWarning, match="did you mean 0.08 m"):
+        load_scenario({"excitation": {"lateral": {"type": "sine", "amplitude": 80.0,
+                                                  "frequency": 1.0}}})
+    with pytest.warns(PlausibilityWarning, match="car_body.cg_height = 6"):
+        load_vehicle("shinkansen", {"car_body.cg_height": 6.0})
+    with pytest.warns(PlausibilityWarning, match="did you mean 0.005 m"):
+        CurveOptions(frequencies=[1.0], amp_max=5.0).validated()  # (over 10 m is refused)
+
+
+@pytest.mark.slow
+def test_a_plausibility_warning_is_one_line_on_the_command_line(tmp_path):
+    p = subprocess.run(_derail("run", str(SCENARIO), "-o", str(tmp_path / "r.h5"), "--no-plot",
+                               "--duration", "0.2", "--set", "track.friction=1.5"),
+                       capture_output=True, text=True, cwd=tmp_path)
+    assert p.returncode == 0, p.stderr
+    lines = [ln for ln in p.stderr.splitlines() if ln.strip()]
+    assert lines == ["warning: track.friction = 1.5 is far outside what is usual (0.1 to 0.6 "
+                     "for steel on steel)"], p.stderr

@@ -53,6 +53,27 @@ def _terminate(signum, frame) -> None:
     raise KeyboardInterrupt
 
 
+def _one_line_warnings() -> None:
+    """A plausibility warning on the command line is one line on stderr, once per value."""
+    import warnings
+
+    from derail.errors import PlausibilityWarning
+
+    said = set()
+
+    def show(message, category, filename, lineno, file=None, line=None):
+        if issubclass(category, PlausibilityWarning):
+            if str(message) not in said:
+                said.add(str(message))
+                typer.echo(f"warning: {message}", err=True)
+            return
+        default(message, category, filename, lineno, file, line)
+
+    default = warnings.showwarning
+    warnings.showwarning = show
+    warnings.simplefilter("always", PlausibilityWarning)
+
+
 def main() -> None:
     import signal
 
@@ -61,6 +82,7 @@ def main() -> None:
 
         os.environ.setdefault("NUMBA_DISABLE_JIT", "1")
     signal.signal(signal.SIGTERM, _terminate)
+    _one_line_warnings()
     try:
         app()
     except SystemExit as exc:

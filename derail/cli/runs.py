@@ -117,6 +117,9 @@ def plot_cmd(
     output: Annotated[Path | None, typer.Option("-o", "--out", "--output",
                                                 help="figure file")] = None,
     overwrite: Annotated[bool, typer.Option(help="replace the figure if it exists")] = False,
+    panels: Annotated[str | None, typer.Option(
+        help="comma list of panels, top to bottom: lateral, acceleration, y_wr, load, qp, "
+             "lift, roll (default: all but acceleration)")] = None,
 ):
     """Figures of a run, like the paper's Figures 11 to 13."""
     from derail.plot.figures import trajectory_figure
@@ -128,7 +131,9 @@ def plot_cmd(
             raise DerailError(f"--wheelset must be 1 to 4 (1 the front), got {wheelset}")
         res = read_result(trajectory)
         _refuse_overwrite([target], overwrite)
-        fig = trajectory_figure(res, target, None if wheelset is None else wheelset - 1)
+        chosen = [x.strip() for x in panels.split(",") if x.strip()] if panels else None
+        fig = trajectory_figure(res, target, None if wheelset is None else wheelset - 1,
+                                panels=chosen)
     except DerailError as exc:
         _fail(exc)
     except OSError as exc:

@@ -6,6 +6,8 @@ from pathlib import Path
 
 import numpy as np
 
+G = 9.80665  # standard gravity [m/s^2]
+
 
 class _Figures:
     """Figures without pyplot: a ``matplotlib.figure.Figure`` drawn by Agg when saved (no
@@ -130,57 +132,130 @@ def irregularity_figure(irr, spectra: dict, path) -> Path:
     return _save(fig, path)
 
 
-def trajectory_figure(result, path, wheelset: int | None = None) -> Path:
-    """A run at a glance, like the paper's Figs. 11-13: lateral motion of a wheelset and of
-    the track, car-body lateral acceleration over the front truck, wheel loads, Q/P and the
-    wheel/rail displacement y_wr against the flange (y_J) and tip (y_tip) lines. ``wheelset``
-    is the array index 0..3; labels count from 1, front first, as the paper does."""
+#: the run figure's panels, in their order (``derail plot --panels``)
+RUN_PANELS = ("lateral", "acceleration", "y_wr", "load", "qp", "lift", "roll")
+DEFAULT_RUN_PANELS = ("lateral", "y_wr", "load", "qp", "lift", "roll")
+SIDES = (("right", "C0"), ("left", "C3"))
+
+
+def _excitation_text(sc: dict) -> str:
+    ex = (sc.get("excitation") or {}).get("lateral") or {}
+    kind = ex.get("type", "none")
+    if kind in ("sine", "artificial"):
+        return (f"{kind} lateral wave {float(ex.get('amplitude', 0)) * 1e3:g} mm at "
+                f"{float(ex.get('frequency', 0)):g} Hz")
+    if kind == "record":
+        return f"record {Path(str(ex.get('file', ''))).name}"
+    return "irregularity" if sc.get("irregularity") else "no shaking"
+
+
+def _run_title(result) -> str:
+    """Two or three lines: what ran (scenario, vehicle, speed, input), then the outcome."""
+    import textwrap
+
+    sc = result.scenario
+    veh = (sc.get("vehicle") or {}).get("name", "")
+    head = (f"{sc.get('name') or 'run'}: {veh} car at {float(sc.get('speed_kmh', 0)):g} km/h, "
+            f"{_excitation_text(sc)}")
+    return head + "\n" + textwrap.fill(result.message, 110)
+
+
+def trajectory_figure(result, path, wheelset: int | None = None, panels=None) -> Path:
+    """A run at a glance, like the paper's Figs. 11-13, for one wheelset (right and left
+    wheel in each panel): the lateral motion of the wheelset and the rails, the car body's
+    lateral acceleration over truck 1, y_wr against the flange (y_J) and tip (y_tip) lines
+    fitted to the data, the wheel load P/P_s, Q/P with Nadal's limit, the wheel lift with the
+    flange height, the car body's roll with the overturning roll; the derailment instant
+    marked in every panel. ``wheelset`` is the array index 0..3 (labels count from 1, front
+    first, as the paper does); ``panels`` a choice of RUN_PANELS."""
     from derail.vehicle.parameters import STATE_NAMES
 
+    panels = list(panels or DEFAULT_RUN_PANELS)
+    bad = [x for x in panels if x not in RUN_PANELS]
+    if bad:
+        from derail.errors import InputError
+
+        raise InputError(f"no panel {bad[0]!r}; choose from {', '.join(RUN_PANELS)}")
     plt = _plt()
     t = result.time
     if wheelset is None:
         wheelset = result.derail_wheel // 2 if result.derailed else 1
     j = int(wheelset)
     par = result.parameters
-    fig, axes = plt.subplots(5, 1, figsize=(10, 12), sharex=True)
-    yw = result.state[:, STATE_NAMES.index(f"wheelset{j + 1}_y")]
-    axes[0].plot(t, yw * 1000, label=f"wheelset {j + 1} lateral")
-    ax_rail = 0.5 * (result.state[:, STATE_NAMES.index(f"rail{2 * j + 2}_y")]
-                     - result.state[:, STATE_NAMES.index(f"rail{2 * j + 1}_y")])
-    axes[0].plot(t, ax_rail * 1000, lw=0.8, label="rails (mean, left +)")
-    axes[0].set_ylabel("lateral [mm]")
-    axes[0].legend(loc="upper left")
-    if t.size > 2:
-        l_half = par["vehicle"]["truck.half_centre_distance"]
-        vy = (result.state[:, STATE_NAMES.index("body_y_dot")]
-              + l_half * result.state[:, STATE_NAMES.index("body_yaw_dot")])
-        axes[1].plot(t, np.gradient(vy, t) / 9.80665, lw=0.8)
-    axes[1].set_ylabel("car body lateral\nacc. over truck 1 [g]")
-    for side, i, st in (("right", 2 * j, "C0"), ("left", 2 * j + 1, "C3")):
-        p = result.wheel["P"][:, i]
-        q = result.wheel["Q"][:, i]
-        axes[2].plot(t, p / 1000, color=st, label=f"{side} wheel")
-        with np.errstate(divide="ignore", invalid="ignore"):
-            axes[3].plot(t, np.where(p > 1.0, q / p, np.nan), color=st)
-        axes[4].plot(t, result.wheel["y_wr"][:, i] * 1000, color=st)
-    axes[2].axhline(float(np.mean(result.static_wheel_load)) / 1000, color="k", lw=0.6, ls=":",
-                    label="static wheel load P_s")
-    axes[2].set_ylabel("wheel load P [kN]")
-    axes[2].legend(loc="upper left")
-    axes[3].set_ylabel("Q/P [-]")
-    axes[3].axhline(0.8, color="k", lw=0.6, ls=":", label="Q/P 0.8 (Japanese limit)")
-    axes[3].legend(loc="upper left", fontsize=8)
-    axes[4].axhline(par["y_jump_m"] * 1000, color="k", lw=0.8, ls=":", label="flange y_J")
-    axes[4].axhline(par["y_tip_m"] * 1000, color="k", lw=0.8, ls="-.", label="tip y_tip")
-    axes[4].set_ylabel("y_wr [mm]\n(outward +)")
-    axes[4].legend(loc="upper left")
-    axes[4].set_xlabel("time [s]")
-    for ax in axes:
+    ind = result.indices()
+    fig, axes = plt.subplots(len(panels), 1, figsize=(10, 1.9 * len(panels) + 1.2),
+                             sharex=True, squeeze=False)
+    axes = axes[:, 0]
+
+    def col(name):
+        return result.state[:, STATE_NAMES.index(name)]
+
+    def wheels(ax, values, unit_scale=1.0):
+        for side, (label, color) in enumerate(SIDES):
+            ax.plot(t, values(2 * j + side) * unit_scale, color=color, lw=0.9,
+                    label=f"{label} wheel")
+
+    for ax, name in zip(axes, panels, strict=True):
+        if name == "lateral":
+            ax.plot(t, col(f"wheelset{j + 1}_y") * 1e3, color="k", lw=0.9,
+                    label=f"wheelset {j + 1}")
+            rails = 0.5 * (col(f"rail{2 * j + 2}_y") - col(f"rail{2 * j + 1}_y"))
+            ax.plot(t, rails * 1e3, color="0.5", lw=0.8, label="its rails (mean, left +)")
+            ax.set_ylabel("lateral [mm]\n(left +)")
+        elif name == "acceleration":
+            if t.size > 2:
+                half = par["vehicle"]["truck.half_centre_distance"]
+                vy = col("body_y_dot") + half * col("body_yaw_dot")
+                ax.plot(t, np.gradient(vy, t) / G, color="k", lw=0.8, label="over truck 1")
+            ax.set_ylabel("car body lateral\nacceleration [g]")
+        elif name == "y_wr":
+            wheels(ax, lambda i: result.wheel["y_wr"][:, i], 1e3)
+            data = result.wheel["y_wr"][:, 2 * j:2 * j + 2] * 1e3
+            lo = float(np.nanmin(data)) if data.size else -1.0
+            hi = float(np.nanmax(data)) if data.size else 1.0
+            for y, ls, lab in ((par["y_jump_m"] * 1e3, ":", "flange y_J"),
+                               (par["y_tip_m"] * 1e3, "-.", "flange tip y_tip")):
+                if y <= hi + 0.3 * (hi - lo) + 1.0:  # only a line the data comes near
+                    ax.axhline(y, color="k", lw=0.8, ls=ls, label=lab)
+                    hi = max(hi, y)
+            pad = 0.08 * (hi - lo) + 0.2
+            ax.set_ylim(lo - pad, hi + pad)
+            ax.set_ylabel("y_wr [mm]\n(outward +)")
+        elif name == "load":
+            wheels(ax, lambda i: result.wheel["P"][:, i] / result.static_wheel_load[i])
+            ax.axhline(1.0, color="k", lw=0.6, ls=":", label="static load")
+            ax.set_ylabel("wheel load P/P_s [-]")
+        elif name == "qp":
+            with np.errstate(divide="ignore", invalid="ignore"):
+                wheels(ax, lambda i: np.where(result.wheel["P"][:, i] > 1.0,
+                                              result.wheel["Q"][:, i] / result.wheel["P"][:, i],
+                                              np.nan))
+            ax.axhline(float(ind["nadal_Q_over_P"]), color="k", lw=0.8, ls="--",
+                       label=f"Nadal's limit {float(ind['nadal_Q_over_P']):.2f}")
+            ax.axhline(0.8, color="k", lw=0.6, ls=":", label="Q/P 0.8 (Japanese limit)")
+            ax.set_ylabel("Q/P [-]\n(gaps: wheel in the air)")
+        elif name == "lift":
+            wheels(ax, lambda i: result.wheel["lift"][:, i], 1e3)
+            ax.axhline(float(ind["flange_height_m"]) * 1e3, color="k", lw=0.8, ls=":",
+                       label="flange height")
+            ax.set_ylabel("wheel lift [mm]")
+        elif name == "roll":
+            ax.plot(t, np.degrees(col("body_roll")), color="k", lw=0.9, label="car body")
+            lim = float(par["par"].get("roll_limit", np.nan))
+            if np.isfinite(lim):
+                ax.axhline(np.degrees(lim), color="C1", lw=0.8, ls="--",
+                           label=f"overturning roll {np.degrees(lim):.1f} deg")
+                ax.axhline(-np.degrees(lim), color="C1", lw=0.8, ls="--")
+                r = float(np.nanmax(np.abs(np.degrees(col("body_roll"))))) if t.size else 1.0
+                top = np.degrees(lim) if r > 0.5 * np.degrees(lim) else 2.0 * max(r, 0.1)
+                ax.set_ylim(-1.1 * top, 1.1 * top)
+            ax.set_ylabel("car body roll [deg]")
         ax.grid(alpha=0.3)
         if result.derailed:
-            ax.axvline(result.derail_time, color="r", lw=0.8)
-    fig.suptitle(f"{result.scenario.get('name') or 'run'}: {result.message}", fontsize=10)
+            ax.axvline(result.derail_time, color="r", lw=0.8, label="derailment")
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0, fontsize=8)
+    axes[-1].set_xlabel("time [s]")
+    fig.suptitle(_run_title(result), fontsize=9)
     return _save(fig, path, dpi=100)
 
 
@@ -190,7 +265,6 @@ MODE_MARKS = {"jumping": ("^", "C3"), "mounting": ("s", "C0"), "overturning": ("
               "": ("o", "C2")}
 #: line styles of the --compare curves: told apart in greyscale print
 COMPARE_STYLES = ("--", ":", "-.", (0, (5, 1, 1, 1, 1, 1)), (0, (1, 3)))
-G = 9.80665
 
 
 def limit_curve_figure(points, path, title="", others=None) -> Path:

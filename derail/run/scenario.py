@@ -176,6 +176,20 @@ def _check_keys(sc: Scenario) -> None:
                              f"{sorted(allowed)}", path=sc.path or None)
 
 
+def _plausible(sc: Scenario) -> None:
+    """Values a scenario may hold but the field does not use: said, not refused."""
+    from derail.errors import implausible
+
+    mu = _leaf(sc, "track.friction")
+    if isinstance(mu, int | float) and not isinstance(mu, bool) and mu > 1.0:
+        implausible("track.friction", mu, "0.1 to 0.6 for steel on steel")
+    for side in ("lateral", "vertical"):
+        a = (sc.data.get("excitation", {}).get(side) or {}).get("amplitude")
+        if isinstance(a, int | float) and not isinstance(a, bool) and abs(a) > 1.0:
+            implausible(f"excitation.{side}.amplitude", a, "up to a few hundred mm",
+                        f"amplitudes are in metres: did you mean {a / 1000:g} m?")
+
+
 def _leaf(sc: Scenario, key: str):
     try:
         return sc.get(key)
@@ -218,6 +232,7 @@ def _validate(sc: Scenario) -> None:
 
     for k, v in (d["vehicle"].get("overrides") or {}).items():
         check_value(f"vehicle.overrides.{k}", v, where)  # as the vehicle file's own values
+    _plausible(sc)
     num("duration")
     num("speed_kmh")
     num("track.friction", strict=False)

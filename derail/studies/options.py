@@ -68,6 +68,11 @@ class CurveOptions:
                              f"10 m, got [{self.amp_min}, {self.amp_max}] m")
         if not self.tol > 0:
             raise InputError(f"--tol must be > 0 m, got {self.tol}")
+        if self.amp_max > 2.0:
+            from derail.errors import implausible
+
+            implausible("--amp-max", self.amp_max, "limits are 0.05 to 0.5 m",
+                        f"amplitudes are in metres: did you mean {self.amp_max / 1000:g} m?")
         if self.grid_amplitudes is None and self.tol > self.amp_max - self.amp_min:
             raise InputError(f"--tol ({self.tol:g} m) must not exceed the amplitude "
                              f"bracket [--amp-min, --amp-max] = [{self.amp_min:g}, "

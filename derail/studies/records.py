@@ -11,6 +11,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass, field
+from typing import ClassVar
 
 from derail.kernels.layout import MARGIN_NAMES
 
@@ -61,6 +62,10 @@ class Record:
 
     @classmethod
     def _read(cls, name, value):
+        """A field read back from JSON: a point's runs made into their record type."""
+        run_type = getattr(cls, "RUN_TYPE", None)
+        if name == "runs" and run_type is not None:
+            return [run_type.from_dict(r) for r in value]
         return value
 
 
@@ -123,10 +128,7 @@ class CurvePoint(Record):
     mode_load: float = NAN
     max_lift_m: float = NAN
     side_lift_m: float = NAN
-
-    @classmethod
-    def _read(cls, name, value):
-        return [CurveRun.from_dict(r) for r in value] if name == "runs" else value
+    RUN_TYPE: ClassVar[type] = CurveRun
 
 
 @dataclass(frozen=True)
@@ -163,7 +165,4 @@ class ScalePoint(Record):
     ground_pga_m_s2: float = NAN
     deck_pgd_m: float = NAN
     deck_pga_m_s2: float = NAN
-
-    @classmethod
-    def _read(cls, name, value):
-        return [ScaleRun.from_dict(r) for r in value] if name == "runs" else value
+    RUN_TYPE: ClassVar[type] = ScaleRun

@@ -73,6 +73,20 @@ class Vehicle:
         return dataclasses.replace(self, values=vals)
 
 
+#: (lowest usual, highest usual, what the field uses) of a railway car's values
+USUAL = {"car_body.cg_height": (0.8, 5.0, "0.8 to 2.5 m above the rail"),
+         "wheelset.wheel_radius": (0.3, 0.7, "0.3 to 0.55 m")}
+
+
+def _plausible(veh) -> None:
+    from derail.errors import implausible
+
+    for name, (lo, hi, usual) in USUAL.items():
+        v = veh.values.get(name)
+        if v is not None and not lo <= v <= hi:
+            implausible(name, v, usual)
+
+
 def check_value(full: str, v, where: str) -> float:
     """A vehicle value as the file and an override must give it: a finite number, > 0 (>= 0
     for MAY_BE_ZERO)."""
@@ -117,6 +131,7 @@ def load_vehicle(spec="shinkansen", overrides: dict | None = None) -> Vehicle:
                   sources=sources, path=where)
     if overrides:
         veh = veh.replace(**overrides)
+    _plausible(veh)
     if veh["truck.half_centre_distance"] <= veh["truck.half_wheelbase"]:
         raise InputError("truck.half_centre_distance must exceed truck.half_wheelbase",
                          path=where)
