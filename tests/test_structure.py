@@ -85,3 +85,17 @@ def test_bad_structure_values_are_refused():
         check_structure(-1.0, 0.05)
     with pytest.raises(InputError, match="damping ratio"):
         check_structure(1.0, 5.0)
+
+
+def test_response_spectrum_is_the_recurrence_and_tends_to_the_pga():
+    """The filter form gives the recurrence's numbers; a stiff oscillator (T -> 0) follows
+    the ground, so its pseudo-spectral acceleration tends to the PGA (a rigid body's limit)."""
+    from derail.track.structure import pseudo_spectral_acceleration, response_spectrum
+
+    rec = ex.process_record(ex.read_record(KOBE_NS), highpass_hz=0.05)
+    periods = [0.3, 1.0, 3.0]
+    fast = response_spectrum(rec.acc, rec.dt, periods, 0.05)
+    slow = [pseudo_spectral_acceleration(rec.acc, rec.dt, t, 0.05) for t in periods]
+    np.testing.assert_allclose(fast, slow, rtol=1e-9)
+    pga = float(np.max(np.abs(rec.acc)))
+    assert abs(response_spectrum(rec.acc, rec.dt, [0.005], 0.05)[0] - pga) < 0.01 * pga

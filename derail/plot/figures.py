@@ -71,34 +71,57 @@ def geometry_figure(tables, path) -> Path:
     return _save(fig, path)
 
 
+#: the periods of the response-spectrum panel [s]
+SPECTRUM_PERIODS = np.geomspace(0.05, 5.0, 60)
+
+
+def _motion_window(th) -> tuple[float, float]:
+    """From 5 % to 95 % of the Arias intensity (integral of a^2), widened by a quarter of
+    that span and 2 s each way, within the record."""
+    e = np.cumsum(np.asarray(th.acc, dtype=float) ** 2)
+    t = th.time
+    if t.size < 2 or e[-1] <= 0:
+        return (float(t[0]) if t.size else 0.0, float(t[-1]) if t.size else 1.0)
+    lo, hi = (float(t[np.searchsorted(e, s * e[-1])]) for s in (0.05, 0.95))
+    pad = 0.25 * (hi - lo) + 2.0
+    return max(float(t[0]), lo - pad), min(float(t[-1]), hi + pad)
+
+
 def excitation_figure(th, path, title="") -> Path:
-    """Time history (acceleration, velocity, displacement) and the Fourier amplitude spectrum
-    of the displacement and acceleration."""
+    """Time history (acceleration, velocity, displacement, SI units) over the strong motion
+    (5-95 % of the Arias intensity, with margins), and the 5 % damped pseudo-acceleration
+    response spectrum, the deck's period marked when the motion is a deck's."""
+    from derail.track.structure import response_spectrum
+
     plt = _plt()
     t = th.time
-    fig, axes = plt.subplots(4, 1, figsize=(10, 9))
-    for ax, v, lab in zip(axes[:3], (th.acc, th.vel * 100, th.disp * 1000),
-                          ("acceleration [m/s²]", "velocity [cm/s]", "displacement [mm]"),
+    fig, axes = plt.subplots(4, 1, figsize=(10, 10))
+    lo, hi = _motion_window(th)
+    for ax, v, lab in zip(axes[:3], (th.acc, th.vel, th.disp),
+                          ("acceleration [m/s²]", "velocity [m/s]", "displacement [m]"),
                           strict=True):
-        ax.plot(t, v, lw=0.8)
+        ax.plot(t, v, lw=0.8, color="k")
         ax.set_ylabel(lab)
+        ax.set_xlim(lo, hi)
         ax.grid(alpha=0.3)
-    axes[2].set_xlabel("time [s]")
-    n = th.acc.size
-    f = np.fft.rfftfreq(n, th.dt)
-    fa = np.abs(np.fft.rfft(th.acc)) * th.dt
-    fd = np.abs(np.fft.rfft(th.disp)) * th.dt
+    axes[2].set_xlabel("time [s] (the strong motion: 5-95 % of the Arias intensity, with "
+                       "margins)")
     ax = axes[3]
-    ax.loglog(f[1:], fa[1:], lw=0.8, label="acceleration [m/s]")
-    ax.loglog(f[1:], fd[1:], lw=0.8, label="displacement [m s]")
-    ax.set_xlabel("frequency [Hz]")
-    ax.set_ylabel("Fourier amplitude")
-    ax.set_xlim(max(f[1], 0.01), min(f[-1], 50.0))
+    if th.acc.size > 1:
+        psa = response_spectrum(th.acc, th.dt, SPECTRUM_PERIODS, 0.05)
+        ax.plot(SPECTRUM_PERIODS, psa, color="k", lw=1.0, label="5 % damping")
+    period = (th.meta or {}).get("structure_period_s")
+    if period:
+        ax.axvline(period, color="C3", lw=0.9, ls="--", label=f"deck period {period:g} s")
+    ax.set_xscale("log")
+    ax.set_xlabel("period [s]")
+    ax.set_ylabel("pseudo-spectral\nacceleration [m/s²]")
     ax.grid(alpha=0.3, which="both")
-    ax.legend()
+    ax.legend(fontsize=8, loc="upper right")
     s = th.summary()
-    fig.suptitle(title or f"{th.name}: PGA {s['pga_m_s2']:.3g} m/s², PGD "
-                 f"{s['pgd_m'] * 100:.3g} cm")
+    fig.suptitle(title or f"{th.name}: PGA {s['pga_m_s2']:.3g} m/s², PGV "
+                 f"{s.get('pgv_m_s', float('nan')):.3g} m/s, PGD {s['pgd_m']:.3g} m",
+                 fontsize=10)
     return _save(fig, path)
 
 

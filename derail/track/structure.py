@@ -96,3 +96,26 @@ def pseudo_spectral_acceleration(acc, dt, period, damping) -> float:
     """w^2 max |u|: the pseudo-spectral acceleration of the record at (T, zeta)."""
     u, _, _ = sdof_response(acc, dt, period, damping)
     return (2.0 * math.pi / period) ** 2 * float(np.max(np.abs(u)))
+
+
+def response_spectrum(acc, dt: float, periods, damping: float = 0.05):
+    """The pseudo-spectral acceleration w^2 max|u| at each period: the recurrence of
+    ``sdof_response`` run as a linear filter (its two-state system turned into transfer
+    functions for the input and its slope, scipy.signal.lfilter), the same numbers to
+    round-off at a fraction of the cost."""
+    from scipy.signal import lfilter, ss2tf
+
+    acc = np.asarray(acc, dtype=float)
+    slope = np.diff(acc, append=acc[-1]) / dt
+    out = []
+    for period in periods:
+        phi, g0, g1 = transition(float(period), damping, dt)
+        b = np.column_stack([g0, g1])
+        num, den = ss2tf(phi, b, np.array([[1.0, 0.0]]), np.zeros((1, 2)), input=0)
+        u = lfilter(num[0], den, acc)
+        num, den = ss2tf(phi, b, np.array([[1.0, 0.0]]), np.zeros((1, 2)), input=1)
+        u = u + lfilter(num[0], den, slope)
+        # lfilter gives x_k from the inputs up to k; the recurrence's x_(k+1): shift by one
+        u = np.concatenate([[0.0], u[:-1]])
+        out.append((2.0 * math.pi / float(period)) ** 2 * float(np.max(np.abs(u))))
+    return np.array(out)
