@@ -142,3 +142,34 @@ def test_record_figure(drawn, tmp_path):
     ax = drawn[0].axes[0]
     lo, hi = ax.get_xlim()
     assert hi - lo < 0.5 * (rec.time[-1] - rec.time[0])  # trimmed to the strong motion
+
+
+def _scale_points():
+    from derail.studies.records import ScalePoint
+
+    return [ScalePoint(polarity=p, critical_scale=1.2 + 0.3 * t, safe_scale=1.1, mode="jumping",
+                       rocking=False, wheel=6, time_s=8.4, period_s=t, ground_pga_m_s2=9.8,
+                       deck_pgd_m=0.2, deck_pga_m_s2=12.0 - t)
+            for t in (0.0, 0.5, 1.0, 1.5) for p in (1, -1)]
+
+
+def test_seismic_study_figures(drawn, tmp_path):
+    from derail.run.scenario import SCENARIO_DIR
+    from derail.track import excitation as ex
+
+    rec = ex.process_record(ex.read_record(SCENARIO_DIR.parent / "records" / "kobe_kjma_rsn1106"
+                                           / "RSN1106_KOBE_KJM000.AT2"), highpass_hz=0.05)
+    pts = _scale_points()
+    seismic.record_limit_figure(rec, pts[:2], tmp_path / "r.png",
+                                title="RSN1106_KOBE_KJM000.AT2: critical run")
+    seismic.safety_diagram_figure(pts, tmp_path / "s.png",
+                                  title="running-safety diagram: Kobe NS, 200 km/h")
+    _check(drawn)
+
+
+@pytest.mark.slow
+def test_modes_figure(drawn, tmp_path):
+    from derail.studies.modes import linear_model, natural_modes
+
+    figures.modes_figure(natural_modes(linear_model()), tmp_path / "m.png")
+    _check(drawn)
