@@ -25,6 +25,7 @@ from .util import (
     _fail,
     _finite_json,
     _interrupted_curve,
+    command_errors,
     note_first_compile,
 )
 
@@ -87,9 +88,7 @@ def limit_curve_cmd(
     if quick and out == DEFAULT_CURVE_OUT:
         out = QUICK_CURVE_OUT  # a first look never replaces the full curve
     path = out / "limit_curve.h5"
-    held = contextlib.ExitStack()
-    try:
-        held.enter_context(output_lock(path))  # one command per curve, for its whole life
+    with command_errors(out, lambda: _interrupted_curve(path), quiet=True, lock=path):
         freqs = lc.parse_frequencies("1.0,1.5,2.0" if quick else frequencies)
         opts = lc.CurveOptions(
             frequencies=freqs, amp_min=amp_min, amp_max=amp_max,
@@ -116,14 +115,6 @@ def limit_curve_cmd(
             points, out / "limit_curve.png", others=others,
             title=_curve_title(vehicle, wheel, rail, wave, speed, opts))
         wall = _t.perf_counter() - t0
-    except KeyboardInterrupt:
-        _interrupted_curve(path)
-    except DerailError as exc:
-        _fail(exc)
-    except OSError as exc:
-        _fail(f"cannot write to {out}: {exc.strerror or exc}")
-    finally:
-        held.close()
     if as_json:
         _echo_json({k: [p[k] for p in points] for k in ("frequency_hz", "limit_amplitude_m",
                                                          "mode", "rocking")})

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import contextlib
 import sys
 from pathlib import Path
 from typing import Annotated
@@ -10,15 +9,16 @@ from typing import Annotated
 import typer
 
 from derail.errors import DerailError
-from derail.io import output_lock
 
 from ._app import app
 from .util import (
     CREEP_HELP,
+    RUN_INTERRUPTED,
     _echo_json,
     _fail,
     _parse_sets,
     _refuse_overwrite,
+    command_errors,
     note_first_compile,
 )
 
@@ -45,9 +45,7 @@ def run(
     """Simulate a scenario to its end or to derailment; write the trajectory to HDF5."""
     from derail.run.simulate import build_model, load_scenario, simulate, static_equilibrium
 
-    held = contextlib.ExitStack()
-    try:
-        held.enter_context(output_lock(output))  # one command per output
+    with command_errors(output, RUN_INTERRUPTED, quiet=True, lock=output):  # one per output
         _refuse_overwrite([output] + ([output.with_suffix(".png")] if plot else []), overwrite)
         if duration is not None and not (duration > 0 and duration < 1e5):
             raise DerailError(f"--duration must be a number of seconds > 0, got {duration}")
@@ -86,16 +84,6 @@ def run(
             from derail.plot.figures import trajectory_figure
 
             fig = trajectory_figure(res, output.with_suffix(".png"))
-    except KeyboardInterrupt:
-        typer.echo("interrupted: no trajectory written (an interrupted run is not a result)",
-                   err=True)
-        raise typer.Exit(130) from None
-    except DerailError as exc:
-        _fail(exc)
-    except OSError as exc:
-        _fail(f"cannot write {output}: {exc.strerror or exc}")
-    finally:
-        held.close()
     if as_json:
         _echo_json({"derailed": res.derailed, "derail_mode": res.derail_mode,
                     "rocking": res.derail_rocking, "derail_time_s": res.derail_time,

@@ -207,6 +207,7 @@ def _curve_table(points) -> None:
 
 RUNS_INTERRUPTED = ("interrupted: the runs in flight are not kept (an interrupted run is not "
                     "a result)")
+RUN_INTERRUPTED = "interrupted: no trajectory written (an interrupted run is not a result)"
 PAPER_INTERRUPTED = ("interrupted: the study in flight is not kept; finished studies are "
                      "cached and a rerun goes on from them")
 
@@ -229,7 +230,8 @@ def note_first_compile(quiet: bool = False) -> None:
 
 @contextmanager
 def command_errors(out, interrupted=RUNS_INTERRUPTED, quiet: bool = False, lock=None):
-    """A command's endings: Ctrl-C exits 130 saying what is kept, bad input and
+    """A command's endings: Ctrl-C exits 130 saying what is kept (``interrupted``: the line,
+    or a function that says it), bad input and
     unwritable output exit 2 with one line. First the output ``lock`` is taken for the
     command's life (``derail.io.output_lock``: a second command on it stops at once), and a
     note is given when its runs will compile the kernels."""
@@ -244,6 +246,8 @@ def command_errors(out, interrupted=RUNS_INTERRUPTED, quiet: bool = False, lock=
         note_first_compile(quiet)
         yield
     except KeyboardInterrupt:
+        if callable(interrupted):  # says what is kept and exits 130 itself
+            interrupted()
         typer.echo(interrupted, err=True)
         raise typer.Exit(130) from None
     except DerailError as exc:
