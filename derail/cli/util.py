@@ -246,9 +246,10 @@ def command_errors(out, interrupted=RUNS_INTERRUPTED, quiet: bool = False, lock=
         note_first_compile(quiet)
         yield
     except KeyboardInterrupt:
-        if callable(interrupted):  # says what is kept and exits 130 itself
+        if callable(interrupted):  # a function that says what is kept
             interrupted()
-        typer.echo(interrupted, err=True)
+        else:
+            typer.echo(interrupted, err=True)
         raise typer.Exit(130) from None
     except DerailError as exc:
         _fail(exc)
