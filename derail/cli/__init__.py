@@ -4,7 +4,7 @@ are imported inside the commands, so that ``--help`` starts fast and never compi
 kernel."""
 
 # isort: off
-from . import inputs, runs, curves, reports, linear  # noqa: F401  (they register commands)
+from . import inputs, runs, curves, bands, reports, linear  # noqa: F401  (they register commands)
 # isort: on
 from ._app import app, main
 

@@ -76,6 +76,17 @@ from derail.studies.search import (  # noqa: F401  (BRACKET_STEP, bisect_edge: t
 )
 
 
+class BracketError(InputError):
+    """The bracket [amp_min, amp_max] does not hold the limit: ``safe_at_max`` when amp_max
+    itself is safe (no derailment up to it), else amp_min already derails; ``runs``: the runs
+    that showed it."""
+
+    def __init__(self, message: str, *, runs, safe_at_max: bool):
+        super().__init__(message)
+        self.runs = list(runs)
+        self.safe_at_max = safe_at_max
+
+
 class Evaluator:
     """Runs one shaking case on a shared model (thread-safe: a task swaps in its own
     track-motion table)."""
@@ -175,14 +186,14 @@ def solve_point(evaluate, f: float, opts: CurveOptions, on_run=None, guess=None,
         return _grid_point(run, runs, f, opts, guess, slope)
     lo, hi = opts.amp_min, opts.amp_max
     if lo > 0.0 and run(lo)["derailed"]:
-        raise InputError(f"amplitude bracket [{lo * 1e3:g}, {hi * 1e3:g}] mm does not bracket "
-                         f"the limit at {f:g} Hz: {lo * 1e3:g} mm already derails; lower "
-                         "amp_min")
+        raise BracketError(f"amplitude bracket [{lo * 1e3:g}, {hi * 1e3:g}] mm does not "
+                           f"bracket the limit at {f:g} Hz: {lo * 1e3:g} mm already derails; "
+                           "lower amp_min", runs=runs, safe_at_max=False)
     r_hi = run(hi)
     if not r_hi["derailed"]:
-        raise InputError(f"amplitude bracket [{lo * 1e3:g}, {hi * 1e3:g}] mm does not bracket "
-                         f"the limit at {f:g} Hz: {hi * 1e3:g} mm does not derail; raise "
-                         "amp_max")
+        raise BracketError(f"amplitude bracket [{lo * 1e3:g}, {hi * 1e3:g}] mm does not "
+                           f"bracket the limit at {f:g} Hz: {hi * 1e3:g} mm does not derail; "
+                           "raise amp_max", runs=runs, safe_at_max=True)
     lo, hi, r_hi = bisect_edge(run, lo, hi, r_hi, opts.tol)
     nonmono = False
     if opts.check_monotonic and 1.5 * hi < opts.amp_max:
@@ -203,12 +214,13 @@ def _grid_point(run, runs, f, opts, guess, slope):
             res[k] = run(k * tol)
         return res[k]
 
-    def refuse(what):
-        raise InputError(f"amplitude bracket [{opts.amp_min * 1e3:g}, {opts.amp_max * 1e3:g}] "
-                         f"mm does not bracket the limit at {f:g} Hz: {what}")
+    def refuse(what, safe_at_max=True):  # bracket_point refuses an amp_max that is safe
+        raise BracketError(f"amplitude bracket [{opts.amp_min * 1e3:g}, "
+                           f"{opts.amp_max * 1e3:g}] mm does not bracket the limit at {f:g} "
+                           f"Hz: {what}", runs=runs, safe_at_max=safe_at_max)
 
     if k_lo > 0 and at(k_lo)["derailed"]:
-        refuse(f"{k_lo * tol * 1e3:g} mm already derails; lower amp_min")
+        refuse(f"{k_lo * tol * 1e3:g} mm already derails; lower amp_min", safe_at_max=False)
     steer = (margin_steer(res, margin_parts(opts.criterion), tol, k_max, slope)
              if opts.search == "margin" else None)
     k_hi = bracket_point(at, k_lo, k_max, guess, tol, refuse, steer)

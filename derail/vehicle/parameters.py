@@ -59,6 +59,10 @@ class Vehicle:
     values: dict       # "section.key" -> float (SI)
     sources: dict      # "section.key" -> provenance
     path: str = ""
+    #: "section.key" -> (low, high): the span an uncertain value may take (same unit)
+    ranges: dict = dataclasses.field(default_factory=dict)
+    #: "section.key" -> where that span comes from
+    range_sources: dict = dataclasses.field(default_factory=dict)
 
     def __getitem__(self, key: str) -> float:
         return self.values[key]
@@ -104,7 +108,7 @@ def load_vehicle(spec="shinkansen", overrides: dict | None = None) -> Vehicle:
         path = VEHICLE_DIR / f"{spec}.toml"
     where = str(path)
     doc = read_toml(path, "no such vehicle file (give a name from data/vehicles or a path)")
-    values, sources = {}, {}
+    values, sources, ranges, range_sources = {}, {}, {}, {}
     for section, keys in REQUIRED.items():
         sec = doc.get(section)
         if not isinstance(sec, dict):
@@ -127,18 +131,65 @@ def load_vehicle(spec="shinkansen", overrides: dict | None = None) -> Vehicle:
                                  path=where)
             values[full] = check_value(full, entry["value"], where)
             sources[full] = str(entry["source"])
+            extra = sorted(set(entry) - ENTRY_KEYS)
+            if extra:
+                raise InputError(f"{full}: unknown keys {extra} (an entry takes "
+                                 f"{', '.join(sorted(ENTRY_KEYS))})", path=where)
+            if "range" in entry or "range_source" in entry:
+                ranges[full], range_sources[full] = _range(full, entry, values[full], where)
     veh = Vehicle(name=str(doc.get("meta", {}).get("name", path.stem)), values=values,
-                  sources=sources, path=where)
+                  sources=sources, path=where, ranges=ranges, range_sources=range_sources)
+    _consistent(veh.values, where)
+    _consistent_ranges(veh, where)
     if overrides:
         veh = veh.replace(**overrides)
     _plausible(veh)
-    if veh["truck.half_centre_distance"] <= veh["truck.half_wheelbase"]:
-        raise InputError("truck.half_centre_distance must exceed truck.half_wheelbase",
-                         path=where)
-    if veh["lateral_stopper.stiff_gap"] <= veh["lateral_stopper.gap"]:
-        raise InputError("lateral_stopper.stiff_gap (where the stop's stiff end begins) must "
-                         "exceed lateral_stopper.gap", path=where)
+    _consistent(veh.values, where)
     return veh
+
+
+#: the keys of one value's entry in a vehicle file
+ENTRY_KEYS = {"value", "unit", "source", "range", "range_source"}
+#: (larger, smaller, what the larger is): pairs of values the model needs in this order
+ORDERED = (("truck.half_centre_distance", "truck.half_wheelbase", "truck.half_centre_distance"),
+           ("lateral_stopper.stiff_gap", "lateral_stopper.gap",
+            "lateral_stopper.stiff_gap (where the stop's stiff end begins)"))
+
+
+def _consistent(values: dict, where: str, how: str = "") -> None:
+    for big, small, what in ORDERED:
+        if values[big] <= values[small]:
+            raise InputError(f"{what} must exceed {small}{how}", path=where)
+
+
+def _range(full: str, entry: dict, value: float, where: str):
+    """``range = [low, high]`` (the value's unit) and its ``range_source``, checked: two
+    numbers as the value must be (finite, > 0 or >= 0), low <= value <= high."""
+    span = entry.get("range")
+    if not (isinstance(span, list) and len(span) == 2):
+        raise InputError(f"{full}: range must be [low, high] in {entry.get('unit')}, got "
+                         f"{span!r}", path=where)
+    lo, hi = (check_value(f"{full}.range", v, where) for v in span)
+    if not lo <= value <= hi:
+        raise InputError(f"{full}: range [{lo:g}, {hi:g}] must contain the value {value:g}",
+                         path=where)
+    src = entry.get("range_source")
+    if not isinstance(src, str) or not src.strip():
+        raise InputError(f"{full}: a range needs a range_source saying where its span comes "
+                         "from (published spread, tolerance, scatter of a part)", path=where)
+    return (lo, hi), src
+
+
+def _consistent_ranges(veh: Vehicle, where: str) -> None:
+    """Every value the ranges allow keeps the file consistent: each ordered pair holds at the
+    worst ends of their ranges (the smaller's high against the larger's low)."""
+    for big, small, what in ORDERED:
+        lo_big = veh.ranges.get(big, (veh[big],))[0]
+        hi_small = veh.ranges.get(small, (None, veh[small]))[1]
+        if lo_big <= hi_small:
+            raise InputError(f"the ranges allow {big} = {lo_big:g} with {small} = "
+                             f"{hi_small:g}: {what} must exceed {small} over both ranges",
+                             path=where)
 
 
 # ------------------------------------------------------------------------- assembly
