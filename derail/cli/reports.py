@@ -49,7 +49,11 @@ def paper(
     = False,
     only: Annotated[list[str] | None, typer.Option(
         help="run only this study (repeatable): geometry, mounting, irregularity, kobe, "
-             "limit-curve")] = None,
+             "limit-curve, band (reads the band of `derail uncertainty`)")] = None,
+    band: Annotated[Path, typer.Option(help="folder of `derail uncertainty` whose band the "
+                                            "band study reads")] = Path("results/uncertainty"),
+    band_3dof: Annotated[Path, typer.Option(help="folder of the same samples' 3DOF band")] = (
+        Path("results/uncertainty-3dof")),
     quiet: Annotated[bool, typer.Option(help="no progress lines")] = False,
 ):
     """Run the paper's studies (Figs. 2-3, 8-10, 11, 12-13, 14) and write OUT/report.md with
@@ -61,7 +65,8 @@ def paper(
             typer.echo(f"[{k}/{n}] {note}", err=True)
 
     with command_errors(out, PAPER_INTERRUPTED, quiet=quiet, lock=out / "report.md"):
-        rep = run_report(out, quick=quick, only=only, progress=progress)
+        rep = run_report(out, quick=quick, only=only, progress=progress, band=band,
+                         band_3dof=band_3dof)
     n = {v: sum(r.verdict == v for st in rep["studies"] for r in st.rows)
          for v in ("agree", "differ", "no value")}
     typer.echo(f"wrote {rep['report']}: {n['agree']} agree, {n['differ']} differ, "

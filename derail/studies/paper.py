@@ -248,9 +248,91 @@ def limit_curve_study(out: Path, quick: bool) -> Study:
     return st
 
 
+#: where ``derail uncertainty`` writes the band of the default car, and its 3DOF twin
+BAND_DIR = Path("results/uncertainty")
+BAND_3DOF_DIR = Path("results/uncertainty-3dof")
+
+
+def band_study(out: Path, quick: bool, band: Path = BAND_DIR,
+               band_3dof: Path = BAND_3DOF_DIR) -> Study:
+    """The paper's statements against the band of the uncertain values: read from the files
+    ``derail uncertainty`` wrote (this study runs nothing: a band costs a curve per sample)."""
+    from derail.plot.band_figures import band_figure
+    from derail.studies import uncertainty as uq
+
+    st = Study("band", "The paper's statements inside the band of the uncertain values",
+               "Fig. 14", explained_in="docs/uncertainty.md")
+    path = Path(band) / "uncertainty.h5"
+    how = f"derail uncertainty -o {band}"
+    if not path.exists():
+        st.rows.append(Row("the band of the uncertain values", "no value", f"not computed: "
+                           f"run `{how}` first", "no value"))
+        return st
+    res = uq.read_uncertainty(path)
+    b = uq.band(res)
+    n = b["samples"]
+    band_figure(b, out / "fig14_band.png", paper_points=uq.PAPER_POINTS,
+                title=f"derailment limit: nominal and the band of {n} samples")
+    st.figures.append("fig14_band.png")
+    fs = b["frequency_hz"]
+    if 1.5 in fs:
+        j = fs.index(1.5)
+        lo, hi = b["p05_m"][j] * 1e3, b["p95_m"][j] * 1e3
+        st.rows.append(Row("limit at 1.5 Hz: 5-95 % band", "about 80 mm",
+                           f"{lo:.0f} to {hi:.0f} mm ({n} samples)",
+                           "agree" if lo <= 80.0 <= hi else "differ", "",
+                           "agree: the paper's value inside the band"))
+
+    def share(test):
+        return uq.share_of_samples(res, test)
+
+    low = share(lambda pts: all(p.mode == "jumping" for f, p in pts.items() if f < 1.2))
+    high = share(lambda pts: all(p.mode == "mounting" for f, p in pts.items() if f > 1.5))
+    st.rows += [Row("every limit below 1.2 Hz by jumping: share of samples", "jumping",
+                    low * 100, "agree" if low >= 0.5 else "differ", "%",
+                    "agree: at least half the samples"),
+                Row("every limit above 1.5 Hz by mounting: share of samples", "mounting",
+                    high * 100, "agree" if high >= 0.5 else "differ", "%",
+                    "agree: at least half the samples")]
+    st.rows.append(_above_3dof(res, Path(band_3dof) / "uncertainty.h5", band_3dof))
+    return st
+
+
+def _above_3dof(res, path: Path, folder) -> Row:
+    """The share of samples whose 39DOF limit is above their 3DOF limit at every frequency
+    (the same samples: the same vehicle file, seed, size and frequencies)."""
+    from derail.studies import uncertainty as uq
+
+    q = "39DOF limit above the 3DOF limit at every frequency: share of samples"
+    o = res["options"]
+    c = o.curve
+    cmd = (f"derail uncertainty --model 3dof --qp-limit {QP_LIMIT_3DOF:g} --samples "
+           f"{o.samples} --seed {o.seed} --frequencies "
+           f"{','.join(f'{f:g}' for f in sorted(c.frequencies))} --tol {c.tol:g} "
+           f"--amp-max {c.amp_max:g} --speed-kmh {c.speed_kmh:g} -o {folder}")
+    if not path.exists():
+        return Row(q, "yes", f"no 3DOF band: run `{cmd}`", "no value")
+    other = uq.read_uncertainty(path)
+    oo = other["options"]
+    if ((oo.samples, oo.seed, sorted(oo.curve.frequencies)) != (o.samples, o.seed,
+                                                                 sorted(o.curve.frequencies))
+            or [s.values for s in other["samples"]] != [s.values for s in res["samples"]]):
+        return Row(q, "yes", f"the 3DOF band is of other samples: run `{cmd}`", "no value")
+    three = {s.sample: {p.frequency_hz: p.limit_amplitude_m for p in s.points}
+             for s in other["samples"]}
+    if set(three) != {s.sample for s in res["samples"]}:
+        return Row(q, "yes", f"the 3DOF band is of other samples: run `{cmd}`", "no value")
+    sh = sum(all(p.limit_amplitude_m > three[s.sample][p.frequency_hz] for p in s.points)
+             for s in res["samples"]) / len(res["samples"])
+    return Row(q, "yes", sh * 100, "agree" if sh >= 0.5 else "differ", "%",
+               "agree: at least half the samples")
+
+
 STUDIES = {"geometry": geometry_study, "mounting": mounting_study,
            "irregularity": irregularity_study, "kobe": kobe_study,
-           "limit-curve": limit_curve_study}
+           "limit-curve": limit_curve_study, "band": band_study}
+#: studies that only read files other commands wrote: never cached, always read afresh
+READ_ONLY = ("band",)
 
 
 # --------------------------------------------------------------------------- driver
@@ -292,9 +374,11 @@ def _save(st: Study, path: Path, inputs: dict) -> None:
     _store(path, inputs).add(dataclasses.asdict(st))
 
 
-def run_report(out, *, quick: bool = False, only=None, progress=None) -> dict:
+def run_report(out, *, quick: bool = False, only=None, progress=None, band=BAND_DIR,
+               band_3dof=BAND_3DOF_DIR) -> dict:
     """Run (or read back) every study, write ``out/report.md``; returns
-    {"studies": [Study], "wall_s": s, "report": path}."""
+    {"studies": [Study], "wall_s": s, "report": path}. ``band``, ``band_3dof``: the folders
+    of ``derail uncertainty`` the band study reads."""
     out = Path(out)
     names = list(STUDIES) if not only else list(only)
     bad = [n for n in names if n not in STUDIES]
@@ -304,6 +388,14 @@ def run_report(out, *, quick: bool = False, only=None, progress=None) -> dict:
     t0 = time.perf_counter()
     studies = []
     for k, name in enumerate(names):
+        if name in READ_ONLY:
+            t1 = time.perf_counter()
+            st = band_study(out, quick, band, band_3dof)
+            st.wall_s = time.perf_counter() - t1
+            studies.append(st)
+            if progress is not None:
+                progress(k + 1, len(names), f"{name} read")
+            continue
         inputs = _inputs(name, quick)
         cache = out / "cache" / f"{name}-{digest(json.dumps(inputs, sort_keys=True))}.h5"
         st = _load(cache, inputs)

@@ -23,7 +23,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from derail.errors import InputError
-from derail.kernels.layout import MODE_NAMES
+from derail.kernels.layout import MODE_NAMES, PLANE_MODE_NAMES
 from derail.studies.executor import Executor
 from derail.studies.records import CurvePoint, Record
 
@@ -369,7 +369,9 @@ def influence(result) -> dict:
 
 
 # ------------------------------------------------------------------------------ the file
-MODE_FLAGS = tuple(m or "none" for m in MODE_NAMES)
+#: the mode flags of the file: the 39-DOF modes, then the plane models' own
+MODE_FLAGS = tuple(m or "none" for m in MODE_NAMES) + tuple(
+    m for m in PLANE_MODE_NAMES if m and m not in MODE_NAMES)
 
 
 def _layout(h, pts, uo, veh) -> None:
@@ -389,7 +391,7 @@ def _layout(h, pts, uo, veh) -> None:
     code = np.array([[MODE_FLAGS.index(m) for m in row] for row in md],
                     dtype=np.int8).reshape(lim.shape)
     flags = {"flag_values": np.arange(len(MODE_FLAGS), dtype=np.int8),
-             "flag_meanings": " ".join(MODE_FLAGS)}
+             "flag_meanings": " ".join(m.replace("/", "_over_") for m in MODE_FLAGS)}
     by = {(s.sample, p.frequency_hz): p for s in samples for p in s.points}
     rock = np.array([[by[(s.sample, f)].rocking for f in freqs] for s in samples],
                     dtype=np.int8).reshape(lim.shape)
@@ -479,3 +481,32 @@ def write_tables(result, b: dict, infl: dict, folder) -> list:
                  for k, (name, r, pv) in enumerate(ranked)]
     paths[2].write_text("\n".join(rows) + "\n")
     return paths
+
+
+def read_uncertainty(path) -> dict:
+    """A study file read back as ``uncertainty`` returns it (the nominal curve, the samples,
+    the parameters, the options), or an InputError naming the file."""
+    from derail.studies import store
+    from derail.studies.limit_curve import CurveOptions
+
+    d = store.read(path, KIND)
+    try:
+        o = dict(d["options"])
+        uo = UncertaintyOptions(CurveOptions(**{k: v for k, v in o.items()
+                                                if k not in ("samples", "seed")}),
+                                samples=int(o["samples"]), seed=int(o["seed"]))
+        pts = {p["sample"]: SampleCurve.from_dict(p) for p in d["points"]}
+    except (TypeError, ValueError, KeyError) as exc:
+        raise InputError(f"holds a study this version cannot read ({exc})",
+                         path=str(path)) from None
+    if NOMINAL not in pts:
+        raise InputError("holds no finished curve yet", path=str(path))
+    return {"nominal": pts[NOMINAL].points, "parameters": list(pts[NOMINAL].values),
+            "options": uo, "samples": [pts[k] for k in sorted(pts) if k != NOMINAL]}
+
+
+def share_of_samples(result, test) -> float:
+    """The share of the samples whose points satisfy ``test(points by frequency)``."""
+    s = result["samples"]
+    return sum(bool(test({p.frequency_hz: p for p in x.points})) for x in s) / len(s) \
+        if s else math.nan

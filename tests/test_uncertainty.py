@@ -1,0 +1,264 @@
+"""The uncertainty study (issue 27): ranges in the vehicle file, the Latin hypercube, the band
+equal to the nominal curve when every range is collapsed, the same limits on threads and
+Dask, resume, the file, the CLI's JSON, and the statistics against independent references."""
+
+import json
+import math
+import re
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from derail.errors import InputError
+from derail.studies import uncertainty as uq
+from derail.studies.limit_curve import CurveOptions
+from derail.vehicle.parameters import VEHICLE_DIR, load_vehicle
+
+GOOD = (VEHICLE_DIR / "shinkansen.toml").read_text()
+#: a small study: two frequencies with short runs, a coarse grid, two samples
+FREQS = [2.0, 2.5]
+
+
+def _vehicle(tmp_path, text, name="v.toml"):
+    p = tmp_path / name
+    p.write_text(text)
+    return p
+
+
+def _collapsed(text):
+    """Every range of the file set to [value, value]."""
+    def one(m):
+        return f"value = {m.group(1)}{m.group(2)}range = [{m.group(1)}, {m.group(1)}]"
+    return re.sub(r"value = ([0-9.e+-]+)(, .*?)range = \[[^\]]*\]", one, text)
+
+
+def _uo(vehicle="shinkansen", samples=2, freqs=FREQS, seed=3):
+    curve = CurveOptions(frequencies=list(freqs), amp_max=0.4, tol=0.01,
+                         check_monotonic=False, scenario={"vehicle": {"name": str(vehicle)}})
+    return uq.UncertaintyOptions(curve, samples=samples, seed=seed)
+
+
+def _limits(res):
+    return [[(p.frequency_hz, p.limit_amplitude_m, p.mode) for p in s.points]
+            for s in res["samples"]]
+
+
+# ------------------------------------------------------------------------ the vehicle file
+def test_every_estimate_of_the_default_car_has_a_range_with_its_source():
+    veh = load_vehicle()
+    estimates = [k for k, s in veh.sources.items() if "estimate" in s]
+    assert estimates and all(k in veh.ranges for k in estimates)
+    for k, (lo, hi) in veh.ranges.items():
+        assert lo <= veh[k] <= hi and lo < hi
+        assert len(veh.range_sources[k]) > 10
+    data = [k for k, s in veh.sources.items() if s.startswith("Series 300 data")]
+    assert data and not any(k in veh.ranges for k in data)  # data carries no range here
+
+
+RANGE = "range = [60000.0, 107000.0]"  # the car body's roll inertia
+SOURCE = 'range_source = "radius of gyration'
+
+
+@pytest.mark.parametrize("old, new, message", [
+    (RANGE, "range = [85000.0, 107000.0]", "must contain the value"),
+    (RANGE, "range = [-1.0, 107000.0]", "roll_inertia.range: value must be > 0"),
+    (RANGE, "range = [60000.0]", r"range must be \[low, high\]"),
+    (RANGE, 'range = ["low", 107000.0]', "must be a finite number"),
+    (SOURCE, 'range_note = "radius of gyration', "unknown keys"),
+    (SOURCE, 'range_source = " ", range_note = "radius', "unknown keys"),
+    ("range = [0.045, 0.06]", "range = [0.035, 0.06]", "allow lateral_stopper.stiff_gap"),
+])
+def test_bad_ranges_are_refused_naming_the_file_and_field(tmp_path, old, new, message):
+    assert old in GOOD
+    p = _vehicle(tmp_path, GOOD.replace(old, new, 1))
+    with pytest.raises(InputError, match=message) as exc:
+        load_vehicle(p)
+    assert str(p) in str(exc.value)
+
+
+def test_a_range_without_its_source_is_refused(tmp_path):
+    text = re.sub(r', range_source = "radius[^"]*"', "", GOOD, count=1)
+    with pytest.raises(InputError, match="car_body.roll_inertia: a range needs a range_source"):
+        load_vehicle(_vehicle(tmp_path, text))
+
+
+# ------------------------------------------------------------------------ the sample
+def test_latin_hypercube_is_stratified_seeded_and_log_where_wide():
+    veh = load_vehicle()
+    n = 16
+    a, b = uq.draw(veh, n, 7), uq.draw(veh, n, 7)
+    assert a == b and uq.draw(veh, n, 8) != a
+    for k, (lo, hi) in veh.ranges.items():
+        v = np.array([s[k] for s in a])
+        assert np.all((v >= lo) & (v <= hi))
+        u = (np.log(v / lo) / math.log(hi / lo)) if hi > 3 * lo else (v - lo) / (hi - lo)
+        # one sample in each of the n strata of the unit interval (Latin hypercube)
+        assert sorted(np.floor(u * n).astype(int)) == list(range(n)), k
+    assert uq.log_scaled(1e6, 4e6) and not uq.log_scaled(1e5, 3e5)
+
+
+def test_collapsed_ranges_draw_the_values(tmp_path):
+    veh = load_vehicle(_vehicle(tmp_path, _collapsed(GOOD)))
+    assert veh.ranges and all(lo == hi for lo, hi in veh.ranges.values())
+    for s in uq.draw(veh, 3, 1):
+        assert s == {k: veh[k] for k in veh.ranges}
+
+
+# ------------------------------------------------------------------------ the study
+@pytest.mark.slow
+def test_band_equals_the_nominal_curve_with_every_range_collapsed(tmp_path):
+    p = _vehicle(tmp_path, _collapsed(GOOD))
+    res = uq.uncertainty(_uo(p), tmp_path / "u.h5", workers=2)
+    b = uq.band(res)
+    assert b["samples"] == 2
+    for key in ("p05_m", "p50_m", "p95_m"):
+        assert b[key] == b["nominal_m"]
+    nominal = [(q.frequency_hz, q.limit_amplitude_m, q.mode) for q in res["nominal"]]
+    assert all(s == nominal for s in _limits(res))
+    assert all(f["beta"] == 0.0 for f in b["fragility"])
+
+
+@pytest.fixture(scope="module")
+def threads(tmp_path_factory):
+    d = tmp_path_factory.mktemp("uq")
+    return uq.uncertainty(_uo(), d / "uncertainty.h5", workers=2), d / "uncertainty.h5"
+
+
+@pytest.mark.slow
+def test_threads_and_dask_give_the_same_samples_and_limits(threads, tmp_path):
+    pytest.importorskip("distributed")
+    res, _ = threads
+    dask = uq.uncertainty(_uo(), tmp_path / "d.h5", scheduler="local")
+    assert [s.values for s in dask["samples"]] == [s.values for s in res["samples"]]
+    assert _limits(dask) == _limits(res)
+    assert res["samples"][0].values != res["samples"][1].values
+
+
+@pytest.mark.slow
+def test_an_interrupted_study_resumes_to_the_uninterrupted_result(threads, tmp_path):
+    res, _ = threads
+    path = tmp_path / "r.h5"
+
+    def stop_after_first_sample(done, total, note):
+        if "sample 1 done" in note:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        uq.uncertainty(_uo(), path, workers=1, progress=stop_after_first_sample)
+    from derail.studies.store import read
+
+    stored = read(path, uq.KIND)["points"]
+    assert sorted(s["sample"] for s in stored) == [uq.NOMINAL, 0]  # finished ones only
+    notes = []
+    again = uq.uncertainty(_uo(), path, workers=1,
+                           progress=lambda d, n, note: notes.append(note))
+    assert any("1 of 2 samples read back" in n for n in notes)
+    assert _limits(again) == _limits(res)
+    with pytest.raises(InputError, match="other inputs"):
+        uq.uncertainty(_uo(seed=4), path, workers=1)
+
+
+@pytest.mark.slow
+def test_the_file_opens_in_xarray_with_units_on_every_variable(threads):
+    xr = pytest.importorskip("xarray")
+    pytest.importorskip("h5netcdf")
+    res, path = threads
+    with xr.open_dataset(path, engine="h5netcdf") as ds:
+        assert ds["limit_amplitude_m"].dims == ("sample", "frequency_hz")
+        assert list(ds["frequency_hz"].values) == FREQS
+        assert ds["mode"].attrs["flag_meanings"].split()[1:4] == ["jumping", "mounting",
+                                                                 "overturning"]
+        for name, v in ds.variables.items():
+            assert "units" in v.attrs, name
+        np.testing.assert_array_equal(ds["limit_amplitude_m"].values,
+                                      uq.limits(res["samples"], FREQS))
+    with xr.open_dataset(path, engine="h5netcdf", group="parameters") as ps:
+        assert ps["car_body.cg_height"].attrs["units"] == "m"
+        assert ps["car_body.cg_height"].dims == ("sample",)
+        assert len(ps.data_vars) == len(res["parameters"])
+
+
+@pytest.mark.slow
+def test_quick_json_prints_an_ordered_band_and_shares_that_sum_to_one(tmp_path):
+    proc = subprocess.run([sys.executable, "-m", "derail.cli", "uncertainty", "--quick", "--json",
+                           "-o", str(tmp_path)], capture_output=True, text=True, timeout=600)
+    assert proc.returncode == 0, proc.stderr
+    d = json.loads(proc.stdout)
+    assert set(d) == {"frequency_hz", "nominal_m", "p05_m", "p50_m", "p95_m", "mode_share",
+                      "samples"}
+    assert d["frequency_hz"] == [1.0, 1.5, 2.5] and d["samples"] >= 4
+    for j in range(3):
+        assert d["p05_m"][j] <= d["p50_m"][j] <= d["p95_m"][j]
+        assert sum(s[j] for s in d["mode_share"].values()) == pytest.approx(1.0)
+    assert {"jumping", "mounting", "overturning"} <= set(d["mode_share"])
+    for f in ("uncertainty_band.png", "uncertainty_fragility.png", "uncertainty_samples.csv"):
+        assert (tmp_path / f).stat().st_size > 0
+
+
+# ------------------------------------------------------------------------ the statistics
+class _Fake:
+    def __init__(self, freqs):
+        self.curve = CurveOptions(frequencies=freqs)
+
+
+def _fake_result(x, y, names):
+    from derail.studies.records import CurvePoint
+
+    def point(a):
+        return CurvePoint(frequency_hz=1.0, limit_amplitude_m=float(a), mode="jumping",
+                          wheel=0, rocking=False, non_monotonic=False, method="margin")
+
+    samples = [uq.SampleCurve(sample=i, values=dict(zip(names, map(float, row), strict=True)),
+                              points=[point(a)]) for i, (row, a) in enumerate(zip(x, y,
+                                                                                  strict=True))]
+    return {"samples": samples, "parameters": names, "options": _Fake([1.0]),
+            "nominal": [point(np.median(y))]}
+
+
+def test_prcc_ranks_the_parameter_the_limit_follows_first():
+    """y depends on a (monotone, nonlinear) and weakly on b, not on c: PRCC ranks a first and
+    near 1 (a monotone relation has rank correlation 1 once the others are removed), c
+    last and near 0."""
+    rng = np.random.default_rng(0)
+    n = 60
+    x = rng.random((n, 3))
+    y = np.exp(3 * x[:, 0]) + 0.3 * x[:, 1]
+    ranked = uq.influence(_fake_result(x, y, ["a", "b", "c"]))[1.0]
+    assert [r[0] for r in ranked][0] == "a" and ranked[0][1] > 0.95
+    assert ranked[-1][0] == "c" and abs(ranked[-1][1]) < 0.3 and ranked[-1][2] > 0.01
+
+
+def test_fragility_fit_is_the_lognormal_maximum_likelihood():
+    from scipy import stats
+
+    rng = np.random.default_rng(1)
+    a = np.exp(rng.normal(math.log(0.12), 0.25, 200))
+    fit = uq.fragility(np.concatenate([a, [math.inf]]))
+    shape, _, scale = stats.lognorm.fit(a, floc=0.0)
+    assert fit["theta_m"] == pytest.approx(scale, rel=1e-6)
+    assert fit["beta"] == pytest.approx(shape, rel=1e-6)
+    assert fit["n"] == 200 and fit["censored"] == 1
+
+
+@pytest.mark.slow
+def test_the_paper_report_reads_the_band_and_pairs_the_3dof_samples(threads, tmp_path):
+    from derail.studies.paper import band_study
+
+    res, path = threads
+    missing = band_study(tmp_path, False, tmp_path / "none", tmp_path / "none3")
+    assert [r.verdict for r in missing.rows] == ["no value"]
+    three = _uo()
+    three.curve.model, three.curve.qp_limit = "3dof", 2.0
+    d3 = tmp_path / "three"
+    d3.mkdir()
+    other = uq.uncertainty(three, d3 / "uncertainty.h5", workers=2)
+    st = band_study(tmp_path, False, path.parent, d3)
+    row = st.rows[-1]
+    assert row.quantity.startswith("39DOF limit above the 3DOF")
+    pairs = [all(p.limit_amplitude_m > q.limit_amplitude_m for p, q in
+                 zip(a.points, b.points, strict=True))
+             for a, b in zip(res["samples"], other["samples"], strict=True)]
+    assert row.ours == pytest.approx(100.0 * sum(pairs) / len(pairs))
+    assert (tmp_path / "fig14_band.png").stat().st_size > 0
