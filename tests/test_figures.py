@@ -173,3 +173,52 @@ def test_modes_figure(drawn, tmp_path):
 
     figures.modes_figure(natural_modes(linear_model()), tmp_path / "m.png")
     _check(drawn)
+
+
+def test_irregularity_and_mounting_figures(drawn, tmp_path):
+    from derail.track.irregularity import Irregularity, synthesize
+
+    x, v, slope = synthesize("paper-lateral", 400.0, 0.25, (1.0, 100.0), 3)
+    irr = Irregularity(0.25, v, np.zeros_like(v), np.zeros_like(v), slope)
+    figures.irregularity_figure(irr, {"lateral": ("paper-lateral", v)}, tmp_path / "i.png")
+    t = np.linspace(0.0, 2.0, 400)
+    recs = [{"time": t, "q_over_p": 0.6 * t, "contact": np.where(t > 1.0, 3, 1),
+             "lateral_m": -0.004 * t, "attack_angle_rad": a, "mu": mu,
+             "message": "mounted: flange tip over the crown at t = 1.90 s",
+             "limit_q_over_p": 1.1 - 3 * a, "nadal_q_over_p": 0.9 if mu < 0.2 else 0.7}
+            for a in (-0.03, 0.0, 0.03) for mu in (0.1, 0.25)]
+    figures.mounting_figures(recs, tmp_path)
+    _check(drawn)
+
+
+def test_uncertainty_figures(drawn, tmp_path, monkeypatch):
+    from derail.plot import band_figures
+    from derail.studies.uncertainty import PAPER_POINTS, fragility
+
+    monkeypatch.setattr(band_figures, "_save", figures._save)  # the keeping one
+    f = [0.5, 0.75, 1.0, 1.25, 1.5, 1.75, 2.0, 2.25, 2.5, 2.75, 3.0]
+    rng = np.random.default_rng(2)
+    nominal = np.array([0.37, 0.22, 0.16, 0.12, 0.13, 0.12, 0.07, 0.07, 0.06, 0.06, 0.06])
+    lim = nominal * np.exp(rng.normal(0.0, 0.2, (64, len(f))))
+    b = {"frequency_hz": f, "nominal_m": list(nominal), "samples": 64,
+         **{f"p{q:02d}_m": list(np.percentile(lim, q, axis=0)) for q in (5, 50, 95)},
+         "mode_share": {"jumping": [1.0] * 4 + [0.4] + [0.1] * 6,
+                        "mounting": [0.0] * 4 + [0.6] + [0.9] * 6,
+                        "overturning": [0.0] * 11},
+         "fragility": [fragility(lim[:, j]) for j in range(len(f))]}
+    what = "shinkansen car, 64 samples of 31 uncertain values (seed 1), 39dof, 200 km/h"
+    band_figures.band_figure(b, tmp_path / "b.png", paper_points=PAPER_POINTS,
+                             title=f"derailment limit, nominal and band: {what}")
+    band_figures.fragility_figure(b, lim, tmp_path / "f.png", frequencies=[1.0, 1.5, 2.5],
+                                  title=f"fragility: {what}")
+    pts = [figures_point(fq, a) for fq, a in zip(f, nominal, strict=True)]
+    figures.limit_curve_figure(pts, tmp_path / "c.png", paper_points=PAPER_POINTS,
+                               title="derailment limit: 39-DOF model, guard, 9DOF and 3DOF")
+    _check(drawn)
+
+
+def figures_point(f, lim):
+    from derail.studies.records import CurvePoint
+
+    return CurvePoint(frequency_hz=f, limit_amplitude_m=lim, mode="mounting", wheel=2,
+                      rocking=False, non_monotonic=False, method="margin")

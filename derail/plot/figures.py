@@ -290,11 +290,12 @@ MODE_MARKS = {"jumping": ("^", "C3"), "mounting": ("s", "C0"), "overturning": ("
 COMPARE_STYLES = ("--", ":", "-.", (0, (5, 1, 1, 1, 1, 1)), (0, (1, 3)))
 
 
-def limit_curve_figure(points, path, title="", others=None) -> Path:
+def limit_curve_figure(points, path, title="", others=None, paper_points=()) -> Path:
     """Limit amplitude against frequency like the paper's Fig. 14: the limit as a line with
     its points as filled markers by mode (rocking ringed), the search's runs faint (those above
     the plot as arrows at its top edge), comparison curves in greyscale-safe styles, and the
-    limit's peak acceleration (2 pi f)^2 A in g on a second axis."""
+    limit's peak acceleration (2 pi f)^2 A in g on a second axis; ``paper_points``
+    ((frequency, amplitude [m], what)) marked as the paper's."""
     plt = _plt()
     fig, ax = plt.subplots(figsize=(11.5, 6))
     f = np.array([p["frequency_hz"] for p in points])
@@ -302,7 +303,8 @@ def limit_curve_figure(points, path, title="", others=None) -> Path:
     curves = [lim] + [np.array([q["limit_amplitude_m"] for q in pts]) * 1000
                       for pts in (others or {}).values()]
     finite = np.concatenate([c[np.isfinite(c)] for c in curves] + [np.zeros(1)])
-    top = 1.3 * max(float(finite.max()), 1.0)
+    top = 1.3 * max(float(finite.max()), 1.0,
+                    max((a * 1000 for _, a, _ in paper_points), default=0.0))
     ax.plot(f, lim, "k-", lw=1.5, label="derailment limit (this run)", zorder=4)
     seen = set()
     for p in points:
@@ -338,6 +340,9 @@ def limit_curve_figure(points, path, title="", others=None) -> Path:
         ax.plot([q["frequency_hz"] for q in pts], [q["limit_amplitude_m"] * 1000 for q in pts],
                 color="0.3", ls=COMPARE_STYLES[k % len(COMPARE_STYLES)], lw=1.3, label=name,
                 zorder=3)
+    for k, (fp, a, what) in enumerate(paper_points):
+        ax.scatter([fp], [a * 1000], marker="*", s=170, color=("C3", "C1")[k % 2],
+                   edgecolors="k", linewidths=0.6, zorder=6, label=f"paper: {what}")
     ax.set_ylim(0.0, top)
     ax.set_xlabel("frequency of the track's lateral shaking [Hz]")
     ax.set_ylabel("amplitude of the shaking (0-peak) [mm]")

@@ -190,6 +190,7 @@ def _curve(out: Path, name: str, quick: bool, **kw):
 
 def limit_curve_study(out: Path, quick: bool) -> Study:
     from derail.plot.figures import limit_curve_figure
+    from derail.studies.uncertainty import PAPER_POINTS
 
     st = Study("limit-curve", "Derailment-limit curve, artificial lateral wave (6(4))",
                "Fig. 14", explained_in="docs/limit-curves.md")
@@ -200,7 +201,8 @@ def limit_curve_study(out: Path, quick: bool) -> Study:
     limit_curve_figure(base, out / "fig14_limit_curve.png",
                        title="derailment limit: 39-DOF model, guard, 9DOF and 3DOF",
                        others={"39-DOF with guard": guard, "9DOF plane model": nine,
-                               f"3DOF plane model (Q/P > {QP_LIMIT_3DOF:g})": three})
+                               f"3DOF plane model (Q/P > {QP_LIMIT_3DOF:g})": three},
+                       paper_points=PAPER_POINTS)
     st.figures.append("fig14_limit_curve.png")
     tol = 0.01 if quick else 1e-3
 
