@@ -119,5 +119,6 @@ def test_trajectory_file_labels_the_kernel_parameters(tmp_path):
         assert set(g) == set(L.PAR_NAMES)
         assert g["speed"][()] == pytest.approx(200 / 3.6)
         assert g["kry"].attrs["units"] == "N/m"
-        assert h["state"].attrs["columns"][L.wheelset_dof(1, L.WS_YAW)] == "wheelset2_yaw"
+        assert h["state"].attrs["state_names"][L.wheelset_dof(1, L.WS_YAW)] == "wheelset2_yaw"
+        assert h["state/wheelset2_yaw"].attrs["units"] == "rad"
     assert read_result(path).parameters["par"]["y_tip"] == res.parameters["y_tip_m"]

@@ -58,7 +58,7 @@ def test_every_group_of_a_trajectory_opens_in_xarray_without_phony_dims(short_ru
     path, res = short_run
     with h5py.File(path) as h:
         groups = list(_groups(h))
-    assert set(groups) == {"/", "/wheel", "/track", "/kernel_parameters"}
+    assert set(groups) == {"/", "/state", "/wheel", "/track", "/kernel_parameters"}
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # h5netcdf warns when it makes up a dimension
         for g in groups:
@@ -78,6 +78,12 @@ def test_every_group_of_a_trajectory_opens_in_xarray_without_phony_dims(short_ru
     assert list(c.attrs["flag_values"]) == [0, 1, 2, 3]
     root = xr.open_dataset(path, engine="h5netcdf")
     assert root["static_wheel_load"].dims == ("wheel_name",)
+    state = xr.open_dataset(path, engine="h5netcdf", group="state")
+    assert len(state.data_vars) == 78 and state["truck2_roll"].attrs["units"] == "rad"
+    from derail.kernels.layout import STATE_NAMES
+
+    assert state["body_z"].attrs["static_value"] == res.static_state[
+        STATE_NAMES.index("body_z")] != 0.0
 
 
 def test_export_round_trips_the_columns_to_csv(short_run, tmp_path):

@@ -94,10 +94,12 @@ def test_trajectory_opens_in_xarray_by_name(kobe_file):
     p = wheels["P"].sel(wheel="wheelset 2 right")
     assert p.dims == ("time",) and wheels["P"].attrs["units"] == "N"
     np.testing.assert_array_equal(p.values, res.wheel["P"][:, 2])
+    state = xr.open_dataset(path, engine="h5netcdf", group="state")
+    assert state["wheelset1_y"].dims == ("time",)
+    assert state["wheelset1_y"].attrs["units"] == "m"
+    np.testing.assert_array_equal(state["wheelset1_y"].values, res.column("wheelset1_y"))
     root = xr.open_dataset(path, engine="h5netcdf")
-    assert root["state"].dims == ("time", "state_name")
-    np.testing.assert_array_equal(root["state"].sel(state_name="wheelset1_y").values,
-                                  res.column("wheelset1_y"))
+    assert "static_wheel_load" in root and "state" not in root  # a group, not a matrix
 
 
 def test_trajectory_replays_its_run_alone(kobe_file, tmp_path):

@@ -239,8 +239,10 @@ def test_trajectory_file(tmp_path):
     assert not list(tmp_path.glob("*.tmp"))
     with h5py.File(path) as h:
         assert h["time"].attrs["units"] == "s"
-        assert list(h["state"].attrs["columns"]) == list(STATE_NAMES)
-        assert h["state"].compression == "gzip"
+        assert list(h["state"].attrs["state_names"]) == list(STATE_NAMES)
+        assert h["state/wheelset1_y"].compression == "gzip"
+        assert h["state/wheelset1_y"].attrs["units"] == "m"
+        assert h["state/body_roll_dot"].attrs["long_name"] == "car body roll angle, rate"
         for k in ("P", "Q", "Tx", "T", "y_wr", "lift", "contact"):
             assert h["wheel"][k].shape == (res.time.size, 8)
         for k in ("derailed", "derail_mode", "derail_time_s", "derail_wheel",
@@ -248,6 +250,7 @@ def test_trajectory_file(tmp_path):
             assert k in h.attrs
     back = read_result(path)
     np.testing.assert_array_equal(back.state, res.state)
+    np.testing.assert_array_equal(back.static_state, res.static_state)
     # the file alone reproduces its run
     again = simulate(back.scenario)
     np.testing.assert_allclose(again.state, res.state, rtol=0, atol=1e-12)

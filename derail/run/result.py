@@ -53,6 +53,58 @@ def _labels(h, name, labels):
     return d
 
 
+#: the state's quantities by the suffix of their names
+_QUANTITY = {"y": "lateral displacement", "z": "vertical displacement", "roll": "roll angle",
+             "pitch": "pitch angle", "yaw": "yaw angle"}
+
+
+def state_long_name(name: str) -> str:
+    """'wheelset2_yaw_dot' -> 'wheelset 2 yaw angle, rate'; 'rail3_y' -> 'lateral rail mass
+    3 lateral displacement'."""
+    rate = name.endswith("_dot")
+    base = name[:-4] if rate else name
+    body, q = base.rsplit("_", 1)
+    for prefix, what in (("wheelset", "wheelset "), ("truck", "truck "),
+                         ("rail", "lateral rail mass ")):
+        if body.startswith(prefix):
+            body = what + body[len(prefix):]
+    body = "car body" if body == "body" else body
+    return f"{body} {_QUANTITY.get(q, q)}" + (", rate" if rate else "")
+
+
+def _write_state(h, time, state, static_state, rows, packed) -> None:
+    """The state as a group of one dataset per variable (layout.STATE_NAMES) on the group's
+    time axis, each with its units, long_name and its static-equilibrium value."""
+    g = h.create_group("state")
+    g.attrs["order"] = "the 39 DOF (layout.DOF_NAMES) then their rates (_dot), as state_names"
+    g.attrs["state_names"] = list(STATE_NAMES)
+    gt = g.create_dataset("time", data=time)
+    gt.attrs["units"] = "s"
+    gt.attrs["long_name"] = "time"
+    gt.make_scale("time")
+    n = time.size
+    for i, (name, unit) in enumerate(zip(STATE_NAMES, STATE_UNITS, strict=True)):
+        d = g.create_dataset(name, data=state[:, i], chunks=(rows,) if n else None, **packed)
+        d.attrs["units"] = unit
+        d.attrs["long_name"] = state_long_name(name)
+        d.attrs["static_value"] = float(static_state[i])
+        d.dims[0].attach_scale(gt)
+
+
+def _read_state(h):
+    """(state [time, variable], static state) from the /state group (or the matrix of a
+    file of version 0.2)."""
+    import h5py
+
+    if isinstance(h["state"], h5py.Dataset):  # the 0.2 matrix
+        return h["state"][()], h["static_state"][()]
+    g = h["state"]
+    cols = [g[name][()] for name in STATE_NAMES]
+    state = np.column_stack(cols) if cols[0].size else np.zeros((0, len(STATE_NAMES)))
+    static = np.array([float(g[name].attrs["static_value"]) for name in STATE_NAMES])
+    return state, static
+
+
 def _write_track(h, track: dict) -> None:
     """The track input of the run, as the kernel sampled it: the shaking in time (rows
     layout.TIME_ROWS from t0 every dt) and, if any, the irregularity in space (rows
@@ -196,7 +248,8 @@ class Result:
     def to_hdf5(self, path) -> Path:
         """Atomic write (temporary file, then rename), chunked and compressed. The file holds
         the track input the run used (``/track``) and labels its dimensions (HDF5 dimension
-        scales: ``time``, ``state_name``, ``wheel``), so that it opens as an xarray Dataset
+        scales: ``time``, ``wheel``; the state as ``/state``, one dataset per variable), so
+        that each group opens as an xarray Dataset
         through h5netcdf; wheels are labelled as the paper counts them, "wheelset 2 right"
         (array index i = 2 (j - 1) + side, side 0 right, 1 left, wheelset j from 1, front
         first)."""
@@ -223,19 +276,7 @@ class Result:
             t.attrs["units"] = "s"
             t.attrs["long_name"] = "time"
             t.make_scale("time")
-            names = _labels(h, "state_name", STATE_NAMES)
-            d = h.create_dataset("state", data=self.state,
-                                 chunks=(rows, self.state.shape[1]) if n else None, **packed)
-            d.attrs["columns"] = list(STATE_NAMES)
-            d.attrs["units"] = list(STATE_UNITS)
-            d.dims[0].attach_scale(t)
-            d.dims[1].attach_scale(names)
-            d.attrs["long_name"] = "state: the 39 DOF and their rates (columns state_name)"
-            d = h.create_dataset("static_state", data=self.static_state)
-            d.attrs["columns"] = list(STATE_NAMES)
-            d.attrs["units"] = list(STATE_UNITS)
-            d.attrs["long_name"] = "static equilibrium state (columns state_name)"
-            d.dims[0].attach_scale(names)
+            _write_state(h, self.time, self.state, self.static_state, rows, packed)
             root_wheels = _labels(h, "wheel_name", WHEEL_LABELS)  # /wheel is the group
             d = h.create_dataset("static_wheel_load", data=self.static_wheel_load)
             d.attrs["units"] = "N"
@@ -287,10 +328,13 @@ def read_result(path) -> Result:
 
 def _read(h) -> Result:
     missing = [f"wheel/{k}" for k in WHEEL_FIELDS if f"wheel/{k}" not in h]
-    missing += [k for k in ("time", "state", "static_state", "static_wheel_load") if k not in h]
+    missing += [k for k in ("time", "state", "static_wheel_load") if k not in h]
+    if "state" in h and hasattr(h["state"], "keys"):  # a group: a dataset per variable
+        missing += [f"state/{k}" for k in STATE_NAMES if k not in h["state"]]
     if missing:
         raise KeyError(", ".join(missing))
-    return Result(time=h["time"][()], state=h["state"][()],
+    state, static = _read_state(h)
+    return Result(time=h["time"][()], state=state,
                   wheel={k: np.asarray(h["wheel"][k][()], dtype=float) for k in WHEEL_FIELDS},
                   status=int(h.attrs["status"]), derailed=bool(h.attrs["derailed"]),
                   derail_mode=str(h.attrs["derail_mode"]),
@@ -298,7 +342,7 @@ def _read(h) -> Result:
                   derail_wheel=int(h.attrs["derail_wheel"]),
                   derail_rocking=bool(h.attrs.get("derail_rocking", False)),
                   message=str(h.attrs["message"]), info=json.loads(h.attrs["info"]),
-                  static_state=h["static_state"][()],
+                  static_state=static,
                   static_wheel_load=h["static_wheel_load"][()],
                   scenario=json.loads(h.attrs["scenario"]),
                   parameters=json.loads(h.attrs["parameters"]), track=_read_track(h))
