@@ -222,3 +222,20 @@ def figures_point(f, lim):
 
     return CurvePoint(frequency_hz=f, limit_amplitude_m=lim, mode="mounting", wheel=2,
                       rocking=False, non_monotonic=False, method="margin")
+
+
+@pytest.mark.slow
+def test_record_limit_figure_with_the_vehicle_response(drawn, tmp_path):
+    from derail.run.scenario import SCENARIO_DIR
+    from derail.run.simulate import simulate
+    from derail.track import excitation as ex
+
+    rec = ex.process_record(ex.read_record(SCENARIO_DIR.parent / "records" / "kobe_kjma_rsn1106"
+                                           / "RSN1106_KOBE_KJM000.AT2"), highpass_hz=0.05)
+    run = simulate("artificial_wave", duration=2.0)
+    pts = _scale_points()[:2]
+    seismic.record_limit_figure(rec, pts, tmp_path / "r.png", responses={1: run, -1: run},
+                                title="RSN1106_KOBE_KJM000.AT2: critical run, the derailing "
+                                      "wheel's response")
+    _check(drawn)
+    assert len(drawn[0].axes) == 8  # input, y_wr, lift, load per polarity

@@ -95,7 +95,7 @@ def record_limit_cmd(
     """Bisection on the record's scale factor, per polarity: a derailing run at the critical
     scale, a safe run within --tol below it. Writes HDF5, CSV and the critical run's figure."""
     from derail.plot.seismic import record_limit_figure
-    from derail.studies.record_limit import RecordOptions, _ground, record_limit
+    from derail.studies.record_limit import RecordOptions, _ground, critical_runs, record_limit
 
     files = [out / "record_limit.h5", out / "record_limit.csv", out / "record_limit.png"]
     with command_errors(out, lock=files[0]):
@@ -116,7 +116,9 @@ def record_limit_cmd(
                 w.writerow([p["polarity"], f"{p['critical_scale']:.6g}", p["mode"],
                             int(bool(p.get("rocking"))), _label(p["wheel"]),
                             f"{p['time_s']:.4f}", len(p["runs"])])
-        record_limit_figure(_ground(o), pts, files[2], title=f"{record.name}: critical run"
+        responses = critical_runs(o, pts, workers=workers)  # the vehicle's response
+        record_limit_figure(_ground(o), pts, files[2], responses=responses,
+                            title=f"{record.name}: critical run, the derailing wheel's response"
                             + (f" on a deck T = {structure_period:g} s"
                                if structure_period else ""))
     if as_json:

@@ -11,29 +11,65 @@ import numpy as np
 from derail.plot.figures import _plt, _save
 
 
-def record_limit_figure(ground, points, path, title="") -> Path:
-    """Per polarity: the ground's lateral acceleration at the critical scale (in the track's
-    frame), the derailment marked with its mode and wheel."""
+def record_limit_figure(ground, points, path, title="", responses=None) -> Path:
+    """Per polarity (a column each): the ground's lateral acceleration at the critical scale
+    (in the track's frame) and, from the critical run in ``responses`` ({polarity: Result}),
+    the derailing wheel's y_wr against the flange tip, its lift against the flange height and
+    its load P/P_s; the derailment marked in every panel."""
     from derail.run.result import wheel_label
 
+    responses = responses or {}
+    rows = 4 if responses else 1
     plt = _plt()
-    fig, axes = plt.subplots(len(points), 1, figsize=(10, 2.8 * len(points)), sharex=True,
-                             squeeze=False)
-    for ax, p in zip(axes[:, 0], points, strict=True):
+    fig, axes = plt.subplots(rows, len(points), figsize=(5.6 * len(points) + 1.0,
+                                                         2.0 * rows + 1.4),
+                             sharex=True, squeeze=False)
+    for c, p in enumerate(points):
         s = p["critical_scale"] if math.isfinite(p["critical_scale"]) else 1.0
+        ax = axes[0, c]
         ax.plot(ground.time, p["polarity"] * s * ground.acc, lw=0.7, color="0.3")
-        ax.set_ylabel("lateral acc. [m/s$^2$]")
-        if p["mode"]:
-            ax.axvline(p["time_s"], color="C3", lw=1.2)
-            ax.annotate(f"{p['mode']}, {wheel_label(p['wheel'])}, t = {p['time_s']:.2f} s",
-                        (p["time_s"], 0.9), xycoords=("data", "axes fraction"), fontsize=8,
-                        color="C3", xytext=(4, 0), textcoords="offset points")
+        what = (f"{p['mode']}, {wheel_label(p['wheel'])}, t = {p['time_s']:.2f} s"
+                if p["mode"] else p.get("note", ""))
         ax.set_title(f"polarity {p['polarity']:+d}: critical scale {p['critical_scale']:.3g}"
-                     + (f" ({p['note']})" if p.get("note") else ""), fontsize=9)
-        ax.grid(alpha=0.3)
-    axes[-1, 0].set_xlabel("time [s]")
+                     + (f"\n{what}" if what else ""), fontsize=9)
+        res = responses.get(p["polarity"])
+        if res is not None:
+            _response(axes[1:, c], res, p["wheel"])
+            lo = float(res.time[0])
+            ax.set_xlim(lo, float(res.time[-1]))
+        for a in axes[:, c]:
+            a.grid(alpha=0.3)
+            if p["mode"]:
+                a.axvline(p["time_s"], color="C3", lw=1.0)
+        axes[-1, c].set_xlabel("time [s]")
+    labels = ["lateral ground\nacc. [m/s$^2$]", "y_wr [mm]\n(outward +)", "lift [mm]",
+              "load P/P_s [-]"]
+    for r in range(rows):
+        axes[r, 0].set_ylabel(labels[r])
     fig.suptitle(title or "critical run of the record", fontsize=10)
     return _save(fig, path)
+
+
+def _response(axes, res, wheel) -> None:
+    """The derailing wheel's y_wr (with the flange tip), lift (with the flange height) and
+    P/P_s in three panels."""
+    w = int(wheel) if wheel is not None and wheel >= 0 else 0
+    t = res.time
+    par = res.parameters
+    ind = res.indices()
+    ax_y, ax_l, ax_p = axes
+    ax_y.plot(t, res.wheel["y_wr"][:, w] * 1e3, color="C0", lw=0.8)
+    ax_y.axhline(par["y_tip_m"] * 1e3, color="k", lw=0.8, ls="-.")
+    ax_y.annotate("flange tip y_tip", (0.01, par["y_tip_m"] * 1e3), xytext=(0, 2),
+                  xycoords=("axes fraction", "data"), textcoords="offset points", fontsize=7)
+    ax_l.plot(t, res.wheel["lift"][:, w] * 1e3, color="C0", lw=0.8)
+    fh = float(ind["flange_height_m"]) * 1e3
+    ax_l.axhline(fh, color="k", lw=0.8, ls=":")
+    ax_l.annotate("flange height", (0.01, fh), xytext=(0, 2), xycoords=("axes fraction",
+                                                                       "data"),
+                  textcoords="offset points", fontsize=7)
+    ax_p.plot(t, res.wheel["P"][:, w] / res.static_wheel_load[w], color="C0", lw=0.8)
+    ax_p.axhline(1.0, color="k", lw=0.6, ls=":")
 
 
 def safety_diagram_figure(points, path, title="") -> Path:

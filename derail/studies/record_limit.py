@@ -124,7 +124,8 @@ class RecordEvaluator:
         self.duration = float(sc.data["duration"])
         self.model = static_equilibrium(build_model(sc))
 
-    def __call__(self, scale: float, polarity: int) -> ScaleRun:
+    def result(self, scale: float, polarity: int):
+        """The whole run (a ``Result``) at ``scale`` and ``polarity``."""
         from derail.run.simulate import RunInterrupted, simulate
 
         if self.stop.is_set():
@@ -133,7 +134,10 @@ class RecordEvaluator:
         tt[[L.TT_LAT, L.TT_LAT_V]] *= polarity * scale
         tt[[L.TT_VER, L.TT_VER_V]] *= scale
         model = dataclasses.replace(self.model, ttab=np.ascontiguousarray(tt))
-        res = simulate(model.scenario, model=model, duration=self.duration, stop=self.stop)
+        return simulate(model.scenario, model=model, duration=self.duration, stop=self.stop)
+
+    def __call__(self, scale: float, polarity: int) -> ScaleRun:
+        res = self.result(scale, polarity)
         if res.status not in (0, 1):
             raise InputError(f"the run at scale {scale:g}, polarity {polarity:+d} diverged "
                              f"(status {res.status}); reduce solver.dt_tread")
@@ -181,6 +185,17 @@ def record_limit(o: RecordOptions, polarities=POLARITIES, *, workers=None,
 
     out = dict(executor.map(one, list(polarities)))
     return {"points": [out[p] for p in polarities], "duration_s": ev.duration}
+
+
+def critical_runs(o: RecordOptions, points, *, workers=None) -> dict:
+    """The critical run of each point that derails (its run at the critical scale, run again
+    whole for the vehicle's response): {polarity: Result}."""
+    o = o.validated()
+    executor = Executor(workers)
+    ev = RecordEvaluator(o, stop=executor.stop)
+    todo = [p for p in points if math.isfinite(p["critical_scale"])]
+    return {p["polarity"]: res for p, res in executor.map(
+        lambda p: ev.result(p["critical_scale"], p["polarity"]), todo)}
 
 
 # ------------------------------------------------------------------------ safety diagram
