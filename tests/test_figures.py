@@ -234,7 +234,8 @@ def test_record_limit_figure_with_the_vehicle_response(drawn, tmp_path):
                                            / "RSN1106_KOBE_KJM000.AT2"), highpass_hz=0.05)
     run = simulate("artificial_wave", duration=2.0)
     pts = _scale_points()[:2]
-    seismic.record_limit_figure(rec, pts, tmp_path / "r.png", responses={1: run, -1: run},
+    seismic.record_limit_figure(rec, pts, tmp_path / "r.png",
+                                responses={1: (run, 6), -1: (run, 7)},
                                 title="RSN1106_KOBE_KJM000.AT2: critical run, the derailing "
                                       "wheel's response")
     _check(drawn)

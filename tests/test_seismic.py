@@ -106,3 +106,49 @@ def test_diagram_on_dask_equals_threads(plus_limit, tmp_path):
     pts = safety_diagram(o, [0.0], tmp_path / "d.h5", polarities=(1,), scheduler="local")
     assert pts[0]["critical_scale"] == plus_limit["critical_scale"]
     assert [r["scale"] for r in pts[0]["runs"]] == [r["scale"] for r in plus_limit["runs"]]
+
+
+def test_the_other_polarity_is_the_mirror_image_exactly(plus_limit):
+    """Issue 30: on the symmetric car and ideal track the polarity -1 study, run in full,
+    equals the mirror image of +1 (same scales and outcomes, wheels on the other side, the
+    same derailment time to round-off); so record_limit uses the image, and runs both as soon
+    as something breaks the symmetry."""
+    from derail.studies.record_limit import asymmetry, mirrored
+
+    o = RecordOptions(str(NS), **FAST)
+    assert asymmetry(o) == ""
+    both = record_limit(o, mirror=False)
+    plus, minus = both["points"]
+    assert plus.critical_scale == plus_limit.critical_scale
+    image = mirrored(plus)
+    assert minus.critical_scale == image.critical_scale
+    assert (minus.mode, minus.wheel, minus.rocking) == (image.mode, image.wheel, image.rocking)
+    assert minus.time_s == pytest.approx(image.time_s, abs=1e-9)
+    assert [(r.scale, r.derailed, r.mode, r.wheel) for r in minus.runs] == [
+        (r.scale, r.derailed, r.mode, r.wheel) for r in image.runs]
+    used = record_limit(o)
+    assert used["runs"] == len(plus.runs) == both["runs"] // 2
+    assert used["points"][1].critical_scale == minus.critical_scale
+    assert "mirror image of polarity +1" in used["points"][1].note
+    rough = RecordOptions(str(NS), **FAST, scenario={"irregularity": {"lateral": "paper-lateral",
+                                                                      "seed": 2}})
+    assert asymmetry(rough) == "a track irregularity"
+
+
+def test_the_diagram_keeps_the_mirror_image_and_reads_it_back(plus_limit, tmp_path):
+    from derail.studies.record_limit import mirrored
+
+    o = RecordOptions(str(NS), **FAST)
+    out = tmp_path / "sd.h5"
+    pts = safety_diagram(o, [0.0], out)
+    assert [p.polarity for p in pts] == [1, -1]
+    assert pts[0].critical_scale == plus_limit.critical_scale
+    assert pts[1] == dataclasses_replace_period(mirrored(pts[0]), pts[1])
+    again = safety_diagram(o, [0.0], out)  # read back, nothing run
+    assert json.dumps([p.to_dict() for p in again]) == json.dumps([p.to_dict() for p in pts])
+
+
+def dataclasses_replace_period(image, point):
+    import dataclasses
+
+    return dataclasses.replace(image, period_s=point.period_s)

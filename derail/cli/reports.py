@@ -115,7 +115,8 @@ def record_limit_cmd(
             for p in pts:
                 w.writerow([p["polarity"], f"{p['critical_scale']:.6g}", p["mode"],
                             int(bool(p.get("rocking"))), _label(p["wheel"]),
-                            f"{p['time_s']:.4f}", len(p["runs"])])
+                            f"{p['time_s']:.4f}",
+                            0 if "mirror image" in p["note"] else len(p["runs"])])
         responses = critical_runs(o, pts, workers=workers)  # the vehicle's response
         record_limit_figure(_ground(o), pts, files[2], responses=responses,
                             title=f"{record.name}: critical run, the derailing wheel's response"
@@ -131,11 +132,13 @@ def record_limit_cmd(
                     "time_s": [p["time_s"] if p["mode"] else None for p in pts]})
         return
     for p in pts:
+        image = "mirror image" in p["note"]
         typer.echo(f"polarity {p['polarity']:+d}: critical scale {p['critical_scale']:.3g} "
                    f"({p['mode'] or p['note']}, wheel {_wheel_short(p['wheel'])}, "
                    f"t = {p['time_s']:.2f} s, "
-                   f"{len(p['runs'])} runs)")
-    typer.echo("wrote " + ", ".join(str(f) for f in files))
+                   + (f"the mirror image of polarity {-p['polarity']:+d}: car and track are "
+                      "mirror-symmetric)" if image else f"{len(p['runs'])} runs)"))
+    typer.echo(f"{res['runs']} runs; wrote " + ", ".join(str(f) for f in files))
 
 
 def safety_diagram_cmd(

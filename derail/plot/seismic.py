@@ -13,9 +13,9 @@ from derail.plot.figures import _plt, _save
 
 def record_limit_figure(ground, points, path, title="", responses=None) -> Path:
     """Per polarity (a column each): the ground's lateral acceleration at the critical scale
-    (in the track's frame) and, from the critical run in ``responses`` ({polarity: Result}),
-    the derailing wheel's y_wr against the flange tip, its lift against the flange height and
-    its load P/P_s; the derailment marked in every panel."""
+    (in the track's frame) and, from the critical run in ``responses`` ({polarity: (Result,
+    the derailing wheel in it)}), that wheel's y_wr against the flange tip, its lift
+    against the flange height and its load P/P_s; the derailment marked in every panel."""
     from derail.run.result import wheel_label
 
     responses = responses or {}
@@ -32,9 +32,9 @@ def record_limit_figure(ground, points, path, title="", responses=None) -> Path:
                 if p["mode"] else p.get("note", ""))
         ax.set_title(f"polarity {p['polarity']:+d}: critical scale {p['critical_scale']:.3g}"
                      + (f"\n{what}" if what else ""), fontsize=9)
-        res = responses.get(p["polarity"])
+        res, wheel = responses.get(p["polarity"], (None, -1))
         if res is not None:
-            _response(axes[1:, c], res, p["wheel"])
+            _response(axes[1:, c], res, wheel)
             lo = float(res.time[0])
             ax.set_xlim(lo, float(res.time[-1]))
         for a in axes[:, c]:

@@ -173,29 +173,76 @@ def critical_scale(run, polarity: int, o: RecordOptions, on_run=None) -> ScalePo
                       rocking=hi_r.rocking, wheel=hi_r.wheel, time_s=hi_r.time_s, runs=runs)
 
 
+def asymmetry(o: RecordOptions) -> str:
+    """What breaks the mirror symmetry of the runs ('' when nothing does): the car and its
+    profiles are the same on both sides, the guard stands inside both rails, a deck moves
+    the whole track and a vertical record both rails alike, so the run of the lateral
+    record's other polarity is this one's mirror image, unless the track has an
+    irregularity (its lateral and cross-level shapes are not mirrored with the shaking) or
+    the scenario an external load."""
+    from derail.run.scenario import load_scenario
+
+    sc = load_scenario(scenario_for(o)).data
+    irr = sc.get("irregularity") or {}
+    if any(irr.get(k) for k in ("lateral", "vertical", "cross_level", "file")):
+        return "a track irregularity"
+    if sc.get("external"):
+        return "an external load"
+    return ""
+
+
+def mirrored(pt: ScalePoint) -> ScalePoint:
+    """The point of the other polarity as the mirror image of ``pt``: the same scales and
+    outcomes, every wheel on the other side (wheel index i <-> i ^ 1)."""
+    def side(w):
+        return w ^ 1 if w >= 0 else w
+
+    runs = [dataclasses.replace(r, polarity=-r.polarity, wheel=side(r.wheel)) for r in pt.runs]
+    note = "; ".join(x for x in (pt.note, f"mirror image of polarity {pt.polarity:+d} (car "
+                                 "and track mirror-symmetric)") if x)
+    return dataclasses.replace(pt, polarity=-pt.polarity, wheel=side(pt.wheel), runs=runs,
+                               note=note)
+
+
 def record_limit(o: RecordOptions, polarities=POLARITIES, *, workers=None,
-                 progress=None) -> dict:
-    """The critical scale per polarity; {"points": [...], "duration_s"}."""
+                 progress=None, mirror: bool = True) -> dict:
+    """The critical scale per polarity; {"points": [...], "duration_s", "runs"}. With
+    ``mirror`` and no ``asymmetry``, the second polarity is the first's mirror image (not
+    run); ``runs``: the runs made."""
     o = o.validated()
     executor = Executor(workers)
     ev = RecordEvaluator(o, stop=executor.stop)
+    pols = list(dict.fromkeys(polarities))
+    run = pols[:1] if mirror and len(pols) == 2 and not asymmetry(o) else pols
 
     def one(p):
         return critical_scale(ev, p, o, progress)
 
-    out = dict(executor.map(one, list(polarities)))
-    return {"points": [out[p] for p in polarities], "duration_s": ev.duration}
+    out = dict(executor.map(one, run))
+    for p in pols:
+        if p not in out:
+            out[p] = mirrored(out[-p])
+    return {"points": [out[p] for p in pols], "duration_s": ev.duration,
+            "runs": sum(len(out[p].runs) for p in run)}
 
 
 def critical_runs(o: RecordOptions, points, *, workers=None) -> dict:
     """The critical run of each point that derails (its run at the critical scale, run again
-    whole for the vehicle's response): {polarity: Result}."""
+    whole for the vehicle's response): {polarity: (Result, the derailing wheel in it)}. A
+    mirror image's is its original's run, read on the other side."""
     o = o.validated()
     executor = Executor(workers)
     ev = RecordEvaluator(o, stop=executor.stop)
-    todo = [p for p in points if math.isfinite(p["critical_scale"])]
-    return {p["polarity"]: res for p, res in executor.map(
+    finite = [p for p in points if math.isfinite(p["critical_scale"])]
+    images = {p["polarity"] for p in finite if "mirror image" in p["note"]}
+    todo = [p for p in finite if p["polarity"] not in images]
+    out = {p["polarity"]: (res, p["wheel"]) for p, res in executor.map(
         lambda p: ev.result(p["critical_scale"], p["polarity"]), todo)}
+    for p in finite:
+        if p["polarity"] in images and -p["polarity"] in out:
+            res, w = out[-p["polarity"]]
+            out[p["polarity"]] = (res, w ^ 1 if w >= 0 else w)
+    return out
 
 
 # ------------------------------------------------------------------------ safety diagram
@@ -265,7 +312,15 @@ def safety_diagram(o: RecordOptions, periods, out, *, workers=None, fresh=False,
 
 
 def _diagram(o, periods, polarities, executor, store, progress) -> list:
-    tasks = [(t, p) for t in periods for p in polarities if (t, p) not in store.points]
+    pols = list(dict.fromkeys(polarities))
+    # the other polarity is the mirror image where nothing breaks the symmetry (asymmetry)
+    mirror = len(pols) == 2 and not asymmetry(o)
+    for t in periods:  # a mirror image is complete when its original is read back
+        for p in pols:
+            if mirror and (t, p) not in store.points and (t, -p) in store.points:
+                store.add(mirrored(store.points[(t, -p)]))
+    tasks = [(t, p) for t in periods for p in (pols[:1] if mirror else pols)
+             if (t, p) not in store.points]
     # the longest structure period first: the slowest runs start first
     tasks.sort(key=lambda tp: (-tp[0], -tp[1]))
     cache = Cache()
@@ -280,10 +335,14 @@ def _diagram(o, periods, polarities, executor, store, progress) -> list:
     for task, pt in executor.map(one, tasks, remote):
         store.add(pt)
         done += 1
+        if mirror:
+            store.add(mirrored(pt))
+            done += 1
         if progress is not None:
-            progress(done, len(periods) * len(polarities),
+            progress(done, len(periods) * len(pols),
                      f"T = {task[0]:g} s, polarity {task[1]:+d}: scale "
-                     f"{pt['critical_scale']:.3g}")
+                     f"{pt['critical_scale']:.3g}" + (" (and its mirror image)" if mirror
+                                                       else ""))
     if not tasks and not store.path.exists():
         raise InputError("no periods to compute")
     return sorted(store.points.values(), key=lambda p: (p["period_s"], -p["polarity"]))
