@@ -47,6 +47,9 @@ class RecordOptions:
     structure_damping: float = 0.05
     guard: bool = False
     scenario: dict = dataclasses.field(default_factory=dict)
+    #: margin: the bracket search on the grid k x tol steered by the safe runs' margins
+    #: (derail.studies.search); bisection: halve [0, scale_max] to tol
+    search: str = "margin"
 
     def validated(self) -> RecordOptions:
         from derail.track.structure import check_structure
@@ -63,6 +66,8 @@ class RecordOptions:
         if not 0.0 < self.speed_kmh <= 600.0:
             raise InputError(f"--speed-kmh must be between 0 and 600, got {self.speed_kmh:g}")
         check_structure(self.structure_period, self.structure_damping, "--structure-period")
+        if self.search not in ("margin", "bisection"):
+            raise InputError(f"--search must be margin or bisection, got {self.search!r}")
         return self
 
     def key(self) -> str:
@@ -145,12 +150,14 @@ class RecordEvaluator:
                         mode=res.derail_mode, wheel=int(res.derail_wheel),
                         rocking=bool(res.derail_rocking),
                         time_s=float(res.derail_time) if res.derailed else float("nan"),
-                        max_q_over_p=float(np.max(res.indices()["max_Q_over_P"])))
+                        max_q_over_p=float(np.max(res.indices()["max_Q_over_P"])),
+                        **{"margin_" + k: float(v) for k, v in res.info["margins"].items()})
 
 
 def critical_scale(run, polarity: int, o: RecordOptions, on_run=None) -> ScalePoint:
-    """Bisection on the scale factor: a derailing run at the result, a safe run within
-    ``o.tol`` below (or 0). ``run(scale, polarity)`` -> run record."""
+    """The critical scale: a derailing run at it, a safe run within ``o.tol`` below (or 0),
+    by the margin search on the grid k x tol (the limit curve's, derail.studies.search) or by
+    bisection of [0, scale_max]. ``run(scale, polarity)`` -> run record."""
     runs = []
 
     def go(s):
@@ -160,17 +167,57 @@ def critical_scale(run, polarity: int, o: RecordOptions, on_run=None) -> ScalePo
             on_run(r)
         return r
 
-    hi_r = go(o.scale_max)
-    if not hi_r["derailed"]:
+    def none_up_to_max():
         return ScalePoint(polarity=polarity, critical_scale=float("inf"), mode="",
                           rocking=False, wheel=-1, time_s=float("nan"), runs=runs,
                           note=f"no derailment up to scale {o.scale_max:g} (raise "
                                "--scale-max)")
-    from derail.studies.search import bisect_edge
 
-    lo, hi, hi_r = bisect_edge(go, 0.0, o.scale_max, hi_r, o.tol)
+    if o.search == "margin":
+        found = _margin_scale(go, o)
+        if found is None:
+            return none_up_to_max()
+        lo, hi, hi_r = found
+    else:
+        hi_r = go(o.scale_max)
+        if not hi_r["derailed"]:
+            return none_up_to_max()
+        from derail.studies.search import bisect_edge
+
+        lo, hi, hi_r = bisect_edge(go, 0.0, o.scale_max, hi_r, o.tol)
     return ScalePoint(polarity=polarity, critical_scale=hi, safe_scale=lo, mode=hi_r.mode,
                       rocking=hi_r.rocking, wheel=hi_r.wheel, time_s=hi_r.time_s, runs=runs)
+
+
+class _SafeAtMax(Exception):
+    pass
+
+
+def _margin_scale(go, o: RecordOptions):
+    """(safe scale, critical scale, its run) on the grid k x tol, or None when scale_max is
+    safe: the bracket search steered by the safe runs' margins (first run at half of
+    scale_max; scale_max only if that half is safe)."""
+    from derail.studies.search import bracket_point, margin_parts, margin_steer
+
+    tol = o.tol
+    k_max = int(math.floor(o.scale_max / tol + 1e-9))
+    res = {}
+
+    def at(k):
+        if k not in res:
+            res[k] = go(round(k * tol, 12))
+        return res[k]
+
+    def refuse(what):
+        raise _SafeAtMax(what)
+
+    criterion = ((o.scenario or {}).get("derailment") or {}).get("criterion", "direct")
+    steer = margin_steer(res, margin_parts(criterion), tol, k_max, None)
+    try:
+        k = bracket_point(at, 0, k_max, None, tol, refuse, steer)
+    except _SafeAtMax:
+        return None
+    return round((k - 1) * tol, 12), round(k * tol, 12), res[k]
 
 
 def asymmetry(o: RecordOptions) -> str:
@@ -294,10 +341,12 @@ def _diagram_task(opts_dict, period, polarity):
 
 
 def safety_diagram(o: RecordOptions, periods, out, *, workers=None, fresh=False,
-                   progress=None, polarities=POLARITIES, scheduler=None) -> list:
+                   progress=None, polarities=POLARITIES, scheduler=None,
+                   mirror: bool = True) -> list:
     """The critical scale for every (period, polarity), saved as each finishes; the ground's
     and the deck's PGA at the critical scale. Threads on this machine, or Dask tasks
-    (``scheduler`` "local" or tcp://HOST:PORT). Returns the points sorted by period."""
+    (``scheduler`` "local" or tcp://HOST:PORT). With ``mirror`` and no ``asymmetry`` the
+    second polarity is the first's mirror image. Returns the points sorted by period."""
     from derail.studies.store import Store
 
     o = o.validated()
@@ -308,13 +357,13 @@ def safety_diagram(o: RecordOptions, periods, out, *, workers=None, fresh=False,
                   layout=_diagram_layout, record=ScalePoint)
     with store:
         store.load(fresh)
-        return _diagram(o, periods, polarities, executor, store, progress)
+        return _diagram(o, periods, polarities, executor, store, progress, mirror)
 
 
-def _diagram(o, periods, polarities, executor, store, progress) -> list:
+def _diagram(o, periods, polarities, executor, store, progress, mirror=True) -> list:
     pols = list(dict.fromkeys(polarities))
     # the other polarity is the mirror image where nothing breaks the symmetry (asymmetry)
-    mirror = len(pols) == 2 and not asymmetry(o)
+    mirror = mirror and len(pols) == 2 and not asymmetry(o)
     for t in periods:  # a mirror image is complete when its original is read back
         for p in pols:
             if mirror and (t, p) not in store.points and (t, -p) in store.points:

@@ -144,6 +144,14 @@ class ScaleRun(Record):
     rocking: bool
     time_s: float
     max_q_over_p: float
+    margin_climb: float = NAN
+    margin_roll: float = NAN
+    margin_lift: float = NAN
+
+    @property
+    def amplitude_m(self) -> float:
+        """The abscissa the searches of ``derail.studies.search`` read: here the scale."""
+        return self.scale
 
 
 @dataclass(frozen=True)

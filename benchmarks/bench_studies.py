@@ -1,0 +1,158 @@
+"""Study benchmark (issue 30): runs per point and wall of the studies, the previous search
+beside the current one in the same run on this machine.
+
+* record limit, Kobe NS + UD, both polarities: bisection of [0, scale_max] per polarity
+  (previous) against the margin search with the mirror image (current);
+* running-safety diagram T = 0.1 to 2.0 s every 0.1 s, both polarities: alike;
+* default curve (0.5 to 3.0 Hz, 1 mm): the margin search (unchanged, for the table);
+* uncertainty study, 16 samples (``--band``): runs per point and wall.
+
+    python benchmarks/bench_studies.py [--quick] [--band]
+
+``--quick``: periods 0.5, 1.0, 1.5 s only. Rewrites its section of RESULTS.md (not with
+--quick). Compiled kernels are warmed first (a run each), so the walls are steady state.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parent
+sys.path.insert(0, str(HERE))
+K = ROOT / "data" / "records" / "kobe_kjma_rsn1106"
+
+
+def timed(fn):
+    t0 = time.perf_counter()
+    out = fn()
+    return time.perf_counter() - t0, out
+
+
+def _scale_points(pts) -> dict:
+    ran = [p for p in pts if "mirror image" not in p.note]
+    runs = sum(len(p.runs) for p in ran)
+    return {"points": len(pts), "points_run": len(ran), "runs": runs,
+            "runs_per_point": runs / len(pts),
+            "scales": [round(p.critical_scale, 4) for p in pts]}
+
+
+def record_cases(quick: bool) -> dict:
+    from derail.studies.record_limit import (
+        RecordOptions,
+        parse_periods,
+        record_limit,
+        safety_diagram,
+    )
+
+    ns, ud = str(K / "RSN1106_KOBE_KJM000.AT2"), str(K / "RSN1106_KOBE_KJM-UP.AT2")
+    out = {}
+    for name, search, mirror in (("previous", "bisection", False), ("current", "margin", True)):
+        o = RecordOptions(ns, ud, search=search)
+        wall, res = timed(lambda o=o, m=mirror: record_limit(o, mirror=m))
+        out[f"record_limit_{name}"] = {"wall_s": wall, **_scale_points(res["points"])}
+    periods = [0.5, 1.0, 1.5] if quick else parse_periods("0.1:2.0:0.1")
+    with tempfile.TemporaryDirectory() as tmp:
+        for name, search, mirror in (("previous", "bisection", False),
+                                     ("current", "margin", True)):
+            o = RecordOptions(ns, ud, search=search, tol=0.02)
+            wall, pts = timed(lambda o=o, n=name, m=mirror: safety_diagram(
+                o, periods, Path(tmp) / f"{n}.h5", mirror=m))
+            out[f"safety_diagram_{name}"] = {"wall_s": wall, **_scale_points(pts)}
+    return out
+
+
+def curve_case() -> dict:
+    from derail.studies import limit_curve as lc
+
+    with tempfile.TemporaryDirectory() as tmp:
+        opts = lc.CurveOptions(frequencies=lc.parse_frequencies("0.5:3.0:0.25"))
+        wall, pts = timed(lambda: lc.limit_curve(opts, Path(tmp) / "c.h5"))
+    runs = sum(len(p.runs) for p in pts)
+    return {"wall_s": wall, "points": len(pts), "runs": runs, "runs_per_point": runs / len(pts),
+            "limits_mm": [round(p.limit_amplitude_m * 1e3, 1) for p in pts]}
+
+
+def band_case() -> dict:
+    from derail.studies import uncertainty as uq
+    from derail.studies.limit_curve import CurveOptions, parse_frequencies
+
+    uo = uq.UncertaintyOptions(CurveOptions(frequencies=parse_frequencies("0.5:3.0:0.25")),
+                               samples=16, seed=1)
+    with tempfile.TemporaryDirectory() as tmp:
+        wall, res = timed(lambda: uq.uncertainty(uo, Path(tmp) / "u.h5"))
+    pts = [p for s in res["samples"] for p in s.points]
+    runs = sum(len(p.runs) for p in pts)
+    nominal = sum(len(p.runs) for p in res["nominal"])
+    return {"wall_s": wall, "samples": 16, "sample_points": len(pts), "sample_runs": runs,
+            "runs_per_sample_point": runs / len(pts), "nominal_runs": nominal,
+            "nominal_runs_per_point": nominal / len(res["nominal"])}
+
+
+def main() -> None:
+    from _machine import machine_info
+
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--band", action="store_true")
+    a = ap.parse_args()
+    from derail.run.simulate import simulate
+
+    t0 = time.perf_counter()
+    simulate("artificial_wave", duration=0.2)  # compile or load the kernels first
+    res = {"machine": machine_info(), "warm_up_s": time.perf_counter() - t0}
+    res.update(record_cases(a.quick))
+    res["default_curve"] = curve_case()
+    if a.band:
+        res["uncertainty_16"] = band_case()
+    print(json.dumps(res, indent=1))
+    if not a.quick:
+        (HERE / "results").mkdir(exist_ok=True)
+        (HERE / "results" / "studies.json").write_text(json.dumps(res, indent=1))
+        write_markdown(res)
+
+
+def write_markdown(r) -> None:
+    from _machine import write_section
+
+    m = r["machine"]
+    lines = ["<!-- studies: written by benchmarks/bench_studies.py -->", "",
+             "## Studies at the fewest runs (issue 30)", "",
+             f"Machine: {m['cpu']}, {m['logical_cores']} cores, Python {m['python']}, numba "
+             f"{m['numba']}; threads: one per core. Previous and current search in the same "
+             "run, one after the other (`python benchmarks/bench_studies.py"
+             + (" --band" if "uncertainty_16" in r else "") + "`).", "",
+             "| study | search | points (run) | runs | runs per point | wall [s] |",
+             "|---|---|---|---|---|---|"]
+    for key, what in (("record_limit", "record limit, Kobe NS + UD, both polarities"),
+                      ("safety_diagram", "safety diagram T = 0.1-2.0 s, both polarities")):
+        for name, how in (("previous", "bisection, both polarities run"),
+                          ("current", "margin search, mirror image")):
+            x = r[f"{key}_{name}"]
+            lines.append(f"| {what} | {how} | {x['points']} ({x['points_run']}) | {x['runs']} "
+                         f"| {x['runs_per_point']:.2f} | {x['wall_s']:.1f} |")
+    c = r["default_curve"]
+    lines.append(f"| default curve 0.5-3.0 Hz, 1 mm | margin search (unchanged) | "
+                 f"{c['points']} | {c['runs']} | {c['runs_per_point']:.2f} | "
+                 f"{c['wall_s']:.1f} |")
+    if "uncertainty_16" in r:
+        u = r["uncertainty_16"]
+        lines.append(f"| uncertainty, 16 samples x 11 frequencies | from the nominal limit | "
+                     f"{u['sample_points']} | {u['sample_runs']} + {u['nominal_runs']} "
+                     f"(nominal) | {u['runs_per_sample_point']:.2f} | {u['wall_s']:.1f} |")
+    d0, d1 = r["safety_diagram_previous"], r["safety_diagram_current"]
+    lines += ["", f"Safety diagram wall, current / previous: {d1['wall_s'] / d0['wall_s']:.2f}. "
+              f"Record-limit scales, previous {r['record_limit_previous']['scales']}, current "
+              f"{r['record_limit_current']['scales']} (bisection's grid is scale_max / 2^n, "
+              "the margin search's k x tol: both proven within tol).", "",
+              "<!-- /studies -->"]
+    write_section("studies", lines)
+
+
+if __name__ == "__main__":
+    main()
