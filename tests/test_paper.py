@@ -7,7 +7,7 @@ import re
 import pytest
 
 from derail.errors import InputError
-from derail.studies.paper import STUDIES, run_report
+from derail.studies.paper import READ_ONLY, STUDIES, run_report
 
 pytestmark = pytest.mark.slow  # whole commands, reports and clusters
 
@@ -17,7 +17,9 @@ SECTIONS = ("(Figs. 2-3)", "(Figs. 8-10)", "(Fig. 11)", "(Figs. 12-13)", "(Fig. 
 @pytest.fixture(scope="module")
 def quick(tmp_path_factory):
     out = tmp_path_factory.mktemp("paper")
-    return out, run_report(out, quick=True)
+    # the band study reads the files of derail uncertainty: none here (tests/test_uncertainty
+    # reads one), so its row says how to make them
+    return out, run_report(out, quick=True, band=out / "no-band", band_3dof=out / "no-band")
 
 
 def test_every_section_and_figure_is_there(quick):
@@ -27,7 +29,7 @@ def test_every_section_and_figure_is_there(quick):
     for s in SECTIONS:
         assert re.search(r"^## .*" + re.escape(s), text, re.M), s
     for st in rep["studies"]:
-        assert st.rows and st.figures, st.key
+        assert st.rows and (st.figures or st.key in READ_ONLY), st.key
         for f in st.figures:
             assert (out / f).stat().st_size > 1000, f
     assert [st.key for st in rep["studies"]] == list(STUDIES)
@@ -56,8 +58,11 @@ def test_differences_link_their_explanation(quick):
 
 def test_rerun_reads_the_studies_back(quick):
     out, _ = quick
-    rep = run_report(out, quick=True)
-    assert all(st.cached for st in rep["studies"])
+    rep = run_report(out, quick=True, band=out / "no-band", band_3dof=out / "no-band")
+    assert all(st.cached for st in rep["studies"] if st.key not in READ_ONLY)
+    band = next(st for st in rep["studies"] if st.key == "band")
+    assert [r.verdict for r in band.rows] == ["no value"]
+    assert "derail uncertainty" in band.rows[0].ours
 
 
 def test_unknown_study_is_refused(tmp_path):
