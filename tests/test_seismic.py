@@ -130,6 +130,12 @@ def test_the_other_polarity_is_the_mirror_image_exactly(plus_limit):
     assert used["runs"] == len(plus.runs) == both["runs"] // 2
     assert used["points"][1].critical_scale == minus.critical_scale
     assert "mirror image of polarity +1" in used["points"][1].note
+    from derail.studies.record_limit import critical_runs
+
+    runs = critical_runs(o, used["points"])
+    res, wheel = runs[-1]
+    assert runs[-1] == runs[1] and wheel == plus.wheel == used["points"][1].wheel ^ 1
+    assert res.derailed and res.derail_wheel == plus.wheel  # the response that derailed
     rough = RecordOptions(str(NS), **FAST, scenario={"irregularity": {"lateral": "paper-lateral",
                                                                       "seed": 2}})
     assert asymmetry(rough) == "a track irregularity"

@@ -285,10 +285,9 @@ def critical_runs(o: RecordOptions, points, *, workers=None) -> dict:
     todo = [p for p in finite if p["polarity"] not in images]
     out = {p["polarity"]: (res, p["wheel"]) for p, res in executor.map(
         lambda p: ev.result(p["critical_scale"], p["polarity"]), todo)}
-    for p in finite:
-        if p["polarity"] in images and -p["polarity"] in out:
-            res, w = out[-p["polarity"]]
-            out[p["polarity"]] = (res, w ^ 1 if w >= 0 else w)
+    for p in finite:  # the image's wheel i is its original's wheel i ^ 1: the one that
+        if p["polarity"] in images and -p["polarity"] in out:  # derailed there
+            out[p["polarity"]] = out[-p["polarity"]]
     return out
 
 

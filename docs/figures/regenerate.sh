@@ -43,7 +43,7 @@ if want seismic; then
     -o $R/record-limit --overwrite
   cp $R/record-limit/record_limit.png $F/record_limit_kobe.png
   $DERAIL safety-diagram $K/RSN1106_KOBE_KJM000.AT2 --vertical $K/RSN1106_KOBE_KJM-UP.AT2 \
-    -o $R/safety-diagram
+    -o $R/safety-diagram --fresh
   cp $R/safety-diagram/safety_diagram.png $F/safety_diagram_kobe.png
   $DERAIL sensitivity --frequency 1.5 --parameter lateral_damper.damping \
     --parameter lateral_stopper.stiffness --parameter lateral_stopper.gap \
