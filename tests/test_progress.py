@@ -170,6 +170,18 @@ def test_every_file_the_studies_write_opens_in_xarray(tmp_path):
     assert rl["critical_scale"].dims == ("polarity",) and not math.isnan(
         float(rl["critical_scale"][0]))
     _opens_cleanly(tmp_path / "rl.h5")
+    from derail.cli.reports import _write_sensitivity
+
+    res = {"frequency_hz": 1.5, "base_limit_m": 0.13, "points": [
+        {"parameter": "", "factor": 1.0, "limit_amplitude_m": 0.13, "mode": "mounting",
+         "runs": 9},
+        {"parameter": "car_body.cg_height", "factor": 0.5, "limit_amplitude_m": 0.122,
+         "mode": "jumping", "runs": 6}]}
+    _write_sensitivity(tmp_path / "s.h5", res)
+    _opens_cleanly(tmp_path / "s.h5")
+    s = xr.open_dataset(tmp_path / "s.h5", engine="h5netcdf")
+    assert s["limit_amplitude_m"].dims == ("case",) and s["parameter"].values.tolist() == [
+        "base", "car_body.cg_height"]
 
 
 @pytest.mark.slow

@@ -284,7 +284,25 @@ def _write_sensitivity(path, res) -> None:
     from derail.studies.store import Store
 
     def layout(h, points):
+        import numpy as np
+
+        from derail.io import hdf5_axis, hdf5_column
+
         h.attrs["result"] = json.dumps(res, default=float)
+        case = hdf5_axis(h, "case", np.arange(len(points), dtype=np.int64), "1",
+                         "case: a value of the vehicle file scaled by a factor (the base: "
+                         "none)")
+        hdf5_column(h, "parameter", [p["parameter"] or "base" for p in points], case, "1",
+                    "the scaled value of the vehicle file (SECTION.KEY)")
+        hdf5_column(h, "factor", np.array([p["factor"] for p in points], dtype=float), case,
+                    "1", "the factor on the value")
+        hdf5_column(h, "limit_amplitude_m", np.array([p["limit_amplitude_m"] for p in points],
+                                                     dtype=float), case, "m",
+                    f"limit amplitude (0-peak) at {res['frequency_hz']:g} Hz")
+        hdf5_column(h, "mode", [p["mode"] or "none" for p in points], case, "1",
+                    "derailment mode at the limit")
+        hdf5_column(h, "runs", np.array([p["runs"] for p in points], dtype=np.int64), case,
+                    "1", "runs of the search")
 
     store = Store(path, "sensitivity", {**scenario_inputs({}), "package code": code_digest()},
                   key=lambda p: (p["parameter"], p["factor"]),
