@@ -198,3 +198,32 @@ def test_creep_and_rail_write_their_result_with_out(tmp_path):
     assert r.exit_code == 0, r.output
     doc = json.loads(rail.read_text())
     assert doc["k_ry_N_m"] > 0 and not list(tmp_path.glob("*.tmp"))
+
+
+def test_compared_curves_of_other_criteria_keep_their_own_labels(tmp_path):
+    """Two 3DOF curves, Nadal's default and the paper's Q/P > 2, are two curves in a
+    --compare figure (one label each), and two files of the same options are told apart by
+    their folder instead of one replacing the other."""
+    from derail.cli.util import _curve_label
+
+    nadal = _curve_label({"model": "3dof"})
+    paper = _curve_label({"model": "3dof", "qp_limit": 2.0})
+    assert nadal != paper and "Q/P > 2" in paper and "Nadal" in nadal
+    assert _curve_label({"model": "39dof"}) == "39dof"
+    from derail.cli.curves import _compared
+    from derail.studies.curve_file import open_store
+    from derail.studies.limit_curve import CurveOptions
+    from derail.studies.records import CurvePoint
+
+    files = []
+    for name in ("a", "b"):
+        opts = CurveOptions(frequencies=[1.0]).validated()
+        path = tmp_path / name / "limit_curve.h5"
+        path.parent.mkdir()
+        st = open_store(path, opts)
+        st.points = {1.0: CurvePoint(frequency_hz=1.0, limit_amplitude_m=0.1, mode="jumping",
+                                     wheel=0, rocking=False, non_monotonic=False,
+                                     method="margin")}
+        st.write()
+        files.append(path)
+    assert list(_compared(files)) == ["39dof", "39dof (b)"]

@@ -191,13 +191,17 @@ def mounting(
 
 
 def _compared(files) -> dict:
-    """The curves of ``--compare`` files, by their label."""
+    """The curves of ``--compare`` files, by their label (two files of the same options get
+    their folder's name beside it, never one drawn over the other)."""
     from derail.studies.curve_file import read_curve
 
     out = {}
     for c in files or []:
         doc = read_curve(c)
-        out[_curve_label(doc["options"], c)] = doc["points"]
+        label = _curve_label(doc["options"], c)
+        if label in out:
+            label = f"{label} ({Path(c).parent.name or Path(c).name})"
+        out[label] = doc["points"]
     return out
 
 

@@ -85,6 +85,12 @@ def _curve_label(options: dict, path=None) -> str:
         parts.append(f"{options['creep_method']} creep")
     if options.get("criterion", "direct") != "direct":
         parts.append(f"{options['criterion']} criterion")
+    if options.get("qp_limit") is not None:
+        parts.append(f"Q/P > {options['qp_limit']:g} only")
+    elif options.get("model") == "3dof":
+        parts.append("Nadal or unloading")
+    elif options.get("model") == "9dof":
+        parts.append("Nadal or lift")
     veh = ((options.get("scenario") or {}).get("vehicle") or {}).get("name", "shinkansen")
     if veh != "shinkansen":
         parts.append(Path(str(veh)).stem)
