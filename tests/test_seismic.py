@@ -158,3 +158,18 @@ def dataclasses_replace_period(image, point):
     import dataclasses
 
     return dataclasses.replace(image, period_s=point.period_s)
+
+
+def test_a_period_starts_from_its_neighbour_and_resumes_to_the_same(plus_limit):
+    """Continuation along the periods: in a chain the second period tries its neighbour's
+    critical scale first; a chain whose first point is read back (an interrupted diagram)
+    seeds its successor from it and ends at the uninterrupted result."""
+    from derail.studies.executor import Cache
+    from derail.studies.record_limit import diagram_chain
+
+    o = RecordOptions(str(NS), **FAST).validated()
+    first, second = diagram_chain(o, [0.0, 0.2], 1, cache=Cache())
+    assert first.critical_scale == plus_limit.critical_scale
+    assert second.runs[0].scale == first.critical_scale
+    (again,) = diagram_chain(o, [0.0, 0.2], 1, known={0.0: first}, cache=Cache())
+    assert json.dumps(again.to_dict()) == json.dumps(second.to_dict())  # NaN-safe

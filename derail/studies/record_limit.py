@@ -154,10 +154,12 @@ class RecordEvaluator:
                         **{"margin_" + k: float(v) for k, v in res.info["margins"].items()})
 
 
-def critical_scale(run, polarity: int, o: RecordOptions, on_run=None) -> ScalePoint:
+def critical_scale(run, polarity: int, o: RecordOptions, on_run=None,
+                   guess=None) -> ScalePoint:
     """The critical scale: a derailing run at it, a safe run within ``o.tol`` below (or 0),
-    by the margin search on the grid k x tol (the limit curve's, derail.studies.search) or by
-    bisection of [0, scale_max]. ``run(scale, polarity)`` -> run record."""
+    by the margin search on the grid k x tol (the limit curve's, derail.studies.search; its
+    first run at ``guess``, a neighbour's critical scale, when given) or by bisection of
+    [0, scale_max]. ``run(scale, polarity)`` -> run record."""
     runs = []
 
     def go(s):
@@ -174,7 +176,7 @@ def critical_scale(run, polarity: int, o: RecordOptions, on_run=None) -> ScalePo
                                "--scale-max)")
 
     if o.search == "margin":
-        found = _margin_scale(go, o)
+        found = _margin_scale(go, o, guess)
         if found is None:
             return none_up_to_max()
         lo, hi, hi_r = found
@@ -193,10 +195,10 @@ class _SafeAtMax(Exception):
     pass
 
 
-def _margin_scale(go, o: RecordOptions):
+def _margin_scale(go, o: RecordOptions, guess=None):
     """(safe scale, critical scale, its run) on the grid k x tol, or None when scale_max is
-    safe: the bracket search steered by the safe runs' margins (first run at half of
-    scale_max; scale_max only if that half is safe)."""
+    safe: the bracket search steered by the safe runs' margins (first run at ``guess``, else
+    at half of scale_max; scale_max only if that half is safe)."""
     from derail.studies.search import bracket_point, margin_parts, margin_steer
 
     tol = o.tol
@@ -214,7 +216,7 @@ def _margin_scale(go, o: RecordOptions):
     criterion = ((o.scenario or {}).get("derailment") or {}).get("criterion", "direct")
     steer = margin_steer(res, margin_parts(criterion), tol, k_max, None)
     try:
-        k = bracket_point(at, 0, k_max, None, tol, refuse, steer)
+        k = bracket_point(at, 0, k_max, guess, tol, refuse, steer)
     except _SafeAtMax:
         return None
     return round((k - 1) * tol, 12), round(k * tol, 12), res[k]
@@ -322,21 +324,44 @@ def _diagram_layout(h, pts) -> None:
 
 
 def diagram_point(o: RecordOptions, period: float, polarity: int, cache: Cache = WORKER_CACHE,
-                  stop=None) -> ScalePoint:
+                  stop=None, guess=None) -> ScalePoint:
     """One point of the diagram on an evaluator made once per period (in ``cache``: the
-    study's, or the Dask worker's)."""
+    study's, or the Dask worker's); ``guess``: the neighbouring period's critical scale."""
     ev = cache.get(("record", o.key(), period),
                    lambda: RecordEvaluator(o, period=period, stop=stop))
-    pt = critical_scale(ev, polarity, o)
+    pt = critical_scale(ev, polarity, o, guess=guess)
     s = _finite(pt.critical_scale)
     return dataclasses.replace(pt, period_s=period, ground_pga_m_s2=_ground_pga(o) * s,
                                deck_pgd_m=float(np.max(np.abs(ev.model.ttab[L.TT_LAT]))) * s,
                                deck_pga_m_s2=_deck_pga(o, period) * s)
 
 
-def _diagram_task(opts_dict, period, polarity):
-    """One Dask task: one (period, polarity) on the worker's evaluator of that period."""
-    return diagram_point(RecordOptions(**opts_dict), period, polarity)
+#: neighbouring periods per chain of the safety diagram (and at least MIN_CHAINS chains)
+DIAGRAM_CHAIN = 5
+
+
+def diagram_chain(o: RecordOptions, chain, polarity: int, known=None, cache=WORKER_CACHE,
+                  stop=None, finished=None) -> list:
+    """The points of one chain of periods in order, each search starting from the previous
+    period's critical scale (``known`` {period: point} read back seed their successors too);
+    ``finished(point)`` after each new one. Returns the new points."""
+    known = known or {}
+    out, guess = [], None
+    for t in chain:
+        p = known.get(t)
+        if p is None:
+            p = diagram_point(o, t, polarity, cache, stop, guess)
+            out.append(p)
+            if finished is not None:
+                finished(p)
+        guess = p.critical_scale if math.isfinite(p.critical_scale) else None
+    return out
+
+
+def _diagram_task(opts_dict, chain, polarity, known):
+    """One Dask task: a chain of periods on the worker's evaluators; returns its new points."""
+    known = {float(t): ScalePoint.from_dict(p) for t, p in known.items()}
+    return diagram_chain(RecordOptions(**opts_dict), chain, polarity, known)
 
 
 def safety_diagram(o: RecordOptions, periods, out, *, workers=None, fresh=False,
@@ -367,30 +392,45 @@ def _diagram(o, periods, polarities, executor, store, progress, mirror=True) -> 
         for p in pols:
             if mirror and (t, p) not in store.points and (t, -p) in store.points:
                 store.add(mirrored(store.points[(t, -p)]))
-    tasks = [(t, p) for t in periods for p in (pols[:1] if mirror else pols)
-             if (t, p) not in store.points]
-    # the longest structure period first: the slowest runs start first
-    tasks.sort(key=lambda tp: (-tp[0], -tp[1]))
+    from derail.studies.limit_curve import chains
+
+    # chains of neighbouring periods (fixed by the periods alone: every engine and worker
+    # count follows the same searches), the longest periods first: their runs are slowest
+    tasks = [(tuple(c), p) for p in (pols[:1] if mirror else pols)
+             for c in chains(periods, DIAGRAM_CHAIN)
+             if any((t, p) not in store.points for t in c)]
+    tasks.sort(key=lambda task: (-max(task[0]), -task[1]))
     cache = Cache()
+    lock = threading.Lock()
+    count = [len(store.points)]
+
+    def finished(pt):
+        with lock:
+            store.add(pt)
+            count[0] += 1
+            if mirror:
+                store.add(mirrored(pt))
+                count[0] += 1
+            if progress is not None:
+                progress(count[0], len(periods) * len(pols),
+                         f"T = {pt.period_s:g} s, polarity {pt.polarity:+d}: scale "
+                         f"{pt.critical_scale:.3g}" + (" (and its mirror image)" if mirror
+                                                        else ""))
+
+    def known(task):
+        return {t: store.points[(t, task[1])] for t in task[0] if (t, task[1]) in store.points}
 
     def one(task):
-        return diagram_point(o, task[0], task[1], cache, executor.stop)
+        return diagram_chain(o, task[0], task[1], known(task), cache, executor.stop, finished)
 
     def remote(task):
-        return (_diagram_task, dataclasses.asdict(o), task[0], task[1])
+        return (_diagram_task, dataclasses.asdict(o), task[0], task[1],
+                {t: p.to_dict() for t, p in known(task).items()})
 
-    done = len(store.points)
-    for task, pt in executor.map(one, tasks, remote):
-        store.add(pt)
-        done += 1
-        if mirror:
-            store.add(mirrored(pt))
-            done += 1
-        if progress is not None:
-            progress(done, len(periods) * len(pols),
-                     f"T = {task[0]:g} s, polarity {task[1]:+d}: scale "
-                     f"{pt['critical_scale']:.3g}" + (" (and its mirror image)" if mirror
-                                                       else ""))
+    for _, new in executor.map(one, tasks, remote):
+        if executor.remote:  # a Dask task's points come back when its chain is done
+            for pt in new:
+                finished(pt)
     if not tasks and not store.path.exists():
         raise InputError("no periods to compute")
     return sorted(store.points.values(), key=lambda p: (p["period_s"], -p["polarity"]))
