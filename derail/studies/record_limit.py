@@ -336,8 +336,10 @@ def diagram_point(o: RecordOptions, period: float, polarity: int, cache: Cache =
                                deck_pga_m_s2=_deck_pga(o, period) * s)
 
 
-#: neighbouring periods per chain of the safety diagram (and at least MIN_CHAINS chains)
-DIAGRAM_CHAIN = 5
+#: neighbouring periods per chain of the safety diagram (and at least MIN_CHAINS chains):
+#: two, measured against five and none (benchmarks/RESULTS.md): a longer chain saves a few
+#: short runs and leaves a worker idle at the end
+DIAGRAM_CHAIN = 2
 
 
 def diagram_chain(o: RecordOptions, chain, polarity: int, known=None, cache=WORKER_CACHE,
