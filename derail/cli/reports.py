@@ -92,8 +92,10 @@ def record_limit_cmd(
     overwrite: Annotated[bool, typer.Option(help="replace earlier results in OUT")] = False,
     as_json: Annotated[bool, typer.Option("--json", help="print one JSON line")] = False,
 ):
-    """Bisection on the record's scale factor, per polarity: a derailing run at the critical
-    scale, a safe run within --tol below it. Writes HDF5, CSV and the critical run's figure."""
+    """The smallest scale of the record that derails the car, per polarity: a derailing run at
+    the critical scale, a safe run within --tol below it (the margin search on the --tol
+    grid; with car and track mirror-symmetric the other polarity is the first's mirror
+    image). Writes HDF5, CSV and the critical run's figure with the vehicle's response."""
     from derail.plot.seismic import record_limit_figure
     from derail.studies.record_limit import RecordOptions, _ground, critical_runs, record_limit
 
