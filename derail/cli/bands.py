@@ -127,7 +127,7 @@ def _interrupted(path: Path) -> None:
         n = sum(1 for p in read(path, "uncertainty study")["points"] if p["sample"] >= 0)
     except DerailError:
         n = 0
-    if path.exists() and n:
+    if n:
         typer.echo(f"interrupted: {n} finished sample(s) are kept in {path}; the runs in "
                    "flight were dropped; the same command resumes", err=True)
     else:

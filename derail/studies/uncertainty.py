@@ -143,7 +143,7 @@ def open_store(path, uo: UncertaintyOptions):
     from derail.studies import curve_file, store
 
     veh = vehicle_of(uo.curve)
-    expected = {k: d for k, d in enumerate(draw(veh, uo.samples, uo.seed))}
+    expected = dict(enumerate(draw(veh, uo.samples, uo.seed)))
 
     def verify(s: SampleCurve):
         return unproven(s, uo, expected)
@@ -241,7 +241,7 @@ def _study(uo, executor, st, progress) -> dict:
     def report(note):
         if progress is not None:
             with lock:
-                progress(sum(1 for k in done if k != NOMINAL) + (NOMINAL in done), total, note)
+                progress(len(done), total, note)  # the nominal curve and the samples
 
     def keep(s: SampleCurve):
         if st is not None:
