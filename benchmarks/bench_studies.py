@@ -3,8 +3,10 @@ beside the current one in the same run on this machine.
 
 * record limit, Kobe NS + UD, both polarities: bisection of [0, scale_max] per polarity
   (previous) against the margin search with the mirror image (current);
-* running-safety diagram T = 0.1 to 2.0 s every 0.1 s, both polarities: alike;
-* default curve (0.5 to 3.0 Hz, 1 mm): the margin search (unchanged, for the table);
+* running-safety diagram T = 0.1 to 2.0 s every 0.1 s, both polarities: alike, and the
+  current search with chains of two periods (the previous chain length) for comparison;
+* default curve and guard curve (0.5 to 3.0 Hz, 1 mm): bisection of every point on its own
+  (previous) against the margin search in chains (current);
 * uncertainty study, 16 samples (``--band``): from the nominal limit (current) against the
   same samples' curves by the plain sweep (previous);
 * the full paper report, every study computed (``--paper``).
@@ -45,39 +47,50 @@ def _scale_points(pts) -> dict:
 
 
 def record_cases(quick: bool) -> dict:
-    from derail.studies.record_limit import (
-        RecordOptions,
-        parse_periods,
-        record_limit,
-        safety_diagram,
-    )
+    from derail.studies import record_limit as rl
 
     ns, ud = str(K / "RSN1106_KOBE_KJM000.AT2"), str(K / "RSN1106_KOBE_KJM-UP.AT2")
     out = {}
     for name, search, mirror in (("previous", "bisection", False), ("current", "margin", True)):
-        o = RecordOptions(ns, ud, search=search)
-        wall, res = timed(lambda o=o, m=mirror: record_limit(o, mirror=m))
+        o = rl.RecordOptions(ns, ud, search=search)
+        wall, res = timed(lambda o=o, m=mirror: rl.record_limit(o, mirror=m))
         out[f"record_limit_{name}"] = {"wall_s": wall, **_scale_points(res["points"])}
-    periods = [0.5, 1.0, 1.5] if quick else parse_periods("0.1:2.0:0.1")
+    periods = [0.5, 1.0, 1.5] if quick else rl.parse_periods("0.1:2.0:0.1")
+    chain = rl.DIAGRAM_CHAIN
     with tempfile.TemporaryDirectory() as tmp:
-        for name, search, mirror in (("previous", "bisection", False),
-                                     ("current", "margin", True)):
-            o = RecordOptions(ns, ud, search=search, tol=0.02)
-            wall, pts = timed(lambda o=o, n=name, m=mirror: safety_diagram(
-                o, periods, Path(tmp) / f"{n}.h5", mirror=m))
-            out[f"safety_diagram_{name}"] = {"wall_s": wall, **_scale_points(pts)}
+        for name, search, mirror, length in (("previous", "bisection", False, chain),
+                                             ("current", "margin", True, chain),
+                                             ("chains_of_two", "margin", True, 2)):
+            o = rl.RecordOptions(ns, ud, search=search, tol=0.02)
+            rl.DIAGRAM_CHAIN = length
+            try:
+                wall, pts = timed(lambda o=o, n=name, m=mirror: rl.safety_diagram(
+                    o, periods, Path(tmp) / f"{n}.h5", mirror=m))
+            finally:
+                rl.DIAGRAM_CHAIN = chain
+            out[f"safety_diagram_{name}"] = {"wall_s": wall, "chain": length,
+                                             **_scale_points(pts)}
     return out
 
 
-def curve_case() -> dict:
+def curve_cases() -> dict:
+    """The default curve and the guard curve, each by bisection of every point on its own
+    (previous) and by the margin search in chains (current)."""
     from derail.studies import limit_curve as lc
 
-    with tempfile.TemporaryDirectory() as tmp:
-        opts = lc.CurveOptions(frequencies=lc.parse_frequencies("0.5:3.0:0.25"))
-        wall, pts = timed(lambda: lc.limit_curve(opts, Path(tmp) / "c.h5"))
-    runs = sum(len(p.runs) for p in pts)
-    return {"wall_s": wall, "points": len(pts), "runs": runs, "runs_per_point": runs / len(pts),
-            "limits_mm": [round(p.limit_amplitude_m * 1e3, 1) for p in pts]}
+    out = {}
+    for curve, guard in (("default_curve", False), ("guard_curve", True)):
+        for name, search in (("previous", "bisection"), ("current", "margin")):
+            opts = lc.CurveOptions(frequencies=lc.parse_frequencies("0.5:3.0:0.25"),
+                                   guard=guard, search=search)
+            with tempfile.TemporaryDirectory() as tmp:
+                wall, pts = timed(lambda o=opts, t=tmp: lc.limit_curve(o, Path(t) / "c.h5"))
+            runs = sum(len(p.runs) for p in pts)
+            out[f"{curve}_{name}"] = {
+                "wall_s": wall, "points": len(pts), "runs": runs,
+                "runs_per_point": runs / len(pts),
+                "limits_mm": [round(p.limit_amplitude_m * 1e3, 3) for p in pts]}
+    return out
 
 
 def band_case() -> dict:
@@ -133,7 +146,7 @@ def main() -> None:
     simulate("artificial_wave", duration=0.2)  # compile or load the kernels first
     res = {"machine": machine_info(), "warm_up_s": time.perf_counter() - t0}
     res.update(record_cases(a.quick))
-    res["default_curve"] = curve_case()
+    res.update(curve_cases())
     if a.band:
         res["uncertainty_16"] = band_case()
     if a.paper:
@@ -158,17 +171,25 @@ def write_markdown(r) -> None:
              + (" --paper" if "paper_report" in r else "") + "`).", "",
              "| study | search | points (run) | runs | runs per point | wall [s] |",
              "|---|---|---|---|---|---|"]
-    for key, what in (("record_limit", "record limit, Kobe NS + UD, both polarities"),
-                      ("safety_diagram", "safety diagram T = 0.1-2.0 s, both polarities")):
-        for name, how in (("previous", "bisection, both polarities run"),
-                          ("current", "margin search, mirror image")):
-            x = r[f"{key}_{name}"]
-            lines.append(f"| {what} | {how} | {x['points']} ({x['points_run']}) | {x['runs']} "
-                         f"| {x['runs_per_point']:.2f} | {x['wall_s']:.1f} |")
-    c = r["default_curve"]
-    lines.append(f"| default curve 0.5-3.0 Hz, 1 mm | margin search (unchanged) | "
-                 f"{c['points']} | {c['runs']} | {c['runs_per_point']:.2f} | "
-                 f"{c['wall_s']:.1f} |")
+    rows = (("record_limit", "record limit, Kobe NS + UD, both polarities",
+             (("previous", "bisection, both polarities run"),
+              ("current", "margin search, mirror image"))),
+            ("safety_diagram", "safety diagram T = 0.1-2.0 s, both polarities",
+             (("previous", "bisection, both polarities run"),
+              ("chains_of_two", "margin search from the neighbour, mirror image, chains of 2"),
+              ("current", "margin search from the neighbour, mirror image, chains of "
+                          f"{r['safety_diagram_current'].get('chain', 3)}"))),
+            ("default_curve", "default curve 0.5-3.0 Hz, 1 mm",
+             (("previous", "bisection of every point"), ("current", "margin search, chains"))),
+            ("guard_curve", "guard curve 0.5-3.0 Hz, 1 mm",
+             (("previous", "bisection of every point"), ("current", "margin search, chains"))))
+    for key, what, hows in rows:
+        for name, how in hows:
+            x = r.get(f"{key}_{name}")
+            if x is not None:
+                run = f"{x['points']} ({x['points_run']})" if "points_run" in x else x["points"]
+                lines.append(f"| {what} | {how} | {run} | {x['runs']} "
+                             f"| {x['runs_per_point']:.2f} | {x['wall_s']:.1f} |")
     if "uncertainty_16" in r:
         u = r["uncertainty_16"]
         lines.append(f"| uncertainty, 16 samples x 11 frequencies | each curve by the plain "
@@ -182,10 +203,17 @@ def write_markdown(r) -> None:
         lines.append(f"| full paper report, every study computed | current | | | | "
                      f"{p['wall_s']:.1f} |")
     d0, d1 = r["safety_diagram_previous"], r["safety_diagram_current"]
-    lines += ["", f"Safety diagram wall, current / previous: {d1['wall_s'] / d0['wall_s']:.2f}. "
-              f"Record-limit scales, previous {r['record_limit_previous']['scales']}, current "
+    same = {c: sum(abs(a - b) <= 1.0 + 1e-9 for a, b in zip(
+        r[f"{c}_previous"]["limits_mm"], r[f"{c}_current"]["limits_mm"], strict=True))
+        for c in ("default_curve", "guard_curve")}
+    lines += ["", f"Safety diagram wall, current / previous: {d1['wall_s'] / d0['wall_s']:.2f} "
+              f"(chains of two: {r['safety_diagram_chains_of_two']['wall_s'] / d0['wall_s']:.2f})."
+              f" Record-limit scales, previous {r['record_limit_previous']['scales']}, current "
               f"{r['record_limit_current']['scales']} (bisection's grid is scale_max / 2^n, "
-              "the margin search's k x tol: both proven within tol)."
+              "the margin search's k x tol: both proven within tol). Curve limits within the "
+              "tolerance (1 mm) of bisection's: default "
+              f"{same['default_curve']} of {r['default_curve_current']['points']}, guard "
+              f"{same['guard_curve']} of {r['guard_curve_current']['points']}."
               + (f" Sample limits that differ between the plain sweep and the continuation: "
                  f"{r['uncertainty_16']['limits_that_differ']} of "
                  f"{r['uncertainty_16']['sample_points']}." if "uncertainty_16" in r else "")

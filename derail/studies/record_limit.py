@@ -337,9 +337,10 @@ def diagram_point(o: RecordOptions, period: float, polarity: int, cache: Cache =
 
 
 #: neighbouring periods per chain of the safety diagram (and at least MIN_CHAINS chains):
-#: two, measured against five and none (benchmarks/RESULTS.md): a longer chain saves a few
-#: short runs and leaves a worker idle at the end
-DIAGRAM_CHAIN = 2
+#: three, as the limit curve's frequencies (CurveOptions.chain); measured against none, two
+#: and five (benchmarks/RESULTS.md): a longer chain saves runs, fewer chains than about
+#: three per worker leave a worker idle at the end
+DIAGRAM_CHAIN = 3
 
 
 def diagram_chain(o: RecordOptions, chain, polarity: int, known=None, cache=WORKER_CACHE,
