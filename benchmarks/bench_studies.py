@@ -9,7 +9,8 @@ beside the current one in the same run on this machine.
   (previous) against the margin search in chains (current);
 * uncertainty study, 16 samples (``--band``): from the nominal limit (current) against the
   same samples' curves by the plain sweep (previous);
-* the full paper report, every study computed (``--paper``).
+* the full paper report, every study computed (``--paper``), its limit curves by bisection
+  (previous) and by the margin search (current).
 
     python benchmarks/bench_studies.py [--quick] [--band] [--paper]
 
@@ -20,6 +21,7 @@ beside the current one in the same run on this machine.
 from __future__ import annotations
 
 import argparse
+import functools
 import json
 import sys
 import tempfile
@@ -122,13 +124,20 @@ def band_case() -> dict:
             "plain_runs_per_point": plain_runs / len(pts), "limits_that_differ": differ}
 
 
-def paper_case() -> dict:
-    """The full paper report in a new folder (every study computed; kernels warm)."""
+def paper_case(search: str) -> dict:
+    """The full paper report in a new folder (every study computed; kernels warm), its limit
+    curves by ``search`` (bisection: the previous search; the other studies do not search)."""
+    from derail.studies import limit_curve as lc
     from derail.studies.paper import run_report
 
-    with tempfile.TemporaryDirectory() as tmp:
-        wall, rep = timed(lambda: run_report(Path(tmp), band=Path(tmp) / "none",
-                                             band_3dof=Path(tmp) / "none"))
+    plain = lc.CurveOptions
+    lc.CurveOptions = functools.partial(plain, search=search)  # read by paper._curve
+    try:
+        with tempfile.TemporaryDirectory() as tmp:
+            wall, rep = timed(lambda: run_report(Path(tmp), band=Path(tmp) / "none",
+                                                 band_3dof=Path(tmp) / "none"))
+    finally:
+        lc.CurveOptions = plain
     return {"wall_s": wall, "studies": {st.key: round(st.wall_s, 1) for st in rep["studies"]}}
 
 
@@ -150,7 +159,8 @@ def main() -> None:
     if a.band:
         res["uncertainty_16"] = band_case()
     if a.paper:
-        res["paper_report"] = paper_case()
+        res["paper_report_previous"] = paper_case("bisection")
+        res["paper_report"] = paper_case("margin")
     print(json.dumps(res, indent=1))
     if not a.quick:
         (HERE / "results").mkdir(exist_ok=True)
@@ -198,10 +208,11 @@ def write_markdown(r) -> None:
         lines.append(f"| uncertainty, 16 samples x 11 frequencies | from the nominal limit | "
                      f"{u['sample_points']} | {u['sample_runs']} + {u['nominal_runs']} "
                      f"(nominal) | {u['runs_per_sample_point']:.2f} | {u['wall_s']:.1f} |")
-    if "paper_report" in r:
-        p = r["paper_report"]
-        lines.append(f"| full paper report, every study computed | current | | | | "
-                     f"{p['wall_s']:.1f} |")
+    for key, how in (("paper_report_previous", "curves by bisection"),
+                     ("paper_report", "curves by the margin search")):
+        if key in r:
+            lines.append(f"| full paper report, every study computed | {how} | | | | "
+                         f"{r[key]['wall_s']:.1f} |")
     d0, d1 = r["safety_diagram_previous"], r["safety_diagram_current"]
     same = {c: sum(abs(a - b) <= 1.0 + 1e-9 for a, b in zip(
         r[f"{c}_previous"]["limits_mm"], r[f"{c}_current"]["limits_mm"], strict=True))
@@ -217,8 +228,9 @@ def write_markdown(r) -> None:
               + (f" Sample limits that differ between the plain sweep and the continuation: "
                  f"{r['uncertainty_16']['limits_that_differ']} of "
                  f"{r['uncertainty_16']['sample_points']}." if "uncertainty_16" in r else "")
-              + (f" Paper report by study [s]: {r['paper_report']['studies']}."
-                 if "paper_report" in r else ""), "",
+              + (f" Paper report by study [s], curves by bisection "
+                 f"{r['paper_report_previous']['studies']}, by the margin search "
+                 f"{r['paper_report']['studies']}." if "paper_report" in r else ""), "",
               "<!-- /studies -->"]
     write_section("studies", lines)
 
