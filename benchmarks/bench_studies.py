@@ -188,18 +188,17 @@ def write_markdown(r) -> None:
              (("previous", "bisection, both polarities run"),
               ("chains_of_two", "margin search from the neighbour, mirror image, chains of 2"),
               ("current", "margin search from the neighbour, mirror image, chains of "
-                          f"{r['safety_diagram_current'].get('chain', 3)}"))),
+                          f"{r['safety_diagram_current']['chain']}"))),
             ("default_curve", "default curve 0.5-3.0 Hz, 1 mm",
              (("previous", "bisection of every point"), ("current", "margin search, chains"))),
             ("guard_curve", "guard curve 0.5-3.0 Hz, 1 mm",
              (("previous", "bisection of every point"), ("current", "margin search, chains"))))
     for key, what, hows in rows:
         for name, how in hows:
-            x = r.get(f"{key}_{name}")
-            if x is not None:
-                run = f"{x['points']} ({x['points_run']})" if "points_run" in x else x["points"]
-                lines.append(f"| {what} | {how} | {run} | {x['runs']} "
-                             f"| {x['runs_per_point']:.2f} | {x['wall_s']:.1f} |")
+            x = r[f"{key}_{name}"]
+            run = f"{x['points']} ({x['points_run']})" if "points_run" in x else x["points"]
+            lines.append(f"| {what} | {how} | {run} | {x['runs']} "
+                         f"| {x['runs_per_point']:.2f} | {x['wall_s']:.1f} |")
     if "uncertainty_16" in r:
         u = r["uncertainty_16"]
         lines.append(f"| uncertainty, 16 samples x 11 frequencies | each curve by the plain "
