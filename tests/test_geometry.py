@@ -18,7 +18,7 @@ AE, BE = 93.576667419, 2.747477419
 
 @pytest.fixture(scope="module")
 def s1002_uic60():
-    return contact_tables(TrackSetup())
+    return contact_tables(TrackSetup(wheel="s1002", rail="uic60"))
 
 
 def test_centred_state(s1002_uic60):
@@ -114,8 +114,9 @@ def test_flange_angle_is_the_s1002_flank(s1002_uic60):
 def test_manchester_rail_gives_the_same_geometry(reference_data):
     """The Manchester benchmark UIC60 (pre-canted .prr) and our generated UIC60 canted 1:40
     give the same flange take-over and tip positions."""
-    ours = contact_tables(TrackSetup())
-    theirs = contact_tables(TrackSetup(rail=str(reference_data / "MBench_UIC60_v3.prr"),
+    ours = contact_tables(TrackSetup(wheel="s1002", rail="uic60"))
+    theirs = contact_tables(TrackSetup(wheel="s1002",
+                                       rail=str(reference_data / "MBench_UIC60_v3.prr"),
                                        inclination=0.0))
     assert theirs.y_jump == pytest.approx(ours.y_jump, abs=1e-4)
     assert theirs.y_tip == pytest.approx(ours.y_tip, abs=1e-4)
@@ -132,7 +133,7 @@ def test_conical_wheel_conicity_is_its_cone():
 
 def test_cache_hits_and_keys(tmp_path, monkeypatch):
     monkeypatch.setenv("DERAIL_CACHE_DIR", str(tmp_path))
-    s = TrackSetup(step=5e-5)
+    s = TrackSetup(wheel="s1002", rail="uic60", step=5e-5)
     a = contact_tables(s)
     files = list(tmp_path.glob("geometry-*.h5"))
     assert len(files) == 1
@@ -140,7 +141,7 @@ def test_cache_hits_and_keys(tmp_path, monkeypatch):
     for br in BRANCHES:
         for f in FIELDS:
             np.testing.assert_array_equal(a.branches[br][f], b.branches[br][f])
-    contact_tables(TrackSetup(step=5e-5, inclination=0.05))
+    contact_tables(TrackSetup(wheel="s1002", rail="uic60", step=5e-5, inclination=0.05))
     assert len(list(tmp_path.glob("geometry-*.h5"))) == 2
     with h5py.File(files[0]) as h:  # readable with h5py alone, units attached
         assert h["tread/gamma"].attrs["units"] == "rad"
@@ -168,4 +169,4 @@ def test_kernel_lookup_matches_interp(s1002_uic60):
 ])
 def test_bad_setup(field, value, message):
     with pytest.raises(InputError, match=message):
-        build_tables(TrackSetup(**{field: value}))
+        build_tables(TrackSetup(wheel="s1002", rail="uic60", **{field: value}))

@@ -68,3 +68,26 @@ def test_rerun_reads_the_studies_back(quick):
 def test_unknown_study_is_refused(tmp_path):
     with pytest.raises(InputError, match="unknown study 'fig99'"):
         run_report(tmp_path, only=["fig99"])
+
+
+def test_geometry_rows_are_of_the_cars_own_profiles(quick, tmp_path):
+    """The report's geometry study is of the default car's wheel on its own rail: its flange
+    height and y_J are what `derail geometry --wheel shinkansen --rail jis60` prints (issue 36:
+    it once computed S1002 on UIC60 under this title)."""
+    from typer.testing import CliRunner
+
+    from derail.cli import app
+
+    _, rep = quick
+    geo = next(st for st in rep["studies"] if st.key == "geometry")
+    assert "Shinkansen wheel on JIS 60 kg rail" in geo.title
+    rows = {r.quantity: r.ours for r in geo.rows}
+    res = CliRunner().invoke(app, ["geometry", "--wheel", "shinkansen", "--rail", "jis60",
+                                   "--no-plot", "-o", str(tmp_path / "geo")])
+    assert res.exit_code == 0, res.output
+    printed = dict(re.findall(r"^\s+(flange take-over y_J|rigid height at y_tip)\s+([\d.]+) mm",
+                              res.stdout, re.M))
+    assert rows["flange height over the rail crown"] == pytest.approx(
+        float(printed["rigid height at y_tip"]), abs=1e-3)
+    assert rows["flange take-over y_J"] == pytest.approx(
+        float(printed["flange take-over y_J"]), abs=1e-3)

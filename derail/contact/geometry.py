@@ -55,10 +55,12 @@ FIELD_UNITS = dict(zip(layout.FIELD_NAMES, layout.FIELD_UNITS, strict=True))
 @dataclasses.dataclass(frozen=True)
 class TrackSetup:
     """Inputs of a table. Lengths in m; ``inclination`` is the rail cant as a slope (1:40 =
-    0.025), applied to rails that are not ``inclined`` already."""
+    0.025), applied to rails that are not ``inclined`` already. ``wheel`` and ``rail`` have
+    no default: a table is always of a named pair (``derail.run.assembly.track_setup`` gives
+    the default car's)."""
 
-    wheel: str = "s1002"
-    rail: str = "uic60"
+    wheel: str
+    rail: str
     inclination: float = 0.025
     gauge: float = 1.435
     back_to_back: float = 1.360
@@ -475,7 +477,12 @@ def contact_tables(setup: TrackSetup | None = None, *, use_cache: bool = True,
                    **kw) -> ContactTables:
     """Tables for ``setup`` (or TrackSetup(**kw)), from the HDF5 cache when the same inputs
     (profile contents included) were computed before."""
-    setup = (setup or TrackSetup(**kw)).validated()
+    if setup is None:
+        if "wheel" not in kw or "rail" not in kw:
+            raise InputError("contact_tables needs a TrackSetup or wheel= and rail= (the "
+                             "profiles are never assumed)")
+        setup = TrackSetup(**kw)
+    setup = setup.validated()
     if not use_cache:
         return build_tables(setup)
     path = cache_dir() / f"geometry-{cache_key(setup)}.h5"

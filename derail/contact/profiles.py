@@ -321,6 +321,15 @@ def builtin_names() -> list[str]:
     return sorted(GENERATORS)
 
 
+def profile_label(spec) -> str:
+    """A reader's name of a profile: ``JIS 60 kg`` for the built-in ``jis60``, a file's stem
+    for a file."""
+    from derail.contact.shapes import LABELS
+
+    name = str(spec)
+    return LABELS.get(name.lower(), Path(name).stem)
+
+
 def load_profile(spec, kind: str | None = None) -> Profile:
     """A profile by built-in name (``s1002``, ``uic60``, ``jis60``, ``shinkansen``) or file path
     (``.csv`` in this package's format, SIMPACK ``.prr``/``.prw``)."""

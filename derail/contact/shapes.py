@@ -226,6 +226,8 @@ def shinkansen(step_mm: float = 0.1, params: dict | None = None):
 
 GENERATORS = {"s1002": s1002, "uic60": uic60, "jis60": jis60, "shinkansen": shinkansen}
 KINDS = {"s1002": "wheel", "uic60": "rail", "jis60": "rail", "shinkansen": "wheel"}
+#: how a reader names each built-in profile (figure titles, reports)
+LABELS = {"s1002": "S1002", "uic60": "UIC60", "jis60": "JIS 60 kg", "shinkansen": "Shinkansen"}
 DESCRIPTIONS = {
     "s1002": "S1002 wheel, EN 13715 / UIC 510-2 analytic definition",
     "uic60": "UIC60 / 60E1 rail head, EN 13674-1 arcs R300/R80/R13 and 1:20 gauge face",

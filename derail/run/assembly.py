@@ -207,6 +207,22 @@ def check_memory(t_end: float, output_dt: float, n_out: int | None = None) -> No
                          "solver.output_dt")
 
 
+def track_setup(scenario=None, vehicle=None) -> TrackSetup:
+    """The contact tables' inputs of ``scenario`` (default: the default scenario, the default
+    car on its own track): its wheel and rail profiles, inclination, gauge and back-to-back,
+    and the wheel radius of its vehicle (``vehicle``, if already loaded). Every table a run,
+    a study or the geometry command builds for a scenario comes from here."""
+    sc = load_scenario(scenario if scenario is not None else {})
+    tr = sc.data["track"]
+    if vehicle is None:
+        v = sc.data["vehicle"]
+        vehicle = load_vehicle(v.get("file") or v["name"], v.get("overrides") or {})
+    return TrackSetup(wheel=tr["wheel"], rail=tr["rail"], inclination=tr["inclination"],
+                      gauge=tr["gauge"], back_to_back=tr["back_to_back"],
+                      wheel_radius=vehicle["wheelset.wheel_radius"], step=tr["table_step"],
+                      y_min=-0.03)
+
+
 def build_model(scenario, dof_mask=None) -> Model:
     """Assemble the kernel arrays for a scenario (``dof_mask``: 39 booleans, False freezes)."""
     sc = load_scenario(scenario)
@@ -215,11 +231,7 @@ def build_model(scenario, dof_mask=None) -> Model:
     veh = load_vehicle(d["vehicle"].get("file") or d["vehicle"]["name"],
                        d["vehicle"].get("overrides") or {})
     tr = d["track"]
-    tables = contact_tables(TrackSetup(wheel=tr["wheel"], rail=tr["rail"],
-                                       inclination=tr["inclination"], gauge=tr["gauge"],
-                                       back_to_back=tr["back_to_back"],
-                                       wheel_radius=veh["wheelset.wheel_radius"],
-                                       step=tr["table_step"], y_min=-0.03))
+    tables = contact_tables(track_setup(sc, veh))
     try:
         rail = RailParameters(**(tr.get("rail_parameters") or {}))
         guard = Guard(**(tr.get("guard") or {}))

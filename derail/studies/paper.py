@@ -24,7 +24,7 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from derail._data import DATA
+from derail._data import DATA, DOCS
 from derail.errors import InputError
 from derail.provenance import code_digest, digest
 
@@ -63,10 +63,14 @@ def _within(ours, paper, rel):
 # ------------------------------------------------------------------------------ studies
 def geometry_study(out: Path, quick: bool) -> Study:
     from derail.contact.geometry import contact_tables
+    from derail.contact.profiles import profile_label
     from derail.plot.figures import geometry_figure
+    from derail.run.assembly import track_setup
 
-    t = contact_tables()
-    st = Study("geometry", "Contact geometry, Shinkansen wheel on JIS 60 rail (1:40)", "Figs. 2-3",
+    setup = track_setup()  # the default car on its own track, as its runs build the tables
+    t = contact_tables(setup)
+    st = Study("geometry", f"Contact geometry, {profile_label(setup.wheel)} wheel on "
+               f"{profile_label(setup.rail)} rail (1:{1 / setup.inclination:.0f})", "Figs. 2-3",
                explained_in="docs/model.md")
     st.figures.append(geometry_figure(t, out / "fig02_03_geometry.png").name)
     ang = math.degrees(t.flange_angle)
@@ -424,13 +428,24 @@ def _fmt(v) -> str:
 
 
 def docs_link(page: str, out: Path | None = None) -> str:
-    """``page`` (relative to the project) as seen from the report's folder; as it is named
-    where there is no checkout beside the package (an installed wheel has no docs/)."""
-    import os
+    """The link from the report in ``out`` to ``page`` ("docs/model.md"): the page, with the
+    figures it shows, is copied into ``out``/docs, so that the link holds wherever the
+    results folder goes and from an installed wheel (which ships the pages as derail.docs)."""
+    import re
+    import shutil
 
-    if out is None or not (DATA.parent / page).exists():
+    name = Path(page).name
+    src = DOCS / name
+    if out is None or not src.exists():
         return page
-    return os.path.relpath(DATA.parent / page, Path(out).resolve())
+    dst = Path(out) / "docs"
+    (dst / "figures").mkdir(parents=True, exist_ok=True)
+    text = src.read_text()
+    for fig in set(re.findall(r"\(figures/([^)\s]+\.png)\)", text)):
+        if (DOCS / "figures" / fig).exists():
+            shutil.copyfile(DOCS / "figures" / fig, dst / "figures" / fig)
+    (dst / name).write_text(text)
+    return f"docs/{name}"
 
 
 def render(studies, quick: bool, wall: float, out: Path | None = None) -> str:
