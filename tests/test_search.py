@@ -67,6 +67,46 @@ def test_any_margin_law_gives_the_first_derailing_grid_point(lim):
                 assert _proof(p), (name, guess, slope)
 
 
+def test_a_window_below_the_searched_edge_is_the_limit_whatever_the_seed():
+    """Issue 36's case, as the default guard curve has it at 1.5 Hz: derailing from 148 mm,
+    safe from 160 to 172 mm, derailing again from 173 mm, with the climb margin near 1 all
+    through (0.17 below 130 mm). From a neighbour's limit above the window the search lands on
+    173 mm; the scan below it finds the window, and the limit is 148 mm from every seed,
+    flagged non-monotonic where the search had found the upper edge."""
+    def derails(f, a):
+        return 0.148 - 1e-9 <= a < 0.160 or a >= 0.173 - 1e-9
+
+    def law(a):
+        return 0.17 if a < 0.130 else 0.9
+
+    ev = _fake({1.0: 0.148}, law, derails)
+    opts = lc.CurveOptions(frequencies=[1.0], tol=TOL).validated()
+    for search in ("margin", "bracket"):
+        opts.search = search
+        for guess in (None, 0.15, 0.173, 0.195, 0.25):
+            p = lc.solve_point(ev, 1.0, opts, guess=guess)
+            assert p["limit_amplitude_m"] == pytest.approx(0.148), (search, guess)
+            assert _proof(p)
+    opts.scan_step = 0.0  # without the check, the upper edge: what the scan is for
+    p = lc.solve_point(ev, 1.0, opts, guess=0.195)
+    assert p["limit_amplitude_m"] == pytest.approx(0.173)
+    opts.scan_step = 0.005
+    p = lc.solve_point(ev, 1.0, opts, guess=0.195)
+    assert p["limit_amplitude_m"] == pytest.approx(0.148) and p["non_monotonic"]
+
+
+def test_the_scan_stops_where_the_climb_margin_is_low():
+    """No run below the limit beyond the proof's safe one where that run's climb margin is
+    under scan_margin (the default curve's points: 0.16 to 0.41 one millimetre below)."""
+    ev = _fake({1.0: 0.1}, lambda a: 0.3)
+    opts = lc.CurveOptions(frequencies=[1.0], tol=TOL).validated()
+    with_scan = lc.solve_point(ev, 1.0, opts, guess=0.1)
+    opts.scan_step = 0.0
+    without = lc.solve_point(ev, 1.0, opts, guess=0.1)
+    assert [r["amplitude_m"] for r in with_scan["runs"]] == [
+        r["amplitude_m"] for r in without["runs"]]
+
+
 def test_a_non_monotone_response_still_gives_a_proven_edge():
     """Derailing only in bands: the margin search returns some edge, proven like any other."""
     def derails(f, a):
@@ -95,7 +135,7 @@ def test_the_margin_search_takes_fewer_runs_than_the_bracket_search():
             lambda a, lim=lim, q=p_exp: 0.0 if a < 0.5 * lim else min(
                 0.999, ((a - 0.5 * lim) / (0.5 * lim)) ** q))
         for search, lw in (("margin", law), ("bracket", law), ("flat", lambda a: 0.0)):
-            opts = lc.CurveOptions(frequencies=[1.0], tol=TOL,
+            opts = lc.CurveOptions(frequencies=[1.0], tol=TOL, scan_step=0.0,  # the search
                                    search="bracket" if search == "bracket" else "margin")
             p = lc.solve_point(_fake({1.0: lim}, lw), 1.0, opts, guess=guess)
             runs[search] += len(p["runs"])

@@ -73,6 +73,7 @@ from derail.studies.search import (  # noqa: F401  (BRACKET_STEP, bisect_edge: t
     margin_parts,
     margin_steer,
     relative_slope,
+    scan_below,
 )
 
 
@@ -224,9 +225,10 @@ def _grid_point(run, runs, f, opts, guess, slope):
     steer = (margin_steer(res, margin_parts(opts.criterion), tol, k_max, slope)
              if opts.search == "margin" else None)
     k_hi = bracket_point(at, k_lo, k_max, guess, tol, refuse, steer)
-    nonmono = False
+    scan_k = max(1, int(round(opts.scan_step / tol))) if opts.scan_step else 0
+    k_hi, nonmono = scan_below(at, k_hi, k_lo, scan_k, opts.scan_margin, opts.criterion)
     k_check = int(round(1.5 * k_hi))
-    if opts.check_monotonic and k_check <= k_max:
+    if opts.check_monotonic and k_check <= k_max and not nonmono:
         if opts.search == "margin":  # a run the search made between 1.5 and 2 x will do
             k_check = min((k for k in res if k_check <= k <= 2 * k_hi), default=k_check)
         nonmono = not at(k_check)["derailed"]

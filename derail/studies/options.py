@@ -42,6 +42,11 @@ class CurveOptions:
     check_monotonic: bool = True
     search: str = "margin"
     chain: int = 3
+    #: the check below a found limit (``derail.studies.search.scan_below``): the fixed grid
+    #: k x scan_step [m] (0: no check; rounded to a multiple of tol, at least tol), scanned
+    #: downward while the safe runs' climb margin is at least scan_margin
+    scan_step: float = 0.005
+    scan_margin: float = 0.5
     #: the plane models' Q/P criterion as the paper states it (``plane._qp_criterion``)
     qp_limit: float | None = None
     scenario: dict = dataclasses.field(default_factory=dict)
@@ -60,7 +65,8 @@ class CurveOptions:
         for name, v in (("--amp-min", self.amp_min), ("--amp-max", self.amp_max),
                          ("--tol", self.tol), ("--vertical-ratio", self.vertical_ratio),
                          ("--speed-kmh", self.speed_kmh), ("t_start", self.t_start),
-                         ("settle", self.settle)):
+                         ("settle", self.settle), ("--scan-step", self.scan_step),
+                         ("--scan-margin", self.scan_margin)):
             if not isinstance(v, (int, float)) or isinstance(v, bool) or not math.isfinite(v):
                 raise InputError(f"{name} must be a finite number, got {v!r}")
         if not (0.0 <= self.amp_min < self.amp_max <= 10.0):
@@ -76,7 +82,22 @@ class CurveOptions:
         if self.grid_amplitudes is None and self.tol > self.amp_max - self.amp_min:
             raise InputError(f"--tol ({self.tol:g} m) must not exceed the amplitude "
                              f"bracket [--amp-min, --amp-max] = [{self.amp_min:g}, "
-                             f"{self.amp_max:g}] m")
+                             f"{self.amp_max:g}] m (tolerances are in metres: did you mean "
+                             f"{self.tol / 1000:g} m?)")
+        if self.grid_amplitudes is None and self.tol > 0.1 * (self.amp_max - self.amp_min):
+            from derail.errors import implausible
+
+            implausible("--tol", self.tol, "at most a tenth of the bracket [--amp-min, "
+                        f"--amp-max], here {0.1 * (self.amp_max - self.amp_min):g} m",
+                        f"the limit is found to {self.tol * 1e3:g} mm only"
+                        + (f"; tolerances are in metres: did you mean {self.tol / 1000:g} m?"
+                           if self.tol >= 0.1 else ""))
+        if not self.scan_step >= 0.0:
+            raise InputError(f"--scan-step must be 0 (no check below the limit) or a step in "
+                             f"m (a step below --tol is --tol), got {self.scan_step:g} m")
+        if not 0.0 < self.scan_margin <= 1.0:
+            raise InputError(f"--scan-margin is a share of the climb threshold, above 0 and "
+                             f"at most 1, got {self.scan_margin:g}")
         if not 0.0 <= self.vertical_ratio <= 10.0:
             raise InputError(f"--vertical-ratio is a share of the lateral amplitude, 0 to 10, "
                              f"got {self.vertical_ratio}")

@@ -24,7 +24,14 @@ below. What differs is how many runs they take to get there.
   first point starts at half of amp_max and runs amp_max only if that half is safe.
 
 For a response monotone in the amplitude every search on the grid finds the same grid point,
-whatever its path: the margins change the cost, not the result.
+whatever its path: the margins change the cost, not the result. Where the response is not
+monotone (a window of derailing amplitudes below safe ones: flange climbing near the limit is
+erratic), a search from a neighbour's limit may land on an upper edge. ``scan_below`` then
+checks below every grid limit: the fixed grid k x scan_step under the limit, downward, as long
+as the safe runs there come close to a wheel-climb threshold (climb margin at least
+scan_margin). Its lowest derailing point's edge is the limit; where that is below the search's,
+the point is non-monotonic. The scan grid is fixed by scan_step alone, so the limit does not
+depend on where the search started (the other frequencies asked for).
 """
 
 from __future__ import annotations
@@ -197,3 +204,43 @@ def margin_steer(res, parts, tol, k_max, slope):
         return None
 
     return steer
+
+
+def climb_margin(r, criterion: str = "direct") -> float:
+    """The largest share of a wheel-climb threshold a run reached (y_wr / y_tip; with the lift
+    criterion also lift / flange height): the margins whose derailments come in windows. The
+    body's roll (overturning) is left out: it grows smoothly with the amplitude."""
+    parts = ("climb",) + (("lift",) if criterion == "lift" else ())
+    return max(_value(r, part) for part in parts)
+
+
+def scan_below(at, k_hi, k_lo, scan_k, margin, criterion="direct"):
+    """Check below the grid limit ``k_hi`` (``at(k_hi)`` derails, ``at(k_hi - 1)`` is safe or
+    k_lo): while the highest safe run below has a climb margin of at least ``margin``, run the
+    scan grid (multiples of ``scan_k`` below k_hi) downward, to the first safe run with a
+    smaller margin or to k_lo. If a scan point derails, the lowest one's edge (bisection on the
+    grid between it and the scan point below, which is safe) is the limit. Returns (limit k,
+    True if it is below k_hi: a window below safe amplitudes)."""
+    if scan_k <= 0 or k_hi - 1 <= k_lo or climb_margin(at(k_hi - 1), criterion) < margin:
+        return k_hi, False
+    lowest = None
+    k = ((k_hi - 1) // scan_k) * scan_k
+    if k == k_hi - 1:
+        k -= scan_k
+    while k > k_lo:
+        r = at(k)
+        if r["derailed"]:
+            lowest = k
+        elif climb_margin(r, criterion) < margin:
+            break
+        k -= scan_k
+    if lowest is None:
+        return k_hi, False
+    lo, hi = max(lowest - scan_k, k_lo), lowest
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        if at(mid)["derailed"]:
+            hi = mid
+        else:
+            lo = mid
+    return hi, hi < k_hi
