@@ -9,3 +9,5 @@ from pathlib import Path
 #: the data folder (profiles, vehicles, materials, scenarios, records); a wheel is installed
 #: unpacked, so it is a folder on disk
 DATA = Path(str(files("derail.data")))
+#: the documentation pages (docs/ of the repository, ``derail.docs`` in a wheel)
+DOCS = Path(str(files("derail.docs")))
