@@ -56,6 +56,68 @@ def test_free_wheelset_runs_at_klingels_frequency():
         assert abs(m.damping_ratio[k]) < 0.1
 
 
+def _two_dof_body(spring_height):
+    """A rigid body (mass m, roll inertia I about its CG) on a lateral spring k_y at
+    ``spring_height`` above its CG and two vertical springs k_z at +-b: its two sway/roll
+    modes, (frequency [Hz], roll centre above the CG [m], shape over (y, roll)), lowest first.
+    Point h above the CG moves y - h roll: the spring's stretch is y - s roll."""
+    m, inertia, k_y, k_z, b, s = 40e3, 1.0e5, 1.0e6, 4.0e5, 1.2, spring_height
+    k = np.array([[k_y, -k_y * s], [-k_y * s, k_y * s * s + 2 * k_z * b * b]])
+    w2, vec = np.linalg.eig(np.linalg.solve(np.diag([m, inertia]), k))
+    order = np.argsort(w2)
+    return [(math.sqrt(w2[i]) / (2 * math.pi), vec[0, i] / vec[1, i], vec[:, i]) for i in order]
+
+
+@pytest.mark.parametrize("spring_height", [-1.2, 0.8])
+def test_sway_modes_are_named_by_their_roll_centre(spring_height):
+    """Known answers from a 2-DOF body: whatever the springs' height, one mode rolls about a
+    centre below the CG (the lower sway, lower-centre roll) and one about a centre above it
+    (the upper sway), and the rule names each by where its centre is."""
+    from derail.studies.modes import mode_name
+
+    names = []
+    for _, centre, (y, phi) in _two_dof_body(spring_height):
+        shape = np.zeros(L.N_DOF, dtype=complex)
+        shape[L.CB0 + L.CB_Y], shape[L.CB0 + L.CB_ROLL] = y, phi
+        motion = {("body", "y"): 0.5, ("body", "roll"): 0.5}
+        names.append((mode_name({"body": 1.0}, motion, shape),
+                      "lower sway" if centre < 0 else "upper sway"))
+    assert [n for n, _ in names] == [want for _, want in names]
+    assert sorted(n for n, _ in names) == ["lower sway", "upper sway"]
+
+
+def test_the_cars_lowest_sway_mode_is_the_lower_sway(car):
+    """The default car's lowest sway mode (0.48 Hz) rolls about a centre below its CG, as
+    an air-spring car's lower-centre roll does: it is the lower sway; the next one, with its
+    centre above the CG, the upper sway."""
+    sway = [k for k, n in enumerate(car.name) if n.endswith(" sway") and "wheelset" not in n
+            and "bogie" not in n]
+    low = min(sway, key=lambda k: car.frequency_hz[k])
+    shape = car.shapes[low]
+    centre = (shape[L.CB0 + L.CB_Y] / shape[L.CB0 + L.CB_ROLL]).real
+    assert car.name[low] == "lower sway" and centre < 0.0
+    assert car.frequency_hz[low] < 0.6
+    up = [k for k in sway if car.name[k] == "upper sway"]
+    assert up and all((car.shapes[k][L.CB0 + L.CB_Y] / car.shapes[k][L.CB0 + L.CB_ROLL]).real
+                      > 0.0 for k in up)
+
+
+def test_guided_wheelsets_are_not_hunting(car):
+    """Klingel's frequency of the default car's wheelset at 200 km/h on its 1:40 cones is
+    about 2.5 Hz (V / (2 pi) sqrt(lambda / (b r0)): 55.6 m/s, 0.025, 0.75 m, 0.43 m); the
+    wheelsets' modes at 20 Hz and more in the stiffly guided bogie are their sway or yaw,
+    not the kinematic mode."""
+    from derail.studies.modes import klingel_frequency
+
+    model = linear_model()
+    assert klingel_frequency(model) == pytest.approx(
+        200 / 3.6 / (2 * math.pi) * math.sqrt(0.025 / (0.749 * 0.43)), rel=0.02)
+    assert klingel_frequency(model) == pytest.approx(2.5, abs=0.1)
+    for n, f in zip(car.name, car.damped_frequency_hz, strict=True):
+        if n.startswith("wheelset"):
+            assert f > 10.0 and "kinematic" not in n, (n, f)
+
+
 def _mirror(shape):
     """The mirrored shape: lateral, roll and yaw change sign, bounce and pitch do not, and the
     rail under each wheel swaps with the other side's (each rail's y is outward)."""
@@ -83,7 +145,7 @@ def test_the_car_has_its_body_modes_in_the_usual_bands(car):
     """Sway/roll, bounce and pitch of the car body below 2 Hz (air springs), bogie modes
     above 5 Hz, and every mode stable at 200 km/h."""
     names = dict(zip(car.name, car.frequency_hz, strict=False))
-    for n in ("upper sway/roll", "lower sway/roll", "car-body bounce", "car-body pitch"):
+    for n in ("upper sway", "lower sway", "car-body bounce", "car-body pitch"):
         assert n in names and names[n] < 2.0, n
     assert all(f > 5.0 for n, f in zip(car.name, car.frequency_hz, strict=True)
                if n.startswith("bogie"))

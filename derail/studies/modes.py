@@ -12,11 +12,20 @@ ratio -Re(lambda) / |lambda|; a negative damping ratio is an unstable mode (hunt
 critical speed). Overdamped (real) eigenvalues are counted, not listed.
 
 Each mode's share of a DOF is its share of the mode's kinetic energy, m_k |q_k|^2 (q the
-displacement part of the eigenvector, m_k the DOF's mass or inertia). Names come from the
-body with the largest share and its dominant motion; the car body's sway and roll couple, and
-their roll centre (where the body's lateral motion vanishes, y / roll above the CG: frame z up,
-R = Rx(roll), so a point h above the CG moves y - h roll) says which: above the CG, the lower
-part swings most ("lower sway/roll"); below it, the upper part ("upper sway/roll").
+displacement part of the eigenvector, m_k the DOF's mass or inertia). Names follow one rule
+(``mode_name``; docs/limit-curves.md states it):
+
+* the body with the largest share names the mode, with its dominant motion ("bogie yaw 1",
+  "car-body bounce"; no number where the like bodies move together);
+* the car body's coupled sway and roll are named by their roll centre, as vehicle dynamics
+  names them (Wickens; Iwnicki, *Handbook of Railway Vehicle Dynamics*): the height where the
+  body's lateral motion vanishes, h = y / roll above the CG (frame z up, R = Rx(roll), so a
+  point h above the CG moves y - h roll). Below the CG it is the **lower sway** (lower-centre
+  roll), above it the **upper sway** (upper-centre roll);
+* a wheelset mode with both sway and yaw is the **kinematic** (hunting) mode only where its
+  frequency is that of the kinematic oscillation, within a factor of KINEMATIC_BAND of
+  Klingel's V / (2 pi) sqrt(lambda / (b r0)) (lambda the equivalent conicity at 1 mm); a
+  wheelset held by stiff guidance sways far above it, and that is "wheelset sway" (or yaw).
 """
 
 from __future__ import annotations
@@ -38,9 +47,13 @@ STEP_V = 1e-5
 NT_TOLERANCE = 1e-12
 #: an eigenvalue with |Im| below this share of |lambda| is overdamped (not listed)
 OSCILLATORY = 1e-6
-#: a wheelset mode with at least this share of its energy in both sway and yaw is kinematic
-#: (Klingel's free wheelset has 4 % in yaw: yaw 2 pi / wavelength per metre of sway)
+#: a wheelset mode with at least this share of its energy in both sway and yaw may be
+#: kinematic (Klingel's free wheelset has 4 % in yaw: yaw 2 pi / wavelength per metre of sway)
 KINEMATIC = 0.01
+#: ... if its frequency is within this factor of Klingel's (either way); the kinematic mode of
+#: a wheelset in a bogie shifts from Klingel's frequency with its guidance stiffness, and the
+#: bogie's own kinematic mode is lower still (Wickens), but a mode at 8 times it is not one
+KINEMATIC_BAND = 2.0
 
 #: the groups of DOFs shares are reported for (and names are made from)
 GROUPS = (tuple(f"wheelset{j + 1}" for j in range(L.N_WHEELSET))
@@ -137,6 +150,7 @@ def natural_modes(model) -> Modes:
     wn = np.abs(lam[keep])
     order = keep[np.argsort(wn, kind="stable")]
     masses = model.masses[active]
+    klingel = klingel_frequency(model)
     shapes = np.zeros((order.size, L.N_DOF), dtype=complex)
     names, shares = [], []
     for m, k in enumerate(order):
@@ -153,7 +167,8 @@ def natural_modes(model) -> Modes:
             share[g] += float(ek)
             motion[(g, mo)] = motion.get((g, mo), 0.0) + float(ek)
         shares.append({g: round(v, 6) for g, v in share.items() if v > 0.0})
-        names.append(mode_name(share, motion, shapes[m]))
+        names.append(mode_name(share, motion, shapes[m], lam[k].imag / (2 * math.pi),
+                               klingel))
     lam_k = lam[order]
     return Modes(speed_kmh=model.scenario.data["speed_kmh"],
                  frequency_hz=np.abs(lam_k) / (2 * math.pi),
@@ -162,8 +177,23 @@ def natural_modes(model) -> Modes:
                  shapes=shapes, n_overdamped=over)
 
 
-def mode_name(share: dict, motion: dict, shape: np.ndarray) -> str:
-    """A name from the dominant body and motion (module docstring)."""
+def klingel_frequency(model) -> float:
+    """The kinematic frequency of a free wheelset at the model's speed [Hz]: Klingel's
+    V / (2 pi) sqrt(lambda / (b r0)), lambda the equivalent conicity at 1 mm of the model's
+    tables, b half the contact spacing, r0 the wheel radius."""
+    t = model.tables
+    speed = model.scenario.data["speed_kmh"] / 3.6
+    conicity = t.equivalent_conicity(0.001)
+    r0 = model.vehicle["wheelset.wheel_radius"]
+    return speed / (2 * math.pi) * math.sqrt(conicity / (t.b_contact * r0))
+
+
+def mode_name(share: dict, motion: dict, shape: np.ndarray, frequency_hz: float = math.nan,
+              klingel_hz: float = math.nan) -> str:
+    """A name by the rule of the module docstring: ``share`` {group: energy share},
+    ``motion`` {(group, motion): share}, the mode's ``shape`` (N_DOF complex), its damped
+    frequency and Klingel's frequency at its speed [Hz] (a wheelset mode is kinematic only
+    near it)."""
     group = max(share, key=share.get)
     moves = {mo: v for (g, mo), v in motion.items() if g == group}
     if group == "body":
@@ -174,7 +204,7 @@ def mode_name(share: dict, motion: dict, shape: np.ndarray) -> str:
             if abs(phi) < 1e-12:
                 return "car-body sway"
             centre = (y / phi).real  # roll centre above the CG [m]
-            return "lower sway/roll" if centre > 0.0 else "upper sway/roll"
+            return "upper sway" if centre > 0.0 else "lower sway"
         return {"z": "car-body bounce", "pitch": "car-body pitch",
                 "yaw": "car-body yaw"}[max(("z", "pitch", "yaw"), key=lambda k: moves.get(k, 0))]
     top = max(moves, key=moves.get)
@@ -184,7 +214,10 @@ def mode_name(share: dict, motion: dict, shape: np.ndarray) -> str:
     others = [g for g in share if g.startswith(kind) and g != group]
     together = any(share[g] > 0.3 * share[group] for g in others)
     if kind == "wheelset":
-        if top in ("y", "yaw") and min(moves.get("y", 0.0), moves.get("yaw", 0.0)) > KINEMATIC:
+        near = (math.isfinite(frequency_hz) and math.isfinite(klingel_hz) and klingel_hz > 0
+                and 1.0 / KINEMATIC_BAND <= frequency_hz / klingel_hz <= KINEMATIC_BAND)
+        if (near and top in ("y", "yaw")
+                and min(moves.get("y", 0.0), moves.get("yaw", 0.0)) > KINEMATIC):
             what = "wheelset kinematic (hunting)"
         else:
             what = f"wheelset {MOTION[top]}"
