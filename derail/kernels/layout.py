@@ -15,6 +15,32 @@ Plain Python only (no numba import): the CLI may import the names without compil
 # Car body: y, z, roll, pitch, yaw at CB0 + CB_*.  Rail i (0..7): outward lateral at RAIL0 + i.
 # Wheel i = 2j is the right wheel of wheelset j (side sign s = -1), 2j + 1 the left (s = +1).
 N_WHEELSET = 4
+
+#: the wheels' names in array order (index 2 (wheelset - 1) + side, 0 right, 1 left)
+WHEEL_NAMES = tuple(f"wheelset {j + 1} {side}" for j in range(N_WHEELSET)
+                    for side in ("right", "left"))
+
+
+def wheel_name(index) -> str:
+    """"wheelset 4 right" for array index 6 ("" for -1, none)."""
+    i = int(index)
+    return WHEEL_NAMES[i] if 0 <= i < len(WHEEL_NAMES) else ""
+
+
+def wheel_of_name(name) -> int:
+    """The array index of a wheel's name ("wheelset 4 right" -> 6; "" -> -1); an index is
+    taken as it is."""
+    if isinstance(name, int) and not isinstance(name, bool):
+        return name
+    if name == "" or name is None:
+        return -1
+    try:
+        return WHEEL_NAMES.index(str(name))
+    except ValueError:
+        raise ValueError(f"no wheel named {name!r} (wheelset 1-{N_WHEELSET} right or "
+                         "left)") from None
+
+
 N_TRUCK = 2
 N_WHEEL = 8
 WS_Y, WS_Z, WS_ROLL, WS_YAW = range(4)
@@ -139,8 +165,10 @@ PAR_MEANING = {
     "nx": "FASTSIM elements along a strip", "ny": "FASTSIM strips",
     "t_t0": "start of the track-motion table", "t_dt": "step of the track-motion table",
     "x_x0": "start of the irregularity table", "x_dx": "step of the irregularity table",
-    "l0": "wheelset 0 behind wheelset 0", "l1": "wheelset 1 behind wheelset 0",
-    "l2": "wheelset 2 behind wheelset 0", "l3": "wheelset 3 behind wheelset 0",
+    "l0": "distance of wheelset 1 (the front one) behind wheelset 1",
+    "l1": "distance of wheelset 2 behind wheelset 1",
+    "l2": "distance of wheelset 3 behind wheelset 1",
+    "l3": "distance of wheelset 4 behind wheelset 1",
     "ext_t0": "start of the external ramp", "ext_t1": "duration of the external ramp",
     "nt_tol": "tolerance of the N-T resolution", "guard_arm": "lateral arm of the guard force",
     "use_irr": "irregularity table in use", "roll_arm": "half contact spacing b (Eq. 1)",

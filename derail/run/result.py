@@ -23,8 +23,7 @@ WHEEL_UNITS["contact"] = "1"  # a flag: its codes are the files' flag_values / f
 
 
 #: the wheels as the paper counts them (wheelset 1 at the front; its right wheel first)
-WHEEL_LABELS = tuple(f"wheelset {j + 1} {side}" for j in range(L.N_WHEELSET)
-                     for side in ("right", "left"))
+WHEEL_LABELS = L.WHEEL_NAMES
 
 
 #: what each per-wheel series is (the files' long_name)
@@ -42,6 +41,19 @@ def wheel_label(i: int) -> str:
     """'the right wheel of wheelset 2' for array index i (docs/model.md)."""
     j, side = divmod(int(i), 2)
     return f"the {'right' if side == 0 else 'left'} wheel of wheelset {j + 1}"
+
+
+def _wheel_attr(value) -> int:
+    """The derailing wheel's index from a file's attribute: its name, or (files before
+    0.4) its index."""
+    if isinstance(value, bytes):
+        value = value.decode()
+    if isinstance(value, str):
+        try:
+            return L.wheel_of_name(value)
+        except ValueError as exc:
+            raise KeyError(f"derail_wheel: {exc}") from None
+    return int(value)
 
 
 def _labels(h, name, labels):
@@ -259,11 +271,14 @@ class Result:
         with atomic_hdf5(path) as h:
             h.attrs["format"] = "derail trajectory"
             h.attrs["derail_version"] = __version__
-            h.attrs["derailed"] = bool(self.derailed)
+            # flags as int8 (1 yes, 0 no; netCDF readers drop HDF5 booleans), the wheel by
+            # its name ("wheelset 4 right", "" for none)
+            h.attrs["derailed"] = np.int8(bool(self.derailed))
             h.attrs["derail_mode"] = self.derail_mode
             h.attrs["derail_time_s"] = self.derail_time
-            h.attrs["derail_wheel"] = self.derail_wheel
-            h.attrs["derail_rocking"] = bool(self.derail_rocking)
+            h.attrs["derail_wheel"] = L.wheel_name(self.derail_wheel)
+            h.attrs["derail_rocking"] = np.int8(bool(self.derail_rocking))
+            h.attrs["flag_attributes"] = "derailed, derail_rocking: 1 yes, 0 no"
             h.attrs["status"] = self.status
             h.attrs["message"] = self.message
             h.attrs["scenario"] = json.dumps(self.scenario)
@@ -339,7 +354,7 @@ def _read(h) -> Result:
                   status=int(h.attrs["status"]), derailed=bool(h.attrs["derailed"]),
                   derail_mode=str(h.attrs["derail_mode"]),
                   derail_time=float(h.attrs["derail_time_s"]),
-                  derail_wheel=int(h.attrs["derail_wheel"]),
+                  derail_wheel=_wheel_attr(h.attrs["derail_wheel"]),
                   derail_rocking=bool(h.attrs.get("derail_rocking", False)),
                   message=str(h.attrs["message"]), info=json.loads(h.attrs["info"]),
                   static_state=static,

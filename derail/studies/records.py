@@ -4,7 +4,12 @@ plain JSON) and reads them back (``from_dict``).
 
 A record's fields are fixed: one made with a missing or an unknown field is an error, not a
 point with a hole. ``record["field"]`` and ``record.get("field")`` read a field as well as
-``record.field`` does (the JSON a store writes and ``--json`` prints has the same names)."""
+``record.field`` does (the JSON a store writes and ``--json`` prints has the same names).
+
+``wheel`` is the wheel's array index in memory (2 (wheelset - 1) + 0 right / 1 left, -1 for
+none: the kernels' order); every plain form a reader sees (``to_dict``: the stores' JSON,
+``--json``) names it as the paper counts, "wheelset 4 right" ("" for none), and ``from_dict``
+reads the name back. ``wheel_name`` gives the name of a record's wheel."""
 
 from __future__ import annotations
 
@@ -13,7 +18,7 @@ import math
 from dataclasses import dataclass, field
 from typing import ClassVar
 
-from derail.kernels.layout import MARGIN_NAMES
+from derail.kernels.layout import MARGIN_NAMES, wheel_name, wheel_of_name
 
 NAN = math.nan
 
@@ -50,7 +55,13 @@ class Record:
         return tuple(f.name for f in dataclasses.fields(cls))
 
     def to_dict(self) -> dict:
-        return {k: _plain(getattr(self, k)) for k in self.field_names()}
+        return {k: wheel_name(v) if k == "wheel" else _plain(v)
+                for k, v in ((k, getattr(self, k)) for k in self.field_names())}
+
+    @property
+    def wheel_name(self) -> str:
+        """The wheel as the paper counts it, "wheelset 4 right" ("" for none)."""
+        return wheel_name(self.wheel)
 
     @classmethod
     def from_dict(cls, d: dict):
@@ -62,11 +73,16 @@ class Record:
 
     @classmethod
     def _read(cls, name, value):
-        """A field read back from JSON: a point's runs made into their record type."""
+        """A field read back from JSON: a point's runs made into their record type, a wheel's
+        name into its index."""
         run_type = getattr(cls, "RUN_TYPE", None)
         if name == "runs" and run_type is not None:
             return [run_type.from_dict(r) for r in value]
+        if name == "wheel":
+            return wheel_of_name(value)
         return value
+
+
 
 
 def _plain(v):

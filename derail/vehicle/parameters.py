@@ -195,7 +195,8 @@ def _consistent_ranges(veh: Vehicle, where: str) -> None:
 # ------------------------------------------------------------------------- assembly
 def body_layout(veh: Vehicle):
     """Reference CG positions [N_BODY, 3], the DOF slots [N_BODY, N_BQ] of (y, z, roll, pitch,
-    yaw) (-1 where a body lacks one) and each wheelset's distance L_j behind wheelset 0."""
+    yaw) (-1 where a body lacks one) and each wheelset's distance L_j behind the front one
+    (array index j = 0, wheelset 1)."""
     a = veh["truck.half_wheelbase"]
     l = veh["truck.half_centre_distance"]
     r0 = veh["wheelset.wheel_radius"]
@@ -213,7 +214,7 @@ def body_layout(veh: Vehicle):
         dof[L.BODY_TRUCK0 + k] = [L.truck_dof(k, q) for q in range(L.TR_NQ)]
     ref[L.BODY_CAR] = (0.0, 0.0, veh["car_body.cg_height"])
     dof[L.BODY_CAR] = [L.body_dof_slot(q) for q in range(L.CB_NQ)]
-    offsets = np.array([x_ws[0] - x for x in x_ws])  # L_j: distance behind wheelset 0
+    offsets = np.array([x_ws[0] - x for x in x_ws])  # L_j: distance behind the front one
     return ref, dof, offsets
 
 
