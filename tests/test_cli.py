@@ -96,11 +96,59 @@ def test_excitation_bad_record_is_one_line(tmp_path):
 def test_excitation_waves_and_rail(tmp_path):
     for args in (["--wave", "artificial"], ["--wave", "sine", "--duration", "2"],
                  ["--wave", "irregularity", "--length", "500"]):
-        res = runner.invoke(app, ["excitation", *args, "--out", str(tmp_path), "--json"])
+        res = runner.invoke(app, ["excitation", *args, "--out", str(tmp_path), "--json",
+                                  "--overwrite"])
         assert res.exit_code == 0, res.output
         json.loads(res.stdout)
     res = runner.invoke(app, ["rail", "--json"])
     assert res.exit_code == 0 and 10e6 < json.loads(res.stdout)["k_ry_N_m"] < 20e6
+
+
+@pytest.mark.parametrize("args, first", [
+    (["geometry", "--no-plot", "--step", "5e-5"], "geometry.h5"),
+    (["excitation", "--no-plot"], "excitation.csv"),
+    (["mounting", "--attack-angle", "0.0", "--mu", "0.25"], "mounting.h5"),
+])
+def test_no_command_replaces_an_output_without_overwrite(tmp_path, args, first):
+    """The README's promise for every command (issue 36: geometry, excitation and mounting
+    wrote over their files): a second run refuses, names the file and keeps it."""
+    out = tmp_path / "o"
+    assert runner.invoke(app, [*args, "-o", str(out)]).exit_code == 0
+    before = (out / first).read_bytes()
+    res = runner.invoke(app, [*args, "-o", str(out)])
+    assert res.exit_code == 2 and "--overwrite" in res.output and first in res.output
+    assert (out / first).read_bytes() == before
+    assert runner.invoke(app, [*args, "-o", str(out), "--overwrite"]).exit_code == 0
+
+
+def test_mounting_json_alone_writes_nothing(tmp_path, monkeypatch):
+    """`derail mounting --json` without -o prints only (it wrote results/mounting before)."""
+    monkeypatch.chdir(tmp_path)
+    res = runner.invoke(app, ["mounting", "--attack-angle", "0.0", "--mu", "0.25", "--json"])
+    assert res.exit_code == 0, res.output
+    assert "limit_q_over_p" in json.loads(res.stdout.strip().splitlines()[-1])
+    assert not (tmp_path / "results").exists()
+
+
+def test_records_are_named_and_listed(tmp_path):
+    """The bundled records by short name, alias and file name, as from an installed wheel
+    (no data/records path needed); `derail records` lists them with their source."""
+    res = runner.invoke(app, ["records"])
+    assert res.exit_code == 0 and "kobe-ns" in res.stdout and "PEER" in res.stdout
+    for name in ("kobe-ns", "kobe", "RSN1106_KOBE_KJM000.AT2"):
+        res = runner.invoke(app, ["excitation", "--record", name, "--no-plot", "--json",
+                                  "-o", str(tmp_path / name)])
+        assert res.exit_code == 0, res.output
+        assert json.loads(res.stdout)["npts"] == 7500
+    res = runner.invoke(app, ["excitation", "--record", "nosuch", "-o", str(tmp_path / "x")])
+    assert res.exit_code == 2 and "kobe-ns" in res.output
+
+
+def test_run_names_the_bundled_scenarios():
+    res = runner.invoke(app, ["run", "nosuch"])
+    assert res.exit_code == 2 and "kobe_200kmh" in res.output and "artificial_wave" in res.output
+    res = runner.invoke(app, ["run", "--help"])
+    assert "kobe_200kmh" in res.output
 
 
 def test_run_and_plot(tmp_path):

@@ -1,11 +1,39 @@
 """Command line: ``derail --help``. One module per group of commands, each registering its
 commands on the one ``app`` when imported (in the order ``--help`` lists them); heavy modules
 are imported inside the commands, so that ``--help`` starts fast and never compiles a
-kernel."""
+kernel.
 
-# isort: off
-from . import inputs, runs, curves, bands, reports, linear  # noqa: F401  (they register commands)
-# isort: on
-from ._app import app, main
+This package's own import is light: the console script imports it, then calls ``main``,
+which loads the commands inside its Ctrl-C handling (a Ctrl-C at any moment of a command's
+life, its start-up included, exits 130 with one line)."""
+
+from __future__ import annotations
+
+import sys
+
+
+def _load():
+    # isort: off
+    from . import inputs, runs, curves, bands, reports, linear  # noqa: F401  (they register)
+    # isort: on
+    from . import _app
+
+    return _app
+
+
+def main() -> None:
+    try:
+        app_module = _load()
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        sys.exit(130)
+    app_module.main()
+
+
+def __getattr__(name):  # PEP 562: ``derail.cli.app`` loads the commands
+    if name == "app":
+        return _load().app
+    raise AttributeError(f"module 'derail.cli' has no attribute {name!r}")
+
 
 __all__ = ["app", "main"]

@@ -4,6 +4,7 @@ turns an unforeseen error into one line."""
 from __future__ import annotations
 
 import sys
+import time
 from typing import Annotated
 
 import typer
@@ -12,6 +13,9 @@ app = typer.Typer(add_completion=False, no_args_is_help=True, rich_markup_mode=N
                   pretty_exceptions_enable=False,
                   help="Railway vehicles on shaking tracks, to the derailment. SI units.")
 _DEBUG = {"on": False}
+#: when the command line started (this module is among the first it imports): the time a
+#: command reports includes start-up and compilation from here
+STARTED = time.perf_counter()
 
 
 def _version(value: bool) -> None:

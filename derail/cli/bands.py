@@ -12,7 +12,7 @@ import typer
 from derail.errors import DerailError
 
 from ._app import app
-from .util import _CurveProgress, _echo_json, command_errors
+from .util import _CurveProgress, _echo_json, command_errors, elapsed
 
 DEFAULT_OUT = Path("results/uncertainty")
 QUICK_OUT = Path("results/uncertainty-quick")
@@ -84,7 +84,8 @@ def uncertainty(
                                       "mode_share", "samples")})
         return
     _table(b, infl)
-    typer.echo(f"wrote {path}, " + ", ".join(str(f) for f in files) + f" ({wall:.1f} s)")
+    typer.echo(f"wrote {path}, " + ", ".join(str(f) for f in files)
+               + f" ({elapsed(wall, 'study')})")
 
 
 def _figures(uq, res, b, out, vehicle) -> list:

@@ -25,7 +25,9 @@ from .util import (
     _fail,
     _finite_json,
     _interrupted_curve,
+    _refuse_overwrite,
     command_errors,
+    elapsed,
     note_first_compile,
 )
 
@@ -64,6 +66,11 @@ def limit_curve_cmd(
                                              "limit, on the --tol grid) | bisection")] = "margin",
     chain: Annotated[int, typer.Option(help="neighbouring frequencies per chain of the margin "
                                             "and bracket searches (1: each alone)")] = 3,
+    scan_step: Annotated[float, typer.Option(
+        help="check below each limit of the margin and bracket searches on the grid of this "
+             "step [m] while the safe runs come near a climb threshold (0: no check)")] = 0.005,
+    scan_margin: Annotated[float, typer.Option(
+        help="the check goes on down while a safe run's climb margin is at least this")] = 0.5,
     workers: Annotated[int | None, typer.Option(help="local threads (default: all cores)")] = None,
     scheduler: Annotated[str | None, typer.Option(help="Dask scheduler tcp://HOST:PORT, or "
                                                        "'local' for a local cluster")] = None,
@@ -96,6 +103,7 @@ def limit_curve_cmd(
             vertical_ratio=vertical_ratio, model=model, creep_method=creep_method,
             criterion=criterion, grid_amplitudes=_amplitudes(grid),
             check_monotonic=not quick, search=search, chain=chain, qp_limit=qp_limit,
+            scan_step=scan_step, scan_margin=scan_margin,
             scenario={"vehicle": {"name": vehicle},
                       "track": {"wheel": wheel, "rail": rail}})
         # every input is checked before any output, progress bar or run
@@ -120,7 +128,12 @@ def limit_curve_cmd(
                                                          "mode", "rocking")})
         return
     _curve_table(points)
-    typer.echo(f"wrote {path}, {out / 'limit_curve.csv'}, {fig} ({wall:.1f} s)")
+    typer.echo(f"wrote {path}, {out / 'limit_curve.csv'}, {fig} ({elapsed(wall, 'curve')})")
+
+
+#: the figures of a mounting sweep (derail.plot.figures.mounting_figures)
+MOUNTING_FIGURES = ("mounting_q_over_p_time.png", "mounting_q_over_p_displacement.png",
+                    "mounting_limit.png")
 
 
 @app.command(short_help="Single-wheelset flange mounting (Figs. 8-10).")
@@ -136,8 +149,11 @@ def mounting(
     creep_method: Annotated[str, typer.Option(help=CREEP_HELP)] = "fastsim",
     workers: Annotated[int | None, typer.Option(help="threads (default: all cores)")] = None,
     quiet: Annotated[bool, typer.Option(help="no progress bar")] = False,
-    out: Annotated[Path, typer.Option("-o", "--out", help="output folder")] = (
-        Path("results/mounting")),
+    out: Annotated[Path | None, typer.Option(
+        "-o", "--out", help="output folder; default results/mounting, and none with --json "
+                            "(print only)")] = None,
+    overwrite: Annotated[bool, typer.Option(help="replace the files in OUT if they exist")] = (
+        False),
     as_json: Annotated[bool, typer.Option("--json", help="print JSON")] = False,
 ):
     """Single-wheelset flange mounting under ramped loads (the paper's Figures 8 to 10)."""
@@ -145,9 +161,13 @@ def mounting(
     from derail.studies import mounting as mt
     from derail.studies.limit_curve import parse_frequencies
 
+    if out is None and not as_json:
+        out = Path("results/mounting")
     held = contextlib.ExitStack()
+    figs = []
     try:
-        held.enter_context(output_lock(out / "mounting.h5"))
+        if out is not None:
+            held.enter_context(output_lock(out / "mounting.h5"))
         if attack_angle is not None or mu is not None:
             angles = [attack_angle if attack_angle is not None else 0.0]
             mu_list = [mu if mu is not None else 0.25]
@@ -158,14 +178,20 @@ def mounting(
             except ValueError:
                 raise DerailError(f"--mus takes friction coefficients as a comma list, like "
                                   f"0.1,0.25; got {mus!r}") from None
-        out.mkdir(parents=True, exist_ok=True)
+        many = len(angles) * len(mu_list) > 1
+        if out is not None:
+            _refuse_overwrite([out / "mounting.h5"] + (
+                [out / n for n in MOUNTING_FIGURES] if many else []), overwrite)
+            out.mkdir(parents=True, exist_ok=True)
         note_first_compile(quiet)
         with _CurveProgress(len(angles) * len(mu_list), enabled=not (quiet or as_json),
                             label="mounting cases") as bar:
-            recs = mt.sweep(angles, mu_list, workers=workers, out=out / "mounting.h5",
+            recs = mt.sweep(angles, mu_list, workers=workers,
+                            out=out / "mounting.h5" if out is not None else None,
                             speed_kmh=speed, creep_method=creep_method,
                             progress=lambda d, n: bar.update(d, n, f"{d} of {n} cases"))
-        figs = mounting_figures(recs, out) if len(recs) > 1 else []
+        if out is not None and many:
+            figs = mounting_figures(recs, out)
     except DerailError as exc:
         _fail(exc)
     except (ValueError, OSError) as exc:

@@ -69,25 +69,44 @@ def creep(
 
 @app.command(short_help="Contact geometry tables of a wheel/rail pair.")
 def geometry(
-    wheel: Annotated[str, typer.Option(help="wheel profile: name or file")] = "s1002",
-    rail: Annotated[str, typer.Option(help="rail profile: name or file")] = "uic60",
-    inclination: Annotated[float, typer.Option(help="rail inclination as a slope (0.025 = "
-                                                    "1:40); 0 for pre-canted files")] = 0.025,
-    gauge: Annotated[float, typer.Option(help="track gauge [m]")] = 1.435,
-    back_to_back: Annotated[float, typer.Option(help="flange-back distance [m]")] = 1.360,
-    wheel_radius: Annotated[float, typer.Option(help="nominal rolling radius r0 [m]")] = 0.46,
-    step: Annotated[float, typer.Option(help="table step in y_wr [m]")] = 2e-5,
+    wheel: Annotated[str | None, typer.Option(
+        help="wheel profile: name or file; default: the default car's (shinkansen)")] = None,
+    rail: Annotated[str | None, typer.Option(
+        help="rail profile: name or file; default: the default car's track (jis60)")] = None,
+    inclination: Annotated[float | None, typer.Option(
+        help="rail inclination as a slope (0.025 = 1:40); 0 for pre-canted files; default: "
+             "the default track's")] = None,
+    gauge: Annotated[float | None, typer.Option(
+        help="track gauge [m]; default: the default track's")] = None,
+    back_to_back: Annotated[float | None, typer.Option(
+        help="flange-back distance [m]; default: the default track's")] = None,
+    wheel_radius: Annotated[float | None, typer.Option(
+        help="nominal rolling radius r0 [m]; default: the default car's")] = None,
+    step: Annotated[float | None, typer.Option(
+        help="table step in y_wr [m]; default: the scenario default's")] = None,
     out: Annotated[Path, typer.Option("-o", "--out", help="output folder")] = (
         Path("results/geometry")),
     plot: Annotated[bool, typer.Option(help="write the figure")] = True,
+    overwrite: Annotated[bool, typer.Option(help="replace the files in OUT if they exist")] = (
+        False),
     as_json: Annotated[bool, typer.Option("--json", help="print the tables as JSON")] = False,
 ):
-    """Contact geometry tables for a wheel/rail pair: HDF5, CSV and a figure."""
-    from derail.contact.geometry import TrackSetup, contact_tables
+    """Contact geometry tables for a wheel/rail pair: HDF5, CSV and a figure. Every input not
+    given is the default car's on its own track, as a run of the default scenario builds
+    them (so the numbers printed are the ones the runs use)."""
+    import dataclasses
+
+    from derail.contact.geometry import contact_tables
+    from derail.run.assembly import track_setup
 
     try:
-        setup = TrackSetup(wheel=wheel, rail=rail, inclination=inclination, gauge=gauge,
-                           back_to_back=back_to_back, wheel_radius=wheel_radius, step=step)
+        given = {"wheel": wheel, "rail": rail, "inclination": inclination, "gauge": gauge,
+                 "back_to_back": back_to_back, "wheel_radius": wheel_radius, "step": step}
+        setup = dataclasses.replace(track_setup(),
+                                    **{k: v for k, v in given.items() if v is not None})
+        files = [out / "geometry.h5", out / "geometry.csv"] + (
+            [out / "geometry.png"] if plot else [])
+        _refuse_overwrite(files, overwrite)
         tables = contact_tables(setup)
         out.mkdir(parents=True, exist_ok=True)
         tables.to_hdf5(out / "geometry.h5")
@@ -111,8 +130,9 @@ def geometry(
         _echo_json(doc)
         return
     s = tables.summary()
-    typer.echo(f"{wheel} on {rail}, inclination {inclination:g}, gauge {gauge:g} m, "
-               f"back-to-back {back_to_back:g} m")
+    typer.echo(f"{setup.wheel} on {setup.rail}, inclination {setup.inclination:g}, gauge "
+               f"{setup.gauge:g} m, back-to-back {setup.back_to_back:g} m, wheel radius "
+               f"{setup.wheel_radius:g} m")
     typer.echo(f"  flange take-over y_J        {s['y_jump_m'] * 1e3:8.3f} mm")
     typer.echo(f"  flange tip over crown y_tip {s['y_tip_m'] * 1e3:8.3f} mm")
     typer.echo(f"  rigid height at y_tip       {s['height_tip_m'] * 1e3:8.3f} mm")
@@ -150,8 +170,9 @@ def _record_input(record, highpass, window, scale_pga, scale_pgd, structure):
 
 @app.command(short_help="Preview a track input: history, spectrum, figure.")
 def excitation(
-    record: Annotated[Path | None, typer.Option(help="ground-motion record: PEER .AT2, "
-                                                     "K-NET/KiK-net ASCII or CSV")] = None,
+    record: Annotated[Path | None, typer.Option(
+        help="ground-motion record: PEER .AT2, K-NET/KiK-net ASCII or CSV, or a bundled "
+             "record's name (kobe-ns; `derail records` lists them)")] = None,
     wave: Annotated[str, typer.Option(help="artificial | sine | irregularity (ignored with "
                                            "--record)")] = "artificial",
     amplitude: Annotated[float, typer.Option(help="wave amplitude [m]")] = 0.05,
@@ -176,6 +197,8 @@ def excitation(
     out: Annotated[Path, typer.Option("-o", "--out", help="output folder")] = (
         Path("results/excitation")),
     plot: Annotated[bool, typer.Option(help="write the figure")] = True,
+    overwrite: Annotated[bool, typer.Option(help="replace the files in OUT if they exist")] = (
+        False),
     as_json: Annotated[bool, typer.Option("--json", help="print a JSON summary")] = False,
 ):
     """Preview a track input: time history and spectrum (figure, CSV, JSON summary)."""
@@ -205,6 +228,8 @@ def excitation(
             from derail.track.irregularity import Irregularity
 
             irr = Irregularity(dx, v, np.zeros_like(v), np.zeros_like(v), slope)
+            _refuse_overwrite([out / "irregularity.csv"]
+                              + ([out / "irregularity.png"] if plot else []), overwrite)
             out.mkdir(parents=True, exist_ok=True)
             np.savetxt(out / "irregularity.csv", np.column_stack([x, v, np.zeros_like(v),
                        np.zeros_like(v)]), delimiter=",", comments="",
@@ -223,6 +248,8 @@ def excitation(
         else:
             raise DerailError(f"--wave must be artificial, sine, irregularity or record, got "
                               f"{wave!r}")
+        _refuse_overwrite([out / "excitation.csv"] + ([out / "excitation.png"] if plot else []),
+                          overwrite)
         out.mkdir(parents=True, exist_ok=True)  # only once the input is known good
         np.savetxt(out / "excitation.csv", np.column_stack([th.time, th.disp, th.vel, th.acc]),
                    delimiter=",", comments="", header="time_s,disp_m,vel_m_s,acc_m_s2",
@@ -297,3 +324,25 @@ def _write_json(path, doc) -> None:
     except OSError as exc:
         tmp.unlink(missing_ok=True)
         raise DerailError(f"cannot write {path}: {exc.strerror or exc}") from None
+
+
+@app.command(short_help="The bundled earthquake records and their provenance.")
+def records(
+    as_json: Annotated[bool, typer.Option("--json", help="print the list as JSON")] = False,
+):
+    """The ground-motion records the package ships: their short names (which every command
+    that takes a record accepts, as it accepts their file names), components and sources."""
+    from derail.track.excitation import bundled_records
+
+    try:
+        cat = bundled_records()
+    except DerailError as exc:
+        _fail(exc)
+    if as_json:
+        _echo_json({name: {k: (str(v) if isinstance(v, Path) else v) for k, v in e.items()}
+                    for name, e in cat.items()})
+        return
+    for name, e in cat.items():
+        alias = f" (also {', '.join(e['aliases'])})" if e.get("aliases") else ""
+        typer.echo(f"{name}{alias}: {e['event']}, {e['station']}, {e['component']}")
+        typer.echo(f"    file {Path(e['file']).name}; {e['source']}")

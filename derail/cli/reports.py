@@ -21,9 +21,11 @@ from .util import (
     _refuse_overwrite,
     _wheel_short,
     command_errors,
+    elapsed,
 )
 
-RECORD_HELP = "ground-motion record (lateral): PEER .AT2, K-NET/KiK-net ASCII or CSV"
+RECORD_HELP = ("ground-motion record (lateral): PEER .AT2, K-NET/KiK-net ASCII or CSV, or a "
+               "bundled record's name (kobe-ns; `derail records` lists them)")
 POLARITY_HELP = "both | + | -: the record's lateral component along +y or -y of the track"
 
 
@@ -70,12 +72,13 @@ def paper(
     n = {v: sum(r.verdict == v for st in rep["studies"] for r in st.rows)
          for v in ("agree", "differ", "no value")}
     typer.echo(f"wrote {rep['report']}: {n['agree']} agree, {n['differ']} differ, "
-               f"{n['no value']} without a paper value ({rep['wall_s']:.1f} s)")
+               f"{n['no value']} without a paper value ({elapsed(rep['wall_s'], 'studies')})")
 
 
 def record_limit_cmd(
     record: Annotated[Path, typer.Argument(help=RECORD_HELP)],
-    vertical: Annotated[Path | None, typer.Option(help="vertical record (scaled alike)")] = None,
+    vertical: Annotated[Path | None, typer.Option(
+        help="vertical record, file or bundled name (kobe-ud), scaled alike")] = None,
     polarity: Annotated[str, typer.Option(help=POLARITY_HELP)] = "both",
     scale_max: Annotated[float, typer.Option(help="largest scale tried (must derail)")] = 4.0,
     tol: Annotated[float, typer.Option(help="tolerance on the scale factor")] = 0.01,
@@ -105,7 +108,7 @@ def record_limit_cmd(
         o = RecordOptions(str(record), str(vertical) if vertical else None, speed_kmh=speed,
                           duration=duration, scale_max=scale_max, tol=tol,
                           structure_period=structure_period,
-                          structure_damping=structure_damping, guard=guard)
+                          structure_damping=structure_damping, guard=guard).validated()
         pols = _polarities(polarity)
         res = record_limit(o, pols, workers=workers)
         pts = res["points"]
@@ -148,7 +151,8 @@ def safety_diagram_cmd(
     periods: Annotated[str, typer.Option(help="structure periods START:STOP:STEP or list "
                                               "[s]")] = "0.1:2.0:0.1",
     damping: Annotated[float, typer.Option(help="the structure's damping ratio")] = 0.05,
-    vertical: Annotated[Path | None, typer.Option(help="vertical record (on the ground)")] = None,
+    vertical: Annotated[Path | None, typer.Option(
+        help="vertical record on the ground, file or bundled name (kobe-ud)")] = None,
     polarity: Annotated[str, typer.Option(help=POLARITY_HELP)] = "both",
     scale_max: Annotated[float, typer.Option(help="largest scale tried")] = 4.0,
     tol: Annotated[float, typer.Option(help="tolerance on the scale factor")] = 0.02,
@@ -171,7 +175,7 @@ def safety_diagram_cmd(
     with command_errors(out, quiet=quiet, lock=out / "safety_diagram.h5"):
         o = RecordOptions(str(record), str(vertical) if vertical else None, speed_kmh=speed,
                           duration=duration, scale_max=scale_max, tol=tol,
-                          structure_damping=damping)
+                          structure_damping=damping).validated()
         ps, pols = parse_periods(periods), _polarities(polarity)
         with _CurveProgress(len(ps) * len(pols), enabled=not (quiet or as_json),
                             label="periods") as bar:
@@ -261,7 +265,10 @@ def _write_record_limit(path, o, pols, pts) -> None:
     """The record limit as a study store: the points (with their runs) and their columns."""
     import dataclasses
 
+    from derail.studies.record_limit import _ground_pga, scale_point_columns
     from derail.studies.store import Store
+
+    ground_pga = _ground_pga(o) if not o.structure_period else None
 
     def layout(h, points):
         import numpy as np
@@ -272,6 +279,7 @@ def _write_record_limit(path, o, pols, pts) -> None:
                          "1", "sign of the record's lateral component along the track's y")
         hdf5_column(h, "critical_scale", np.array([p["critical_scale"] for p in points]),
                     axis, "1", "smallest scale of the record that derails the car")
+        scale_point_columns(h, points, axis, ground_pga=ground_pga)
 
     store = Store(path, "record limit", o.provenance(), key=lambda p: pols.index(p["polarity"]),
                   options=dataclasses.asdict(o), layout=layout)

@@ -8,6 +8,7 @@ from typing import Annotated
 
 import typer
 
+from derail._data import DATA
 from derail.errors import DerailError
 
 from ._app import app
@@ -19,13 +20,17 @@ from .util import (
     _parse_sets,
     _refuse_overwrite,
     command_errors,
+    elapsed,
     note_first_compile,
 )
+
+SCENARIO_HELP = ("scenario TOML file, or the name of a bundled one: "
+                 + ", ".join(sorted(p.stem for p in (DATA / "scenarios").glob("*.toml"))))
 
 
 @app.command(short_help="Simulate a scenario to derailment; write HDF5.")
 def run(
-    scenario: Annotated[Path, typer.Argument(help="scenario TOML file")],
+    scenario: Annotated[Path, typer.Argument(help=SCENARIO_HELP)],
     output: Annotated[Path, typer.Option("-o", "--out", "--output",
                                          help="trajectory file (HDF5)")] = Path("results/run.h5"),
     duration: Annotated[float | None, typer.Option(help="override the duration [s]")] = None,
@@ -43,6 +48,7 @@ def run(
     as_json: Annotated[bool, typer.Option("--json", help="print a JSON summary")] = False,
 ):
     """Simulate a scenario to its end or to derailment; write the trajectory to HDF5."""
+    from derail.kernels.layout import wheel_name
     from derail.run.simulate import build_model, load_scenario, simulate, static_equilibrium
 
     with command_errors(output, RUN_INTERRUPTED, quiet=True, lock=output):  # one per output
@@ -87,12 +93,13 @@ def run(
     if as_json:
         _echo_json({"derailed": res.derailed, "derail_mode": res.derail_mode,
                     "rocking": res.derail_rocking, "derail_time_s": res.derail_time,
-                    "derail_wheel": res.derail_wheel, "status": res.status,
+                    "derail_wheel": wheel_name(res.derail_wheel) or None,
+                    "status": res.status,
                     "message": res.message, "output": str(output)})
     else:
         typer.echo(res.message)
         typer.echo(f"wrote {output}" + (f", {fig}" if fig else "")
-                   + f" ({res.info['wall_s']:.2f} s wall)")
+                   + f" ({elapsed(res.info['wall_s'])})")
     if res.status not in (0, 1):
         raise typer.Exit(3)
 

@@ -21,6 +21,17 @@ def _fail(exc: Exception) -> None:
     raise typer.Exit(2)
 
 
+def elapsed(work_s: float, what: str = "integration") -> str:
+    """'integration 9.6 s; 43.5 s with start-up and compilation': the time of the work a
+    command did beside the time since the command started."""
+    import time
+
+    from ._app import STARTED
+
+    total = time.perf_counter() - STARTED
+    return f"{what} {work_s:.1f} s; {total:.1f} s with start-up and compilation"
+
+
 def _refuse_overwrite(paths, overwrite: bool) -> None:
     """No output is replaced silently: an existing file needs --overwrite."""
     if overwrite:

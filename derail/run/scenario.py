@@ -79,6 +79,11 @@ class Scenario:
         return node
 
 
+def bundled_scenarios() -> list[str]:
+    """The names of the scenarios the package ships (``data/scenarios/NAME.toml``)."""
+    return sorted(p.stem for p in SCENARIO_DIR.glob("*.toml"))
+
+
 def load_scenario(spec, overrides: dict | None = None) -> Scenario:
     """A scenario from a TOML path, a name in data/scenarios, or a dict; ``overrides`` maps
     dotted keys to values (``{"solver.dt_tread": 5e-4}``)."""
@@ -91,6 +96,9 @@ def load_scenario(spec, overrides: dict | None = None) -> Scenario:
         path = Path(spec)
         if not path.exists() and not path.suffix:
             path = SCENARIO_DIR / f"{spec}.toml"
+        if not path.exists():
+            raise InputError("no such scenario file, nor a bundled scenario of that name "
+                             f"(bundled: {', '.join(bundled_scenarios())})", path=str(spec))
         raw = read_toml(path, "no such scenario file")
         _check_top(raw, str(path))
         sc = Scenario(merge(DEFAULTS, raw), str(path))

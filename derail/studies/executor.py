@@ -117,6 +117,7 @@ def dask_client(scheduler):
                                    processes=True, dashboard_address=None)
             client = Client(cluster)
         except BaseException:  # Ctrl-C while the cluster starts
+            _quiet_cluster_logs()  # its half-started workers' tasks log at garbage collection
             _abandon_local_clusters()
             raise
     else:
@@ -191,12 +192,19 @@ def dask_results(client, futs):
         for fu in as_completed(list(futs)):
             yield fu, fu.result()
     except BaseException:
-        import logging
-
-        for name in ("distributed", "tornado", "asyncio"):
-            logging.getLogger(name).setLevel(logging.CRITICAL)
+        _quiet_cluster_logs()
         client.cancel(list(futs))
         raise
+
+
+def _quiet_cluster_logs() -> None:
+    """Only what is critical from the cluster's loggers from now on: after Ctrl-C or an error
+    its teardown (workers caught half-started, tasks never retrieved) says nothing a user can
+    act on, and the command says what happened in one line."""
+    import logging
+
+    for name in ("distributed", "tornado", "asyncio"):
+        logging.getLogger(name).setLevel(logging.CRITICAL)
 
 
 def check_scheduler(scheduler) -> None:

@@ -30,6 +30,7 @@ from derail.provenance import code_digest, digest, file_digest
 from derail.run.scenario import scenario_inputs
 from derail.studies.executor import WORKER_CACHE, Cache, Executor
 from derail.studies.records import ScalePoint, ScaleRun
+from derail.track.excitation import find_record
 
 POLARITIES = (1, -1)
 
@@ -54,10 +55,15 @@ class RecordOptions:
     def validated(self) -> RecordOptions:
         from derail.track.structure import check_structure
 
+        files = {}
         for name in ("record", "vertical"):
             p = getattr(self, name)
-            if p is not None and not Path(p).is_file():
-                raise InputError("no such record file", path=str(p))
+            if p is not None:
+                p = find_record(p)
+                if not p.is_file():
+                    raise InputError("is not a record file (give the .AT2, K-NET or CSV "
+                                     "file)", path=str(p))
+                files[name] = str(p)
         if not (0.0 < self.tol < self.scale_max <= 100.0):
             raise InputError(f"need 0 < --tol < --scale-max <= 100, got tol {self.tol:g}, "
                              f"scale max {self.scale_max:g}")
@@ -68,7 +74,7 @@ class RecordOptions:
         check_structure(self.structure_period, self.structure_damping, "--structure-period")
         if self.search not in ("margin", "bisection"):
             raise InputError(f"--search must be margin or bisection, got {self.search!r}")
-        return self
+        return dataclasses.replace(self, **files)  # a bundled record's name: its file
 
     def key(self) -> str:
         """A digest of the options (not of the files they name: ``provenance``)."""
@@ -301,26 +307,66 @@ def parse_periods(text: str) -> list:
                         "from 0 (no structure) to 20 s")
 
 
+#: the columns of a critical-scale point beside its scale: (field, units, long_name)
+SCALE_POINT_COLUMNS = (
+    ("mode", "", "derailment mode at the critical scale (jumping, mounting, overturning; "
+                 "empty: none)"),
+    ("wheel", "", "the derailing wheel, as the paper counts it (wheelset 1 at the front)"),
+    ("time_s", "s", "time of the derailment in the critical run"),
+    ("rocking", "1", "a whole side's lift preceded the derailment (1 yes, 0 no)"),
+    ("ground_pga_m_s2", "m/s2", "the ground's peak acceleration at the critical scale"),
+    ("deck_pga_m_s2", "m/s2", "the deck's peak acceleration at the critical scale"),
+)
+
+
+def scale_point_columns(h, points, axis, suffix: str = "", ground_pga=None) -> None:
+    """The fields of critical-scale ``points`` other than the scale as datasets along
+    ``axis`` (the wheel by its name, the flag as int8 with flag_values); ``ground_pga``: the
+    unscaled record's PGA [m/s2], for points that do not carry theirs (a record limit on the
+    ground: the deck's is the ground's)."""
+    from derail.io import hdf5_column
+
+    if ground_pga is not None:
+        points = [dataclasses.replace(p, ground_pga_m_s2=ground_pga * p.critical_scale,
+                                      deck_pga_m_s2=ground_pga * p.critical_scale)
+                  if not math.isfinite(p.ground_pga_m_s2) and math.isfinite(p.critical_scale)
+                  else p for p in points]
+    for name, units, long_name in SCALE_POINT_COLUMNS:
+        if name == "wheel":
+            vals = [L.wheel_name(p["wheel"]) for p in points]
+            hdf5_column(h, name + suffix, vals, axis, units, long_name)
+        elif name == "mode":
+            hdf5_column(h, name + suffix, [p["mode"] or "" for p in points], axis, units,
+                        long_name)
+        elif name == "rocking":
+            hdf5_column(h, name + suffix, np.array([bool(p["rocking"]) for p in points],
+                                                   dtype=np.int8), axis, units, long_name,
+                        flag_values=np.array([0, 1], np.int8),
+                        flag_meanings="not_rocking rocking")
+        else:
+            hdf5_column(h, name + suffix, np.array([p.get(name, math.nan) for p in points],
+                                                   dtype=float), axis, units, long_name)
+
+
 def _diagram_layout(h, pts) -> None:
-    """The critical scales as columns by period (the points, with their runs, are in the
-    store's JSON)."""
+    """The critical scales and the derailment at them as columns by period, one set per
+    polarity (the points, with their runs, are in the store's JSON)."""
     rows = {}
     for p in pts:
         rows.setdefault(p["period_s"], {})[p["polarity"]] = p
     per = sorted(rows)
-    col = {"period_s": per}
-    for pol, name in ((1, "plus"), (-1, "minus")):
-        col[f"critical_scale_{name}"] = [rows[t].get(pol, {}).get("critical_scale", math.nan)
-                                         for t in per]
     from derail.io import hdf5_axis, hdf5_column
 
     axis = hdf5_axis(h, "period_s", np.asarray(per, dtype=float), "s",
                      "natural period of the viaduct deck (0: no structure)")
-    for name, values in col.items():
-        if name != "period_s":
-            side = "+y" if name.endswith("plus") else "-y"
-            hdf5_column(h, name, np.asarray(values, dtype=float), axis, "1",
-                        f"critical scale of the record, lateral component along {side}")
+    for pol, name in ((1, "plus"), (-1, "minus")):
+        side = "+y" if pol > 0 else "-y"
+        have = [rows[t].get(pol) for t in per]
+        hdf5_column(h, f"critical_scale_{name}",
+                    np.asarray([p["critical_scale"] if p else math.nan for p in have]),
+                    axis, "1", f"critical scale of the record, lateral component along {side}")
+        if all(p is not None for p in have):
+            scale_point_columns(h, have, axis, f"_{name}")
 
 
 def diagram_point(o: RecordOptions, period: float, polarity: int, cache: Cache = WORKER_CACHE,
@@ -447,7 +493,7 @@ def _ground(o):
     """The processed ground record (read and integrated once per file and corner)."""
     from derail.track import excitation as ex
 
-    key = (str(Path(o.record).resolve()), o.highpass_hz)
+    key = (str(find_record(o.record).resolve()), o.highpass_hz)
     with _GROUND_LOCK:
         if key not in _GROUNDS:
             _GROUNDS[key] = ex.process_record(ex.read_record(o.record),

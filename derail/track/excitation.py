@@ -263,11 +263,38 @@ def read_csv_record(path) -> Record:
     return Record(np.asarray(a) * units[cols[1]], dt, name=path.stem, source=where)
 
 
+def bundled_records() -> dict[str, dict]:
+    """The records the package ships, {short name: entry} from
+    ``data/records/catalogue.toml``; each entry's ``path`` is the file on disk."""
+    from derail._data import DATA
+    from derail.io import read_toml
+
+    folder = DATA / "records"
+    cat = read_toml(folder / "catalogue.toml", "no record catalogue")
+    return {name: {**entry, "path": folder / entry["file"]} for name, entry in cat.items()}
+
+
+def find_record(spec) -> Path:
+    """The record file that ``spec`` names: a path that exists, else a bundled record by short
+    name (``kobe-ns``), alias (``kobe``) or file name (``RSN1106_KOBE_KJM000.AT2``)."""
+    path = Path(spec)
+    if path.exists():
+        return path
+    cat = bundled_records()
+    key = str(spec).lower()
+    for name, entry in cat.items():
+        names = {name, *(a.lower() for a in entry.get("aliases", [])),
+                 Path(entry["file"]).name.lower()}
+        if key in names:
+            return entry["path"]
+    raise InputError("no such record file, nor a bundled record of that name (bundled: "
+                     + ", ".join(cat) + "; `derail records` lists them)", path=str(spec))
+
+
 def read_record(path) -> Record:
-    """Any supported record, told apart by its content."""
-    path = Path(path)
-    if not path.exists():
-        raise InputError("no such record file", path=str(path))
+    """Any supported record, told apart by its content; ``path`` is a file or the name of a
+    bundled record (``find_record``)."""
+    path = find_record(path)
     if not path.is_file():
         raise InputError("is a folder, not a record file (give the .AT2, K-NET or CSV file)",
                          path=str(path))
