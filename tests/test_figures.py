@@ -30,6 +30,30 @@ def text_problems(fig) -> list:
     for (t1, b1), (t2, b2) in itertools.combinations(boxes, 2):
         if b1.overlaps(b2):
             out.append(f"overlap: {t1.get_text()!r} / {t2.get_text()!r}")
+    return out + unreachable_legend_entries(fig)
+
+
+def unreachable_legend_entries(fig) -> list:
+    """Legend entries of horizontal or vertical lines that lie outside their axes' view:
+    a reader looks for the line and cannot find it (issue 36: the overturning roll listed on
+    a roll axis that never reaches it)."""
+    out = []
+    for ax in fig.axes:
+        lo_y, hi_y = sorted(ax.get_ylim())
+        lo_x, hi_x = sorted(ax.get_xlim())
+        for line in ax.get_lines():
+            label = line.get_label()
+            if label.startswith("_"):
+                continue
+            x, y = np.asarray(line.get_xdata(), float), np.asarray(line.get_ydata(), float)
+            if line.get_transform() != ax.transData:  # axhline/axvline: blended transforms
+                tx = line.get_transform()
+                if tx.contains_branch_seperately(ax.transData)[1] and y.size and (
+                        y[0] < lo_y or y[0] > hi_y):
+                    out.append(f"legend entry off the axis: {label!r} at y = {y[0]:g}")
+                elif tx.contains_branch_seperately(ax.transData)[0] and x.size and (
+                        x[0] < lo_x or x[0] > hi_x):
+                    out.append(f"legend entry off the axis: {label!r} at x = {x[0]:g}")
     return out
 
 
@@ -116,6 +140,18 @@ def test_tornado_figure(drawn, tmp_path):
     _check(drawn)
 
 
+def test_the_checker_sees_a_line_the_axis_never_reaches():
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(4, 3))
+    ax = fig.subplots()
+    ax.plot([0, 1], [0, 1], label="data")
+    ax.axhline(25.0, label="overturning roll 25 deg")
+    ax.set_ylim(-2, 2)
+    ax.legend()
+    assert any("off the axis" in p for p in text_problems(fig))
+
+
 def test_the_checker_sees_a_clipped_title():
     from matplotlib.figure import Figure
 
@@ -184,7 +220,8 @@ def test_irregularity_and_mounting_figures(drawn, tmp_path):
     t = np.linspace(0.0, 2.0, 400)
     recs = [{"time": t, "q_over_p": 0.6 * t, "contact": np.where(t > 1.0, 3, 1),
              "lateral_m": -0.004 * t, "attack_angle_rad": a, "mu": mu,
-             "message": "mounted: flange tip over the crown at t = 1.90 s",
+             "message": "derailed: mounting of the right wheel of wheelset 1 at 1.904 s "
+                        "(flange tip over the rail crown)",
              "limit_q_over_p": 1.1 - 3 * a, "nadal_q_over_p": 0.9 if mu < 0.2 else 0.7}
             for a in (-0.03, 0.0, 0.03) for mu in (0.1, 0.25)]
     figures.mounting_figures(recs, tmp_path)
@@ -239,4 +276,4 @@ def test_record_limit_figure_with_the_vehicle_response(drawn, tmp_path):
                                 title="RSN1106_KOBE_KJM000.AT2: critical run, the derailing "
                                       "wheel's response")
     _check(drawn)
-    assert len(drawn[0].axes) == 8  # input, y_wr, lift, load per polarity
+    assert len(drawn[0].axes) == 16  # input, y_wr, lift, load per polarity, and its zoom

@@ -232,9 +232,16 @@ def _compared(files) -> dict:
 
 
 def _curve_title(vehicle, wheel, rail, wave, speed, opts) -> str:
-    """The curve figure's title, each input once: 'derailment limit: shinkansen car, its wheel
-    on jis60 rail, artificial wave, 200 km/h, 39dof, direct'."""
-    wheel_part = "its own wheel" if wheel == vehicle else f"{wheel} wheel"
+    """The curve figure's title, each input once and by a reader's names: 'derailment
+    limit: Shinkansen car on JIS 60 kg rail, artificial wave at 200 km/h, 39-DOF model'
+    (the wheel named only where it is not the car's own)."""
+    from derail.contact.profiles import profile_label
+
     model = _curve_label({**dataclasses.asdict(opts), "speed_kmh": 200.0, "scenario": {}})
-    return (f"derailment limit: {vehicle} car, {wheel_part} on {rail} rail, {wave} wave, "
-            f"{speed:g} km/h, {model}")
+    for key, name in (("39dof", "39-DOF model"), ("9dof", "9DOF plane model"),
+                      ("3dof", "3DOF plane model")):
+        model = model.replace(key, name, 1)
+    car = profile_label(vehicle) if vehicle == wheel else Path(str(vehicle)).stem
+    wheels = "" if wheel == vehicle else f" with {profile_label(wheel)} wheels"
+    return (f"derailment limit: {car} car{wheels} on {profile_label(rail)} rail, {wave} "
+            f"wave at {speed:g} km/h, {model}")

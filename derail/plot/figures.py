@@ -176,21 +176,24 @@ def _run_title(result) -> str:
     """Two or three lines: what ran (scenario, vehicle, speed, input), then the outcome."""
     import textwrap
 
+    from derail.contact.profiles import profile_label
+
     sc = result.scenario
-    veh = (sc.get("vehicle") or {}).get("name", "")
-    head = (f"{sc.get('name') or 'run'}: {veh} car at {float(sc.get('speed_kmh', 0)):g} km/h, "
-            f"{_excitation_text(sc)}")
+    veh = profile_label((sc.get("vehicle") or {}).get("name", ""))
+    name = sc.get("name") or "run"
+    speed = "" if "km/h" in name else f" at {float(sc.get('speed_kmh', 0)):g} km/h"
+    head = f"{name}: {veh} car{speed}, {_excitation_text(sc)}"
     return head + "\n" + textwrap.fill(result.message, 110)
 
 
 def trajectory_figure(result, path, wheelset: int | None = None, panels=None) -> Path:
     """A run at a glance, like the paper's Figs. 11-13, for one wheelset (right and left
     wheel in each panel): the lateral motion of the wheelset and the rails, the car body's
-    lateral acceleration over truck 1, y_wr against the flange (y_J) and tip (y_tip) lines
-    fitted to the data, the wheel load P/P_s, Q/P with Nadal's limit, the wheel lift with the
-    flange height, the car body's roll with the overturning roll; the derailment instant
-    marked in every panel. ``wheelset`` is the array index 0..3 (labels count from 1, front
-    first, as the paper does); ``panels`` a choice of RUN_PANELS."""
+    lateral acceleration over the wheelset's truck, y_wr against the flange (y_J) and tip
+    (y_tip) lines fitted to the data, the wheel load P/P_s, Q/P with Nadal's limit, the wheel
+    lift with the flange height, the car body's roll with the overturning roll; the
+    derailment instant marked in every panel. ``wheelset`` is the array index 0..3 (labels
+    count from 1, front first, as the paper does); ``panels`` a choice of RUN_PANELS."""
     from derail.vehicle.parameters import STATE_NAMES
 
     panels = list(panels or DEFAULT_RUN_PANELS)
@@ -226,10 +229,12 @@ def trajectory_figure(result, path, wheelset: int | None = None, panels=None) ->
             ax.plot(t, rails * 1e3, color="0.5", lw=0.8, label="its rails (mean, left +)")
             ax.set_ylabel("lateral [mm]\n(left +)")
         elif name == "acceleration":
-            if t.size > 2:
-                half = par["vehicle"]["truck.half_centre_distance"]
+            if t.size > 2:  # over the truck of the wheelset shown (truck 1 at +x, front)
+                truck = j // 2
+                half = par["vehicle"]["truck.half_centre_distance"] * (1 - 2 * truck)
                 vy = col("body_y_dot") + half * col("body_yaw_dot")
-                ax.plot(t, np.gradient(vy, t) / G, color="k", lw=0.8, label="over truck 1")
+                ax.plot(t, np.gradient(vy, t) / G, color="k", lw=0.8,
+                        label=f"over truck {truck + 1}")
             ax.set_ylabel("car body lateral\nacceleration [g]")
         elif name == "y_wr":
             wheels(ax, lambda i: result.wheel["y_wr"][:, i], 1e3)
@@ -266,11 +271,17 @@ def trajectory_figure(result, path, wheelset: int | None = None, panels=None) ->
             ax.plot(t, np.degrees(col("body_roll")), color="k", lw=0.9, label="car body")
             lim = float(par["par"].get("roll_limit", np.nan))
             if np.isfinite(lim):
-                ax.axhline(np.degrees(lim), color="C1", lw=0.8, ls="--",
-                           label=f"overturning roll {np.degrees(lim):.1f} deg")
-                ax.axhline(-np.degrees(lim), color="C1", lw=0.8, ls="--")
                 r = float(np.nanmax(np.abs(np.degrees(col("body_roll"))))) if t.size else 1.0
-                top = np.degrees(lim) if r > 0.5 * np.degrees(lim) else 2.0 * max(r, 0.1)
+                if r > 0.5 * np.degrees(lim):  # the roll comes near it: the line, on the axis
+                    ax.axhline(np.degrees(lim), color="C1", lw=0.8, ls="--",
+                               label=f"overturning roll {np.degrees(lim):.1f} deg")
+                    ax.axhline(-np.degrees(lim), color="C1", lw=0.8, ls="--")
+                    top = np.degrees(lim)
+                else:  # far below it: said in the panel, not a legend line off the axis
+                    top = 2.0 * max(r, 0.1)
+                    ax.text(0.99, 0.04, f"overturning roll {np.degrees(lim):.1f} deg, off "
+                            "this scale", transform=ax.transAxes, ha="right", va="bottom",
+                            fontsize=7, color="C1")
                 ax.set_ylim(-1.1 * top, 1.1 * top)
             ax.set_ylabel("car body roll [deg]")
         ax.grid(alpha=0.3)
@@ -287,7 +298,9 @@ MODE_MARKS = {"jumping": ("^", "C3"), "mounting": ("s", "C0"), "overturning": ("
               "lift": ("v", "C4"), "unloading": ("x", "C5"), "Q/P": ("P", "C6"),
               "": ("o", "C2")}
 #: line styles of the --compare curves: told apart in greyscale print
-COMPARE_STYLES = ("--", ":", "-.", (0, (5, 1, 1, 1, 1, 1)), (0, (1, 3)))
+COMPARE_STYLES = ("--", "-.", (0, (5, 1, 1, 1, 1, 1)), (0, (6, 2)), (0, (1, 3)))
+#: the limit's peak-acceleration line: a style no compared curve has
+ACCELERATION_STYLE = (0, (2, 2))
 
 
 def limit_curve_figure(points, path, title="", others=None, paper_points=()) -> Path:
@@ -350,8 +363,8 @@ def limit_curve_figure(points, path, title="", others=None, paper_points=()) -> 
     if f.size:  # the limit's peak acceleration (2 pi f)^2 A, in g
         acc = (2 * np.pi * f) ** 2 * lim / 1000 / G
         ax2 = ax.twinx()
-        ax2.plot(f, acc, color="C7", lw=0.9, ls=(0, (2, 2)), label="peak acceleration at the "
-                 "limit")
+        ax2.plot(f, acc, color="C7", lw=0.9, ls=ACCELERATION_STYLE,
+                 label="peak acceleration at the limit")
         ax2.set_ylabel("peak acceleration at the limit [g]", color="C7")
         ax2.set_ylim(0.0, 1.3 * max(float(np.nanmax(acc)) if np.isfinite(acc).any() else 1.0,
                                     1e-3))
@@ -387,8 +400,10 @@ def mounting_figures(recs, folder) -> list:
             ax.scatter(t[m], np.full(m.sum(), -0.15), marker="|", color=col, s=30, label=lab)
     ax.set_xlabel("time [s]")
     ax.set_ylabel("Q/P [-]")
-    ax.set_title(f"Q/P in time, attack angle {pick['attack_angle_rad']:g} rad, "
-                 f"mu {pick['mu']:g} ({pick['message']})", fontsize=9)
+    import textwrap
+
+    ax.set_title(textwrap.fill(f"Q/P in time, attack angle {pick['attack_angle_rad']:g} rad, "
+                               f"mu {pick['mu']:g}: {pick['message']}", 80), fontsize=9)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     paths.append(_save(fig, folder / "mounting_q_over_p_time.png"))

@@ -10,33 +10,48 @@ import numpy as np
 
 from derail.plot.figures import _plt, _save
 
+#: the zoom column of the record figure: this long before the derailment, and after it [s]
+ZOOM_BEFORE_S = 1.5
+ZOOM_AFTER_S = 0.3
+
 
 def record_limit_figure(ground, points, path, title="", responses=None) -> Path:
-    """Per polarity (a column each): the ground's lateral acceleration at the critical scale
-    (in the track's frame) and, from the critical run in ``responses`` ({polarity: (Result,
-    the derailing wheel in it)}), that wheel's y_wr against the flange tip, its lift
-    against the flange height and its load P/P_s; the derailment marked in every panel."""
+    """Per polarity (a column each, and beside it a zoom on the last ZOOM_BEFORE_S seconds
+    before the derailment): the ground's lateral acceleration at the critical scale (in the
+    track's frame) and, from the critical run in ``responses`` ({polarity: (Result, the
+    derailing wheel in it)}), that wheel's y_wr against the flange tip, its lift against the
+    flange height and its load P/P_s; the derailment marked in every panel."""
     from derail.run.result import wheel_label
 
     responses = responses or {}
     rows = 4 if responses else 1
+    zooms = [bool(p["mode"]) and math.isfinite(p["time_s"]) for p in points]
+    cols = [c for p, z in zip(points, zooms, strict=True)
+            for c in ([(p, False), (p, True)] if z else [(p, False)])]
     plt = _plt()
-    fig, axes = plt.subplots(rows, len(points), figsize=(5.6 * len(points) + 1.0,
-                                                         2.0 * rows + 1.4),
-                             sharex=True, squeeze=False)
-    for c, p in enumerate(points):
+    widths = [1.0 if not zoom else 0.55 for _, zoom in cols]
+    fig, axes = plt.subplots(rows, len(cols), figsize=(5.6 * sum(widths) + 1.0,
+                                                       2.0 * rows + 1.4),
+                             sharex="col", squeeze=False, width_ratios=widths)
+    for c, (p, zoom) in enumerate(cols):
         s = p["critical_scale"] if math.isfinite(p["critical_scale"]) else 1.0
         ax = axes[0, c]
         ax.plot(ground.time, p["polarity"] * s * ground.acc, lw=0.7, color="0.3")
         what = (f"{p['mode']}, {wheel_label(p['wheel'])}, t = {p['time_s']:.2f} s"
                 if p["mode"] else p.get("note", ""))
-        ax.set_title(f"polarity {p['polarity']:+d}: critical scale {p['critical_scale']:.3g}"
-                     + (f"\n{what}" if what else ""), fontsize=9)
+        if zoom:
+            ax.set_title(f"polarity {p['polarity']:+d}: the last {ZOOM_BEFORE_S:g} s",
+                         fontsize=9)
+        else:
+            ax.set_title(f"polarity {p['polarity']:+d}: critical scale "
+                         f"{p['critical_scale']:.3g}" + (f"\n{what}" if what else ""),
+                         fontsize=9)
         res, wheel = responses.get(p["polarity"], (None, -1))
         if res is not None:
             _response(axes[1:, c], res, wheel)
-            lo = float(res.time[0])
-            ax.set_xlim(lo, float(res.time[-1]))
+            ax.set_xlim(float(res.time[0]), float(res.time[-1]))
+        if zoom:
+            ax.set_xlim(p["time_s"] - ZOOM_BEFORE_S, p["time_s"] + ZOOM_AFTER_S)
         for a in axes[:, c]:
             a.grid(alpha=0.3)
             if p["mode"]:
@@ -86,7 +101,11 @@ def safety_diagram_figure(points, path, title="") -> Path:
                 label=f"ground PGA, polarity {pol:+d}")
         a2.plot(t, [p["deck_pga_m_s2"] for p in ps], style, ms=4, color="C3",
                 label=f"deck PGA, polarity {pol:+d}")
+    a1.axhline(1.0, color="k", lw=0.8, ls=":", label="the record as recorded (scale 1)")
+    finite = [p["critical_scale"] for p in points if np.isfinite(p["critical_scale"])]
+    a1.set_ylim(0.0, 1.15 * max(finite + [1.0]))  # from 0: the scales' ratios read true
     a1.set_ylabel("critical scale of the record [-]")
+    a2.set_ylim(bottom=0.0)
     a2.set_ylabel("PGA at the critical scale [m/s$^2$]")
     a2.set_xlabel("natural period of the structure T [s] (0: track on the ground)")
     for a in (a1, a2):
