@@ -226,11 +226,16 @@ def main(argv: list[str]) -> int:
                 _run([BIN / "derail", "paper", "--out", "results/paper", *argv[1:]], env=env)
         else:
             env = dict(os.environ)
-            env["NUMBA_CACHE_DIR"] = tempfile.mkdtemp(prefix="derail-numba-")
+            scratch = tempfile.mkdtemp(prefix="derail-numba-")
+            env["NUMBA_CACHE_DIR"] = scratch
             if "--fast" in argv[1:]:  # a developer's loop keeps its compiled kernels
                 env["DERAIL_TEST_NUMBA_CACHE"] = str(ROOT / ".cache" / "numba-test")
-            _run([BIN / "ruff", "check", "."], env=env)
-            _run([BIN / "python", "-m", "pytest", "-q", *_pytest_args(argv[1:])], env=env)
+            try:
+                _run([BIN / "ruff", "check", "."], env=env)
+                _run([BIN / "python", "-m", "pytest", "-q", *_pytest_args(argv[1:])],
+                     env=env)
+            finally:  # nothing left in the system's temporary folder
+                shutil.rmtree(scratch, ignore_errors=True)
     except subprocess.CalledProcessError as exc:
         return exc.returncode or 1
     finally:

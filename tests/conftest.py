@@ -2,16 +2,19 @@
 (tests/reference, data/records: a clone holds everything the tests need)."""
 
 import os
+import shutil
 import tempfile
 from pathlib import Path
 
 # before numba is imported anywhere. A fresh compiled-code cache for every run (CI, the
 # README's command), or the one DERAIL_TEST_NUMBA_CACHE names (tasks.py test --fast, a
 # developer's loop: derail._numba_cache keys its folders by the kernels' source, so edited
-# kernels compile afresh there too)
+# kernels compile afresh there too). Both under one temporary folder, removed when the
+# session ends (they must exist before pytest's tmp_path_factory does)
+SCRATCH = Path(tempfile.mkdtemp(prefix="derail-test-"))
 os.environ["NUMBA_CACHE_DIR"] = (os.environ.get("DERAIL_TEST_NUMBA_CACHE")
-                                 or tempfile.mkdtemp(prefix="derail-test-numba-"))
-os.environ["DERAIL_CACHE_DIR"] = tempfile.mkdtemp(prefix="derail-test-cache-")
+                                 or str(SCRATCH / "numba"))
+os.environ["DERAIL_CACHE_DIR"] = str(SCRATCH / "tables")
 
 import pytest  # noqa: E402
 
@@ -31,3 +34,8 @@ def reference_data() -> Path:
 def records() -> Path:
     """The earthquake records (data/records, with their README)."""
     return RECORDS
+
+
+def pytest_sessionfinish(session, exitstatus):
+    """Leave nothing in the system's temporary folder: the session's caches go with it."""
+    shutil.rmtree(SCRATCH, ignore_errors=True)

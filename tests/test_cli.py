@@ -275,3 +275,20 @@ def test_compared_curves_of_other_criteria_keep_their_own_labels(tmp_path):
         st.write()
         files.append(path)
     assert list(_compared(files)) == ["39dof", "39dof (b)"]
+
+
+def test_cache_lists_and_clears_its_folders(tmp_path, monkeypatch):
+    """`derail cache` names where the tables and kernels are kept; --clear empties the
+    tables' folder of its entries only."""
+    tables = tmp_path / "tables"
+    tables.mkdir()
+    (tables / "geometry-abc.h5").write_bytes(b"x" * 100)
+    (tables / "mine.txt").write_text("not derail's")
+    monkeypatch.setenv("DERAIL_CACHE_DIR", str(tables))
+    res = runner.invoke(app, ["cache"])
+    assert res.exit_code == 0 and str(tables) in res.stdout and "1 entries" in res.stdout
+    assert (tables / "geometry-abc.h5").exists()
+    monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path / "numba"))  # not this session's
+    res = runner.invoke(app, ["cache", "--clear"])
+    assert res.exit_code == 0 and "cleared 1 entries" in res.stdout
+    assert not (tables / "geometry-abc.h5").exists() and (tables / "mine.txt").exists()

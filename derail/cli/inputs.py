@@ -346,3 +346,40 @@ def records(
         alias = f" (also {', '.join(e['aliases'])})" if e.get("aliases") else ""
         typer.echo(f"{name}{alias}: {e['event']}, {e['station']}, {e['component']}")
         typer.echo(f"    file {Path(e['file']).name}; {e['source']}")
+
+
+@app.command(short_help="Where derail keeps its caches; --clear empties them.")
+def cache(
+    clear: Annotated[bool, typer.Option(help="remove the cached contact tables and compiled "
+                                             "kernels (they are made again when needed)")]
+    = False,
+):
+    """derail's caches: the contact-geometry tables (DERAIL_CACHE_DIR, default
+    ~/.cache/derail) and the compiled kernels (NUMBA_CACHE_DIR, default the kernels'
+    __pycache__ or ~/.cache/derail/numba). Both are rebuilt when needed."""
+    import os
+    import shutil
+
+    from derail._numba_cache import FOLDER
+    from derail.contact.geometry import cache_dir
+
+    numba_dir = Path(os.environ.get("NUMBA_CACHE_DIR") or "")
+    if numba_dir.name == FOLDER:
+        numba_dir = numba_dir.parent
+    places = [("contact tables", cache_dir(), "geometry-*.h5"),
+              ("compiled kernels", numba_dir, "derail-*")]
+    for what, folder, pattern in places:
+        if not str(folder) or not folder.is_dir():
+            typer.echo(f"{what}: {folder or '(none)'} (empty)")
+            continue
+        items = sorted(folder.glob(pattern))
+        size = sum(f.stat().st_size for p in items for f in ([p] if p.is_file()
+                                                             else p.rglob("*")) if f.is_file())
+        typer.echo(f"{what}: {folder} ({len(items)} entries, {size / 2**20:.1f} MiB)")
+        if clear:
+            for p in items:
+                try:
+                    shutil.rmtree(p) if p.is_dir() else p.unlink()
+                except OSError as exc:
+                    _fail(f"cannot remove {p}: {exc.strerror or exc}")
+            typer.echo(f"  cleared {len(items)} entries")
