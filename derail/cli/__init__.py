@@ -9,6 +9,7 @@ life, its start-up included, exits 130 with one line)."""
 
 from __future__ import annotations
 
+import os
 import sys
 
 
@@ -24,9 +25,10 @@ def _load():
 def main() -> None:
     try:
         app_module = _load()
-    except KeyboardInterrupt:
-        print("interrupted", file=sys.stderr)
-        sys.exit(130)
+    except KeyboardInterrupt:  # nothing has started yet: nothing to close or keep
+        print("interrupted", file=sys.stderr, flush=True)
+        sys.stdout.flush()
+        os._exit(130)  # not through finalization, where a second signal would kill it
     app_module.main()
 
 

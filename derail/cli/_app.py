@@ -48,6 +48,8 @@ def _command(argv) -> str | None:
 
 
 _TERMINATED = {"on": False}
+#: set once a command has said what its Ctrl-C kept (derail.cli.util.command_errors)
+INTERRUPT_SAID = {"on": False}
 
 
 def _terminate(signum, frame) -> None:
@@ -78,6 +80,18 @@ def _one_line_warnings() -> None:
     warnings.simplefilter("always", PlausibilityWarning)
 
 
+def _exit_interrupted() -> None:
+    """Exit 130 (143 on SIGTERM) once the command has said what it kept. Not through the
+    interpreter's finalization: a Ctrl-C that interrupted an import could still end the
+    process by the signal there (return code -2 instead of 130, measured). The command has
+    closed its files, its lock and its cluster by now; only the streams need flushing."""
+    import os
+
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(143 if _TERMINATED["on"] else 130)
+
+
 def main() -> None:
     import signal
 
@@ -86,16 +100,22 @@ def main() -> None:
 
         os.environ.setdefault("NUMBA_DISABLE_JIT", "1")
     signal.signal(signal.SIGTERM, _terminate)
+    # Ctrl-C raises KeyboardInterrupt even where the parent left SIGINT ignored (Python then
+    # keeps it ignored: a background job's child)
+    signal.signal(signal.SIGINT, signal.default_int_handler)
     _one_line_warnings()
     try:
         app()
     except SystemExit as exc:
-        if _TERMINATED["on"] and exc.code == 130:
-            sys.exit(143)
+        if exc.code == 130 and not INTERRUPT_SAID["on"]:
+            # a Ctrl-C that typer turned into exit 130 before a command could say anything
+            typer.echo("interrupted", err=True)
+        if exc.code == 130:
+            _exit_interrupted()
         raise
     except KeyboardInterrupt:
         typer.echo("interrupted", err=True)
-        sys.exit(143 if _TERMINATED["on"] else 130)
+        _exit_interrupted()
     except Exception as exc:  # an error we did not foresee: one line, the traceback on ask
         if _DEBUG["on"]:
             raise

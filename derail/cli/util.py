@@ -263,6 +263,9 @@ def command_errors(out, interrupted=RUNS_INTERRUPTED, quiet: bool = False, lock=
         note_first_compile(quiet)
         yield
     except KeyboardInterrupt:
+        from ._app import INTERRUPT_SAID
+
+        INTERRUPT_SAID["on"] = True
         if callable(interrupted):  # a function that says what is kept
             interrupted()
         else:
