@@ -26,7 +26,9 @@ def test_a_sweep_logged_to_a_file_prints_one_line_per_point(tmp_path):
     with open(quiet, "w") as err:
         subprocess.run([sys.executable, "-m", "derail.cli", *ARGS, "-o", str(tmp_path / "d"),
                         "--quiet"], stderr=err, stdout=subprocess.DEVNULL, check=True)
-    assert quiet.read_text() == ""
+    # nothing but the one-line warning about the coarse tolerance these tests use for speed
+    assert [ln for ln in quiet.read_text().splitlines() if not ln.startswith("warning: --tol")
+            ] == []
 
 
 # --------------------------------------------------------------------- files (issue 29)
