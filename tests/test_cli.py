@@ -5,6 +5,7 @@ import json
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 from typer.testing import CliRunner
 
@@ -160,8 +161,13 @@ def test_run_and_plot(tmp_path):
                               "solver.output_dt=0.002"])
     assert res.exit_code == 0, res.output
     doc = json.loads(res.stdout)
-    assert doc["derailed"] is False and doc["status"] == 0
+    assert doc["derailed"] is False and doc["status"] == 0 and doc["derail_wheel"] is None
     assert out.exists() and out.with_suffix(".png").exists()
+    import h5py
+
+    with h5py.File(out) as h:  # flags a netCDF reader keeps: int8, not HDF5 booleans
+        assert h.attrs["derailed"].dtype == np.int8 and h.attrs["derail_rocking"] == 0
+        assert h.attrs["derail_wheel"] == ""
     res = runner.invoke(app, ["plot", str(out), "--wheelset", "1", "-o", str(tmp_path / "f.png")])
     assert res.exit_code == 0 and (tmp_path / "f.png").stat().st_size > 0
 
@@ -292,3 +298,20 @@ def test_cache_lists_and_clears_its_folders(tmp_path, monkeypatch):
     res = runner.invoke(app, ["cache", "--clear"])
     assert res.exit_code == 0 and "cleared 1 entries" in res.stdout
     assert not (tables / "geometry-abc.h5").exists() and (tables / "mine.txt").exists()
+
+
+def test_a_derailing_run_names_its_wheel(tmp_path):
+    """run --json and the trajectory file name the derailing wheel as its message does
+    ("the right wheel of wheelset 4" is "wheelset 4 right"), never by its array index."""
+    from derail.run.result import read_result
+
+    out = tmp_path / "d.h5"
+    res = runner.invoke(app, ["run", "artificial_wave", "-o", str(out), "--no-plot", "--json",
+                              "--set", "excitation.lateral.amplitude=0.3"])
+    assert res.exit_code == 0, res.output
+    doc = json.loads(res.stdout)
+    assert doc["derailed"] is True
+    j, side = doc["derail_wheel"].split()[1:]
+    assert f"the {side} wheel of wheelset {j}" in doc["message"]
+    back = read_result(out)
+    assert back.derail_wheel == 2 * (int(j) - 1) + (0 if side == "right" else 1)

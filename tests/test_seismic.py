@@ -98,6 +98,15 @@ def test_record_limit_command_prints_one_json_line(tmp_path):
     assert doc["polarity"] == [1] and math.isfinite(doc["critical_scale"][0])
     for f in ("record_limit.h5", "record_limit.csv", "record_limit.png"):
         assert (tmp_path / f).stat().st_size > 0
+    import h5py
+
+    with h5py.File(tmp_path / "record_limit.h5") as h:  # the derailment as datasets too
+        for name in ("critical_scale", "mode", "wheel", "time_s", "rocking",
+                     "ground_pga_m_s2"):
+            assert name in h and h[name].attrs["long_name"], name
+        assert h["wheel"][0].decode() == doc["wheel"][0]
+        assert h["ground_pga_m_s2"][0] == pytest.approx(8.18 * doc["critical_scale"][0],
+                                                        rel=0.01)  # the record's 0.834 g
 
 
 @pytest.mark.slow

@@ -55,19 +55,23 @@ def geometry_figure(tables, path) -> Path:
     axes[1, 0].set_ylabel("contact angle γ [deg]")
     axes[1, 1].set_ylabel("ellipse ratio a/b [-]")
     axes[1, 1].set_yscale("log")
-    for ax in axes.flat:
-        ax.axvline(tables.y_jump * 1e3, color="k", ls=":", lw=1)
-        ax.axvline(tables.y_tip * 1e3, color="k", ls="-.", lw=1)
+    for k, ax in enumerate(axes.flat):  # the lines named once, in the legend
+        ax.axvline(tables.y_jump * 1e3, color="k", ls=":", lw=1,
+                   label="flange take-over y_J" if k == 0 else None)
+        ax.axvline(tables.y_tip * 1e3, color="k", ls="-.", lw=1,
+                   label="flange tip over the crown y_tip" if k == 0 else None)
         ax.grid(alpha=0.3)
     for ax in axes[1]:
         ax.set_xlabel("wheel/rail lateral displacement y_wr [mm] (outward +)")
-    axes[0, 0].legend(loc="upper left")
-    axes[0, 0].text(tables.y_jump * 1e3, axes[0, 0].get_ylim()[1], " y_J", va="top")
-    axes[0, 0].text(tables.y_tip * 1e3, axes[0, 0].get_ylim()[1], " y_tip", va="top")
+    axes[0, 0].legend(loc="center right", fontsize=8)
+    from derail.contact.profiles import profile_label
+
     s = tables.setup
-    fig.suptitle(f"{s['wheel']} on {s['rail']}, inclination {s['inclination']:g}, gauge "
-                 f"{s['gauge'] * 1e3:g} mm, back-to-back {s['back_to_back'] * 1e3:g} mm: "
-                 f"y_J = {tables.y_jump * 1e3:.2f} mm, y_tip = {tables.y_tip * 1e3:.2f} mm")
+    fig.suptitle(f"{profile_label(s['wheel'])} wheel on {profile_label(s['rail'])} rail, "
+                 f"inclination {s['inclination']:g}, gauge {s['gauge'] * 1e3:g} mm, "
+                 f"back-to-back {s['back_to_back'] * 1e3:g} mm\n"
+                 f"flange take-over y_J = {tables.y_jump * 1e3:.2f} mm, flange tip over the "
+                 f"crown y_tip = {tables.y_tip * 1e3:.2f} mm")
     return _save(fig, path)
 
 
@@ -182,7 +186,9 @@ def _run_title(result) -> str:
     veh = profile_label((sc.get("vehicle") or {}).get("name", ""))
     name = sc.get("name") or "run"
     speed = "" if "km/h" in name else f" at {float(sc.get('speed_kmh', 0)):g} km/h"
-    head = f"{name}: {veh} car{speed}, {_excitation_text(sc)}"
+    what = _excitation_text(sc)
+    shaking = "" if what.startswith(("sine", "artificial")) and "Hz" in name else f", {what}"
+    head = f"{name}: {veh} car{speed}{shaking}"  # what the name says, said once
     return head + "\n" + textwrap.fill(result.message, 110)
 
 

@@ -65,6 +65,17 @@ def record_limit_figure(ground, points, path, title="", responses=None) -> Path:
     return _save(fig, path)
 
 
+def _marked_level(ax, y, ls, text) -> None:
+    """A level line named just above its left end, with room for the name below the top of
+    the axes (a name on the frame is unreadable)."""
+    lo, hi = ax.get_ylim()
+    span = max(hi, y) - min(lo, y)
+    ax.set_ylim(min(lo, y), max(hi, y + 0.18 * span))
+    ax.axhline(y, color="k", lw=0.8, ls=ls)
+    ax.annotate(text, (0.01, y), xytext=(0, 2), xycoords=("axes fraction", "data"),
+                textcoords="offset points", fontsize=7)
+
+
 def _response(axes, res, wheel) -> None:
     """The derailing wheel's y_wr (with the flange tip), lift (with the flange height) and
     P/P_s in three panels."""
@@ -74,15 +85,9 @@ def _response(axes, res, wheel) -> None:
     ind = res.indices()
     ax_y, ax_l, ax_p = axes
     ax_y.plot(t, res.wheel["y_wr"][:, w] * 1e3, color="C0", lw=0.8)
-    ax_y.axhline(par["y_tip_m"] * 1e3, color="k", lw=0.8, ls="-.")
-    ax_y.annotate("flange tip y_tip", (0.01, par["y_tip_m"] * 1e3), xytext=(0, 2),
-                  xycoords=("axes fraction", "data"), textcoords="offset points", fontsize=7)
+    _marked_level(ax_y, par["y_tip_m"] * 1e3, "-.", "flange tip y_tip")
     ax_l.plot(t, res.wheel["lift"][:, w] * 1e3, color="C0", lw=0.8)
-    fh = float(ind["flange_height_m"]) * 1e3
-    ax_l.axhline(fh, color="k", lw=0.8, ls=":")
-    ax_l.annotate("flange height", (0.01, fh), xytext=(0, 2), xycoords=("axes fraction",
-                                                                       "data"),
-                  textcoords="offset points", fontsize=7)
+    _marked_level(ax_l, float(ind["flange_height_m"]) * 1e3, ":", "flange height")
     ax_p.plot(t, res.wheel["P"][:, w] / res.static_wheel_load[w], color="C0", lw=0.8)
     ax_p.axhline(1.0, color="k", lw=0.6, ls=":")
 
