@@ -274,22 +274,8 @@ def trajectory_figure(result, path, wheelset: int | None = None, panels=None) ->
                        label="flange height")
             ax.set_ylabel("wheel lift [mm]")
         elif name == "roll":
-            ax.plot(t, np.degrees(col("body_roll")), color="k", lw=0.9, label="car body")
-            lim = float(par["par"].get("roll_limit", np.nan))
-            if np.isfinite(lim):
-                r = float(np.nanmax(np.abs(np.degrees(col("body_roll"))))) if t.size else 1.0
-                if r > 0.5 * np.degrees(lim):  # the roll comes near it: the line, on the axis
-                    ax.axhline(np.degrees(lim), color="C1", lw=0.8, ls="--",
-                               label=f"overturning roll {np.degrees(lim):.1f} deg")
-                    ax.axhline(-np.degrees(lim), color="C1", lw=0.8, ls="--")
-                    top = np.degrees(lim)
-                else:  # far below it: said in the panel, not a legend line off the axis
-                    top = 2.0 * max(r, 0.1)
-                    ax.text(0.99, 0.04, f"overturning roll {np.degrees(lim):.1f} deg, off "
-                            "this scale", transform=ax.transAxes, ha="right", va="bottom",
-                            fontsize=7, color="C1")
-                ax.set_ylim(-1.1 * top, 1.1 * top)
-            ax.set_ylabel("car body roll [deg]")
+            _roll_panel(ax, t, np.degrees(col("body_roll")),
+                        np.degrees(float(par["par"].get("roll_limit", np.nan))))
         ax.grid(alpha=0.3)
         if result.derailed:
             ax.axvline(result.derail_time, color="r", lw=0.8, label="derailment")
@@ -297,6 +283,25 @@ def trajectory_figure(result, path, wheelset: int | None = None, panels=None) ->
     axes[-1].set_xlabel("time [s]")
     fig.suptitle(_run_title(result), fontsize=9)
     return _save(fig, path, dpi=100)
+
+
+def _roll_panel(ax, t, roll_deg, limit_deg) -> None:
+    """The car body's roll against its overturning roll: the limit as a line where the roll
+    comes near it, else named in the panel (a legend line off the axis helps no one)."""
+    ax.plot(t, roll_deg, color="k", lw=0.9, label="car body")
+    if np.isfinite(limit_deg):
+        r = float(np.nanmax(np.abs(roll_deg))) if t.size else 1.0
+        if r > 0.5 * limit_deg:
+            ax.axhline(limit_deg, color="C1", lw=0.8, ls="--",
+                       label=f"overturning roll {limit_deg:.1f} deg")
+            ax.axhline(-limit_deg, color="C1", lw=0.8, ls="--")
+            top = limit_deg
+        else:
+            top = 2.0 * max(r, 0.1)
+            ax.text(0.99, 0.04, f"overturning roll {limit_deg:.1f} deg, off this scale",
+                    transform=ax.transAxes, ha="right", va="bottom", fontsize=7, color="C1")
+        ax.set_ylim(-1.1 * top, 1.1 * top)
+    ax.set_ylabel("car body roll [deg]")
 
 
 #: markers and colours of the derailment modes (also readable in greyscale by the marker)
