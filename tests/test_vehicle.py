@@ -204,11 +204,14 @@ def test_normal_tolerance_does_not_decide_the_result():
 
 def test_divergence_is_reported_not_hidden(tmp_path):
     """A step far too long for the rail modes blows up: the run says so, with time and
-    wheel, and keeps the trajectory up to there."""
-    sc = load_scenario({"duration": 2.0, "excitation": {"lateral": WAVE}},
-                       {"solver.dt_tread": 0.02, "solver.output_dt": 0.02,
-                        "solver.fine_steps": 1})
-    res = simulate(sc)
+    wheel, and keeps the trajectory up to there. (A scenario asking for such a step is
+    refused before work, tests/test_settings.py: here the model's step is set past that
+    check, to reach the kernel's own detection.)"""
+    from derail.run.assembly import build_model
+
+    model = build_model({"duration": 2.0, "excitation": {"lateral": WAVE}})
+    model.scenario.data["solver"].update(dt_tread=0.02, output_dt=0.02, fine_steps=1)
+    res = simulate(None, model=model)
     assert res.status in (2, 3)
     assert "diverged" in res.message and "t =" in res.message and "wheel" in res.message
     assert res.time.size >= 2

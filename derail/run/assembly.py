@@ -223,6 +223,36 @@ def track_setup(scenario=None, vehicle=None) -> TrackSetup:
                       y_min=-0.03)
 
 
+#: coarse steps per period of the fastest mode the coarse step integrates (the rail's
+#: lateral mode on its spring): RK-Gill is accurate to under 0.1 % a period there, and stable
+#: only to 2.8 / omega; fewer and the rails' motion, so every contact force, is wrong
+STEPS_PER_RAIL_PERIOD = 10
+
+
+def check_step(sc, k_ry: float, m_r: float) -> None:
+    """solver.dt_tread against the rail's lateral mode sqrt(k_ry / m_r) (56 Hz for the paper's
+    track): at most 1 / STEPS_PER_RAIL_PERIOD of its period."""
+    f = math.sqrt(k_ry / m_r) / (2.0 * math.pi)
+    most = 1.0 / (STEPS_PER_RAIL_PERIOD * f)
+    dt = float(sc.data["solver"]["dt_tread"])
+    if dt > most * (1 + 1e-9):
+        raise InputError(f"solver.dt_tread = {dt:g} s is too long for the rail's lateral mode "
+                         f"({f:.1f} Hz): at most {most:.3g} s ({STEPS_PER_RAIL_PERIOD} steps "
+                         "a period; default 0.001 s)", path=sc.path or None)
+
+
+def dof_mask_array(dof_mask) -> np.ndarray:
+    """``dof_mask`` as N_DOF booleans (True: free), or an InputError naming what it got."""
+    if isinstance(dof_mask, str | bytes):
+        raise InputError(f"dof_mask must be {L.N_DOF} booleans (True: free), got a text "
+                         f"{dof_mask!r}")
+    a = np.asarray(dof_mask)
+    if a.shape != (L.N_DOF,) or a.dtype != bool:
+        raise InputError(f"dof_mask must be {L.N_DOF} booleans (True: free), got shape "
+                         f"{a.shape} of {a.dtype}")
+    return a
+
+
 def build_model(scenario, dof_mask=None) -> Model:
     """Assemble the kernel arrays for a scenario (``dof_mask``: 39 booleans, False freezes)."""
     sc = load_scenario(scenario)
@@ -242,9 +272,10 @@ def build_model(scenario, dof_mask=None) -> Model:
     masses = mass_vector(veh, rail.m_r)
     minv = 1.0 / masses
     if dof_mask is not None:
-        minv = np.where(np.asarray(dof_mask, dtype=bool), minv, 0.0)
+        minv = np.where(dof_mask_array(dof_mask), minv, 0.0)
     grav = gravity_vector(veh)
     par = _kernel_parameters(d, veh, tables, rail, guard, offsets)
+    check_step(sc, par[L.P_KRY], rail.m_r)
     ext0, ext1 = _external_forces(d, par)
     ttab, xtab, track_info = _track_tables(sc, par, offsets)
     geo = np.ascontiguousarray(tables.kernel_array())

@@ -42,6 +42,18 @@ DEFAULTS = {
     # a viaduct deck between the ground and the track (derail.track.structure): period 0 = none
     "structure": {"period": 0.0, "damping": 0.05, "vertical_period": 0.0},
 }
+#: the fastest a rail vehicle has run (574.8 km/h, TGV V150, 2007), rounded up: above it a
+#: speed is a typo, not a study
+MAX_SPEED_KMH = 600.0
+#: FASTSIM elements per axis: the coarsest grid measured is 5 x 5 (13.9 % of mu N in the worst
+#: spin case, docs/contact.md), the reference 400 x 400; outside, the creep force is not
+#: resolved (0 makes every creep force zero) or costs without a gain
+GRID_RANGE = (5, 400)
+#: samples per period a wave table needs: linear interpolation of a sine sampled n times a
+#: period errs by at most (pi / n)^2 / 2 of its amplitude, 1.2 % at 20
+WAVE_SAMPLES_PER_PERIOD = 20
+#: the most samples a wave table may hold (8 bytes each, a few tables: under 2 GB)
+MAX_WAVE_SAMPLES = 5e7
 #: tables whose keys are free (names of vehicle values, rail parameters): replaced whole
 OPAQUE = ("overrides", "rail_parameters")
 
@@ -260,6 +272,7 @@ def _validate(sc: Scenario) -> None:
         raise InputError(f"solver.slender_strips must be an integer from 0 (the base grid's) "
                          f"to 400, got {ss!r}", path=where)
     choice("derailment.criterion", L.CRITERION_NAMES)
+    _numerical(sc)
     from derail.track.structure import check_structure
 
     st = d.get("structure") or {}
@@ -282,6 +295,48 @@ def _validate(sc: Scenario) -> None:
         if isinstance(pol, bool) or pol not in (1, -1):
             raise InputError(f"excitation.{side}.polarity must be 1 or -1 (the sign of the "
                              f"record's component along the track's axis), got {pol!r}",
+                             path=where)
+
+
+def _numerical(sc: Scenario) -> None:
+    """Numerical settings only within what they must resolve (a setting outside changes the
+    answer while the run reports success): the speed within the model's validity, the FASTSIM
+    grid within GRID_RANGE, a wave's sampling against its own frequency. The step against
+    the rail's mode is checked where the rail is known (``assembly.check_step``)."""
+    d, where = sc.data, sc.path or None
+    v = d["speed_kmh"]
+    if v > MAX_SPEED_KMH:
+        raise InputError(f"speed_kmh must be at most {MAX_SPEED_KMH:g} km/h (the fastest rail "
+                         f"run, 574.8 km/h, rounded up), got {v:g}", path=where)
+    grid = d["solver"]["grid"]
+    cells = grid if isinstance(grid, list) else [grid]
+    lo, hi = GRID_RANGE
+    if (len(cells) not in (1, 2) or any(isinstance(c, bool) or not isinstance(c, int)
+                                         or not lo <= c <= hi for c in cells)):
+        raise InputError(f"solver.grid must be a whole number of FASTSIM elements per axis, "
+                         f"or [strips, elements], each from {lo} to {hi} (5 x 5 errs by up to "
+                         f"14 % of mu N, docs/contact.md), got {grid!r}", path=where)
+    span = float(d["duration"]) + 1.0
+    for side in ("lateral", "vertical"):
+        ex = d["excitation"].get(side) or {}
+        if ex.get("type") not in ("sine", "artificial"):
+            continue
+        f, dt = ex.get("frequency"), ex.get("dt", 1e-3)
+        if not isinstance(f, int | float) or isinstance(f, bool) or not f > 0:
+            raise InputError(f"excitation.{side}.frequency must be > 0 Hz, got {f!r}",
+                             path=where)
+        if isinstance(dt, bool) or not isinstance(dt, int | float) or not dt > 0:
+            raise InputError(f"excitation.{side}.dt must be > 0 s, got {dt!r}", path=where)
+        most = 1.0 / (WAVE_SAMPLES_PER_PERIOD * f)
+        if dt > most:
+            raise InputError(f"excitation.{side}.dt = {dt:g} s samples the {f:g} Hz wave "
+                             f"{1.0 / (dt * f):.3g} times a period; it needs at least "
+                             f"{WAVE_SAMPLES_PER_PERIOD} (dt <= {most:.3g} s; default 0.001)",
+                             path=where)
+        if span / dt > MAX_WAVE_SAMPLES:
+            raise InputError(f"excitation.{side}.dt = {dt:g} s would need "
+                             f"{span / dt:.3g} samples for {span:g} s; at most "
+                             f"{MAX_WAVE_SAMPLES:.0e} (raise dt; 0.001 s is the default)",
                              path=where)
 
 

@@ -57,6 +57,10 @@ _TOTAL_SLOTS = {"coarse_steps": L.I_N_COARSE, "fine_steps": L.I_N_FINE,
                 "below_table_steps": L.I_BELOW_TABLE}
 
 
+#: the fewest coarse steps a run may take
+MIN_STEPS = 10
+
+
 def _integrate(model: Model, y, t_end, progress, stop) -> _Run:
     """Run the compiled loop in chunks of whole output intervals (about 1 s of simulated time
     each), so that a progress bar moves and Ctrl-C or ``stop`` (a threading.Event) ends the run
@@ -67,6 +71,10 @@ def _integrate(model: Model, y, t_end, progress, stop) -> _Run:
     dt = float(sv["dt_tread"])
     dec = int(round(sv["output_dt"] / dt))
     n_steps = int(round(t_end / dt))
+    if n_steps < MIN_STEPS:  # a run that took (almost) no step is not a result
+        raise InputError(f"a run of {t_end:g} s with solver.dt_tread = {dt:g} s takes "
+                         f"{n_steps} steps; at least {MIN_STEPS} (a longer duration or a "
+                         "shorter step)")
     n_out = n_steps // dec + 1
     check_memory(t_end, float(sv["output_dt"]), n_out)
     run = _Run(np.zeros(n_out), np.zeros((n_out, L.N_STATE)),

@@ -12,15 +12,17 @@ from derail import __version__
 from derail.errors import InputError
 from derail.kernels import layout as L
 from derail.provenance import digest
+from derail.run.scenario import MAX_SPEED_KMH  # noqa: F401  (the curve's limit too)
 
 MODELS = ("39dof", "9dof", "3dof")
 #: bisection: halve [amp_min, amp_max] to tol; bracket: amplitudes on the grid of tol, a first
 #: bracket grown from the limit of the previous frequency of the same chain; margin: the
 #: bracket search steered by the safe runs' safety margins (derail.studies.search)
 SEARCHES = ("margin", "bracket", "bisection")
-#: the fastest a rail vehicle has run (574.8 km/h, TGV V150, 2007), rounded up: above it a
-#: speed is a typo, not a study
-MAX_SPEED_KMH = 600.0
+#: the finest tolerance of a search [m]: a hundredth of a millimetre, 200 times finer than
+#: the step-size convergence allowance (benchmarks/bench_convergence.py: 2 mm); finer only
+#: adds runs (a search takes about log2((amp_max - amp_min) / tol) of them)
+MIN_TOL = 1e-5
 
 
 @dataclasses.dataclass
@@ -72,8 +74,10 @@ class CurveOptions:
         if not (0.0 <= self.amp_min < self.amp_max <= 10.0):
             raise InputError(f"amplitude bracket must satisfy 0 <= --amp-min < --amp-max <= "
                              f"10 m, got [{self.amp_min}, {self.amp_max}] m")
-        if not self.tol > 0:
-            raise InputError(f"--tol must be > 0 m, got {self.tol}")
+        if not self.tol >= MIN_TOL:
+            raise InputError(f"--tol must be at least {MIN_TOL:g} m (a hundredth of a "
+                             f"millimetre: the runs themselves agree to 2 mm under step "
+                             f"halving), got {self.tol:g}")
         if self.amp_max > 2.0:
             from derail.errors import implausible
 
