@@ -80,3 +80,20 @@ def test_dof_mask_is_39_booleans(mask):
     with pytest.raises(InputError, match="dof_mask"):
         dof_mask_array(mask)
     assert dof_mask_array(np.ones(39, dtype=bool)).all()
+
+
+@pytest.mark.parametrize("field, value", [("guard", "false"), ("check_monotonic", 1),
+                                          ("frequencies", "1.5"), ("frequencies", 1.5),
+                                          ("frequencies", ["1.5"]), ("scenario", "x")])
+def test_api_options_are_checked_like_the_cli(field, value):
+    """CurveOptions(guard="false") switched the guard on, frequencies="1.5" was read one
+    character at a time: the API's types are checked (issue 40)."""
+    with pytest.raises(InputError, match=field):
+        CurveOptions(**{"frequencies": [1.5], field: value}).validated()
+
+
+def test_record_options_flags_are_booleans():
+    from derail.studies.record_limit import RecordOptions
+
+    with pytest.raises(InputError, match="guard"):
+        RecordOptions("kobe-ns", guard="no").validated()

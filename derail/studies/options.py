@@ -8,6 +8,8 @@ import dataclasses
 import json
 import math
 
+import numpy as np
+
 from derail import __version__
 from derail.errors import InputError
 from derail.kernels import layout as L
@@ -58,6 +60,14 @@ class CurveOptions:
         return self.t_start + 5.0 / f + self.settle
 
     def validated(self) -> CurveOptions:
+        check_types(self, {"guard": bool, "check_monotonic": bool, "scenario": dict})
+        if isinstance(self.frequencies, str | bytes) or not hasattr(self.frequencies,
+                                                                     "__iter__"):
+            raise InputError(f"frequencies must be a list of numbers in Hz (parse_frequencies"
+                             f" reads '0.5:3.0:0.25' or '1.0,1.5'), got {self.frequencies!r}")
+        if any(isinstance(x, bool) or not isinstance(x, int | float | np.number)
+               for x in self.frequencies):
+            raise InputError(f"frequencies must be numbers in Hz, got {self.frequencies!r}")
         f = [float(x) for x in self.frequencies]
         if not f:
             raise InputError("the frequency range is empty: give at least one frequency")
@@ -148,6 +158,16 @@ class CurveOptions:
         d = dataclasses.asdict(self)
         d.pop("frequencies")
         return d
+
+
+def check_types(opts, kinds: dict) -> None:
+    """Each field named in ``kinds`` is of its type (a flag a bool: "false" is text, and
+    text is true): the API goes through the checks the files and the CLI do."""
+    for name, kind in kinds.items():
+        v = getattr(opts, name)
+        if not isinstance(v, kind) or (kind is not bool and isinstance(v, bool)):
+            raise InputError(f"{name} must be {'True or False' if kind is bool else kind.__name__}"
+                             f", got {v!r}")
 
 
 def base_scenario(opts: CurveOptions) -> dict:

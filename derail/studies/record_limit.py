@@ -53,7 +53,10 @@ class RecordOptions:
     search: str = "margin"
 
     def validated(self) -> RecordOptions:
+        from derail.studies.options import check_types
         from derail.track.structure import check_structure
+
+        check_types(self, {"guard": bool, "scenario": dict})
 
         files = {}
         for name in ("record", "vertical"):
