@@ -77,6 +77,9 @@ def read_toml(path, missing: str) -> dict:
         raise InputError(missing, path=str(path)) from None
     except tomllib.TOMLDecodeError as exc:
         raise InputError(f"not valid TOML: {exc}", path=str(path)) from None
+    except RecursionError:
+        raise InputError("nested too deeply to read (tables and arrays a few levels deep "
+                         "are expected)", path=str(path)) from None
     except (OSError, UnicodeDecodeError) as exc:
         raise InputError(f"cannot read: {getattr(exc, 'strerror', None) or exc}",
                          path=str(path)) from None

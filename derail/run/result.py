@@ -335,10 +335,31 @@ def read_result(path) -> Result:
         if h.attrs.get("format") != "derail trajectory":
             raise InputError("not a derail trajectory file", path=str(path))
         try:
-            return _read(h)
+            res = _read(h)
         except KeyError as exc:
             raise InputError(f"a derail trajectory file without {exc.args[0]!s}: damaged, or "
                              "written by another version", path=str(path)) from None
+        except (ValueError, TypeError) as exc:  # a JSON attribute that is not JSON, a value
+            raise InputError(f"a derail trajectory file with a damaged field ({exc}); "
+                             "recompute it", path=str(path)) from None
+    _check_shapes(res, path)
+    return res
+
+
+def _check_shapes(res: Result, path) -> None:
+    """Every series of a trajectory has one row per output time, the state N_STATE columns and
+    each wheel series one column per wheel: a file whose datasets do not fit is damaged."""
+    n = res.time.shape[0] if res.time.ndim == 1 else -1
+    bad = [] if n >= 0 else ["time"]
+    if res.state.shape != (n, L.N_STATE):
+        bad.append(f"state {res.state.shape}")
+    bad += [f"wheel/{k} {v.shape}" for k, v in res.wheel.items() if v.shape != (n, L.N_WHEEL)]
+    if np.shape(res.static_wheel_load) != (L.N_WHEEL,):
+        bad.append(f"static_wheel_load {np.shape(res.static_wheel_load)}")
+    if bad:
+        raise InputError(f"a derail trajectory file whose datasets do not fit its {n} output "
+                         f"times and {L.N_WHEEL} wheels ({', '.join(bad)}): damaged, or "
+                         "written by another version", path=str(path))
 
 
 def _read(h) -> Result:

@@ -273,6 +273,7 @@ def _validate(sc: Scenario) -> None:
                          f"to 400, got {ss!r}", path=where)
     choice("derailment.criterion", L.CRITERION_NAMES)
     _numerical(sc)
+    _check_irregularity(sc)
     from derail.track.structure import check_structure
 
     st = d.get("structure") or {}
@@ -291,10 +292,38 @@ def _validate(sc: Scenario) -> None:
                 if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
                     raise InputError(f"excitation.{side}.{key} must be a finite number, got "
                                      f"{v!r}", path=where)
+        win = ex.get("window")
+        if win is not None and not (isinstance(win, list) and len(win) == 2 and all(
+                isinstance(x, int | float) and not isinstance(x, bool) and math.isfinite(x)
+                for x in win) and 0 <= win[0] < win[1]):
+            raise InputError(f"excitation.{side}.window must be [start, end] in seconds of "
+                             f"the record, 0 <= start < end, got {win!r}", path=where)
         pol = ex.get("polarity", 1)
         if isinstance(pol, bool) or pol not in (1, -1):
             raise InputError(f"excitation.{side}.polarity must be 1 or -1 (the sign of the "
                              f"record's component along the track's axis), got {pol!r}",
+                             path=where)
+
+
+def _check_irregularity(sc: Scenario) -> None:
+    """The irregularity's seed a whole number, its band two wavelengths and its sampling a
+    length (each named with what is valid)."""
+    irr, where = sc.data.get("irregularity") or {}, sc.path or None
+    seed = irr.get("seed", 0)
+    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+        raise InputError(f"irregularity.seed must be a whole number >= 0, got {seed!r}",
+                         path=where)
+    band = irr.get("band", [2.0, 100.0])
+    if not (isinstance(band, list | tuple) and len(band) == 2 and all(
+            isinstance(x, int | float) and not isinstance(x, bool) and x > 0 for x in band)
+            and band[0] < band[1]):
+        raise InputError(f"irregularity.band must be [shortest, longest] wavelength in m, "
+                         f"0 < shortest < longest, got {band!r}", path=where)
+    for key, default in (("dx", 0.05), ("fade_in_m", 20.0)):
+        v = irr.get(key, default)
+        if isinstance(v, bool) or not isinstance(v, int | float) or not v > 0 \
+                or not math.isfinite(v):
+            raise InputError(f"irregularity.{key} must be a length > 0 m, got {v!r}",
                              path=where)
 
 

@@ -295,9 +295,12 @@ def read_record(path) -> Record:
     """Any supported record, told apart by its content; ``path`` is a file or the name of a
     bundled record (``find_record``)."""
     path = find_record(path)
-    if not path.is_file():
+    if path.is_dir():
         raise InputError("is a folder, not a record file (give the .AT2, K-NET or CSV file)",
                          path=str(path))
+    if not path.is_file():
+        raise InputError("is not a regular file (a pipe or a device); give the .AT2, K-NET "
+                         "or CSV file", path=str(path))
     try:
         head = path.read_text(errors="replace")[:2000]
     except OSError as exc:

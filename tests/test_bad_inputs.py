@@ -1,0 +1,79 @@
+"""Inputs that ended in "unexpected ..." (exit 1) end in one line naming the input at fault
+and what would be valid, exit 2 (issue 40): a TOML nested thousands deep, a record window
+that is not [start, end], an irregularity seed that is text, a pipe given as a record, a
+trajectory file with a broken JSON attribute or a dataset of the wrong shape."""
+
+import os
+import shutil
+import subprocess
+import sys
+
+import h5py
+import numpy as np
+import pytest
+
+RECORD = os.path.join(os.path.dirname(__file__), "..", "data", "records", "kobe_kjma_rsn1106",
+                      "RSN1106_KOBE_KJM000.AT2")
+
+
+def _derail(*args):
+    return subprocess.run([sys.executable, "-m", "derail.cli", *args], capture_output=True,
+                          text=True, timeout=300)
+
+
+def _one_line(done, *words):
+    assert done.returncode == 2, done.stderr
+    err = done.stderr.strip()
+    assert "\n" not in err and "unexpected" not in err and "Traceback" not in err, err
+    for w in words:
+        assert w in err, (w, err)
+
+
+@pytest.mark.parametrize("text, words", [
+    ("a = " + "[" * 5000 + "]" * 5000 + "\n", ["nested too deeply"]),
+    ('duration = 1\n[excitation.lateral]\ntype = "record"\nfile = "' + RECORD.replace("\\", "/")
+     + '"\nwindow = "abc"\n', ["excitation.lateral.window", "[start, end]"]),
+    ('duration = 1\n[irregularity]\nlateral = "paper-lateral"\nseed = "x"\n',
+     ["irregularity.seed", "whole number"]),
+    ('duration = 1\n[irregularity]\nlateral = "paper-lateral"\nband = [100, 2]\n',
+     ["irregularity.band"]),
+])
+def test_scenario_files(tmp_path, text, words):
+    sc = tmp_path / "s.toml"
+    sc.write_text(text)
+    _one_line(_derail("run", str(sc), "-o", str(tmp_path / "r.h5")), str(sc), *words)
+    assert not (tmp_path / "r.h5").exists()
+
+
+def test_a_pipe_or_a_folder_as_a_record(tmp_path):
+    fifo = tmp_path / "r.AT2"
+    os.mkfifo(fifo)
+    _one_line(_derail("excitation", "--record", str(fifo), "-o", str(tmp_path / "x")),
+              "not a regular file")
+    _one_line(_derail("excitation", "--record", str(tmp_path), "-o", str(tmp_path / "x")),
+              "is a folder")
+
+
+@pytest.fixture(scope="module")
+def trajectory(tmp_path_factory):
+    from derail.run.simulate import simulate
+
+    path = tmp_path_factory.mktemp("traj") / "good.h5"
+    simulate("artificial_wave", duration=0.1).to_hdf5(path)
+    return path
+
+
+@pytest.mark.parametrize("damage, words", [
+    (lambda h: h.attrs.__setitem__("info", "{broken"), ["damaged field"]),
+    (lambda h: (h.__delitem__("wheel/P"), h.__setitem__("wheel/P", np.zeros((3, 2)))),
+     ["wheel/P (3, 2)", "do not fit"]),
+])
+def test_damaged_trajectory_files(tmp_path, trajectory, damage, words):
+    bad = tmp_path / "bad.h5"
+    shutil.copyfile(trajectory, bad)
+    with h5py.File(bad, "a") as h:
+        damage(h)
+    for cmd in (["export", str(bad), "--csv", str(tmp_path / "o.csv")],
+                ["plot", str(bad), "-o", str(tmp_path / "o.png")]):
+        _one_line(_derail(*cmd), str(bad), *words)
+        assert not (tmp_path / "o.csv").exists() and not (tmp_path / "o.png").exists()
