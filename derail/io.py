@@ -14,24 +14,40 @@ from derail.errors import InputError, OutputError
 @contextlib.contextmanager
 def atomic_hdf5(path):
     """An HDF5 file to fill in the block, written to ``path`` only when the block finishes:
-    HDF5 builds it in memory, then its bytes go to a temporary file beside ``path`` that is
-    renamed over it. A reader never sees a half-written file; an interrupted block or a
-    failed write (full disk, file-size limit: an ``OutputError`` naming the file and the
-    cause) leaves the old file in place and no temporary file. HDF5 itself never writes to
-    the disk, so a refused write cannot leave it in a broken state."""
+    HDF5 builds it in memory, then its bytes go through ``atomic_write``. HDF5 itself never
+    writes to the disk, so a refused write cannot leave it in a broken state."""
     import io
 
     import h5py
 
-    path = Path(path)
     buf = io.BytesIO()
     with h5py.File(buf, "w") as h:
         yield h
+    with atomic_write(path, binary=True) as f:
+        f.write(buf.getbuffer())
+
+
+def target_of(path) -> Path:
+    """Where a write to ``path`` lands: through a symbolic link to its target (a link is
+    never replaced by a regular file while its target keeps the old data)."""
+    path = Path(path)
+    return path.resolve() if path.is_symlink() else path
+
+
+@contextlib.contextmanager
+def atomic_write(path, binary: bool = False):
+    """The one writer of every file the package writes: a file object on a temporary file
+    beside ``path`` (through a link, beside its target), renamed over it only when the block
+    finishes. A reader never sees a half-written file; an interrupted block or a failed write
+    (full disk, file-size limit: an ``OutputError`` naming the file and the cause) leaves
+    the old file in place and no temporary file."""
+    path = target_of(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
     try:
-        with os.fdopen(fd, "wb") as f:
-            f.write(buf.getbuffer())
+        with os.fdopen(fd, "wb" if binary else "w", **({} if binary else {"newline": ""})) \
+                as f:
+            yield f
             f.flush()
             os.fsync(f.fileno())
         # mkstemp makes the file private (0600); give it the permissions of any new file
@@ -46,6 +62,12 @@ def atomic_hdf5(path):
             raise OutputError(f"cannot write: {reason}; the previous file (if any) is kept",
                               path=str(path)) from None
         raise
+
+
+def write_text(path, text: str) -> None:
+    """``text`` into ``path`` through ``atomic_write``."""
+    with atomic_write(path) as f:
+        f.write(text)
 
 
 def write_failure(exc: BaseException) -> str | None:
@@ -114,13 +136,20 @@ def acquire_output(path) -> None:
     """Take ``path`` for this process: an advisory lock (flock) on ``PATH.lock`` beside it,
     held until ``release_output``. Another derail command holding it stops this one at once;
     a lock whose process died is free (the kernel drops it with the process). Temporary files
-    a killed writer left beside ``path`` are removed. Re-entrant within a process."""
+    a killed writer left beside ``path`` are removed. Re-entrant within the thread that holds
+    it (a command, then its study's store); another thread of the same process is refused as
+    another process is (two studies on one output in one program would each keep only its
+    own points)."""
     import fcntl
 
     path = Path(path)
     key = str(path.resolve())
     with _HELD_GUARD:
         if key in _HELD:
+            if _HELD[key][3] != threading.get_ident():
+                raise InputError("is in use by another study of this program (another "
+                                 "thread); wait for it to finish, or give another output",
+                                 path=str(path))
             _HELD[key][1] += 1
             return
         made = []  # folders made for the lock: removed again if the command writes nothing
@@ -154,7 +183,7 @@ def acquire_output(path) -> None:
         os.write(fd, str(os.getpid()).encode())
         for stale in path.parent.glob(path.name + ".*.tmp"):  # a killed writer's
             stale.unlink(missing_ok=True)
-        _HELD[key] = [fd, 1, made]
+        _HELD[key] = [fd, 1, made, threading.get_ident()]
 
 
 def release_output(path) -> None:

@@ -204,6 +204,7 @@ def excitation(
     """Preview a track input: time history and spectrum (figure, CSV, JSON summary)."""
     import numpy as np
 
+    from derail.io import atomic_write
     from derail.plot.figures import excitation_figure, irregularity_figure
     from derail.track import excitation as ex
 
@@ -231,9 +232,11 @@ def excitation(
             _refuse_overwrite([out / "irregularity.csv"]
                               + ([out / "irregularity.png"] if plot else []), overwrite)
             out.mkdir(parents=True, exist_ok=True)
-            np.savetxt(out / "irregularity.csv", np.column_stack([x, v, np.zeros_like(v),
-                       np.zeros_like(v)]), delimiter=",", comments="",
-                       header="x_m,lateral_m,vertical_left_m,vertical_right_m", fmt="%.9e")
+            with atomic_write(out / "irregularity.csv") as f:
+                np.savetxt(f, np.column_stack([x, v, np.zeros_like(v), np.zeros_like(v)]),
+                           delimiter=",", comments="",
+                           header="x_m,lateral_m,vertical_left_m,vertical_right_m",
+                           fmt="%.9e")
             fig = irregularity_figure(irr, {"lateral": (spectrum, v)},
                                       out / "irregularity.png") if plot else None
             summary = {"npts": int(v.size), "dx_m": dx, "rms_m": float(np.std(v)),
@@ -251,9 +254,9 @@ def excitation(
         _refuse_overwrite([out / "excitation.csv"] + ([out / "excitation.png"] if plot else []),
                           overwrite)
         out.mkdir(parents=True, exist_ok=True)  # only once the input is known good
-        np.savetxt(out / "excitation.csv", np.column_stack([th.time, th.disp, th.vel, th.acc]),
-                   delimiter=",", comments="", header="time_s,disp_m,vel_m_s,acc_m_s2",
-                   fmt="%.9e")
+        with atomic_write(out / "excitation.csv") as f:
+            np.savetxt(f, np.column_stack([th.time, th.disp, th.vel, th.acc]), delimiter=",",
+                       comments="", header="time_s,disp_m,vel_m_s,acc_m_s2", fmt="%.9e")
         fig = excitation_figure(th, out / "excitation.png") if plot else None
     except DerailError as exc:
         _fail(exc)
@@ -314,15 +317,13 @@ def _write_json(path, doc) -> None:
     """``doc`` as strict JSON into ``path`` (nothing if None), written whole or not at all."""
     if path is None:
         return
-    import os
+
+    from derail.io import write_text
 
     text = json.dumps(_finite_json(doc), allow_nan=False, indent=1) + "\n"
-    tmp = Path(f"{path}.tmp")
     try:
-        tmp.write_text(text)
-        os.replace(tmp, path)
+        write_text(path, text)
     except OSError as exc:
-        tmp.unlink(missing_ok=True)
         raise DerailError(f"cannot write {path}: {exc.strerror or exc}") from None
 
 

@@ -9,6 +9,8 @@ from typing import Annotated
 
 import typer
 
+from derail.io import atomic_write
+
 from ._app import app
 from .util import _CurveProgress, _echo_json, _refuse_overwrite, command_errors
 
@@ -53,7 +55,7 @@ def modes(
                 sweep = speed_sweep(sweep_speeds, sc,
                                     progress=lambda d, n, note: bar.update(d, n, note))
         out.mkdir(parents=True, exist_ok=True)
-        with open(files[0], "w", newline="") as f:
+        with atomic_write(files[0]) as f:
             w = csv.writer(f)
             w.writerow(["frequency_hz", "damped_frequency_hz", "damping_ratio", "name",
                         "shares"])
@@ -63,7 +65,7 @@ def modes(
                             " ".join(f"{g}={v:.3f}" for g, v in m.shares[k].items()
                                      if v >= 0.001)])
         if sweep:
-            with open(files[2], "w", newline="") as f:
+            with atomic_write(files[2]) as f:
                 w = csv.writer(f)
                 w.writerow(["speed_kmh", "frequency_hz", "damping_ratio", "name"])
                 for r in sweep["speeds"]:

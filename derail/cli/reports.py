@@ -12,6 +12,7 @@ from typing import Annotated
 import typer
 
 from derail.errors import DerailError
+from derail.io import atomic_write
 
 from ._app import app
 from .util import (
@@ -113,7 +114,7 @@ def record_limit_cmd(
         res = record_limit(o, pols, workers=workers)
         pts = res["points"]
         _write_record_limit(files[0], o, pols, pts)
-        with open(files[1], "w", newline="") as f:
+        with atomic_write(files[1]) as f:
             w = csv.writer(f)
             w.writerow(["polarity", "critical_scale", "mode", "rocking", "wheel", "time_s",
                         "runs"])
@@ -182,7 +183,7 @@ def safety_diagram_cmd(
             pts = safety_diagram(o, ps, out / "safety_diagram.h5", workers=workers,
                                  fresh=fresh, polarities=pols, scheduler=scheduler,
                                  progress=lambda d, n, note: bar.update(d, n, note))
-        with open(out / "safety_diagram.csv", "w", newline="") as f:
+        with atomic_write(out / "safety_diagram.csv") as f:
             w = csv.writer(f)
             w.writerow(["period_s", "polarity", "critical_scale", "mode", "rocking", "wheel",
                         "time_s", "ground_pga_m_s2", "deck_pga_m_s2"])
@@ -244,7 +245,7 @@ def sensitivity(
             res = run_sensitivity(frequency, names, fs, tol=tol, workers=workers,
                                   progress=lambda d, n, note: bar.update(d, n, note))
         _write_sensitivity(files[0], res)
-        with open(files[1], "w", newline="") as f:
+        with atomic_write(files[1]) as f:
             w = csv.writer(f)
             w.writerow(["parameter", "base_value", "factor", "limit_m"])
             w.writerow(["(base)", "", 1, f"{res['base_limit_m']:.6g}"])

@@ -161,14 +161,18 @@ def export(
         names = [c.strip() for c in columns.split(",") if c.strip()] if columns else None
         names, units, data = res.table(names)
         _refuse_overwrite(targets, overwrite)
+        from derail.io import atomic_write
+
         if csv is not None:
             header = ",".join(f"{n} [{u}]" for n, u in zip(names, units, strict=True))
-            np.savetxt(csv, data, delimiter=",", header=header, comments="", fmt="%.17g")
+            with atomic_write(csv) as f:  # an --overwrite that fails keeps the old file
+                np.savetxt(f, data, delimiter=",", header=header, comments="", fmt="%.17g")
         if mat is not None:
             from scipy.io import savemat
 
-            savemat(mat, {n: data[:, k] for k, n in enumerate(names)} |
-                    {"units": np.array(units, dtype=object)})
+            with atomic_write(mat, binary=True) as f:
+                savemat(f, {n: data[:, k] for k, n in enumerate(names)} |
+                        {"units": np.array(units, dtype=object)})
     except DerailError as exc:
         _fail(exc)
     except OSError as exc:

@@ -199,7 +199,10 @@ class ContactTables:
                                               for f in FIELDS])
         header = (f"derail contact geometry tables; y_jump = {self.y_jump:.6e} m; y_tip = "
                   f"{self.y_tip:.6e} m\n" + ",".join(cols))
-        np.savetxt(path, data, delimiter=",", header=header, fmt="%.9e")
+        from derail.io import atomic_write
+
+        with atomic_write(path) as f:
+            np.savetxt(f, data, delimiter=",", header=header, fmt="%.9e")
 
 
 # -------------------------------------------------------------------- building the tables

@@ -212,7 +212,9 @@ def write_csv_profile(path, name: str, kind: str, y_mm, z_mm, source: str, extra
     lines.append(f"# points: {len(y_mm)}")
     lines.append("y_mm,z_mm")
     lines += [f"{a:.9f},{b:.9f}" for a, b in zip(y_mm, z_mm, strict=True)]
-    Path(path).write_text("\n".join(lines) + "\n")
+    from derail.io import write_text
+
+    write_text(path, "\n".join(lines) + "\n")
 
 
 _SIMPACK_KEYS = ("mirror.y", "mirror.z", "shift.y", "shift.z", "rotate", "units.len.f",

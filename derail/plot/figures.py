@@ -27,9 +27,12 @@ def _plt():
 
 def _save(fig, path, dpi=110) -> Path:
     """Lay out and write a figure."""
+    from derail.io import atomic_write
+
     fig.tight_layout()
     path = Path(path)
-    fig.savefig(path, dpi=dpi)
+    with atomic_write(path, binary=True) as f:  # a rewrite keeps the old figure on failure
+        fig.savefig(f, dpi=dpi, format=path.suffix.lstrip(".") or "png")
     return path
 
 

@@ -52,8 +52,9 @@ GRID_RANGE = (5, 400)
 #: samples per period a wave table needs: linear interpolation of a sine sampled n times a
 #: period errs by at most (pi / n)^2 / 2 of its amplitude, 1.2 % at 20
 WAVE_SAMPLES_PER_PERIOD = 20
-#: the most samples a wave table may hold (8 bytes each, a few tables: under 2 GB)
-MAX_WAVE_SAMPLES = 5e7
+#: the finest sampling of a wave [s]: it resolves waves up to 50 kHz at 20 samples a period,
+#: far above any track motion (a finer one only fills the memory: 1e-12 s asked for terabytes)
+MIN_WAVE_DT = 1e-6
 #: tables whose keys are free (names of vehicle values, rail parameters): replaced whole
 OPAQUE = ("overrides", "rail_parameters")
 
@@ -362,11 +363,10 @@ def _numerical(sc: Scenario) -> None:
                              f"{1.0 / (dt * f):.3g} times a period; it needs at least "
                              f"{WAVE_SAMPLES_PER_PERIOD} (dt <= {most:.3g} s; default 0.001)",
                              path=where)
-        if span / dt > MAX_WAVE_SAMPLES:
-            raise InputError(f"excitation.{side}.dt = {dt:g} s would need "
-                             f"{span / dt:.3g} samples for {span:g} s; at most "
-                             f"{MAX_WAVE_SAMPLES:.0e} (raise dt; 0.001 s is the default)",
-                             path=where)
+        if dt < MIN_WAVE_DT:
+            raise InputError(f"excitation.{side}.dt = {dt:g} s would need {span / dt:.3g} "
+                             f"samples for {span:g} s; at least {MIN_WAVE_DT:g} s (it "
+                             "resolves 50 kHz; 0.001 s is the default)", path=where)
 
 
 def excitation_history(sc: Scenario, side: str):

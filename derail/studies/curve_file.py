@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from pathlib import Path
 
 import numpy as np
 
@@ -143,4 +142,6 @@ def to_csv(points, path) -> None:
         row += [f"{p.get(k, float('nan')):.6g}" for k in POINT_FROM_RUN]
         row.append(str(int(p["non_monotonic"])))
         lines.append(",".join(row))
-    Path(path).write_text("\n".join(lines) + "\n")
+    from derail.io import write_text
+
+    write_text(path, "\n".join(lines) + "\n")

@@ -26,6 +26,7 @@ from pathlib import Path
 
 from derail._data import DATA, DOCS
 from derail.errors import InputError
+from derail.io import atomic_write, write_text
 from derail.provenance import code_digest, digest
 
 #: the paper's time axis of the Kobe run starts about this far into the PEER record (judged
@@ -417,7 +418,7 @@ def run_report(out, *, quick: bool = False, only=None, progress=None, band=BAND_
             progress(k + 1, len(names), f"{name} done")
     wall = time.perf_counter() - t0
     report = out / "report.md"
-    report.write_text(render(studies, quick, wall, out))
+    write_text(report, render(studies, quick, wall, out))
     return {"studies": studies, "wall_s": wall, "report": report}
 
 
@@ -432,7 +433,6 @@ def docs_link(page: str, out: Path | None = None) -> str:
     figures it shows, is copied into ``out``/docs, so that the link holds wherever the
     results folder goes and from an installed wheel (which ships the pages as derail.docs)."""
     import re
-    import shutil
 
     name = Path(page).name
     src = DOCS / name
@@ -443,8 +443,9 @@ def docs_link(page: str, out: Path | None = None) -> str:
     text = src.read_text()
     for fig in set(re.findall(r"\(figures/([^)\s]+\.png)\)", text)):
         if (DOCS / "figures" / fig).exists():
-            shutil.copyfile(DOCS / "figures" / fig, dst / "figures" / fig)
-    (dst / name).write_text(text)
+            with atomic_write(dst / "figures" / fig, binary=True) as f:
+                f.write((DOCS / "figures" / fig).read_bytes())
+    write_text(dst / name, text)
     return f"docs/{name}"
 
 

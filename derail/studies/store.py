@@ -6,6 +6,7 @@ and the refusal says what differs."""
 
 from __future__ import annotations
 
+import contextlib
 import json
 import threading
 from pathlib import Path
@@ -127,7 +128,10 @@ class Store:
         from derail.io import atomic_hdf5, output_lock
 
         pts = self.sorted_points()
-        with output_lock(self.path), atomic_hdf5(self.path) as h:
+        # a loaded store holds its file already (and its points may come from worker threads,
+        # which are the study's own); a store written whole takes it for the write
+        held = contextlib.nullcontext() if self._held else output_lock(self.path)
+        with held, atomic_hdf5(self.path) as h:
             h.attrs["format"] = self.format
             h.attrs["derail_version"] = __version__
             h.attrs["provenance"] = json.dumps(self.provenance)

@@ -463,7 +463,9 @@ def write_tables(result, b: dict, infl: dict, folder) -> list:
                                  + [f"{s.values[k]:.6g}" for k in names]))
     paths = [folder / "uncertainty_samples.csv", folder / "uncertainty_band.csv",
              folder / "uncertainty_influence.csv"]
-    paths[0].write_text("\n".join(rows) + "\n")
+    from derail.io import write_text
+
+    write_text(paths[0], "\n".join(rows) + "\n")
     shares = list(b["mode_share"])
     rows = [",".join(["frequency_hz", "nominal_m", "p05_m", "p50_m", "p95_m"]
                      + [f"share_{m}" for m in shares] + ["fragility_theta_m",
@@ -474,12 +476,12 @@ def write_tables(result, b: dict, infl: dict, folder) -> list:
                              + [f"{b['mode_share'][m][j]:.4g}" for m in shares]
                              + [f"{b['fragility'][j]['theta_m']:.6g}",
                                 f"{b['fragility'][j]['beta']:.4g}"]))
-    paths[1].write_text("\n".join(rows) + "\n")
+    write_text(paths[1], "\n".join(rows) + "\n")
     rows = ["frequency_hz,rank,parameter,prcc,p_value"]
     for f, ranked in infl.items():
         rows += [f"{f:g},{k + 1},{name},{r:.4f},{pv:.3g}"
                  for k, (name, r, pv) in enumerate(ranked)]
-    paths[2].write_text("\n".join(rows) + "\n")
+    write_text(paths[2], "\n".join(rows) + "\n")
     return paths
 
 

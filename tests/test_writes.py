@@ -1,0 +1,102 @@
+"""Every file goes through one atomic writer, one writer per output across threads as
+across processes, and a link is written through (issue 40): a failed rewrite keeps the old
+file and leaves no temporary file; a second study on one output in another thread is
+refused; a symlinked output keeps being a link to the new data."""
+
+import os
+import resource
+import threading
+
+import pytest
+
+from derail.errors import InputError, OutputError
+from derail.io import atomic_write, output_lock, write_text
+
+
+def _limited(nbytes):
+    """A file-size limit for the block (SIGXFSZ ignored, so a write past it fails EFBIG)."""
+    import contextlib
+    import signal
+
+    @contextlib.contextmanager
+    def block():
+        old = resource.getrlimit(resource.RLIMIT_FSIZE)
+        handler = signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+        resource.setrlimit(resource.RLIMIT_FSIZE, (nbytes, old[1]))
+        try:
+            yield
+        finally:
+            resource.setrlimit(resource.RLIMIT_FSIZE, old)
+            signal.signal(signal.SIGXFSZ, handler)
+    return block()
+
+
+def test_a_failed_rewrite_keeps_the_old_file(tmp_path):
+    path = tmp_path / "table.csv"
+    write_text(path, "old\n")
+    with pytest.raises(OutputError, match="previous file"), _limited(1000):
+        write_text(path, "x" * 100_000)
+    assert path.read_text() == "old\n"
+    assert [p.name for p in tmp_path.iterdir()] == ["table.csv"]  # no temporary file
+
+
+def test_a_figure_rewrite_that_fails_keeps_the_old_figure(tmp_path):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from matplotlib.figure import Figure
+
+    from derail.plot.figures import _save
+
+    fig = Figure()
+    fig.subplots().plot([0, 1], [0, 1])
+    path = _save(fig, tmp_path / "f.png")
+    before = path.read_bytes()
+    big = Figure(figsize=(30, 30))
+    big.subplots().plot(range(1000))
+    with pytest.raises(OutputError), _limited(len(before) + 100):
+        _save(big, path)
+    assert path.read_bytes() == before and len(list(tmp_path.iterdir())) == 1
+
+
+def test_an_interrupted_block_writes_nothing(tmp_path):
+    path = tmp_path / "a.csv"
+    write_text(path, "kept\n")
+    with pytest.raises(KeyboardInterrupt), atomic_write(path) as f:
+        f.write("half")
+        raise KeyboardInterrupt
+    assert path.read_text() == "kept\n" and len(list(tmp_path.iterdir())) == 1
+
+
+def test_a_link_is_written_through(tmp_path):
+    target = tmp_path / "data" / "t.csv"
+    target.parent.mkdir()
+    write_text(target, "old\n")
+    link = tmp_path / "link.csv"
+    link.symlink_to(target)
+    write_text(link, "new\n")
+    assert link.is_symlink() and target.read_text() == "new\n"
+
+
+def test_one_writer_per_output_across_threads(tmp_path):
+    """Two threads of one program on one output: the second is refused at once (it once
+    returned, and the file held one of the two points)."""
+    path = tmp_path / "curve.h5"
+    got = {}
+    with output_lock(path):
+        def other():
+            try:
+                with output_lock(path):
+                    got["other"] = "held"
+            except InputError as exc:
+                got["other"] = str(exc)
+
+        th = threading.Thread(target=other)
+        th.start()
+        th.join()
+        with output_lock(path):  # the holding thread may take it again (its store)
+            pass
+    assert "another study of this program" in got["other"]
+    with output_lock(path):  # free again once released
+        pass
+    assert not os.path.exists(str(path) + ".lock")
