@@ -100,3 +100,27 @@ def test_one_writer_per_output_across_threads(tmp_path):
     with output_lock(path):  # free again once released
         pass
     assert not os.path.exists(str(path) + ".lock")
+
+
+@pytest.mark.parametrize("signame", ["SIGINT", "SIGTERM"])
+def test_a_signal_during_a_write_waits_for_it(tmp_path, signame):
+    """Ctrl-C or SIGTERM in the middle of a trajectory's write: the write completes, then
+    the signal acts (KeyboardInterrupt; SIGTERM noted for exit 143) -- it once printed
+    'Exception ignored ... KeyboardInterrupt' and exited 0."""
+    import signal
+
+    from derail.cli import _app
+    from derail.cli.util import signals_deferred
+
+    path = tmp_path / "t.csv"
+    _app._TERMINATED["on"] = False
+    with pytest.raises(KeyboardInterrupt):
+        with signals_deferred():
+            with atomic_write(path) as f:
+                f.write("first half, ")
+                os.kill(os.getpid(), getattr(signal, signame))
+                f.write("second half\n")
+    assert path.read_text() == "first half, second half\n"
+    assert _app._TERMINATED["on"] is (signame == "SIGTERM")
+    _app._TERMINATED["on"] = False
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler

@@ -22,6 +22,7 @@ from .util import (
     command_errors,
     elapsed,
     note_first_compile,
+    signals_deferred,
 )
 
 SCENARIO_HELP = ("scenario TOML file, or the name of a bundled one: "
@@ -51,7 +52,16 @@ def run(
     from derail.kernels.layout import wheel_name
     from derail.run.simulate import build_model, load_scenario, simulate, static_equilibrium
 
-    with command_errors(output, RUN_INTERRUPTED, quiet=True, lock=output):  # one per output
+    written = []
+
+    def interrupted():  # says truthfully what is on disk
+        if written:
+            typer.echo(f"interrupted after the run: its trajectory was written to {output}"
+                       + ("; its figure was not" if plot else ""), err=True)
+        else:
+            typer.echo(RUN_INTERRUPTED, err=True)
+
+    with command_errors(output, interrupted, quiet=True, lock=output):  # one per output
         _refuse_overwrite([output] + ([output.with_suffix(".png")] if plot else []), overwrite)
         if duration is not None and not (duration > 0 and duration < 1e5):
             raise DerailError(f"--duration must be a number of seconds > 0, got {duration}")
@@ -84,7 +94,9 @@ def run(
         finally:
             if bar is not None:
                 bar.__exit__(None, None, None)
-        res.to_hdf5(output)
+        with signals_deferred():  # the write completes, then a Ctrl-C or SIGTERM acts
+            res.to_hdf5(output)
+        written.append(output)
         fig = None
         if plot:
             from derail.plot.figures import trajectory_figure

@@ -225,6 +225,33 @@ def _curve_table(points) -> None:
 RUNS_INTERRUPTED = ("interrupted: the runs in flight are not kept (an interrupted run is not "
                     "a result)")
 RUN_INTERRUPTED = "interrupted: no trajectory written (an interrupted run is not a result)"
+
+
+@contextmanager
+def signals_deferred():
+    """Ctrl-C and SIGTERM wait for the block (a file's write: it completes, or its atomic
+    writer rolls it back), then act as they would have: KeyboardInterrupt, SIGTERM noted for
+    exit 143. Only in the main thread, where signal handlers live."""
+    import signal
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    got = []
+    sigs = (signal.SIGINT, signal.SIGTERM)
+    old = {s: signal.signal(s, lambda signum, frame: got.append(signum)) for s in sigs}
+    try:
+        yield
+    finally:
+        for s, h in old.items():
+            signal.signal(s, h)
+    if got:
+        if signal.SIGTERM in got:
+            from ._app import _TERMINATED
+
+            _TERMINATED["on"] = True
+        raise KeyboardInterrupt
 PAPER_INTERRUPTED = ("interrupted: the study in flight is not kept; finished studies are "
                      "cached and a rerun goes on from them")
 
