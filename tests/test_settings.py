@@ -97,3 +97,13 @@ def test_record_options_flags_are_booleans():
 
     with pytest.raises(InputError, match="guard"):
         RecordOptions("kobe-ns", guard="no").validated()
+
+
+def test_a_curve_frequency_its_wave_cannot_resolve_is_refused():
+    """--frequencies 1000 ran, diverged and advised a setting the command lacks; the curve's
+    wave is sampled every 1 ms, so 50 Hz is the most it resolves at 20 samples a period."""
+    CurveOptions(frequencies=[50.0]).validated()
+    with pytest.raises(InputError, match="at most 50 Hz"):
+        CurveOptions(frequencies=[1.0, 1000.0]).validated()
+    res = runner.invoke(app, ["limit-curve", "--frequencies", "1000", "--quiet"])
+    assert res.exit_code == 2 and "50 Hz" in res.stderr and "dt_tread" not in res.stderr

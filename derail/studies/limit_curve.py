@@ -59,6 +59,7 @@ from derail.studies.executor import WORKER_CACHE, Cache, Executor
 from derail.studies.options import (  # noqa: F401  (the options' API)
     MODELS,
     SEARCHES,
+    WAVE_DT,
     CurveOptions,
     _check_plane_options,
     base_scenario,
@@ -117,14 +118,14 @@ class Evaluator:
         dur = o.run_duration(f)
         make = ex.artificial_wave if o.wave == "artificial" else None
         if make is not None:
-            lat = make(a, f, dt=1e-3, t_start=o.t_start, duration=dur + 1.0)
-            ver = (make(a * o.vertical_ratio, f, dt=1e-3, t_start=o.t_start,
+            lat = make(a, f, dt=WAVE_DT, t_start=o.t_start, duration=dur + 1.0)
+            ver = (make(a * o.vertical_ratio, f, dt=WAVE_DT, t_start=o.t_start,
                         duration=dur + 1.0) if o.vertical_ratio else None)
         else:
-            lat = ex.sine(a, f, dur + 1.0, 1e-3, o.t_start)
-            ver = ex.sine(a * o.vertical_ratio, f, dur + 1.0, 1e-3, o.t_start) \
+            lat = ex.sine(a, f, dur + 1.0, WAVE_DT, o.t_start)
+            ver = ex.sine(a * o.vertical_ratio, f, dur + 1.0, WAVE_DT, o.t_start) \
                 if o.vertical_ratio else None
-        t0, dt, ttab = ex.time_table(lat, ver, 1e-3, dur + 1.0)
+        t0, dt, ttab = ex.time_table(lat, ver, WAVE_DT, dur + 1.0)
         if o.model in ("3dof", "9dof"):
             from derail.vehicle.plane_models import simulate_plane
 
@@ -170,7 +171,9 @@ def solve_point(evaluate, f: float, opts: CurveOptions, on_run=None, guess=None,
         r = evaluate(f, a)
         if r["status"] not in (0, 1):
             raise InputError(f"the run at {f:g} Hz, {a * 1e3:g} mm diverged (status "
-                             f"{r['status']}); reduce solver.dt_tread")
+                             f"{r['status']}): the model cannot follow this shaking (a "
+                             "diverged run is never a point); lower amp_max, or set a shorter "
+                             "solver.dt_tread in the scenario of CurveOptions")
         runs.append(r)
         if on_run is not None:
             on_run(r, len(runs))

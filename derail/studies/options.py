@@ -25,6 +25,10 @@ SEARCHES = ("margin", "bracket", "bisection")
 #: the step-size convergence allowance (benchmarks/bench_convergence.py: 2 mm); finer only
 #: adds runs (a search takes about log2((amp_max - amp_min) / tol) of them)
 MIN_TOL = 1e-5
+#: the sampling of a curve's wave [s] (``limit_curve.Evaluator``) and the highest frequency
+#: it resolves at 20 samples a period (run.scenario.WAVE_SAMPLES_PER_PERIOD)
+WAVE_DT = 1e-3
+MAX_FREQUENCY_HZ = 1.0 / (20 * WAVE_DT)
 
 
 @dataclasses.dataclass
@@ -73,6 +77,10 @@ class CurveOptions:
             raise InputError("the frequency range is empty: give at least one frequency")
         if any(not (x > 0 and math.isfinite(x)) for x in f):
             raise InputError(f"frequencies must be > 0 Hz, got {f}")
+        if max(f) > MAX_FREQUENCY_HZ:
+            raise InputError(f"frequencies must be at most {MAX_FREQUENCY_HZ:g} Hz (the wave is "
+                             f"sampled every {WAVE_DT * 1e3:g} ms, 20 samples a period; the "
+                             f"paper's curves span 0.5-3 Hz), got {max(f):g} Hz")
         self.frequencies = f
         for name, v in (("--amp-min", self.amp_min), ("--amp-max", self.amp_max),
                          ("--tol", self.tol), ("--vertical-ratio", self.vertical_ratio),

@@ -154,7 +154,8 @@ class RecordEvaluator:
         res = self.result(scale, polarity)
         if res.status not in (0, 1):
             raise InputError(f"the run at scale {scale:g}, polarity {polarity:+d} diverged "
-                             f"(status {res.status}); reduce solver.dt_tread")
+                             f"(status {res.status}): the model cannot follow this shaking "
+                             "(a diverged run is never a point); lower --scale-max")
         return ScaleRun(scale=scale, polarity=polarity, derailed=bool(res.derailed),
                         mode=res.derail_mode, wheel=int(res.derail_wheel),
                         rocking=bool(res.derail_rocking),
