@@ -77,3 +77,21 @@ def test_damaged_trajectory_files(tmp_path, trajectory, damage, words):
                 ["plot", str(bad), "-o", str(tmp_path / "o.png")]):
         _one_line(_derail(*cmd), str(bad), *words)
         assert not (tmp_path / "o.csv").exists() and not (tmp_path / "o.png").exists()
+
+
+@pytest.mark.parametrize("name, kind", [("shinkansen", "wheel"), ("jis60", "rail")])
+def test_a_profile_upside_down_is_refused(tmp_path, name, kind):
+    """A wheel or rail profile with its z axis flipped ended in an IndexError deep inside the
+    geometry: it is refused, saying why."""
+    from derail.contact.profiles import PROFILE_DIR
+
+    out = []
+    for line in (PROFILE_DIR / f"{name}.csv").read_text().splitlines():
+        if line and line[0] not in "#y" and "," in line:
+            a, b = line.split(",")
+            line = f"{a},{-float(b):.9f}"
+        out.append(line)
+    flipped = tmp_path / f"{name}_flipped.csv"
+    flipped.write_text("\n".join(out) + "\n")
+    _one_line(_derail("geometry", f"--{kind}", str(flipped), "--no-plot", "-o",
+                      str(tmp_path / "g")), str(flipped), "flipped")

@@ -97,6 +97,17 @@ def validate_points(y_mm, z_mm, kind: str, where: str, lines=None) -> None:
     if jump.size:
         raise InputError("gap of more than 10 mm between consecutive points",
                          path=where, line=line_of(jump[0] + 1))
+    # z is up (docs/contact.md): a wheel's flange hangs below its taping line, a rail's head
+    # falls away below its crown. A profile the other way up has its z axis flipped
+    if kind == "wheel" and -z.min() < z.max():
+        raise InputError(f"the wheel's flange must hang below its taping line (z up: the "
+                         f"lowest point {z.min():g} mm should be the flange, down to about "
+                         f"-30 mm, and the tread at most a few mm above 0; here the highest "
+                         f"is {z.max():g} mm): the z axis looks flipped", path=where)
+    if kind == "rail" and z.max() - z.min() > 0 and z.max() > -z.min():
+        raise InputError(f"the rail's head must fall away below its crown (z up: crown near "
+                         f"0, head sides down to about -40 mm; here from {z.min():g} to "
+                         f"{z.max():g} mm): the z axis looks flipped", path=where)
     if kind == "wheel":
         z0 = float(np.interp(0.0, y, z)) if y[0] <= 0.0 <= y[-1] else None
         if z0 is None or abs(z0) > 1.0:
