@@ -103,3 +103,60 @@ def test_killed_worker_costs_only_its_task(cluster, threaded, tmp_path):
     assert killed and killed[0].poll() is not None
     assert _strip(pts) == _strip(threaded)
     assert _strip(lc.read_curve(tmp_path / "k.h5")["points"]) == _strip(threaded)
+
+
+def _one_worker_cluster(tmp_path):
+    """A scheduler and one worker on localhost: (address, scheduler process, worker)."""
+    exe = str(DASK if DASK.exists() else shutil.which("dask"))
+    port = _free_port()
+    addr = f"tcp://127.0.0.1:{port}"
+    sched = subprocess.Popen([exe, "scheduler", "--host", "127.0.0.1", "--port", str(port),
+                              "--no-dashboard"], stdout=subprocess.DEVNULL,
+                             stderr=subprocess.DEVNULL, cwd=tmp_path)
+    worker = subprocess.Popen([exe, "worker", addr, "--nthreads", "1", "--no-nanny",
+                               "--no-dashboard"], stdout=subprocess.DEVNULL,
+                              stderr=subprocess.DEVNULL, cwd=tmp_path)
+    from dask.distributed import Client
+
+    t0 = time.time()
+    with Client(addr, timeout=60) as c:
+        while len(c.scheduler_info()["workers"]) < 1:
+            if time.time() - t0 > 90:
+                pytest.fail("the Dask worker did not start in 90 s")
+            time.sleep(0.2)
+    return addr, sched, worker
+
+
+@pytest.mark.parametrize("kill", ["worker", "scheduler"])
+def test_a_lost_node_stops_the_sweep_in_one_line(tmp_path, kill):
+    """The only worker killed: the sweep waited forever; the scheduler killed: 37 lines of
+    tracebacks, then 'unexpected FutureCancelledError'. Now every wait is bounded: one line
+    naming the address and what was not finished, exit 2, the finished points kept
+    (issue 40)."""
+    addr, sched, worker = _one_worker_cluster(tmp_path)
+    out = tmp_path / "curve"
+    env = {**os.environ, "DERAIL_DASK_WORKER_WAIT": "5"}
+    proc = subprocess.Popen([sys.executable, "-m", "derail.cli", "limit-curve",
+                             "--frequencies", "2.0,2.5,3.0", "--amp-max", "0.4", "--tol",
+                             "0.05", "--chain", "1", "--scheduler", addr, "--out", str(out)],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+    try:
+        t0 = time.time()
+        while not (out / "limit_curve.h5").exists() and proc.poll() is None:
+            assert time.time() - t0 < 180, "no point finished"
+            time.sleep(0.05)
+        (worker if kill == "worker" else sched).kill()
+        _, stderr = proc.communicate(timeout=150)
+    finally:
+        for p in (proc, worker, sched):
+            if p.poll() is None:
+                p.kill()
+    if proc.returncode == 0:  # the sweep finished before the kill reached it: nothing to see
+        pytest.skip("the sweep was done before the node was killed")
+    lines = [ln for ln in stderr.strip().splitlines()  # less the warning and progress lines
+             if not ln.startswith(("warning:", "limit curve:"))]
+    assert proc.returncode == 2, stderr
+    assert len(lines) == 1 and addr in lines[0] and "Traceback" not in stderr, stderr
+    assert "not finished" in lines[0] and "unexpected" not in lines[0]
+    kept = lc.read_curve(out / "limit_curve.h5")["points"]
+    assert 1 <= len(kept) < 3

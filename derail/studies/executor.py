@@ -6,6 +6,8 @@ counted), the tasks not started are cancelled, and the exception goes on."""
 
 from __future__ import annotations
 
+import asyncio
+import concurrent.futures
 import os
 import threading
 from contextlib import contextmanager
@@ -92,7 +94,7 @@ class Executor:
             for k, t in enumerate(tasks):
                 fn, *args = remote(t)
                 futs[client.submit(fn, *args, pure=False)] = k
-            for fu, res in dask_results(client, futs):
+            for fu, res in dask_results(client, futs, self.scheduler):
                 yield tasks[futs[fu]], res
 
 
@@ -122,6 +124,9 @@ def dask_client(scheduler):
             raise
     else:
         client = _connect(Client, scheduler)
+        # the client's loggers print a traceback for every dropped connection; a lost
+        # scheduler or worker is said in one line by dask_results
+        _quiet_cluster_logs()
     try:
         yield client
     finally:
@@ -183,18 +188,91 @@ def _abandon_local_clusters() -> None:
         c.shutdown_on_close = False
 
 
-def dask_results(client, futs):
-    """(future, result) as they finish; on Ctrl-C or an error the tasks in flight are
-    cancelled (never counted) and the cluster's loggers quieted before it goes on."""
-    from dask.distributed import as_completed
+#: how often a sweep on Dask looks at its scheduler while no task finishes [s]
+DASK_POLL_S = 2.0
 
+
+def worker_wait_s() -> float:
+    """How long a sweep waits for a worker while its scheduler has none [s]: 60, or the
+    DERAIL_DASK_WORKER_WAIT environment variable (a cluster whose workers take longer to
+    come back)."""
     try:
-        for fu in as_completed(list(futs)):
-            yield fu, fu.result()
+        return max(1.0, float(os.environ.get("DERAIL_DASK_WORKER_WAIT", "60")))
+    except ValueError:
+        raise InputError("DERAIL_DASK_WORKER_WAIT must be a number of seconds, got "
+                         f"{os.environ['DERAIL_DASK_WORKER_WAIT']!r}") from None
+
+
+def dask_results(client, futs, address="local"):
+    """(future, result) as they finish. Every wait is bounded: a task lost with its worker is
+    rerun by Dask where another worker exists; with no worker for ``worker_wait_s`` seconds,
+    or the scheduler lost, the sweep stops with an InputError naming ``address`` and what
+    was not finished (the finished points are already kept). On Ctrl-C or an error the tasks
+    in flight are cancelled (never counted) and the cluster's loggers quieted."""
+    import time
+
+    from dask.distributed import wait
+
+    pending = set(futs)
+    alone_since = None
+    try:
+        while pending:
+            try:
+                done, pending = wait(list(pending), timeout=DASK_POLL_S,
+                                     return_when="FIRST_COMPLETED")
+            except TimeoutError:  # dask's TimeoutError is the builtin one
+                done = set()
+            except CANCELLED:  # the client lost its scheduler: every future cancelled
+                raise _lost(address, len(pending)) from None
+            for fu in done:
+                yield fu, _task_result(fu, address, len(pending) + 1)
+            if done:
+                alone_since = None
+                continue
+            if _workers(client, address, len(pending)) > 0:
+                alone_since = None
+            elif alone_since is None:
+                alone_since = time.monotonic()
+            elif time.monotonic() - alone_since > worker_wait_s():
+                raise InputError(f"the Dask scheduler at {address} has had no worker for "
+                                 f"{worker_wait_s():g} s; {len(pending)} task(s) not finished "
+                                 "(the finished points are kept: the same command resumes)")
     except BaseException:
         _quiet_cluster_logs()
-        client.cancel(list(futs))
+        try:
+            client.cancel(list(futs))
+        except Exception:  # noqa: BLE001  (a lost scheduler cannot cancel; nothing to keep)
+            pass
         raise
+
+
+#: what a future raises once cancelled from outside (distributed's cancellations derive
+#: from asyncio's, a BaseException, or from concurrent.futures')
+CANCELLED = (asyncio.CancelledError, concurrent.futures.CancelledError)
+
+
+def _lost(address, n) -> InputError:
+    return InputError(f"lost the Dask scheduler at {address}; {n} task(s) not finished (the "
+                      "finished points are kept: the same command resumes once it is back)")
+
+
+def _task_result(fu, address, n):
+    """A finished task's result; a task cancelled from outside (its scheduler gone) as one
+    line. A task's own error goes on as it is."""
+    if fu.status == "cancelled":
+        raise _lost(address, n)
+    try:
+        return fu.result()
+    except CANCELLED:
+        raise _lost(address, n) from None
+
+
+def _workers(client, address, n) -> int:
+    """The scheduler's number of workers (an InputError if it no longer answers)."""
+    try:
+        return len(client.scheduler_info().get("workers", {}))
+    except (OSError, TimeoutError, RuntimeError) as exc:
+        raise _lost(address, n) from exc
 
 
 def _quiet_cluster_logs() -> None:
@@ -203,7 +281,12 @@ def _quiet_cluster_logs() -> None:
     act on, and the command says what happened in one line."""
     import logging
 
-    for name in ("distributed", "tornado", "asyncio"):
+    roots = ("distributed", "tornado", "asyncio")
+    # distributed gives some of its loggers levels of their own (distributed.client): each
+    # one is set, not only the roots
+    names = [n for n in list(logging.root.manager.loggerDict)
+             if n.split(".")[0] in roots] + list(roots)
+    for name in names:
         logging.getLogger(name).setLevel(logging.CRITICAL)
 
 
