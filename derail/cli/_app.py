@@ -52,10 +52,22 @@ _TERMINATED = {"on": False}
 INTERRUPT_SAID = {"on": False}
 
 
+def _interrupt(signum, frame) -> None:
+    """Ctrl-C: KeyboardInterrupt, as Python's own handler, and noted (an extension module
+    whose import it interrupts turns it into ImportError)."""
+    _SIGNALLED["on"] = True
+    raise KeyboardInterrupt
+
+
+#: set once SIGINT or SIGTERM arrived
+_SIGNALLED = {"on": False}
+
+
 def _terminate(signum, frame) -> None:
     """SIGTERM ends a command as Ctrl-C does (runs in flight stopped and never counted,
     finished points kept, the same message), then exits 143."""
     _TERMINATED["on"] = True
+    _SIGNALLED["on"] = True
     raise KeyboardInterrupt
 
 
@@ -102,7 +114,7 @@ def main() -> None:
     signal.signal(signal.SIGTERM, _terminate)
     # Ctrl-C raises KeyboardInterrupt even where the parent left SIGINT ignored (Python then
     # keeps it ignored: a background job's child)
-    signal.signal(signal.SIGINT, signal.default_int_handler)
+    signal.signal(signal.SIGINT, _interrupt)
     _one_line_warnings()
     try:
         app()
@@ -117,6 +129,9 @@ def main() -> None:
         typer.echo("interrupted", err=True)
         _exit_interrupted()
     except Exception as exc:  # an error we did not foresee: one line, the traceback on ask
+        if _SIGNALLED["on"] and not _DEBUG["on"]:  # a signal turned into another error (an
+            typer.echo("interrupted", err=True)     # import it cut short: ImportError)
+            _exit_interrupted()
         if _DEBUG["on"]:
             raise
         typer.echo(f"error: unexpected {type(exc).__name__}: {exc} (rerun with derail --debug "
