@@ -165,6 +165,7 @@ class ContactTables:
             h.attrs["meta"] = json.dumps(self.meta)
             for k, v in self.summary().items():
                 h.attrs[k] = v
+            h.attrs["content_digest"] = self.content_digest()
             hdf5_axis(h, "y_wr", self.y_wr, "m", "wheel/rail lateral displacement (outward +)")
             for b in BRANCHES:
                 g = h.create_group(b)
@@ -184,13 +185,28 @@ class ContactTables:
             if h.attrs.get("table_version") != TABLE_VERSION:
                 raise InputError("not a derail geometry table of this version", path=str(path))
             branches = {b: {f: h[b][f][()] for f in FIELDS} for b in BRANCHES}
-            return cls(setup=json.loads(h.attrs["setup"]), y_wr=h["y_wr"][()],
-                       branches=branches, y_jump=float(h.attrs["y_jump_m"]),
-                       y_tip=float(h.attrs["y_tip_m"]), y_split=float(h.attrs["y_split_m"]),
-                       b_contact=float(h.attrs["b_contact_m"]),
-                       flange_angle=float(h.attrs["flange_angle_rad"]),
-                       height_tip=float(h.attrs["height_tip_m"]),
-                       meta=json.loads(h.attrs["meta"]))
+            t = cls(setup=json.loads(h.attrs["setup"]), y_wr=h["y_wr"][()],
+                    branches=branches, y_jump=float(h.attrs["y_jump_m"]),
+                    y_tip=float(h.attrs["y_tip_m"]), y_split=float(h.attrs["y_split_m"]),
+                    b_contact=float(h.attrs["b_contact_m"]),
+                    flange_angle=float(h.attrs["flange_angle_rad"]),
+                    height_tip=float(h.attrs["height_tip_m"]),
+                    meta=json.loads(h.attrs["meta"]))
+            if h.attrs.get("content_digest") != t.content_digest():
+                raise InputError("geometry tables whose contents do not match their stored "
+                                 "digest (edited or damaged)", path=str(path))
+            return t
+
+    def content_digest(self) -> str:
+        """A digest of every number of the tables and of their setup: a table file whose
+        contents were changed after it was written does not match it."""
+        parts = [json.dumps(self.setup, sort_keys=True), self.y_wr.tobytes()]
+        parts += [np.ascontiguousarray(self.branches[b][f], dtype=float).tobytes()
+                  for b in BRANCHES for f in FIELDS]
+        parts += [repr(float(v)).encode() for v in (self.y_jump, self.y_tip, self.y_split,
+                                                     self.b_contact, self.flange_angle,
+                                                     self.height_tip)]
+        return digest(*parts)
 
     def to_csv(self, path) -> None:
         """One row per y_wr; columns y_wr and BRANCH_FIELD, SI units in the header."""

@@ -63,6 +63,12 @@ def unproven(p: CurvePoint, opts) -> str | None:
         return None
     if not any(abs(a - lim) <= eps for a in derailing):
         return f"{f}: no derailing run at the stored limit"
+    at = next(r for r in p.runs if r.derailed and abs(r.amplitude_m - lim) <= eps)
+    for name in ("mode", "wheel", "rocking") + POINT_FROM_RUN:  # the point is its run's
+        mine, its = p[name], at[name]
+        if not (mine == its or (isinstance(mine, float) and isinstance(its, float)
+                                and math.isnan(mine) and math.isnan(its))):
+            return f"{f}: the stored {name} ({mine!r}) is not that of the run at the limit"
     safe = [r.amplitude_m for r in p.runs if not r.derailed and r.amplitude_m < lim - eps]
     below = max(safe, default=0.0 if opts.amp_min == 0.0 else math.nan)
     if not lim - below <= opts.tol * (1.0 + 1e-6):

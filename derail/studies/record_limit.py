@@ -201,6 +201,34 @@ def critical_scale(run, polarity: int, o: RecordOptions, on_run=None,
                       rocking=hi_r.rocking, wheel=hi_r.wheel, time_s=hi_r.time_s, runs=runs)
 
 
+def scale_unproven(p: ScalePoint, o: RecordOptions) -> str | None:
+    """What is wrong with a stored critical scale, judged by its own runs (None: nothing): at
+    the scale a derailing run whose mode, wheel, rocking and time the point has, a safe run
+    within tol below it (or 0); no derailment: a safe run at the largest scale tried."""
+    where = f"period {p.period_s:g} s, polarity {p.polarity:+d}" if math.isfinite(
+        p.period_s) else f"polarity {p.polarity:+d}"
+    eps = 1e-9 * max(o.scale_max, 1.0)
+    if not math.isfinite(p.critical_scale):
+        if any(r.derailed for r in p.runs) or not any(
+                abs(r.scale - o.scale_max) <= eps for r in p.runs):
+            return f"{where}: no derailment stored, but its runs do not show it"
+        return None
+    at = next((r for r in p.runs if r.derailed and abs(r.scale - p.critical_scale) <= eps),
+              None)
+    if at is None:
+        return f"{where}: no derailing run at the stored critical scale"
+    for name in ("mode", "wheel", "rocking", "time_s"):
+        mine, its = p[name], at[name]
+        if not (mine == its or (isinstance(mine, float) and math.isnan(mine)
+                                and math.isnan(its))):
+            return f"{where}: the stored {name} ({mine!r}) is not that of the run at the scale"
+    below = max((r.scale for r in p.runs if not r.derailed and r.scale < p.critical_scale),
+                default=0.0)
+    if not p.critical_scale - below <= o.tol * (1.0 + 1e-6):
+        return f"{where}: no safe run within tol below the stored critical scale"
+    return None
+
+
 class _SafeAtMax(Exception):
     pass
 
@@ -431,7 +459,8 @@ def safety_diagram(o: RecordOptions, periods, out, *, workers=None, fresh=False,
     prov = {**o.provenance(), "periods": digest(json.dumps([float(t) for t in periods]))}
     store = Store(out, "safety diagram", prov, key=lambda p: (p["period_s"], p["polarity"]),
                   options={**dataclasses.asdict(o), "periods": list(periods)},
-                  layout=_diagram_layout, record=ScalePoint)
+                  layout=_diagram_layout, record=ScalePoint,
+                  verify=lambda p: scale_unproven(p, o))
     with store:
         store.load(fresh)
         return _diagram(o, periods, polarities, executor, store, progress, mirror)
