@@ -95,3 +95,11 @@ def test_a_profile_upside_down_is_refused(tmp_path, name, kind):
     flipped.write_text("\n".join(out) + "\n")
     _one_line(_derail("geometry", f"--{kind}", str(flipped), "--no-plot", "-o",
                       str(tmp_path / "g")), str(flipped), "flipped")
+
+
+def test_a_record_sampled_every_picosecond_is_refused(tmp_path):
+    """A CSV record at dt = 1e-12 s asked for 873 TiB and ended 'unexpected MemoryError'."""
+    rec = tmp_path / "tiny.csv"
+    rec.write_text("time_s,acc_m_s2\n" + "".join(f"{k * 1e-12:.3e},0.1\n" for k in range(20)))
+    _one_line(_derail("excitation", "--record", str(rec), "--no-plot", "-o",
+                      str(tmp_path / "x")), str(rec), "sampled every 1e-12 s")

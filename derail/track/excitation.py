@@ -291,10 +291,26 @@ def find_record(spec) -> Path:
                      + ", ".join(cat) + "; `derail records` lists them)", path=str(spec))
 
 
+#: the sampling a ground-motion record may have [s]: strong-motion records are sampled at
+#: 0.005 to 0.02 s (PEER, K-NET); 0.1 ms resolves 500 Hz at 20 samples a period, 0.1 s only
+#: 0.5 Hz. Outside, the file is not a record (or its time column is not in seconds)
+RECORD_DT_RANGE = (1e-4, 0.1)
+
+
 def read_record(path) -> Record:
     """Any supported record, told apart by its content; ``path`` is a file or the name of a
-    bundled record (``find_record``)."""
-    path = find_record(path)
+    bundled record (``find_record``); its sampling within RECORD_DT_RANGE."""
+    rec = _read_any_record(find_record(path))
+    lo, hi = RECORD_DT_RANGE
+    if not lo <= rec.dt <= hi:
+        raise InputError(f"the record is sampled every {rec.dt:g} s; a ground-motion record "
+                         f"is sampled every {lo:g} to {hi:g} s (time in seconds?)",
+                         path=str(path))
+    return rec
+
+
+def _read_any_record(path) -> Record:
+    """The record of an existing file, by its content."""
     if path.is_dir():
         raise InputError("is a folder, not a record file (give the .AT2, K-NET or CSV file)",
                          path=str(path))
