@@ -40,6 +40,18 @@ def _free_port():
         return s.getsockname()[1]
 
 
+def _wait_for_workers(addr, n):
+    """Until the scheduler at ``addr`` has ``n`` workers (90 s at the most)."""
+    from dask.distributed import Client
+
+    t0 = time.time()
+    with Client(addr, timeout=60) as c:
+        while len(c.scheduler_info()["workers"]) < n:
+            if time.time() - t0 > 90:
+                pytest.fail(f"the Dask cluster at {addr} did not have {n} workers in 90 s")
+            time.sleep(0.2)
+
+
 @pytest.fixture(scope="module")
 def cluster(tmp_path_factory):
     if not DASK.exists() and shutil.which("dask") is None:
@@ -59,14 +71,7 @@ def cluster(tmp_path_factory):
                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=tmp_path)
         workers.append(w)
     procs += workers
-    from dask.distributed import Client
-
-    t0 = time.time()
-    with Client(addr, timeout=60) as c:
-        while len(c.scheduler_info()["workers"]) < 2:
-            if time.time() - t0 > 90:
-                pytest.fail("the local Dask cluster did not start two workers in 90 s")
-            time.sleep(0.2)
+    _wait_for_workers(addr, 2)
     yield addr, workers
     for p in procs:  # nothing of theirs is kept: no need to wait for a graceful stop
         if p.poll() is None:
@@ -116,14 +121,7 @@ def _one_worker_cluster(tmp_path):
     worker = subprocess.Popen([exe, "worker", addr, "--nthreads", "1", "--no-nanny",
                                "--no-dashboard"], stdout=subprocess.DEVNULL,
                               stderr=subprocess.DEVNULL, cwd=tmp_path)
-    from dask.distributed import Client
-
-    t0 = time.time()
-    with Client(addr, timeout=60) as c:
-        while len(c.scheduler_info()["workers"]) < 1:
-            if time.time() - t0 > 90:
-                pytest.fail("the Dask worker did not start in 90 s")
-            time.sleep(0.2)
+    _wait_for_workers(addr, 1)
     return addr, sched, worker
 
 
