@@ -284,8 +284,11 @@ def test_unexpected_errors_are_one_line_with_a_debug_hint(tmp_path):
                      ("derail_time_s", 0.0), ("derail_wheel", -1), ("message", ""),
                      ("info", "{}"), ("scenario", "{}"), ("parameters", "{}")):
             h.attrs[k] = v
-        for k in ("time", "state", "static_state", "static_wheel_load"):
-            h[k] = np.zeros(3)
+        # datasets of the right shapes (a damaged shape is a one-line InputError now)
+        h["time"] = np.zeros(3)
+        h["state"] = np.zeros((3, 78))
+        h["static_state"] = np.zeros(78)
+        h["static_wheel_load"] = np.zeros(8)
         for k in ("P", "Q", "Tx", "T", "y_wr", "lift", "contact", "Q_guard", "Q_wheel",
                   "gamma"):
             h[f"wheel/{k}"] = np.zeros((3, 8))

@@ -114,6 +114,7 @@ def test_a_signal_during_a_write_waits_for_it(tmp_path, signame):
 
     path = tmp_path / "t.csv"
     _app._TERMINATED["on"] = False
+    before = {s: signal.getsignal(s) for s in (signal.SIGINT, signal.SIGTERM)}
     with pytest.raises(KeyboardInterrupt):
         with signals_deferred():
             with atomic_write(path) as f:
@@ -123,4 +124,4 @@ def test_a_signal_during_a_write_waits_for_it(tmp_path, signame):
     assert path.read_text() == "first half, second half\n"
     assert _app._TERMINATED["on"] is (signame == "SIGTERM")
     _app._TERMINATED["on"] = False
-    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    assert {s: signal.getsignal(s) for s in before} == before  # the handlers given back
