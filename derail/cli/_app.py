@@ -112,9 +112,10 @@ def main() -> None:
 
         os.environ.setdefault("NUMBA_DISABLE_JIT", "1")
     signal.signal(signal.SIGTERM, _terminate)
-    # Ctrl-C raises KeyboardInterrupt even where the parent left SIGINT ignored (Python then
-    # keeps it ignored: a background job's child)
-    signal.signal(signal.SIGINT, _interrupt)
+    # Ctrl-C is noted as it raises KeyboardInterrupt; a SIGINT the parent chose to ignore (a
+    # script's background job) stays ignored, as POSIX has it
+    if signal.getsignal(signal.SIGINT) is not signal.SIG_IGN:
+        signal.signal(signal.SIGINT, _interrupt)
     _one_line_warnings()
     try:
         app()
