@@ -104,15 +104,15 @@ def test_the_cars_lowest_sway_mode_is_the_lower_sway(car):
 
 def test_guided_wheelsets_are_not_hunting(car):
     """Klingel's frequency of the default car's wheelset at 200 km/h on its 1:40 cones is
-    about 2.5 Hz (V / (2 pi) sqrt(lambda / (b r0)): 55.6 m/s, 0.025, 0.75 m, 0.43 m); the
-    wheelsets' modes at 20 Hz and more in the stiffly guided bogie are their sway or yaw,
-    not the kinematic mode."""
+    about 2.5 Hz (V / (2 pi) sqrt(lambda / (b r0)): 55.6 m/s, 0.025, b = 0.75 m, half the
+    1500 mm between a standard-gauge wheelset's taping lines, r0 = 0.43 m from the vehicle
+    file); the wheelsets' modes at 20 Hz and more in the stiffly guided bogie are their sway
+    or yaw, not the kinematic mode."""
     from derail.studies.modes import klingel_frequency
 
     model = linear_model()
     assert klingel_frequency(model) == pytest.approx(
-        200 / 3.6 / (2 * math.pi) * math.sqrt(0.025 / (0.749 * 0.43)), rel=0.02)
-    assert klingel_frequency(model) == pytest.approx(2.5, abs=0.1)
+        200 / 3.6 / (2 * math.pi) * math.sqrt(0.025 / (0.75 * 0.43)), rel=0.02)
     for n, f in zip(car.name, car.damped_frequency_hz, strict=True):
         if n.startswith("wheelset"):
             assert f > 10.0 and "kinematic" not in n, (n, f)
