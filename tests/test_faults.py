@@ -156,8 +156,8 @@ def test_an_output_error_is_an_oserror_naming_the_file():
 def test_sigterm_ends_a_run_like_ctrl_c_and_exits_143(tmp_path):
     out = tmp_path / "k.h5"
     p = subprocess.Popen(_derail("run", str(SCENARIO_DIR / "kobe_200kmh.toml"), "-o", str(out),
-                                 "--no-plot"), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                         text=True, cwd=tmp_path)
+                                 "--no-plot", "--duration", "60"), stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True, cwd=tmp_path)
     t0 = time.time()
     while not (tmp_path / "k.h5.lock").exists():  # the command has started
         assert p.poll() is None and time.time() - t0 < 60
@@ -167,7 +167,13 @@ def test_sigterm_ends_a_run_like_ctrl_c_and_exits_143(tmp_path):
     _, err = p.communicate(timeout=60)
     assert p.returncode == 143, err
     assert "interrupted" in err and "Traceback" not in err, err
-    assert not out.exists() and list(tmp_path.iterdir()) == []
+    if "trajectory was written" in err:  # the signal came during the write: it waited for
+        from derail.run.result import read_result  # it, and the message says so
+
+        assert read_result(out).time.size > 0 and [f.name for f in tmp_path.iterdir()] == [
+            "k.h5"]
+    else:
+        assert not out.exists() and list(tmp_path.iterdir()) == []
 
 
 @pytest.mark.slow
