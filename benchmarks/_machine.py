@@ -43,3 +43,15 @@ def write_section(name: str, lines: list[str]) -> None:
     else:
         text = text.rstrip() + "\n\n" + "\n".join(lines) + "\n"
     path.write_text(text)
+
+
+def save_results(name: str, res: dict) -> None:
+    """Print a benchmark's results as JSON and keep them in benchmarks/results/NAME.json."""
+    import json
+    from pathlib import Path
+
+    text = json.dumps(res, indent=1)
+    print(text)
+    folder = Path(__file__).resolve().parent / "results"
+    folder.mkdir(exist_ok=True)
+    (folder / f"{name}.json").write_text(text)

@@ -9,7 +9,6 @@ Rewrites its section of RESULTS.md. Compiled kernels are warmed first.
 
 from __future__ import annotations
 
-import json
 import sys
 import time
 from pathlib import Path
@@ -39,15 +38,13 @@ def cases() -> list:
 
 
 def main() -> None:
-    from _machine import machine_info, write_section
+    from _machine import machine_info, save_results, write_section
 
     from derail.run.simulate import simulate
 
     simulate("artificial_wave", duration=0.2)  # compile or load the kernels first
     res = {"machine": machine_info(), "cases": cases()}
-    print(json.dumps(res, indent=1))
-    (HERE / "results").mkdir(exist_ok=True)
-    (HERE / "results" / "curve_cost.json").write_text(json.dumps(res, indent=1))
+    save_results("curve_cost", res)
     m = res["machine"]
     lines = ["<!-- curve-cost: written by benchmarks/bench_curve_cost.py -->", "",
              "## What a point of the default curve costs (issue 30)", "",

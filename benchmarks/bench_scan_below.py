@@ -10,7 +10,6 @@ Rewrites its section of RESULTS.md. Compiled kernels are warmed first.
 
 from __future__ import annotations
 
-import json
 import sys
 import time
 from pathlib import Path
@@ -35,7 +34,7 @@ def curve(freqs: str, guard: bool, scan_step: float) -> dict:
 
 
 def main() -> None:
-    from _machine import machine_info, write_section
+    from _machine import machine_info, save_results, write_section
 
     from derail.run.simulate import simulate
 
@@ -44,9 +43,7 @@ def main() -> None:
     cases = [curve(full, guard, step) for guard in (False, True) for step in (0.005, 0.0)]
     at15 = [curve(f, True, step) for f in ("1.0:2.0:0.5", "1.5") for step in (0.005, 0.0)]
     res = {"machine": machine_info(), "curves": cases, "guard_1p5": at15}
-    print(json.dumps(res, indent=1))
-    (HERE / "results").mkdir(exist_ok=True)
-    (HERE / "results" / "scan_below.json").write_text(json.dumps(res, indent=1))
+    save_results("scan_below", res)
     m = res["machine"]
     lines = ["<!-- scan-below: written by benchmarks/bench_scan_below.py -->", "",
              "## The check below the limit: cost and effect (issue 36)", "",
