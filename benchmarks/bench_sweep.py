@@ -80,7 +80,7 @@ def settle_share(lc, freqs, limits_mm, at=(0.5, 1.5, 2.5, 3.0)) -> dict:
         a = (lim[f] - 1.0) * 1e-3
         walls = []
         for settle in (0.5, 0.0):
-            ev = lc.Evaluator(lc.CurveOptions(frequencies=[f], settle=settle).validated())
+            ev = lc.WaveRunner(lc.CurveOptions(frequencies=[f], settle=settle).validated())
             walls.append(min(ev(f, a)["wall_s"] for _ in range(2)))
         out[f"{f:g}"] = {"amplitude_mm": round(a * 1e3, 1), "with_settle_s": walls[0],
                          "wave_only_s": walls[1], "share": 1.0 - walls[1] / walls[0]}

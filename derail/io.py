@@ -70,6 +70,18 @@ def write_text(path, text: str) -> None:
         f.write(text)
 
 
+def write_csv(path, header, rows) -> None:
+    """The one table writer: ``header`` and ``rows`` (sequences of values, already formatted
+    where a format matters) through the standard ``csv`` module into ``path``
+    (``atomic_write``), one line per row."""
+    import csv
+
+    with atomic_write(path) as f:
+        w = csv.writer(f, lineterminator="\n")
+        w.writerow(header)
+        w.writerows(rows)
+
+
 def write_failure(exc: BaseException) -> str | None:
     """The cause, when ``exc`` is a failed write (a full disk, a file-size limit, an I/O
     error, a quota) from the OS or from HDF5 (which reports the errno in its message)."""

@@ -267,7 +267,7 @@ def test_compared_curves_of_other_criteria_keep_their_own_labels(tmp_path):
     from derail.cli.curves import _compared
     from derail.studies.curve_file import open_store
     from derail.studies.limit_curve import CurveOptions
-    from derail.studies.records import CurvePoint
+    from derail.studies.points import CurvePoint
 
     files = []
     for name in ("a", "b"):

@@ -213,7 +213,7 @@ def test_mode_is_stable_above_the_limit():
     freqs = lc.parse_frequencies("0.5:3.0:0.25")
     opts = lc.CurveOptions(frequencies=freqs, tol=12e-3, check_monotonic=False)
     points = lc.limit_curve(opts, workers=2)
-    ev = lc.Evaluator(opts.validated())
+    ev = lc.WaveRunner(opts.validated())
     from concurrent.futures import ThreadPoolExecutor
 
     probes = [(p, d) for p in points for d in (1e-3, 2e-3, 5e-3)]

@@ -101,7 +101,7 @@ def _check(figs):
 
 def test_geometry_and_limit_curve_figures(drawn, tmp_path):
     from derail.contact.geometry import TrackSetup, contact_tables
-    from derail.studies.records import CurvePoint, CurveRun
+    from derail.studies.points import CurvePoint, CurveRun
 
     figures.geometry_figure(contact_tables(TrackSetup(wheel="shinkansen", rail="jis60",
                                                       wheel_radius=0.43)), tmp_path / "g.png")
@@ -181,7 +181,7 @@ def test_record_figure(drawn, tmp_path):
 
 
 def _scale_points():
-    from derail.studies.records import ScalePoint
+    from derail.studies.points import ScalePoint
 
     return [ScalePoint(polarity=p, critical_scale=1.2 + 0.3 * t, safe_scale=1.1, mode="jumping",
                        rocking=False, wheel=6, time_s=8.4, period_s=t, ground_pga_m_s2=9.8,
@@ -255,7 +255,7 @@ def test_uncertainty_figures(drawn, tmp_path, monkeypatch):
 
 
 def figures_point(f, lim):
-    from derail.studies.records import CurvePoint
+    from derail.studies.points import CurvePoint
 
     return CurvePoint(frequency_hz=f, limit_amplitude_m=lim, mode="mounting", wheel=2,
                       rocking=False, non_monotonic=False, method="margin")

@@ -61,7 +61,7 @@ def test_plane_models_refuse_options_they_would_ignore(kw, text):
     from derail.studies import limit_curve as lc
 
     with pytest.raises(InputError, match=text):
-        lc.Evaluator(lc.CurveOptions(frequencies=[1.5], model="3dof", **kw))
+        lc.WaveRunner(lc.CurveOptions(frequencies=[1.5], model="3dof", **kw))
 
 
 def test_quasi_static_q_over_p_by_hand(model):

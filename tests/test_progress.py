@@ -144,7 +144,7 @@ def test_every_file_the_studies_write_opens_in_xarray(tmp_path):
     from derail.run.scenario import SCENARIO_DIR
     from derail.studies import limit_curve as lc
     from derail.studies.record_limit import RecordOptions, _diagram_layout
-    from derail.studies.records import ScalePoint, ScaleRun
+    from derail.studies.points import ScalePoint, ScaleRun
 
     tables = contact_tables(TrackSetup(wheel="shinkansen", rail="jis60", wheel_radius=0.43))
     tables.to_hdf5(tmp_path / "geometry.h5")

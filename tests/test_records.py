@@ -5,7 +5,7 @@ import math
 
 import pytest
 
-from derail.studies.records import CurvePoint, CurveRun, ScalePoint, ScaleRun
+from derail.studies.points import CurvePoint, CurveRun, ScalePoint, ScaleRun
 
 RUN = dict(frequency_hz=2.0, amplitude_m=0.07, derailed=True, status=1, mode="jumping",
            wheel=3, time_s=1.4, max_q_over_p=2.1, max_q_over_p_15ms=1.9, max_unloading=1.0,

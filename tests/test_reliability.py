@@ -160,7 +160,7 @@ def test_changed_vehicle_file_is_detected(tmp_path):
         opts = _one_frequency(veh)
         opts.tol = 0.05
         lc.limit_curve(opts, path, workers=1)
-    fresh = lc.limit_curve(_one_frequency(veh), path, workers=1, resume=False)
+    fresh = lc.limit_curve(_one_frequency(veh), path, workers=1, fresh=True)
     assert len(fresh) == 1
 
 

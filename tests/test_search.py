@@ -191,7 +191,7 @@ def test_a_runs_margins_say_its_outcome():
     flange height and land: rocking, MODEL section 12). Three runs of the default curve's
     wave at 2.5 Hz: no shaking (the car at rest does not derail: the curve's premise), near
     the limit, and the default amp_max of 1 m (which every default point must derail at)."""
-    ev = lc.Evaluator(lc.CurveOptions(frequencies=[2.5]).validated())
+    ev = lc.WaveRunner(lc.CurveOptions(frequencies=[2.5]).validated())
     amps = (0.0, 0.053, 1.0)
     rs = [ev(2.5, a) for a in amps]
     for a, r in zip(amps, rs, strict=True):

@@ -65,7 +65,7 @@ def test_an_edited_geometry_cache_entry_is_rebuilt(tmp_path, monkeypatch):
 
 def test_a_critical_scale_is_judged_by_its_runs():
     from derail.studies.record_limit import RecordOptions, scale_unproven
-    from derail.studies.records import ScalePoint, ScaleRun
+    from derail.studies.points import ScalePoint, ScaleRun
 
     o = RecordOptions("kobe-ns", tol=0.02).validated()
 

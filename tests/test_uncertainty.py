@@ -204,7 +204,7 @@ class _Fake:
 
 
 def _fake_result(x, y, names):
-    from derail.studies.records import CurvePoint
+    from derail.studies.points import CurvePoint
 
     def point(a):
         return CurvePoint(frequency_hz=1.0, limit_amplitude_m=float(a), mode="jumping",

@@ -74,7 +74,7 @@ def uncertainty(
         with _CurveProgress(uo.samples + 1, enabled=not (as_json or quiet),
                             label="uncertainty (curves)") as bar:
             res = uq.uncertainty(uo, path, workers=workers, scheduler=scheduler,
-                                 progress=bar.update, resume=not fresh)
+                                 progress=bar.update, fresh=fresh)
         b = uq.band(res)
         infl = uq.influence(res)
         files = uq.write_tables(res, b, infl, out) + _figures(uq, res, b, out, vehicle)

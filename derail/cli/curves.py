@@ -117,7 +117,7 @@ def limit_curve_cmd(
         t0 = _t.perf_counter()
         with _CurveProgress(len(freqs), enabled=not (as_json or quiet)) as bar:
             points = lc.limit_curve(opts, path, workers=workers, scheduler=scheduler,
-                                    progress=bar.update, resume=not fresh)
+                                    progress=bar.update, fresh=fresh)
         lc.to_csv(points, out / "limit_curve.csv")
         fig = limit_curve_figure(
             points, out / "limit_curve.png", others=others,

@@ -48,7 +48,7 @@ def _finite_json(value):
     missing = {}
 
     def walk(v, where):
-        if hasattr(v, "to_dict"):  # a study's record (derail.studies.records)
+        if hasattr(v, "to_dict"):  # a study's record (derail.studies.points)
             v = v.to_dict()
         if isinstance(v, float) and not math.isfinite(v):
             missing[where] = "nan" if v != v else ("inf" if v > 0 else "-inf")

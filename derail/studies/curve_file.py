@@ -16,7 +16,7 @@ from derail.provenance import code_digest
 from derail.run.scenario import scenario_inputs
 from derail.studies import store
 from derail.studies.options import base_scenario
-from derail.studies.records import CurvePoint
+from derail.studies.points import CurvePoint
 
 KIND = "limit curve"
 #: each run's safety margins (kernels.layout.MARGIN_NAMES): the largest share of each

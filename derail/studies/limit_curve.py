@@ -43,6 +43,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import threading
+from pathlib import Path
 
 import numpy as np
 
@@ -55,6 +56,15 @@ from derail.studies.curve_file import (  # noqa: F401  (the curve file's API)
     read_curve,
     to_csv,
 )
+from derail.studies.engine import (  # noqa: F401  (MIN_CHAINS: the chains' API)
+    MIN_CHAINS,
+    StudyResult,
+    chains,
+    open_study,
+    runs_made,
+    sweep,
+    walk_chain,
+)
 from derail.studies.executor import WORKER_CACHE, Cache, Executor
 from derail.studies.options import (  # noqa: F401  (the options' API)
     MODELS,
@@ -66,15 +76,13 @@ from derail.studies.options import (  # noqa: F401  (the options' API)
     parse_frequencies,
     parse_values,
 )
-from derail.studies.records import CurvePoint, CurveRun
+from derail.studies.points import CurvePoint, CurveRun
 from derail.studies.search import (  # noqa: F401  (BRACKET_STEP, bisect_edge: the searches' API)
     BRACKET_STEP,
     bisect_edge,
-    bracket_point,
+    grid_search,
     margin_parts,
-    margin_steer,
     relative_slope,
-    scan_below,
 )
 
 
@@ -89,9 +97,9 @@ class BracketError(InputError):
         self.safe_at_max = safe_at_max
 
 
-class Evaluator:
-    """Runs one shaking case on a shared model (thread-safe: a task swaps in its own
-    track-motion table)."""
+class WaveRunner:
+    """Runs the wave of the curve's options at one (frequency, amplitude) on a shared model
+    (thread-safe: a run swaps in its own track-motion table); returns the run's record."""
 
     def __init__(self, opts: CurveOptions, stop: threading.Event | None = None):
         from derail.run.assembly import build_model, static_equilibrium
@@ -206,71 +214,38 @@ def solve_point(evaluate, f: float, opts: CurveOptions, on_run=None, guess=None,
 
 
 def _grid_point(run, runs, f, opts, guess, slope):
-    """The bracket or margin search (``derail.studies.search``) on the grid k tol, then the
-    monotonicity check at 1.5 x the limit."""
-    tol = opts.tol
-    k_lo = math.ceil(opts.amp_min / tol - 1e-9)  # safe by assumption (0) or by a run
-    k_max = math.floor(opts.amp_max / tol + 1e-9)
-    res = {}
-
-    def at(k):
-        if k not in res:
-            res[k] = run(k * tol)
-        return res[k]
-
-    def refuse(what, safe_at_max=True):  # bracket_point refuses an amp_max that is safe
+    """The bracket or margin search on the grid k tol (``search.grid_search``), with the scan
+    below the limit and the monotonicity check at 1.5 x the limit."""
+    def refuse(what, safe_at_max=True):
         raise BracketError(f"amplitude bracket [{opts.amp_min * 1e3:g}, "
                            f"{opts.amp_max * 1e3:g}] mm does not bracket the limit at {f:g} "
                            f"Hz: {what}", runs=runs, safe_at_max=safe_at_max)
 
-    if k_lo > 0 and at(k_lo)["derailed"]:
-        refuse(f"{k_lo * tol * 1e3:g} mm already derails; lower amp_min", safe_at_max=False)
-    steer = (margin_steer(res, margin_parts(opts.criterion), tol, k_max, slope)
-             if opts.search == "margin" else None)
-    k_hi = bracket_point(at, k_lo, k_max, guess, tol, refuse, steer)
-    scan_k = max(1, int(round(opts.scan_step / tol))) if opts.scan_step else 0
-    k_hi, nonmono = scan_below(at, k_hi, k_lo, scan_k, opts.scan_margin, opts.criterion)
-    k_check = int(round(1.5 * k_hi))
-    if opts.check_monotonic and k_check <= k_max and not nonmono:
-        if opts.search == "margin":  # a run the search made between 1.5 and 2 x will do
-            k_check = min((k for k in res if k_check <= k <= 2 * k_hi), default=k_check)
-        nonmono = not at(k_check)["derailed"]
+    tol = opts.tol
+    k_hi, res, nonmono = grid_search(
+        run, tol, math.ceil(opts.amp_min / tol - 1e-9), math.floor(opts.amp_max / tol + 1e-9),
+        refuse, guess=guess, slope=slope,
+        margins=margin_parts(opts.criterion) if opts.search == "margin" else None,
+        scan_k=max(1, int(round(opts.scan_step / tol))) if opts.scan_step else 0,
+        scan_margin=opts.scan_margin, check_monotonic=opts.check_monotonic,
+        criterion=opts.criterion)
     return _point(f, k_hi * tol, res[k_hi], runs, nonmono, opts.search)
 
 
-#: a study is cut into at least this many chains (when it has as many points), so that a
-#: small study still keeps several workers busy
-MIN_CHAINS = 4
-
-
-def chains(freqs, length: int) -> list:
-    """The frequencies, sorted, cut into runs of at most ``length`` neighbours (and into at
-    least MIN_CHAINS runs): within a chain each point's search starts from the previous
-    point's limit. Fixed by the frequencies alone, so every engine and worker count follows
-    the same paths."""
-    fs = sorted(freqs)
-    length = max(1, min(length, math.ceil(len(fs) / MIN_CHAINS)))
-    return [fs[k:k + length] for k in range(0, len(fs), length)]
-
-
 def solve_chain(evaluate, chain, opts, known=None, finished=None, on_run=None) -> list:
-    """The points of one chain in order; ``known`` {f: point} already done (read back), whose
-    limits still seed their successors; ``finished(point)`` after each new one."""
-    known = known or {}
-    out = []
-    guess = slope = None
-    for f in chain:
-        if f in known:
-            p = known[f]
-        else:
-            cb = (lambda r, n, f=f: on_run(f, r, n)) if on_run else None
-            p = solve_point(evaluate, f, opts, cb, guess=guess, slope=slope)  # bisection
-            out.append(p)                                                    # ignores them
-            if finished is not None:
-                finished(p)
-        guess = p["limit_amplitude_m"]
-        slope = relative_slope(p["runs"], margin_parts(opts.criterion))
-    return out
+    """The points of one chain in order (``engine.walk_chain``): each search starts from the
+    previous point's limit and margin slope; ``known`` {f: point} already done (read back)
+    seed their successors too; ``finished(point)`` after each new one. Returns the new
+    points."""
+    def solve(f, seed):
+        guess, slope = seed or (None, None)
+        cb = (lambda r, n: on_run(f, r, n)) if on_run else None
+        return solve_point(evaluate, f, opts, cb, guess=guess, slope=slope)  # bisection
+                                                                             # ignores them
+    def next_seed(p, _seed):
+        return p["limit_amplitude_m"], relative_slope(p["runs"], margin_parts(opts.criterion))
+
+    return walk_chain(chain, solve, next_seed, known=known, finished=finished)
 
 
 def _point(f, lim, r, runs, nonmono, method):
@@ -283,53 +258,95 @@ def _point(f, lim, r, runs, nonmono, method):
 
 
 # ------------------------------------------------------------------------- driving
+@dataclasses.dataclass(frozen=True, eq=False)
+class CurveResult(StudyResult):
+    """A limit curve: its points sorted by frequency (``CurvePoint``), the options it was
+    computed with (``options``), the file (``out``), the runs this call made."""
+
+    options: CurveOptions | None = None
+
+
 def limit_curve(opts: CurveOptions, out=None, *, workers: int | None = None,
-                scheduler: str | None = None, progress=None, resume: bool = True) -> list:
-    """Compute the curve; returns the points sorted by frequency (and writes ``out`` after
-    every finished point). ``resume`` False (``--fresh``) starts over and replaces ``out``.
-    ``progress(points done, points, note)`` is called as points and runs finish (from worker
-    threads too: it is called under a lock)."""
+                scheduler: str | None = None, progress=None, fresh: bool = False,
+                resume: bool | None = None) -> CurveResult:
+    """The derailment-limit curve: per frequency the smallest amplitude of the track's
+    lateral shaking that derails the vehicle, proven by its own runs.
+
+    Parameters
+    ----------
+    opts : CurveOptions
+        The frequencies [Hz], the search, its tolerance ``tol_m`` [m] and bracket
+        [``amp_min_m``, ``amp_max_m``] [m], the wave and the scenario.
+    out : str or Path, optional
+        The HDF5 file the points are kept in, rewritten after every finished point; a rerun
+        with the same inputs resumes from it. None: nothing is kept.
+    workers : int, optional
+        Threads on this machine (default: one per core).
+    scheduler : str, optional
+        A Dask scheduler (``"tcp://HOST:PORT"``, or ``"local"`` for a cluster of one process
+        per core); None runs on threads.
+    progress : callable, optional
+        ``progress(points done, points, note)``, called under a lock as points and runs
+        finish.
+    fresh : bool
+        Start over: the points in ``out`` are not read back, and ``out`` is replaced.
+
+    Returns
+    -------
+    CurveResult
+        The points sorted by frequency (``result[0]``, ``len(result)``).
+
+    Raises
+    ------
+    InputError
+        Options out of range, ``out`` holding a study of other inputs, a bracket that does not
+        hold the limit, a run that diverges.
+
+    Examples
+    --------
+    >>> from derail import CurveOptions, limit_curve
+    >>> opts = CurveOptions(frequencies=[2.5], tol_m=0.02)
+    >>> curve = limit_curve(opts, workers=1)   # doctest: +SKIP
+    >>> curve[0].limit_amplitude_m             # doctest: +SKIP
+    """
+    if resume is not None:
+        fresh = fresh or not _deprecated_resume(resume)
     opts = opts.validated()
     executor = Executor(workers, scheduler)
-    store = open_store(out, opts) if out is not None else None
-    done = store.load(fresh=not resume) if store is not None else 0
-    try:
-        return _sweep(opts, executor, store, done, progress)
-    finally:
-        if store is not None:
-            store.close()
+    with open_study(open_store(out, opts) if out is not None else None, fresh) as store:
+        read = dict(store.points) if store is not None else {}
+        points = sweep_curve(opts, executor, store, progress)
+        pts = tuple(points[f] for f in sorted(points))
+        return CurveResult(points=pts, out=Path(out) if out is not None else None,
+                           runs=runs_made(pts, read.values()), read_back=len(read),
+                           options=opts)
 
 
-def _sweep(opts, executor, store, done, progress) -> list:
-    """The curve's points still to do, in chains on the executor, into the store."""
-    points = {f: store.points[f] for f in opts.frequencies
-              if store is not None and f in store.points}
-    todo = [f for f in opts.frequencies if f not in points]
-    lock = threading.RLock()  # a point is counted and reported in one step
-    total = len(opts.frequencies)
+def _deprecated_resume(resume: bool) -> bool:
+    import warnings
 
-    def report(note):
-        if progress is not None:
-            with lock:
-                progress(len(points), total, note)
+    warnings.warn("limit_curve(resume=...) is deprecated: use fresh=True to start over",
+                  DeprecationWarning, stacklevel=3)
+    return resume
 
-    report(f"{done} of {total} points read back" if done else "")
 
-    def finished(p):
-        if store is not None:
-            store.add(p)  # saved before it is counted
-        with lock:  # counted and reported together: a run's note cannot take its count
-            points[p["frequency_hz"]] = p
-            report(f"{p['frequency_hz']:g} Hz done: {p['limit_amplitude_m'] * 1e3:.1f} mm, "
-                   f"{p['mode'] or 'no derailment'}{' (rocking)' if p['rocking'] else ''}, "
-                   f"{len(p['runs'])} runs")
+def sweep_curve(opts: CurveOptions, executor, store=None, progress=None) -> dict:
+    """The curve's points still to do, in chains on the executor, into the store (None:
+    kept in memory only); returns {frequency: point} of the whole curve."""
+    done = {f: store.points[f] for f in opts.frequencies
+            if store is not None and f in store.points}
+    crit = margin_parts(opts.criterion)
 
-    def on_run(f, r, n):
-        m = max((r.get("margin_" + k, math.nan) for k in margin_parts(opts.criterion)),
-                default=math.nan)  # the largest share of a threshold the run reached
+    def describe(p):
+        return (f"{p['frequency_hz']:g} Hz done: {p['limit_amplitude_m'] * 1e3:.1f} mm, "
+                f"{p['mode'] or 'no derailment'}{' (rocking)' if p['rocking'] else ''}, "
+                f"{len(p['runs'])} runs")
+
+    def run_note(f, r, n):
+        m = max((r.get("margin_" + k, math.nan) for k in crit), default=math.nan)
         how = "derails" if r["derailed"] else (
             f"safe (margin {m:.2f})" if math.isfinite(m) else "safe")
-        report(f"{f:g} Hz, run {n}: {r['amplitude_m'] * 1e3:.1f} mm {how}")
+        return f"{f:g} Hz, run {n}: {r['amplitude_m'] * 1e3:.1f} mm {how}"
 
     # tasks: chains of neighbouring frequencies (the bracket search seeds each point with
     # the previous one's limit; one point per task otherwise), the longest first (a run lasts
@@ -338,31 +355,33 @@ def _sweep(opts, executor, store, done, progress) -> list:
     # frequencies alone, and the result is sorted by frequency.
     length = (opts.chain if opts.search in ("bracket", "margin") and opts.grid_amplitudes is None
               else 1)
-    tasks = [tuple(c) for c in chains(opts.frequencies, length) if any(f in todo for f in c)]
+    tasks = [tuple(c) for c in chains(opts.frequencies, length)
+             if any(f not in done for f in c)]
     tasks.sort(key=lambda c: -sum(opts.run_duration(f) for f in c))
-    known = dict(points)
     cache = Cache()
 
-    def solve(chain):  # on this machine: each point is saved as it finishes
-        ev = cache.get("curve", lambda: Evaluator(opts, stop=executor.stop))
-        return solve_chain(ev, chain, opts, known, finished, on_run)
+    def solve(chain, finished, report):  # on this machine: each point saved as it finishes
+        ev = cache.get("curve", lambda: WaveRunner(opts, stop=executor.stop))
+        return solve_chain(ev, chain, opts, done, finished,
+                           lambda f, r, n: report(run_note(f, r, n)))
 
     def remote(chain):
         return (_chain_task, dataclasses.asdict(opts), chain,
-                {f: known[f] for f in chain if f in known})
+                {f: done[f] for f in chain if f in done})
 
-    for _, new in executor.map(solve, tasks, remote):
-        if executor.remote:  # a Dask task's points come back when its chain is done
-            for p in new:
-                finished(p)
-    if store is not None and not todo:
+    points = sweep(executor, tasks, solve, remote, store=store,
+                   key=lambda p: p["frequency_hz"], total=len(opts.frequencies),
+                   progress=progress, describe=describe, known=done,
+                   read_back_note=(f"{len(done)} of {len(opts.frequencies)} points read back"
+                                   if done else ""))
+    if store is not None and not tasks:
         store.write()
-    return [points[f] for f in sorted(points)]
+    return points
 
 
 def _chain_task(opts_dict, chain, known):
     """One Dask task: a chain of frequencies on the worker's model of these options; returns
     its new points (``known``: the chain's points read back, which seed their successors)."""
     opts = CurveOptions(**opts_dict)
-    ev = WORKER_CACHE.get(("curve", opts.key()), lambda: Evaluator(opts))
+    ev = WORKER_CACHE.get(("curve", opts.key()), lambda: WaveRunner(opts))
     return solve_chain(ev, chain, opts, known)

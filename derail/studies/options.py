@@ -210,6 +210,41 @@ def _check_plane_options(opts: CurveOptions) -> None:
                          "lift)")
 
 
+@dataclasses.dataclass
+class UncertaintyOptions:
+    """The curve every sample runs (``curve``), how many samples and the seed."""
+
+    curve: object  # CurveOptions
+    samples: int = 64
+    seed: int = 1
+
+    def validated(self):
+        for name, v, lo in (("--samples", self.samples, 1), ("--seed", self.seed, 0)):
+            if isinstance(v, bool) or not isinstance(v, int) or v < lo:
+                raise InputError(f"{name} must be a whole number >= {lo}, got {v!r}")
+        if self.samples > 100000:
+            raise InputError(f"--samples {self.samples} is more than this study is for "
+                             "(at most 100000)")
+        self.curve = self.curve.validated()
+        if self.curve.grid_amplitudes is not None:
+            raise InputError("the uncertainty study finds each sample's limit by search; "
+                             "it takes no grid")
+        veh = vehicle_of(self.curve)
+        if not veh.ranges:
+            raise InputError("the vehicle has no ranged value: give an uncertain value "
+                             "range = [low, high] and range_source = \"...\"", path=veh.path)
+        return self
+
+
+def vehicle_of(curve_opts):
+    """The vehicle the curve's runs use, with the curve's own overrides."""
+    from derail.vehicle.parameters import load_vehicle
+
+    veh = base_scenario(curve_opts).get("vehicle", {})
+    return load_vehicle(veh.get("file") or veh.get("name", "shinkansen"),
+                        veh.get("overrides") or None)
+
+
 def parse_values(text: str, option: str, unit: str, ok, expect: str) -> list:
     """A list option (START:STOP:STEP or a comma list, as ``parse_frequencies``) whose every
     value passes ``ok``; the error names the option, the unit and what is ``expect``-ed."""

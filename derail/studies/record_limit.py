@@ -29,7 +29,7 @@ from derail.kernels import layout as L
 from derail.provenance import code_digest, digest, file_digest
 from derail.run.scenario import scenario_inputs
 from derail.studies.executor import WORKER_CACHE, Cache, Executor
-from derail.studies.records import ScalePoint, ScaleRun
+from derail.studies.points import ScalePoint, ScaleRun
 from derail.track.excitation import find_record
 
 POLARITIES = (1, -1)

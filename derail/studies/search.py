@@ -244,3 +244,38 @@ def scan_below(at, k_hi, k_lo, scan_k, margin, criterion="direct"):
         else:
             lo = mid
     return hi, hi < k_hi
+
+
+def grid_search(run, tol, k_lo, k_max, refuse, *, guess=None, margins=None, slope=None,
+                scan_k=0, scan_margin=0.5, check_monotonic=False, criterion="direct",
+                at_grid=None):
+    """The one grid search of every study: the limit on the grid k x ``tol`` between ``k_lo``
+    (safe by assumption when 0, else by a run) and ``k_max``, proven by a derailing run at it
+    and a safe run one grid step below.
+
+    ``run(x)`` -> run record at abscissa x (``at_grid(k)``, default k x tol); ``refuse(what,
+    safe_at_max=True)`` raises when the bracket does not hold the limit; ``guess`` a
+    neighbour's limit (the first bracket grows from it); ``margins`` the margin names that
+    steer the search (None: the unsteered bracket search) and ``slope`` the neighbour's
+    relative margin slope; ``scan_k`` > 0 runs ``scan_below`` with ``scan_margin``;
+    ``check_monotonic`` runs 1.5 x the limit (or takes a steered run between 1.5 and 2 x).
+    Returns (k of the limit, {k: run record}, True if the response is not monotone)."""
+    at_grid = at_grid or (lambda k: k * tol)
+    res = {}
+
+    def at(k):
+        if k not in res:
+            res[k] = run(at_grid(k))
+        return res[k]
+
+    if k_lo > 0 and at(k_lo)["derailed"]:
+        refuse(f"{k_lo * tol * 1e3:g} mm already derails; lower amp_min", safe_at_max=False)
+    steer = margin_steer(res, margins, tol, k_max, slope) if margins is not None else None
+    k_hi = bracket_point(at, k_lo, k_max, guess, tol, refuse, steer)
+    k_hi, nonmono = scan_below(at, k_hi, k_lo, scan_k, scan_margin, criterion)
+    k_check = int(round(1.5 * k_hi))
+    if check_monotonic and k_check <= k_max and not nonmono:
+        if margins is not None:  # a run the search made between 1.5 and 2 x will do
+            k_check = min((k for k in res if k_check <= k <= 2 * k_hi), default=k_check)
+        nonmono = not at(k_check)["derailed"]
+    return k_hi, res, nonmono

@@ -25,7 +25,7 @@ def sensitivity(frequency: float, parameters, factors, *, tol=1e-3, workers=None
                 progress=None, **curve_kw) -> dict:
     """The limit amplitude at ``frequency`` with each parameter scaled by each factor (and
     the base). {"base_limit_m", "parameters": {name: {factor: limit_m}}, "points": [...]}"""
-    from derail.studies.limit_curve import CurveOptions, Evaluator, solve_point
+    from derail.studies.limit_curve import CurveOptions, WaveRunner, solve_point
 
     if not parameters:
         raise InputError("give at least one --parameter SECTION.KEY")
@@ -48,7 +48,7 @@ def sensitivity(frequency: float, parameters, factors, *, tol=1e-3, workers=None
         name, fac = task
         sc = {"vehicle": {"overrides": {name: bases[name] * fac}}} if name else {}
         o = CurveOptions(frequencies=[frequency], tol=tol, scenario=sc, **curve_kw).validated()
-        ev = Evaluator(o, stop=executor.stop)
+        ev = WaveRunner(o, stop=executor.stop)
         # the bracket search starts from the base limit (the first bracket only: the limit
         # is proven by its own runs)
         return solve_point(ev, frequency, o, guess=seed.get("base"))

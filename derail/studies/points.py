@@ -1,6 +1,6 @@
-"""The typed records of the studies: one run (``CurveRun``, ``ScaleRun``) and one point
-(``CurvePoint``, ``ScalePoint``), as the studies make them, the store keeps them (``to_dict``:
-plain JSON) and reads them back (``from_dict``).
+"""The typed points of the studies and their runs: one run (``CurveRun``, ``ScaleRun``) and
+one point (``CurvePoint``, ``ScalePoint``, ``SampleCurve``), as the studies make them, the
+store keeps them (``to_dict``: plain JSON) and reads them back (``from_dict``).
 
 A record's fields are fixed: one made with a missing or an unknown field is an error, not a
 point with a hole. ``record["field"]`` and ``record.get("field")`` read a field as well as
@@ -190,3 +190,19 @@ class ScalePoint(Record):
     deck_pgd_m: float = NAN
     deck_pga_m_s2: float = NAN
     RUN_TYPE: ClassVar[type] = ScaleRun
+
+
+@dataclass(frozen=True)
+class SampleCurve(Record):
+    """One sample's curve of an uncertainty study (``sample`` -1: the nominal one): the
+    sampled values (SI, the vehicle file's names) and the proven point of every frequency."""
+
+    sample: int
+    values: dict
+    points: list = field(default_factory=list)
+
+    @classmethod
+    def _read(cls, name, value):
+        if name == "points":
+            return [CurvePoint.from_dict(p) for p in value]
+        return value
