@@ -23,7 +23,7 @@ TOL = 1e-3
 def curve(dt: float):
     from derail.studies.limit_curve import CurveOptions, limit_curve
 
-    opts = CurveOptions(frequencies=list(FREQS), tol=TOL,
+    opts = CurveOptions(frequencies=list(FREQS), tol_m=TOL,
                         scenario={"solver": {"dt_tread": dt, "output_dt": 5e-3}})
     t0 = time.perf_counter()
     pts = limit_curve(opts, workers=2)

@@ -26,7 +26,7 @@ def cases() -> list:
     for tol in TOLERANCES_MM:
         for check in (True, False):
             o = lc.CurveOptions(frequencies=lc.parse_frequencies("0.5:3.0:0.25"),
-                                tol=tol * 1e-3, check_monotonic=check)
+                                tol_m=tol * 1e-3, check_monotonic=check)
             t0 = time.perf_counter()
             pts = lc.limit_curve(o)
             wall = time.perf_counter() - t0

@@ -22,7 +22,7 @@ def curve(freqs: str, guard: bool, scan_step: float) -> dict:
     from derail.studies import limit_curve as lc
 
     o = lc.CurveOptions(frequencies=lc.parse_frequencies(freqs), guard=guard,
-                        scan_step=scan_step)
+                        scan_step_m=scan_step)
     t0 = time.perf_counter()
     pts = lc.limit_curve(o)
     wall = time.perf_counter() - t0

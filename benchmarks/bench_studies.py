@@ -50,6 +50,7 @@ def _scale_points(pts) -> dict:
 
 def record_cases(quick: bool) -> dict:
     from derail.studies import record_limit as rl
+    from derail.studies import safety_diagram as sd
 
     ns, ud = str(K / "RSN1106_KOBE_KJM000.AT2"), str(K / "RSN1106_KOBE_KJM-UP.AT2")
     out = {}
@@ -57,19 +58,19 @@ def record_cases(quick: bool) -> dict:
         o = rl.RecordOptions(ns, ud, search=search)
         wall, res = timed(lambda o=o, m=mirror: rl.record_limit(o, mirror=m))
         out[f"record_limit_{name}"] = {"wall_s": wall, **_scale_points(res["points"])}
-    periods = [0.5, 1.0, 1.5] if quick else rl.parse_periods("0.1:2.0:0.1")
-    chain = rl.DIAGRAM_CHAIN
+    periods = [0.5, 1.0, 1.5] if quick else sd.parse_periods("0.1:2.0:0.1")
+    chain = sd.DIAGRAM_CHAIN
     with tempfile.TemporaryDirectory() as tmp:
         for name, search, mirror, length in (("previous", "bisection", False, chain),
                                              ("current", "margin", True, chain),
                                              ("chains_of_two", "margin", True, 2)):
             o = rl.RecordOptions(ns, ud, search=search, tol=0.02)
-            rl.DIAGRAM_CHAIN = length
+            sd.DIAGRAM_CHAIN = length
             try:
-                wall, pts = timed(lambda o=o, n=name, m=mirror: rl.safety_diagram(
+                wall, pts = timed(lambda o=o, n=name, m=mirror: sd.safety_diagram(
                     o, periods, Path(tmp) / f"{n}.h5", mirror=m))
             finally:
-                rl.DIAGRAM_CHAIN = chain
+                sd.DIAGRAM_CHAIN = chain
             out[f"safety_diagram_{name}"] = {"wall_s": wall, "chain": length,
                                              **_scale_points(pts)}
     return out

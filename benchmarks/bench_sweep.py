@@ -130,13 +130,13 @@ def main() -> None:
     res = {"machine": machine_info()}
     tmp = Path(tempfile.mkdtemp())
     # warm the JIT and the table cache once (what a user's second run sees)
-    lc.limit_curve(lc.CurveOptions(frequencies=[2.0], tol=0.1), tmp / "warm.h5", workers=1)
-    sub = lc.CurveOptions(frequencies=[1.0, 1.5, 2.0, 2.5], tol=5e-3)
+    lc.limit_curve(lc.CurveOptions(frequencies=[2.0], tol_m=0.1), tmp / "warm.h5", workers=1)
+    sub = lc.CurveOptions(frequencies=[1.0, 1.5, 2.0, 2.5], tol_m=5e-3)
     t1, p1 = timed(lambda: lc.limit_curve(sub, tmp / "w1.h5", workers=1))
     t2, p2 = timed(lambda: lc.limit_curve(sub, tmp / "w2.h5", workers=2))
     td, pd = timed(lambda: lc.limit_curve(sub, tmp / "dask.h5", scheduler="local"))
     runs = sum(len(p["runs"]) for p in p1)
-    res["subset"] = {"frequencies": sub.frequencies, "tol_m": sub.tol, "runs": runs,
+    res["subset"] = {"frequencies": sub.frequencies, "tol_m": sub.tol_m, "runs": runs,
                      "one_thread_s": t1, "two_threads_s": t2, "dask_local_2proc_s": td,
                      "efficiency_2_threads": t1 / (2 * t2),
                      "identical_1_2_dask": _strip(p1) == _strip(p2) == _strip(pd)}

@@ -182,7 +182,7 @@ def acquire_output(path) -> None:
                 os.close(fd)
                 _remove_empty(made)
                 raise InputError(f"is in use by another derail command{_holder(lock)}; wait "
-                                 "for it to finish, or give another --out",
+                                 "for it to finish, or give another `out`",
                                  path=str(path)) from None
             try:  # the file may have been removed and made anew while we waited for it
                 same = os.fstat(fd).st_ino == os.stat(lock).st_ino

@@ -20,7 +20,7 @@ VARIANTS = {
 def main(out: str) -> None:
     result = {}
     for name, overrides in VARIANTS.items():
-        opts = lc.CurveOptions(frequencies=[1.0, 1.5, 2.0], tol=2e-3, amp_max=0.6,
+        opts = lc.CurveOptions(frequencies=[1.0, 1.5, 2.0], tol_m=2e-3, amp_max_m=0.6,
                                check_monotonic=False,
                                scenario={"vehicle": {"name": "shinkansen",
                                                      "overrides": overrides}})

@@ -23,7 +23,7 @@ DASK = Path(sys.executable).with_name("dask")
 
 
 def _opts():
-    return lc.CurveOptions(frequencies=[2.0, 2.5, 3.0], amp_max=0.4, tol=0.05,
+    return lc.CurveOptions(frequencies=[2.0, 2.5, 3.0], amp_max_m=0.4, tol_m=0.05,
                            check_monotonic=False)
 
 

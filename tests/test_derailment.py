@@ -211,7 +211,7 @@ def test_mode_is_stable_above_the_limit():
     The limits come from the default search to 12 mm (the label, not the limit, is under
     test)."""
     freqs = lc.parse_frequencies("0.5:3.0:0.25")
-    opts = lc.CurveOptions(frequencies=freqs, tol=12e-3, check_monotonic=False)
+    opts = lc.CurveOptions(frequencies=freqs, tol_m=12e-3, check_monotonic=False)
     points = lc.limit_curve(opts, workers=2)
     ev = lc.WaveRunner(opts.validated())
     from concurrent.futures import ThreadPoolExecutor
@@ -260,7 +260,7 @@ def test_the_rocking_flag_is_in_every_output(tmp_path):
     res = simulate(_wave_scenario(0.070, frequency=2.5))
     assert res.derailed and res.derail_rocking and "(rocking)" in res.message
     assert read_result(res.to_hdf5(tmp_path / "run.h5")).derail_rocking
-    opts = lc.CurveOptions(frequencies=[2.5], tol=0.01, amp_max=0.2, check_monotonic=False)
+    opts = lc.CurveOptions(frequencies=[2.5], tol_m=0.01, amp_max_m=0.2, check_monotonic=False)
     points = lc.limit_curve(opts, tmp_path / "curve.h5", workers=1)
     assert points[0]["rocking"] is True
     with h5py.File(tmp_path / "curve.h5") as h:

@@ -220,7 +220,7 @@ def test_an_altered_stored_limit_is_refused_not_resumed(tmp_path, redigest, why)
     from derail.studies import limit_curve as lc
 
     def opts():
-        return lc.CurveOptions(frequencies=[3.0], tol=0.1, amp_max=0.2, check_monotonic=False)
+        return lc.CurveOptions(frequencies=[3.0], tol_m=0.1, amp_max_m=0.2, check_monotonic=False)
 
     path = tmp_path / "c.h5"
     (pt,) = lc.limit_curve(opts(), path, workers=1)
@@ -379,7 +379,7 @@ def test_implausible_values_are_said_not_refused():
     with pytest.warns(PlausibilityWarning, match="car_body.cg_height = 6"):
         load_vehicle("shinkansen", {"car_body.cg_height": 6.0})
     with pytest.warns(PlausibilityWarning, match="did you mean 0.005 m"):
-        CurveOptions(frequencies=[1.0], amp_max=5.0).validated()  # (over 10 m is refused)
+        CurveOptions(frequencies=[1.0], amp_max_m=5.0).validated()  # (over 10 m is refused)
 
 
 @pytest.mark.slow

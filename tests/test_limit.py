@@ -13,7 +13,7 @@ FREQS = [1.5, 2.0]
 
 
 def _opts(**kw):
-    base = dict(frequencies=FREQS, amp_max=0.4, tol=0.02, check_monotonic=False)
+    base = dict(frequencies=FREQS, amp_max_m=0.4, tol_m=0.02, check_monotonic=False)
     base.update(kw)
     return lc.CurveOptions(**base)
 
@@ -91,9 +91,9 @@ def test_errors():
     assert lc.parse_frequencies("0.5:1.5:0.5") == [0.5, 1.0, 1.5]
     assert lc.parse_frequencies("2.0:1.0:0.5") == []
     with pytest.raises(InputError, match="does not bracket"):
-        lc.limit_curve(_opts(frequencies=[2.0], amp_max=0.01, tol=0.005), workers=1)
-    with pytest.raises(InputError, match="--amp-min < --amp-max"):
-        lc.limit_curve(_opts(amp_min=0.3, amp_max=0.2))
+        lc.limit_curve(_opts(frequencies=[2.0], amp_max_m=0.01, tol_m=0.005), workers=1)
+    with pytest.raises(InputError, match="`amp_min_m` < `amp_max_m`"):
+        lc.limit_curve(_opts(amp_min_m=0.3, amp_max_m=0.2))
 
 
 def test_non_monotonic_is_reported():
@@ -105,19 +105,19 @@ def test_non_monotonic_is_reported():
                 "max_q_over_p": 1.0, "max_q_over_p_15ms": 1.0, "max_unloading": 0.5,
                 "mode_load": 0.8, "max_lift_m": 0.0, "max_y_wr_m": 0.0, "wall_s": 0.0}
 
-    opts = lc.CurveOptions(frequencies=[1.0], amp_max=0.15, tol=1e-3).validated()
-    opts.amp_max = 0.4
-    p = lc.solve_point(fake, 1.0, lc.CurveOptions(frequencies=[1.0], amp_min=0.0,
-                                                  amp_max=0.15, tol=1e-3))
+    opts = lc.CurveOptions(frequencies=[1.0], amp_max_m=0.15, tol_m=1e-3).validated()
+    opts.amp_max_m = 0.4
+    p = lc.solve_point(fake, 1.0, lc.CurveOptions(frequencies=[1.0], amp_min_m=0.0,
+                                                  amp_max_m=0.15, tol_m=1e-3))
     assert p["limit_amplitude_m"] == pytest.approx(0.10, abs=1e-3)
     assert not p["non_monotonic"]  # 1.5 x limit > amp_max: not checked
     grid = lc.solve_point(fake, 1.0, lc.CurveOptions(
         frequencies=[1.0], grid_amplitudes=[0.05, 0.15, 0.3]).validated())
     assert grid["limit_amplitude_m"] == 0.15 and grid["non_monotonic"]
-    p = lc.solve_point(fake, 1.0, lc.CurveOptions(frequencies=[1.0], amp_max=0.2, tol=1e-3))
+    p = lc.solve_point(fake, 1.0, lc.CurveOptions(frequencies=[1.0], amp_max_m=0.2, tol_m=1e-3))
     assert not p["non_monotonic"]
-    wide = lc.CurveOptions(frequencies=[1.0], amp_min=0.0, amp_max=0.19, tol=1e-3)
-    wide.amp_max = 0.19
+    wide = lc.CurveOptions(frequencies=[1.0], amp_min_m=0.0, amp_max_m=0.19, tol_m=1e-3)
+    wide.amp_max_m = 0.19
     p = lc.solve_point(fake, 1.0, wide)
     assert p["limit_amplitude_m"] == pytest.approx(0.10, abs=1e-3)
     assert np.isfinite(p["limit_amplitude_m"])
@@ -139,7 +139,7 @@ def test_bracket_search_lands_on_the_grid_point_whatever_the_seed():
     """On a monotone response the bracket search returns the first derailing grid amplitude,
     from no seed (halving) and from seeds above, below and far off; seeding saves runs."""
     limits = {1.0: 0.1234, 1.25: 0.1302, 1.5: 0.0551}
-    opts = lc.CurveOptions(frequencies=list(limits), tol=1e-3, search="bracket").validated()
+    opts = lc.CurveOptions(frequencies=list(limits), tol_m=1e-3, search="bracket").validated()
     ev = _fake(limits)
     for f, lim in limits.items():
         expect = math.ceil(lim / 1e-3 - 1e-9) * 1e-3

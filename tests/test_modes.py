@@ -175,7 +175,7 @@ def test_a_higher_cg_lowers_the_quasi_static_limit():
 
     def limit(factor):
         sc = {"vehicle": {"overrides": {"car_body.cg_height": 1.6 * factor}}}
-        opts = lc.CurveOptions(frequencies=[0.5], tol=0.01, check_monotonic=False, scenario=sc)
+        opts = lc.CurveOptions(frequencies=[0.5], tol_m=0.01, check_monotonic=False, scenario=sc)
         return lc.limit_curve(opts, workers=1)[0]["limit_amplitude_m"]
 
     assert limit(1.25) < limit(1.0) - 0.01

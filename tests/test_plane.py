@@ -109,7 +109,7 @@ def test_3dof_curve_below_the_39dof_curve():
     """The paper: direct simulation gives higher limits than the indirect plane model."""
     from derail.studies import limit_curve as lc
 
-    opts = dict(frequencies=[1.5], tol=0.01, amp_max=0.4, check_monotonic=False)
+    opts = dict(frequencies=[1.5], tol_m=0.01, amp_max_m=0.4, check_monotonic=False)
     p3 = lc.limit_curve(lc.CurveOptions(model="3dof", **opts), workers=1)[0]
     p39 = lc.limit_curve(lc.CurveOptions(**opts), workers=1)[0]
     assert p3["mode"] in ("unloading", "Q/P")
@@ -182,8 +182,8 @@ def test_the_papers_qp_criterion_for_the_plane_models(m39):
     assert r["P"][k, r["wheel"]] <= 0.0 < r["Q"][k, r["wheel"]]
     light[L.PL_QP_ZERO_LOAD] = 0.0
     assert not wave(paper, 0.1, light)["derailed"]
-    with pytest.raises(InputError, match="qp-limit"):
+    with pytest.raises(InputError, match="`qp_limit`"):
         lc.CurveOptions(frequencies=[1.5], qp_limit=2.0).validated()
-    with pytest.raises(InputError, match="qp-limit"):
+    with pytest.raises(InputError, match="`qp_limit`"):
         lc.CurveOptions(frequencies=[1.5], model="3dof", qp_limit=-1.0).validated()
     lc.CurveOptions(frequencies=[1.5], model="3dof", qp_limit=2.0).validated()

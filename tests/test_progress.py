@@ -138,18 +138,18 @@ def _opens_cleanly(path):
 def test_every_file_the_studies_write_opens_in_xarray(tmp_path):
     import math
 
-    from derail.cli.reports import _write_record_limit
     from derail.contact.geometry import TrackSetup, contact_tables
     from derail.io import atomic_hdf5
     from derail.run.scenario import SCENARIO_DIR
     from derail.studies import limit_curve as lc
-    from derail.studies.record_limit import RecordOptions, _diagram_layout
     from derail.studies.points import ScalePoint, ScaleRun
+    from derail.studies.record_file import _diagram_layout, limit_store
+    from derail.studies.record_options import RecordOptions
 
     tables = contact_tables(TrackSetup(wheel="shinkansen", rail="jis60", wheel_radius=0.43))
     tables.to_hdf5(tmp_path / "geometry.h5")
     assert set(_opens_cleanly(tmp_path / "geometry.h5")) == {"/", "/tread", "/flange"}
-    pts = lc.limit_curve(lc.CurveOptions(frequencies=[3.0], tol=0.1, amp_max=0.2,
+    pts = lc.limit_curve(lc.CurveOptions(frequencies=[3.0], tol_m=0.1, amp_max_m=0.2,
                                          check_monotonic=False), tmp_path / "c.h5", workers=1)
     assert _opens_cleanly(tmp_path / "c.h5") == ["/", "/runs"]
     import xarray as xr
@@ -167,19 +167,25 @@ def test_every_file_the_studies_write_opens_in_xarray(tmp_path):
         _diagram_layout(h, scale)
     _opens_cleanly(tmp_path / "sd.h5")
     record = SCENARIO_DIR.parent / "records" / "kobe_kjma_rsn1106" / "RSN1106_KOBE_KJM000.AT2"
-    _write_record_limit(tmp_path / "rl.h5", RecordOptions(str(record)), (1, -1), scale[:2])
+    st = limit_store(tmp_path / "rl.h5", RecordOptions(str(record)).validated())
+    st.points = {k: p for k, p in enumerate(scale[:2])}
+    st.write()
     rl = xr.open_dataset(tmp_path / "rl.h5", engine="h5netcdf")
     assert rl["critical_scale"].dims == ("polarity",) and not math.isnan(
         float(rl["critical_scale"][0]))
     _opens_cleanly(tmp_path / "rl.h5")
-    from derail.cli.reports import _write_sensitivity
+    from derail.studies import sensitivity as sn
+    from derail.studies.points import CurvePoint
 
-    res = {"frequency_hz": 1.5, "base_limit_m": 0.13, "points": [
-        {"parameter": "", "factor": 1.0, "limit_amplitude_m": 0.13, "mode": "mounting",
-         "runs": 9},
-        {"parameter": "car_body.cg_height", "factor": 0.5, "limit_amplitude_m": 0.122,
-         "mode": "jumping", "runs": 6}]}
-    _write_sensitivity(tmp_path / "s.h5", res)
+    base = lc.CurveOptions(frequencies=[1.5]).validated()
+    cases = [sn.BASE, ("car_body.cg_height", 0.5)]
+    st = sn._store(tmp_path / "s.h5", base, cases, {"car_body.cg_height": 2.0})
+    st.points = {c: sn._Case(c, CurvePoint(frequency_hz=1.5, limit_amplitude_m=lim, mode=m,
+                                           wheel=3, rocking=False, non_monotonic=False,
+                                           method="margin"))
+                 for c, lim, m in zip(cases, (0.13, 0.122), ("mounting", "jumping"),
+                                      strict=True)}
+    st.write()
     _opens_cleanly(tmp_path / "s.h5")
     s = xr.open_dataset(tmp_path / "s.h5", engine="h5netcdf")
     assert s["limit_amplitude_m"].dims == ("case",) and s["parameter"].values.tolist() == [

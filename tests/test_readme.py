@@ -69,7 +69,7 @@ def test_every_readme_command_runs_as_written(clone_dir):
 
 def test_the_readme_python_runs(clone_dir):
     code = _block("python").replace("frequencies=[1.0, 1.5, 2.0]",
-                                    "frequencies=[3.0], tol=0.1, amp_max=0.2")
+                                    "frequencies=[3.0], tol_m=0.1, amp_max_m=0.2")
     done = subprocess.run([sys.executable, "-c", code], cwd=clone_dir, capture_output=True,
                           text=True, timeout=600)
     assert done.returncode == 0, done.stderr[-2000:]

@@ -29,7 +29,7 @@ CURVE_ARGS = ["--frequencies", "1.0,2.5,3.0", "--tol", "0.05", "--amp-max", "0.2
 
 def _cli_opts():
     """The CurveOptions the CLI builds from CURVE_ARGS (same key, same numbers)."""
-    return lc.CurveOptions(frequencies=[1.0, 2.5, 3.0], tol=0.05, amp_max=0.2,
+    return lc.CurveOptions(frequencies=[1.0, 2.5, 3.0], tol_m=0.05, amp_max_m=0.2,
                            scenario={"vehicle": {"name": "shinkansen"},
                                      "track": {"wheel": "shinkansen", "rail": "jis60"}})
 
@@ -140,7 +140,7 @@ def test_sigkill_leaves_a_valid_file_with_every_finished_point(tmp_path, referen
 
 
 def _one_frequency(vehicle):
-    return lc.CurveOptions(frequencies=[3.0], tol=0.1, amp_max=0.2, check_monotonic=False,
+    return lc.CurveOptions(frequencies=[3.0], tol_m=0.1, amp_max_m=0.2, check_monotonic=False,
                            scenario={"vehicle": {"name": str(vehicle)}})
 
 
@@ -154,11 +154,11 @@ def test_changed_vehicle_file_is_detected(tmp_path):
     lc.limit_curve(_one_frequency(veh), path, workers=1)
     assert len(lc.limit_curve(_one_frequency(veh), path, workers=1)) == 1  # resumes
     veh.write_text(text.replace("value = 41750.0", "value = 20000.0"))
-    with pytest.raises(InputError, match="vehicle file changed.*--fresh"):
+    with pytest.raises(InputError, match="vehicle file changed.*`fresh=True`"):
         lc.limit_curve(_one_frequency(veh), path, workers=1)
     with pytest.raises(InputError, match=r"options changed \(tol\)"):
         opts = _one_frequency(veh)
-        opts.tol = 0.05
+        opts.tol_m = 0.05
         lc.limit_curve(opts, path, workers=1)
     fresh = lc.limit_curve(_one_frequency(veh), path, workers=1, fresh=True)
     assert len(fresh) == 1

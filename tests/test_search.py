@@ -56,7 +56,7 @@ def _proof(p):
 @pytest.mark.parametrize("lim", [0.0123, 0.0551, 0.1302, 0.2634, 0.7])
 def test_any_margin_law_gives_the_first_derailing_grid_point(lim):
     expect = math.ceil(lim / TOL - 1e-9) * TOL
-    opts = lc.CurveOptions(frequencies=[1.0], tol=TOL).validated()
+    opts = lc.CurveOptions(frequencies=[1.0], tol_m=TOL).validated()
     for name, law in _shapes(lim).items():
         ev = _fake({1.0: lim}, law)
         for guess in (None, lim, 0.9 * lim, 1.2 * lim, 0.01, 0.9):
@@ -80,17 +80,17 @@ def test_a_window_below_the_searched_edge_is_the_limit_whatever_the_seed():
         return 0.17 if a < 0.130 else 0.9
 
     ev = _fake({1.0: 0.148}, law, derails)
-    opts = lc.CurveOptions(frequencies=[1.0], tol=TOL).validated()
+    opts = lc.CurveOptions(frequencies=[1.0], tol_m=TOL).validated()
     for search in ("margin", "bracket"):
         opts.search = search
         for guess in (None, 0.15, 0.173, 0.195, 0.25):
             p = lc.solve_point(ev, 1.0, opts, guess=guess)
             assert p["limit_amplitude_m"] == pytest.approx(0.148), (search, guess)
             assert _proof(p)
-    opts.scan_step = 0.0  # without the check, the upper edge: what the scan is for
+    opts.scan_step_m = 0.0  # without the check, the upper edge: what the scan is for
     p = lc.solve_point(ev, 1.0, opts, guess=0.195)
     assert p["limit_amplitude_m"] == pytest.approx(0.173)
-    opts.scan_step = 0.005
+    opts.scan_step_m = 0.005
     p = lc.solve_point(ev, 1.0, opts, guess=0.195)
     assert p["limit_amplitude_m"] == pytest.approx(0.148) and p["non_monotonic"]
 
@@ -99,9 +99,9 @@ def test_the_scan_stops_where_the_climb_margin_is_low():
     """No run below the limit beyond the proof's safe one where that run's climb margin is
     under scan_margin (the default curve's points: 0.16 to 0.41 one millimetre below)."""
     ev = _fake({1.0: 0.1}, lambda a: 0.3)
-    opts = lc.CurveOptions(frequencies=[1.0], tol=TOL).validated()
+    opts = lc.CurveOptions(frequencies=[1.0], tol_m=TOL).validated()
     with_scan = lc.solve_point(ev, 1.0, opts, guess=0.1)
-    opts.scan_step = 0.0
+    opts.scan_step_m = 0.0
     without = lc.solve_point(ev, 1.0, opts, guess=0.1)
     assert [r["amplitude_m"] for r in with_scan["runs"]] == [
         r["amplitude_m"] for r in without["runs"]]
@@ -115,7 +115,7 @@ def test_a_non_monotone_response_still_gives_a_proven_edge():
     for law in _shapes(0.1).values():
         ev = _fake({1.0: 0.1}, law, derails)
         for guess in (None, 0.1, 0.25, 0.3, 0.5):
-            p = lc.solve_point(ev, 1.0, lc.CurveOptions(frequencies=[1.0], tol=TOL), guess=guess)
+            p = lc.solve_point(ev, 1.0, lc.CurveOptions(frequencies=[1.0], tol_m=TOL), guess=guess)
             assert _proof(p)
             assert p["limit_amplitude_m"] in (pytest.approx(0.1), pytest.approx(0.35))
 
@@ -135,7 +135,7 @@ def test_the_margin_search_takes_fewer_runs_than_the_bracket_search():
             lambda a, lim=lim, q=p_exp: 0.0 if a < 0.5 * lim else min(
                 0.999, ((a - 0.5 * lim) / (0.5 * lim)) ** q))
         for search, lw in (("margin", law), ("bracket", law), ("flat", lambda a: 0.0)):
-            opts = lc.CurveOptions(frequencies=[1.0], tol=TOL, scan_step=0.0,  # the search
+            opts = lc.CurveOptions(frequencies=[1.0], tol_m=TOL, scan_step_m=0.0,  # the search
                                    search="bracket" if search == "bracket" else "margin")
             p = lc.solve_point(_fake({1.0: lim}, lw), 1.0, opts, guess=guess)
             runs[search] += len(p["runs"])
@@ -154,13 +154,13 @@ def test_refusals():
         return fake(f, a)
 
     with pytest.raises(InputError, match="1000 mm does not derail"):
-        lc.solve_point(ev, 1.0, lc.CurveOptions(frequencies=[1.0], tol=TOL))
+        lc.solve_point(ev, 1.0, lc.CurveOptions(frequencies=[1.0], tol_m=TOL))
     assert calls == [0.5, 1.0]
     with pytest.raises(InputError, match="1000 mm does not derail"):
-        lc.solve_point(ev, 1.0, lc.CurveOptions(frequencies=[1.0], tol=TOL), guess=0.5)
+        lc.solve_point(ev, 1.0, lc.CurveOptions(frequencies=[1.0], tol_m=TOL), guess=0.5)
     ev = _fake({1.0: 0.01}, lambda a: 0.0)
     with pytest.raises(InputError, match="already derails"):
-        lc.solve_point(ev, 1.0, lc.CurveOptions(frequencies=[1.0], tol=TOL, amp_min=0.02))
+        lc.solve_point(ev, 1.0, lc.CurveOptions(frequencies=[1.0], tol_m=TOL, amp_min_m=0.02))
 
 
 def test_predict_and_relative_slope():

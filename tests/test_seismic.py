@@ -13,7 +13,8 @@ from derail.cli import app
 from derail.errors import InputError
 from derail.kernels import layout as L
 from derail.run.scenario import SCENARIO_DIR, load_scenario
-from derail.studies.record_limit import RecordOptions, record_limit, safety_diagram
+from derail.studies.record_limit import RecordOptions, record_limit
+from derail.studies.safety_diagram import safety_diagram
 from derail.studies.sensitivity import base_value, sensitivity
 from derail.track import excitation as ex
 
@@ -22,7 +23,7 @@ pytestmark = pytest.mark.slow  # record and mounting studies: many runs each
 RECORDS = SCENARIO_DIR.parent / "records" / "kobe_kjma_rsn1106"
 NS = RECORDS / "RSN1106_KOBE_KJM000.AT2"
 # the strong motion and the derailment (about 8.4 s) lie in the first 9 s
-FAST = dict(duration=9.0, tol=0.05, scale_max=2.0)
+FAST = dict(duration_s=9.0, tol=0.05, scale_max=2.0)
 
 
 @pytest.fixture(scope="module")
@@ -52,7 +53,7 @@ def test_diagram_on_the_ground_is_the_record_limit_and_resumes(plus_limit, tmp_p
     def no_run(self, scale, polarity):
         raise AssertionError("a finished point was run again")
 
-    monkeypatch.setattr(sm.RecordEvaluator, "__call__", no_run)
+    monkeypatch.setattr(sm.RecordRunner, "__call__", no_run)
     again = safety_diagram(o, [0.0], out, polarities=(1,), workers=1)
     assert [p["critical_scale"] for p in again] == [p["critical_scale"] for p in pts]
     with pytest.raises(InputError, match="other inputs"):
@@ -61,7 +62,7 @@ def test_diagram_on_the_ground_is_the_record_limit_and_resumes(plus_limit, tmp_p
 
 
 def test_sensitivity_factor_one_is_the_base_limit():
-    res = sensitivity(3.0, ["lateral_damper.damping"], [1.0], tol=0.02, amp_max=0.2)
+    res = sensitivity(3.0, ["lateral_damper.damping"], [1.0], tol_m=0.02, amp_max_m=0.2)
     assert res["parameters"]["lateral_damper.damping"]["1"] == res["base_limit_m"]
     assert 0.0 < res["base_limit_m"] < 0.2
 
@@ -174,7 +175,7 @@ def test_a_period_starts_from_its_neighbour_and_resumes_to_the_same(plus_limit):
     critical scale first; a chain whose first point is read back (an interrupted diagram)
     seeds its successor from it and ends at the uninterrupted result."""
     from derail.studies.executor import Cache
-    from derail.studies.record_limit import diagram_chain
+    from derail.studies.safety_diagram import diagram_chain
 
     o = RecordOptions(str(NS), **FAST).validated()
     first, second = diagram_chain(o, [0.0, 0.2], 1, cache=Cache())

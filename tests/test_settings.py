@@ -68,9 +68,9 @@ def test_the_cli_says_the_key_and_exits_2(tmp_path):
 
 
 def test_a_search_is_bounded():
-    with pytest.raises(InputError, match="--tol"):
-        CurveOptions(frequencies=[1.5], tol=1e-300).validated()
-    CurveOptions(frequencies=[1.5], tol=1e-5).validated()
+    with pytest.raises(InputError, match="`tol_m`"):
+        CurveOptions(frequencies=[1.5], tol_m=1e-300).validated()
+    CurveOptions(frequencies=[1.5], tol_m=1e-5).validated()
 
 
 @pytest.mark.parametrize("mask", ["abc", [True] * 10, np.ones(39)])

@@ -25,7 +25,7 @@ def _edit(path, edit):
 def curve(tmp_path_factory):
     from derail.studies import limit_curve as lc
 
-    opts = lc.CurveOptions(frequencies=[3.0], tol=0.1, amp_max=0.2, check_monotonic=False)
+    opts = lc.CurveOptions(frequencies=[3.0], tol_m=0.1, amp_max_m=0.2, check_monotonic=False)
     path = tmp_path_factory.mktemp("c") / "c.h5"
     lc.limit_curve(opts, path, workers=1)
     return opts, path
@@ -64,8 +64,8 @@ def test_an_edited_geometry_cache_entry_is_rebuilt(tmp_path, monkeypatch):
 
 
 def test_a_critical_scale_is_judged_by_its_runs():
-    from derail.studies.record_limit import RecordOptions, scale_unproven
     from derail.studies.points import ScalePoint, ScaleRun
+    from derail.studies.record_limit import RecordOptions, scale_unproven
 
     o = RecordOptions("kobe-ns", tol=0.02).validated()
 

@@ -35,7 +35,7 @@ def _collapsed(text):
 
 
 def _uo(vehicle="shinkansen", samples=2, freqs=FREQS, seed=3):
-    curve = CurveOptions(frequencies=list(freqs), amp_max=0.4, tol=0.01,
+    curve = CurveOptions(frequencies=list(freqs), amp_max_m=0.4, tol_m=0.01,
                          check_monotonic=False, scenario={"vehicle": {"name": str(vehicle)}})
     return uq.UncertaintyOptions(curve, samples=samples, seed=seed)
 

@@ -94,7 +94,8 @@ def test_the_readme_python_block(installed):
     venv, away = installed
     readme = (ROOT / "README.md").read_text()
     code = re.search(r"```python\n(.*?)```", readme.split("## Using it", 1)[1], re.S).group(1)
-    code = code.replace("frequencies=[1.0, 1.5, 2.0]", "frequencies=[3.0], tol=0.1, amp_max=0.2")
+    code = code.replace("frequencies=[1.0, 1.5, 2.0]",
+                        "frequencies=[3.0], tol_m=0.1, amp_max_m=0.2")
     r = _run(venv, away, [str(venv / "bin" / "python"), "-c", code])
     assert r.returncode == 0, r.stderr[-2000:]
     assert (away / "wave.h5").exists() and (away / "curve.h5").exists()

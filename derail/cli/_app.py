@@ -83,7 +83,9 @@ def _one_line_warnings() -> None:
         if issubclass(category, PlausibilityWarning):
             if str(message) not in said:
                 said.add(str(message))
-                typer.echo(f"warning: {message}", err=True)
+                from .flags import as_flags
+
+                typer.echo(f"warning: {as_flags(str(message))}", err=True)
             return
         default(message, category, filename, lineno, file, line)
 

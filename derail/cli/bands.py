@@ -62,7 +62,7 @@ def uncertainty(
     path = out / "uncertainty.h5"
     with command_errors(out, lambda: _interrupted(path), quiet=True, lock=path):
         freqs = parse_frequencies(QUICK_FREQUENCIES if quick else frequencies)
-        curve = CurveOptions(frequencies=freqs, tol=1e-2 if quick else tol, amp_max=amp_max,
+        curve = CurveOptions(frequencies=freqs, tol_m=1e-2 if quick else tol, amp_max_m=amp_max,
                              speed_kmh=speed, model=model, qp_limit=qp_limit,
                              check_monotonic=not quick,
                              scenario={"vehicle": {"name": vehicle}})

@@ -98,12 +98,12 @@ def limit_curve_cmd(
     with command_errors(out, lambda: _interrupted_curve(path), quiet=True, lock=path):
         freqs = lc.parse_frequencies("1.0,1.5,2.0" if quick else frequencies)
         opts = lc.CurveOptions(
-            frequencies=freqs, amp_min=amp_min, amp_max=amp_max,
-            tol=1e-2 if quick else tol, wave=wave, speed_kmh=speed, guard=guard,
+            frequencies=freqs, amp_min_m=amp_min, amp_max_m=amp_max,
+            tol_m=1e-2 if quick else tol, wave=wave, speed_kmh=speed, guard=guard,
             vertical_ratio=vertical_ratio, model=model, creep_method=creep_method,
             criterion=criterion, grid_amplitudes=_amplitudes(grid),
             check_monotonic=not quick, search=search, chain=chain, qp_limit=qp_limit,
-            scan_step=scan_step, scan_margin=scan_margin,
+            scan_step_m=scan_step, scan_margin=scan_margin,
             scenario={"vehicle": {"name": vehicle},
                       "track": {"wheel": wheel, "rail": rail}})
         # every input is checked before any output, progress bar or run
@@ -180,13 +180,17 @@ def mounting(
                                   f"0.1,0.25; got {mus!r}") from None
         many = len(angles) * len(mu_list) > 1
         if out is not None:
-            _refuse_overwrite([out / "mounting.h5"] + (
-                [out / n for n in MOUNTING_FIGURES] if many else []), overwrite)
+            from derail.studies.store import complete
+
+            # a finished study is not replaced silently; an interrupted one resumes
+            if complete(out / "mounting.h5", mt.KIND):
+                _refuse_overwrite([out / "mounting.h5"], overwrite)
+            _refuse_overwrite([out / n for n in MOUNTING_FIGURES] if many else [], overwrite)
             out.mkdir(parents=True, exist_ok=True)
         note_first_compile(quiet)
         with _CurveProgress(len(angles) * len(mu_list), enabled=not (quiet or as_json),
                             label="mounting cases") as bar:
-            recs = mt.sweep(angles, mu_list, workers=workers,
+            recs = mt.sweep(angles, mu_list, workers=workers, fresh=overwrite,
                             out=out / "mounting.h5" if out is not None else None,
                             speed_kmh=speed, creep_method=creep_method,
                             progress=lambda d, n: bar.update(d, n, f"{d} of {n} cases"))

@@ -3,8 +3,6 @@ running-safety diagram, parameter sensitivity). Registered on ``derail.cli.app``
 
 from __future__ import annotations
 
-import csv
-import json
 import math
 from pathlib import Path
 from typing import Annotated
@@ -12,7 +10,7 @@ from typing import Annotated
 import typer
 
 from derail.errors import DerailError
-from derail.io import atomic_write
+from derail.io import write_csv
 
 from ._app import app
 from .util import (
@@ -93,7 +91,9 @@ def record_limit_cmd(
     workers: Annotated[int | None, typer.Option(help="threads (default: all cores)")] = None,
     out: Annotated[Path, typer.Option("-o", "--out", help="output folder")] = (
         Path("results/record-limit")),
-    overwrite: Annotated[bool, typer.Option(help="replace earlier results in OUT")] = False,
+    overwrite: Annotated[bool, typer.Option(
+        "--overwrite", "--fresh", help="start over and replace earlier results in OUT (without "
+                                       "it an interrupted study resumes)")] = False,
     as_json: Annotated[bool, typer.Option("--json", help="print one JSON line")] = False,
 ):
     """The smallest scale of the record that derails the car, per polarity: a derailing run at
@@ -105,24 +105,21 @@ def record_limit_cmd(
 
     files = [out / "record_limit.h5", out / "record_limit.csv", out / "record_limit.png"]
     with command_errors(out, lock=files[0]):
-        _refuse_overwrite(files, overwrite)
+        # a finished study's tables are not replaced silently; its store alone (an
+        # interrupted study) is resumed
+        _refuse_overwrite(files[1:], overwrite)
         o = RecordOptions(str(record), str(vertical) if vertical else None, speed_kmh=speed,
-                          duration=duration, scale_max=scale_max, tol=tol,
+                          duration_s=duration, scale_max=scale_max, tol=tol,
                           structure_period=structure_period,
                           structure_damping=structure_damping, guard=guard).validated()
         pols = _polarities(polarity)
-        res = record_limit(o, pols, workers=workers)
-        pts = res["points"]
-        _write_record_limit(files[0], o, pols, pts)
-        with atomic_write(files[1]) as f:
-            w = csv.writer(f)
-            w.writerow(["polarity", "critical_scale", "mode", "rocking", "wheel", "time_s",
-                        "runs"])
-            for p in pts:
-                w.writerow([p["polarity"], f"{p['critical_scale']:.6g}", p["mode"],
-                            int(bool(p.get("rocking"))), _label(p["wheel"]),
-                            f"{p['time_s']:.4f}",
-                            0 if "mirror image" in p["note"] else len(p["runs"])])
+        res = record_limit(o, pols, files[0], workers=workers, fresh=overwrite)
+        pts = res.points
+        write_csv(files[1], ["polarity", "critical_scale", "mode", "rocking", "wheel",
+                             "time_s", "runs"],
+                  ([p["polarity"], f"{p['critical_scale']:.6g}", p["mode"],
+                    int(bool(p.get("rocking"))), _label(p["wheel"]), f"{p['time_s']:.4f}",
+                    0 if "mirror image" in p["note"] else len(p["runs"])] for p in pts))
         responses = critical_runs(o, pts, workers=workers)  # the vehicle's response
         record_limit_figure(_ground(o), pts, files[2], responses=responses,
                             title=f"{record.name}: critical run, the derailing wheel's response"
@@ -144,7 +141,8 @@ def record_limit_cmd(
                    f"t = {p['time_s']:.2f} s, "
                    + (f"the mirror image of polarity {-p['polarity']:+d}: car and track are "
                       "mirror-symmetric)" if image else f"{len(p['runs'])} runs)"))
-    typer.echo(f"{res['runs']} runs; wrote " + ", ".join(str(f) for f in files))
+    typer.echo(f"{res.runs} runs" + (f" ({res.read_back} points read back)" if res.read_back
+                                     else "") + "; wrote " + ", ".join(str(f) for f in files))
 
 
 def safety_diagram_cmd(
@@ -171,11 +169,12 @@ def safety_diagram_cmd(
     """The running-safety diagram: per structure period and polarity the critical scale of the
     record (saved as each finishes; a rerun resumes), the ground's and deck's PGA there."""
     from derail.plot.seismic import safety_diagram_figure
-    from derail.studies.record_limit import RecordOptions, parse_periods, safety_diagram
+    from derail.studies.record_options import RecordOptions
+    from derail.studies.safety_diagram import parse_periods, safety_diagram
 
     with command_errors(out, quiet=quiet, lock=out / "safety_diagram.h5"):
         o = RecordOptions(str(record), str(vertical) if vertical else None, speed_kmh=speed,
-                          duration=duration, scale_max=scale_max, tol=tol,
+                          duration_s=duration, scale_max=scale_max, tol=tol,
                           structure_damping=damping).validated()
         ps, pols = parse_periods(periods), _polarities(polarity)
         with _CurveProgress(len(ps) * len(pols), enabled=not (quiet or as_json),
@@ -183,15 +182,12 @@ def safety_diagram_cmd(
             pts = safety_diagram(o, ps, out / "safety_diagram.h5", workers=workers,
                                  fresh=fresh, polarities=pols, scheduler=scheduler,
                                  progress=lambda d, n, note: bar.update(d, n, note))
-        with atomic_write(out / "safety_diagram.csv") as f:
-            w = csv.writer(f)
-            w.writerow(["period_s", "polarity", "critical_scale", "mode", "rocking", "wheel",
-                        "time_s", "ground_pga_m_s2", "deck_pga_m_s2"])
-            for p in pts:
-                w.writerow([p["period_s"], p["polarity"], f"{p['critical_scale']:.6g}",
-                            p["mode"], int(bool(p.get("rocking"))), _label(p["wheel"]),
-                            f"{p['time_s']:.4f}",
-                            f"{p['ground_pga_m_s2']:.5g}", f"{p['deck_pga_m_s2']:.5g}"])
+        write_csv(out / "safety_diagram.csv",
+                  ["period_s", "polarity", "critical_scale", "mode", "rocking", "wheel",
+                   "time_s", "ground_pga_m_s2", "deck_pga_m_s2"],
+                  ([p["period_s"], p["polarity"], f"{p['critical_scale']:.6g}", p["mode"],
+                    int(bool(p.get("rocking"))), _label(p["wheel"]), f"{p['time_s']:.4f}",
+                    f"{p['ground_pga_m_s2']:.5g}", f"{p['deck_pga_m_s2']:.5g}"] for p in pts))
         safety_diagram_figure(pts, out / "safety_diagram.png",
                               title=f"running-safety diagram: {record.name}, damping "
                                     f"{damping:g}")
@@ -223,7 +219,9 @@ def sensitivity(
     quiet: Annotated[bool, typer.Option(help="no progress bar")] = False,
     out: Annotated[Path, typer.Option("-o", "--out", help="output folder")] = (
         Path("results/sensitivity")),
-    overwrite: Annotated[bool, typer.Option(help="replace earlier results in OUT")] = False,
+    overwrite: Annotated[bool, typer.Option(
+        "--overwrite", "--fresh", help="start over and replace earlier results in OUT (without "
+                                       "it an interrupted study resumes)")] = False,
     as_json: Annotated[bool, typer.Option("--json", help="print one JSON line")] = False,
 ):
     """Derailment limit at one frequency with each named vehicle value scaled by each factor:
@@ -233,7 +231,7 @@ def sensitivity(
 
     files = [out / "sensitivity.h5", out / "sensitivity.csv", out / "sensitivity.png"]
     with command_errors(out, quiet=quiet, lock=files[0]):
-        _refuse_overwrite(files, overwrite)
+        _refuse_overwrite(files[1:], overwrite)  # the store alone: an interrupted study
         try:
             fs = [float(x) for x in factors.split(",") if x.strip()]
         except ValueError:
@@ -242,16 +240,13 @@ def sensitivity(
         names = parameter or []
         with _CurveProgress(1 + len(names) * len(fs), enabled=not (quiet or as_json),
                             label="cases") as bar:
-            res = run_sensitivity(frequency, names, fs, tol=tol, workers=workers,
+            res = run_sensitivity(frequency, names, fs, tol_m=tol, out=files[0],
+                                  workers=workers, fresh=overwrite,
                                   progress=lambda d, n, note: bar.update(d, n, note))
-        _write_sensitivity(files[0], res)
-        with atomic_write(files[1]) as f:
-            w = csv.writer(f)
-            w.writerow(["parameter", "base_value", "factor", "limit_m"])
-            w.writerow(["(base)", "", 1, f"{res['base_limit_m']:.6g}"])
-            for name, by_f in res["parameters"].items():
-                for fac, lim in by_f.items():
-                    w.writerow([name, f"{res['base_values'][name]:.6g}", fac, f"{lim:.6g}"])
+        write_csv(files[1], ["parameter", "base_value", "factor", "limit_m"],
+                  [["(base)", "", 1, f"{res.base_limit_m:.6g}"]]
+                  + [[name, f"{res.base_values[name]:.6g}", fac, f"{lim:.6g}"]
+                     for name, by_f in res.parameters.items() for fac, lim in by_f.items()])
         tornado_figure(res, files[2])
     if as_json:
         _echo_json({"base_limit_m": res["base_limit_m"], "parameters": res["parameters"]})
@@ -260,66 +255,6 @@ def sensitivity(
     for name, by_f in res["parameters"].items():
         typer.echo(f"  {name}: " + ", ".join(f"x{k} {v * 1e3:.1f} mm" for k, v in by_f.items()))
     typer.echo("wrote " + ", ".join(str(f) for f in files))
-
-
-def _write_record_limit(path, o, pols, pts) -> None:
-    """The record limit as a study store: the points (with their runs) and their columns."""
-    import dataclasses
-
-    from derail.studies.record_limit import _ground_pga, scale_point_columns
-    from derail.studies.store import Store
-
-    ground_pga = _ground_pga(o) if not o.structure_period else None
-
-    def layout(h, points):
-        import numpy as np
-
-        from derail.io import hdf5_axis, hdf5_column
-
-        axis = hdf5_axis(h, "polarity", np.array([p["polarity"] for p in points], np.int8),
-                         "1", "sign of the record's lateral component along the track's y")
-        hdf5_column(h, "critical_scale", np.array([p["critical_scale"] for p in points]),
-                    axis, "1", "smallest scale of the record that derails the car")
-        scale_point_columns(h, points, axis, ground_pga=ground_pga)
-
-    store = Store(path, "record limit", o.provenance(), key=lambda p: pols.index(p["polarity"]),
-                  options=dataclasses.asdict(o), layout=layout)
-    store.points = {pols.index(p["polarity"]): p for p in pts}
-    store.write()
-
-
-def _write_sensitivity(path, res) -> None:
-    """The sensitivity study as a store: one point per (parameter, factor) case."""
-    from derail.provenance import code_digest
-    from derail.run.scenario import scenario_inputs
-    from derail.studies.store import Store
-
-    def layout(h, points):
-        import numpy as np
-
-        from derail.io import hdf5_axis, hdf5_column
-
-        h.attrs["result"] = json.dumps(res, default=float)
-        case = hdf5_axis(h, "case", np.arange(len(points), dtype=np.int64), "1",
-                         "case: a value of the vehicle file scaled by a factor (the base: "
-                         "none)")
-        hdf5_column(h, "parameter", [p["parameter"] or "base" for p in points], case, "1",
-                    "the scaled value of the vehicle file (SECTION.KEY)")
-        hdf5_column(h, "factor", np.array([p["factor"] for p in points], dtype=float), case,
-                    "1", "the factor on the value")
-        hdf5_column(h, "limit_amplitude_m", np.array([p["limit_amplitude_m"] for p in points],
-                                                     dtype=float), case, "m",
-                    f"limit amplitude (0-peak) at {res['frequency_hz']:g} Hz")
-        hdf5_column(h, "mode", [p["mode"] or "none" for p in points], case, "1",
-                    "derailment mode at the limit")
-        hdf5_column(h, "runs", np.array([p["runs"] for p in points], dtype=np.int64), case,
-                    "1", "runs of the search")
-
-    store = Store(path, "sensitivity", {**scenario_inputs({}), "package code": code_digest()},
-                  key=lambda p: (p["parameter"], p["factor"]),
-                  options={"frequency_hz": res["frequency_hz"]}, layout=layout)
-    store.points = {(p["parameter"], p["factor"]): p for p in res["points"]}
-    store.write()
 
 
 def register(app) -> None:

@@ -16,8 +16,11 @@ CREEP_HELP = ("creep forces in the vehicle: fastsim (Kalker's FASTSIM with blend
               "flexibilities, closest to exact theory) | paper (the paper's direct variant, "
               "reproduces its figures) | fastsim-classic (three flexibilities)")
 
+from .flags import as_flags  # noqa: E402  (beside its one use)
+
+
 def _fail(exc: Exception) -> None:
-    typer.echo(f"error: {exc}", err=True)
+    typer.echo(f"error: {as_flags(str(exc))}", err=True)
     raise typer.Exit(2)
 
 

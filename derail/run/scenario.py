@@ -121,7 +121,7 @@ def load_scenario(spec, overrides: dict | None = None) -> Scenario:
         parts = key.split(".")
         for p in parts[:-1]:
             if not isinstance(node.get(p), dict):
-                raise InputError(f"--set {key}: the scenario has no section "
+                raise InputError(f"`overrides` {key}: the scenario has no section "
                                  f"{key.rsplit('.', 1)[0]!r}")
             node = node[p]
         node[parts[-1]] = value
@@ -169,14 +169,14 @@ def _check_override(key: str) -> None:
     override's error, not the scenario file's."""
     section, _, leaf = str(key).rpartition(".")
     if not section and leaf not in DEFAULTS:
-        raise InputError(f"--set {key}: no such scenario key; expected one of "
+        raise InputError(f"`overrides` {key}: no such scenario key; expected one of "
                          f"{sorted(DEFAULTS)} or SECTION.KEY")
     if section in ALLOWED and leaf not in ALLOWED[section]:
-        raise InputError(f"--set {key}: [{section}] has no key {leaf!r}; expected one of "
+        raise InputError(f"`overrides` {key}: [{section}] has no key {leaf!r}; expected one of "
                          f"{sorted(ALLOWED[section])}")
     top = section.split(".")[0]
     if section and top not in DEFAULTS:
-        raise InputError(f"--set {key}: the scenario has no section {top!r}; expected one "
+        raise InputError(f"`overrides` {key}: the scenario has no section {top!r}; expected one "
                          f"of {sorted(k for k in DEFAULTS if isinstance(DEFAULTS[k], dict))}")
 ALLOWED["derailment"] = {"criterion"}
 ALLOWED["structure"] = {"period", "damping", "vertical_period"}

@@ -15,7 +15,7 @@ MODES = ("jumping", "mounting", "overturning")
 
 
 def limits(samples, freqs) -> np.ndarray:
-    """[sample, frequency] limit amplitudes [m] (inf: censored, no derailment to amp_max)."""
+    """[sample, frequency] limit amplitudes [m] (inf: censored, no derailment to amp_max_m)."""
     return np.array([[next(p.limit_amplitude_m for p in s.points if p.frequency_hz == f)
                       for f in freqs] for s in samples], dtype=float).reshape(len(samples),
                                                                                 len(freqs))
@@ -52,7 +52,7 @@ def fragility(limits_m) -> dict:
     """The lognormal fragility curve P(derailment | A) = Phi(ln(A / theta) / beta) fitted by
     maximum likelihood to the samples' limits (the amplitude at which each derails): theta
     the median [m], beta the standard deviation of ln(limit) (ddof 0); censored limits (no
-    derailment up to amp_max) are left out and counted."""
+    derailment up to amp_max_m) are left out and counted."""
     a = np.asarray(limits_m, dtype=float)
     ok = a[np.isfinite(a) & (a > 0)]
     if ok.size == 0:

@@ -52,9 +52,9 @@ def unproven(p: CurvePoint, opts) -> str | None:
     inside the bracket; at the limit a derailing run, and below it a safe run within ``tol``
     (or the bracket's safe end, 0); a grid point's limit its smallest derailing amplitude."""
     f = f"{p.frequency_hz:g} Hz"
-    eps = 1e-9 * max(opts.amp_max, 1.0)
+    eps = 1e-9 * max(opts.amp_max_m, 1.0)
     lim = p.limit_amplitude_m
-    if any(not opts.amp_min - eps <= r.amplitude_m <= opts.amp_max + eps for r in p.runs):
+    if any(not opts.amp_min_m - eps <= r.amplitude_m <= opts.amp_max_m + eps for r in p.runs):
         return f"{f}: a run outside the bracket"
     derailing = [r.amplitude_m for r in p.runs if r.derailed]
     if p.method == "grid":
@@ -70,8 +70,8 @@ def unproven(p: CurvePoint, opts) -> str | None:
                                 and math.isnan(mine) and math.isnan(its))):
             return f"{f}: the stored {name} ({mine!r}) is not that of the run at the limit"
     safe = [r.amplitude_m for r in p.runs if not r.derailed and r.amplitude_m < lim - eps]
-    below = max(safe, default=0.0 if opts.amp_min == 0.0 else math.nan)
-    if not lim - below <= opts.tol * (1.0 + 1e-6):
+    below = max(safe, default=0.0 if opts.amp_min_m == 0.0 else math.nan)
+    if not lim - below <= opts.tol_m * (1.0 + 1e-6):
         return f"{f}: no safe run within tol below the stored limit"
     return None
 

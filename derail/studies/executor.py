@@ -46,7 +46,7 @@ class Executor:
     def __init__(self, workers: int | None = None, scheduler: str | None = None):
         if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int)
                                     or workers < 1):
-            raise InputError(f"--workers must be 1 or more (a whole number), got {workers!r}")
+            raise InputError(f"`workers` must be 1 or more (a whole number), got {workers!r}")
         check_scheduler(scheduler)
         self.workers = workers or os.cpu_count() or 1
         self.scheduler = scheduler
@@ -63,7 +63,7 @@ class Executor:
             return
         if self.remote:
             if remote is None:
-                raise InputError("this study runs on this machine only; drop --scheduler")
+                raise InputError("this study runs on this machine only; drop `scheduler`")
             yield from self._dask(tasks, remote)
         elif self.workers <= 1 or len(tasks) == 1:
             for t in tasks:
@@ -163,13 +163,13 @@ def _connect(client_class, scheduler):
     if th.is_alive():
         raise InputError(f"the Dask scheduler at {scheduler} did not answer within "
                          f"{CONNECT_TIMEOUT:g} s (expected a Dask scheduler there: "
-                         "dask scheduler, or --scheduler local)")
+                         "dask scheduler, or `scheduler` local)")
     exc = result.get("error")
     if isinstance(exc, OSError | TimeoutError):
         raise InputError(f"cannot reach the Dask scheduler at {scheduler}: {exc}") from None
     raise InputError(f"{scheduler} answered, but not as a Dask scheduler "
                      f"({type(exc).__name__}); expected one there (dask scheduler, or "
-                     "--scheduler local)") from None
+                     "`scheduler` local)") from None
 
 
 def _abandon_local_clusters() -> None:
@@ -297,5 +297,5 @@ def check_scheduler(scheduler) -> None:
     if scheduler is None or scheduler == "local":
         return
     if not re.fullmatch(r"(tcp|tls|ucx|inproc)://[^\s:/]+(:\d+)?", str(scheduler)):
-        raise InputError(f"--scheduler must be 'local' or a Dask address like "
+        raise InputError(f"`scheduler` must be 'local' or a Dask address like "
                          f"tcp://HOST:8786, got {scheduler!r}")

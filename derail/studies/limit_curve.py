@@ -10,16 +10,16 @@ below (0 by default: the vehicle at rest on ideal track does not derail). Three 
   highest safe runs predicts where the first margin reaches 1, and the grid points just
   below and at that prediction are tried first.
 * ``bracket``: amplitudes on the grid k x tol. The frequencies, sorted, are cut into chains
-  of ``chain`` neighbours; the first point of a chain halves [amp_min, amp_max], each next
+  of ``chain`` neighbours; the first point of a chain halves [amp_min_m, amp_max_m], each next
   one grows its first bracket from the previous point's limit (steps of BRACKET_STEP of it,
   doubling), then bisects on the grid. For a response monotone in the amplitude the limit is
   the same grid point whatever the first bracket or the margins say, so seeding and steering
   change the cost, not the answer.
-* ``bisection``: halves [amp_min, amp_max] down to ``tol`` for every point on its own.
+* ``bisection``: halves [amp_min_m, amp_max_m] down to ``tol`` for every point on its own.
 
 Each point keeps the mode (jumping/mounting/overturning), the wheel and time of the
 derailment, and the indirect indices of the run at the limit. After the search one run at
-1.5 x the limit (if within ``amp_max``) checks that derailment persists above it; a safe run
+1.5 x the limit (if within ``amp_max_m``) checks that derailment persists above it; a safe run
 there marks the point non-monotonic (reported, never hidden). The margin search takes a run
 it already made between 1.5 and 2 x the limit instead, where it has one. The grid mode runs a
 fixed set of amplitudes and draws the paper's safe/derailed diagram.
@@ -87,8 +87,8 @@ from derail.studies.search import (  # noqa: F401  (BRACKET_STEP, bisect_edge: t
 
 
 class BracketError(InputError):
-    """The bracket [amp_min, amp_max] does not hold the limit: ``safe_at_max`` when amp_max
-    itself is safe (no derailment up to it), else amp_min already derails; ``runs``: the runs
+    """The bracket [amp_min_m, amp_max_m] does not hold the limit: ``safe_at_max`` when amp_max_m
+    itself is safe (no derailment up to it), else amp_min_m already derails; ``runs``: the runs
     that showed it."""
 
     def __init__(self, message: str, *, runs, safe_at_max: bool):
@@ -180,7 +180,7 @@ def solve_point(evaluate, f: float, opts: CurveOptions, on_run=None, guess=None,
         if r["status"] not in (0, 1):
             raise InputError(f"the run at {f:g} Hz, {a * 1e3:g} mm diverged (status "
                              f"{r['status']}): the model cannot follow this shaking (a "
-                             "diverged run is never a point); lower amp_max, or set a shorter "
+                             "diverged run is never a point); lower amp_max_m, or set a shorter "
                              "solver.dt_tread in the scenario of CurveOptions")
         runs.append(r)
         if on_run is not None:
@@ -196,19 +196,19 @@ def solve_point(evaluate, f: float, opts: CurveOptions, on_run=None, guess=None,
         return _point(f, lim, first, runs, nonmono, "grid")
     if opts.search in ("bracket", "margin"):
         return _grid_point(run, runs, f, opts, guess, slope)
-    lo, hi = opts.amp_min, opts.amp_max
+    lo, hi = opts.amp_min_m, opts.amp_max_m
     if lo > 0.0 and run(lo)["derailed"]:
         raise BracketError(f"amplitude bracket [{lo * 1e3:g}, {hi * 1e3:g}] mm does not "
                            f"bracket the limit at {f:g} Hz: {lo * 1e3:g} mm already derails; "
-                           "lower amp_min", runs=runs, safe_at_max=False)
+                           "lower amp_min_m", runs=runs, safe_at_max=False)
     r_hi = run(hi)
     if not r_hi["derailed"]:
         raise BracketError(f"amplitude bracket [{lo * 1e3:g}, {hi * 1e3:g}] mm does not "
                            f"bracket the limit at {f:g} Hz: {hi * 1e3:g} mm does not derail; "
-                           "raise amp_max", runs=runs, safe_at_max=True)
-    lo, hi, r_hi = bisect_edge(run, lo, hi, r_hi, opts.tol)
+                           "raise amp_max_m", runs=runs, safe_at_max=True)
+    lo, hi, r_hi = bisect_edge(run, lo, hi, r_hi, opts.tol_m)
     nonmono = False
-    if opts.check_monotonic and 1.5 * hi < opts.amp_max:
+    if opts.check_monotonic and 1.5 * hi < opts.amp_max_m:
         nonmono = not run(1.5 * hi)["derailed"]
     return _point(f, hi, r_hi, runs, nonmono, "bisection")
 
@@ -217,16 +217,16 @@ def _grid_point(run, runs, f, opts, guess, slope):
     """The bracket or margin search on the grid k tol (``search.grid_search``), with the scan
     below the limit and the monotonicity check at 1.5 x the limit."""
     def refuse(what, safe_at_max=True):
-        raise BracketError(f"amplitude bracket [{opts.amp_min * 1e3:g}, "
-                           f"{opts.amp_max * 1e3:g}] mm does not bracket the limit at {f:g} "
+        raise BracketError(f"amplitude bracket [{opts.amp_min_m * 1e3:g}, "
+                           f"{opts.amp_max_m * 1e3:g}] mm does not bracket the limit at {f:g} "
                            f"Hz: {what}", runs=runs, safe_at_max=safe_at_max)
 
-    tol = opts.tol
+    tol = opts.tol_m
     k_hi, res, nonmono = grid_search(
-        run, tol, math.ceil(opts.amp_min / tol - 1e-9), math.floor(opts.amp_max / tol + 1e-9),
+        run, tol, math.ceil(opts.amp_min_m / tol - 1e-9), math.floor(opts.amp_max_m / tol + 1e-9),
         refuse, guess=guess, slope=slope,
         margins=margin_parts(opts.criterion) if opts.search == "margin" else None,
-        scan_k=max(1, int(round(opts.scan_step / tol))) if opts.scan_step else 0,
+        scan_k=max(1, int(round(opts.scan_step_m / tol))) if opts.scan_step_m else 0,
         scan_margin=opts.scan_margin, check_monotonic=opts.check_monotonic,
         criterion=opts.criterion)
     return _point(f, k_hi * tol, res[k_hi], runs, nonmono, opts.search)

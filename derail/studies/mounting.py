@@ -31,6 +31,9 @@ import numpy as np
 
 from derail import __version__
 from derail.errors import InputError
+from derail.studies.engine import StudyResult, open_study
+from derail.studies.engine import sweep as sweep_cases
+from derail.studies.executor import Executor
 from derail.vehicle.criteria import nadal_limit
 from derail.vehicle.parameters import DOF_NAMES, GRAVITY, N_DOF
 
@@ -163,73 +166,130 @@ SERIES_UNITS = {"time": "s", "q_over_p": "1", "y_wr": "m", "lateral_m": "m",
                 "contact": "0 air, 1 tread, 2 two-point, 3 flange"}
 
 
-def sweep(angles, mus, *, workers: int | None = None, out=None, progress=None, **kw) -> list:
-    """All (attack angle, mu) cases, in parallel threads (the run loop releases the GIL);
-    ``progress(done, total)`` after each case. The file is written once all are done."""
-    from derail.studies.executor import Executor
+KIND = "mounting study"
 
+
+def sweep(angles, mus, *, workers: int | None = None, out=None, progress=None,
+          fresh: bool = False, scheduler=None, **kw) -> StudyResult:
+    """All (attack angle, mu) cases, on threads (the run loop releases the GIL) or Dask.
+
+    Parameters
+    ----------
+    angles : list of float
+        Attack angles [rad] of the climbing wheel.
+    mus : list of float
+        Friction coefficients.
+    workers, scheduler, fresh
+        As for ``limit_curve``.
+    out : str or Path, optional
+        The study's HDF5 file, rewritten after every case (its time series included); a
+        rerun with the same cases resumes from it.
+    progress : callable, optional
+        ``progress(done, total)`` after each case.
+    **kw
+        Other ``MountingCase`` fields (``speed_kmh``, ``creep_method``, ...).
+
+    Returns
+    -------
+    StudyResult
+        A record per case (mu by mu, angles in order): the mounting-limit Q/P, whether and
+        when the wheel mounted, Nadal's limit, and the time series.
+
+    Examples
+    --------
+    >>> from derail.studies.mounting import preset_forces
+    >>> preset_forces(0.0)
+    (60000.0, 60000.0)
+    """
     cases = [MountingCase(attack_angle=float(a), mu=float(m), **kw).validated()
              for m in mus for a in angles]
     if not cases:
         raise InputError("no cases: give at least one attack angle and one mu")
-    recs = [None] * len(cases)
-    done = 0
-    for k, rec in Executor(workers).map(lambda k: run_case(cases[k]), range(len(cases))):
-        recs[k] = rec
-        done += 1
-        if progress is not None:
-            progress(done, len(cases))
-    if out is not None:
-        write(recs, out, cases)
-    return recs
+    executor = Executor(workers, scheduler)
+    with open_study(_store(out, cases) if out is not None else None, fresh) as store:
+        read = dict(store.points) if store is not None else {}
+
+        def solve(k, finished, report):
+            rec = {"case": k, **run_case(cases[k])}
+            finished(rec)
+            return [rec]
+
+        done = sweep_cases(executor, [k for k in range(len(cases)) if k not in read], solve,
+                           lambda k: (_case_task, dataclasses.asdict(cases[k]), k),
+                           store=store, key=lambda r: r["case"], total=len(cases),
+                           progress=(lambda d, n, note: progress(d, n)) if progress else None,
+                           known=read, read_back_note="")
+        recs = tuple({k: v for k, v in done[i].items() if k != "case"}
+                     for i in range(len(cases)))
+        return StudyResult(points=recs, out=Path(out) if out is not None else None,
+                           runs=len(cases) - len(read), read_back=len(read))
 
 
-def write(recs, path, cases=None) -> Path:
-    """The study's file (a ``Store`` of kind "mounting study"): a summary per case in its
-    JSON, the summary columns and every case's time series as datasets."""
+def _case_task(case_dict, k):
+    """One Dask task: one case's record."""
+    return [{"case": k, **run_case(MountingCase(**case_dict))}]
+
+
+def _store(path, cases):
+    """The study's store: a record per case, its time series as datasets in group caseNNN."""
     from derail.provenance import code_digest
     from derail.run.scenario import scenario_inputs
     from derail.studies.store import Store
 
-    def layout(h, _points):
-        from derail.io import hdf5_axis, hdf5_column
-
-        case = hdf5_axis(h, "case", np.arange(len(recs), dtype=np.int64), "1",
-                         "case (attack angle, mu); its series in group caseNNN")
-        for k, unit in (("attack_angle_rad", "rad"), ("mu", "1"), ("f_v_N", "N"),
-                        ("f_h_N", "N"), ("limit_q_over_p", "1"), ("q_over_p_at_start", "1"),
-                        ("nadal_q_over_p", "1"), ("mounting_time_s", "s"),
-                        ("flange_angle_rad", "rad")):
-            hdf5_column(h, k, np.array([r[k] for r in recs], dtype=float), case, unit,
-                        k.replace("_", " "))
-        hdf5_column(h, "mounted", np.array([r["mounted"] for r in recs], dtype=np.int8), case,
-                    "1", "the wheel mounted the rail", flag_values=np.array([0, 1], np.int8),
-                    flag_meanings="not_mounted mounted")
-        for i, r in enumerate(recs):
-            g = h.create_group(f"case{i:03d}")
-            g.attrs["summary"] = json.dumps(summary(r), default=float)
-            t = hdf5_axis(g, "time", np.asarray(r["time"]), "s", "time")
-            for k in SERIES[1:]:
-                d = g.create_dataset(k, data=r[k], compression="gzip")
-                d.attrs["units"] = SERIES_UNITS[k]
-                d.attrs["long_name"] = k.replace("_", " ")
-                if k == "contact":
-                    d.attrs["units"] = "1"
-                    d.attrs["flag_values"] = np.arange(4, dtype=np.int8)
-                    d.attrs["flag_meanings"] = "air tread two_point flange"
-                d.dims[0].attach_scale(t)
-
-    first = cases[0] if cases else MountingCase()
+    first = cases[0]
     prov = {**scenario_inputs({"track": {"wheel": first.wheel, "rail": first.rail}}),
+            "cases": json.dumps([dataclasses.asdict(c) for c in cases], sort_keys=True),
             "package code": code_digest(), "derail version": __version__}
-    store = Store(path, "mounting study", prov, key=lambda p: p["case"],
-                  options={"cases": [dataclasses.asdict(c) for c in cases or ()]},
-                  layout=layout)
-    store.points = {i: {"case": i, **summary(r)} for i, r in enumerate(recs)}
-    store.write()
-    return Path(path)
+    return Store(path, KIND, prov, key=lambda p: int(p["case"]),
+                 options={"cases": [dataclasses.asdict(c) for c in cases]},
+                 layout=_layout, total=len(cases), arrays=SERIES, reread=_reread)
+
+
+def _layout(h, recs) -> None:
+    """A summary column per quantity along the cases; every case's time series in group
+    caseNNN (NNN: its place in the study)."""
+    from derail.io import hdf5_axis, hdf5_column
+
+    case = hdf5_axis(h, "case", np.array([r["case"] for r in recs], dtype=np.int64), "1",
+                     "case (attack angle, mu); its series in group caseNNN")
+    for k, unit in (("attack_angle_rad", "rad"), ("mu", "1"), ("f_v_N", "N"),
+                    ("f_h_N", "N"), ("limit_q_over_p", "1"), ("q_over_p_at_start", "1"),
+                    ("nadal_q_over_p", "1"), ("mounting_time_s", "s"),
+                    ("flange_angle_rad", "rad")):
+        hdf5_column(h, k, np.array([r[k] for r in recs], dtype=float), case, unit,
+                    k.replace("_", " "))
+    hdf5_column(h, "mounted", np.array([r["mounted"] for r in recs], dtype=np.int8), case,
+                "1", "the wheel mounted the rail", flag_values=np.array([0, 1], np.int8),
+                flag_meanings="not_mounted mounted")
+    for r in recs:
+        g = h.create_group(f"case{int(r['case']):03d}")
+        g.attrs["summary"] = json.dumps(summary(r), default=float)
+        t = hdf5_axis(g, "time", np.asarray(r["time"]), "s", "time")
+        for k in SERIES[1:]:
+            d = g.create_dataset(k, data=r[k], compression="gzip")
+            d.attrs["units"] = SERIES_UNITS[k]
+            d.attrs["long_name"] = k.replace("_", " ")
+            if k == "contact":
+                d.attrs["units"] = "1"
+                d.attrs["flag_values"] = np.arange(4, dtype=np.int8)
+                d.attrs["flag_meanings"] = "air tread two_point flange"
+            d.dims[0].attach_scale(t)
+
+
+def _reread(path, points) -> list:
+    """The records read back with their time series (from their caseNNN groups)."""
+    import h5py
+
+    out = []
+    with h5py.File(path, "r") as h:
+        for p in points:
+            g = h.get(f"case{int(p['case']):03d}")
+            if g is None:
+                raise ValueError(f"case {p['case']} has no time series")
+            out.append({**p, **{k: np.asarray(g[k][()]) for k in SERIES}})
+    return out
 
 
 def summary(rec: dict) -> dict:
     """A case's record without its time series."""
-    return {k: v for k, v in rec.items() if k not in SERIES}
+    return {k: v for k, v in rec.items() if k not in SERIES and k != "case"}

@@ -17,13 +17,13 @@ from derail.provenance import digest
 from derail.run.scenario import MAX_SPEED_KMH  # noqa: F401  (the curve's limit too)
 
 MODELS = ("39dof", "9dof", "3dof")
-#: bisection: halve [amp_min, amp_max] to tol; bracket: amplitudes on the grid of tol, a first
+#: bisection: halve [amp_min_m, amp_max_m] to tol; bracket: amplitudes on the grid of tol, a first
 #: bracket grown from the limit of the previous frequency of the same chain; margin: the
 #: bracket search steered by the safe runs' safety margins (derail.studies.search)
 SEARCHES = ("margin", "bracket", "bisection")
 #: the finest tolerance of a search [m]: a hundredth of a millimetre, 200 times finer than
 #: the step-size convergence allowance (benchmarks/bench_convergence.py: 2 mm); finer only
-#: adds runs (a search takes about log2((amp_max - amp_min) / tol) of them)
+#: adds runs (a search takes about log2((amp_max_m - amp_min_m) / tol) of them)
 MIN_TOL = 1e-5
 #: the sampling of a curve's wave [s] (``limit_curve.Evaluator``) and the highest frequency
 #: it resolves at 20 samples a period (run.scenario.WAVE_SAMPLES_PER_PERIOD)
@@ -31,12 +31,113 @@ WAVE_DT = 1e-3
 MAX_FREQUENCY_HZ = 1.0 / (20 * WAVE_DT)
 
 
+def renamed(old_to_new: dict):
+    """A dataclass decorator: the field names of earlier versions (``old_to_new``) are still
+    taken as keywords and read as attributes for one release, with a DeprecationWarning that
+    names the new one (the names that say their units)."""
+    import functools
+    import warnings
+
+    def deco(cls):
+        init = cls.__init__
+
+        def warn(old, level=3):
+            warnings.warn(f"{cls.__name__}.{old} is deprecated: use {old_to_new[old]} (the "
+                          "name says its unit)", DeprecationWarning, stacklevel=level)
+
+        @functools.wraps(init)
+        def __init__(self, *args, **kw):
+            for old, new in old_to_new.items():
+                if old in kw:
+                    if new in kw:
+                        raise TypeError(f"{cls.__name__} got both {old} and {new}")
+                    warn(old)
+                    kw[new] = kw.pop(old)
+            init(self, *args, **kw)
+
+        def alias(old, new):
+            def get(self):
+                warn(old)
+                return getattr(self, new)
+
+            def put(self, value):
+                warn(old)
+                setattr(self, new, value)
+
+            return property(get, put, doc=f"Deprecated name of ``{new}``.")
+
+        cls.__init__ = __init__
+        cls.RENAMED = dict(old_to_new)
+        for old, new in old_to_new.items():
+            setattr(cls, old, alias(old, new))
+        return cls
+
+    return deco
+
+
+def from_stored(cls, d: dict):
+    """``cls(**d)`` of options a file stored, the names of earlier versions read as the new
+    ones without a warning (a file is not the user's code)."""
+    names = getattr(cls, "RENAMED", {})
+    return cls(**{names.get(k, k): v for k, v in d.items()})
+
+
+@renamed({"amp_min": "amp_min_m", "amp_max": "amp_max_m", "tol": "tol_m",
+          "scan_step": "scan_step_m"})
 @dataclasses.dataclass
 class CurveOptions:
+    """The options of a derailment-limit curve.
+
+    Parameters
+    ----------
+    frequencies : list of float
+        The frequencies of the shaking [Hz] (``parse_frequencies`` reads "0.5:3.0:0.25").
+    amp_min_m, amp_max_m : float
+        The amplitude bracket [m] (0-peak of the lateral track motion); amp_max_m must
+        derail.
+    tol_m : float
+        The tolerance of the limit [m]: a safe run within it below the limit proves it.
+    wave : str
+        "artificial" (the paper's wave: five cycles under an envelope) or "sine".
+    t_start : float
+        Lead-in before the wave [s]. ``settle``: time after it [s].
+    speed_kmh : float
+        Running speed [km/h].
+    guard : bool
+        With the anti-derailment guard.
+    vertical_ratio : float
+        Vertical amplitude as a share of the lateral one.
+    model : str
+        "39dof" (default), or the plane models "9dof" and "3dof".
+    creep_method, criterion : str
+        The creep force method and the derailment criterion of the runs.
+    grid_amplitudes : list of float, optional
+        Run these amplitudes [m] instead of searching (the safe/derailed diagram).
+    check_monotonic : bool
+        Run 1.5 x the limit to check that derailment persists above it.
+    search : str
+        "margin" (default), "bracket" or "bisection" (``derail.studies.search``).
+    chain : int
+        Neighbouring frequencies per chain (each search seeded by its predecessor).
+    scan_step_m, scan_margin : float
+        The check below a found limit: the grid [m] and the climb margin it scans while.
+    qp_limit : float, optional
+        The plane models' Q/P criterion.
+    scenario : dict
+        Scenario overrides every run shares (vehicle, track, solver).
+
+    Examples
+    --------
+    >>> from derail import CurveOptions
+    >>> opts = CurveOptions(frequencies=[1.0, 1.5], tol_m=0.002).validated()
+    >>> opts.tol_m, opts.amp_max_m
+    (0.002, 1.0)
+    """
+
     frequencies: list
-    amp_min: float = 0.0
-    amp_max: float = 1.0
-    tol: float = 1e-3
+    amp_min_m: float = 0.0
+    amp_max_m: float = 1.0
+    tol_m: float = 1e-3
     wave: str = "artificial"
     t_start: float = 0.3
     settle: float = 0.5
@@ -53,7 +154,7 @@ class CurveOptions:
     #: the check below a found limit (``derail.studies.search.scan_below``): the fixed grid
     #: k x scan_step [m] (0: no check; rounded to a multiple of tol, at least tol), scanned
     #: downward while the safe runs' climb margin is at least scan_margin
-    scan_step: float = 0.005
+    scan_step_m: float = 0.005
     scan_margin: float = 0.5
     #: the plane models' Q/P criterion as the paper states it (``plane._qp_criterion``)
     qp_limit: float | None = None
@@ -82,49 +183,49 @@ class CurveOptions:
                              f"sampled every {WAVE_DT * 1e3:g} ms, 20 samples a period; the "
                              f"paper's curves span 0.5-3 Hz), got {max(f):g} Hz")
         self.frequencies = f
-        for name, v in (("--amp-min", self.amp_min), ("--amp-max", self.amp_max),
-                         ("--tol", self.tol), ("--vertical-ratio", self.vertical_ratio),
-                         ("--speed-kmh", self.speed_kmh), ("t_start", self.t_start),
-                         ("settle", self.settle), ("--scan-step", self.scan_step),
-                         ("--scan-margin", self.scan_margin)):
+        for name, v in (("`amp_min_m`", self.amp_min_m), ("`amp_max_m`", self.amp_max_m),
+                         ("`tol_m`", self.tol_m), ("`vertical_ratio`", self.vertical_ratio),
+                         ("`speed_kmh`", self.speed_kmh), ("t_start", self.t_start),
+                         ("settle", self.settle), ("`scan_step_m`", self.scan_step_m),
+                         ("`scan_margin`", self.scan_margin)):
             if not isinstance(v, (int, float)) or isinstance(v, bool) or not math.isfinite(v):
                 raise InputError(f"{name} must be a finite number, got {v!r}")
-        if not (0.0 <= self.amp_min < self.amp_max <= 10.0):
-            raise InputError(f"amplitude bracket must satisfy 0 <= --amp-min < --amp-max <= "
-                             f"10 m, got [{self.amp_min}, {self.amp_max}] m")
-        if not self.tol >= MIN_TOL:
-            raise InputError(f"--tol must be at least {MIN_TOL:g} m (a hundredth of a "
+        if not (0.0 <= self.amp_min_m < self.amp_max_m <= 10.0):
+            raise InputError(f"amplitude bracket must satisfy 0 <= `amp_min_m` < `amp_max_m` <= "
+                             f"10 m, got [{self.amp_min_m}, {self.amp_max_m}] m")
+        if not self.tol_m >= MIN_TOL:
+            raise InputError(f"`tol_m` must be at least {MIN_TOL:g} m (a hundredth of a "
                              f"millimetre: the runs themselves agree to 2 mm under step "
-                             f"halving), got {self.tol:g}")
-        if self.amp_max > 2.0:
+                             f"halving), got {self.tol_m:g}")
+        if self.amp_max_m > 2.0:
             from derail.errors import implausible
 
-            implausible("--amp-max", self.amp_max, "limits are 0.05 to 0.5 m",
-                        f"amplitudes are in metres: did you mean {self.amp_max / 1000:g} m?")
-        if self.grid_amplitudes is None and self.tol > self.amp_max - self.amp_min:
-            raise InputError(f"--tol ({self.tol:g} m) must not exceed the amplitude "
-                             f"bracket [--amp-min, --amp-max] = [{self.amp_min:g}, "
-                             f"{self.amp_max:g}] m (tolerances are in metres: did you mean "
-                             f"{self.tol / 1000:g} m?)")
-        if self.grid_amplitudes is None and self.tol > 0.1 * (self.amp_max - self.amp_min):
+            implausible("`amp_max_m`", self.amp_max_m, "limits are 0.05 to 0.5 m",
+                        f"amplitudes are in metres: did you mean {self.amp_max_m / 1000:g} m?")
+        if self.grid_amplitudes is None and self.tol_m > self.amp_max_m - self.amp_min_m:
+            raise InputError(f"`tol_m` ({self.tol_m:g} m) must not exceed the amplitude "
+                             f"bracket [`amp_min_m`, `amp_max_m`] = [{self.amp_min_m:g}, "
+                             f"{self.amp_max_m:g}] m (tolerances are in metres: did you mean "
+                             f"{self.tol_m / 1000:g} m?)")
+        if self.grid_amplitudes is None and self.tol_m > 0.1 * (self.amp_max_m - self.amp_min_m):
             from derail.errors import implausible
 
-            implausible("--tol", self.tol, "at most a tenth of the bracket [--amp-min, "
-                        f"--amp-max], here {0.1 * (self.amp_max - self.amp_min):g} m",
-                        f"the limit is found to {self.tol * 1e3:g} mm only"
-                        + (f"; tolerances are in metres: did you mean {self.tol / 1000:g} m?"
-                           if self.tol >= 0.1 else ""))
-        if not self.scan_step >= 0.0:
-            raise InputError(f"--scan-step must be 0 (no check below the limit) or a step in "
-                             f"m (a step below --tol is --tol), got {self.scan_step:g} m")
+            implausible("`tol_m`", self.tol_m, "at most a tenth of the bracket [`amp_min_m`, "
+                        f"`amp_max_m`], here {0.1 * (self.amp_max_m - self.amp_min_m):g} m",
+                        f"the limit is found to {self.tol_m * 1e3:g} mm only"
+                        + (f"; tolerances are in metres: did you mean {self.tol_m / 1000:g} m?"
+                           if self.tol_m >= 0.1 else ""))
+        if not self.scan_step_m >= 0.0:
+            raise InputError(f"`scan_step_m` must be 0 (no check below the limit) or a step in "
+                             f"m (a step below `tol_m` is `tol_m`), got {self.scan_step_m:g} m")
         if not 0.0 < self.scan_margin <= 1.0:
-            raise InputError(f"--scan-margin is a share of the climb threshold, above 0 and "
+            raise InputError(f"`scan_margin` is a share of the climb threshold, above 0 and "
                              f"at most 1, got {self.scan_margin:g}")
         if not 0.0 <= self.vertical_ratio <= 10.0:
-            raise InputError(f"--vertical-ratio is a share of the lateral amplitude, 0 to 10, "
+            raise InputError(f"`vertical_ratio` is a share of the lateral amplitude, 0 to 10, "
                              f"got {self.vertical_ratio}")
         if not 0.0 < self.speed_kmh <= MAX_SPEED_KMH:
-            raise InputError(f"--speed-kmh must be between 0 and {MAX_SPEED_KMH:g} km/h, got "
+            raise InputError(f"`speed_kmh` must be between 0 and {MAX_SPEED_KMH:g} km/h, got "
                              f"{self.speed_kmh:g}")
         if self.t_start < 0 or self.settle < 0:
             raise InputError("t_start and settle must be >= 0 s")
@@ -139,17 +240,17 @@ class CurveOptions:
             raise InputError(f"criterion must be one of {', '.join(L.CRITERION_NAMES)}, got "
                              f"{self.criterion!r}")
         if self.search not in SEARCHES:
-            raise InputError(f"--search must be one of {', '.join(SEARCHES)}, got "
+            raise InputError(f"`search` must be one of {', '.join(SEARCHES)}, got "
                              f"{self.search!r}")
         if not (isinstance(self.chain, int) and 1 <= self.chain <= 1000):
-            raise InputError(f"--chain must be a whole number of frequencies, 1 or more, got "
+            raise InputError(f"`chain` must be a whole number of frequencies, 1 or more, got "
                              f"{self.chain!r}")
         if self.qp_limit is not None and (
                 isinstance(self.qp_limit, bool) or not isinstance(self.qp_limit, (int, float))
                 or not 0.0 < self.qp_limit < 100.0 or self.model == "39dof"):
-            raise InputError(f"--qp-limit is a Q/P ratio above 0 for --model 3dof or 9dof "
+            raise InputError(f"`qp_limit` is a Q/P ratio above 0 for `model` 3dof or 9dof "
                              f"(the 39dof model detects the derailment itself), got "
-                             f"{self.qp_limit!r} with --model {self.model}")
+                             f"{self.qp_limit!r} with `model` {self.model}")
         if self.grid_amplitudes is not None:
             a = [float(x) for x in self.grid_amplitudes]
             if not a or any(x < 0 for x in a):
@@ -193,20 +294,20 @@ def _check_plane_options(opts: CurveOptions) -> None:
     """The plane models have no guard, and the 3DOF model no vertical motion: refuse what they
     would silently ignore."""
     if opts.guard:
-        raise InputError(f"the {opts.model} model has no anti-derailment guard; drop --guard "
-                         "or use --model 39dof")
+        raise InputError(f"the {opts.model} model has no anti-derailment guard; drop `guard` "
+                         "or use `model` 39dof")
     if opts.model == "3dof" and opts.vertical_ratio:
-        raise InputError("the 3dof model has no vertical motion; drop --vertical-ratio or use "
-                         "--model 9dof or 39dof")
+        raise InputError("the 3dof model has no vertical motion; drop `vertical_ratio` or use "
+                         "`model` 9dof or 39dof")
     if (opts.scenario or {}).get("irregularity"):
         raise InputError(f"the {opts.model} model runs on the shaking alone; it takes no "
                          "irregularity")
     if opts.creep_method != "fastsim":
         raise InputError(f"the {opts.model} model has no FASTSIM patch (its creep force is a "
-                         "saturating linear law); drop --creep-method")
+                         "saturating linear law); drop `creep_method`")
     if opts.model == "3dof" and opts.criterion == "lift":
         raise InputError("the 3dof model has no vertical motion and no lift; its criterion "
-                         "is Q/P or unloading (use --model 9dof or 39dof with --criterion "
+                         "is Q/P or unloading (use `model` 9dof or 39dof with `criterion` "
                          "lift)")
 
 
@@ -219,11 +320,11 @@ class UncertaintyOptions:
     seed: int = 1
 
     def validated(self):
-        for name, v, lo in (("--samples", self.samples, 1), ("--seed", self.seed, 0)):
+        for name, v, lo in (("`samples`", self.samples, 1), ("`seed`", self.seed, 0)):
             if isinstance(v, bool) or not isinstance(v, int) or v < lo:
                 raise InputError(f"{name} must be a whole number >= {lo}, got {v!r}")
         if self.samples > 100000:
-            raise InputError(f"--samples {self.samples} is more than this study is for "
+            raise InputError(f"`samples` {self.samples} is more than this study is for "
                              "(at most 100000)")
         self.curve = self.curve.validated()
         if self.curve.grid_amplitudes is not None:

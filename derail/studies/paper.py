@@ -189,7 +189,7 @@ def _curve(out: Path, name: str, quick: bool, **kw):
     from derail.studies.limit_curve import CurveOptions, limit_curve, parse_frequencies
 
     f = [1.0, 1.5, 2.0] if quick else parse_frequencies("0.5:3.0:0.25")
-    opts = CurveOptions(frequencies=f, tol=0.01 if quick else 1e-3, **kw)
+    opts = CurveOptions(frequencies=f, tol_m=0.01 if quick else 1e-3, **kw)
     return limit_curve(opts, out / f"limit_curve_{name}.h5")
 
 
@@ -315,8 +315,8 @@ def _above_3dof(res, path: Path, folder) -> Row:
     c = o.curve
     cmd = (f"derail uncertainty --model 3dof --qp-limit {QP_LIMIT_3DOF:g} --samples "
            f"{o.samples} --seed {o.seed} --frequencies "
-           f"{','.join(f'{f:g}' for f in sorted(c.frequencies))} --tol {c.tol:g} "
-           f"--amp-max {c.amp_max:g} --speed-kmh {c.speed_kmh:g} -o {folder}")
+           f"{','.join(f'{f:g}' for f in sorted(c.frequencies))} --tol {c.tol_m:g} "
+           f"--amp-max {c.amp_max_m:g} --speed-kmh {c.speed_kmh:g} -o {folder}")
     if not path.exists():
         return Row(q, "yes", f"no 3DOF band: run `{cmd}`", "no value")
     other = uq.read_uncertainty(path)

@@ -4,7 +4,7 @@ drives them).
 Each search proves its limit the same way: a derailing run at it and a safe run within ``tol``
 below. What differs is how many runs they take to get there.
 
-* ``bisection`` halves [amp_min, amp_max] down to ``tol`` (``bisect_edge``).
+* ``bisection`` halves [amp_min_m, amp_max_m] down to ``tol`` (``bisect_edge``).
 * ``bracket`` tries amplitudes on the grid k x tol only: a first bracket grown from a
   neighbouring frequency's limit, then bisection on the grid (``bracket_point``).
 * ``margin`` (default) is the bracket search steered by what a safe run measured on the way:
@@ -21,7 +21,7 @@ below. What differs is how many runs they take to get there.
   after two predicted runs in a row with the same outcome, or where no margin rises, the
   step is the bracket search's (grow, or halve on the grid): a margin that is not monotone,
   or one that jumps (a wheel that suddenly climbs), costs runs, never the answer. A chain's
-  first point starts at half of amp_max and runs amp_max only if that half is safe.
+  first point starts at half of amp_max_m and runs amp_max_m only if that half is safe.
 
 For a response monotone in the amplitude every search on the grid finds the same grid point,
 whatever its path: the margins change the cost, not the result. Where the response is not
@@ -120,7 +120,7 @@ def bracket_point(at, k_lo, k_max, guess, tol, refuse, steer=None):
     k x tol (memoized by the caller). The bracket search when ``steer`` is None: without a
     guess it first checks that ``k_max`` derails. Else ``steer(k_lo, k_hi)`` -> the grid point
     a prediction proposes (or None), tried first; and without a guess the halving starts at
-    once, ``k_max`` being run only if the first half's run is safe (then at once: an amp_max
+    once, ``k_max`` being run only if the first half's run is safe (then at once: an amp_max_m
     that does not derail is refused after two runs)."""
     k_hi = None
     streak = [None, 0]  # outcome of the last predicted runs, and how many in a row
@@ -129,7 +129,7 @@ def bracket_point(at, k_lo, k_max, guess, tol, refuse, steer=None):
         return None if steer is None or streak[1] >= MAX_STREAK else steer(lo, hi)
 
     def none_derails():
-        refuse(f"{k_max * tol * 1e3:g} mm does not derail; raise amp_max")
+        refuse(f"{k_max * tol * 1e3:g} mm does not derail; raise amp_max_m")
 
     def record(r, predicted):
         if not predicted:
@@ -269,7 +269,7 @@ def grid_search(run, tol, k_lo, k_max, refuse, *, guess=None, margins=None, slop
         return res[k]
 
     if k_lo > 0 and at(k_lo)["derailed"]:
-        refuse(f"{k_lo * tol * 1e3:g} mm already derails; lower amp_min", safe_at_max=False)
+        refuse(f"{k_lo * tol * 1e3:g} mm already derails; lower amp_min_m", safe_at_max=False)
     steer = margin_steer(res, margins, tol, k_max, slope) if margins is not None else None
     k_hi = bracket_point(at, k_lo, k_max, guess, tol, refuse, steer)
     k_hi, nonmono = scan_below(at, k_hi, k_lo, scan_k, scan_margin, criterion)

@@ -1,15 +1,31 @@
 """The limit amplitude of the artificial wave at one frequency when one value of the vehicle
-file is scaled by each factor: which estimate the answer hangs on (docs/seismic.md)."""
+file is scaled by each factor: which estimate the answer hangs on (docs/seismic.md).
+
+A case is one (value, factor); the base case (nothing scaled) is found first and seeds every
+other case's search (its first bracket only: each limit is proven by its own runs). The study
+is kept case by case in its store and resumes (``derail.studies.engine``)."""
 
 from __future__ import annotations
 
+import dataclasses
+import json
 import math
+from pathlib import Path
+
+import numpy as np
 
 from derail.errors import InputError
+from derail.studies.engine import StudyResult, open_study, runs_made, sweep
 from derail.studies.executor import Executor
+from derail.studies.points import CurvePoint
+
+KIND = "sensitivity"
+BASE = ("", 1.0)
 
 
 def base_value(name: str, vehicle: str = "shinkansen") -> float:
+    """The value ``name`` (SECTION.KEY) of the vehicle file, or an InputError naming the
+    values of that key in other sections."""
     from derail.vehicle.parameters import load_vehicle
 
     veh = load_vehicle(vehicle)
@@ -21,53 +37,175 @@ def base_value(name: str, vehicle: str = "shinkansen") -> float:
     return veh.values[name]
 
 
-def sensitivity(frequency: float, parameters, factors, *, tol=1e-3, workers=None,
-                progress=None, **curve_kw) -> dict:
-    """The limit amplitude at ``frequency`` with each parameter scaled by each factor (and
-    the base). {"base_limit_m", "parameters": {name: {factor: limit_m}}, "points": [...]}"""
-    from derail.studies.limit_curve import CurveOptions, WaveRunner, solve_point
+@dataclasses.dataclass(frozen=True, eq=False)
+class SensitivityResult(StudyResult):
+    """A sensitivity study: its points are the cases' ``CurvePoint`` (base first), with
+    ``frequency_hz``, ``base_limit_m`` [m], ``parameters`` {name: {factor: limit [m]}},
+    ``base_values`` and ``modes``."""
 
-    if not parameters:
-        raise InputError("give at least one --parameter SECTION.KEY")
-    if not factors or any(not (f > 0 and math.isfinite(f)) for f in factors):
-        raise InputError(f"--factors must be positive numbers, got {factors}")
+    frequency_hz: float = math.nan
+    base_limit_m: float = math.nan
+    parameters: dict = dataclasses.field(default_factory=dict)
+    base_values: dict = dataclasses.field(default_factory=dict)
+    modes: dict = dataclasses.field(default_factory=dict)
+    cases: tuple = ()
+
+
+def _case_options(frequency, tol_m, case, bases, curve_kw):
+    from derail.studies.options import CurveOptions
+
+    name, fac = case
+    sc = {"vehicle": {"overrides": {name: bases[name] * fac}}} if name else {}
+    return CurveOptions(frequencies=[frequency], tol_m=tol_m, scenario=sc,
+                        **curve_kw).validated()
+
+
+def sensitivity(frequency: float, parameters, factors, *, tol_m=1e-3, out=None, workers=None,
+                scheduler=None, progress=None, fresh: bool = False, tol=None,
+                **curve_kw) -> SensitivityResult:
+    """The limit amplitude at one frequency with each vehicle value scaled by each factor.
+
+    Parameters
+    ----------
+    frequency : float
+        The artificial wave's frequency [Hz].
+    parameters : list of str
+        Values of the vehicle file by their dotted names (``lateral_damper.damping``).
+    factors : list of float
+        Factors (> 0) on each value.
+    tol_m : float
+        The tolerance of each limit [m].
+    out : str or Path, optional
+        The study's HDF5 file, rewritten after every case; a rerun resumes from it.
+    workers, scheduler, progress, fresh
+        As for ``limit_curve``.
+    **curve_kw
+        Other ``CurveOptions`` (``amp_max_m``, ``speed_kmh``, ...).
+
+    Returns
+    -------
+    SensitivityResult
+        The cases' points and the limits by parameter and factor.
+
+    Raises
+    ------
+    InputError
+        No parameter, a factor that is not positive, a scaled value that is not a valid
+        vehicle, ``out`` of other inputs.
+
+    Examples
+    --------
+    >>> from derail.studies.sensitivity import base_value
+    >>> base_value("car_body.mass") > 0
+    True
+    """
+    from derail.studies.limit_curve import WaveRunner, solve_point
     from derail.vehicle.parameters import load_vehicle
 
-    tasks = [(p, f) for p in parameters for f in factors]
+    if tol is not None:
+        import warnings
+
+        warnings.warn("sensitivity(tol=...) is deprecated: use tol_m", DeprecationWarning,
+                      stacklevel=2)
+        tol_m = tol
+    if not parameters:
+        raise InputError("give at least one `parameters` SECTION.KEY")
+    if not factors or any(not (f > 0 and math.isfinite(f)) for f in factors):
+        raise InputError(f"`factors` must be positive numbers, got {factors}")
+    cases = [(p, float(f)) for p in parameters for f in factors]
     bases = {p: base_value(p) for p in parameters}
-    for name, fac in tasks:  # every case's vehicle is checked before any run
+    for name, fac in cases:  # every case's vehicle is checked before any run
         try:
             load_vehicle("shinkansen", {name: bases[name] * fac})
         except InputError as exc:
             raise InputError(f"{name} x {fac:g} = {bases[name] * fac:g} is not a valid "
                              f"vehicle: {exc}") from None
-    executor = Executor(workers)
-    seed = {}
+    base_opts = _case_options(frequency, tol_m, BASE, bases, curve_kw)
+    executor = Executor(workers, scheduler)
+    every = [BASE] + [c for c in cases if c != BASE]
+    store = _store(out, base_opts, every, bases) if out is not None else None
+    with open_study(store, fresh) as st:
+        read = dict(st.points) if st is not None else {}
+        done = dict(read)
 
-    def one(task):
-        name, fac = task
-        sc = {"vehicle": {"overrides": {name: bases[name] * fac}}} if name else {}
-        o = CurveOptions(frequencies=[frequency], tol=tol, scenario=sc, **curve_kw).validated()
-        ev = WaveRunner(o, stop=executor.stop)
-        # the bracket search starts from the base limit (the first bracket only: the limit
-        # is proven by its own runs)
-        return solve_point(ev, frequency, o, guess=seed.get("base"))
+        def solve(case, finished, report):
+            o = _case_options(frequency, tol_m, case, bases, curve_kw)
+            guess = done[BASE].limit_amplitude_m if BASE in done else None
+            pt = solve_point(WaveRunner(o, stop=executor.stop), frequency, o, guess=guess)
+            finished(_Case(case, pt))
+            return [_Case(case, pt)]
 
-    res = {("", 1.0): one(("", 1.0))}
-    seed["base"] = res[("", 1.0)]["limit_amplitude_m"]
-    if progress is not None:
-        progress(1, 1 + len(tasks), f"base: {seed['base'] * 1e3:.1f} mm")
-    for k, (task, pt) in enumerate(executor.map(one, tasks), start=2):
-        res[task] = pt
-        if progress is not None:
-            progress(k, 1 + len(tasks), f"{task[0]} x {task[1]:g}: "
-                                        f"{pt['limit_amplitude_m'] * 1e3:.1f} mm")
-    out = {"frequency_hz": frequency, "base_limit_m": res[("", 1.0)]["limit_amplitude_m"],
-           "parameters": {p: {f"{f:g}": res[(p, f)]["limit_amplitude_m"] for f in factors}
-                          for p in parameters},
-           "base_values": bases, "modes": {f"{t[0] or 'base'}@{t[1]:g}": r["mode"]
-                                           for t, r in res.items()},
-           "points": [{"parameter": t[0], "factor": t[1], "limit_amplitude_m":
-                       r["limit_amplitude_m"], "mode": r["mode"], "runs": len(r["runs"])}
-                      for t, r in res.items()]}
-    return out
+        def describe(c):
+            name = f"{c.case[0]} x {c.case[1]:g}" if c.case[0] else "base"
+            return f"{name}: {c.point.limit_amplitude_m * 1e3:.1f} mm"
+
+        for todo in ([BASE], every[1:]):  # the base first: it seeds every other case
+            done.update(sweep(executor, [c for c in todo if c not in done], solve,
+                              store=st, key=lambda c: c.case, total=len(every),
+                              progress=progress, describe=describe, known=done,
+                              read_back_note=""))
+        pts = {c: done[c].point for c in every}
+        return _result(frequency, pts, parameters, factors, bases, out,
+                       runs_made(pts.values(), [c.point for c in read.values()]), len(read))
+
+
+@dataclasses.dataclass(frozen=True)
+class _Case:
+    """A case of the study as its store keeps it: (parameter, factor) and its point."""
+
+    case: tuple
+    point: CurvePoint
+
+    def to_dict(self) -> dict:
+        return {"parameter": self.case[0], "factor": self.case[1],
+                "point": self.point.to_dict()}
+
+    @classmethod
+    def from_dict(cls, d: dict):
+        return cls((d["parameter"], float(d["factor"])), CurvePoint.from_dict(d["point"]))
+
+
+def _result(frequency, pts, parameters, factors, bases, out, runs, read_back):
+    return SensitivityResult(
+        points=tuple(pts.values()), out=Path(out) if out is not None else None, runs=runs,
+        read_back=read_back, frequency_hz=frequency,
+        base_limit_m=pts[BASE].limit_amplitude_m,
+        parameters={p: {f"{f:g}": pts[(p, float(f))].limit_amplitude_m for f in factors}
+                    for p in parameters},
+        base_values=bases, cases=tuple(pts),
+        modes={f"{c[0] or 'base'}@{c[1]:g}": p.mode for c, p in pts.items()})
+
+
+def _store(path, base_opts, cases, bases):
+    """The study's store: a point per case, proven by its own runs."""
+    from derail.studies import curve_file
+    from derail.studies.store import Store
+
+    def verify(c):
+        o = dataclasses.replace(base_opts, scenario={})  # the bracket and tol are the same
+        return curve_file.unproven(c.point, o)
+
+    prov = {**curve_file.provenance(base_opts), "frequency_hz": base_opts.frequencies[0],
+            "cases": json.dumps([list(c) for c in cases]), "base values": json.dumps(bases)}
+    return Store(path, KIND, prov, key=lambda c: c.case,
+                 options={**dataclasses.asdict(base_opts), "cases": [list(c) for c in cases]},
+                 layout=_layout, record=_Case, verify=verify)
+
+
+def _layout(h, cases) -> None:
+    """One row per case: the scaled value, its factor, the limit, the mode, the runs."""
+    from derail.io import hdf5_axis, hdf5_column
+
+    axis = hdf5_axis(h, "case", np.arange(len(cases), dtype=np.int64), "1",
+                     "case: a value of the vehicle file scaled by a factor (the base: none)")
+    hdf5_column(h, "parameter", [c.case[0] or "base" for c in cases], axis, "1",
+                "the scaled value of the vehicle file (SECTION.KEY)")
+    hdf5_column(h, "factor", np.array([c.case[1] for c in cases], dtype=float), axis, "1",
+                "the factor on the value")
+    hdf5_column(h, "limit_amplitude_m", np.array([c.point.limit_amplitude_m for c in cases],
+                                                 dtype=float), axis, "m",
+                "limit amplitude (0-peak) of the lateral shaking")
+    hdf5_column(h, "mode", [c.point.mode or "none" for c in cases], axis, "1",
+                "derailment mode at the limit")
+    hdf5_column(h, "runs", np.array([len(c.point.runs) for c in cases], dtype=np.int64), axis,
+                "1", "runs of the search")

@@ -11,11 +11,13 @@ import json
 import threading
 from pathlib import Path
 
+import numpy as np
+
 from derail import __version__
 from derail.errors import InputError
 from derail.provenance import digest
 
-HINT = "rerun with --fresh to replace it, or give another --out"
+HINT = "rerun with `fresh=True` to replace it, or give another `out`"
 
 
 class Store:
@@ -28,10 +30,13 @@ class Store:
     ``record`` (a ``records.Record`` class) is what the points read back are made into;
     ``verify(point)`` says what is wrong with a point read back (None: it is proven by its
     own runs). Every write stores a digest of the points, checked on reading back.
+    ``total``: the points of the whole study (the file says ``complete`` when it has them
+    all); ``arrays``: fields of a point kept as datasets by ``layout`` rather than in the
+    JSON, which ``reread(path, points)`` puts back into the points read back.
     """
 
     def __init__(self, path, kind: str, provenance: dict, *, key, options=None, grows=(),
-                 layout=None, record=None, verify=None):
+                 layout=None, record=None, verify=None, total=None, arrays=(), reread=None):
         self.path = Path(path)
         self.kind = kind
         self.provenance = dict(provenance)
@@ -41,6 +46,9 @@ class Store:
         self.layout = layout
         self.record = record
         self.verify = verify
+        self.total = total
+        self.arrays = tuple(arrays)
+        self.reread = reread
         self.points: dict = {}
         self._held = False
         self._lock = threading.Lock()
@@ -89,6 +97,8 @@ class Store:
                              f"({'; '.join(self._what(k, stored) for k in changed)}); {HINT}",
                              path=str(self.path))
         pts = stored["points"]
+        if self.reread is not None:
+            pts = self.reread(self.path, pts)
         if self.record is not None:
             try:
                 pts = [self.record.from_dict(p) for p in pts]
@@ -136,9 +146,11 @@ class Store:
             h.attrs["derail_version"] = __version__
             h.attrs["provenance"] = json.dumps(self.provenance)
             h.attrs["options"] = json.dumps(self.options, default=str)
-            text = json.dumps([_plain(p) for p in pts], default=float)
+            text = json.dumps([_plain(p, self.arrays) for p in pts], default=float)
             h.attrs["points"] = text
             h.attrs["points_digest"] = digest(text)
+            if self.total is not None:
+                h.attrs["complete"] = np.int8(len(pts) >= self.total)
             if self.layout is not None:
                 self.layout(h, pts)
 
@@ -176,6 +188,22 @@ def read(path, kind: str, hint: str = "") -> dict:
                          f"truncated?){tail}", path=str(path)) from None
 
 
-def _plain(point):
-    """A point as plain JSON values (a record as its dict)."""
-    return point.to_dict() if hasattr(point, "to_dict") else point
+def complete(path, kind: str) -> bool:
+    """True when ``path`` is a store of ``kind`` that holds every point of its study (a
+    finished study, not an interrupted one)."""
+    import h5py
+
+    path = Path(path)
+    if not path.exists():
+        return False
+    try:
+        with h5py.File(path, "r") as h:
+            return h.attrs.get("format") == f"derail {kind}" and bool(h.attrs.get("complete"))
+    except OSError:
+        return False
+
+
+def _plain(point, arrays=()):
+    """A point as plain JSON values (a record as its dict), without the fields ``arrays``."""
+    d = point.to_dict() if hasattr(point, "to_dict") else point
+    return {k: v for k, v in d.items() if k not in arrays} if arrays else d

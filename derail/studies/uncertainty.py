@@ -20,6 +20,7 @@ import dataclasses
 import math
 from pathlib import Path
 
+from derail.errors import InputError
 from derail.studies.band import (  # noqa: F401  (the band's API, as before the split)
     MODES,
     PERCENTILES,
@@ -40,7 +41,6 @@ from derail.studies.uncertainty_file import (  # noqa: F401  (the file's API)
     MODE_FLAGS,
     NOMINAL,
     PAPER_POINTS,
-    read_uncertainty,
     write_tables,
 )
 
@@ -85,9 +85,9 @@ def unproven(s: SampleCurve, uo: UncertaintyOptions, expected: dict) -> str | No
         return f"sample {s.sample}: not every frequency"
     for p in s.points:
         if p.method == "censored":
-            top = [r for r in p.runs if abs(r.amplitude_m - uo.curve.amp_max) < 1e-12]
+            top = [r for r in p.runs if abs(r.amplitude_m - uo.curve.amp_max_m) < 1e-12]
             if not top or top[0].derailed:
-                return f"sample {s.sample}: {p.frequency_hz:g} Hz no safe run at amp_max"
+                return f"sample {s.sample}: {p.frequency_hz:g} Hz no safe run at amp_max_m"
             continue
         why = point_unproven(p, uo.curve)
         if why:
@@ -98,7 +98,7 @@ def unproven(s: SampleCurve, uo: UncertaintyOptions, expected: dict) -> str | No
 def solve_sample(evaluate, opts, nominal: dict, stop=None, on_run=None) -> list:
     """One sample's points, frequency by frequency (sorted; ``engine.walk_chain``): each
     search's first guess is the nominal limit scaled by the ratio of the sample's limit to the
-    nominal one at the frequency before. A frequency where amp_max does not derail is
+    nominal one at the frequency before. A frequency where amp_max_m does not derail is
     censored (its limit inf)."""
     from derail.studies.limit_curve import BracketError, solve_point
     from derail.studies.search import margin_parts, relative_slope
@@ -257,3 +257,27 @@ def _study(uo, executor, st, progress) -> dict:
 
 def _mm(a: float) -> str:
     return f"{a * 1e3:.0f}" if math.isfinite(a) else "none"
+
+
+def read_uncertainty(path) -> dict:
+    """A study file read back as ``uncertainty`` returns it (the nominal curve, the samples,
+    the parameters, the options), or an InputError naming the file."""
+    from derail.studies import store
+    from derail.studies.options import CurveOptions, from_stored
+
+    d = store.read(path, KIND)
+    try:
+        o = dict(d["options"])
+        uo = UncertaintyOptions(from_stored(CurveOptions, {k: v for k, v in o.items()
+                                                           if k not in ("samples", "seed")}),
+                                samples=int(o["samples"]), seed=int(o["seed"]))
+        pts = {p["sample"]: SampleCurve.from_dict(p) for p in d["points"]}
+    except (TypeError, ValueError, KeyError) as exc:
+        raise InputError(f"holds a study this version cannot read ({exc})",
+                         path=str(path)) from None
+    if NOMINAL not in pts:
+        raise InputError("holds no finished curve yet", path=str(path))
+    return UncertaintyResult(points=tuple(pts[k] for k in sorted(pts) if k != NOMINAL),
+                             out=Path(path), read_back=len(pts),
+                             nominal=tuple(pts[NOMINAL].points),
+                             parameters=tuple(pts[NOMINAL].values), options=uo)

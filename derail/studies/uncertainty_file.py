@@ -8,10 +8,8 @@ from pathlib import Path
 
 import numpy as np
 
-from derail.errors import InputError
 from derail.kernels.layout import MODE_NAMES, PLANE_MODE_NAMES
 from derail.studies.band import PERCENTILES, band, limits, modes
-from derail.studies.points import SampleCurve
 from derail.studies.sampling import log_scaled, ranged
 
 KIND = "uncertainty study"
@@ -49,7 +47,7 @@ def layout(h, pts, uo, veh) -> None:
                     dtype=np.int64).reshape(lim.shape)
     for name, data, units, long_name, extra in (
             ("limit_amplitude_m", lim, "m", "limit amplitude (0-peak) of the lateral shaking "
-             "(inf: no derailment up to amp_max)", {}),
+             "(inf: no derailment up to amp_max_m)", {}),
             ("mode", code, "1", "derailment mode at the limit", flags),
             ("rocking", rock, "1", "a side rocked off its rails before the derailment",
              {"flag_values": np.array([0, 1], np.int8), "flag_meanings": "no rocking"}),
@@ -123,28 +121,3 @@ def write_tables(result, b: dict, infl: dict, folder) -> list:
               ([f"{f:g}", k + 1, name, f"{r:.4f}", f"{pv:.3g}"]
                for f, ranked in infl.items() for k, (name, r, pv) in enumerate(ranked)))
     return paths
-
-
-def read_uncertainty(path) -> dict:
-    """A study file read back as ``uncertainty`` returns it (the nominal curve, the samples,
-    the parameters, the options), or an InputError naming the file."""
-    from derail.studies import store
-    from derail.studies.options import CurveOptions, UncertaintyOptions
-    from derail.studies.uncertainty import UncertaintyResult
-
-    d = store.read(path, KIND)
-    try:
-        o = dict(d["options"])
-        uo = UncertaintyOptions(CurveOptions(**{k: v for k, v in o.items()
-                                                if k not in ("samples", "seed")}),
-                                samples=int(o["samples"]), seed=int(o["seed"]))
-        pts = {p["sample"]: SampleCurve.from_dict(p) for p in d["points"]}
-    except (TypeError, ValueError, KeyError) as exc:
-        raise InputError(f"holds a study this version cannot read ({exc})",
-                         path=str(path)) from None
-    if NOMINAL not in pts:
-        raise InputError("holds no finished curve yet", path=str(path))
-    return UncertaintyResult(points=tuple(pts[k] for k in sorted(pts) if k != NOMINAL),
-                             out=Path(path), read_back=len(pts),
-                             nominal=tuple(pts[NOMINAL].points),
-                             parameters=tuple(pts[NOMINAL].values), options=uo)
