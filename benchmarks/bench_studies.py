@@ -129,7 +129,7 @@ def paper_case(search: str) -> dict:
     """The full paper report in a new folder (every study computed; kernels warm), its limit
     curves by ``search`` (bisection: the previous search; the other studies do not search)."""
     from derail.studies import limit_curve as lc
-    from derail.studies.paper import run_report
+    from derail.report.paper import run_report
 
     plain = lc.CurveOptions
     lc.CurveOptions = functools.partial(plain, search=search)  # read by paper._curve

@@ -7,7 +7,12 @@ import itertools
 import numpy as np
 import pytest
 
-from derail.plot import figures, seismic
+from derail.plot import curve_figure as curve
+from derail.plot import input_figures as inputs
+from derail.plot import mode_figures as modes
+from derail.plot import mounting_figures as mounting_plot
+from derail.plot import run_figure as run
+from derail.plot import seismic
 
 
 def text_problems(fig) -> list:
@@ -81,15 +86,17 @@ def _drawn_texts(fig):
 @pytest.fixture
 def drawn(monkeypatch, tmp_path):
     """The figures drawn in the test, kept instead of closed."""
+    from derail.plot import band_figures, canvas
+
     figs = []
-    save = figures._save
+    save = canvas._save
 
     def keep(fig, path, dpi=110):
         figs.append(fig)
         return save(fig, path, dpi)
 
-    monkeypatch.setattr(figures, "_save", keep)
-    monkeypatch.setattr(seismic, "_save", keep)
+    for module in (inputs, run, curve, modes, mounting_plot, seismic, band_figures):
+        monkeypatch.setattr(module, "_save", keep)
     return figs
 
 
@@ -103,7 +110,7 @@ def test_geometry_and_limit_curve_figures(drawn, tmp_path):
     from derail.contact.geometry import TrackSetup, contact_tables
     from derail.studies.points import CurvePoint, CurveRun
 
-    figures.geometry_figure(contact_tables(TrackSetup(wheel="shinkansen", rail="jis60",
+    inputs.geometry_figure(contact_tables(TrackSetup(wheel="shinkansen", rail="jis60",
                                                       wheel_radius=0.43)), tmp_path / "g.png")
     run = dict(derailed=True, status=1, mode="jumping", wheel=3, time_s=1.4,
                max_q_over_p=2.0, max_q_over_p_15ms=1.8, max_unloading=1.0, mode_load=0.0,
@@ -117,7 +124,7 @@ def test_geometry_and_limit_curve_figures(drawn, tmp_path):
                               runs=runs))
     other = [CurvePoint(**{**p.to_dict(), "limit_amplitude_m": p.limit_amplitude_m * 0.8,
                            "runs": []}) for p in pts]
-    figures.limit_curve_figure(pts, tmp_path / "c.png", others={"3dof": other},
+    curve.limit_curve_figure(pts, tmp_path / "c.png", others={"3dof": other},
                                title="derailment limit: shinkansen car, its own wheel on "
                                      "jis60 rail, artificial wave, 200 km/h, 39dof")
     _check(drawn)
@@ -127,7 +134,7 @@ def test_geometry_and_limit_curve_figures(drawn, tmp_path):
 def test_run_figure(drawn, tmp_path):
     from derail.run.simulate import simulate
 
-    figures.trajectory_figure(simulate("artificial_wave", duration=1.0), tmp_path / "r.png")
+    run.trajectory_figure(simulate("artificial_wave", duration=1.0), tmp_path / "r.png")
     _check(drawn)
 
 
@@ -173,7 +180,7 @@ def test_record_figure(drawn, tmp_path):
 
     rec = ex.process_record(ex.read_record(SCENARIO_DIR.parent / "records" / "kobe_kjma_rsn1106"
                                            / "RSN1106_KOBE_KJM000.AT2"), highpass_hz=0.05)
-    figures.excitation_figure(deck_motion(rec, 0.8, 0.05), tmp_path / "e.png")
+    inputs.excitation_figure(deck_motion(rec, 0.8, 0.05), tmp_path / "e.png")
     _check(drawn)
     ax = drawn[0].axes[0]
     lo, hi = ax.get_xlim()
@@ -207,7 +214,7 @@ def test_seismic_study_figures(drawn, tmp_path):
 def test_modes_figure(drawn, tmp_path):
     from derail.studies.modes import linear_model, natural_modes
 
-    figures.modes_figure(natural_modes(linear_model()), tmp_path / "m.png")
+    modes.modes_figure(natural_modes(linear_model()), tmp_path / "m.png")
     _check(drawn)
 
 
@@ -216,7 +223,7 @@ def test_irregularity_and_mounting_figures(drawn, tmp_path):
 
     x, v, slope = synthesize("paper-lateral", 400.0, 0.25, (1.0, 100.0), 3)
     irr = Irregularity(0.25, v, np.zeros_like(v), np.zeros_like(v), slope)
-    figures.irregularity_figure(irr, {"lateral": ("paper-lateral", v)}, tmp_path / "i.png")
+    inputs.irregularity_figure(irr, {"lateral": ("paper-lateral", v)}, tmp_path / "i.png")
     t = np.linspace(0.0, 2.0, 400)
     recs = [{"time": t, "q_over_p": 0.6 * t, "contact": np.where(t > 1.0, 3, 1),
              "lateral_m": -0.004 * t, "attack_angle_rad": a, "mu": mu,
@@ -224,7 +231,7 @@ def test_irregularity_and_mounting_figures(drawn, tmp_path):
                         "(flange tip over the rail crown)",
              "limit_q_over_p": 1.1 - 3 * a, "nadal_q_over_p": 0.9 if mu < 0.2 else 0.7}
             for a in (-0.03, 0.0, 0.03) for mu in (0.1, 0.25)]
-    figures.mounting_figures(recs, tmp_path)
+    mounting_plot.mounting_figures(recs, tmp_path)
     _check(drawn)
 
 
@@ -232,7 +239,6 @@ def test_uncertainty_figures(drawn, tmp_path, monkeypatch):
     from derail.plot import band_figures
     from derail.studies.uncertainty import PAPER_POINTS, fragility
 
-    monkeypatch.setattr(band_figures, "_save", figures._save)  # the keeping one
     f = [0.5, 0.75, 1.0, 1.25, 1.5, 1.75, 2.0, 2.25, 2.5, 2.75, 3.0]
     rng = np.random.default_rng(2)
     nominal = np.array([0.37, 0.22, 0.16, 0.12, 0.13, 0.12, 0.07, 0.07, 0.06, 0.06, 0.06])
@@ -249,7 +255,7 @@ def test_uncertainty_figures(drawn, tmp_path, monkeypatch):
     band_figures.fragility_figure(b, lim, tmp_path / "f.png", frequencies=[1.0, 1.5, 2.5],
                                   title=f"fragility: {what}")
     pts = [figures_point(fq, a) for fq, a in zip(f, nominal, strict=True)]
-    figures.limit_curve_figure(pts, tmp_path / "c.png", paper_points=PAPER_POINTS,
+    curve.limit_curve_figure(pts, tmp_path / "c.png", paper_points=PAPER_POINTS,
                                title="derailment limit: 39-DOF model, guard, 9DOF and 3DOF")
     _check(drawn)
 

@@ -7,7 +7,7 @@ import re
 import pytest
 
 from derail.errors import InputError
-from derail.studies.paper import READ_ONLY, STUDIES, run_report
+from derail.report.paper import READ_ONLY, STUDIES, run_report
 
 pytestmark = pytest.mark.slow  # whole commands, reports and clusters
 

@@ -244,7 +244,7 @@ def test_fragility_fit_is_the_lognormal_maximum_likelihood():
 
 @pytest.mark.slow
 def test_the_paper_report_reads_the_band_and_pairs_the_3dof_samples(threads, tmp_path):
-    from derail.studies.paper import band_study
+    from derail.report.paper import band_study
 
     res, path = threads
     missing = band_study(tmp_path, False, tmp_path / "none", tmp_path / "none3")

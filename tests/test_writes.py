@@ -46,7 +46,7 @@ def test_a_figure_rewrite_that_fails_keeps_the_old_figure(tmp_path):
     matplotlib.use("Agg")
     from matplotlib.figure import Figure
 
-    from derail.plot.figures import _save
+    from derail.plot.canvas import _save
 
     fig = Figure()
     fig.subplots().plot([0, 1], [0, 1])

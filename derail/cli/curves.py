@@ -88,7 +88,7 @@ def limit_curve_cmd(
     """Derailment-limit curve: per frequency the smallest derailing amplitude (Figure 14)."""
     import time as _t
 
-    from derail.plot.figures import limit_curve_figure
+    from derail.plot.curve_figure import limit_curve_figure
     from derail.studies import limit_curve as lc
     from derail.studies.executor import check_scheduler
 
@@ -157,7 +157,7 @@ def mounting(
     as_json: Annotated[bool, typer.Option("--json", help="print JSON")] = False,
 ):
     """Single-wheelset flange mounting under ramped loads (the paper's Figures 8 to 10)."""
-    from derail.plot.figures import mounting_figures
+    from derail.plot.mounting_figures import mounting_figures
     from derail.studies import mounting as mt
     from derail.studies.limit_curve import parse_frequencies
 

@@ -113,7 +113,7 @@ def geometry(
         tables.to_csv(out / "geometry.csv")
         fig = None
         if plot:
-            from derail.plot.figures import geometry_figure
+            from derail.plot.input_figures import geometry_figure
 
             fig = geometry_figure(tables, out / "geometry.png")
     except DerailError as exc:
@@ -205,7 +205,7 @@ def excitation(
     import numpy as np
 
     from derail.io import atomic_write
-    from derail.plot.figures import excitation_figure, irregularity_figure
+    from derail.plot.input_figures import excitation_figure, irregularity_figure
     from derail.track import excitation as ex
 
     try:

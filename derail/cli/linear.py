@@ -37,7 +37,7 @@ def modes(
     """Natural frequencies, damping ratios and shapes of the vehicle linearised at its static
     equilibrium on ideal track (tread contact, linear creep): a table, modes.csv and a figure
     of the car body's sway/roll shapes; with --speeds, the least-damped mode against speed."""
-    from derail.plot.figures import modes_figure
+    from derail.plot.mode_figures import modes_figure
     from derail.studies.modes import linear_model, natural_modes, speed_sweep
 
     files = [out / "modes.csv", out / "modes.png"] + (

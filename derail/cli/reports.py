@@ -59,7 +59,7 @@ def paper(
 ):
     """Run the paper's studies (Figs. 2-3, 8-10, 11, 12-13, 14) and write OUT/report.md with
     its figures; studies already run with the same inputs and code are read back."""
-    from derail.studies.paper import run_report
+    from derail.report.paper import run_report
 
     def progress(k, n, note):
         if not quiet:

@@ -99,7 +99,7 @@ def run(
         written.append(output)
         fig = None
         if plot:
-            from derail.plot.figures import trajectory_figure
+            from derail.plot.run_figure import trajectory_figure
 
             fig = trajectory_figure(res, output.with_suffix(".png"))
     if as_json:
@@ -129,7 +129,7 @@ def plot_cmd(
              "lift, roll (default: all but acceleration)")] = None,
 ):
     """Figures of a run, like the paper's Figures 11 to 13."""
-    from derail.plot.figures import trajectory_figure
+    from derail.plot.run_figure import trajectory_figure
     from derail.run.simulate import read_result
 
     target = output or trajectory.with_suffix(".png")

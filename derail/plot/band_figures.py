@@ -8,7 +8,8 @@ from pathlib import Path
 
 import numpy as np
 
-from derail.plot.figures import MODE_MARKS, _plt, _save
+from derail.plot.canvas import _plt, _save
+from derail.plot.curve_figure import MODE_MARKS
 
 
 def band_figure(band: dict, path, title="", paper_points=()) -> Path:

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from derail.plot.figures import _plt, _save
+from derail.plot.canvas import _plt, _save
 
 #: the zoom column of the record figure: this long before the derailment, and after it [s]
 ZOOM_BEFORE_S = 1.5

@@ -42,13 +42,9 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import threading
 from pathlib import Path
 
-import numpy as np
-
 from derail.errors import InputError
-from derail.kernels import layout as L
 from derail.studies.curve_file import (  # noqa: F401  (the curve file's API)
     POINT_FROM_RUN,
     RUN_MARGINS,
@@ -76,7 +72,8 @@ from derail.studies.options import (  # noqa: F401  (the options' API)
     parse_frequencies,
     parse_values,
 )
-from derail.studies.points import CurvePoint, CurveRun
+from derail.studies.points import CurvePoint
+from derail.studies.runners import WaveRunner  # noqa: F401  (the curve's runner)
 from derail.studies.search import (  # noqa: F401  (BRACKET_STEP, bisect_edge: the searches' API)
     BRACKET_STEP,
     bisect_edge,
@@ -95,77 +92,6 @@ class BracketError(InputError):
         super().__init__(message)
         self.runs = list(runs)
         self.safe_at_max = safe_at_max
-
-
-class WaveRunner:
-    """Runs the wave of the curve's options at one (frequency, amplitude) on a shared model
-    (thread-safe: a run swaps in its own track-motion table); returns the run's record."""
-
-    def __init__(self, opts: CurveOptions, stop: threading.Event | None = None):
-        from derail.run.assembly import build_model, static_equilibrium
-
-        self.opts = opts
-        self.stop = stop or threading.Event()  # set: every run in flight ends (RunInterrupted)
-        model = build_model(base_scenario(opts))
-        if opts.model in ("3dof", "9dof"):
-            from derail.vehicle.plane_models import build3, build9
-
-            _check_plane_options(opts)
-            build = build3 if opts.model == "3dof" else build9
-            self.model = build(model, opts.qp_limit)
-            return
-        self.model = static_equilibrium(model)
-
-    def __call__(self, f: float, a: float) -> CurveRun:
-        from derail.run.simulate import RunInterrupted, simulate
-        from derail.track import excitation as ex
-
-        if self.stop.is_set():
-            raise RunInterrupted("the sweep is stopping")
-        o = self.opts
-        dur = o.run_duration(f)
-        make = ex.artificial_wave if o.wave == "artificial" else None
-        if make is not None:
-            lat = make(a, f, dt=WAVE_DT, t_start=o.t_start, duration=dur + 1.0)
-            ver = (make(a * o.vertical_ratio, f, dt=WAVE_DT, t_start=o.t_start,
-                        duration=dur + 1.0) if o.vertical_ratio else None)
-        else:
-            lat = ex.sine(a, f, dur + 1.0, WAVE_DT, o.t_start)
-            ver = ex.sine(a * o.vertical_ratio, f, dur + 1.0, WAVE_DT, o.t_start) \
-                if o.vertical_ratio else None
-        t0, dt, ttab = ex.time_table(lat, ver, WAVE_DT, dur + 1.0)
-        if o.model in ("3dof", "9dof"):
-            from derail.vehicle.plane_models import simulate_plane
-
-            r = simulate_plane(self.model, ttab, dur, t0=t0, dt_table=dt)
-            return CurveRun(**{"frequency_hz": f, "amplitude_m": a, "derailed": r["derailed"],
-                    "status": r["status"], "mode": r["mode"], "wheel": r["wheel"],
-                    "time_s": r["time_s"], "max_q_over_p": r["max_q_over_p"],
-                    "max_q_over_p_15ms": float("nan"),
-                    "max_unloading": r["max_unloading"], "mode_load": float("nan"),
-                    "max_lift_m": r["max_lift_m"], "max_y_wr_m": 0.0, "rocking": False,
-                    "side_lift_m": float("nan"), "wall_s": 0.0,
-                    **dict.fromkeys(RUN_MARGINS, float("nan"))})
-        par = self.model.par.copy()
-        par[L.P_T_T0] = t0
-        par[L.P_T_DT] = dt
-        model = dataclasses.replace(self.model, ttab=ttab, par=par)
-        res = simulate(model.scenario, model=model, duration=dur, stop=self.stop)
-        ind = res.indices()
-        return CurveRun(**{"frequency_hz": f, "amplitude_m": a, "derailed": bool(res.derailed),
-                "status": int(res.status), "mode": res.derail_mode,
-                "wheel": int(res.derail_wheel),
-                "time_s": float(res.derail_time) if res.derailed else float("nan"),
-                "max_q_over_p": float(np.max(ind["max_Q_over_P"])),
-                "max_q_over_p_15ms": float(np.max(ind["max_Q_over_P_15ms"])),
-                "max_unloading": float(np.max(ind["max_unloading"])),
-                "mode_load": float(res.info["mode_load"]) if res.derailed else float("nan"),
-                "max_lift_m": float(np.max(ind["max_lift_m"])),
-                "max_y_wr_m": float(np.max(ind["max_y_wr_m"])),
-                "rocking": bool(res.info["rocking"]),
-                "side_lift_m": float(max(res.info["side_lift_m"])),
-                "wall_s": float(res.info["wall_s"]),
-                **{"margin_" + k: float(v) for k, v in res.info["margins"].items()}})
 
 
 def solve_point(evaluate, f: float, opts: CurveOptions, on_run=None, guess=None,

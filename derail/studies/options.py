@@ -15,6 +15,7 @@ from derail.errors import InputError
 from derail.kernels import layout as L
 from derail.provenance import digest
 from derail.run.scenario import MAX_SPEED_KMH  # noqa: F401  (the curve's limit too)
+from derail.studies.fields import check_types, from_stored, renamed  # noqa: F401
 
 MODELS = ("39dof", "9dof", "3dof")
 #: bisection: halve [amp_min_m, amp_max_m] to tol; bracket: amplitudes on the grid of tol, a first
@@ -29,57 +30,6 @@ MIN_TOL = 1e-5
 #: it resolves at 20 samples a period (run.scenario.WAVE_SAMPLES_PER_PERIOD)
 WAVE_DT = 1e-3
 MAX_FREQUENCY_HZ = 1.0 / (20 * WAVE_DT)
-
-
-def renamed(old_to_new: dict):
-    """A dataclass decorator: the field names of earlier versions (``old_to_new``) are still
-    taken as keywords and read as attributes for one release, with a DeprecationWarning that
-    names the new one (the names that say their units)."""
-    import functools
-    import warnings
-
-    def deco(cls):
-        init = cls.__init__
-
-        def warn(old, level=3):
-            warnings.warn(f"{cls.__name__}.{old} is deprecated: use {old_to_new[old]} (the "
-                          "name says its unit)", DeprecationWarning, stacklevel=level)
-
-        @functools.wraps(init)
-        def __init__(self, *args, **kw):
-            for old, new in old_to_new.items():
-                if old in kw:
-                    if new in kw:
-                        raise TypeError(f"{cls.__name__} got both {old} and {new}")
-                    warn(old)
-                    kw[new] = kw.pop(old)
-            init(self, *args, **kw)
-
-        def alias(old, new):
-            def get(self):
-                warn(old)
-                return getattr(self, new)
-
-            def put(self, value):
-                warn(old)
-                setattr(self, new, value)
-
-            return property(get, put, doc=f"Deprecated name of ``{new}``.")
-
-        cls.__init__ = __init__
-        cls.RENAMED = dict(old_to_new)
-        for old, new in old_to_new.items():
-            setattr(cls, old, alias(old, new))
-        return cls
-
-    return deco
-
-
-def from_stored(cls, d: dict):
-    """``cls(**d)`` of options a file stored, the names of earlier versions read as the new
-    ones without a warning (a file is not the user's code)."""
-    names = getattr(cls, "RENAMED", {})
-    return cls(**{names.get(k, k): v for k, v in d.items()})
 
 
 @renamed({"amp_min": "amp_min_m", "amp_max": "amp_max_m", "tol": "tol_m",
@@ -267,16 +217,6 @@ class CurveOptions:
         d = dataclasses.asdict(self)
         d.pop("frequencies")
         return d
-
-
-def check_types(opts, kinds: dict) -> None:
-    """Each field named in ``kinds`` is of its type (a flag a bool: "false" is text, and
-    text is true): the API goes through the checks the files and the CLI do."""
-    for name, kind in kinds.items():
-        v = getattr(opts, name)
-        if not isinstance(v, kind) or (kind is not bool and isinstance(v, bool)):
-            raise InputError(f"{name} must be {'True or False' if kind is bool else kind.__name__}"
-                             f", got {v!r}")
 
 
 def base_scenario(opts: CurveOptions) -> dict:

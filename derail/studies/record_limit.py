@@ -16,16 +16,11 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import threading
 from pathlib import Path
 
-import numpy as np
-
-from derail.errors import InputError
-from derail.kernels import layout as L
 from derail.studies.engine import StudyResult, open_study, runs_made, sweep
 from derail.studies.executor import WORKER_CACHE, Cache, Executor
-from derail.studies.points import ScalePoint, ScaleRun
+from derail.studies.points import ScalePoint
 from derail.studies.record_file import (  # noqa: F401  (the record files' API)
     SCALE_POINT_COLUMNS,
     _ground,
@@ -40,50 +35,7 @@ from derail.studies.record_options import (  # noqa: F401  (the options' API)
     arias_end,
     scenario_for,
 )
-
-
-class RecordRunner:
-    """Runs of one record on one structure at any scale and polarity (thread-safe); a call
-    returns the run's record."""
-
-    def __init__(self, o: RecordOptions, period: float | None = None, stop=None):
-        from derail.run.assembly import build_model, static_equilibrium
-        from derail.run.scenario import load_scenario
-        from derail.track import excitation as ex
-
-        self.opts = o
-        self.stop = stop or threading.Event()
-        sc = load_scenario(scenario_for(o, period))
-        if o.duration_s is None:
-            rec = ex.read_record(o.record)
-            sc.data["duration"] = min(arias_end(rec.acc, rec.dt) + 5.0, rec.dt * rec.npts)
-        self.duration = float(sc.data["duration"])
-        self.model = static_equilibrium(build_model(sc))
-
-    def result(self, scale: float, polarity: int):
-        """The whole run (a ``Result``) at ``scale`` and ``polarity``."""
-        from derail.run.simulate import RunInterrupted, simulate
-
-        if self.stop.is_set():
-            raise RunInterrupted("the study is stopping")
-        tt = self.model.ttab.copy()
-        tt[[L.TT_LAT, L.TT_LAT_V]] *= polarity * scale
-        tt[[L.TT_VER, L.TT_VER_V]] *= scale
-        model = dataclasses.replace(self.model, ttab=np.ascontiguousarray(tt))
-        return simulate(model.scenario, model=model, duration=self.duration, stop=self.stop)
-
-    def __call__(self, scale: float, polarity: int) -> ScaleRun:
-        res = self.result(scale, polarity)
-        if res.status not in (0, 1):
-            raise InputError(f"the run at scale {scale:g}, polarity {polarity:+d} diverged "
-                             f"(status {res.status}): the model cannot follow this shaking "
-                             "(a diverged run is never a point); lower `scale_max`")
-        return ScaleRun(scale=scale, polarity=polarity, derailed=bool(res.derailed),
-                        mode=res.derail_mode, wheel=int(res.derail_wheel),
-                        rocking=bool(res.derail_rocking),
-                        time_s=float(res.derail_time) if res.derailed else float("nan"),
-                        max_q_over_p=float(np.max(res.indices()["max_Q_over_P"])),
-                        **{"margin_" + k: float(v) for k, v in res.info["margins"].items()})
+from derail.studies.runners import RecordRunner  # noqa: F401  (the record's runner)
 
 
 def critical_scale(run, polarity: int, o: RecordOptions, on_run=None,

@@ -13,7 +13,7 @@ import numpy as np
 from derail.errors import InputError
 from derail.provenance import code_digest, digest, file_digest
 from derail.run.scenario import scenario_inputs
-from derail.studies.options import renamed
+from derail.studies.fields import check_types, renamed
 from derail.track.excitation import find_record
 
 POLARITIES = (1, -1)
@@ -38,7 +38,8 @@ class RecordOptions:
     search: str = "margin"
 
     def validated(self) -> RecordOptions:
-        from derail.studies.options import check_types
+        """The options checked (errors name the parameter), a bundled record's name made
+        its file."""
         from derail.track.structure import check_structure
 
         check_types(self, {"guard": bool, "scenario": dict})

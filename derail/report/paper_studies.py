@@ -1,42 +1,21 @@
-"""The paper's studies in one command (``derail paper``, ``python3 tasks.py paper``): every
-study of section 6 on the default inputs, our number beside the paper's statement (MODEL
-section 13), written to ``OUT/report.md`` with its figures.
-
-Each study is cached in ``OUT/cache`` by a digest of its inputs, the package's code and the data
-files it reads: a rerun with nothing changed reads it back, a changed input reruns it, an
-interrupted study leaves nothing behind (the cache entry is written after the study has
-finished). The limit curves also resume point by point (``derail.studies.limit_curve``).
-``quick`` runs every study on a reduced set (fewer attack angles and frequencies, a coarse
-tolerance, the Kobe run cut after its strong motion) in about a minute on two cores, for CI;
-its numbers are marked as quick in the report and are not the paper comparison.
-
-A comparison is *agree* when our number is within the tolerance the row names (the paper's
-values are read off its figures and text: "about 2.0", "near 5.3 s"), *differ* otherwise, and
-*no value* where the paper shows a figure but states no number. Every *differ* links the docs
-page that explains it.
-"""
+"""The studies of the paper's report: each runs (or reads) what one part of section 6 shows
+and sets our number beside the paper's statement, a ``Row`` per statement (agree, differ, or
+no value where the paper states no number), with its figures."""
 
 from __future__ import annotations
 
-import json
 import math
-import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from derail._data import DATA, DOCS
-from derail.errors import InputError
-from derail.io import atomic_write, write_text
-from derail.provenance import code_digest, digest
-
-#: the paper's time axis of the Kobe run starts about this far into the PEER record (judged
-#: by the main pulse, docs/model.md "The Kobe run")
-KOBE_PAPER_AXIS_S = 3.0
-SCENARIOS = DATA / "scenarios"
+from derail._data import DATA
 
 
 @dataclass
 class Row:
+    """One statement of the paper: the quantity, the paper's value, ours, the verdict
+    (agree / differ / no value), the unit and a note (the tolerance)."""
+
     quantity: str
     paper: str
     ours: float | str
@@ -47,6 +26,9 @@ class Row:
 
 @dataclass
 class Study:
+    """One study of the report: its rows, figures, the docs page that explains a difference,
+    its wall time and whether it was read back from the cache."""
+
     key: str
     title: str
     figures_of_paper: str
@@ -57,6 +39,12 @@ class Study:
     cached: bool = False
 
 
+#: the paper's time axis of the Kobe run starts about this far into the PEER record (judged
+#: by the main pulse, docs/model.md "The Kobe run")
+KOBE_PAPER_AXIS_S = 3.0
+SCENARIOS = DATA / "scenarios"
+
+
 def _within(ours, paper, rel):
     return "agree" if math.isfinite(ours) and abs(ours - paper) <= rel * abs(paper) else "differ"
 
@@ -65,7 +53,7 @@ def _within(ours, paper, rel):
 def geometry_study(out: Path, quick: bool) -> Study:
     from derail.contact.geometry import contact_tables
     from derail.contact.profiles import profile_label
-    from derail.plot.figures import geometry_figure
+    from derail.plot.input_figures import geometry_figure
     from derail.run.assembly import track_setup
 
     setup = track_setup()  # the default car on its own track, as its runs build the tables
@@ -88,7 +76,7 @@ def geometry_study(out: Path, quick: bool) -> Study:
 
 
 def mounting_study(out: Path, quick: bool) -> Study:
-    from derail.plot.figures import mounting_figures
+    from derail.plot.mounting_figures import mounting_figures
     from derail.studies import mounting as mt
 
     st = Study("mounting", "Single-wheelset flange mounting (section 6(1))", "Figs. 8-10",
@@ -122,7 +110,7 @@ def mounting_study(out: Path, quick: bool) -> Study:
 
 
 def _run_scenario(name, out_file, sets=None, duration=None):
-    from derail.plot.figures import trajectory_figure
+    from derail.plot.run_figure import trajectory_figure
     from derail.run.simulate import build_model, load_scenario, simulate, static_equilibrium
 
     sc = load_scenario(SCENARIOS / name, sets or {})
@@ -194,7 +182,7 @@ def _curve(out: Path, name: str, quick: bool, **kw):
 
 
 def limit_curve_study(out: Path, quick: bool) -> Study:
-    from derail.plot.figures import limit_curve_figure
+    from derail.plot.curve_figure import limit_curve_figure
     from derail.studies.uncertainty import PAPER_POINTS
 
     st = Study("limit-curve", "Derailment-limit curve, artificial lateral wave (6(4))",
@@ -255,20 +243,21 @@ def limit_curve_study(out: Path, quick: bool) -> Study:
     return st
 
 
-#: where ``derail uncertainty`` writes the band of the default car, and its 3DOF twin
-BAND_DIR = Path("results/uncertainty")
-BAND_3DOF_DIR = Path("results/uncertainty-3dof")
-
-
-def band_study(out: Path, quick: bool, band: Path = BAND_DIR,
-               band_3dof: Path = BAND_3DOF_DIR) -> Study:
+def band_study(out: Path, quick: bool, band: Path | None = None,
+               band_3dof: Path | None = None) -> Study:
     """The paper's statements against the band of the uncertain values: read from the files
-    ``derail uncertainty`` wrote (this study runs nothing: a band costs a curve per sample)."""
+    ``derail uncertainty`` wrote in the folders ``band`` (the 39DOF band) and ``band_3dof``
+    (the same samples' 3DOF band); this study runs nothing: a band costs a curve per
+    sample."""
     from derail.plot.band_figures import band_figure
     from derail.studies import uncertainty as uq
 
     st = Study("band", "The paper's statements inside the band of the uncertain values",
                "Fig. 14", explained_in="docs/uncertainty.md")
+    if band is None:
+        st.rows.append(Row("the band of the uncertain values", "no value", "no band folder "
+                           "given (`band`: the folder of `derail uncertainty`)", "no value"))
+        return st
     path = Path(band) / "uncertainty.h5"
     how = f"derail uncertainty -o {band}"
     if not path.exists():
@@ -301,7 +290,8 @@ def band_study(out: Path, quick: bool, band: Path = BAND_DIR,
                 Row("every limit above 1.5 Hz by mounting: share of samples", "mounting",
                     high * 100, "agree" if high >= 0.5 else "differ", "%",
                     "agree: at least half the samples")]
-    st.rows.append(_above_3dof(res, Path(band_3dof) / "uncertainty.h5", band_3dof))
+    if band_3dof is not None:
+        st.rows.append(_above_3dof(res, Path(band_3dof) / "uncertainty.h5", band_3dof))
     return st
 
 
@@ -340,144 +330,3 @@ STUDIES = {"geometry": geometry_study, "mounting": mounting_study,
            "limit-curve": limit_curve_study, "band": band_study}
 #: studies that only read files other commands wrote: never cached, always read afresh
 READ_ONLY = ("band",)
-
-
-# --------------------------------------------------------------------------- driver
-def _inputs(key: str, quick: bool) -> dict:
-    """What a study's numbers depend on: its name and size, the package's code, every data
-    file (profiles, vehicles, materials, scenarios, records)."""
-    files = sorted(p for p in DATA.rglob("*") if p.is_file() and p.suffix not in (".py", ".pyc"))
-    return {"study": key, "quick": str(bool(quick)), "package code": code_digest(),
-            "data files": digest(*[x for p in files
-                                   for x in (str(p.relative_to(DATA)), p.read_bytes())])}
-
-
-def _store(path: Path, inputs: dict):
-    from derail.studies.store import Store
-
-    return Store(path, "paper study", inputs, key=lambda p: p["key"])
-
-
-def _load(path: Path, inputs: dict):
-    """The study cached in ``path``, or None (absent, damaged, or of other inputs)."""
-    store = _store(path, inputs)
-    try:
-        store.load()
-    except InputError:
-        return None
-    d = store.points.get(inputs["study"])
-    if d is None:
-        return None
-    try:
-        d = {**d, "rows": [Row(**r) for r in d["rows"]], "cached": True}
-        return Study(**d)
-    except (TypeError, KeyError):
-        return None
-
-
-def _save(st: Study, path: Path, inputs: dict) -> None:
-    import dataclasses
-
-    _store(path, inputs).add(dataclasses.asdict(st))
-
-
-def run_report(out, *, quick: bool = False, only=None, progress=None, band=BAND_DIR,
-               band_3dof=BAND_3DOF_DIR) -> dict:
-    """Run (or read back) every study, write ``out/report.md``; returns
-    {"studies": [Study], "wall_s": s, "report": path}. ``band``, ``band_3dof``: the folders
-    of ``derail uncertainty`` the band study reads."""
-    out = Path(out)
-    names = list(STUDIES) if not only else list(only)
-    bad = [n for n in names if n not in STUDIES]
-    if bad:
-        raise InputError(f"unknown study {bad[0]!r}: choose from {', '.join(STUDIES)}")
-    (out / "cache").mkdir(parents=True, exist_ok=True)
-    t0 = time.perf_counter()
-    studies = []
-    for k, name in enumerate(names):
-        if name in READ_ONLY:
-            t1 = time.perf_counter()
-            st = band_study(out, quick, band, band_3dof)
-            st.wall_s = time.perf_counter() - t1
-            studies.append(st)
-            if progress is not None:
-                progress(k + 1, len(names), f"{name} read")
-            continue
-        inputs = _inputs(name, quick)
-        cache = out / "cache" / f"{name}-{digest(json.dumps(inputs, sort_keys=True))}.h5"
-        st = _load(cache, inputs)
-        if st is None:
-            if progress is not None:
-                progress(k, len(names), f"running {name}")
-            t1 = time.perf_counter()
-            st = STUDIES[name](out, quick)
-            st.wall_s = time.perf_counter() - t1
-            _save(st, cache, inputs)
-        studies.append(st)
-        if progress is not None:
-            progress(k + 1, len(names), f"{name} done")
-    wall = time.perf_counter() - t0
-    report = out / "report.md"
-    write_text(report, render(studies, quick, wall, out))
-    return {"studies": studies, "wall_s": wall, "report": report}
-
-
-def _fmt(v) -> str:
-    if isinstance(v, float):
-        return "nan" if not math.isfinite(v) else f"{v:.3g}" if abs(v) < 100 else f"{v:.1f}"
-    return str(v)
-
-
-def docs_link(page: str, out: Path | None = None) -> str:
-    """The link from the report in ``out`` to ``page`` ("docs/model.md"): the page, with the
-    figures it shows, is copied into ``out``/docs, so that the link holds wherever the
-    results folder goes and from an installed wheel (which ships the pages as derail.docs)."""
-    import re
-
-    name = Path(page).name
-    src = DOCS / name
-    if out is None or not src.exists():
-        return page
-    dst = Path(out) / "docs"
-    (dst / "figures").mkdir(parents=True, exist_ok=True)
-    text = src.read_text()
-    for fig in set(re.findall(r"\(figures/([^)\s]+\.png)\)", text)):
-        if (DOCS / "figures" / fig).exists():
-            with atomic_write(dst / "figures" / fig, binary=True) as f:
-                f.write((DOCS / "figures" / fig).read_bytes())
-    write_text(dst / name, text)
-    return f"docs/{name}"
-
-
-def render(studies, quick: bool, wall: float, out: Path | None = None) -> str:
-    from derail import __version__
-
-    lines = ["# derail reproduces the paper: report", "",
-             f"derail {__version__}, code {code_digest()}; "
-             + ("**quick variant** (reduced sets, coarse tolerance: a smoke test, not the "
-                "paper comparison)" if quick else "full studies on the default inputs") + ".",
-             "Agree: our number is within the tolerance of the row; differ: it is not (the "
-             "linked page explains why); no value: the paper shows a figure but states no "
-             "number.", "", "## Summary", "",
-             "| study | paper's figures | quantity | paper | ours | verdict |",
-             "|---|---|---|---|---|---|"]
-    for st in studies:
-        for r in st.rows:
-            unit = f" {r.unit}" if r.unit and isinstance(r.ours, float) else ""
-            lines.append(f"| {st.key} | {st.figures_of_paper} | {r.quantity} | {r.paper} | "
-                         f"{_fmt(r.ours)}{unit} | {r.verdict} |")
-    for st in studies:
-        lines += ["", f"## {st.title} ({st.figures_of_paper})", ""]
-        lines += ["| quantity | paper | ours | verdict | tolerance |", "|---|---|---|---|---|"]
-        for r in st.rows:
-            unit = f" {r.unit}" if r.unit and isinstance(r.ours, float) else ""
-            lines.append(f"| {r.quantity} | {r.paper} | {_fmt(r.ours)}{unit} | {r.verdict} | "
-                         f"{r.note} |")
-        if any(r.verdict == "differ" for r in st.rows):
-            lines += ["", f"Where we differ, [{st.explained_in}]({docs_link(st.explained_in, out)})"
-                          " explains why."]
-        lines += [""] + [f"![{f}]({f})" for f in st.figures]
-        lines += ["", f"Study wall time: {st.wall_s:.1f} s"
-                  + (" (read back from the cache)" if st.cached else "") + "."]
-    lines += ["", f"Report wall time: {wall:.1f} s."]
-    return "\n".join(lines) + "\n"

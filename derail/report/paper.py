@@ -1,0 +1,171 @@
+"""The paper's studies in one command (``derail paper``, ``python3 tasks.py paper``): every
+study of section 6 on the default inputs, our number beside the paper's statement (MODEL
+section 13), written to ``OUT/report.md`` with its figures.
+
+Each study is cached in ``OUT/cache`` by a digest of its inputs, the package's code and the data
+files it reads: a rerun with nothing changed reads it back, a changed input reruns it, an
+interrupted study leaves nothing behind (the cache entry is written after the study has
+finished). The limit curves also resume point by point (``derail.studies.limit_curve``).
+``quick`` runs every study on a reduced set (fewer attack angles and frequencies, a coarse
+tolerance, the Kobe run cut after its strong motion) in about a minute on two cores, for CI;
+its numbers are marked as quick in the report and are not the paper comparison.
+
+A comparison is *agree* when our number is within the tolerance the row names (the paper's
+values are read off its figures and text: "about 2.0", "near 5.3 s"), *differ* otherwise, and
+*no value* where the paper shows a figure but states no number. Every *differ* links the docs
+page that explains it.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import time
+from pathlib import Path
+
+from derail._data import DATA, DOCS
+from derail.errors import InputError
+from derail.io import atomic_write, write_text
+from derail.provenance import code_digest, digest
+from derail.report.paper_studies import READ_ONLY, STUDIES, Row, Study, band_study  # noqa: F401
+
+
+# --------------------------------------------------------------------------- driver
+def _inputs(key: str, quick: bool) -> dict:
+    """What a study's numbers depend on: its name and size, the package's code, every data
+    file (profiles, vehicles, materials, scenarios, records)."""
+    files = sorted(p for p in DATA.rglob("*") if p.is_file() and p.suffix not in (".py", ".pyc"))
+    return {"study": key, "quick": str(bool(quick)), "package code": code_digest(),
+            "data files": digest(*[x for p in files
+                                   for x in (str(p.relative_to(DATA)), p.read_bytes())])}
+
+
+def _store(path: Path, inputs: dict):
+    from derail.studies.store import Store
+
+    return Store(path, "paper study", inputs, key=lambda p: p["key"])
+
+
+def _load(path: Path, inputs: dict):
+    """The study cached in ``path``, or None (absent, damaged, or of other inputs)."""
+    store = _store(path, inputs)
+    try:
+        store.load()
+    except InputError:
+        return None
+    d = store.points.get(inputs["study"])
+    if d is None:
+        return None
+    try:
+        d = {**d, "rows": [Row(**r) for r in d["rows"]], "cached": True}
+        return Study(**d)
+    except (TypeError, KeyError):
+        return None
+
+
+def _save(st: Study, path: Path, inputs: dict) -> None:
+    import dataclasses
+
+    _store(path, inputs).add(dataclasses.asdict(st))
+
+
+def run_report(out, *, quick: bool = False, only=None, progress=None, band=None,
+               band_3dof=None) -> dict:
+    """Run (or read back) every study, write ``out/report.md``; returns
+    {"studies": [Study], "wall_s": s, "report": path}. ``band``, ``band_3dof``: the folders
+    of ``derail uncertainty`` the band study reads."""
+    out = Path(out)
+    names = list(STUDIES) if not only else list(only)
+    bad = [n for n in names if n not in STUDIES]
+    if bad:
+        raise InputError(f"unknown study {bad[0]!r}: choose from {', '.join(STUDIES)}")
+    (out / "cache").mkdir(parents=True, exist_ok=True)
+    t0 = time.perf_counter()
+    studies = []
+    for k, name in enumerate(names):
+        if name in READ_ONLY:
+            t1 = time.perf_counter()
+            st = band_study(out, quick, band, band_3dof)
+            st.wall_s = time.perf_counter() - t1
+            studies.append(st)
+            if progress is not None:
+                progress(k + 1, len(names), f"{name} read")
+            continue
+        inputs = _inputs(name, quick)
+        cache = out / "cache" / f"{name}-{digest(json.dumps(inputs, sort_keys=True))}.h5"
+        st = _load(cache, inputs)
+        if st is None:
+            if progress is not None:
+                progress(k, len(names), f"running {name}")
+            t1 = time.perf_counter()
+            st = STUDIES[name](out, quick)
+            st.wall_s = time.perf_counter() - t1
+            _save(st, cache, inputs)
+        studies.append(st)
+        if progress is not None:
+            progress(k + 1, len(names), f"{name} done")
+    wall = time.perf_counter() - t0
+    report = out / "report.md"
+    write_text(report, render(studies, quick, wall, out))
+    return {"studies": studies, "wall_s": wall, "report": report}
+
+
+def _fmt(v) -> str:
+    if isinstance(v, float):
+        return "nan" if not math.isfinite(v) else f"{v:.3g}" if abs(v) < 100 else f"{v:.1f}"
+    return str(v)
+
+
+def docs_link(page: str, out: Path | None = None) -> str:
+    """The link from the report in ``out`` to ``page`` ("docs/model.md"): the page, with the
+    figures it shows, is copied into ``out``/docs, so that the link holds wherever the
+    results folder goes and from an installed wheel (which ships the pages as derail.docs)."""
+    import re
+
+    name = Path(page).name
+    src = DOCS / name
+    if out is None or not src.exists():
+        return page
+    dst = Path(out) / "docs"
+    (dst / "figures").mkdir(parents=True, exist_ok=True)
+    text = src.read_text()
+    for fig in set(re.findall(r"\(figures/([^)\s]+\.png)\)", text)):
+        if (DOCS / "figures" / fig).exists():
+            with atomic_write(dst / "figures" / fig, binary=True) as f:
+                f.write((DOCS / "figures" / fig).read_bytes())
+    write_text(dst / name, text)
+    return f"docs/{name}"
+
+
+def render(studies, quick: bool, wall: float, out: Path | None = None) -> str:
+    from derail import __version__
+
+    lines = ["# derail reproduces the paper: report", "",
+             f"derail {__version__}, code {code_digest()}; "
+             + ("**quick variant** (reduced sets, coarse tolerance: a smoke test, not the "
+                "paper comparison)" if quick else "full studies on the default inputs") + ".",
+             "Agree: our number is within the tolerance of the row; differ: it is not (the "
+             "linked page explains why); no value: the paper shows a figure but states no "
+             "number.", "", "## Summary", "",
+             "| study | paper's figures | quantity | paper | ours | verdict |",
+             "|---|---|---|---|---|---|"]
+    for st in studies:
+        for r in st.rows:
+            unit = f" {r.unit}" if r.unit and isinstance(r.ours, float) else ""
+            lines.append(f"| {st.key} | {st.figures_of_paper} | {r.quantity} | {r.paper} | "
+                         f"{_fmt(r.ours)}{unit} | {r.verdict} |")
+    for st in studies:
+        lines += ["", f"## {st.title} ({st.figures_of_paper})", ""]
+        lines += ["| quantity | paper | ours | verdict | tolerance |", "|---|---|---|---|---|"]
+        for r in st.rows:
+            unit = f" {r.unit}" if r.unit and isinstance(r.ours, float) else ""
+            lines.append(f"| {r.quantity} | {r.paper} | {_fmt(r.ours)}{unit} | {r.verdict} | "
+                         f"{r.note} |")
+        if any(r.verdict == "differ" for r in st.rows):
+            lines += ["", f"Where we differ, [{st.explained_in}]({docs_link(st.explained_in, out)})"
+                          " explains why."]
+        lines += [""] + [f"![{f}]({f})" for f in st.figures]
+        lines += ["", f"Study wall time: {st.wall_s:.1f} s"
+                  + (" (read back from the cache)" if st.cached else "") + "."]
+    lines += ["", f"Report wall time: {wall:.1f} s."]
+    return "\n".join(lines) + "\n"
