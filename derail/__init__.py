@@ -1,4 +1,12 @@
-"""derail: direct simulation of railway-vehicle derailment on tracks shaken by earthquakes."""
+"""derail: direct simulation of railway-vehicle derailment on tracks shaken by earthquakes.
+
+The public API is the names of ``__all__`` (docs/api.md), loaded on first use: ``import
+derail`` imports neither Numba nor the kernels.
+
+>>> import derail
+>>> "limit_curve" in derail.__all__
+True
+"""
 
 from . import _numba_cache
 
@@ -6,3 +14,41 @@ __version__ = "0.3.0"
 
 # before any kernel module is imported: compiled code is cached per version of the kernels
 _numba_cache.configure()
+
+#: the public API: each name and the module that defines it
+_API = {
+    "simulate": "derail.run.simulate",
+    "Result": "derail.run.result",
+    "read_result": "derail.run.result",
+    "load_scenario": "derail.run.scenario",
+    "limit_curve": "derail.studies.limit_curve",
+    "CurveOptions": "derail.studies.options",
+    "read_curve": "derail.studies.curve_file",
+    "record_limit": "derail.studies.record_limit",
+    "RecordOptions": "derail.studies.record_options",
+    "safety_diagram": "derail.studies.safety_diagram",
+    "uncertainty": "derail.studies.uncertainty",
+    "UncertaintyOptions": "derail.studies.options",
+    "sensitivity": "derail.studies.sensitivity",
+    "natural_modes": "derail.studies.modes",
+    "linear_model": "derail.studies.modes",
+    "creep_force": "derail.contact.creep",
+    "contact_tables": "derail.contact.geometry",
+    "InputError": "derail.errors",
+}
+
+__all__ = list(_API)
+
+
+def __getattr__(name: str):
+    if name in _API:
+        import importlib
+
+        value = getattr(importlib.import_module(_API[name]), name)
+        globals()[name] = value  # loaded once
+        return value
+    raise AttributeError(f"module 'derail' has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(set(globals()) | set(__all__))

@@ -8,7 +8,24 @@ class DerailError(Exception):
 
 
 class InputError(DerailError, ValueError):
-    """Bad input: names the file (and line) or the field, the value, and what was expected."""
+    """Bad input: names the file (and line) or the parameter, the value, and what was
+    expected.
+
+    Parameters
+    ----------
+    message : str
+        What is wrong and what was expected; a parameter in backticks (```tol_m```).
+    path : str, optional
+        The file it is about (the message starts with it).
+    line : int, optional
+        Its line.
+
+    Examples
+    --------
+    >>> from derail import InputError
+    >>> str(InputError("expected a number", path="car.toml", line=3))
+    'car.toml:3: expected a number'
+    """
 
     def __init__(self, message: str, *, path: str | None = None, line: int | None = None):
         self.path = path

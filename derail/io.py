@@ -70,16 +70,24 @@ def write_text(path, text: str) -> None:
         f.write(text)
 
 
-def write_csv(path, header, rows) -> None:
-    """The one table writer: ``header`` and ``rows`` (sequences of values, already formatted
-    where a format matters) through the standard ``csv`` module into ``path``
-    (``atomic_write``), one line per row."""
+def write_csv(path, header, rows, *, fmt: str | None = None, comments=()) -> None:
+    """The one table writer of the package: ``comments`` (lines written after "# "), the
+    ``header`` (None: none) and ``rows`` (sequences of values, or a 2-D array) through the
+    standard ``csv`` module into ``path`` (``atomic_write``), one line per row. ``fmt``
+    formats every value ("%.9e"); without it, values are written as given (formatted
+    already where a format matters)."""
     import csv
 
     with atomic_write(path) as f:
+        for line in comments:
+            f.write(f"# {line}\n")
         w = csv.writer(f, lineterminator="\n")
-        w.writerow(header)
-        w.writerows(rows)
+        if header is not None:
+            w.writerow(header)
+        if fmt is None:
+            w.writerows(rows)
+        else:
+            w.writerows([fmt % v for v in row] for row in rows)
 
 
 def write_failure(exc: BaseException) -> str | None:

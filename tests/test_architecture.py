@@ -1,9 +1,10 @@
 """The layering and size rules. The import contract is read from pyproject.toml
-(``[tool.importlinter]``: imports run down the layers cli, studies, plot, run, then contact |
-track | vehicle, io, errors, kernels) and checked by import-linter; grimp's import graph (every
+(``[tool.importlinter]``: imports run down the layers cli, report, studies | plot, run, then
+contact | track | vehicle, io, errors, kernels) and checked by import-linter; grimp's import graph (every
 import, those inside functions too) shows that the kernels import only numpy, numba, math and
 each other and that no module imports one that imports it back. Sizes: no module of derail/
-over 600 lines, no function over 100 lines, the right-hand side under 80."""
+over 600 lines (of derail/studies/ over 350), no function over 100 lines, the right-hand side
+under 80."""
 
 import ast
 from pathlib import Path
@@ -21,6 +22,8 @@ ALLOWED = {"numpy", "numba", "math"}
 #: Numba (``derail creep``); no kernel does I/O
 ALSO_ALLOWED = {"derail.kernels._jit": {"os"}}
 MAX_MODULE_LINES = 600
+#: a study is a short definition over the engine (issue 37)
+MAX_STUDY_MODULE_LINES = 350
 MAX_FUNCTION_LINES = 100
 MAX_RHS_LINES = 80
 
@@ -84,6 +87,17 @@ def test_module_and_function_sizes():
             if lines > MAX_FUNCTION_LINES:
                 too_long.append(f"{path.relative_to(PACKAGE)}::{fn.name}: {lines} lines")
     assert not too_long, too_long
+
+
+def test_studies_are_short_and_sweep_only_through_the_engine():
+    """Every study module is a short definition over the engine, and only the engine hands
+    tasks to the executor: there is one sweep driver."""
+    for path in sorted((PACKAGE / "studies").glob("*.py")):
+        text = path.read_text()
+        assert len(text.splitlines()) <= MAX_STUDY_MODULE_LINES, path.name
+        if path.name not in ("engine.py", "executor.py"):
+            assert ".map(" not in text, f"{path.name} drives the executor itself"
+            assert "import derail.plot" not in text and "from derail.plot" not in text
 
 
 def test_rhs_is_short():

@@ -147,7 +147,7 @@ def test_indirect_indices(derailing_run):
     that derails has its lift and y_wr recorded (y_wr past y_tip)."""
     _, res = derailing_run
     ix = res.indices()
-    assert np.all(ix["max_Q_over_P_15ms"] <= ix["max_Q_over_P"] + 1e-12)
+    assert np.all(ix["max_q_over_p_15ms"] <= ix["max_q_over_p"] + 1e-12)
     assert np.all((0.0 <= ix["max_unloading"]) & (ix["max_unloading"] <= 1.0))
     assert ix["max_y_wr_m"][res.derail_wheel] > res.parameters["y_tip_m"]
     assert ix["flange_height_m"] == res.parameters["flange_height_m"] > 0.02
@@ -170,8 +170,8 @@ def test_steady_state_indices_by_hand():
     assert np.max(ix["max_unloading"]) < 1e-6
     assert np.max(ix["max_lift_m"]) == 0.0
     g = np.arctan(0.025)
-    np.testing.assert_allclose(ix["max_Q_over_P_15ms"], ix["max_Q_over_P"], rtol=1e-6)
-    assert np.all(np.abs(ix["max_Q_over_P"]) < 3 * math.tan(g) + 0.05)
+    np.testing.assert_allclose(ix["max_q_over_p_15ms"], ix["max_q_over_p"], rtol=1e-6)
+    assert np.all(np.abs(ix["max_q_over_p"]) < 3 * math.tan(g) + 0.05)
 
 
 def test_record_polarity_flips_the_track_motion():

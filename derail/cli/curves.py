@@ -228,7 +228,7 @@ def _compared(files) -> dict:
     out = {}
     for c in files or []:
         doc = read_curve(c)
-        label = _curve_label(doc["options"], c)
+        label = _curve_label(dataclasses.asdict(doc.options), c)
         if label in out:
             label = f"{label} ({Path(c).parent.name or Path(c).name})"
         out[label] = doc["points"]

@@ -204,7 +204,7 @@ def excitation(
     """Preview a track input: time history and spectrum (figure, CSV, JSON summary)."""
     import numpy as np
 
-    from derail.io import atomic_write
+    from derail.io import write_csv
     from derail.plot.input_figures import excitation_figure, irregularity_figure
     from derail.track import excitation as ex
 
@@ -232,11 +232,9 @@ def excitation(
             _refuse_overwrite([out / "irregularity.csv"]
                               + ([out / "irregularity.png"] if plot else []), overwrite)
             out.mkdir(parents=True, exist_ok=True)
-            with atomic_write(out / "irregularity.csv") as f:
-                np.savetxt(f, np.column_stack([x, v, np.zeros_like(v), np.zeros_like(v)]),
-                           delimiter=",", comments="",
-                           header="x_m,lateral_m,vertical_left_m,vertical_right_m",
-                           fmt="%.9e")
+            write_csv(out / "irregularity.csv",
+                      ["x_m", "lateral_m", "vertical_left_m", "vertical_right_m"],
+                      np.column_stack([x, v, np.zeros_like(v), np.zeros_like(v)]), fmt="%.9e")
             fig = irregularity_figure(irr, {"lateral": (spectrum, v)},
                                       out / "irregularity.png") if plot else None
             summary = {"npts": int(v.size), "dx_m": dx, "rms_m": float(np.std(v)),
@@ -254,9 +252,8 @@ def excitation(
         _refuse_overwrite([out / "excitation.csv"] + ([out / "excitation.png"] if plot else []),
                           overwrite)
         out.mkdir(parents=True, exist_ok=True)  # only once the input is known good
-        with atomic_write(out / "excitation.csv") as f:
-            np.savetxt(f, np.column_stack([th.time, th.disp, th.vel, th.acc]), delimiter=",",
-                       comments="", header="time_s,disp_m,vel_m_s,acc_m_s2", fmt="%.9e")
+        write_csv(out / "excitation.csv", ["time_s", "disp_m", "vel_m_s", "acc_m_s2"],
+                  np.column_stack([th.time, th.disp, th.vel, th.acc]), fmt="%.9e")
         fig = excitation_figure(th, out / "excitation.png") if plot else None
     except DerailError as exc:
         _fail(exc)

@@ -3,13 +3,12 @@ Registered on ``derail.cli.app`` when imported."""
 
 from __future__ import annotations
 
-import csv
 from pathlib import Path
 from typing import Annotated
 
 import typer
 
-from derail.io import atomic_write
+from derail.io import write_csv
 
 from ._app import app
 from .util import _CurveProgress, _echo_json, _refuse_overwrite, command_errors
@@ -55,22 +54,16 @@ def modes(
                 sweep = speed_sweep(sweep_speeds, sc,
                                     progress=lambda d, n, note: bar.update(d, n, note))
         out.mkdir(parents=True, exist_ok=True)
-        with atomic_write(files[0]) as f:
-            w = csv.writer(f)
-            w.writerow(["frequency_hz", "damped_frequency_hz", "damping_ratio", "name",
-                        "shares"])
-            for k in range(len(m.name)):
-                w.writerow([f"{m.frequency_hz[k]:.6g}", f"{m.damped_frequency_hz[k]:.6g}",
-                            f"{m.damping_ratio[k]:.6g}", m.name[k],
-                            " ".join(f"{g}={v:.3f}" for g, v in m.shares[k].items()
-                                     if v >= 0.001)])
+        write_csv(files[0], ["frequency_hz", "damped_frequency_hz", "damping_ratio", "name",
+                             "shares"],
+                  ([f"{m.frequency_hz[k]:.6g}", f"{m.damped_frequency_hz[k]:.6g}",
+                    f"{m.damping_ratio[k]:.6g}", m.name[k],
+                    " ".join(f"{g}={v:.3f}" for g, v in m.shares[k].items() if v >= 0.001)]
+                   for k in range(len(m.name))))
         if sweep:
-            with atomic_write(files[2]) as f:
-                w = csv.writer(f)
-                w.writerow(["speed_kmh", "frequency_hz", "damping_ratio", "name"])
-                for r in sweep["speeds"]:
-                    w.writerow([f"{r['speed_kmh']:g}", f"{r['frequency_hz']:.6g}",
-                                f"{r['damping_ratio']:.6g}", r["name"]])
+            write_csv(files[2], ["speed_kmh", "frequency_hz", "damping_ratio", "name"],
+                      ([f"{r['speed_kmh']:g}", f"{r['frequency_hz']:.6g}",
+                        f"{r['damping_ratio']:.6g}", r["name"]] for r in sweep["speeds"]))
         modes_figure(m, files[1], sweep=sweep)
     if as_json:
         doc = m.to_dict()

@@ -173,12 +173,11 @@ def export(
         names = [c.strip() for c in columns.split(",") if c.strip()] if columns else None
         names, units, data = res.table(names)
         _refuse_overwrite(targets, overwrite)
-        from derail.io import atomic_write
+        from derail.io import atomic_write, write_csv
 
-        if csv is not None:
-            header = ",".join(f"{n} [{u}]" for n, u in zip(names, units, strict=True))
-            with atomic_write(csv) as f:  # an --overwrite that fails keeps the old file
-                np.savetxt(f, data, delimiter=",", header=header, comments="", fmt="%.17g")
+        if csv is not None:  # an --overwrite that fails keeps the old file
+            write_csv(csv, [f"{n} [{u}]" for n, u in zip(names, units, strict=True)], data,
+                      fmt="%.17g")
         if mat is not None:
             from scipy.io import savemat
 

@@ -67,14 +67,48 @@ def parse_grid(text) -> tuple[int, int]:
 def creep_force(a, b, normal_force, mu, *, xi=0.0, eta=0.0, phi=0.0,
                 shear_modulus=STEEL.shear_modulus, poisson=STEEL.poisson, method="fastsim",
                 grid=None, grid_rule=None, slender=None) -> CreepResult:
-    """Creep forces on one elliptic patch by FASTSIM (blended flexibilities), the paper's
-    variant, the classic three-flexibility FASTSIM or linear theory.
+    """Creep forces on one elliptic contact patch (Kalker's simplified theory).
 
-    ``grid`` None: the vehicle's default, DEFAULT_GRID lengthened along an elongated patch
-    (``grid_rule`` "elongated"); a given grid is used as it is (``grid_rule`` "fixed") unless
-    ``grid_rule`` says otherwise. ``slender``: strips across a slender patch's short axis
-    under the elongated rule (default: DEFAULT_SLENDER with the default grid, else the grid's
-    own)."""
+    Parameters
+    ----------
+    a, b : float
+        Semi-axes of the patch [m], along and across the rolling direction.
+    normal_force : float
+        Normal force [N].
+    mu : float
+        Friction coefficient [1].
+    xi, eta, phi : float
+        Longitudinal and lateral creepage [1], spin [1/m].
+    shear_modulus, poisson : float
+        The steel's G [Pa] and Poisson's ratio.
+    method : str
+        "fastsim" (blended flexibilities, the default), the paper's variant, the classic
+        three-flexibility FASTSIM, or linear theory.
+    grid : str or int, optional
+        The FASTSIM grid ("10x12"); None: the vehicle's default, lengthened along an
+        elongated patch (``grid_rule`` "elongated"); a given grid is used as it is
+        (``grid_rule`` "fixed") unless ``grid_rule`` says otherwise.
+    slender : int, optional
+        Strips across a slender patch's short axis under the elongated rule.
+
+    Returns
+    -------
+    CreepResult
+        ``Fx``, ``Fy`` [N], ``Mz`` [N m] on the wheel and the share of the patch in
+        adhesion.
+
+    Raises
+    ------
+    InputError
+        A value out of range (named, with the expected range).
+
+    Examples
+    --------
+    >>> from derail import creep_force
+    >>> f = creep_force(0.006, 0.004, 1e5, 0.3, xi=1e-3)
+    >>> bool(f.Fx < 0.0 and 0.0 < f.adhesion_fraction <= 1.0)
+    True
+    """
     a = require_positive("semi-axis a", a, "m")
     b = require_positive("semi-axis b", b, "m")
     for name, v in (("a", a), ("b", b)):

@@ -213,12 +213,11 @@ class ContactTables:
         cols = ["y_wr[m]"] + [f"{b}_{f}[{FIELD_UNITS[f]}]" for b in BRANCHES for f in FIELDS]
         data = np.column_stack([self.y_wr] + [self.branches[b][f] for b in BRANCHES
                                               for f in FIELDS])
-        header = (f"derail contact geometry tables; y_jump = {self.y_jump:.6e} m; y_tip = "
-                  f"{self.y_tip:.6e} m\n" + ",".join(cols))
-        from derail.io import atomic_write
+        from derail.io import write_csv
 
-        with atomic_write(path) as f:
-            np.savetxt(f, data, delimiter=",", header=header, fmt="%.9e")
+        write_csv(path, None, data, fmt="%.9e", comments=(
+            f"derail contact geometry tables; y_jump = {self.y_jump:.6e} m; y_tip = "
+            f"{self.y_tip:.6e} m", ",".join(cols)))
 
 
 # -------------------------------------------------------------------- building the tables
@@ -494,8 +493,36 @@ def cache_key(setup: TrackSetup) -> str:
 
 def contact_tables(setup: TrackSetup | None = None, *, use_cache: bool = True,
                    **kw) -> ContactTables:
-    """Tables for ``setup`` (or TrackSetup(**kw)), from the HDF5 cache when the same inputs
-    (profile contents included) were computed before."""
+    """The wheel/rail contact geometry tables against the wheelset's lateral displacement.
+
+    Parameters
+    ----------
+    setup : TrackSetup, optional
+        The wheel and rail profiles, gauge, rail inclination, wheel radius; or give its
+        fields as keywords (``wheel=``, ``rail=`` are required: the profiles are never
+        assumed).
+    use_cache : bool
+        Read and keep the tables in the cache (``~/.cache/derail`` or DERAIL_CACHE_DIR),
+        keyed by every input, the profiles' contents included.
+
+    Returns
+    -------
+    ContactTables
+        Per lateral displacement y_wr [m] the tread and flange branches (rolling radius
+        difference, contact angle, ...), the flange angle and height.
+
+    Raises
+    ------
+    InputError
+        A profile that cannot be read or a setting out of range.
+
+    Examples
+    --------
+    >>> from derail import contact_tables
+    >>> t = contact_tables(wheel="shinkansen", rail="jis60", wheel_radius=0.43)
+    >>> round(float(t.height_tip) * 1e3)
+    30
+    """
     if setup is None:
         if "wheel" not in kw or "rail" not in kw:
             raise InputError("contact_tables needs a TrackSetup or wheel= and rail= (the "

@@ -211,21 +211,14 @@ def read_csv_profile(path, kind: str | None = None) -> Profile:
 
 def write_csv_profile(path, name: str, kind: str, y_mm, z_mm, source: str, extra=None) -> None:
     """Write a profile in this package's CSV format."""
-    lines = [
-        "# derail profile (format: docs/contact.md#profile-files)",
-        f"# name: {name}",
-        f"# kind: {kind}",
-        "# units: mm",
-        f"# source: {source}",
-    ]
-    for k, v in (extra or {}).items():
-        lines.append(f"# {k}: {v}")
-    lines.append(f"# points: {len(y_mm)}")
-    lines.append("y_mm,z_mm")
-    lines += [f"{a:.9f},{b:.9f}" for a, b in zip(y_mm, z_mm, strict=True)]
-    from derail.io import write_text
+    from derail.io import write_csv
 
-    write_text(path, "\n".join(lines) + "\n")
+    comments = ["derail profile (format: docs/contact.md#profile-files)", f"name: {name}",
+                f"kind: {kind}", "units: mm", f"source: {source}"]
+    comments += [f"{k}: {v}" for k, v in (extra or {}).items()]
+    comments.append(f"points: {len(y_mm)}")
+    write_csv(path, ["y_mm", "z_mm"], zip(y_mm, z_mm, strict=True), fmt="%.9f",
+              comments=comments)
 
 
 _SIMPACK_KEYS = ("mirror.y", "mirror.z", "shift.y", "shift.z", "rotate", "units.len.f",

@@ -112,8 +112,8 @@ def trajectory_figure(result, path, wheelset: int | None = None, panels=None) ->
                 wheels(ax, lambda i: np.where(result.wheel["P"][:, i] > 1.0,
                                               result.wheel["Q"][:, i] / result.wheel["P"][:, i],
                                               np.nan))
-            ax.axhline(float(ind["nadal_Q_over_P"]), color="k", lw=0.8, ls="--",
-                       label=f"Nadal's limit {float(ind['nadal_Q_over_P']):.2f}")
+            ax.axhline(float(ind["nadal_q_over_p"]), color="k", lw=0.8, ls="--",
+                       label=f"Nadal's limit {float(ind['nadal_q_over_p']):.2f}")
             ax.axhline(0.8, color="k", lw=0.6, ls=":", label="Q/P 0.8 (Japanese limit)")
             ax.set_ylabel("Q/P [-]\n(gaps: wheel in the air)")
         elif name == "lift":

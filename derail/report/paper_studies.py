@@ -130,7 +130,7 @@ def irregularity_study(out: Path, quick: bool) -> Study:
     res = _run_scenario("irregularity_250kmh.toml", out / "fig11_irregularity.h5",
                         duration=1.0 if quick else None)
     st.figures.append("fig11_irregularity.png")
-    qp = float(np.max(res.indices()["max_Q_over_P"]))
+    qp = float(np.max(res.indices()["max_q_over_p"]))
     st.rows += [
         Row("derailed", "no value (Fig. 11 shows the response; no derailment reported)",
             "yes" if res.derailed else "no", "no value"),

@@ -168,8 +168,67 @@ def _write_kernel_parameters(h, named: dict) -> None:
             d.attrs["long_name"] = L.PAR_MEANING[name]
 
 
+class _IndexNames(dict):
+    """The indices by their names; the names of earlier versions (``max_Q_over_P``) are read
+    for one release, with a DeprecationWarning."""
+
+    OLD = {"max_Q_over_P": "max_q_over_p", "max_Q_over_P_15ms": "max_q_over_p_15ms",
+           "nadal_Q_over_P": "nadal_q_over_p"}
+
+    def __missing__(self, key):
+        if key in self.OLD:
+            import warnings
+
+            warnings.warn(f"indices()[{key!r}] is deprecated: use {self.OLD[key]!r}",
+                          DeprecationWarning, stacklevel=2)
+            return self[self.OLD[key]]
+        raise KeyError(key)
+
+
 @dataclasses.dataclass
 class Result:
+    """One run: its trajectory and outcome (``simulate`` returns it, ``read_result`` reads
+    it back from the file ``to_hdf5`` wrote).
+
+    Parameters
+    ----------
+    time : ndarray
+        Output times [s].
+    state : ndarray
+        The state at those times (``column(name)`` reads one: ``wheelset1_y`` [m]).
+    wheel : dict
+        Per wheel quantities (``P``, ``Q`` [N], ``y_wr`` [m], ``contact``), [time, wheel].
+    status : int
+        0 ran to the end, 1 derailed, other: diverged.
+    derailed : bool
+        A derailment was detected (``derail_mode``: jumping, mounting or overturning).
+    derail_mode : str
+        The mode ("" for none).
+    derail_time : float
+        Time of the derailment [s] (NaN for none; also ``derail_time_s``).
+    derail_wheel : int
+        The derailing wheel's index (-1 for none; ``derail.run.result.wheel_label``).
+    message : str
+        The outcome in one line.
+    info : dict
+        Counts, wall time, margins, indices and landing of the run.
+    static_state, static_wheel_load : ndarray
+        The static equilibrium [m, rad] and the static wheel loads [N].
+    scenario, parameters, track : dict
+        The scenario run, its derived parameters, the track input.
+    derail_rocking : bool
+        A whole side lifted above the flange height before the derailment.
+
+    Examples
+    --------
+    >>> from derail import simulate
+    >>> res = simulate("artificial_wave", duration=0.1)
+    >>> res.column("wheelset1_y").shape == res.time.shape
+    True
+    >>> res.derailed, res.derail_mode
+    (False, '')
+    """
+
     time: np.ndarray
     state: np.ndarray
     wheel: dict
@@ -208,14 +267,20 @@ class Result:
         ix = self.info["indices"]
         mu = self.parameters["friction"]
         g = self.parameters["flange_angle_rad"]
-        return {"max_Q_over_P": np.array(ix["max_q_over_p"]),
-                "max_Q_over_P_15ms": np.array(ix["max_q_over_p_15ms"]),
+        return _IndexNames({"max_q_over_p": np.array(ix["max_q_over_p"]),
+                "max_q_over_p_15ms": np.array(ix["max_q_over_p_15ms"]),
                 "max_unloading": np.array(ix["max_unloading"]),
                 "max_lift_m": np.array(ix["max_lift"]),
                 "max_y_wr_m": np.array(ix["max_y_wr"]),
                 "max_wheel_load_N": np.array(ix.get("max_wheel_load", [np.nan] * 8)),
-                "nadal_Q_over_P": nadal_limit(g, mu),
-                "flange_height_m": self.parameters["flange_height_m"]}
+                "nadal_q_over_p": nadal_limit(g, mu),
+                "flange_height_m": self.parameters["flange_height_m"]})
+
+    @property
+    def derail_time_s(self) -> float:
+        """Time of the derailment [s] (NaN if none): the trajectory file's name for
+        ``derail_time``."""
+        return self.derail_time
 
     def columns(self) -> dict:
         """Every time series of the run by its column name, with its unit: ``time``, the
@@ -322,7 +387,31 @@ class Result:
 
 
 def read_result(path) -> Result:
-    """A Result back from its HDF5 file."""
+    """A Result back from the HDF5 file ``Result.to_hdf5`` (or ``derail run``) wrote.
+
+    Parameters
+    ----------
+    path : str or Path
+        The trajectory file.
+
+    Returns
+    -------
+    Result
+        The run as ``simulate`` returned it.
+
+    Raises
+    ------
+    InputError
+        The file is missing, not a derail trajectory, or damaged.
+
+    Examples
+    --------
+    >>> from derail import read_result
+    >>> read_result("no-such-run.h5")
+    Traceback (most recent call last):
+    ...
+    derail.errors.InputError: no-such-run.h5: no such file
+    """
     import h5py
 
     if not Path(path).exists():

@@ -98,8 +98,32 @@ def bundled_scenarios() -> list[str]:
 
 
 def load_scenario(spec, overrides: dict | None = None) -> Scenario:
-    """A scenario from a TOML path, a name in data/scenarios, or a dict; ``overrides`` maps
-    dotted keys to values (``{"solver.dt_tread": 5e-4}``)."""
+    """A scenario, checked, with every default filled in.
+
+    Parameters
+    ----------
+    spec : str, Path, dict or Scenario
+        A TOML file, a bundled scenario's name (``data/scenarios/NAME.toml``) or a dict of
+        the same sections.
+    overrides : dict, optional
+        Dotted keys to values (``{"solver.dt_tread": 5e-4}``), applied after the file.
+
+    Returns
+    -------
+    Scenario
+        ``.data``: the scenario as a dict (SI units; speed in km/h, as its key says).
+
+    Raises
+    ------
+    InputError
+        An unknown key or section, a value out of range (named with file and key).
+
+    Examples
+    --------
+    >>> from derail import load_scenario
+    >>> load_scenario("kobe_200kmh", {"speed_kmh": 150.0}).data["speed_kmh"]
+    150.0
+    """
     if isinstance(spec, Scenario):
         sc = Scenario(copy.deepcopy(spec.data), spec.path)
     elif isinstance(spec, dict):  # the API's dict: the same checks as a file's

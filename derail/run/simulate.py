@@ -172,11 +172,46 @@ def _parameters(model: Model) -> dict:
 
 def simulate(scenario, *, duration: float | None = None, initial=None, dof_mask=None,
              progress=None, model: Model | None = None, stop=None) -> Result:
-    """Run a scenario from its static equilibrium (plus ``initial``, a 78-vector added to it).
+    """Run a scenario from its static equilibrium: the 39-DOF vehicle on the shaken track,
+    up to the derailment (or the end).
 
-    ``progress(t_done, t_end)`` is called between chunks of simulated time. Ctrl-C, or
-    ``stop.set()`` on the threading.Event ``stop`` from another thread, raises RunInterrupted:
-    an interrupted run returns nothing.
+    Parameters
+    ----------
+    scenario : str, Path, dict or Scenario
+        A bundled scenario's name (``"kobe_200kmh"``), a TOML file, or a dict of the same
+        sections (``load_scenario``).
+    duration : float, optional
+        Simulated time [s] (default: the scenario's ``duration``).
+    initial : array of 78 floats, optional
+        Added to the static state (displacements [m, rad], then velocities [m/s, rad/s]).
+    dof_mask : array of 39 bools, optional
+        The free DOFs (default: all).
+    progress : callable, optional
+        ``progress(t_done, t_end)`` [s], called between chunks of simulated time.
+    model : Model, optional
+        A model built before (``derail.run.assembly.build_model``), to share between runs.
+    stop : threading.Event, optional
+        Set from another thread to end the run (``RunInterrupted``).
+
+    Returns
+    -------
+    Result
+        The trajectory, the wheel/rail quantities, the outcome (``derailed``,
+        ``derail_mode``, ``derail_time_s``, ``derail_wheel``) and the indices.
+
+    Raises
+    ------
+    InputError
+        A scenario with a bad value (named with its file and key).
+    RunInterrupted
+        Ctrl-C or ``stop``: an interrupted run returns nothing.
+
+    Examples
+    --------
+    >>> from derail import simulate
+    >>> res = simulate("artificial_wave", duration=0.2)
+    >>> res.derailed, bool(res.time[-1] >= 0.2 - 1e-9)
+    (False, True)
     """
     model = with_statics(model if model is not None else build_model(scenario, dof_mask))
     t_end = float(duration if duration is not None else model.scenario.data["duration"])

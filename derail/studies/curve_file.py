@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from pathlib import Path
 
 import numpy as np
 
@@ -15,7 +16,8 @@ from derail.kernels.layout import MARGIN_NAMES
 from derail.provenance import code_digest
 from derail.run.scenario import scenario_inputs
 from derail.studies import store
-from derail.studies.options import base_scenario
+from derail.studies.engine import StudyResult
+from derail.studies.options import CurveOptions, base_scenario
 from derail.studies.points import CurvePoint
 
 KIND = "limit curve"
@@ -122,32 +124,67 @@ def _layout(h, pts) -> None:
     hdf5_column(g, "mode", [r["mode"] or "none" for r in runs], n, "1", "derailment mode")
 
 
-def read_curve(path) -> dict:
-    """Points and options of a curve file (for comparison plots and CSV)."""
+@dataclasses.dataclass(frozen=True, eq=False)
+class CurveResult(StudyResult):
+    """A limit curve: its points sorted by frequency (``CurvePoint``), the options it was
+    computed with (``options``), the file (``out``), the runs this call made."""
+
+    options: CurveOptions | None = None
+
+
+def read_curve(path) -> CurveResult:
+    """A curve file read back (for comparison plots and CSV), finished or not.
+
+    Parameters
+    ----------
+    path : str or Path
+        The HDF5 file ``limit_curve`` wrote.
+
+    Returns
+    -------
+    CurveResult
+        Its points sorted by frequency and the options they were computed with.
+
+    Raises
+    ------
+    InputError
+        The file is missing, not a limit-curve file, damaged, or of a version that cannot be
+        read.
+
+    Examples
+    --------
+    >>> from derail import read_curve
+    >>> read_curve("no-such-curve.h5")
+    Traceback (most recent call last):
+    ...
+    derail.errors.InputError: no-such-curve.h5: no such limit-curve file
+    """
+    from derail.studies.options import from_stored
+
     d = store.read(path, KIND)
     try:
-        points = [CurvePoint.from_dict(p) for p in d["points"]]
+        points = sorted((CurvePoint.from_dict(p) for p in d["points"]),
+                        key=lambda p: p.frequency_hz)
+        opts = from_stored(CurveOptions, d["options"])
     except (TypeError, ValueError) as exc:
         raise InputError(f"holds points this version cannot read ({exc}); recompute it",
                          path=str(path)) from None
-    return {"points": points, "options": d["options"]}
+    return CurveResult(points=tuple(points), out=Path(path), read_back=len(points),
+                       options=opts)
 
 
 def to_csv(points, path) -> None:
     """The curve as a table; the wheel as the paper counts it ("wheelset 2 right")."""
+    from derail.io import write_csv
     from derail.run.result import WHEEL_LABELS
 
-    cols = ("frequency_hz", "limit_amplitude_m", "mode", "rocking", "wheel") + (
-        POINT_FROM_RUN + ("non_monotonic",))
-    lines = [",".join(cols)]
-    for p in points:
+    def wheel(p):
         w = int(p["wheel"])
-        row = [f"{p['frequency_hz']:.6g}", f"{p['limit_amplitude_m']:.6g}", p["mode"],
-               str(int(p.get("rocking", False))),
-               WHEEL_LABELS[w] if 0 <= w < len(WHEEL_LABELS) else ""]
-        row += [f"{p.get(k, float('nan')):.6g}" for k in POINT_FROM_RUN]
-        row.append(str(int(p["non_monotonic"])))
-        lines.append(",".join(row))
-    from derail.io import write_text
+        return WHEEL_LABELS[w] if 0 <= w < len(WHEEL_LABELS) else ""
 
-    write_text(path, "\n".join(lines) + "\n")
+    write_csv(path, ("frequency_hz", "limit_amplitude_m", "mode", "rocking", "wheel")
+              + POINT_FROM_RUN + ("non_monotonic",),
+              ([f"{p['frequency_hz']:.6g}", f"{p['limit_amplitude_m']:.6g}", p["mode"],
+                int(p.get("rocking", False)), wheel(p)]
+               + [f"{p.get(k, float('nan')):.6g}" for k in POINT_FROM_RUN]
+               + [int(p["non_monotonic"])] for p in points))

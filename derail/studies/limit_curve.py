@@ -48,6 +48,7 @@ from derail.errors import InputError
 from derail.studies.curve_file import (  # noqa: F401  (the curve file's API)
     POINT_FROM_RUN,
     RUN_MARGINS,
+    CurveResult,
     open_store,
     read_curve,
     to_csv,
@@ -184,14 +185,6 @@ def _point(f, lim, r, runs, nonmono, method):
 
 
 # ------------------------------------------------------------------------- driving
-@dataclasses.dataclass(frozen=True, eq=False)
-class CurveResult(StudyResult):
-    """A limit curve: its points sorted by frequency (``CurvePoint``), the options it was
-    computed with (``options``), the file (``out``), the runs this call made."""
-
-    options: CurveOptions | None = None
-
-
 def limit_curve(opts: CurveOptions, out=None, *, workers: int | None = None,
                 scheduler: str | None = None, progress=None, fresh: bool = False,
                 resume: bool | None = None) -> CurveResult:

@@ -99,9 +99,35 @@ class Modes:
 
 
 def linear_model(scenario=None, speed_kmh: float | None = None, dof_mask=None):
-    """The model the modes are taken of: ``scenario`` (default: the default car on ideal
-    track) without its track input, at ``speed_kmh``, with a tight N-T tolerance, and its
-    static equilibrium."""
+    """The model the natural modes are taken of: the vehicle on ideal track at rest in its
+    static equilibrium.
+
+    Parameters
+    ----------
+    scenario : str, dict or Scenario, optional
+        The vehicle and track (default: the default car); its track input is dropped.
+    speed_kmh : float, optional
+        Running speed [km/h] (default: the scenario's).
+    dof_mask : array of 39 bools, optional
+        The free DOFs.
+
+    Returns
+    -------
+    Model
+        The model with its static state, for ``natural_modes``.
+
+    Raises
+    ------
+    InputError
+        A bad scenario or speed.
+
+    Examples
+    --------
+    >>> from derail import linear_model, natural_modes
+    >>> modes = natural_modes(linear_model(speed_kmh=200.0))
+    >>> bool(0.2 < modes.frequency_hz[0] < 2.0)
+    True
+    """
     from derail.run.assembly import build_model, static_equilibrium
     from derail.run.scenario import load_scenario
 
@@ -139,7 +165,27 @@ def jacobian(model) -> tuple:
 
 
 def natural_modes(model) -> Modes:
-    """The oscillatory modes of a linear model (``linear_model``)."""
+    """The oscillatory modes of the vehicle linearised about its static state.
+
+    Parameters
+    ----------
+    model : Model
+        From ``linear_model``.
+
+    Returns
+    -------
+    Modes
+        Per mode (lowest first) ``frequency_hz`` [Hz], ``damped_frequency_hz`` [Hz],
+        ``damping_ratio`` [1], ``name`` (lower sway, upper sway, ...) and the body groups'
+        ``shares``.
+
+    Examples
+    --------
+    >>> from derail import linear_model, natural_modes
+    >>> modes = natural_modes(linear_model())
+    >>> modes.name[0]
+    'lower sway'
+    """
     from scipy.linalg import eig
 
     a, active = jacobian(model)

@@ -253,7 +253,23 @@ def _check_plane_options(opts: CurveOptions) -> None:
 
 @dataclasses.dataclass
 class UncertaintyOptions:
-    """The curve every sample runs (``curve``), how many samples and the seed."""
+    """The options of an uncertainty study.
+
+    Parameters
+    ----------
+    curve : CurveOptions
+        The curve every sample runs.
+    samples : int
+        Samples of the Latin hypercube over the vehicle's ranged values.
+    seed : int
+        Its seed: the same seed draws the same samples.
+
+    Examples
+    --------
+    >>> from derail import CurveOptions, UncertaintyOptions
+    >>> UncertaintyOptions(CurveOptions(frequencies=[1.5]), samples=4).validated().samples
+    4
+    """
 
     curve: object  # CurveOptions
     samples: int = 64

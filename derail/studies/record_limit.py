@@ -250,8 +250,13 @@ def critical_runs(o: RecordOptions, points, *, workers=None) -> dict:
     finite = [p for p in points if math.isfinite(p["critical_scale"])]
     images = {p["polarity"] for p in finite if "mirror image" in p["note"]}
     todo = [p for p in finite if p["polarity"] not in images]
-    out = {p["polarity"]: (res, p["wheel"]) for p, res in executor.map(
-        lambda p: ev.result(p["critical_scale"], p["polarity"]), todo)}
+    def solve(p, finished, report):
+        run = (p["polarity"], ev.result(p["critical_scale"], p["polarity"]), p["wheel"])
+        finished(run)
+        return [run]
+
+    runs = sweep(executor, todo, solve, key=lambda run: run[0], total=len(todo))
+    out = {pol: (res, wheel) for pol, res, wheel in runs.values()}
     for p in finite:  # the image's wheel i is its original's wheel i ^ 1: the one that
         if p["polarity"] in images and -p["polarity"] in out:  # derailed there
             out[p["polarity"]] = out[-p["polarity"]]

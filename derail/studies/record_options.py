@@ -22,6 +22,43 @@ POLARITIES = (1, -1)
 @renamed({"duration": "duration_s"})
 @dataclasses.dataclass
 class RecordOptions:
+    """The options of the record studies (``record_limit``, ``safety_diagram``).
+
+    Parameters
+    ----------
+    record : str
+        The lateral ground-motion record: a PEER .AT2, K-NET/KiK-net ASCII or CSV file, or a
+        bundled record's name (``"kobe-ns"``).
+    vertical : str, optional
+        The vertical record, scaled alike.
+    speed_kmh : float
+        Running speed [km/h].
+    duration_s : float, optional
+        Run length [s]; None: to 5 s past the record's 95 % Arias time.
+    highpass_hz : float
+        High-pass corner of the record's processing [Hz].
+    scale_max : float
+        The largest scale tried [1].
+    tol : float
+        Tolerance on the critical scale [1].
+    structure_period : float
+        Natural period of a viaduct deck under the track [s] (0: the ground).
+    structure_damping : float
+        Its damping ratio [1].
+    guard : bool
+        With the anti-derailment guard.
+    scenario : dict
+        Scenario overrides of the runs.
+    search : str
+        "margin" (default) or "bisection".
+
+    Examples
+    --------
+    >>> from derail import RecordOptions
+    >>> RecordOptions("kobe-ns", duration_s=9.0).validated().duration_s
+    9.0
+    """
+
     record: str
     vertical: str | None = None
     speed_kmh: float = 200.0

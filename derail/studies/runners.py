@@ -78,8 +78,8 @@ class WaveRunner:
                 "status": int(res.status), "mode": res.derail_mode,
                 "wheel": int(res.derail_wheel),
                 "time_s": float(res.derail_time) if res.derailed else float("nan"),
-                "max_q_over_p": float(np.max(ind["max_Q_over_P"])),
-                "max_q_over_p_15ms": float(np.max(ind["max_Q_over_P_15ms"])),
+                "max_q_over_p": float(np.max(ind["max_q_over_p"])),
+                "max_q_over_p_15ms": float(np.max(ind["max_q_over_p_15ms"])),
                 "max_unloading": float(np.max(ind["max_unloading"])),
                 "mode_load": float(res.info["mode_load"]) if res.derailed else float("nan"),
                 "max_lift_m": float(np.max(ind["max_lift_m"])),
@@ -130,5 +130,5 @@ class RecordRunner:
                         mode=res.derail_mode, wheel=int(res.derail_wheel),
                         rocking=bool(res.derail_rocking),
                         time_s=float(res.derail_time) if res.derailed else float("nan"),
-                        max_q_over_p=float(np.max(res.indices()["max_Q_over_P"])),
+                        max_q_over_p=float(np.max(res.indices()["max_q_over_p"])),
                         **{"margin_" + k: float(v) for k, v in res.info["margins"].items()})

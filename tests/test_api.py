@@ -1,0 +1,69 @@
+"""The public API (docs/api.md): the names of ``derail.__all__``, each documented with its
+parameters and an example that runs, loaded without Numba until used; the names of earlier
+versions still taken for one release, with a warning."""
+
+import doctest
+import subprocess
+import sys
+import warnings
+
+import pytest
+
+import derail
+
+
+def test_import_derail_lists_the_api_without_numba():
+    code = ("import sys, derail; names = derail.__all__; "
+            "from derail import CurveOptions, limit_curve, simulate; "
+            "print(len(names), 'numba' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout.split()
+    assert out == [str(len(derail.__all__)), "False"]
+    assert 10 <= len(derail.__all__) <= 20 and len(set(derail.__all__)) == len(derail.__all__)
+
+
+@pytest.mark.parametrize("name", derail.__all__)
+def test_every_name_has_parameters_and_an_example_that_runs(name):
+    obj = getattr(derail, name)
+    doc = obj.__doc__ or ""
+    assert "Parameters\n" in doc and "Examples\n" in doc, name
+    tests = [t for t in doctest.DocTestFinder(recurse=False).find(obj, name) if t.examples]
+    assert tests, f"{name}: no example"
+    runner = doctest.DocTestRunner(optionflags=doctest.ELLIPSIS)
+    for t in tests:
+        runner.run(t)
+    assert runner.failures == 0, f"{name}: an example failed (run its doctest)"
+
+
+def test_an_unknown_name_is_an_attribute_error():
+    with pytest.raises(AttributeError, match="no attribute 'limit_curves'"):
+        derail.limit_curves  # noqa: B018
+
+
+def test_the_names_of_earlier_versions_warn_and_still_work():
+    from derail import CurveOptions, RecordOptions
+
+    with pytest.warns(DeprecationWarning, match="use tol_m"):
+        o = CurveOptions(frequencies=[1.5], tol=0.002, amp_max=0.5)
+    assert (o.tol_m, o.amp_max_m) == (0.002, 0.5)
+    with pytest.warns(DeprecationWarning, match="use amp_max_m"):
+        assert o.amp_max == 0.5
+    with pytest.warns(DeprecationWarning, match="use duration_s"):
+        assert RecordOptions("kobe-ns", duration=9.0).duration_s == 9.0
+    with pytest.raises(TypeError, match="both tol and tol_m"):
+        CurveOptions(frequencies=[1.5], tol=0.002, tol_m=0.002)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # the new names: no warning
+        CurveOptions(frequencies=[1.5], tol_m=0.002, amp_max_m=0.5).validated()
+
+
+def test_library_errors_name_parameters_and_the_cli_says_flags():
+    from derail.cli.flags import as_flags
+    from derail.errors import InputError
+
+    with pytest.raises(InputError, match="`tol_m` must be at least"):
+        derail.CurveOptions(frequencies=[1.5], tol_m=1e-9).validated()
+    assert as_flags("`tol_m` must be at least 1e-05 m") == "--tol must be at least 1e-05 m"
+    assert as_flags("rerun with `fresh=True`, or give another `out`") == (
+        "rerun with --fresh, or give another --out")
+    assert as_flags("`speed_kmh` must be > 0") == "--speed-kmh must be > 0"
