@@ -156,7 +156,7 @@ def test_changed_vehicle_file_is_detected(tmp_path):
     veh.write_text(text.replace("value = 41750.0", "value = 20000.0"))
     with pytest.raises(InputError, match="vehicle file changed.*`fresh=True`"):
         lc.limit_curve(_one_frequency(veh), path, workers=1)
-    with pytest.raises(InputError, match=r"options changed \(tol\)"):
+    with pytest.raises(InputError, match=r"options changed \(`tol_m`\)"):
         opts = _one_frequency(veh)
         opts.tol_m = 0.05
         lc.limit_curve(opts, path, workers=1)

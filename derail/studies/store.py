@@ -123,7 +123,7 @@ class Store:
                     == json.dumps(old.get(o), default=str, sort_keys=True))
 
         diff = sorted(o for o in set(now) | set(old) if o not in self.grows and not same(o))
-        return f"options changed ({', '.join(diff) or 'version'})"
+        return f"options changed ({', '.join(f'`{o}`' for o in diff) or 'version'})"
 
     def add(self, point: dict) -> None:
         """Keep a finished point and rewrite the file (thread-safe)."""
