@@ -5,7 +5,7 @@ the functions it has compiled in. After an edit of ``kernels/fastsim.py`` (or an
 derail) the cached run loop of ``kernels/dynamics.py`` would keep the old FASTSIM and a run
 would silently compute with the old kernels. So the cache folder is named by a digest of
 every kernel module's source: changed kernels compile afresh, and the folder of an older
-version is no longer read (``tests/test_cache.py``). Numba's own index already refuses
+version is no longer read (``tests/test_numba_cache.py``). Numba's own index already refuses
 entries written by another Numba version.
 
 ``configure()`` runs when the ``derail`` package is imported, before any kernel module (and

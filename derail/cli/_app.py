@@ -37,7 +37,7 @@ def _options(debug: Annotated[bool, typer.Option(
 
 
 #: commands that evaluate a kernel a handful of times: their process runs the kernels' Python
-#: source as it is (NUMBA_DISABLE_JIT=1, the same code and numbers, tests/test_nojit.py).
+#: source as it is (NUMBA_DISABLE_JIT=1, the same code and numbers, tests/system/test_nojit.py).
 #: Importing Numba and loading a compiled kernel costs more than a second; one patch by the
 #: interpreted FASTSIM takes milliseconds.
 PLAIN_KERNEL_COMMANDS = ("creep",)

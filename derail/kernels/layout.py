@@ -2,8 +2,8 @@
 
 Each array has its slot constants (used by the kernels, which Numba reads as compile-time
 integers) and a names tuple in the same order (used by Python code, tests and the HDF5
-writers to label what they store). ``tests/test_layout.py`` checks that every constant equals
-its name's index. Nothing else in the package indexes these arrays by a bare number.
+writers to label what they store). ``tests/kernels/test_layout.py`` checks that every
+constant equals its name's index. Nothing else in the package indexes these arrays by a bare number.
 
 Plain Python only (no numba import): the CLI may import the names without compiling anything.
 """

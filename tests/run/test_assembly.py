@@ -205,7 +205,7 @@ def test_normal_tolerance_does_not_decide_the_result():
 def test_divergence_is_reported_not_hidden(tmp_path):
     """A step far too long for the rail modes blows up: the run says so, with time and
     wheel, and keeps the trajectory up to there. (A scenario asking for such a step is
-    refused before work, tests/test_settings.py: here the model's step is set past that
+    refused before work, tests/run/test_scenario.py: here the model's step is set past that
     check, to reach the kernel's own detection.)"""
     from derail.run.assembly import build_model
 

@@ -1,7 +1,7 @@
 """The kernels are plain Python under NUMBA_DISABLE_JIT=1 and give the same numbers: the
 compiled code is the code we read (STUMPY and PySDM run both legs). Covered: FASTSIM, the
 right-hand side, the vehicle's run loop (tread and flange contact), both plane models' run
-loop, the track kernels, and every per-equation test of tests/test_wheel_rail.py."""
+loop, the track kernels, and every per-equation test of tests/kernels/test_wheel_rail.py."""
 
 import json
 import os
@@ -87,6 +87,6 @@ def test_wheel_rail_equations_without_jit():
     """The per-equation tests pass on the plain-Python kernels too."""
     here = Path(__file__).resolve().parent
     done = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider",
-                           str(here / "test_wheel_rail.py")], env=_env(True),
+                           str(here.parent / "kernels" / "test_wheel_rail.py")], env=_env(True),
                           capture_output=True, text=True)
     assert done.returncode == 0, done.stdout[-3000:]

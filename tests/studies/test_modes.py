@@ -38,7 +38,7 @@ def test_body_bounce_on_its_air_springs():
 def test_free_wheelset_runs_at_klingels_frequency():
     """Wheelsets with (nearly) no primary guidance, trucks and body held, at 72 km/h: their
     kinematic mode oscillates at V / (2 pi sqrt(b r0 / gamma_e)) (Klingel, 1/40 cones) within
-    3 % (the simulated wavelength of tests/test_vehicle.py, here from the eigenvalues), and is
+    3 % (the simulated wavelength of tests/run/test_assembly.py, here from the eigenvalues), and is
     close to neutral."""
     sc = {"vehicle": {"name": "shinkansen",
                       "overrides": {"primary.lateral_stiffness": 1.0,

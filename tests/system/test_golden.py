@@ -1,5 +1,5 @@
-"""The default limit curve against its golden file (tests/golden/README.md): the same limits,
-outcomes, rocking flags and wheels, and the same runs of the search, exactly."""
+"""The default limit curve against its golden file (tests/system/golden/README.md): the same
+limits, outcomes, rocking flags and wheels, and the same runs of the search, exactly."""
 
 import json
 import sys

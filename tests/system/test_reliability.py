@@ -19,7 +19,7 @@ from derail.contact.creep import creep_force
 from derail.errors import InputError
 from derail.studies import limit_curve as lc
 
-from .test_limit import _strip
+from ..studies.test_limit_curve import _strip
 
 runner = CliRunner()
 # a small curve that still takes several seconds (its 1 Hz runs are long), so that a signal

@@ -14,7 +14,7 @@ import pytest
 
 pytestmark = pytest.mark.slow  # whole commands, reports and clusters
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 README = (ROOT / "README.md").read_text()
 
 

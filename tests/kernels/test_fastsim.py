@@ -11,7 +11,7 @@ from derail.kernels.fastsim import GRID_SCRATCH, creep_forces, fastsim_grid, fle
 from derail.kernels.kalker import kalker_coefficients
 from derail.kernels.layout import METHOD_FASTSIM, METHOD_LINEAR, METHOD_PAPER
 
-from .naive import fastsim_naive
+from ..naive import fastsim_naive
 
 G = 8.2e10
 NU = 0.28

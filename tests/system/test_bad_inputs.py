@@ -12,7 +12,7 @@ import h5py
 import numpy as np
 import pytest
 
-RECORD = os.path.join(os.path.dirname(__file__), "..", "data", "records", "kobe_kjma_rsn1106",
+RECORD = os.path.join(os.path.dirname(__file__), "..", "..", "data", "records", "kobe_kjma_rsn1106",
                       "RSN1106_KOBE_KJM000.AT2")
 
 

@@ -1,10 +1,11 @@
 """The layering and size rules. The import contract is read from pyproject.toml
 (``[tool.importlinter]``: imports run down the layers cli, report, studies | plot, run, then
-contact | track | vehicle, io, errors, kernels) and checked by import-linter; grimp's import graph (every
-import, those inside functions too) shows that the kernels import only numpy, numba, math and
-each other and that no module imports one that imports it back. Sizes: no module of derail/
-over 600 lines (of derail/studies/ over 350), no function over 100 lines, the right-hand side
-under 80."""
+contact | track | vehicle, io, errors, kernels) and checked by import-linter; grimp's import
+graph (every import, those inside functions too) shows that the kernels import only numpy,
+numba, math and each other and that no module imports one that imports it back. Sizes: no
+module of derail/ over 600 lines (of derail/studies/ over 350), no function over 100 lines,
+the right-hand side under 80. The tests are laid out like the package: every module has its
+test module, tests/<subpackage>/test_<module>.py."""
 
 import ast
 from pathlib import Path
@@ -114,3 +115,20 @@ def test_cli_help_does_not_compile_kernels():
             "assert 'derail.kernels.fastsim' not in sys.modules\n"
             "assert 'numba' not in sys.modules, 'numba imported by the CLI module'\n")
     subprocess.run([sys.executable, "-c", code], check=True)
+
+
+def test_every_module_has_its_test_module():
+    """derail/SUB/MOD.py is tested in tests/SUB/test_MOD.py (derail/MOD.py in
+    tests/test_MOD.py; a leading underscore dropped); the end-to-end suites are in
+    tests/system/."""
+    tests = ROOT / "tests"
+    missing = []
+    for path in sorted(PACKAGE.rglob("*.py")):
+        rel = path.relative_to(PACKAGE)
+        if path.name.startswith("__"):  # __init__, __main__
+            continue
+        want = tests.joinpath(*rel.parts[:-1], f"test_{path.stem.lstrip('_')}.py")
+        if not want.exists():
+            missing.append(str(want.relative_to(ROOT)))
+    assert not missing, f"modules without their test module: {missing}"
+

@@ -2,7 +2,7 @@
 rigid-body rotation of the contact point (Eq. 1, 18), the load law (Eq. 17), the two-point
 share (Eq. 22-25), the classic creepages of a coned wheelset (Eq. 3), the vertical balance of
 the patch (Eq. 9-10), Nadal's ratio from the force resolution, the moments as r x F (Eq. 2),
-the guard (Eq. 19-20) and the rail's balance (Eq. 36). ``tests/test_nojit.py`` runs this file
+the guard (Eq. 19-20) and the rail's balance (Eq. 36). ``tests/system/test_nojit.py`` runs this file
 again with NUMBA_DISABLE_JIT=1."""
 
 import math

@@ -1,0 +1,68 @@
+"""The curve commands (limit-curve, mounting): JSON, errors, the compared curves' labels."""
+
+import json
+
+from typer.testing import CliRunner
+
+from derail.cli import app
+
+runner = CliRunner()
+
+
+def test_mounting_json_alone_writes_nothing(tmp_path, monkeypatch):
+    """`derail mounting --json` without -o prints only (it wrote results/mounting before)."""
+    monkeypatch.chdir(tmp_path)
+    res = runner.invoke(app, ["mounting", "--attack-angle", "0.0", "--mu", "0.25", "--json"])
+    assert res.exit_code == 0, res.output
+    assert "limit_q_over_p" in json.loads(res.stdout.strip().splitlines()[-1])
+    assert not (tmp_path / "results").exists()
+
+
+def test_limit_curve_cli_json_and_errors(tmp_path):
+    out = tmp_path / "lc"
+    res = runner.invoke(app, ["limit-curve", "--model", "3dof", "--frequencies", "1.0,2.0",
+                              "--tol", "0.01", "--out", str(out), "--json"])
+    assert res.exit_code == 0, res.output
+    doc = json.loads(res.stdout)
+    assert set(doc) == {"frequency_hz", "limit_amplitude_m", "mode", "rocking"}
+    assert all(isinstance(r, bool) for r in doc["rocking"])
+    assert doc["frequency_hz"] == [1.0, 2.0] and all(a > 0 for a in doc["limit_amplitude_m"])
+    for name in ("limit_curve.h5", "limit_curve.csv", "limit_curve.png"):
+        assert (out / name).exists()
+    for args, words in ((["--frequencies", "3.0:1.0:0.5"], "frequency range is empty"),
+                        (["--model", "5dof"], "model must be one of"),
+                        (["--amp-max", "0.001", "--model", "3dof", "--frequencies", "2.0"],
+                         "does not bracket")):
+        res = runner.invoke(app, ["limit-curve", *args, "--out", str(tmp_path / "e")])
+        assert res.exit_code == 2, res.output
+        last = res.stderr.strip().splitlines()[-1]  # after the progress bar, if it started
+        assert last.startswith("error:") and words in last
+
+
+def test_compared_curves_of_other_criteria_keep_their_own_labels(tmp_path):
+    """Two 3DOF curves, Nadal's default and the paper's Q/P > 2, are two curves in a
+    --compare figure (one label each), and two files of the same options are told apart by
+    their folder instead of one replacing the other."""
+    from derail.cli.util import _curve_label
+
+    nadal = _curve_label({"model": "3dof"})
+    paper = _curve_label({"model": "3dof", "qp_limit": 2.0})
+    assert nadal != paper and "Q/P > 2" in paper and "Nadal" in nadal
+    assert _curve_label({"model": "39dof"}) == "39dof"
+    from derail.cli.curves import _compared
+    from derail.studies.curve_file import open_store
+    from derail.studies.limit_curve import CurveOptions
+    from derail.studies.points import CurvePoint
+
+    files = []
+    for name in ("a", "b"):
+        opts = CurveOptions(frequencies=[1.0]).validated()
+        path = tmp_path / name / "limit_curve.h5"
+        path.parent.mkdir()
+        st = open_store(path, opts)
+        st.points = {1.0: CurvePoint(frequency_hz=1.0, limit_amplitude_m=0.1, mode="jumping",
+                                     wheel=0, rocking=False, non_monotonic=False,
+                                     method="margin")}
+        st.write()
+        files.append(path)
+    assert list(_compared(files)) == ["39dof", "39dof (b)"]

@@ -1,0 +1,66 @@
+"""The run commands (run, plot, export): bundled scenarios, files, one-line errors, the wheel
+named."""
+
+import json
+
+import numpy as np
+from typer.testing import CliRunner
+
+from derail.cli import app
+
+runner = CliRunner()
+
+
+def test_run_names_the_bundled_scenarios():
+    res = runner.invoke(app, ["run", "nosuch"])
+    assert res.exit_code == 2 and "kobe_200kmh" in res.output and "artificial_wave" in res.output
+    res = runner.invoke(app, ["run", "--help"])
+    assert "kobe_200kmh" in res.output
+
+
+def test_run_and_plot(tmp_path):
+    sc = tmp_path / "s.toml"
+    sc.write_text('name = "cli"\nduration = 0.3\n[excitation.lateral]\ntype = "artificial"\n'
+                  'amplitude = 0.01\nfrequency = 2.0\nt_start = 0.0\n')
+    out = tmp_path / "run.h5"
+    res = runner.invoke(app, ["run", str(sc), "-o", str(out), "--json", "--set",
+                              "solver.output_dt=0.002"])
+    assert res.exit_code == 0, res.output
+    doc = json.loads(res.stdout)
+    assert doc["derailed"] is False and doc["status"] == 0 and doc["derail_wheel"] is None
+    assert out.exists() and out.with_suffix(".png").exists()
+    import h5py
+
+    with h5py.File(out) as h:  # flags a netCDF reader keeps: int8, not HDF5 booleans
+        assert h.attrs["derailed"].dtype == np.int8 and h.attrs["derail_rocking"] == 0
+        assert h.attrs["derail_wheel"] == ""
+    res = runner.invoke(app, ["plot", str(out), "--wheelset", "1", "-o", str(tmp_path / "f.png")])
+    assert res.exit_code == 0 and (tmp_path / "f.png").stat().st_size > 0
+
+
+def test_run_bad_inputs(tmp_path):
+    res = runner.invoke(app, ["run", str(tmp_path / "missing.toml")])
+    assert res.exit_code == 2 and "no such scenario" in res.stderr
+    sc = tmp_path / "s.toml"
+    sc.write_text("duration = 0.2\n[excitation.lateral]\ntype = \"record\"\nfile = \"nope.AT2\"\n")
+    res = runner.invoke(app, ["run", str(sc), "-o", str(tmp_path / "o.h5")])
+    assert res.exit_code == 2 and "nope.AT2" in res.stderr
+    res = runner.invoke(app, ["plot", str(sc)])
+    assert res.exit_code == 2 and "not an HDF5" in res.stderr
+
+
+def test_a_derailing_run_names_its_wheel(tmp_path):
+    """run --json and the trajectory file name the derailing wheel as its message does
+    ("the right wheel of wheelset 4" is "wheelset 4 right"), never by its array index."""
+    from derail.run.result import read_result
+
+    out = tmp_path / "d.h5"
+    res = runner.invoke(app, ["run", "artificial_wave", "-o", str(out), "--no-plot", "--json",
+                              "--set", "excitation.lateral.amplitude=0.3"])
+    assert res.exit_code == 0, res.output
+    doc = json.loads(res.stdout)
+    assert doc["derailed"] is True
+    j, side = doc["derail_wheel"].split()[1:]
+    assert f"the {side} wheel of wheelset {j}" in doc["message"]
+    back = read_result(out)
+    assert back.derail_wheel == 2 * (int(j) - 1) + (0 if side == "right" else 1)
