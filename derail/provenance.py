@@ -13,24 +13,27 @@ from derail.errors import InputError
 PACKAGE = Path(__file__).resolve().parent
 
 
-def _update(h, part) -> None:
+def _bytes(part) -> bytes:
     if isinstance(part, bytes | bytearray | memoryview):
-        h.update(part)
-    elif isinstance(part, str):
-        h.update(part.encode())
-    elif hasattr(part, "tobytes") and hasattr(part, "dtype"):  # a numpy array
+        return bytes(part)
+    if isinstance(part, str):
+        return part.encode()
+    if hasattr(part, "tobytes") and hasattr(part, "dtype"):  # a numpy array
         import numpy as np
 
-        h.update(np.ascontiguousarray(part).tobytes())
-    else:
-        h.update(json.dumps(part, sort_keys=True, default=str).encode())
+        return np.ascontiguousarray(part).tobytes()
+    return json.dumps(part, sort_keys=True, default=str).encode()
 
 
 def digest(*parts, length: int = 16) -> str:
-    """The hex digest of ``parts`` in order (bytes, str, arrays, or JSON-able values)."""
+    """The hex digest of ``parts`` in order (bytes, str, arrays, or JSON-able values), each
+    preceded by its length: ("ab",) and ("a", "b") differ, as a file named "a" holding "bc"
+    and one named "ab" holding "c" must."""
     h = hashlib.sha256()
     for part in parts:
-        _update(h, part)
+        b = _bytes(part)
+        h.update(len(b).to_bytes(8, "little"))
+        h.update(b)
     return h.hexdigest()[:length]
 
 

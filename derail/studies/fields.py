@@ -13,8 +13,8 @@ def check_types(opts, kinds: dict) -> None:
     for name, kind in kinds.items():
         v = getattr(opts, name)
         if not isinstance(v, kind) or (kind is not bool and isinstance(v, bool)):
-            raise InputError(f"{name} must be {'True or False' if kind is bool else kind.__name__}"
-                             f", got {v!r}")
+            what = "True or False" if kind is bool else kind.__name__
+            raise InputError(f"`{name}` must be {what}, got {v!r}")
 
 
 def renamed(old_to_new: dict):

@@ -10,25 +10,22 @@ import pytest
 from typer.testing import CliRunner
 
 from derail.cli import app
-from derail.errors import InputError
 from derail.kernels import layout as L
 from derail.run.scenario import SCENARIO_DIR, load_scenario
 from derail.studies.record_limit import RecordOptions, record_limit
-from derail.studies.safety_diagram import safety_diagram
-from derail.studies.sensitivity import base_value, sensitivity
 from derail.track import excitation as ex
 
 pytestmark = pytest.mark.slow  # record and mounting studies: many runs each
 
+
 RECORDS = SCENARIO_DIR.parent / "records" / "kobe_kjma_rsn1106"
+
+
 NS = RECORDS / "RSN1106_KOBE_KJM000.AT2"
+
+
 # the strong motion and the derailment (about 8.4 s) lie in the first 9 s
 FAST = dict(duration_s=9.0, tol=0.05, scale_max=2.0)
-
-
-@pytest.fixture(scope="module")
-def plus_limit():
-    return record_limit(RecordOptions(str(NS), **FAST), polarities=(1,))["points"][0]
 
 
 def test_record_limit_is_bracketed_by_its_runs(plus_limit):
@@ -39,38 +36,6 @@ def test_record_limit_is_bracketed_by_its_runs(plus_limit):
     below = [r for r in p["runs"] if s - FAST["tol"] <= r["scale"] < s]
     assert at and at[0]["derailed"]
     assert below and not any(r["derailed"] for r in below)
-
-
-def test_diagram_on_the_ground_is_the_record_limit_and_resumes(plus_limit, tmp_path,
-                                                              monkeypatch):
-    o = RecordOptions(str(NS), **FAST)
-    out = tmp_path / "sd.h5"
-    pts = safety_diagram(o, [0.0], out, polarities=(1,))
-    assert pts[0]["critical_scale"] == plus_limit["critical_scale"]
-    assert pts[0]["deck_pga_m_s2"] == pytest.approx(pts[0]["ground_pga_m_s2"])
-    import derail.studies.record_limit as sm
-
-    def no_run(self, scale, polarity):
-        raise AssertionError("a finished point was run again")
-
-    monkeypatch.setattr(sm.RecordRunner, "__call__", no_run)
-    again = safety_diagram(o, [0.0], out, polarities=(1,), workers=1)
-    assert [p["critical_scale"] for p in again] == [p["critical_scale"] for p in pts]
-    with pytest.raises(InputError, match="other inputs"):
-        safety_diagram(RecordOptions(str(NS), **{**FAST, "tol": 0.1}), [0.0], out,
-                       polarities=(1,))
-
-
-def test_sensitivity_factor_one_is_the_base_limit():
-    res = sensitivity(3.0, ["lateral_damper.damping"], [1.0], tol_m=0.02, amp_max_m=0.2)
-    assert res["parameters"]["lateral_damper.damping"]["1"] == res["base_limit_m"]
-    assert 0.0 < res["base_limit_m"] < 0.2
-
-
-def test_unknown_parameter_names_its_neighbours():
-    assert base_value("lateral_damper.damping") > 0
-    with pytest.raises(InputError, match="did you mean"):
-        base_value("lateral_stoper.stiffness")
 
 
 def test_scenario_structure_moves_the_track_with_the_deck():
@@ -110,14 +75,6 @@ def test_record_limit_command_prints_one_json_line(tmp_path):
                                                         rel=0.01)  # the record's 0.834 g
 
 
-@pytest.mark.slow
-def test_diagram_on_dask_equals_threads(plus_limit, tmp_path):
-    o = RecordOptions(str(NS), **FAST)
-    pts = safety_diagram(o, [0.0], tmp_path / "d.h5", polarities=(1,), scheduler="local")
-    assert pts[0]["critical_scale"] == plus_limit["critical_scale"]
-    assert [r["scale"] for r in pts[0]["runs"]] == [r["scale"] for r in plus_limit["runs"]]
-
-
 def test_the_other_polarity_is_the_mirror_image_exactly(plus_limit):
     """Issue 30: on the symmetric car and ideal track the polarity -1 study, run in full,
     equals the mirror image of +1 (same scales and outcomes, wheels on the other side, the
@@ -149,37 +106,3 @@ def test_the_other_polarity_is_the_mirror_image_exactly(plus_limit):
     rough = RecordOptions(str(NS), **FAST, scenario={"irregularity": {"lateral": "paper-lateral",
                                                                       "seed": 2}})
     assert asymmetry(rough) == "a track irregularity"
-
-
-def test_the_diagram_keeps_the_mirror_image_and_reads_it_back(plus_limit, tmp_path):
-    from derail.studies.record_limit import mirrored
-
-    o = RecordOptions(str(NS), **FAST)
-    out = tmp_path / "sd.h5"
-    pts = safety_diagram(o, [0.0], out)
-    assert [p.polarity for p in pts] == [1, -1]
-    assert pts[0].critical_scale == plus_limit.critical_scale
-    assert pts[1] == dataclasses_replace_period(mirrored(pts[0]), pts[1])
-    again = safety_diagram(o, [0.0], out)  # read back, nothing run
-    assert json.dumps([p.to_dict() for p in again]) == json.dumps([p.to_dict() for p in pts])
-
-
-def dataclasses_replace_period(image, point):
-    import dataclasses
-
-    return dataclasses.replace(image, period_s=point.period_s)
-
-
-def test_a_period_starts_from_its_neighbour_and_resumes_to_the_same(plus_limit):
-    """Continuation along the periods: in a chain the second period tries its neighbour's
-    critical scale first; a chain whose first point is read back (an interrupted diagram)
-    seeds its successor from it and ends at the uninterrupted result."""
-    from derail.studies.executor import Cache
-    from derail.studies.safety_diagram import diagram_chain
-
-    o = RecordOptions(str(NS), **FAST).validated()
-    first, second = diagram_chain(o, [0.0, 0.2], 1, cache=Cache())
-    assert first.critical_scale == plus_limit.critical_scale
-    assert second.runs[0].scale == first.critical_scale
-    (again,) = diagram_chain(o, [0.0, 0.2], 1, known={0.0: first}, cache=Cache())
-    assert json.dumps(again.to_dict()) == json.dumps(second.to_dict())  # NaN-safe

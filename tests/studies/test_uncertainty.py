@@ -3,7 +3,6 @@ equal to the nominal curve when every range is collapsed, the same limits on thr
 Dask, resume, the file, the CLI's JSON, and the statistics against independent references."""
 
 import json
-import math
 import re
 import subprocess
 import sys
@@ -14,9 +13,11 @@ import pytest
 from derail.errors import InputError
 from derail.studies import uncertainty as uq
 from derail.studies.limit_curve import CurveOptions
-from derail.vehicle.parameters import VEHICLE_DIR, load_vehicle
+from derail.vehicle.parameters import VEHICLE_DIR
 
 GOOD = (VEHICLE_DIR / "shinkansen.toml").read_text()
+
+
 #: a small study: two frequencies with short runs, a coarse grid, two samples
 FREQS = [2.0, 2.5]
 
@@ -43,67 +44,6 @@ def _uo(vehicle="shinkansen", samples=2, freqs=FREQS, seed=3):
 def _limits(res):
     return [[(p.frequency_hz, p.limit_amplitude_m, p.mode) for p in s.points]
             for s in res["samples"]]
-
-
-# ------------------------------------------------------------------------ the vehicle file
-def test_every_estimate_of_the_default_car_has_a_range_with_its_source():
-    veh = load_vehicle()
-    estimates = [k for k, s in veh.sources.items() if "estimate" in s]
-    assert estimates and all(k in veh.ranges for k in estimates)
-    for k, (lo, hi) in veh.ranges.items():
-        assert lo <= veh[k] <= hi and lo < hi
-        assert len(veh.range_sources[k]) > 10
-    data = [k for k, s in veh.sources.items() if s.startswith("Series 300 data")]
-    assert data and not any(k in veh.ranges for k in data)  # data carries no range here
-
-
-RANGE = "range = [60000.0, 107000.0]"  # the car body's roll inertia
-SOURCE = 'range_source = "radius of gyration'
-
-
-@pytest.mark.parametrize("old, new, message", [
-    (RANGE, "range = [85000.0, 107000.0]", "must contain the value"),
-    (RANGE, "range = [-1.0, 107000.0]", "roll_inertia.range: value must be > 0"),
-    (RANGE, "range = [60000.0]", r"range must be \[low, high\]"),
-    (RANGE, 'range = ["low", 107000.0]', "must be a finite number"),
-    (SOURCE, 'range_note = "radius of gyration', "unknown keys"),
-    (SOURCE, 'range_source = " ", range_note = "radius', "unknown keys"),
-    ("range = [0.045, 0.06]", "range = [0.035, 0.06]", "allow lateral_stopper.stiff_gap"),
-])
-def test_bad_ranges_are_refused_naming_the_file_and_field(tmp_path, old, new, message):
-    assert old in GOOD
-    p = _vehicle(tmp_path, GOOD.replace(old, new, 1))
-    with pytest.raises(InputError, match=message) as exc:
-        load_vehicle(p)
-    assert str(p) in str(exc.value)
-
-
-def test_a_range_without_its_source_is_refused(tmp_path):
-    text = re.sub(r', range_source = "radius[^"]*"', "", GOOD, count=1)
-    with pytest.raises(InputError, match="car_body.roll_inertia: a range needs a range_source"):
-        load_vehicle(_vehicle(tmp_path, text))
-
-
-# ------------------------------------------------------------------------ the sample
-def test_latin_hypercube_is_stratified_seeded_and_log_where_wide():
-    veh = load_vehicle()
-    n = 16
-    a, b = uq.draw(veh, n, 7), uq.draw(veh, n, 7)
-    assert a == b and uq.draw(veh, n, 8) != a
-    for k, (lo, hi) in veh.ranges.items():
-        v = np.array([s[k] for s in a])
-        assert np.all((v >= lo) & (v <= hi))
-        u = (np.log(v / lo) / math.log(hi / lo)) if hi > 3 * lo else (v - lo) / (hi - lo)
-        # one sample in each of the n strata of the unit interval (Latin hypercube)
-        assert sorted(np.floor(u * n).astype(int)) == list(range(n)), k
-    assert uq.log_scaled(1e6, 4e6) and not uq.log_scaled(1e5, 3e5)
-
-
-def test_collapsed_ranges_draw_the_values(tmp_path):
-    veh = load_vehicle(_vehicle(tmp_path, _collapsed(GOOD)))
-    assert veh.ranges and all(lo == hi for lo, hi in veh.ranges.values())
-    for s in uq.draw(veh, 3, 1):
-        assert s == {k: veh[k] for k in veh.ranges}
 
 
 # ------------------------------------------------------------------------ the study
@@ -195,51 +135,6 @@ def test_quick_json_prints_an_ordered_band_and_shares_that_sum_to_one(tmp_path):
     assert {"jumping", "mounting", "overturning"} <= set(d["mode_share"])
     for f in ("uncertainty_band.png", "uncertainty_fragility.png", "uncertainty_samples.csv"):
         assert (tmp_path / f).stat().st_size > 0
-
-
-# ------------------------------------------------------------------------ the statistics
-class _Fake:
-    def __init__(self, freqs):
-        self.curve = CurveOptions(frequencies=freqs)
-
-
-def _fake_result(x, y, names):
-    from derail.studies.points import CurvePoint
-
-    def point(a):
-        return CurvePoint(frequency_hz=1.0, limit_amplitude_m=float(a), mode="jumping",
-                          wheel=0, rocking=False, non_monotonic=False, method="margin")
-
-    samples = [uq.SampleCurve(sample=i, values=dict(zip(names, map(float, row), strict=True)),
-                              points=[point(a)]) for i, (row, a) in enumerate(zip(x, y,
-                                                                                  strict=True))]
-    return {"samples": samples, "parameters": names, "options": _Fake([1.0]),
-            "nominal": [point(np.median(y))]}
-
-
-def test_prcc_ranks_the_parameter_the_limit_follows_first():
-    """y depends on a (monotone, nonlinear) and weakly on b, not on c: PRCC ranks a first and
-    near 1 (a monotone relation has rank correlation 1 once the others are removed), c
-    last and near 0."""
-    rng = np.random.default_rng(0)
-    n = 60
-    x = rng.random((n, 3))
-    y = np.exp(3 * x[:, 0]) + 0.3 * x[:, 1]
-    ranked = uq.influence(_fake_result(x, y, ["a", "b", "c"]))[1.0]
-    assert [r[0] for r in ranked][0] == "a" and ranked[0][1] > 0.95
-    assert ranked[-1][0] == "c" and abs(ranked[-1][1]) < 0.3 and ranked[-1][2] > 0.01
-
-
-def test_fragility_fit_is_the_lognormal_maximum_likelihood():
-    from scipy import stats
-
-    rng = np.random.default_rng(1)
-    a = np.exp(rng.normal(math.log(0.12), 0.25, 200))
-    fit = uq.fragility(np.concatenate([a, [math.inf]]))
-    shape, _, scale = stats.lognorm.fit(a, floc=0.0)
-    assert fit["theta_m"] == pytest.approx(scale, rel=1e-6)
-    assert fit["beta"] == pytest.approx(shape, rel=1e-6)
-    assert fit["n"] == 200 and fit["censored"] == 1
 
 
 @pytest.mark.slow

@@ -1,0 +1,43 @@
+"""The package's exceptions (derail.errors): where an input error is, what an output error
+is, and the checks every module uses."""
+
+import math
+import warnings
+
+import pytest
+
+from derail.errors import (
+    DerailError,
+    InputError,
+    OutputError,
+    PlausibilityWarning,
+    implausible,
+    require_positive,
+)
+
+
+def test_an_input_error_says_where():
+    assert str(InputError("bad", path="a.toml", line=3)) == "a.toml:3: bad"
+    assert str(InputError("bad", path="a.toml")) == "a.toml: bad"
+    e = InputError("bad")
+    assert isinstance(e, ValueError) and isinstance(e, DerailError) and str(e) == "bad"
+
+
+def test_an_output_error_is_an_os_error_naming_the_file():
+    e = OutputError("disk full", path="out.h5")
+    assert isinstance(e, OSError) and str(e) == "out.h5: disk full"
+
+
+@pytest.mark.parametrize("value", [0.0, -1.0, math.nan, math.inf])
+def test_require_positive_refuses_naming_the_value(value):
+    with pytest.raises(InputError, match="semi-axis a must be a finite number > 0 m"):
+        require_positive("semi-axis a", value, "m")
+    assert require_positive("semi-axis a", 0.006, "m") == 0.006
+
+
+def test_an_implausible_value_warns_once_and_is_kept():
+    with warnings.catch_warnings(record=True) as seen:
+        warnings.simplefilter("always")
+        implausible("`mu`", 1.5, "0.1 to 0.6")
+    assert len(seen) == 1 and issubclass(seen[0].category, PlausibilityWarning)
+    assert "`mu` = 1.5 is far outside what is usual (0.1 to 0.6)" in str(seen[0].message)

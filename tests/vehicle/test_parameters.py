@@ -1,0 +1,58 @@
+"""The vehicle file: every estimate of the default car has a range with its source; bad
+ranges are refused naming the file and field."""
+
+import re
+
+import pytest
+
+from derail.errors import InputError
+from derail.vehicle.parameters import VEHICLE_DIR, load_vehicle
+
+GOOD = (VEHICLE_DIR / "shinkansen.toml").read_text()
+RANGE = "range = [60000.0, 107000.0]"  # the car body's roll inertia
+SOURCE = 'range_source = "radius of gyration'
+
+
+def _vehicle(tmp_path, text, name="v.toml"):
+    p = tmp_path / name
+    p.write_text(text)
+    return p
+
+
+# ------------------------------------------------------------------------ the vehicle file
+def test_every_estimate_of_the_default_car_has_a_range_with_its_source():
+    veh = load_vehicle()
+    estimates = [k for k, s in veh.sources.items() if "estimate" in s]
+    assert estimates and all(k in veh.ranges for k in estimates)
+    for k, (lo, hi) in veh.ranges.items():
+        assert lo <= veh[k] <= hi and lo < hi
+        assert len(veh.range_sources[k]) > 10
+    data = [k for k, s in veh.sources.items() if s.startswith("Series 300 data")]
+    assert data and not any(k in veh.ranges for k in data)  # data carries no range here
+
+
+@pytest.mark.parametrize("old, new, message", [
+    (RANGE, "range = [85000.0, 107000.0]", "must contain the value"),
+    (RANGE, "range = [-1.0, 107000.0]", "roll_inertia.range: value must be > 0"),
+    (RANGE, "range = [60000.0]", r"range must be \[low, high\]"),
+    (RANGE, 'range = ["low", 107000.0]', "must be a finite number"),
+    (SOURCE, 'range_note = "radius of gyration', "unknown keys"),
+    (SOURCE, 'range_source = " ", range_note = "radius', "unknown keys"),
+    ("range = [0.045, 0.06]", "range = [0.035, 0.06]", "allow lateral_stopper.stiff_gap"),
+])
+def test_bad_ranges_are_refused_naming_the_file_and_field(tmp_path, old, new, message):
+    assert old in GOOD
+    p = _vehicle(tmp_path, GOOD.replace(old, new, 1))
+    with pytest.raises(InputError, match=message) as exc:
+        load_vehicle(p)
+    assert str(p) in str(exc.value)
+
+
+def test_a_range_without_its_source_is_refused(tmp_path):
+    text = re.sub(r', range_source = "radius[^"]*"', "", GOOD, count=1)
+    with pytest.raises(InputError, match="car_body.roll_inertia: a range needs a range_source"):
+        load_vehicle(_vehicle(tmp_path, text))
+
+
+
+
