@@ -130,7 +130,7 @@ def sensitivity(frequency: float, parameters, factors, *, tol_m=1e-3, out=None, 
 
         def solve(case, finished, report):
             o = _case_options(frequency, tol_m, case, bases, curve_kw)
-            guess = done[BASE].limit_amplitude_m if BASE in done else None
+            guess = done[BASE].point.limit_amplitude_m if BASE in done else None
             pt = solve_point(WaveRunner(o, stop=executor.stop), frequency, o, guess=guess)
             finished(_Case(case, pt))
             return [_Case(case, pt)]

@@ -72,3 +72,34 @@ def test_cli_json(tmp_path):
     assert {"limit_q_over_p", "mounted", "flange_angle_rad", "nadal_q_over_p"} <= set(doc)
     assert doc["mounted"] is True
     assert (tmp_path / "mounting.h5").exists()
+
+
+def test_an_interrupted_mounting_study_resumes_to_the_same(tmp_path, monkeypatch):
+    """Ctrl-C during the second case: the first is kept with its time series, and the same
+    call again reads it back and runs only the second; the records are the uninterrupted
+    study's."""
+    import numpy as np
+
+    from derail.studies import mounting as mt
+
+    real = mt.run_case
+
+    def interrupted(case):
+        if case.attack_angle > 0.0:
+            raise KeyboardInterrupt
+        return real(case)
+
+    args = ([0.0, 0.01], [0.25])
+    kw = dict(workers=1, duration=6.0)
+    monkeypatch.setattr(mt, "run_case", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        mt.sweep(*args, out=tmp_path / "m.h5", **kw)
+    monkeypatch.setattr(mt, "run_case", real)
+    again = mt.sweep(*args, out=tmp_path / "m.h5", **kw)
+    assert again.read_back == 1 and again.runs == 1
+    whole = mt.sweep(*args, **kw)
+    for a, b in zip(again, whole, strict=True):
+        assert json.dumps(mt.summary(a), default=float) == json.dumps(mt.summary(b),
+                                                                     default=float)
+        for k in mt.SERIES:
+            np.testing.assert_array_equal(a[k], b[k])

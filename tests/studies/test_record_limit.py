@@ -15,17 +15,9 @@ from derail.run.scenario import SCENARIO_DIR, load_scenario
 from derail.studies.record_limit import RecordOptions, record_limit
 from derail.track import excitation as ex
 
+from .conftest import FAST, NS
+
 pytestmark = pytest.mark.slow  # record and mounting studies: many runs each
-
-
-RECORDS = SCENARIO_DIR.parent / "records" / "kobe_kjma_rsn1106"
-
-
-NS = RECORDS / "RSN1106_KOBE_KJM000.AT2"
-
-
-# the strong motion and the derailment (about 8.4 s) lie in the first 9 s
-FAST = dict(duration_s=9.0, tol=0.05, scale_max=2.0)
 
 
 def test_record_limit_is_bracketed_by_its_runs(plus_limit):
@@ -106,3 +98,28 @@ def test_the_other_polarity_is_the_mirror_image_exactly(plus_limit):
     rough = RecordOptions(str(NS), **FAST, scenario={"irregularity": {"lateral": "paper-lateral",
                                                                       "seed": 2}})
     assert asymmetry(rough) == "a track irregularity"
+
+
+def test_an_interrupted_record_limit_resumes_to_the_same(plus_limit, tmp_path, monkeypatch):
+    """Ctrl-C while the second polarity runs: the first is kept in the study's file, and the
+    same call again reads it back and runs only the second."""
+    import derail.studies.record_limit as rl
+
+    o = RecordOptions(str(NS), **FAST)
+    out = tmp_path / "rl.h5"
+    real = rl.critical_scale
+
+    def interrupted(ev, polarity, *args, **kw):
+        if polarity == -1:
+            raise KeyboardInterrupt
+        return real(ev, polarity, *args, **kw)
+
+    monkeypatch.setattr(rl, "critical_scale", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        record_limit(o, out=out, mirror=False, workers=1)
+    monkeypatch.setattr(rl, "critical_scale", real)
+    again = record_limit(o, out=out, mirror=False, workers=1)
+    plus, minus = again.points
+    assert again.read_back == 1 and again.runs == len(minus.runs) > 0
+    assert json.dumps(plus.to_dict()) == json.dumps(plus_limit.to_dict())  # NaN-safe
+    assert minus.critical_scale == plus_limit.critical_scale  # the mirror-symmetric car

@@ -6,21 +6,12 @@ import json
 import pytest
 
 from derail.errors import InputError
-from derail.run.scenario import SCENARIO_DIR
 from derail.studies.record_limit import RecordOptions
 from derail.studies.safety_diagram import safety_diagram
 
+from .conftest import FAST, NS
+
 pytestmark = pytest.mark.slow  # record and mounting studies: many runs each
-
-
-RECORDS = SCENARIO_DIR.parent / "records" / "kobe_kjma_rsn1106"
-
-
-NS = RECORDS / "RSN1106_KOBE_KJM000.AT2"
-
-
-# the strong motion and the derailment (about 8.4 s) lie in the first 9 s
-FAST = dict(duration_s=9.0, tol=0.05, scale_max=2.0)
 
 
 def test_diagram_on_the_ground_is_the_record_limit_and_resumes(plus_limit, tmp_path,

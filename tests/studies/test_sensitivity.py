@@ -19,3 +19,29 @@ def test_unknown_parameter_names_its_neighbours():
     assert base_value("lateral_damper.damping") > 0
     with pytest.raises(InputError, match="did you mean"):
         base_value("lateral_stoper.stiffness")
+
+
+def test_an_interrupted_sensitivity_study_resumes_to_the_same(tmp_path, monkeypatch):
+    """Ctrl-C during the scaled case: the base case is kept, and the same call again reads it
+    back, runs only the scaled case, and gives the uninterrupted study's limits."""
+    from derail.studies import limit_curve as lc
+
+    real = lc.solve_point
+    solved = []
+
+    def interrupted(ev, f, o, *args, **kw):
+        if o.scenario:  # the scaled case
+            raise KeyboardInterrupt
+        solved.append(f)
+        return real(ev, f, o, *args, **kw)
+
+    kw = dict(tol_m=0.02, amp_max_m=0.2, workers=1)
+    monkeypatch.setattr(lc, "solve_point", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        sensitivity(3.0, ["lateral_damper.damping"], [2.0], out=tmp_path / "s.h5", **kw)
+    monkeypatch.setattr(lc, "solve_point", real)
+    again = sensitivity(3.0, ["lateral_damper.damping"], [2.0], out=tmp_path / "s.h5", **kw)
+    assert solved == [3.0] and again.read_back == 1
+    whole = sensitivity(3.0, ["lateral_damper.damping"], [2.0], **kw)
+    assert again.parameters == whole.parameters and again.base_limit_m == whole.base_limit_m
+    assert again.runs == len(again.points[1].runs)

@@ -131,4 +131,3 @@ def test_every_module_has_its_test_module():
         if not want.exists():
             missing.append(str(want.relative_to(ROOT)))
     assert not missing, f"modules without their test module: {missing}"
-

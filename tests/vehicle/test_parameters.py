@@ -52,7 +52,3 @@ def test_a_range_without_its_source_is_refused(tmp_path):
     text = re.sub(r', range_source = "radius[^"]*"', "", GOOD, count=1)
     with pytest.raises(InputError, match="car_body.roll_inertia: a range needs a range_source"):
         load_vehicle(_vehicle(tmp_path, text))
-
-
-
-
