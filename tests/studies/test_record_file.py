@@ -1,19 +1,7 @@
 """The record studies' stores: a critical scale is judged by its own runs."""
 
-import json
-
-import h5py
-
-from derail.provenance import digest
 
 
-def _edit(path, edit):
-    with h5py.File(path, "r+") as h:
-        pts = json.loads(h.attrs["points"])
-        edit(pts[0])
-        text = json.dumps(pts)
-        h.attrs["points"] = text
-        h.attrs["points_digest"] = digest(text)  # the edit made to look genuine
 
 
 def test_a_critical_scale_is_judged_by_its_runs():

@@ -2,27 +2,13 @@
 wide spans; collapsed ranges give the values themselves."""
 
 import math
-import re
 
 import numpy as np
 
 from derail.studies import uncertainty as uq
-from derail.vehicle.parameters import VEHICLE_DIR, load_vehicle
+from derail.vehicle.parameters import load_vehicle
 
-GOOD = (VEHICLE_DIR / "shinkansen.toml").read_text()
-
-
-def _vehicle(tmp_path, text, name="v.toml"):
-    p = tmp_path / name
-    p.write_text(text)
-    return p
-
-
-def _collapsed(text):
-    """Every range of the file set to [value, value]."""
-    def one(m):
-        return f"value = {m.group(1)}{m.group(2)}range = [{m.group(1)}, {m.group(1)}]"
-    return re.sub(r"value = ([0-9.e+-]+)(, .*?)range = \[[^\]]*\]", one, text)
+from ..vehicle_files import GOOD, collapsed, vehicle_file  # noqa: F401
 
 
 # ------------------------------------------------------------------------ the sample
@@ -41,7 +27,7 @@ def test_latin_hypercube_is_stratified_seeded_and_log_where_wide():
 
 
 def test_collapsed_ranges_draw_the_values(tmp_path):
-    veh = load_vehicle(_vehicle(tmp_path, _collapsed(GOOD)))
+    veh = load_vehicle(vehicle_file(tmp_path, collapsed(GOOD)))
     assert veh.ranges and all(lo == hi for lo, hi in veh.ranges.values())
     for s in uq.draw(veh, 3, 1):
         assert s == {k: veh[k] for k in veh.ranges}

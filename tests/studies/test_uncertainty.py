@@ -3,7 +3,6 @@ equal to the nominal curve when every range is collapsed, the same limits on thr
 Dask, resume, the file, the CLI's JSON, and the statistics against independent references."""
 
 import json
-import re
 import subprocess
 import sys
 
@@ -13,26 +12,11 @@ import pytest
 from derail.errors import InputError
 from derail.studies import uncertainty as uq
 from derail.studies.limit_curve import CurveOptions
-from derail.vehicle.parameters import VEHICLE_DIR
 
-GOOD = (VEHICLE_DIR / "shinkansen.toml").read_text()
-
+from ..vehicle_files import GOOD, collapsed, vehicle_file  # noqa: F401
 
 #: a small study: two frequencies with short runs, a coarse grid, two samples
 FREQS = [2.0, 2.5]
-
-
-def _vehicle(tmp_path, text, name="v.toml"):
-    p = tmp_path / name
-    p.write_text(text)
-    return p
-
-
-def _collapsed(text):
-    """Every range of the file set to [value, value]."""
-    def one(m):
-        return f"value = {m.group(1)}{m.group(2)}range = [{m.group(1)}, {m.group(1)}]"
-    return re.sub(r"value = ([0-9.e+-]+)(, .*?)range = \[[^\]]*\]", one, text)
 
 
 def _uo(vehicle="shinkansen", samples=2, freqs=FREQS, seed=3):
@@ -48,8 +32,8 @@ def _limits(res):
 
 # ------------------------------------------------------------------------ the study
 @pytest.mark.slow
-def test_band_equals_the_nominal_curve_with_every_range_collapsed(tmp_path):
-    p = _vehicle(tmp_path, _collapsed(GOOD))
+def test_band_equals_the_nominal_curve_with_every_rangecollapsed(tmp_path):
+    p = vehicle_file(tmp_path, collapsed(GOOD))
     res = uq.uncertainty(_uo(p), tmp_path / "u.h5", workers=2)
     b = uq.band(res)
     assert b["samples"] == 2

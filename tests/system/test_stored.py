@@ -2,21 +2,9 @@
 (issue 40): a point whose mode, wheel or time was edited, with the digest recomputed, is
 refused, not shown; a geometry cache entry that was edited is rebuilt, not used."""
 
-import json
 
 import h5py
 import numpy as np
-
-from derail.provenance import digest
-
-
-def _edit(path, edit):
-    with h5py.File(path, "r+") as h:
-        pts = json.loads(h.attrs["points"])
-        edit(pts[0])
-        text = json.dumps(pts)
-        h.attrs["points"] = text
-        h.attrs["points_digest"] = digest(text)  # the edit made to look genuine
 
 
 def test_an_edited_geometry_cache_entry_is_rebuilt(tmp_path, monkeypatch):

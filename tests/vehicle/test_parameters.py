@@ -6,17 +6,12 @@ import re
 import pytest
 
 from derail.errors import InputError
-from derail.vehicle.parameters import VEHICLE_DIR, load_vehicle
+from derail.vehicle.parameters import load_vehicle
 
-GOOD = (VEHICLE_DIR / "shinkansen.toml").read_text()
+from ..vehicle_files import GOOD, collapsed, vehicle_file  # noqa: F401
+
 RANGE = "range = [60000.0, 107000.0]"  # the car body's roll inertia
 SOURCE = 'range_source = "radius of gyration'
-
-
-def _vehicle(tmp_path, text, name="v.toml"):
-    p = tmp_path / name
-    p.write_text(text)
-    return p
 
 
 # ------------------------------------------------------------------------ the vehicle file
@@ -42,7 +37,7 @@ def test_every_estimate_of_the_default_car_has_a_range_with_its_source():
 ])
 def test_bad_ranges_are_refused_naming_the_file_and_field(tmp_path, old, new, message):
     assert old in GOOD
-    p = _vehicle(tmp_path, GOOD.replace(old, new, 1))
+    p = vehicle_file(tmp_path, GOOD.replace(old, new, 1))
     with pytest.raises(InputError, match=message) as exc:
         load_vehicle(p)
     assert str(p) in str(exc.value)
@@ -51,4 +46,4 @@ def test_bad_ranges_are_refused_naming_the_file_and_field(tmp_path, old, new, me
 def test_a_range_without_its_source_is_refused(tmp_path):
     text = re.sub(r', range_source = "radius[^"]*"', "", GOOD, count=1)
     with pytest.raises(InputError, match="car_body.roll_inertia: a range needs a range_source"):
-        load_vehicle(_vehicle(tmp_path, text))
+        load_vehicle(vehicle_file(tmp_path, text))
