@@ -128,8 +128,8 @@ def band_case() -> dict:
 def paper_case(search: str) -> dict:
     """The full paper report in a new folder (every study computed; kernels warm), its limit
     curves by ``search`` (bisection: the previous search; the other studies do not search)."""
-    from derail.studies import limit_curve as lc
     from derail.report.paper import run_report
+    from derail.studies import limit_curve as lc
 
     plain = lc.CurveOptions
     lc.CurveOptions = functools.partial(plain, search=search)  # read by paper._curve
