@@ -229,7 +229,7 @@ def test_an_altered_stored_limit_is_refused_not_resumed(tmp_path, redigest, why)
         pts[0]["limit_amplitude_m"] = pt.limit_amplitude_m / 2
 
     _edit_points(path, halve, redigest)
-    with pytest.raises(InputError, match=why + ".*--fresh"):
+    with pytest.raises(InputError, match=why + ".*`fresh=True`"):
         lc.limit_curve(opts(), path, workers=1)
 
 
