@@ -193,7 +193,7 @@ def mounting(
             recs = mt.sweep(angles, mu_list, workers=workers, fresh=overwrite,
                             out=out / "mounting.h5" if out is not None else None,
                             speed_kmh=speed, creep_method=creep_method,
-                            progress=lambda d, n: bar.update(d, n, f"{d} of {n} cases"))
+                            progress=bar.update)
         if out is not None and many:
             figs = mounting_figures(recs, out)
     except DerailError as exc:

@@ -12,12 +12,13 @@ import numpy as np
 
 from derail import __version__
 from derail.errors import InputError
+from derail.io import hdf5_axis, hdf5_column, write_csv
 from derail.kernels.layout import MARGIN_NAMES
 from derail.provenance import code_digest
 from derail.run.scenario import scenario_inputs
 from derail.studies import store
 from derail.studies.engine import StudyResult
-from derail.studies.options import CurveOptions, base_scenario
+from derail.studies.options import CurveOptions, base_scenario, from_stored
 from derail.studies.points import CurvePoint
 
 KIND = "limit curve"
@@ -92,8 +93,6 @@ LONG_NAMES = {"frequency_hz": "frequency of the shaking",
 
 
 def _layout(h, pts) -> None:
-    from derail.io import hdf5_axis, hdf5_column
-
     f = hdf5_axis(h, "frequency_hz", np.array([p["frequency_hz"] for p in pts], dtype=float),
                   "Hz", LONG_NAMES["frequency_hz"])
     for k in FIELDS[1:]:
@@ -159,8 +158,6 @@ def read_curve(path) -> CurveResult:
     ...
     derail.errors.InputError: no-such-curve.h5: no such limit-curve file
     """
-    from derail.studies.options import from_stored
-
     d = store.read(path, KIND)
     try:
         points = sorted((CurvePoint.from_dict(p) for p in d["points"]),
@@ -175,7 +172,6 @@ def read_curve(path) -> CurveResult:
 
 def to_csv(points, path) -> None:
     """The curve as a table; the wheel as the paper counts it ("wheelset 2 right")."""
-    from derail.io import write_csv
     from derail.run.result import WHEEL_LABELS
 
     def wheel(p):

@@ -31,9 +31,13 @@ import numpy as np
 
 from derail import __version__
 from derail.errors import InputError
+from derail.io import hdf5_axis, hdf5_column
+from derail.kernels.layout import VEHICLE_CREEP_METHODS
+from derail.provenance import code_digest
 from derail.studies.engine import StudyResult, open_study
 from derail.studies.engine import sweep as sweep_cases
 from derail.studies.executor import Executor
+from derail.studies.store import Store
 from derail.vehicle.criteria import nadal_limit
 from derail.vehicle.parameters import DOF_NAMES, GRAVITY, N_DOF
 
@@ -70,7 +74,6 @@ class MountingCase:
             raise InputError(f"speed must be > 0 km/h, got {self.speed_kmh}")
         if not (self.t1 > 0 and self.t0 >= 0 and self.duration > self.t0):
             raise InputError("need t1 > 0, t0 >= 0 and a duration longer than t0")
-        from derail.kernels.layout import VEHICLE_CREEP_METHODS
 
         if self.creep_method not in VEHICLE_CREEP_METHODS:
             raise InputError(f"creep method must be one of {', '.join(VEHICLE_CREEP_METHODS)}, "
@@ -185,7 +188,7 @@ def sweep(angles, mus, *, workers: int | None = None, out=None, progress=None,
         The study's HDF5 file, rewritten after every case (its time series included); a
         rerun with the same cases resumes from it.
     progress : callable, optional
-        ``progress(done, total)`` after each case.
+        ``progress(done, total, note)`` after each case (as every study calls it).
     **kw
         Other ``MountingCase`` fields (``speed_kmh``, ``creep_method``, ...).
 
@@ -217,12 +220,18 @@ def sweep(angles, mus, *, workers: int | None = None, out=None, progress=None,
         done = sweep_cases(executor, [k for k in range(len(cases)) if k not in read], solve,
                            lambda k: (_case_task, dataclasses.asdict(cases[k]), k),
                            store=store, key=lambda r: r["case"], total=len(cases),
-                           progress=(lambda d, n, note: progress(d, n)) if progress else None,
+                           progress=progress, describe=_describe,
                            known=read, read_back_note="")
         recs = tuple({k: v for k, v in done[i].items() if k != "case"}
                      for i in range(len(cases)))
         return StudyResult(points=recs, out=Path(out) if out is not None else None,
                            runs=len(cases) - len(read), read_back=len(read))
+
+
+def _describe(rec) -> str:
+    return (f"{rec['attack_angle_rad']:+.3f} rad, mu {rec['mu']:g}: "
+            + ("mounted" if rec["mounted"] else "not mounted")
+            + f", limit Q/P {rec['limit_q_over_p']:.3g}")
 
 
 def _case_task(case_dict, k):
@@ -232,9 +241,7 @@ def _case_task(case_dict, k):
 
 def _store(path, cases):
     """The study's store: a record per case, its time series as datasets in group caseNNN."""
-    from derail.provenance import code_digest
     from derail.run.scenario import scenario_inputs
-    from derail.studies.store import Store
 
     first = cases[0]
     prov = {**scenario_inputs({"track": {"wheel": first.wheel, "rail": first.rail}}),
@@ -248,8 +255,6 @@ def _store(path, cases):
 def _layout(h, recs) -> None:
     """A summary column per quantity along the cases; every case's time series in group
     caseNNN (NNN: its place in the study)."""
-    from derail.io import hdf5_axis, hdf5_column
-
     case = hdf5_axis(h, "case", np.array([r["case"] for r in recs], dtype=np.int64), "1",
                      "case (attack angle, mu); its series in group caseNNN")
     for k, unit in (("attack_angle_rad", "rad"), ("mu", "1"), ("f_v_N", "N"),

@@ -11,7 +11,7 @@ import math
 import numpy as np
 
 from derail import __version__
-from derail.errors import InputError
+from derail.errors import InputError, implausible
 from derail.kernels import layout as L
 from derail.provenance import digest
 from derail.run.scenario import MAX_SPEED_KMH  # noqa: F401  (the curve's limit too)
@@ -148,8 +148,6 @@ class CurveOptions:
                              f"millimetre: the runs themselves agree to 2 mm under step "
                              f"halving), got {self.tol_m:g}")
         if self.amp_max_m > 2.0:
-            from derail.errors import implausible
-
             implausible("`amp_max_m`", self.amp_max_m, "limits are 0.05 to 0.5 m",
                         f"amplitudes are in metres: did you mean {self.amp_max_m / 1000:g} m?")
         if self.grid_amplitudes is None and self.tol_m > self.amp_max_m - self.amp_min_m:
@@ -158,8 +156,6 @@ class CurveOptions:
                              f"{self.amp_max_m:g}] m (tolerances are in metres: did you mean "
                              f"{self.tol_m / 1000:g} m?)")
         if self.grid_amplitudes is None and self.tol_m > 0.1 * (self.amp_max_m - self.amp_min_m):
-            from derail.errors import implausible
-
             implausible("`tol_m`", self.tol_m, "at most a tenth of the bracket [`amp_min_m`, "
                         f"`amp_max_m`], here {0.1 * (self.amp_max_m - self.amp_min_m):g} m",
                         f"the limit is found to {self.tol_m * 1e3:g} mm only"

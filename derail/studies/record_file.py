@@ -11,10 +11,12 @@ import threading
 
 import numpy as np
 
+from derail.io import hdf5_axis, hdf5_column
 from derail.kernels import layout as L
 from derail.provenance import digest
 from derail.studies.points import ScalePoint
 from derail.studies.record_options import POLARITIES, RecordOptions
+from derail.studies.store import Store
 from derail.track.excitation import find_record
 
 
@@ -63,8 +65,6 @@ def scale_point_columns(h, points, axis, suffix: str = "", ground_pga=None) -> N
     ``axis`` (the wheel by its name, the flag as int8 with flag_values); ``ground_pga``: the
     unscaled record's PGA [m/s2], for points that do not carry theirs (a record limit on the
     ground: the deck's is the ground's)."""
-    from derail.io import hdf5_column
-
     if ground_pga is not None:
         points = [dataclasses.replace(p, ground_pga_m_s2=ground_pga * p.critical_scale,
                                       deck_pga_m_s2=ground_pga * p.critical_scale)
@@ -94,7 +94,6 @@ def _diagram_layout(h, pts) -> None:
     for p in pts:
         rows.setdefault(p["period_s"], {})[p["polarity"]] = p
     per = sorted(rows)
-    from derail.io import hdf5_axis, hdf5_column
 
     axis = hdf5_axis(h, "period_s", np.asarray(per, dtype=float), "s",
                      "natural period of the viaduct deck (0: no structure)")
@@ -111,8 +110,6 @@ def _diagram_layout(h, pts) -> None:
 def _limit_layout(h, points, o: RecordOptions) -> None:
     """The record limit's critical scales and the derailment at them as columns by polarity
     (the points, with their runs, are in the store's JSON)."""
-    from derail.io import hdf5_axis, hdf5_column
-
     axis = hdf5_axis(h, "polarity", np.array([p["polarity"] for p in points], np.int8),
                      "1", "sign of the record's lateral component along the track's y")
     hdf5_column(h, "critical_scale", np.array([p["critical_scale"] for p in points]),
@@ -124,8 +121,6 @@ def _limit_layout(h, points, o: RecordOptions) -> None:
 def limit_store(path, o: RecordOptions):
     """The record limit's store in ``path``: a point per polarity (+ first), each proven by
     its own runs; the file may grow by polarities."""
-    from derail.studies.store import Store
-
     return Store(path, "record limit", o.provenance(),
                  key=lambda p: POLARITIES.index(p["polarity"]),
                  options=dataclasses.asdict(o), layout=lambda h, pts: _limit_layout(h, pts, o),
@@ -134,8 +129,6 @@ def limit_store(path, o: RecordOptions):
 
 def diagram_store(path, o: RecordOptions, periods):
     """The safety diagram's store in ``path``: a point per (period, polarity)."""
-    from derail.studies.store import Store
-
     prov = {**o.provenance(), "periods": digest(json.dumps([float(t) for t in periods]))}
     return Store(path, "safety diagram", prov, key=lambda p: (p["period_s"], p["polarity"]),
                  options={**dataclasses.asdict(o), "periods": list(periods)},

@@ -36,6 +36,7 @@ from derail.studies.record_options import (  # noqa: F401  (the options' API)
     scenario_for,
 )
 from derail.studies.runners import RecordRunner  # noqa: F401  (the record's runner)
+from derail.studies.search import bisect_edge, grid_search, margin_parts
 
 
 def critical_scale(run, polarity: int, o: RecordOptions, on_run=None,
@@ -68,7 +69,6 @@ def critical_scale(run, polarity: int, o: RecordOptions, on_run=None,
         hi_r = go(o.scale_max)
         if not hi_r["derailed"]:
             return none_up_to_max()
-        from derail.studies.search import bisect_edge
 
         lo, hi, hi_r = bisect_edge(go, 0.0, o.scale_max, hi_r, o.tol)
     return ScalePoint(polarity=polarity, critical_scale=hi, safe_scale=lo, mode=hi_r.mode,
@@ -83,8 +83,6 @@ def _margin_scale(go, o: RecordOptions, guess=None):
     """(safe scale, critical scale, its run) on the grid k x tol (``search.grid_search``), or
     None when scale_max is safe (first run at ``guess``, else at half of scale_max; scale_max
     only if that half is safe)."""
-    from derail.studies.search import grid_search, margin_parts
-
     def refuse(what, safe_at_max=True):
         raise _SafeAtMax(what)
 
@@ -184,8 +182,8 @@ def record_limit(o: RecordOptions, polarities=POLARITIES, out=None, *, workers=N
     cache = Cache()
     with open_study(limit_store(out, o) if out is not None else None, fresh) as store:
         read = dict(store.points) if store is not None else {}
-        have = {p.polarity: p for p in read.values()}
-        todo = [p for p in run if p not in have]
+        have = {pt.polarity: pt for pt in read.values()}
+        todo = [pol for pol in run if pol not in have]
 
         def solve(pol, finished, report):
             ev = cache.get("record", lambda: RecordRunner(o, stop=executor.stop))
@@ -204,22 +202,22 @@ def record_limit(o: RecordOptions, polarities=POLARITIES, out=None, *, workers=N
             return (pt,)
 
         done = sweep(executor, todo, solve, remote, store=store,
-                     key=lambda p: POLARITIES.index(p["polarity"]), total=len(pols),
+                     key=lambda pt: POLARITIES.index(pt.polarity), total=len(pols),
                      progress=progress, expand=expand,
-                     describe=lambda p: f"polarity {p.polarity:+d}: critical scale "
-                                        f"{p.critical_scale:.3g}",
+                     describe=lambda pt: f"polarity {pt.polarity:+d}: critical scale "
+                                         f"{pt.critical_scale:.3g}",
                      known={POLARITIES.index(k): v for k, v in have.items()})
-        by = {p.polarity: p for p in done.values()}
-        for p in pols:  # a mirror image is complete when its original is read back
-            if p not in by:
-                by[p] = mirrored(by[-p])
+        by = {pt.polarity: pt for pt in done.values()}
+        for pol in pols:  # a mirror image is complete when its original is read back
+            if pol not in by:
+                by[pol] = mirrored(by[-pol])
                 if store is not None:
-                    store.add(by[p])
-        pts = tuple(by[p] for p in pols)
+                    store.add(by[pol])
+        pts = tuple(by[pol] for pol in pols)
         duration = cache.get("record", lambda: RecordRunner(o, stop=executor.stop)).duration \
             if todo else _duration(o)
         return RecordLimitResult(points=pts, out=Path(out) if out is not None else None,
-                                 runs=runs_made([by[p] for p in run], read.values()),
+                                 runs=runs_made([by[pol] for pol in run], read.values()),
                                  read_back=len(read), duration_s=duration)
 
 
@@ -247,17 +245,17 @@ def critical_runs(o: RecordOptions, points, *, workers=None) -> dict:
     o = o.validated()
     executor = Executor(workers)
     ev = RecordRunner(o, stop=executor.stop)
-    finite = [p for p in points if math.isfinite(p["critical_scale"])]
-    images = {p["polarity"] for p in finite if "mirror image" in p["note"]}
-    todo = [p for p in finite if p["polarity"] not in images]
-    def solve(p, finished, report):
-        run = (p["polarity"], ev.result(p["critical_scale"], p["polarity"]), p["wheel"])
+    finite = [pt for pt in points if math.isfinite(pt["critical_scale"])]
+    images = {pt["polarity"] for pt in finite if "mirror image" in pt["note"]}
+    todo = [pt for pt in finite if pt["polarity"] not in images]
+    def solve(pt, finished, report):
+        run = (pt["polarity"], ev.result(pt["critical_scale"], pt["polarity"]), pt["wheel"])
         finished(run)
         return [run]
 
     runs = sweep(executor, todo, solve, key=lambda run: run[0], total=len(todo))
     out = {pol: (res, wheel) for pol, res, wheel in runs.values()}
-    for p in finite:  # the image's wheel i is its original's wheel i ^ 1: the one that
-        if p["polarity"] in images and -p["polarity"] in out:  # derailed there
-            out[p["polarity"]] = out[-p["polarity"]]
+    for pt in finite:  # the image's wheel i is its original's wheel i ^ 1: the one that
+        if pt["polarity"] in images and -pt["polarity"] in out:  # derailed there
+            out[pt["polarity"]] = out[-pt["polarity"]]
     return out

@@ -17,6 +17,7 @@ from derail.errors import InputError
 from derail.kernels import layout as L
 from derail.studies.engine import StudyResult, chains, open_study, runs_made, sweep, walk_chain
 from derail.studies.executor import WORKER_CACHE, Cache, Executor
+from derail.studies.options import parse_values
 from derail.studies.points import ScalePoint
 from derail.studies.record_file import (  # noqa: F401  (the diagram file's API)
     _deck_pga,
@@ -30,9 +31,7 @@ from derail.studies.record_options import POLARITIES, RecordOptions
 
 
 def parse_periods(text: str) -> list:
-    from derail.studies.options import parse_values
-
-    return parse_values(text, "`periods`", "seconds", lambda p: 0.0 <= p <= 20.0,
+    return parse_values(text, "`periods`", "seconds", lambda t: 0.0 <= t <= 20.0,
                         "from 0 (no structure) to 20 s")
 
 
@@ -65,15 +64,15 @@ def diagram_chain(o: RecordOptions, chain, polarity: int, known=None, cache=WORK
     def solve(t, guess):
         return diagram_point(o, t, polarity, cache, stop, guess)
 
-    def next_seed(p, _guess):
-        return p.critical_scale if math.isfinite(p.critical_scale) else None
+    def next_seed(pt, _guess):
+        return pt.critical_scale if math.isfinite(pt.critical_scale) else None
 
     return walk_chain(chain, solve, next_seed, known=known, finished=finished)
 
 
 def _diagram_task(opts_dict, chain, polarity, known):
     """One Dask task: a chain of periods on the worker's runners; returns its new points."""
-    known = {float(t): ScalePoint.from_dict(p) for t, p in known.items()}
+    known = {float(t): ScalePoint.from_dict(pt) for t, pt in known.items()}
     return diagram_chain(RecordOptions(**opts_dict), chain, polarity, known)
 
 
@@ -129,14 +128,14 @@ def _diagram(o, periods, polarities, executor, store, progress, mirror=True) -> 
     # the other polarity is the mirror image where nothing breaks the symmetry (asymmetry)
     mirror = mirror and len(pols) == 2 and not asymmetry(o)
     for t in periods:  # a mirror image is complete when its original is read back
-        for p in pols:
-            if mirror and (t, p) not in store.points and (t, -p) in store.points:
-                store.add(mirrored(store.points[(t, -p)]))
+        for pol in pols:
+            if mirror and (t, pol) not in store.points and (t, -pol) in store.points:
+                store.add(mirrored(store.points[(t, -pol)]))
     # chains of neighbouring periods (fixed by the periods alone: every engine and worker
     # count follows the same searches), the longest periods first: their runs are slowest
-    tasks = [(tuple(c), p) for p in (pols[:1] if mirror else pols)
+    tasks = [(tuple(c), pol) for pol in (pols[:1] if mirror else pols)
              for c in chains(periods, DIAGRAM_CHAIN)
-             if any((t, p) not in store.points for t in c)]
+             if any((t, pol) not in store.points for t in c)]
     tasks.sort(key=lambda task: (-max(task[0]), -task[1]))
     cache = Cache()
 
@@ -148,7 +147,7 @@ def _diagram(o, periods, polarities, executor, store, progress, mirror=True) -> 
 
     def remote(task):
         return (_diagram_task, dataclasses.asdict(o), task[0], task[1],
-                {t: p.to_dict() for t, p in known(task).items()})
+                {t: pt.to_dict() for t, pt in known(task).items()})
 
     done = sweep(executor, tasks, solve, remote, store=store, total=len(periods) * len(pols),
                  progress=progress,
@@ -159,4 +158,4 @@ def _diagram(o, periods, polarities, executor, store, progress, mirror=True) -> 
                  read_back_note="")
     if not tasks and not store.path.exists():
         raise InputError("no periods to compute")
-    return sorted(done.values(), key=lambda p: (p["period_s"], -p["polarity"]))
+    return sorted(done.values(), key=lambda pt: (pt["period_s"], -pt["polarity"]))

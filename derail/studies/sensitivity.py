@@ -15,9 +15,14 @@ from pathlib import Path
 import numpy as np
 
 from derail.errors import InputError
+from derail.io import hdf5_axis, hdf5_column
+from derail.studies import curve_file
 from derail.studies.engine import StudyResult, open_study, runs_made, sweep
 from derail.studies.executor import Executor
+from derail.studies.limit_curve import WaveRunner, solve_point
+from derail.studies.options import CurveOptions
 from derail.studies.points import CurvePoint
+from derail.studies.store import Store
 
 KIND = "sensitivity"
 BASE = ("", 1.0)
@@ -52,8 +57,6 @@ class SensitivityResult(StudyResult):
 
 
 def _case_options(frequency, tol_m, case, bases, curve_kw):
-    from derail.studies.options import CurveOptions
-
     name, fac = case
     sc = {"vehicle": {"overrides": {name: bases[name] * fac}}} if name else {}
     return CurveOptions(frequencies=[frequency], tol_m=tol_m, scenario=sc,
@@ -99,7 +102,6 @@ def sensitivity(frequency: float, parameters, factors, *, tol_m=1e-3, out=None, 
     >>> base_value("car_body.mass") > 0
     True
     """
-    from derail.studies.limit_curve import WaveRunner, solve_point
     from derail.vehicle.parameters import load_vehicle
 
     if tol is not None:
@@ -178,8 +180,6 @@ def _result(frequency, pts, parameters, factors, bases, out, runs, read_back):
 
 def _store(path, base_opts, cases, bases):
     """The study's store: a point per case, proven by its own runs."""
-    from derail.studies import curve_file
-    from derail.studies.store import Store
 
     def verify(c):
         o = dataclasses.replace(base_opts, scenario={})  # the bracket and tol are the same
@@ -194,8 +194,6 @@ def _store(path, base_opts, cases, bases):
 
 def _layout(h, cases) -> None:
     """One row per case: the scaled value, its factor, the limit, the mode, the runs."""
-    from derail.io import hdf5_axis, hdf5_column
-
     axis = hdf5_axis(h, "case", np.arange(len(cases), dtype=np.int64), "1",
                      "case: a value of the vehicle file scaled by a factor (the base: none)")
     hdf5_column(h, "parameter", [c.case[0] or "base" for c in cases], axis, "1",

@@ -15,6 +15,7 @@ import numpy as np
 
 from derail import __version__
 from derail.errors import InputError
+from derail.io import acquire_output, atomic_hdf5, output_lock, release_output
 from derail.provenance import digest
 
 HINT = "rerun with `fresh=True` to replace it, or give another `out`"
@@ -61,8 +62,6 @@ class Store:
         """Take the file for this process (``derail.io.acquire_output``: another command on it
         stops at once; ``close`` gives it back), then read back the finished points of the
         same provenance; returns how many."""
-        from derail.io import acquire_output
-
         if not self._held:
             acquire_output(self.path)
             self._held = True
@@ -74,8 +73,6 @@ class Store:
 
     def close(self) -> None:
         """Give the file back (after the study, also when it failed or was interrupted)."""
-        from derail.io import release_output
-
         if self._held:
             self._held = False
             release_output(self.path)
@@ -135,8 +132,6 @@ class Store:
         return [self.points[k] for k in sorted(self.points)]
 
     def write(self) -> None:
-        from derail.io import atomic_hdf5, output_lock
-
         pts = self.sorted_points()
         # a loaded store holds its file already (and its points may come from worker threads,
         # which are the study's own); a store written whole takes it for the write

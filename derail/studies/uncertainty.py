@@ -21,6 +21,7 @@ import math
 from pathlib import Path
 
 from derail.errors import InputError
+from derail.studies import curve_file, store
 from derail.studies.band import (  # noqa: F401  (the band's API, as before the split)
     MODES,
     PERCENTILES,
@@ -31,16 +32,25 @@ from derail.studies.band import (  # noqa: F401  (the band's API, as before the 
     modes,
     share_of_samples,
 )
+from derail.studies.curve_file import unproven as point_unproven
 from derail.studies.engine import StudyResult, open_study, runs_made, sweep, walk_chain
 from derail.studies.executor import Executor
-from derail.studies.options import UncertaintyOptions, vehicle_of  # noqa: F401
+from derail.studies.limit_curve import BracketError, WaveRunner, solve_point, sweep_curve
+from derail.studies.options import (  # noqa: F401  (vehicle_of: the study's API)
+    CurveOptions,
+    UncertaintyOptions,
+    from_stored,
+    vehicle_of,
+)
 from derail.studies.points import CurvePoint, SampleCurve
 from derail.studies.sampling import LOG_SPAN, draw, log_scaled, ranged  # noqa: F401
+from derail.studies.search import margin_parts, relative_slope
 from derail.studies.uncertainty_file import (  # noqa: F401  (the file's API)
     KIND,
     MODE_FLAGS,
     NOMINAL,
     PAPER_POINTS,
+    layout,
     write_tables,
 )
 
@@ -57,8 +67,6 @@ def sample_options(curve_opts, values: dict):
 def open_store(path, uo: UncertaintyOptions):
     """The study's store in ``path``: a point per sample (and the nominal curve), each proven
     by its own runs and of the seed's draw."""
-    from derail.studies import curve_file, store
-    from derail.studies.uncertainty_file import layout
 
     veh = vehicle_of(uo.curve)
     expected = dict(enumerate(draw(veh, uo.samples, uo.seed)))
@@ -77,8 +85,6 @@ def open_store(path, uo: UncertaintyOptions):
 def unproven(s: SampleCurve, uo: UncertaintyOptions, expected: dict) -> str | None:
     """What is wrong with a sample read back (None: nothing): values other than its draw,
     a frequency missing, a point its own runs do not prove."""
-    from derail.studies.curve_file import unproven as point_unproven
-
     if s.sample != NOMINAL and s.values != expected.get(s.sample):
         return f"sample {s.sample}: values other than the seed's draw"
     if sorted(p.frequency_hz for p in s.points) != sorted(uo.curve.frequencies):
@@ -100,8 +106,6 @@ def solve_sample(evaluate, opts, nominal: dict, stop=None, on_run=None) -> list:
     search's first guess is the nominal limit scaled by the ratio of the sample's limit to the
     nominal one at the frequency before. A frequency where amp_max_m does not derail is
     censored (its limit inf)."""
-    from derail.studies.limit_curve import BracketError, solve_point
-    from derail.studies.search import margin_parts, relative_slope
 
     def solve(f, ratio):
         nom = nominal[f]
@@ -130,8 +134,6 @@ def solve_sample(evaluate, opts, nominal: dict, stop=None, on_run=None) -> list:
 def _sample_task(opts_dict, sample, values, nominal):
     """One Dask task: a sample's curve on the worker (``nominal`` {f: point dict}); returns
     it as the study's one new point."""
-    from derail.studies.limit_curve import CurveOptions, WaveRunner
-
     opts = CurveOptions(**opts_dict)
     nom = {float(f): CurvePoint.from_dict(p) for f, p in nominal.items()}
     return [SampleCurve(sample=sample, values=values,
@@ -203,8 +205,6 @@ def uncertainty(uo: UncertaintyOptions, out=None, *, workers=None, scheduler=Non
 def _study(uo, executor, st, progress) -> dict:
     """The nominal curve, then the samples, each one task, into the store; returns {sample:
     SampleCurve} of the whole study."""
-    from derail.studies.limit_curve import WaveRunner, sweep_curve
-
     veh = vehicle_of(uo.curve)
     values = draw(veh, uo.samples, uo.seed)
     done = dict(st.points) if st is not None else {}
@@ -262,8 +262,6 @@ def _mm(a: float) -> str:
 def read_uncertainty(path) -> dict:
     """A study file read back as ``uncertainty`` returns it (the nominal curve, the samples,
     the parameters, the options), or an InputError naming the file."""
-    from derail.studies import store
-    from derail.studies.options import CurveOptions, from_stored
 
     d = store.read(path, KIND)
     try:

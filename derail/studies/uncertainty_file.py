@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
+from derail.io import hdf5_axis, hdf5_column, write_csv
 from derail.kernels.layout import MODE_NAMES, PLANE_MODE_NAMES
 from derail.studies.band import PERCENTILES, band, limits, modes
 from derail.studies.sampling import log_scaled, ranged
@@ -25,7 +26,6 @@ MODE_FLAGS = tuple(m or "none" for m in MODE_NAMES) + tuple(
 def layout(h, pts, uo, veh) -> None:
     """samples x frequencies: limit, mode (flags), rocking, runs; per sample its values with
     units; the nominal curve and the band per frequency."""
-    from derail.io import hdf5_axis, hdf5_column
     from derail.vehicle.parameters import REQUIRED
 
     samples = [s for s in pts if s.sample != NOMINAL]
@@ -96,8 +96,6 @@ def write_tables(result, b: dict, infl: dict, folder) -> list:
     """uncertainty_samples.csv (a row per sample and frequency, with the sample's values),
     uncertainty_band.csv (a row per frequency), uncertainty_influence.csv (a row per
     frequency and parameter, strongest first); returns the paths."""
-    from derail.io import write_csv
-
     folder = Path(folder)
     names = list(result["parameters"])
     paths = [folder / "uncertainty_samples.csv", folder / "uncertainty_band.csv",

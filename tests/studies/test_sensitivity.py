@@ -24,9 +24,9 @@ def test_unknown_parameter_names_its_neighbours():
 def test_an_interrupted_sensitivity_study_resumes_to_the_same(tmp_path, monkeypatch):
     """Ctrl-C during the scaled case: the base case is kept, and the same call again reads it
     back, runs only the scaled case, and gives the uninterrupted study's limits."""
-    from derail.studies import limit_curve as lc
+    from derail.studies import sensitivity as sn
 
-    real = lc.solve_point
+    real = sn.solve_point
     solved = []
 
     def interrupted(ev, f, o, *args, **kw):
@@ -36,10 +36,10 @@ def test_an_interrupted_sensitivity_study_resumes_to_the_same(tmp_path, monkeypa
         return real(ev, f, o, *args, **kw)
 
     kw = dict(tol_m=0.02, amp_max_m=0.2, workers=1)
-    monkeypatch.setattr(lc, "solve_point", interrupted)
+    monkeypatch.setattr(sn, "solve_point", interrupted)
     with pytest.raises(KeyboardInterrupt):
         sensitivity(3.0, ["lateral_damper.damping"], [2.0], out=tmp_path / "s.h5", **kw)
-    monkeypatch.setattr(lc, "solve_point", real)
+    monkeypatch.setattr(sn, "solve_point", real)
     again = sensitivity(3.0, ["lateral_damper.damping"], [2.0], out=tmp_path / "s.h5", **kw)
     assert solved == [3.0] and again.read_back == 1
     whole = sensitivity(3.0, ["lateral_damper.damping"], [2.0], **kw)
