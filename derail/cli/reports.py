@@ -25,6 +25,10 @@ from .util import (
 
 RECORD_HELP = ("ground-motion record (lateral): PEER .AT2, K-NET/KiK-net ASCII or CSV, or a "
                "bundled record's name (kobe-ns; `derail records` lists them)")
+#: a study's --overwrite, also spelt --fresh: without it an interrupted study resumes
+StartOver = Annotated[bool, typer.Option(
+    "--overwrite", "--fresh", help="start over and replace earlier results in OUT (without it "
+                                   "an interrupted study resumes)")]
 POLARITY_HELP = "both | + | -: the record's lateral component along +y or -y of the track"
 
 
@@ -91,9 +95,7 @@ def record_limit_cmd(
     workers: Annotated[int | None, typer.Option(help="threads (default: all cores)")] = None,
     out: Annotated[Path, typer.Option("-o", "--out", help="output folder")] = (
         Path("results/record-limit")),
-    overwrite: Annotated[bool, typer.Option(
-        "--overwrite", "--fresh", help="start over and replace earlier results in OUT (without "
-                                       "it an interrupted study resumes)")] = False,
+    overwrite: StartOver = False,
     as_json: Annotated[bool, typer.Option("--json", help="print one JSON line")] = False,
 ):
     """The smallest scale of the record that derails the car, per polarity: a derailing run at
@@ -219,9 +221,7 @@ def sensitivity(
     quiet: Annotated[bool, typer.Option(help="no progress bar")] = False,
     out: Annotated[Path, typer.Option("-o", "--out", help="output folder")] = (
         Path("results/sensitivity")),
-    overwrite: Annotated[bool, typer.Option(
-        "--overwrite", "--fresh", help="start over and replace earlier results in OUT (without "
-                                       "it an interrupted study resumes)")] = False,
+    overwrite: StartOver = False,
     as_json: Annotated[bool, typer.Option("--json", help="print one JSON line")] = False,
 ):
     """Derailment limit at one frequency with each named vehicle value scaled by each factor:
