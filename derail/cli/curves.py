@@ -131,7 +131,7 @@ def limit_curve_cmd(
     typer.echo(f"wrote {path}, {out / 'limit_curve.csv'}, {fig} ({elapsed(wall, 'curve')})")
 
 
-#: the figures of a mounting sweep (derail.plot.figures.mounting_figures)
+#: the figures of a mounting sweep (derail.plot.mounting_figures.mounting_figures)
 MOUNTING_FIGURES = ("mounting_q_over_p_time.png", "mounting_q_over_p_displacement.png",
                     "mounting_limit.png")
 

@@ -23,7 +23,7 @@ import contextlib
 import math
 import threading
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 #: a study is cut into at least this many chains (when it has as many points), so that a
@@ -131,12 +131,9 @@ class StudyResult(Sequence):
     out: Path | None = None
     runs: int = 0
     read_back: int = 0
-    info: dict = field(default_factory=dict)
 
     def __getitem__(self, i):
         if isinstance(i, str):
-            if i in self.info:
-                return self.info[i]
             try:
                 return getattr(self, i)
             except AttributeError:

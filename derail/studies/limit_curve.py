@@ -47,29 +47,15 @@ from pathlib import Path
 from derail.errors import InputError
 from derail.studies.curve_file import (  # noqa: F401  (the curve file's API)
     POINT_FROM_RUN,
-    RUN_MARGINS,
     CurveResult,
     open_store,
     read_curve,
     to_csv,
 )
-from derail.studies.engine import (  # noqa: F401  (MIN_CHAINS: the chains' API)
-    MIN_CHAINS,
-    StudyResult,
-    chains,
-    open_study,
-    runs_made,
-    sweep,
-    walk_chain,
-)
+from derail.studies.engine import chains, open_study, runs_made, sweep, walk_chain
 from derail.studies.executor import WORKER_CACHE, Cache, Executor
 from derail.studies.options import (  # noqa: F401  (the options' API)
-    MODELS,
-    SEARCHES,
-    WAVE_DT,
     CurveOptions,
-    _check_plane_options,
-    base_scenario,
     parse_frequencies,
     parse_values,
 )
@@ -107,7 +93,7 @@ def solve_point(evaluate, f: float, opts: CurveOptions, on_run=None, guess=None,
         if r["status"] not in (0, 1):
             raise InputError(f"the run at {f:g} Hz, {a * 1e3:g} mm diverged (status "
                              f"{r['status']}): the model cannot follow this shaking (a "
-                             "diverged run is never a point); lower amp_max_m, or set a shorter "
+                             "diverged run is never a point); lower `amp_max_m`, or set a shorter "
                              "solver.dt_tread in the scenario of CurveOptions")
         runs.append(r)
         if on_run is not None:
@@ -127,12 +113,12 @@ def solve_point(evaluate, f: float, opts: CurveOptions, on_run=None, guess=None,
     if lo > 0.0 and run(lo)["derailed"]:
         raise BracketError(f"amplitude bracket [{lo * 1e3:g}, {hi * 1e3:g}] mm does not "
                            f"bracket the limit at {f:g} Hz: {lo * 1e3:g} mm already derails; "
-                           "lower amp_min_m", runs=runs, safe_at_max=False)
+                           "lower `amp_min_m`", runs=runs, safe_at_max=False)
     r_hi = run(hi)
     if not r_hi["derailed"]:
         raise BracketError(f"amplitude bracket [{lo * 1e3:g}, {hi * 1e3:g}] mm does not "
                            f"bracket the limit at {f:g} Hz: {hi * 1e3:g} mm does not derail; "
-                           "raise amp_max_m", runs=runs, safe_at_max=True)
+                           "raise `amp_max_m`", runs=runs, safe_at_max=True)
     lo, hi, r_hi = bisect_edge(run, lo, hi, r_hi, opts.tol_m)
     nonmono = False
     if opts.check_monotonic and 1.5 * hi < opts.amp_max_m:

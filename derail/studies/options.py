@@ -26,7 +26,7 @@ SEARCHES = ("margin", "bracket", "bisection")
 #: the step-size convergence allowance (benchmarks/bench_convergence.py: 2 mm); finer only
 #: adds runs (a search takes about log2((amp_max_m - amp_min_m) / tol) of them)
 MIN_TOL = 1e-5
-#: the sampling of a curve's wave [s] (``limit_curve.Evaluator``) and the highest frequency
+#: the sampling of a curve's wave [s] (``runners.WaveRunner``) and the highest frequency
 #: it resolves at 20 samples a period (run.scenario.WAVE_SAMPLES_PER_PERIOD)
 WAVE_DT = 1e-3
 MAX_FREQUENCY_HZ = 1.0 / (20 * WAVE_DT)

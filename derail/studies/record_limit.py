@@ -33,6 +33,7 @@ from derail.studies.record_options import (  # noqa: F401  (the options' API)
     POLARITIES,
     RecordOptions,
     arias_end,
+    record_duration,
     scenario_for,
 )
 from derail.studies.runners import RecordRunner  # noqa: F401  (the record's runner)
@@ -215,20 +216,10 @@ def record_limit(o: RecordOptions, polarities=POLARITIES, out=None, *, workers=N
                     store.add(by[pol])
         pts = tuple(by[pol] for pol in pols)
         duration = cache.get("record", lambda: RecordRunner(o, stop=executor.stop)).duration \
-            if todo else _duration(o)
+            if todo else record_duration(o)
         return RecordLimitResult(points=pts, out=Path(out) if out is not None else None,
                                  runs=runs_made([by[pol] for pol in run], read.values()),
                                  read_back=len(read), duration_s=duration)
-
-
-def _duration(o: RecordOptions) -> float:
-    """The run length of the record's runs [s] (as ``RecordRunner`` sets it)."""
-    from derail.track import excitation as ex
-
-    if o.duration_s is not None:
-        return float(o.duration_s)
-    rec = ex.read_record(o.record)
-    return min(arias_end(rec.acc, rec.dt) + 5.0, rec.dt * rec.npts)
 
 
 def _record_task(opts_dict, polarity):

@@ -127,6 +127,17 @@ def arias_end(acc, dt, share=0.95) -> float:
     return float(np.searchsorted(e, share * e[-1]) * dt)
 
 
+def record_duration(o: RecordOptions) -> float:
+    """The run length of a record's runs [s]: ``duration_s``, else 5 s past the record's 95 %
+    Arias time (at most the record's length)."""
+    if o.duration_s is not None:
+        return float(o.duration_s)
+    from derail.track import excitation as ex
+
+    rec = ex.read_record(o.record)
+    return min(arias_end(rec.acc, rec.dt) + 5.0, rec.dt * rec.npts)
+
+
 def scenario_for(o: RecordOptions, period: float | None = None) -> dict:
     from derail.run.scenario import merge
 

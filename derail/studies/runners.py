@@ -16,7 +16,7 @@ from derail.kernels import layout as L
 from derail.studies.curve_file import RUN_MARGINS
 from derail.studies.options import WAVE_DT, CurveOptions, _check_plane_options, base_scenario
 from derail.studies.points import CurveRun, ScaleRun
-from derail.studies.record_options import RecordOptions, arias_end, scenario_for
+from derail.studies.record_options import RecordOptions, record_duration, scenario_for
 
 
 class WaveRunner:
@@ -97,14 +97,12 @@ class RecordRunner:
     def __init__(self, o: RecordOptions, period: float | None = None, stop=None):
         from derail.run.assembly import build_model, static_equilibrium
         from derail.run.scenario import load_scenario
-        from derail.track import excitation as ex
 
         self.opts = o
         self.stop = stop or threading.Event()
         sc = load_scenario(scenario_for(o, period))
         if o.duration_s is None:
-            rec = ex.read_record(o.record)
-            sc.data["duration"] = min(arias_end(rec.acc, rec.dt) + 5.0, rec.dt * rec.npts)
+            sc.data["duration"] = record_duration(o)
         self.duration = float(sc.data["duration"])
         self.model = static_equilibrium(build_model(sc))
 

@@ -129,7 +129,7 @@ def bracket_point(at, k_lo, k_max, guess, tol, refuse, steer=None):
         return None if steer is None or streak[1] >= MAX_STREAK else steer(lo, hi)
 
     def none_derails():
-        refuse(f"{k_max * tol * 1e3:g} mm does not derail; raise amp_max_m")
+        refuse(f"{k_max * tol * 1e3:g} mm does not derail; raise `amp_max_m`")
 
     def record(r, predicted):
         if not predicted:
@@ -269,7 +269,7 @@ def grid_search(run, tol, k_lo, k_max, refuse, *, guess=None, margins=None, slop
         return res[k]
 
     if k_lo > 0 and at(k_lo)["derailed"]:
-        refuse(f"{k_lo * tol * 1e3:g} mm already derails; lower amp_min_m", safe_at_max=False)
+        refuse(f"{k_lo * tol * 1e3:g} mm already derails; lower `amp_min_m`", safe_at_max=False)
     steer = margin_steer(res, margins, tol, k_max, slope) if margins is not None else None
     k_hi = bracket_point(at, k_lo, k_max, guess, tol, refuse, steer)
     k_hi, nonmono = scan_below(at, k_hi, k_lo, scan_k, scan_margin, criterion)

@@ -130,25 +130,40 @@ def sensitivity(frequency: float, parameters, factors, *, tol_m=1e-3, out=None, 
         read = dict(st.points) if st is not None else {}
         done = dict(read)
 
+        def guess():  # the base limit seeds every other case's first bracket
+            return done[BASE].point.limit_amplitude_m if BASE in done else None
+
         def solve(case, finished, report):
-            o = _case_options(frequency, tol_m, case, bases, curve_kw)
-            guess = done[BASE].point.limit_amplitude_m if BASE in done else None
-            pt = solve_point(WaveRunner(o, stop=executor.stop), frequency, o, guess=guess)
-            finished(_Case(case, pt))
-            return [_Case(case, pt)]
+            c = _solve_case(frequency, tol_m, case, bases, curve_kw, guess(), executor.stop)
+            finished(c)
+            return [c]
+
+        def remote(case):
+            return (_case_task, frequency, tol_m, case, bases, curve_kw, guess())
 
         def describe(c):
             name = f"{c.case[0]} x {c.case[1]:g}" if c.case[0] else "base"
             return f"{name}: {c.point.limit_amplitude_m * 1e3:.1f} mm"
 
         for todo in ([BASE], every[1:]):  # the base first: it seeds every other case
-            done.update(sweep(executor, [c for c in todo if c not in done], solve,
+            done.update(sweep(executor, [c for c in todo if c not in done], solve, remote,
                               store=st, key=lambda c: c.case, total=len(every),
                               progress=progress, describe=describe, known=done,
                               read_back_note=""))
         pts = {c: done[c].point for c in every}
         return _result(frequency, pts, parameters, factors, bases, out,
                        runs_made(pts.values(), [c.point for c in read.values()]), len(read))
+
+
+def _solve_case(frequency, tol_m, case, bases, curve_kw, guess, stop=None):
+    """One case's proven limit, its search's first bracket from ``guess`` (the base limit)."""
+    o = _case_options(frequency, tol_m, case, bases, curve_kw)
+    return _Case(case, solve_point(WaveRunner(o, stop=stop), frequency, o, guess=guess))
+
+
+def _case_task(frequency, tol_m, case, bases, curve_kw, guess):
+    """One Dask task: one case, returned as the study's one new point."""
+    return [_solve_case(frequency, tol_m, case, bases, curve_kw, guess)]
 
 
 @dataclasses.dataclass(frozen=True)

@@ -93,7 +93,7 @@ def unproven(s: SampleCurve, uo: UncertaintyOptions, expected: dict) -> str | No
         if p.method == "censored":
             top = [r for r in p.runs if abs(r.amplitude_m - uo.curve.amp_max_m) < 1e-12]
             if not top or top[0].derailed:
-                return f"sample {s.sample}: {p.frequency_hz:g} Hz no safe run at amp_max_m"
+                return f"sample {s.sample}: {p.frequency_hz:g} Hz no safe run at `amp_max_m`"
             continue
         why = point_unproven(p, uo.curve)
         if why:
@@ -259,7 +259,7 @@ def _mm(a: float) -> str:
     return f"{a * 1e3:.0f}" if math.isfinite(a) else "none"
 
 
-def read_uncertainty(path) -> dict:
+def read_uncertainty(path) -> UncertaintyResult:
     """A study file read back as ``uncertainty`` returns it (the nominal curve, the samples,
     the parameters, the options), or an InputError naming the file."""
 

@@ -45,3 +45,24 @@ def test_an_interrupted_sensitivity_study_resumes_to_the_same(tmp_path, monkeypa
     whole = sensitivity(3.0, ["lateral_damper.damping"], [2.0], **kw)
     assert again.parameters == whole.parameters and again.base_limit_m == whole.base_limit_m
     assert again.runs == len(again.points[1].runs)
+
+
+def test_a_case_as_a_dask_task_is_the_case_on_this_machine():
+    """The function a Dask worker runs gives the point the local solve gives (the same
+    search from the same base limit)."""
+    import pickle
+
+    from derail.studies import sensitivity as sn
+
+    case, bases, kw = ("lateral_damper.damping", 2.0), {"lateral_damper.damping":
+                                                        sn.base_value("lateral_damper.damping")}, \
+        {"amp_max_m": 0.2}
+    args = pickle.loads(pickle.dumps((3.0, 0.02, case, bases, kw, 0.1)))  # what Dask ships
+    (remote,) = sn._case_task(*args)
+    local = sn._solve_case(3.0, 0.02, case, bases, kw, 0.1)
+    def search(c):
+        p = c.point
+        return (p.limit_amplitude_m, p.mode, p.wheel, [(r.amplitude_m, r.derailed)
+                                                       for r in p.runs])
+
+    assert remote.case == case and search(remote) == search(local)
