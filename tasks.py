@@ -199,10 +199,14 @@ def ensure_venv(extra: str = "") -> subprocess.Popen | None:
 
 
 def _pytest_args(args: list[str]) -> list[str]:
-    """``--fast`` (a developer's loop) leaves out the tests marked slow and keeps the compiled
-    kernels between runs (``.cache/numba-test``); CI and the README run everything, compiled
-    afresh."""
-    return ["-m", "not slow", *(a for a in args if a != "--fast")] if "--fast" in args else args
+    """One pytest worker per core (pytest-xdist), each test file on one worker (a file's
+    module fixtures are made once); ``--fast`` (a developer's loop) leaves out the tests marked
+    slow and keeps the compiled kernels between runs (``.cache/numba-test``); CI and the README
+    run everything, compiled afresh."""
+    workers = ["-n", "auto", "--dist", "loadfile"]
+    if "--fast" in args:
+        return [*workers, "-m", "not slow", *(a for a in args if a != "--fast")]
+    return [*workers, *args]
 
 
 def main(argv: list[str]) -> int:
