@@ -62,7 +62,7 @@ def main() -> None:
         f"numba {m['numba']}; 2 threads.",
         "",
         "The default curve's limit (1 mm grid, margin search) with the default steps "
-        "(1/1000 s, 1/5000 s in flange contact and around landings) and with both halved:",
+        "(1/1000 s, 1/3000 s in flange contact and around landings) and with both halved:",
         "",
         "| f [Hz] | limit [mm] | mode | halved steps: limit [mm] | mode | difference [mm] |",
         "|---|---|---|---|---|---|",

@@ -31,7 +31,7 @@ DEFAULTS = {
               "rail_parameters": {}, "guard": {"enabled": False}},
     "excitation": {"lateral": {"type": "none"}, "vertical": {"type": "none"}},
     "irregularity": {},
-    "solver": {"dt_tread": 1e-3, "fine_steps": 5, "output_dt": 1e-3,
+    "solver": {"dt_tread": 1e-3, "fine_steps": 3, "output_dt": 1e-3,
                "stop_on_derailment": True, "grid": 10, "grid_rule": "elongated",
                # normal_tolerance: of P / cos(gamma); 100 times below the N error the flange
                # grid makes through T tan(gamma) (0.017 mu N, docs/contact.md; docs/model.md)
