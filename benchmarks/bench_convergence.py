@@ -62,7 +62,8 @@ def main() -> None:
         f"numba {m['numba']}; 2 threads.",
         "",
         "The default curve's limit (1 mm grid, margin search) with the default steps "
-        "(1/1000 s, 1/3000 s in flange contact and around landings) and with both halved:",
+        "(1/1000 s; in flange contact 2 sub-steps or more by the stability rule, 3 around "
+        "landings) and with both halved:",
         "",
         "| f [Hz] | limit [mm] | mode | halved steps: limit [mm] | mode | difference [mm] |",
         "|---|---|---|---|---|---|",

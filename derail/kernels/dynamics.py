@@ -21,6 +21,7 @@ from .layout import (
     BQ_Y,
     BQ_YAW,
     BQ_Z,
+    CONTACT_TWO_POINT,
     EF_AX,
     EF_AY,
     EF_AZ,
@@ -40,6 +41,7 @@ from .layout import (
     EI_B,
     EXTRAP_HOLD,
     EXTRAP_ZERO,
+    FINE_FIXED,
     FR_R,
     FR_V,
     FR_W,
@@ -58,6 +60,7 @@ from .layout import (
     I_STATUS,
     I_TIME,
     I_WHEEL,
+    MAX_SUBSTEPS,
     MODE_NONE,
     N_BODY,
     N_BQ,
@@ -67,13 +70,19 @@ from .layout import (
     N_WHEELSET,
     N_WORK,
     OVERTURN_NONE,
+    P_CONTACT_STEPS,
     P_EXT_T0,
     P_EXT_T1,
+    P_FINE_RULE,
     P_L0,
     P_SPEED,
     P_T_DT,
     P_T_T0,
     RAIL0,
+    RAIL_DV,
+    RAIL_DY,
+    RK_REAL_LIMIT,
+    STABLE_SHARE,
     STATUS_DERAILED,
     STATUS_DONE,
     STATUS_LEFT_TABLE,
@@ -85,6 +94,7 @@ from .layout import (
     TT_LAT_V,
     TT_VER,
     TT_VER_V,
+    W_CONTACT,
     WS0,
     WS_NQ,
     WS_ROLL,
@@ -312,12 +322,72 @@ def rk_gill_step(t, h, y, par, ps, geo, ttab, xtab, body_ref, body_dof, minv, gr
     return it2 + it3 + it4
 
 
+@inline_kernel
+def stable_substeps(t, y, par, ps, geo, ttab, xtab, minv, work, row, grid, dt):
+    """Sub-steps of a coarse step of length ``dt`` in flange, two-point or guard contact by
+    the stability rule (FINE_STABILITY): each rail mass under a wheel in two-point or flange
+    contact, with the lateral stiffness k and damping c the wheel's contact and the rail's
+    spring give it (central differences of the rail force in the rail's own position and
+    velocity), has the local mode s^2 + c s + k = 0; the coarse step is cut so that the
+    largest |s| times the sub-step stays within STABLE_SHARE of RK_REAL_LIMIT (at least 1, at
+    most MAX_SUBSTEPS). ``work`` rows are restored as they were; ``row`` (N_WORK) and
+    ``grid`` are arrays to work in."""
+    lam = 0.0
+    t0 = par[P_T_T0]
+    tdt = par[P_T_DT]
+    lat = sample_uniform(ttab, TT_LAT, t0, tdt, t, EXTRAP_HOLD)
+    lat_v = sample_uniform(ttab, TT_LAT_V, t0, tdt, t, EXTRAP_ZERO)
+    ver = sample_uniform(ttab, TT_VER, t0, tdt, t, EXTRAP_HOLD)
+    ver_v = sample_uniform(ttab, TT_VER_V, t0, tdt, t, EXTRAP_ZERO)
+    for j in range(N_WHEELSET):
+        if (work[2 * j, W_CONTACT] < CONTACT_TWO_POINT
+                and work[2 * j + 1, W_CONTACT] < CONTACT_TWO_POINT):
+            continue
+        x_j = par[P_SPEED] * t - par[P_L0 + j]
+        yg, ygd, psi_r, zg_l, zgd_l, zg_r, zgd_r = track_at_wheelset(par, xtab, x_j, lat,
+                                                                     lat_v, ver, ver_v)
+        q = WS0 + WS_NQ * j
+        ws = (y[q + WS_Y], y[q + WS_Z], y[q + WS_ROLL], y[q + WS_YAW], y[N_DOF + q + WS_Y],
+              y[N_DOF + q + WS_Z], y[N_DOF + q + WS_ROLL], y[N_DOF + q + WS_YAW])
+        for side in range(2):
+            i = 2 * j + side
+            if work[i, W_CONTACT] < CONTACT_TWO_POINT:
+                continue
+            s = -1.0 if side == 0 else 1.0
+            track = ((yg, ygd, psi_r, zg_r, zgd_r) if side == 0
+                     else (yg, ygd, psi_r, zg_l, zgd_l))
+            for k in range(N_WORK):
+                row[k] = work[i, k]
+            yr = y[RAIL0 + i]
+            yrd = y[N_DOF + RAIL0 + i]
+            fp = wheel_contact(par, geo, ps[i], s, ws, (yr + RAIL_DY, yrd), track, work, i,
+                               grid)[4]
+            fm = wheel_contact(par, geo, ps[i], s, ws, (yr - RAIL_DY, yrd), track, work, i,
+                               grid)[4]
+            gp = wheel_contact(par, geo, ps[i], s, ws, (yr, yrd + RAIL_DV), track, work, i,
+                               grid)[4]
+            gm = wheel_contact(par, geo, ps[i], s, ws, (yr, yrd - RAIL_DV), track, work, i,
+                               grid)[4]
+            for k in range(N_WORK):
+                work[i, k] = row[k]
+            stiff = -(fp - fm) / (2.0 * RAIL_DY) * minv[RAIL0 + i]
+            damp = -(gp - gm) / (2.0 * RAIL_DV) * minv[RAIL0 + i]
+            disc = damp * damp - 4.0 * stiff
+            r = 0.5 * (abs(damp) + math.sqrt(disc)) if disc >= 0.0 else math.sqrt(stiff)
+            lam = max(lam, r)
+    m = int(math.ceil(lam * dt / (STABLE_SHARE * RK_REAL_LIMIT)))
+    return min(max(m, 1), MAX_SUBSTEPS)
+
+
 @kernel
 def run(y, t_start, t_end, dt_coarse, n_fine, decimate, stop_on_derail, par, ps, geo, ttab,
         xtab, body_ref, body_dof, minv, grav, ext0, ext1, el_i, el_f, work, hist, ring, indices,
         out_t, out_y, out_w, info):
     """Integrate y from t_start to t_end with Runge-Kutta-Gill: step ``dt_coarse`` while every
-    wheel is in tread contact or in the air, ``dt_coarse / n_fine`` otherwise; record every
+    wheel is in tread contact or in the air; around a landing in at least ``n_fine``
+    sub-steps; in flange, two-point or guard contact by par[P_FINE_RULE]: in ``n_fine``, or in
+    par[P_CONTACT_STEPS] or as many more as ``stable_substeps`` finds the rail masses need;
+    record every
     ``decimate`` coarse steps (the first record at t_start); stop at t_end, on derailment (if
     asked), NaN or overflow. ``work`` (the N-T guesses), ``hist`` (each wheel's climb), ``ring``
     and ``indices`` (the indirect indices) carry over between calls, so a run may be cut into
@@ -332,6 +402,7 @@ def run(y, t_start, t_end, dt_coarse, n_fine, decimate, stop_on_derail, par, ps,
     f3 = np.empty(n)
     f4 = np.empty(n)
     tmp = np.empty(n)
+    row = np.empty(N_WORK)
     n_out = 0
     n_coarse = 0
     n_fine_steps = 0
@@ -378,9 +449,20 @@ def run(y, t_start, t_end, dt_coarse, n_fine, decimate, stop_on_derail, par, ps,
             break
         if k_step >= n_steps:
             break
-        fine = landing_ahead(work, hist, info) or needs_fine_step(work)  # landing first: it
-        # keeps each wheel's lift for the next step
-        m = n_fine if fine else 1
+        landing = landing_ahead(work, hist, info)  # always: it keeps each wheel's lift
+        contact = needs_fine_step(work)
+        m = 1
+        if par[P_FINE_RULE] == FINE_FIXED:
+            if landing or contact:
+                m = n_fine
+        else:
+            if contact:
+                m = max(int(par[P_CONTACT_STEPS]),
+                        stable_substeps(t, y, par, ps, geo, ttab, xtab, minv, work, row, grid,
+                                        dt_coarse))
+            if landing:
+                m = max(m, n_fine)
+        fine = m > 1
         h = dt_coarse / m
         for sub in range(m):
             if sub > 0:

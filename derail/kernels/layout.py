@@ -132,20 +132,22 @@ PAR_NAMES = (
     "ye_floor", "ye_rf", "ye_gamma", "ye_kb", "nx", "ny", "t_t0", "t_dt", "x_x0", "x_dx",
     "l0", "l1", "l2", "l3", "ext_t0", "ext_t1", "nt_tol", "guard_arm", "use_irr", "roll_arm",
     "zeta_v", "m_wheel", "rail_cz", "creep_method", "grid_rule", "y_mode", "roll_limit",
-    "lift_limit", "criterion", "jump_load", "grid_slender")
+    "lift_limit", "criterion", "jump_load", "grid_slender", "fine_rule",
+    "contact_steps")
 (P_SPEED, P_R0, P_BW, P_KV, P_CV, P_MU, P_G, P_NU, P_KRY, P_CRY, P_RAIL_D, P_H0,
  P_GUARD_ON, P_GUARD_GAP, P_GUARD_K, P_GUARD_C, P_GEO_Y0, P_GEO_STEP, P_Y_JUMP, P_Y_TIP,
  P_YE_FLOOR, P_YE_RF, P_YE_GAMMA, P_YE_KB, P_NX, P_NY, P_T_T0, P_T_DT, P_X_X0, P_X_DX,
  P_L0, P_L1, P_L2, P_L3, P_EXT_T0, P_EXT_T1, P_NT_TOL, P_GUARD_ARM, P_USE_IRR, P_ROLL_ARM,
  P_ZETA_V, P_M_WHEEL, P_RAIL_CZ, P_CREEP_METHOD, P_GRID_RULE, P_Y_MODE, P_ROLL_LIMIT,
- P_LIFT_LIMIT, P_CRITERION, P_JUMP_LOAD, P_GRID_SLENDER) = range(51)
-N_PAR = 51
+ P_LIFT_LIMIT, P_CRITERION, P_JUMP_LOAD, P_GRID_SLENDER, P_FINE_RULE,
+ P_CONTACT_STEPS) = range(53)
+N_PAR = 53
 PAR_UNITS = (
     "m/s", "m", "m", "N/m", "N s/m", "1", "Pa", "1", "N/m", "N s/m", "rad/(N m)", "m",
     "flag", "m", "N/m", "N s/m", "m", "m", "m", "m",
     "m", "m", "rad", "m N^-1/3", "1", "1", "s", "s", "m", "m",
     "m", "m", "m", "m", "s", "s", "1", "m", "flag", "m",
-    "1", "kg", "m/N", "code", "code", "m", "rad", "m", "code", "1", "1")
+    "1", "kg", "m/N", "code", "code", "m", "rad", "m", "code", "1", "1", "code", "1")
 PAR_MEANING = {
     "speed": "running speed V", "r0": "nominal rolling radius",
     "bw": "half distance of the rail origins (track frame to wheel frame)",
@@ -185,6 +187,10 @@ PAR_MEANING = {
                  "is jumping",
     "grid_slender": "FASTSIM strips across the short axis of a patch more than twice as long "
                     "as wide (elongated rule; 0: the base grid's)",
+    "fine_rule": "sub-steps of a step in flange, two-point or guard contact (FINE_*: "
+                 "stability, fixed)",
+    "contact_steps": "least sub-steps of a step in flange, two-point or guard contact by the "
+                     "stability rule",
 }
 
 # ----------------------------------------------------------------------------- suspension
@@ -269,6 +275,23 @@ LANDING_STEPS = 2.0
 #: ... and for this many coarse steps after it touches down (the impact on the Hertz spring
 #: lasts a few milliseconds; its ring-down a few more)
 IMPACT_STEPS = 10.0
+#: how a step in flange, two-point or guard contact is cut (par[P_FINE_RULE]): ``stability``
+#: into ``solver.contact_steps`` sub-steps or as many more as the rail masses' stiffest local
+#: mode needs to stay inside RK-Gill's stability region (``kernels.dynamics.stable_substeps``),
+#: ``fixed`` into ``solver.fine_steps`` always (the paper's rule with fine_steps = 5)
+FINE_RULE_NAMES = ("stability", "fixed")
+FINE_STABILITY, FINE_FIXED = range(2)
+#: RK-Gill's (classical fourth-order Runge-Kutta's) stability limit of |lambda| h on the
+#: negative real axis (2.83 on the imaginary axis)
+RK_REAL_LIMIT = 2.785
+#: the share of that limit a sub-step may use: the rail mass's local mode estimates the
+#: Jacobian's largest |eigenvalue| to within 12 % at 99 % of the default curve's refined states
+#: (benchmarks/bench_run_profile.py), so 0.8 keeps them inside
+STABLE_SHARE = 0.8
+#: the most sub-steps a coarse step is cut into by the stability rule
+MAX_SUBSTEPS = 20
+#: central-difference steps of the rail's local stiffness and damping [m, m/s]
+RAIL_DY, RAIL_DV = 1e-7, 1e-4
 # indices[i, IX_*]: the indirect indices of each wheel over the run (MODEL section 12)
 INDEX_NAMES = ("max_q_over_p", "max_q_over_p_15ms", "max_unloading", "max_lift",
                "max_y_wr", "max_wheel_load")

@@ -115,6 +115,8 @@ def _kernel_parameters(d, veh, tables, rail, guard, offsets) -> np.ndarray:
     par[L.P_CREEP_METHOD] = L.CREEP_METHOD_NAMES.index(tr["creep_method"])
     par[L.P_GRID_RULE] = L.GRID_RULE_NAMES.index(d["solver"]["grid_rule"])
     par[L.P_GRID_SLENDER] = d["solver"]["slender_strips"]
+    par[L.P_FINE_RULE] = L.FINE_RULE_NAMES.index(d["solver"]["fine_step_rule"])
+    par[L.P_CONTACT_STEPS] = d["solver"]["contact_steps"]
     # derailment (MODEL section 12; derail.vehicle.criteria)
     par[L.P_Y_MODE] = climb_end(tables)
     par[L.P_ROLL_LIMIT] = overturning_roll(tables.b_contact, veh["car_body.cg_height"])

@@ -31,7 +31,9 @@ DEFAULTS = {
               "rail_parameters": {}, "guard": {"enabled": False}},
     "excitation": {"lateral": {"type": "none"}, "vertical": {"type": "none"}},
     "irregularity": {},
-    "solver": {"dt_tread": 1e-3, "fine_steps": 3, "output_dt": 1e-3,
+    "solver": {"dt_tread": 1e-3, "fine_steps": 3, "fine_step_rule": "stability",
+               "contact_steps": 2,
+               "output_dt": 1e-3,
                "stop_on_derailment": True, "grid": 10, "grid_rule": "elongated",
                # normal_tolerance: of P / cos(gamma); 100 times below the N error the flange
                # grid makes through T tan(gamma) (0.017 mu N, docs/contact.md; docs/model.md)
@@ -182,8 +184,9 @@ ALLOWED = {
                            "polarity"},
     "irregularity": {"lateral", "vertical", "cross_level", "seed", "band", "dx", "file",
                      "fade_in_m"},
-    "solver": {"dt_tread", "fine_steps", "output_dt", "stop_on_derailment", "grid",
-               "grid_rule", "slender_strips", "normal_tolerance", "two_point_floor"},
+    "solver": {"dt_tread", "fine_steps", "fine_step_rule", "contact_steps", "output_dt",
+               "stop_on_derailment",
+               "grid", "grid_rule", "slender_strips", "normal_tolerance", "two_point_floor"},
 }
 ALLOWED["excitation.vertical"] = ALLOWED["excitation.lateral"]
 
@@ -287,11 +290,14 @@ def _validate(sc: Scenario) -> None:
     if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
         raise InputError("solver.output_dt must be a whole multiple of solver.dt_tread",
                          path=where)
-    fs = d["solver"]["fine_steps"]
-    if not isinstance(fs, int) or fs < 1:
-        raise InputError(f"solver.fine_steps must be an integer >= 1, got {fs!r}", path=where)
+    for key in ("fine_steps", "contact_steps"):
+        fs = d["solver"][key]
+        if not isinstance(fs, int) or isinstance(fs, bool) or not 1 <= fs <= 100:
+            raise InputError(f"solver.{key} must be an integer from 1 to 100, got {fs!r}",
+                             path=where)
     choice("track.creep_method", L.VEHICLE_CREEP_METHODS)
     choice("solver.grid_rule", L.GRID_RULE_NAMES)
+    choice("solver.fine_step_rule", L.FINE_RULE_NAMES)
     ss = d["solver"]["slender_strips"]
     if not isinstance(ss, int) or isinstance(ss, bool) or not 0 <= ss <= 400:
         raise InputError(f"solver.slender_strips must be an integer from 0 (the base grid's) "

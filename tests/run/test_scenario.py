@@ -25,6 +25,9 @@ WAVE = {"type": "artificial", "amplitude": 0.05, "frequency": 1.5}
     ({"solver.grid": [10, 2]}, ["solver.grid"]),
     ({"solver.grid": "ten"}, ["solver.grid"]),
     ({"speed_kmh": 1e12}, ["speed_kmh", "600"]),
+    ({"solver.fine_step_rule": "adaptive"}, ["solver.fine_step_rule", "stability, fixed"]),
+    ({"solver.contact_steps": 0}, ["solver.contact_steps", "from 1 to 100"]),
+    ({"solver.fine_steps": 2.5}, ["solver.fine_steps", "integer"]),
 ])
 def test_a_scenario_setting_without_physical_sense_is_refused(overrides, words):
     with pytest.raises(InputError) as err:
