@@ -95,6 +95,7 @@ from .layout import (
     TT_VER,
     TT_VER_V,
     W_CONTACT,
+    W_FRAIL,
     WS0,
     WS_NQ,
     WS_ROLL,
@@ -327,11 +328,11 @@ def stable_substeps(t, y, par, ps, geo, ttab, xtab, minv, work, row, grid, dt):
     """Sub-steps of a coarse step of length ``dt`` in flange, two-point or guard contact by
     the stability rule (FINE_STABILITY): each rail mass under a wheel in two-point or flange
     contact, with the lateral stiffness k and damping c the wheel's contact and the rail's
-    spring give it (central differences of the rail force in the rail's own position and
-    velocity), has the local mode s^2 + c s + k = 0; the coarse step is cut so that the
-    largest |s| times the sub-step stays within STABLE_SHARE of RK_REAL_LIMIT (at least 1, at
-    most MAX_SUBSTEPS). ``work`` rows are restored as they were; ``row`` (N_WORK) and
-    ``grid`` are arrays to work in."""
+    spring give it (forward differences of the rail force in the rail's own position and
+    velocity from its value in ``work``), has the local mode s^2 + c s + k = 0; the coarse
+    step is cut so that the largest |s| times the sub-step stays within STABLE_SHARE of
+    RK_REAL_LIMIT (at least 1, at most MAX_SUBSTEPS). ``work`` rows are restored as they
+    were; ``row`` (N_WORK) and ``grid`` are arrays to work in."""
     lam = 0.0
     t0 = par[P_T_T0]
     tdt = par[P_T_DT]
@@ -360,18 +361,15 @@ def stable_substeps(t, y, par, ps, geo, ttab, xtab, minv, work, row, grid, dt):
                 row[k] = work[i, k]
             yr = y[RAIL0 + i]
             yrd = y[N_DOF + RAIL0 + i]
+            f0 = row[W_FRAIL]  # at this state, from the step's first evaluation
             fp = wheel_contact(par, geo, ps[i], s, ws, (yr + RAIL_DY, yrd), track, work, i,
-                               grid)[4]
-            fm = wheel_contact(par, geo, ps[i], s, ws, (yr - RAIL_DY, yrd), track, work, i,
                                grid)[4]
             gp = wheel_contact(par, geo, ps[i], s, ws, (yr, yrd + RAIL_DV), track, work, i,
                                grid)[4]
-            gm = wheel_contact(par, geo, ps[i], s, ws, (yr, yrd - RAIL_DV), track, work, i,
-                               grid)[4]
             for k in range(N_WORK):
                 work[i, k] = row[k]
-            stiff = -(fp - fm) / (2.0 * RAIL_DY) * minv[RAIL0 + i]
-            damp = -(gp - gm) / (2.0 * RAIL_DV) * minv[RAIL0 + i]
+            stiff = -(fp - f0) / RAIL_DY * minv[RAIL0 + i]
+            damp = -(gp - f0) / RAIL_DV * minv[RAIL0 + i]
             disc = damp * damp - 4.0 * stiff
             r = 0.5 * (abs(damp) + math.sqrt(disc)) if disc >= 0.0 else math.sqrt(stiff)
             lam = max(lam, r)

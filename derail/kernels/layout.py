@@ -212,12 +212,12 @@ AXIS_X, AXIS_Y, AXIS_Z = range(3)
 # ----------------------------------------------------------------------------- per wheel
 # work[i, W_*]: what the right-hand side found at wheel i (also the N-T guesses it carries)
 WORK_NAMES = ("P", "Q", "Tx", "T", "y_wr", "lift", "contact", "Q_guard", "N_tread",
-              "N_flange", "P_flange", "dz", "Q_wheel", "gamma", "xi", "eta", "spin")
+              "N_flange", "P_flange", "dz", "Q_wheel", "gamma", "xi", "eta", "spin", "F_rail")
 (W_P, W_Q, W_TX, W_T, W_YWR, W_LIFT, W_CONTACT, W_QG, W_NT, W_NF, W_PF, W_DZ, W_QW,
- W_GAMMA, W_XI, W_ETA, W_SPIN) = range(17)
-N_WORK = 17
+ W_GAMMA, W_XI, W_ETA, W_SPIN, W_FRAIL) = range(18)
+N_WORK = 18
 WORK_UNITS = ("N", "N", "N", "N", "m", "m", "0 air, 1 tread, 2 two-point, 3 flange", "N", "N",
-              "N", "N", "m", "N", "rad", "1", "1", "1/m")
+              "N", "N", "m", "N", "rad", "1", "1", "1/m", "N")
 CONTACT_AIR, CONTACT_TREAD, CONTACT_TWO_POINT, CONTACT_FLANGE = range(4)
 CONTACT_NAMES = ("air", "tread", "two-point", "flange")
 
@@ -290,7 +290,7 @@ RK_REAL_LIMIT = 2.785
 STABLE_SHARE = 0.8
 #: the most sub-steps a coarse step is cut into by the stability rule
 MAX_SUBSTEPS = 20
-#: central-difference steps of the rail's local stiffness and damping [m, m/s]
+#: difference steps of the rail's local stiffness and damping [m, m/s]
 RAIL_DY, RAIL_DV = 1e-7, 1e-4
 # indices[i, IX_*]: the indirect indices of each wheel over the run (MODEL section 12)
 INDEX_NAMES = ("max_q_over_p", "max_q_over_p_15ms", "max_unloading", "max_lift",

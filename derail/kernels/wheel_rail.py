@@ -67,6 +67,7 @@ from .layout import (
     W_CONTACT,
     W_DZ,
     W_ETA,
+    W_FRAIL,
     W_GAMMA,
     W_LIFT,
     W_NF,
@@ -450,6 +451,7 @@ def wheel_contact(par, geo, p_static, s, ws, rail, track, work, i, scratch=None)
     work[i, W_XI] = mean[1] / p if p > 0.0 else 0.0
     work[i, W_ETA] = mean[2] / p if p > 0.0 else 0.0
     work[i, W_SPIN] = mean[3] / p if p > 0.0 else 0.0
+    work[i, W_FRAIL] = f_rail
     work[i, W_LIFT] = dz - p_static / kv if p <= 0.0 else 0.0
     work[i, W_CONTACT] = contact_state(p, pt, pf, qg)
     return fy_tot, fz_tot, mx_tot, mz_tot, f_rail, iters, st
