@@ -279,34 +279,16 @@ def largest_eigenvalues(samples):
 
 
 def largest_eigenvalue(model, t, y):
-    from derail.kernels import dynamics as kv
+    """The Jacobian's largest |eigenvalue| at (t, y), and the stability rule's estimate of it:
+    the largest root of each rail mass's own mode s^2 + c s + k (the Jacobian's rail rows)."""
     from derail.kernels import layout as L
-    from derail.kernels.fastsim import GRID_SCRATCH
+    from derail.studies.modes import jacobian
 
-    args = model.kernel_args()
-    work = np.zeros((L.N_WHEEL, L.N_WORK))
-    frames = np.zeros((L.N_BODY, L.N_FRAME))
-    ext = np.zeros(model.el_i.shape[0])
-    gen = np.empty(L.N_DOF)
-    grid = np.empty(GRID_SCRATCH)
-
-    def f(yy):
-        d = np.empty(L.N_STATE)
-        kv.rhs(t, yy, *args, d, work, frames, ext, gen, grid)
-        return d
-
-    f(y)
-    f(y)
-    jac = np.empty((L.N_STATE, L.N_STATE))
-    for c in range(L.N_STATE):
-        h = 1e-7 if c < L.N_DOF else 1e-4
-        yp, ym = y.copy(), y.copy()
-        yp[c] += h
-        ym[c] -= h
-        jac[:, c] = (f(yp) - f(ym)) / (2 * h)
-    local = 0.0  # the stability rule's estimate: each rail mass's own mode s^2 + c s + k
+    jac, active = jacobian(model, y, t)
+    col = {k: c for c, k in enumerate(np.concatenate([active, L.N_DOF + active]))}
+    local = 0.0
     for i in range(L.N_WHEEL):
-        p, v = L.RAIL0 + i, L.N_DOF + L.RAIL0 + i
+        p, v = col[L.RAIL0 + i], col[L.N_DOF + L.RAIL0 + i]
         local = max(local, float(np.max(np.abs(np.roots([1.0, -jac[v, v], -jac[v, p]])))))
     return float(np.max(np.abs(np.linalg.eigvals(jac)))), local
 

@@ -377,19 +377,35 @@ def stable_substeps(t, y, par, ps, geo, ttab, xtab, minv, work, row, grid, dt):
     return min(max(m, 1), MAX_SUBSTEPS)
 
 
+@inline_kernel
+def substeps(t, y, par, ps, geo, ttab, xtab, minv, work, row, grid, dt, n_fine, landing,
+             contact):
+    """Sub-steps of the coarse step from (t, y): around a landing at least ``n_fine``; in
+    flange, two-point or guard contact (``contact``) ``n_fine`` by the fixed rule, else
+    par[P_CONTACT_STEPS] or as many more as ``stable_substeps`` finds; else 1."""
+    m = 1
+    if par[P_FINE_RULE] == FINE_FIXED:
+        if landing or contact:
+            m = n_fine
+        return m
+    if contact:
+        m = max(int(par[P_CONTACT_STEPS]),
+                stable_substeps(t, y, par, ps, geo, ttab, xtab, minv, work, row, grid, dt))
+    if landing:
+        m = max(m, n_fine)
+    return m
+
+
 @kernel
 def run(y, t_start, t_end, dt_coarse, n_fine, decimate, stop_on_derail, par, ps, geo, ttab,
         xtab, body_ref, body_dof, minv, grav, ext0, ext1, el_i, el_f, work, hist, ring, indices,
         out_t, out_y, out_w, info):
-    """Integrate y from t_start to t_end with Runge-Kutta-Gill: step ``dt_coarse`` while every
-    wheel is in tread contact or in the air; around a landing in at least ``n_fine``
-    sub-steps; in flange, two-point or guard contact by par[P_FINE_RULE]: in ``n_fine``, or in
-    par[P_CONTACT_STEPS] or as many more as ``stable_substeps`` finds the rail masses need;
-    record every
-    ``decimate`` coarse steps (the first record at t_start); stop at t_end, on derailment (if
-    asked), NaN or overflow. ``work`` (the N-T guesses), ``hist`` (each wheel's climb), ``ring``
-    and ``indices`` (the indirect indices) carry over between calls, so a run may be cut into
-    chunks. Counters and the outcome go to ``info`` (I_* slots)."""
+    """Integrate y from t_start to t_end with Runge-Kutta-Gill: coarse steps ``dt_coarse``,
+    each cut into ``substeps``; record every ``decimate`` coarse steps (the first record at
+    t_start); stop at t_end, on derailment (if asked), NaN or overflow. ``work`` (the N-T
+    guesses), ``hist`` (each wheel's climb), ``ring`` and ``indices`` (the indirect indices)
+    carry over between calls, so a run may be cut into chunks. Counters and the outcome go to
+    ``info`` (I_* slots)."""
     n = y.size
     frames = np.zeros((N_BODY, N_FRAME))
     ext_buf = np.zeros(el_i.shape[0])
@@ -448,18 +464,8 @@ def run(y, t_start, t_end, dt_coarse, n_fine, decimate, stop_on_derail, par, ps,
         if k_step >= n_steps:
             break
         landing = landing_ahead(work, hist, info)  # always: it keeps each wheel's lift
-        contact = needs_fine_step(work)
-        m = 1
-        if par[P_FINE_RULE] == FINE_FIXED:
-            if landing or contact:
-                m = n_fine
-        else:
-            if contact:
-                m = max(int(par[P_CONTACT_STEPS]),
-                        stable_substeps(t, y, par, ps, geo, ttab, xtab, minv, work, row, grid,
-                                        dt_coarse))
-            if landing:
-                m = max(m, n_fine)
+        m = substeps(t, y, par, ps, geo, ttab, xtab, minv, work, row, grid, dt_coarse, n_fine,
+                     landing, needs_fine_step(work))
         fine = m > 1
         h = dt_coarse / m
         for sub in range(m):

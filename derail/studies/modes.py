@@ -145,14 +145,14 @@ def linear_model(scenario=None, speed_kmh: float | None = None, dof_mask=None):
     return static_equilibrium(build_model(sc, dof_mask))
 
 
-def jacobian(model) -> tuple:
+def jacobian(model, y=None, t: float = 0.0) -> tuple:
     """(A, active DOFs): d(dy/dt)/dy over the free DOFs' displacements and velocities, at the
-    model's static state."""
+    state ``y`` at time ``t`` (default: the model's static state)."""
     from derail.run.assembly import evaluate
 
     active = np.flatnonzero(model.minv > 0)
     idx = np.concatenate([active, L.N_DOF + active])
-    y0 = model.y_static.copy()
+    y0 = (model.y_static if y is None else np.asarray(y, dtype=float)).copy()
     a = np.zeros((idx.size, idx.size))
     for c, k in enumerate(idx):
         h = STEP_Q if k < L.N_DOF else STEP_V
@@ -160,7 +160,7 @@ def jacobian(model) -> tuple:
         ym = y0.copy()
         yp[k] += h
         ym[k] -= h
-        a[:, c] = (evaluate(model, yp)[0][idx] - evaluate(model, ym)[0][idx]) / (2.0 * h)
+        a[:, c] = (evaluate(model, yp, t)[0][idx] - evaluate(model, ym, t)[0][idx]) / (2.0 * h)
     return a, active
 
 

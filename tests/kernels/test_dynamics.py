@@ -55,38 +55,19 @@ def test_the_stability_rule_keeps_the_flange_contact_stable(flange_run):
     from derail.kernels import dynamics as kv
     from derail.kernels import layout as L
     from derail.kernels.fastsim import GRID_SCRATCH
-    from derail.run.assembly import build_model, static_equilibrium
+    from derail.run.assembly import build_model, evaluate, static_equilibrium
+    from derail.studies.modes import jacobian
 
     res = flange_run
     assert (res.wheel["contact"][-1] >= L.CONTACT_TWO_POINT).any()
     model = static_equilibrium(build_model(FLANGE))
     t, y = float(res.time[-1]), res.state[-1].copy()
-    args = model.kernel_args()
-    work = np.zeros((L.N_WHEEL, L.N_WORK))
-    frames = np.zeros((L.N_BODY, L.N_FRAME))
-    ext = np.zeros(model.el_i.shape[0])
-    gen = np.empty(L.N_DOF)
-    grid = np.empty(GRID_SCRATCH)
-
-    def f(yy):
-        d = np.empty(L.N_STATE)
-        kv.rhs(t, yy, *args, d, work, frames, ext, gen, grid)
-        return d
-
-    f(y)
-    f(y)
+    work = evaluate(model, y, t)[1]
     before = work.copy()
     m = kv.stable_substeps(t, y, model.par, model.ps, model.geo, model.ttab, model.xtab,
-                           model.minv, work, np.empty(L.N_WORK), grid, 1e-3)
+                           model.minv, work, np.empty(L.N_WORK), np.empty(GRID_SCRATCH), 1e-3)
     np.testing.assert_array_equal(work, before)  # the rows are restored
-    jac = np.empty((L.N_STATE, L.N_STATE))
-    for c in range(L.N_STATE):
-        h = 1e-7 if c < L.N_DOF else 1e-4
-        yp, ym = y.copy(), y.copy()
-        yp[c] += h
-        ym[c] -= h
-        jac[:, c] = (f(yp) - f(ym)) / (2 * h)
-    lam = np.max(np.abs(np.linalg.eigvals(jac)))
+    lam = np.max(np.abs(np.linalg.eigvals(jacobian(model, y, t)[0])))
     assert lam * 1e-3 / m <= L.RK_REAL_LIMIT
     assert m <= 1.5 * np.ceil(lam * 1e-3 / (L.STABLE_SHARE * L.RK_REAL_LIMIT))
 
