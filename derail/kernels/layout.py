@@ -285,7 +285,7 @@ FINE_STABILITY, FINE_FIXED = range(2)
 #: negative real axis (2.83 on the imaginary axis)
 RK_REAL_LIMIT = 2.785
 #: the share of that limit a sub-step may use: the rail mass's local mode estimates the
-#: Jacobian's largest |eigenvalue| to within 12 % at 99 % of the default curve's refined states
+#: Jacobian's largest |eigenvalue| to within 14 % at 99 % of the default curve's refined states
 #: (benchmarks/bench_run_profile.py), so 0.8 keeps them inside
 STABLE_SHARE = 0.8
 #: the most sub-steps a coarse step is cut into by the stability rule
