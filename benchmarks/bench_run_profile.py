@@ -274,8 +274,26 @@ def one_state(loops, model, t, y, fine, n):
 
 
 def largest_eigenvalues(samples):
-    """|lambda|_max of the Jacobian at every sampled refined-step state."""
-    return [largest_eigenvalue(model, t, y) for model, t, y, fine in samples if fine]
+    """|lambda|_max of the Jacobian at every sampled refined-step state, the stability rule's
+    local estimate of it, and the sub-steps the rule itself takes there."""
+    return [(*largest_eigenvalue(model, t, y), rule_substeps(model, t, y))
+            for model, t, y, fine in samples if fine]
+
+
+def rule_substeps(model, t, y):
+    """The sub-steps ``kernels.dynamics.substeps`` takes at (t, y) (no landing): the rule as
+    the run loop applies it, from the work array of the step's first evaluation."""
+    from derail.kernels import dynamics as kv
+    from derail.kernels import layout as L
+    from derail.kernels.fastsim import GRID_SCRATCH
+    from derail.run.assembly import evaluate
+
+    work = evaluate(model, y, t)[1]
+    contact = bool((work[:, L.W_CONTACT] >= L.CONTACT_TWO_POINT).any()
+                   or (work[:, L.W_QG] > 0.0).any())
+    return int(kv.substeps(t, y, model.par, model.ps, model.geo, model.ttab, model.xtab,
+                           model.minv, work, np.empty(L.N_WORK), np.empty(GRID_SCRATCH), 1e-3,
+                           int(model.scenario.data["solver"]["fine_steps"]), False, contact))
 
 
 def largest_eigenvalue(model, t, y):
@@ -356,9 +374,11 @@ def main() -> None:
     costs = state_costs(samples)
     for r in costs:
         r["fastsim"] = r["contact"] - r["contact_linear"]
-    pairs = largest_eigenvalues(samples)
-    eig = [a for a, _ in pairs]
-    local_ratio = [b / a for a, b in pairs]
+    triples = largest_eigenvalues(samples)
+    eig = [a for a, _, _ in triples]
+    local_ratio = [b / a for a, b, _ in triples]
+    rule_m = np.array([m for _, _, m in triples])
+    rule_beyond = float(np.mean(np.array(eig) * 1e-3 / rule_m > RK4_REAL_LIMIT))
     tot = {k: sum(r[k] for r in runs) for k in ("sim_s", "loop_s", "coarse", "fine",
                                                 "fine_flange", "fine_guard", "fine_landing",
                                                 "rhs", "fastsim", "chunks")}
@@ -375,7 +395,8 @@ def main() -> None:
                                                               + part[True]["rule"])) * 1e-6
     res = {"machine": m, "curve_wall_s": wall, "limits_m": limits, "totals": tot,
            "runs": runs, "parts_us": {str(k): v for k, v in part.items()},
-           "eigen_max": eig, "local_over_eigen": local_ratio, "predicted_loop_s": t_coarse + t_fine}
+           "eigen_max": eig, "local_over_eigen": local_ratio,
+           "rule_substeps": rule_m.tolist(), "predicted_loop_s": t_coarse + t_fine}
     startup_rows = []
     if args.startup:
         with tempfile.TemporaryDirectory() as nc, tempfile.TemporaryDirectory() as dc:
@@ -464,7 +485,10 @@ def main() -> None:
         f"the largest root of each rail mass's own mode (the Jacobian's rail rows), is "
         f"{np.percentile(local_ratio, 1):.2f} (1st percentile), "
         f"{np.median(local_ratio):.2f} (median), {np.max(local_ratio):.2f} (largest) times "
-        f"the Jacobian's largest |eigenvalue|.",
+        f"the Jacobian's largest |eigenvalue|. The sub-steps the rule takes at these states "
+        f"(`kernels.dynamics.substeps`, as in the run): {rule_m.mean():.2f} on average, "
+        f"{rule_m.max()} at most; the share of states they leave beyond the stability limit: "
+        f"{rule_beyond:.1%}.",
     ]
     if startup_rows:
         lines += ["", "Start-up, a fresh process (`derail limit-curve`'s path to its first run):",

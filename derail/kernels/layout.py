@@ -286,7 +286,8 @@ FINE_STABILITY, FINE_FIXED = range(2)
 RK_REAL_LIMIT = 2.785
 #: the share of that limit a sub-step may use: the rail mass's local mode estimates the
 #: Jacobian's largest |eigenvalue| to within 14 % at 99 % of the default curve's refined states
-#: (benchmarks/bench_run_profile.py), so 0.8 keeps them inside
+#: (benchmarks/bench_run_profile.py), so 0.8 would keep them inside; its differences as taken
+#: in ``stable_substeps`` leave 0.9 % beyond (docs/model.md)
 STABLE_SHARE = 0.8
 #: the most sub-steps a coarse step is cut into by the stability rule
 MAX_SUBSTEPS = 20
