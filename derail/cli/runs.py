@@ -44,6 +44,13 @@ def run(
     structure_period: Annotated[float | None, typer.Option(
         help="a viaduct deck between ground and track: natural period [s]")] = None,
     structure_damping: Annotated[float | None, typer.Option(help="its damping ratio")] = None,
+    after_derailment: Annotated[float | None, typer.Option(
+        help="go on this many seconds after a derailment: the wheels on the rail heads, the "
+             "faces and the bed (docs/post-derailment.md); default: the scenario's "
+             "solver.after_derailment (0: stop there)")] = None,
+    guides: Annotated[bool | None, typer.Option(
+        "--guides/--no-guides", help="L-shaped guides on the axle boxes (default: the "
+                                     "scenario's guides.enabled)")] = None,
     overwrite: Annotated[bool, typer.Option(help="replace OUTPUT and its figure")] = False,
     quiet: Annotated[bool, typer.Option(help="no progress bar")] = False,
     as_json: Annotated[bool, typer.Option("--json", help="print a JSON summary")] = False,
@@ -71,6 +78,13 @@ def run(
         for key, v in (("period", structure_period), ("damping", structure_damping)):
             if v is not None:
                 sets[f"structure.{key}"] = v
+        if after_derailment is not None:
+            if not (after_derailment >= 0 and after_derailment < 1e4):
+                raise DerailError("--after-derailment must be a number of seconds >= 0, got "
+                                  f"{after_derailment}")
+            sets["solver.after_derailment"] = after_derailment
+        if guides is not None:
+            sets["guides.enabled"] = guides
         sc = load_scenario(scenario, sets)
         if duration is not None:
             sc.data["duration"] = duration
@@ -107,7 +121,9 @@ def run(
                     "rocking": res.derail_rocking, "derail_time_s": res.derail_time,
                     "derail_wheel": wheel_name(res.derail_wheel) or None,
                     "status": res.status,
-                    "message": res.message, "output": str(output)})
+                    "message": res.message, "output": str(output),
+                    **({"post_derailment": res.info["post_derailment"]}
+                       if "post_derailment" in res.info else {})})
     else:
         typer.echo(res.message)
         typer.echo(f"wrote {output}" + (f", {fig}" if fig else "")

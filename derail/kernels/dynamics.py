@@ -434,12 +434,13 @@ def substeps(t, y, par, ps, geo, ttab, xtab, minv, work, row, grid, dt, n_fine, 
 
 
 @kernel
-def run(y, t_start, t_end, dt_coarse, n_fine, decimate, stop_on_derail, par, ps, geo, ttab,
+def run(y, t_start, t_end, dt_coarse, n_fine, decimate, go_on, par, ps, geo, ttab,
         xtab, body_ref, body_dof, minv, grav, ext0, ext1, el_i, el_f, work, hist, ring, indices,
         out_t, out_y, out_w, info):
     """Integrate y from t_start to t_end with Runge-Kutta-Gill: coarse steps ``dt_coarse``,
     each cut into ``substeps``; record every ``decimate`` coarse steps (the first record at
-    t_start); stop at t_end, on derailment (if asked), NaN or overflow. ``work`` (the N-T
+    t_start); stop at t_end, ``go_on`` seconds after a derailment (< 0: never; 0: at it), on
+    NaN or overflow. ``work`` (the N-T
     guesses), ``hist`` (each wheel's climb), ``ring`` and ``indices`` (the indirect indices)
     carry over between calls, so a run may be cut into chunks. Counters and the outcome go to
     ``info`` (I_* slots)."""
@@ -464,10 +465,11 @@ def run(y, t_start, t_end, dt_coarse, n_fine, decimate, stop_on_derail, par, ps,
     t = t_start
     k_step = 0
     n_steps = int(round((t_end - t_start) / dt_coarse))
-    info[I_WHEEL] = -1
-    info[I_MODE] = MODE_NONE
-    info[I_MODE_LOAD] = 0.0
-    info[I_OVERTURN] = OVERTURN_NONE
+    if info[I_STATUS] == STATUS_DERAILED:  # a chunk of a run going on after its derailment
+        status = STATUS_DERAILED
+    else:
+        info[I_WHEEL], info[I_MODE] = -1, MODE_NONE
+        info[I_MODE_LOAD], info[I_OVERTURN] = 0.0, OVERTURN_NONE
     while True:
         # evaluate at the start of the coarse step: outputs, contact state, k1
         it_, flag = rhs(t, y, par, ps, geo, ttab, xtab, body_ref, body_dof, minv, grav, ext0,
@@ -493,8 +495,8 @@ def run(y, t_start, t_end, dt_coarse, n_fine, decimate, stop_on_derail, par, ps,
                 info[I_MODE_LOAD] = share
                 info[I_OVERTURN] = kind
                 info[I_TIME] = t
-                if stop_on_derail:
-                    break
+        if status == STATUS_DERAILED and go_on >= 0.0 and t >= info[I_TIME] + go_on - 1e-9:
+            break
         if flag == TABLE_ABOVE and status != STATUS_DERAILED:
             status = STATUS_LEFT_TABLE
             break
@@ -520,17 +522,11 @@ def run(y, t_start, t_end, dt_coarse, n_fine, decimate, stop_on_derail, par, ps,
             t += h
         k_step += 1
         t = t_start + k_step * dt_coarse  # keep the coarse grid exact
-        if fine:
-            n_fine_steps += 1
-        else:
-            n_coarse += 1
+        n_fine_steps += 1 if fine else 0
+        n_coarse += 0 if fine else 1
     info[I_STATUS] = status
     if status != STATUS_DERAILED:
         info[I_TIME] = t
-    info[I_N_OUT] = n_out
-    info[I_N_COARSE] = n_coarse
-    info[I_N_FINE] = n_fine_steps
-    info[I_NT_ITER] = nt_total
-    info[I_RHS] = n_rhs
-    info[I_BELOW_TABLE] = below
+    info[I_N_OUT], info[I_N_COARSE], info[I_N_FINE] = n_out, n_coarse, n_fine_steps
+    info[I_NT_ITER], info[I_RHS], info[I_BELOW_TABLE] = nt_total, n_rhs, below
     return status

@@ -133,21 +133,29 @@ PAR_NAMES = (
     "l0", "l1", "l2", "l3", "ext_t0", "ext_t1", "nt_tol", "guard_arm", "use_irr", "roll_arm",
     "zeta_v", "m_wheel", "rail_cz", "creep_method", "grid_rule", "y_mode", "roll_limit",
     "lift_limit", "criterion", "jump_load", "grid_slender", "fine_rule",
-    "contact_steps")
+    "contact_steps", "off_rail", "y_table_end", "y_table_start", "edge_out", "edge_in",
+    "h_end", "h_start", "bed_height", "bed_k", "bed_c", "bed_mu", "face_k", "face_c",
+    "slip_v", "tip_y", "tip_r", "rim_y", "guide_on", "guide_gap", "guide_clear", "guide_k",
+    "guide_c", "guide_mu", "guide_arm", "head_w")
 (P_SPEED, P_R0, P_BW, P_KV, P_CV, P_MU, P_G, P_NU, P_KRY, P_CRY, P_RAIL_D, P_H0,
  P_GUARD_ON, P_GUARD_GAP, P_GUARD_K, P_GUARD_C, P_GEO_Y0, P_GEO_STEP, P_Y_JUMP, P_Y_TIP,
  P_YE_FLOOR, P_YE_RF, P_YE_GAMMA, P_YE_KB, P_NX, P_NY, P_T_T0, P_T_DT, P_X_X0, P_X_DX,
  P_L0, P_L1, P_L2, P_L3, P_EXT_T0, P_EXT_T1, P_NT_TOL, P_GUARD_ARM, P_USE_IRR, P_ROLL_ARM,
  P_ZETA_V, P_M_WHEEL, P_RAIL_CZ, P_CREEP_METHOD, P_GRID_RULE, P_Y_MODE, P_ROLL_LIMIT,
  P_LIFT_LIMIT, P_CRITERION, P_JUMP_LOAD, P_GRID_SLENDER, P_FINE_RULE,
- P_CONTACT_STEPS) = range(53)
-N_PAR = 53
+ P_CONTACT_STEPS, P_OFF_RAIL, P_Y_TABLE_END, P_Y_TABLE_START, P_EDGE_OUT, P_EDGE_IN,
+ P_H_END, P_H_START, P_BED_HEIGHT, P_BED_K, P_BED_C, P_BED_MU, P_FACE_K, P_FACE_C,
+ P_SLIP_V, P_TIP_Y, P_TIP_R, P_RIM_Y, P_GUIDE_ON, P_GUIDE_GAP, P_GUIDE_CLEAR, P_GUIDE_K,
+ P_GUIDE_C, P_GUIDE_MU, P_GUIDE_ARM, P_HEAD_W) = range(78)
+N_PAR = 78
 PAR_UNITS = (
     "m/s", "m", "m", "N/m", "N s/m", "1", "Pa", "1", "N/m", "N s/m", "rad/(N m)", "m",
     "flag", "m", "N/m", "N s/m", "m", "m", "m", "m",
     "m", "m", "rad", "m N^-1/3", "1", "1", "s", "s", "m", "m",
     "m", "m", "m", "m", "s", "s", "1", "m", "flag", "m",
-    "1", "kg", "m/N", "code", "code", "m", "rad", "m", "code", "1", "1", "code", "1")
+    "1", "kg", "m/N", "code", "code", "m", "rad", "m", "code", "1", "1", "code", "1",
+    "flag", "m", "m", "m", "m", "m", "m", "m", "N/m", "N s/m", "1", "N/m", "N s/m",
+    "m/s", "m", "m", "m", "flag", "m", "m", "N/m", "N s/m", "1", "m", "m")
 PAR_MEANING = {
     "speed": "running speed V", "r0": "nominal rolling radius",
     "bw": "half distance of the rail origins (track frame to wheel frame)",
@@ -191,6 +199,30 @@ PAR_MEANING = {
                  "stability, fixed)",
     "contact_steps": "least sub-steps of a step in flange, two-point or guard contact by the "
                      "stability rule",
+    "off_rail": "contact after the flange tip has passed its rail (solver.after_derailment > 0)",
+    "y_table_end": "last y_wr of the geometry table (off-rail contact outward past it)",
+    "y_table_start": "first y_wr of the geometry table (off-rail contact inward past it)",
+    "edge_out": "y_wr at which the flange tip passes the rail head's field-side edge",
+    "edge_in": "y_wr at which the wheel's field-side rim passes the rail head's gauge-side "
+               "edge (negative)",
+    "h_end": "rigid height of the flange tip standing on the rail head (table's last row)",
+    "h_start": "rigid height of the tread at the table's first row",
+    "bed_height": "rigid height of the flange tip standing on the track bed (h_end - depth)",
+    "bed_k": "track bed's contact stiffness under a wheel", "bed_c": "track bed's damping",
+    "bed_mu": "friction of a wheel sliding on the track bed",
+    "face_k": "stiffness of a wheel against a rail head's side face",
+    "face_c": "damping of a wheel against a rail head's side face",
+    "slip_v": "sliding speed over which Coulomb friction is regularised (tanh)",
+    "tip_y": "lateral position of the flange tip in the wheel frame (table's last row)",
+    "tip_r": "radius of the flange tip about the axle",
+    "rim_y": "lateral position of the wheel's field-side rim in the wheel frame",
+    "guide_on": "L-shaped guides on the axle boxes present",
+    "guide_gap": "lateral gap of a guide to its rail head's field face, wheelset centred",
+    "guide_clear": "height of a guide's lowest point above the rail top at rest",
+    "guide_k": "stiffness of a guide against the rail", "guide_c": "damping of a guide",
+    "guide_mu": "friction of a guide on the rail",
+    "guide_arm": "lateral distance of a guide from the wheelset centre",
+    "head_w": "width of the rail head (a guide past it has ridden over the rail)",
 }
 
 # ----------------------------------------------------------------------------- suspension
@@ -214,15 +246,22 @@ AXIS_X, AXIS_Y, AXIS_Z, AXIS_ROLL = range(4)
 
 # ----------------------------------------------------------------------------- per wheel
 # work[i, W_*]: what the right-hand side found at wheel i (also the N-T guesses it carries)
+# (offset: the wheelset's lateral displacement from its track position; F_bed: the track
+# bed's vertical force on the wheel; F_guide: the force of the axle box's guide on the rail)
 WORK_NAMES = ("P", "Q", "Tx", "T", "y_wr", "lift", "contact", "Q_guard", "N_tread",
-              "N_flange", "P_flange", "dz", "Q_wheel", "gamma", "xi", "eta", "spin", "F_rail")
+              "N_flange", "P_flange", "dz", "Q_wheel", "gamma", "xi", "eta", "spin", "F_rail",
+              "offset", "F_bed", "F_guide")
 (W_P, W_Q, W_TX, W_T, W_YWR, W_LIFT, W_CONTACT, W_QG, W_NT, W_NF, W_PF, W_DZ, W_QW,
- W_GAMMA, W_XI, W_ETA, W_SPIN, W_FRAIL) = range(18)
-N_WORK = 18
-WORK_UNITS = ("N", "N", "N", "N", "m", "m", "0 air, 1 tread, 2 two-point, 3 flange", "N", "N",
-              "N", "N", "m", "N", "rad", "1", "1", "1/m", "N")
-CONTACT_AIR, CONTACT_TREAD, CONTACT_TWO_POINT, CONTACT_FLANGE = range(4)
-CONTACT_NAMES = ("air", "tread", "two-point", "flange")
+ W_GAMMA, W_XI, W_ETA, W_SPIN, W_FRAIL, W_OFFSET, W_BED, W_GUIDE) = range(21)
+N_WORK = 21
+WORK_UNITS = ("N", "N", "N", "N", "m", "m",
+              "0 air, 1 tread, 2 two-point, 3 flange, 4 head top, 5 head side, 6 bed", "N", "N",
+              "N", "N", "m", "N", "rad", "1", "1", "1/m", "N", "m", "N", "N")
+# after a derailment (solver.after_derailment > 0, ``kernels.derailed``): the flange tip on the
+# rail head's top, a wheel against the head's side face, a wheel on the track bed
+CONTACT_AIR, CONTACT_TREAD, CONTACT_TWO_POINT, CONTACT_FLANGE, CONTACT_HEAD, CONTACT_FACE, \
+    CONTACT_BED = range(7)
+CONTACT_NAMES = ("air", "tread", "two-point", "flange", "head-top", "head-side", "bed")
 
 # ----------------------------------------------------------------------------- run status
 STATUS_DONE, STATUS_DERAILED, STATUS_NAN, STATUS_OVERFLOW, STATUS_LEFT_TABLE = range(5)
@@ -298,10 +337,10 @@ MAX_SUBSTEPS = 20
 RAIL_DY, RAIL_DV = 1e-7, 1e-4
 # indices[i, IX_*]: the indirect indices of each wheel over the run (MODEL section 12)
 INDEX_NAMES = ("max_q_over_p", "max_q_over_p_15ms", "max_unloading", "max_lift",
-               "max_y_wr", "max_wheel_load")
-INDEX_UNITS = ("1", "1", "1", "m", "m", "N")
-IX_QP, IX_QP15, IX_UNLOAD, IX_LIFT, IX_YWR, IX_P_MAX = range(6)
-N_INDEX = 6
+               "max_y_wr", "max_wheel_load", "max_bed_force")
+INDEX_UNITS = ("1", "1", "1", "m", "m", "N", "N")
+IX_QP, IX_QP15, IX_UNLOAD, IX_LIFT, IX_YWR, IX_P_MAX, IX_BED_MAX = range(7)
+N_INDEX = 7
 #: the duration over which Q/P must hold to count (Japanese practice; also the plane models)
 QP_HOLD = 0.015
 

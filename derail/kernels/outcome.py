@@ -8,7 +8,10 @@ from ._jit import inline_kernel
 from .layout import (
     CB0,
     CB_ROLL,
+    CONTACT_BED,
+    CONTACT_FACE,
     CONTACT_FLANGE,
+    CONTACT_HEAD,
     CONTACT_TWO_POINT,
     CRITERION_LIFT,
     H_IMPACT,
@@ -22,6 +25,7 @@ from .layout import (
     I_SIDE_LIFT_RIGHT,
     I_SIDE_LIFTED_TIME_RIGHT,
     IMPACT_STEPS,
+    IX_BED_MAX,
     IX_LIFT,
     IX_P_MAX,
     IX_QP,
@@ -45,7 +49,9 @@ from .layout import (
     P_Y_JUMP,
     P_Y_MODE,
     P_Y_TIP,
+    W_BED,
     W_CONTACT,
+    W_GUIDE,
     W_LIFT,
     W_P,
     W_Q,
@@ -56,10 +62,14 @@ from .layout import (
 
 @inline_kernel
 def needs_fine_step(work):
-    """A coarse step is refined while any wheel has flange, two-point or guard contact."""
+    """A coarse step is refined while any wheel has flange, two-point or guard contact, or
+    (after a derailment) stands on a rail head, presses its side, or is on the bed, or an
+    axle box's guide touches a rail."""
     for i in range(N_WHEEL):
         c = work[i, W_CONTACT]
         if c == CONTACT_TWO_POINT or c == CONTACT_FLANGE or work[i, W_QG] > 0.0:
+            return True
+        if c == CONTACT_HEAD or c == CONTACT_FACE or c == CONTACT_BED or work[i, W_GUIDE] > 0.0:
             return True
     return False
 
@@ -109,6 +119,7 @@ def update_indices(work, ps, ring, k_abs, indices):
         indices[i, IX_LIFT] = max(indices[i, IX_LIFT], work[i, W_LIFT])
         indices[i, IX_YWR] = max(indices[i, IX_YWR], work[i, W_YWR])
         indices[i, IX_P_MAX] = max(indices[i, IX_P_MAX], p)
+        indices[i, IX_BED_MAX] = max(indices[i, IX_BED_MAX], work[i, W_BED])
 
 
 @inline_kernel
@@ -117,6 +128,7 @@ def update_peak_load(work, indices):
     a few milliseconds)."""
     for i in range(N_WHEEL):
         indices[i, IX_P_MAX] = max(indices[i, IX_P_MAX], work[i, W_P])
+        indices[i, IX_BED_MAX] = max(indices[i, IX_BED_MAX], work[i, W_BED])
 
 
 @inline_kernel

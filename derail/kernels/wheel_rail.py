@@ -11,6 +11,7 @@ otherwise. Nothing here raises.
 import math
 
 from ._jit import inline_kernel, kernel
+from .derailed import guide, off_rail
 from .fastsim import creep_forces, patch_grid
 from .geometry_table import table_position, table_value
 from .layout import (
@@ -42,6 +43,8 @@ from .layout import (
     P_GUARD_GAP,
     P_GUARD_K,
     P_GUARD_ON,
+    P_GUIDE_ARM,
+    P_GUIDE_ON,
     P_H0,
     P_KRY,
     P_M_WHEEL,
@@ -50,6 +53,7 @@ from .layout import (
     P_NU,
     P_NX,
     P_NY,
+    P_OFF_RAIL,
     P_R0,
     P_RAIL_CZ,
     P_RAIL_D,
@@ -59,19 +63,25 @@ from .layout import (
     P_X_DX,
     P_X_X0,
     P_Y_JUMP,
+    P_Y_TABLE_END,
+    P_Y_TABLE_START,
     P_YE_FLOOR,
     P_YE_GAMMA,
     P_YE_KB,
     P_YE_RF,
     P_ZETA_V,
+    TABLE_OK,
+    W_BED,
     W_CONTACT,
     W_DZ,
     W_ETA,
     W_FRAIL,
     W_GAMMA,
+    W_GUIDE,
     W_LIFT,
     W_NF,
     W_NT,
+    W_OFFSET,
     W_P,
     W_PF,
     W_Q,
@@ -389,6 +399,12 @@ def wheel_contact(par, geo, p_static, s, ws, rail, track, work, i, scratch=None)
     y_jump = par[P_Y_JUMP]
     step = par[P_GEO_STEP]
     ywr, ywr_d = wheel_rail_displacement(s, yw, ywd, ph, phd, yr, yrd, r0, b)
+    work[i, W_OFFSET] = yw - yg
+    if par[P_OFF_RAIL] > 0.0 and (ywr > par[P_Y_TABLE_END] or ywr < par[P_Y_TABLE_START]):
+        done, fy, fz, mx, mz, f_rail = derailed_wheel(par, p_static, s, ws, rail, track, work, i,
+                                                      ywr, ywr_d)
+        if done:
+            return fy, fz, mx, mz, f_rail, 0, TABLE_OK
     it, wt, st = table_position(ywr, par[P_GEO_Y0], step, geo.shape[2])
     carry = BRANCH_FLANGE if ywr >= y_jump else BRANCH_TREAD
     hh = table_value(geo, carry, FIELD_HEIGHT, it, wt)
@@ -436,8 +452,16 @@ def wheel_contact(par, geo, p_static, s, ws, rail, track, work, i, scratch=None)
     qg, fy_g, mx_g = guard_on_wheelset(par, s, yw - yg, ywd - ygd, ph)
     fy_tot += fy_g
     mx_tot += mx_g
+    q_rail = q_tot
+    work[i, W_BED] = 0.0
+    if par[P_GUIDE_ON] > 0.0:  # (off, work[i, W_GUIDE] stays 0)
+        dz0, dzd0 = contact_rise(s, zw, zwd, ph, phd, r0, b, 0.0, 0.0, ywr_d, zg, zgd)
+        gfy, gfz, gmx, gmz, gq = guide_on_wheel(par, s, ywr, ywr_d, dz0, dzd0, psi_rel, ph,
+                                                work, i)
+        fy_tot, fz_tot, mx_tot, mz_tot = fy_tot + gfy, fz_tot + gfz, mx_tot + gmx, mz_tot + gmz
+        q_rail += gq
     f_rail = rail_lateral_force(par, s, yr, yrd, yg, ygd, ycr_w / p if p > 0.0 else 0.0, p,
-                                q_tot)
+                                q_rail)
     work[i, W_P] = p
     work[i, W_Q] = q_tot
     work[i, W_QW] = q_tot - qg
@@ -455,3 +479,66 @@ def wheel_contact(par, geo, p_static, s, ws, rail, track, work, i, scratch=None)
     work[i, W_LIFT] = dz - p_static / kv if p <= 0.0 else 0.0
     work[i, W_CONTACT] = contact_state(p, pt, pf, qg)
     return fy_tot, fz_tot, mx_tot, mz_tot, f_rail, iters, st
+
+
+@kernel
+def guide_on_wheel(par, s, ywr, ywr_d, dz0, dzd0, psi_rel, ph, work, i):
+    """The axle box guide beside wheel i (``derailed.guide``) as forces and moments on the
+    wheelset (F_y, F_z, M_x, M_z) and its outward force on the rail; its size into
+    work[i, W_GUIDE]."""
+    q, fz, size = guide(par, ywr, ywr_d, dz0, dzd0)
+    work[i, W_GUIDE] = size
+    if size <= 0.0:
+        return 0.0, 0.0, 0.0, 0.0, 0.0
+    fy, fz_w, mx, mz = contact_moments(s, q, fz, 0.0, par[P_GUIDE_ARM], par[P_R0], 0.0,
+                                       psi_rel, ph)
+    return fy, fz_w, mx, mz, q
+
+
+@kernel
+def derailed_wheel(par, p_static, s, ws, rail, track, work, i, ywr, ywr_d):
+    """A wheel past its contact tables after a derailment (``derailed.off_rail``): fills row i
+    of ``work`` and returns (handled, F_y, F_z, M_x, M_z on the wheelset, force on the rail);
+    not handled: the tread is still on the head (the tables' contact)."""
+    yw, zw, ph, psi, ywd, zwd, phd, psd = ws
+    yr, yrd = rail
+    yg, ygd, psi_r, zg, zgd = track
+    r0 = par[P_R0]
+    b = par[P_ROLL_ARM]
+    dz0, dzd0 = contact_rise(s, zw, zwd, ph, phd, r0, b, 0.0, 0.0, ywr_d, zg, zgd)
+    v_bed = ywr_d + yrd - s * ygd  # the wheel's outward sliding over the bed (moving as y_g)
+    done, code, q_r, load, q_w, arm, rr, lift, f_bed = off_rail(par, p_static, ywr, ywr_d, dz0,
+                                                                dzd0, v_bed)
+    if not done:
+        return False, 0.0, 0.0, 0.0, 0.0, 0.0
+    psi_rel = psi - psi_r
+    fy, fz, mx, mz = contact_moments(s, q_w, load, 0.0, arm, rr, 0.0, psi_rel, ph)
+    work[i, W_GUIDE] = 0.0
+    if par[P_GUIDE_ON] > 0.0:
+        gfy, gfz, gmx, gmz, gq = guide_on_wheel(par, s, ywr, ywr_d, dz0, dzd0, psi_rel, ph,
+                                                work, i)
+        fy += gfy
+        fz += gfz
+        mx += gmx
+        mz += gmz
+        q_r += gq
+    f_rail = rail_lateral_force(par, s, yr, yrd, yg, ygd, 0.0, 0.0, q_r)
+    p = load if load > 0.0 else 0.0
+    work[i, W_P] = p
+    work[i, W_Q] = q_w
+    work[i, W_QW] = q_w
+    work[i, W_QG] = 0.0
+    work[i, W_TX] = 0.0
+    work[i, W_T] = 0.0
+    work[i, W_YWR] = ywr
+    work[i, W_DZ] = dz0
+    work[i, W_PF] = 0.0
+    work[i, W_GAMMA] = 0.0
+    work[i, W_XI] = 0.0
+    work[i, W_ETA] = 0.0
+    work[i, W_SPIN] = 0.0
+    work[i, W_FRAIL] = f_rail
+    work[i, W_LIFT] = lift
+    work[i, W_CONTACT] = code
+    work[i, W_BED] = f_bed
+    return True, fy, fz, mx, mz, f_rail

@@ -8,7 +8,7 @@ import numpy as np
 
 from derail.plot.canvas import G, _plt, _save
 
-RUN_PANELS = ("lateral", "acceleration", "y_wr", "load", "qp", "lift", "roll")
+RUN_PANELS = ("lateral", "acceleration", "y_wr", "load", "qp", "lift", "roll", "offset")
 DEFAULT_RUN_PANELS = ("lateral", "y_wr", "load", "qp", "lift", "roll")
 SIDES = (("right", "C0"), ("left", "C3"))
 
@@ -50,7 +50,8 @@ def trajectory_figure(result, path, wheelset: int | None = None, panels=None) ->
     count from 1, front first, as the paper does); ``panels`` a choice of RUN_PANELS."""
     from derail.vehicle.parameters import STATE_NAMES
 
-    panels = list(panels or DEFAULT_RUN_PANELS)
+    post = result.info.get("post_derailment")
+    panels = list(panels or (DEFAULT_RUN_PANELS + (("offset",) if post else ())))
     bad = [x for x in panels if x not in RUN_PANELS]
     if bad:
         from derail.errors import InputError
@@ -124,6 +125,8 @@ def trajectory_figure(result, path, wheelset: int | None = None, panels=None) ->
         elif name == "roll":
             _roll_panel(ax, t, np.degrees(col("body_roll")),
                         np.degrees(float(par["par"].get("roll_limit", np.nan))))
+        elif name == "offset":
+            _offset_panel(ax, result, post)
         ax.grid(alpha=0.3)
         if result.derailed:
             ax.axvline(result.derail_time, color="r", lw=0.8, label="derailment")
@@ -131,6 +134,28 @@ def trajectory_figure(result, path, wheelset: int | None = None, panels=None) ->
     axes[-1].set_xlabel("time [s]")
     fig.suptitle(_run_title(result), fontsize=9)
     return _save(fig, path, dpi=100)
+
+
+def _offset_panel(ax, result, post) -> None:
+    """Every wheelset's lateral offset from its track position (and the car body's, from the
+    mean of theirs) against the scenario's containment offset, if it gives one."""
+    t = result.time
+    off = result.wheel["offset"][:, 0::2]
+    for k in range(off.shape[1]):
+        ax.plot(t, off[:, k] * 1e3, lw=0.9, label=f"wheelset {k + 1}")
+    ws = [f"wheelset{k + 1}_y" for k in range(off.shape[1])]
+    from derail.vehicle.parameters import STATE_NAMES
+
+    track = np.mean([result.state[:, STATE_NAMES.index(n)] - off[:, k]
+                     for k, n in enumerate(ws)], axis=0)
+    ax.plot(t, (result.state[:, STATE_NAMES.index("body_y")] - track) * 1e3, color="k", lw=0.9,
+            ls="--", label="car body")
+    limit = (post or {}).get("containment_offset_m") or 0.0
+    if limit > 0.0:
+        for sign in (1, -1):
+            ax.axhline(sign * limit * 1e3, color="C3", lw=0.8, ls=":",
+                       label=f"containment {limit * 1e3:.0f} mm" if sign > 0 else None)
+    ax.set_ylabel("offset from track\n[mm] (left +)")
 
 
 def _roll_panel(ax, t, roll_deg, limit_deg) -> None:

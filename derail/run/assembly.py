@@ -127,6 +127,42 @@ def _kernel_parameters(d, veh, tables, rail, guard, offsets) -> np.ndarray:
     return par
 
 
+def _off_rail_parameters(par, d, tables, bed, faces, guides) -> None:
+    """The par slots of the contact after a derailment and of the guides
+    (``kernels.derailed``): where the tables end, the rail head's edges as y_wr (from the
+    profiles the tables were built of), the heights of the flange tip on the head and on the
+    bed, the bed, the faces and the guides (``derail.track.containment``)."""
+    from derail.contact.profiles import load_profile
+    from derail.track.containment import SLIP_V
+
+    wheel = load_profile(tables.setup["wheel"], "wheel")
+    rail = load_profile(tables.setup["rail"], "rail")
+    meta = tables.meta
+    y_off = meta["y_offset_wheel_in_rail_m"]
+    fl, tr = tables.branches["flange"], tables.branches["tread"]
+    par[L.P_OFF_RAIL] = 1.0 if d["solver"]["after_derailment"] > 0.0 else 0.0
+    par[L.P_Y_TABLE_END] = tables.y_wr[-1]
+    par[L.P_Y_TABLE_START] = tables.y_wr[0]
+    # the tip over the crown at y_tip; past the field edge once it has crossed the rest of
+    # the head; the rim past the head's gauge edge (rail frame: y outward)
+    par[L.P_EDGE_OUT] = tables.y_tip + float(np.max(rail.y)) - meta["y_rail_top_m"]
+    par[L.P_EDGE_IN] = float(np.min(rail.y)) - float(np.max(wheel.y)) - y_off
+    par[L.P_HEAD_W] = float(np.max(rail.y) - np.min(rail.y))
+    par[L.P_H_END] = fl["height"][-1]
+    par[L.P_H_START] = tr["height"][0]
+    par[L.P_BED_HEIGHT] = fl["height"][-1] - bed.depth
+    par[L.P_BED_K], par[L.P_BED_C], par[L.P_BED_MU] = bed.stiffness, bed.damping, bed.friction
+    par[L.P_FACE_K], par[L.P_FACE_C] = faces.stiffness, faces.damping
+    par[L.P_SLIP_V] = SLIP_V
+    par[L.P_TIP_Y] = fl["y_cw"][-1]
+    par[L.P_TIP_R] = par[L.P_R0] + fl["delta_r"][-1]
+    par[L.P_RIM_Y] = float(np.max(wheel.y)) - y_off
+    par[L.P_GUIDE_ON] = 1.0 if guides.enabled else 0.0
+    par[L.P_GUIDE_GAP], par[L.P_GUIDE_CLEAR] = guides.gap, guides.clearance
+    par[L.P_GUIDE_K], par[L.P_GUIDE_C] = guides.stiffness, guides.damping
+    par[L.P_GUIDE_MU], par[L.P_GUIDE_ARM] = guides.friction, guides.arm
+
+
 def _external_forces(d, par):
     """External forces of the scenario per DOF name (tests, single-wheelset studies): constant
     ``NAME = F`` and ramped ``"NAME:ramp" = F`` from ``ramp_start`` over ``ramp_time``."""
@@ -277,6 +313,9 @@ def build_model(scenario, dof_mask=None) -> Model:
         minv = np.where(dof_mask_array(dof_mask), minv, 0.0)
     grav = gravity_vector(veh)
     par = _kernel_parameters(d, veh, tables, rail, guard, offsets)
+    from derail.run.scenario import _containment
+
+    _off_rail_parameters(par, d, tables, *_containment(sc))
     check_step(sc, par[L.P_KRY], rail.m_r)
     ext0, ext1 = _external_forces(d, par)
     ttab, xtab, track_info = _track_tables(sc, par, offsets)

@@ -17,7 +17,9 @@ from derail.vehicle.criteria import nadal_limit
 
 #: the per-wheel series a Result keeps (names of layout.WORK_NAMES)
 WHEEL_FIELDS = ("P", "Q", "Tx", "T", "y_wr", "lift", "contact", "Q_guard", "Q_wheel",
-                "gamma")
+                "gamma", "offset", "F_bed", "F_guide")
+#: the wheel series added after the first trajectory files (read back as NaN where absent)
+LATER_WHEEL_FIELDS = ("offset", "F_bed", "F_guide")
 WHEEL_UNITS = {k: L.WORK_UNITS[L.WORK_NAMES.index(k)] for k in WHEEL_FIELDS}
 WHEEL_UNITS["contact"] = "1"  # a flag: its codes are the files' flag_values / flag_meanings
 
@@ -34,7 +36,10 @@ WHEEL_LONG_NAMES = {
     "lift": "wheel lift off the rail", "contact": "contact state",
     "Q_guard": "lateral force of the anti-derailment guard",
     "Q_wheel": "lateral force of the wheel's contacts", "gamma": "contact angle",
-    "q_over_p": "derailment coefficient Q/P (NaN where P < 1 N)"}
+    "q_over_p": "derailment coefficient Q/P (NaN where P < 1 N)",
+    "offset": "wheelset's lateral offset from its track position (+ left)",
+    "F_bed": "vertical force of the track bed on the wheel (after a derailment)",
+    "F_guide": "force of the axle box's L-shaped guide on the rail"}
 
 
 def wheel_label(i: int) -> str:
@@ -451,8 +456,17 @@ def _check_shapes(res: Result, path) -> None:
                          "written by another version", path=str(path))
 
 
+def _read_wheel(h) -> dict:
+    """The wheel series; those a file of an earlier version lacks (LATER_WHEEL_FIELDS) as NaN,
+    never as a value it did not hold."""
+    n = h["time"].shape[0]
+    return {k: (np.asarray(h["wheel"][k][()], dtype=float) if f"wheel/{k}" in h
+                else np.full((n, L.N_WHEEL), np.nan)) for k in WHEEL_FIELDS}
+
+
 def _read(h) -> Result:
-    missing = [f"wheel/{k}" for k in WHEEL_FIELDS if f"wheel/{k}" not in h]
+    missing = [f"wheel/{k}" for k in WHEEL_FIELDS
+               if f"wheel/{k}" not in h and k not in LATER_WHEEL_FIELDS]
     missing += [k for k in ("time", "state", "static_wheel_load") if k not in h]
     if "state" in h and hasattr(h["state"], "keys"):  # a group: a dataset per variable
         missing += [f"state/{k}" for k in STATE_NAMES if k not in h["state"]]
@@ -460,7 +474,7 @@ def _read(h) -> Result:
         raise KeyError(", ".join(missing))
     state, static = _read_state(h)
     return Result(time=h["time"][()], state=state,
-                  wheel={k: np.asarray(h["wheel"][k][()], dtype=float) for k in WHEEL_FIELDS},
+                  wheel=_read_wheel(h),
                   status=int(h.attrs["status"]), derailed=bool(h.attrs["derailed"]),
                   derail_mode=str(h.attrs["derail_mode"]),
                   derail_time=float(h.attrs["derail_time_s"]),

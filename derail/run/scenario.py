@@ -28,9 +28,15 @@ DEFAULTS = {
     "track": {"wheel": "shinkansen", "rail": "jis60", "inclination": 0.025, "gauge": 1.435,
               "back_to_back": 1.360, "friction": 0.25, "table_step": 2e-5,
               "creep_method": "fastsim",
-              "rail_parameters": {}, "guard": {"enabled": False}},
+              "rail_parameters": {}, "guard": {"enabled": False},
+              # after a derailment (solver.after_derailment > 0; derail.track.containment):
+              # the bed and the rail head's faces a wheel meets, and the offset from the
+              # track a wheelset may reach (0: none given)
+              "bed": {}, "faces": {}, "containment_offset": 0.0},
     "excitation": {"lateral": {"type": "none"}, "vertical": {"type": "none"}},
     "irregularity": {},
+    # L-shaped guides on the axle boxes (derail.track.containment.Guides)
+    "guides": {"enabled": False},
     "solver": {"dt_tread": 1e-3, "fine_steps": 3, "fine_step_rule": "stability",
                "contact_steps": 2,
                "output_dt": 1e-3,
@@ -38,7 +44,9 @@ DEFAULTS = {
                # normal_tolerance: of P / cos(gamma); 100 times below the N error the flange
                # grid makes through T tan(gamma) (0.017 mu N, docs/contact.md; docs/model.md)
                "slender_strips": 6, "normal_tolerance": 1e-4,
-               "two_point_floor": 2e-5},
+               "two_point_floor": 2e-5,
+               # seconds the run goes on after a derailment (0: it stops there)
+               "after_derailment": 0.0},
     "external": {},
     "derailment": {"criterion": "direct"},
     # a viaduct deck between the ground and the track (derail.track.structure): period 0 = none
@@ -166,18 +174,20 @@ def _check_top(raw: dict, where) -> None:
 
 
 #: the scenario's switches: a boolean only (a string "false" would be taken as true)
-BOOLEANS = ("track.guard.enabled", "solver.stop_on_derailment")
+BOOLEANS = ("track.guard.enabled", "solver.stop_on_derailment", "guides.enabled")
 #: the scenario's other numbers (key, lower bound, bound excluded)
 NUMBERS = (("track.inclination", 0.0, False), ("track.gauge", 0.0, True),
            ("track.back_to_back", 0.0, True), ("track.table_step", 0.0, True),
-           ("solver.normal_tolerance", 0.0, True), ("solver.two_point_floor", 0.0, False))
+           ("solver.normal_tolerance", 0.0, True), ("solver.two_point_floor", 0.0, False),
+           ("solver.after_derailment", 0.0, False), ("track.containment_offset", 0.0, False))
 #: names of files or of the package's data: text only
 TEXTS = ("name", "vehicle.name", "track.wheel", "track.rail")
 
 ALLOWED = {
     "vehicle": {"name", "file", "overrides"},
     "track": {"wheel", "rail", "inclination", "gauge", "back_to_back", "friction", "table_step",
-              "rail_parameters", "guard", "creep_method"},
+              "rail_parameters", "guard", "creep_method", "bed", "faces",
+              "containment_offset"},
     "excitation": {"lateral", "vertical"},
     "excitation.lateral": {"type", "amplitude", "frequency", "t_start", "dt", "file",
                            "highpass_hz", "window", "scale_pga", "scale_pgd", "factor",
@@ -186,7 +196,8 @@ ALLOWED = {
                      "fade_in_m"},
     "solver": {"dt_tread", "fine_steps", "fine_step_rule", "contact_steps", "output_dt",
                "stop_on_derailment",
-               "grid", "grid_rule", "slender_strips", "normal_tolerance", "two_point_floor"},
+               "grid", "grid_rule", "slender_strips", "normal_tolerance", "two_point_floor",
+               "after_derailment"},
 }
 ALLOWED["excitation.vertical"] = ALLOWED["excitation.lateral"]
 
@@ -207,6 +218,9 @@ def _check_override(key: str) -> None:
                          f"of {sorted(k for k in DEFAULTS if isinstance(DEFAULTS[k], dict))}")
 ALLOWED["derailment"] = {"criterion"}
 ALLOWED["structure"] = {"period", "damping", "vertical_period"}
+ALLOWED["guides"] = {"enabled", "gap", "clearance", "stiffness", "damping", "friction", "arm"}
+ALLOWED["track.bed"] = {"depth", "stiffness", "damping", "friction"}
+ALLOWED["track.faces"] = {"stiffness", "damping"}
 
 
 def _check_keys(sc: Scenario) -> None:
@@ -303,6 +317,7 @@ def _validate(sc: Scenario) -> None:
         raise InputError(f"solver.slender_strips must be an integer from 0 (the base grid's) "
                          f"to 400, got {ss!r}", path=where)
     choice("derailment.criterion", L.CRITERION_NAMES)
+    _containment(sc)
     _numerical(sc)
     _check_irregularity(sc)
     from derail.track.structure import check_structure
@@ -334,6 +349,25 @@ def _validate(sc: Scenario) -> None:
             raise InputError(f"excitation.{side}.polarity must be 1 or -1 (the sign of the "
                              f"record's component along the track's axis), got {pol!r}",
                              path=where)
+
+
+def _containment(sc: Scenario):
+    """The bed, faces and guides a run after its derailment uses, each checked as a table of
+    ``derail.track.containment`` (unknown keys and bad values named with the file)."""
+    from derail.track import containment as C
+
+    d = sc.data
+    try:
+        return (C.table("track.bed", C.Bed, d["track"].get("bed")),
+                C.table("track.faces", C.Faces, d["track"].get("faces")),
+                C.table("guides", C.Guides, d.get("guides")))
+    except TypeError as exc:
+        raise InputError(f"[track.bed] / [track.faces] / [guides]: {exc}",
+                         path=sc.path or None) from None
+    except InputError as exc:
+        if exc.path is not None:
+            raise
+        raise InputError(str(exc), path=sc.path or None) from None
 
 
 def _check_irregularity(sc: Scenario) -> None:

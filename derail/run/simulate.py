@@ -84,14 +84,16 @@ def _integrate(model: Model, y, t_end, progress, stop) -> _Run:
     hist = np.zeros((L.N_WHEEL, L.N_HIST))
     ring = np.zeros((L.N_WHEEL, max(1, int(round(L.QP_HOLD / dt)))))
     chunk = max(1, int(round(1.0 / (dt * dec)))) * dec
+    after = float(sv["after_derailment"])  # > 0: the run goes on that long past a derailment
+    go_on = after if after > 0.0 else (0.0 if sv["stop_on_derailment"] else -1.0)
     k0 = 0
     while True:
         k1 = min(k0 + chunk, n_steps)
         if stop is not None and stop.is_set():
             raise RunInterrupted(f"stopped at t = {k0 * dt:.3f} s")
         try:
-            kv.run(y, k0 * dt, k1 * dt, dt, int(sv["fine_steps"]), dec,
-                   bool(sv["stop_on_derailment"]), *model.kernel_args(), work, hist, ring,
+            kv.run(y, k0 * dt, k1 * dt, dt, int(sv["fine_steps"]), dec, go_on,
+                   *model.kernel_args(), work, hist, ring,
                    run.indices, run.out_t[run.n:], run.out_y[run.n:], run.out_w[run.n:],
                    run.info)
         except KeyboardInterrupt:
@@ -100,7 +102,10 @@ def _integrate(model: Model, y, t_end, progress, stop) -> _Run:
         run.status = int(run.info[L.I_STATUS])
         for key, slot in _TOTAL_SLOTS.items():
             run.totals[key] += int(run.info[slot])
-        last = k1 < n_steps and run.status == L.STATUS_DONE
+        going = run.status == L.STATUS_DONE
+        if after > 0.0 and run.status == L.STATUS_DERAILED:  # on until t_derail + after
+            going = run.info[L.I_TIME] + after > k1 * dt + 0.5 * dt
+        last = k1 < n_steps and going
         # the last record of a chunk is the first of the next: keep it once
         run.n += got - 1 if last else got
         if progress is not None:
@@ -109,6 +114,46 @@ def _integrate(model: Model, y, t_end, progress, stop) -> _Run:
             break
         k0 = k1
     return run
+
+
+def post_derailment(run: _Run, model: Model) -> dict:
+    """What a run that went on after its derailment measured from then on (docs/
+    post-derailment.md): per wheelset the largest lateral offset from its track position and
+    when, the car body's largest offset (from the mean of the wheelsets' track positions) and
+    roll, the largest force of the bed on a wheel, and whether the scenario's containment
+    offset was passed."""
+    n = run.n
+    t = run.out_t[:n]
+    t_d = float(run.info[L.I_TIME])
+    after = t >= t_d
+    if not np.any(after):
+        after = np.zeros(n, dtype=bool)
+        after[-1] = True
+    off = run.out_w[:n, 0::2, L.W_OFFSET]  # (records, wheelsets): both wheels share it
+    track_y = run.out_y[:n, [L.wheelset_dof(j, L.WS_Y) for j in range(L.N_WHEELSET)]] - off
+    body = run.out_y[:n, L.body_dof_slot(L.CB_Y)] - track_y.mean(axis=1)
+    roll = run.out_y[:n, L.body_dof_slot(L.CB_ROLL)]
+    ta = t[after]
+
+    def peak(series):
+        a = np.abs(series[after])
+        k = int(np.argmax(a))
+        return float(a[k]), float(ta[k])
+
+    ws = [peak(off[:, j]) for j in range(L.N_WHEELSET)]
+    limit = float(model.scenario.data["track"]["containment_offset"])
+    worst = int(np.argmax([w[0] for w in ws]))
+    out = {"after_s": float(model.scenario.data["solver"]["after_derailment"]),
+           "until_s": float(t[-1]),
+           "wheelset_offset_m": [w[0] for w in ws], "wheelset_offset_time_s": [w[1] for w in ws],
+           "largest_offset_wheelset": worst + 1,
+           "body_offset_m": peak(body)[0], "body_offset_time_s": peak(body)[1],
+           "body_roll_rad": peak(roll)[0], "body_roll_time_s": peak(roll)[1],
+           "max_bed_force_N": float(max(0.0, np.max(run.indices[:, L.IX_BED_MAX]))),
+           "guides": bool(model.par[L.P_GUIDE_ON] > 0.0),
+           "containment_offset_m": limit,
+           "contained": (None if limit <= 0.0 else bool(max(w[0] for w in ws) <= limit))}
+    return out
 
 
 def outcome_name(mode: str, rocking: bool) -> str:
@@ -126,7 +171,7 @@ def _side_lift_note(info) -> str:
             f"{times[s]:.3f} s")
 
 
-def _message(run: _Run, t_end, wheel_i, mode, t_stop, track_info) -> str:
+def _message(run: _Run, t_end, wheel_i, mode, t_stop, track_info, post=None) -> str:
     rocking = L.rocked(run.info)
     if run.status == L.STATUS_DERAILED:
         notes = []
@@ -141,7 +186,17 @@ def _message(run: _Run, t_end, wheel_i, mode, t_stop, track_info) -> str:
             notes.append(f"{t_stop - tp:+.3f} s from the input's peak acceleration at "
                          f"{tp:.3f} s")
         head = f"derailed: {outcome_name(mode, rocking)} of {wheel_label(wheel_i)}"
-        return (f"{head} at {t_stop:.4f} s" + (f" ({'; '.join(notes)})" if notes else ""))
+        msg = f"{head} at {t_stop:.4f} s" + (f" ({'; '.join(notes)})" if notes else "")
+        if post is not None:
+            j = post["largest_offset_wheelset"]
+            msg += (f"; then {post['until_s'] - t_stop:.2f} s on: wheelset {j} "
+                    f"{post['wheelset_offset_m'][j - 1] * 1e3:.0f} mm off its track at "
+                    f"{post['wheelset_offset_time_s'][j - 1]:.2f} s, the body "
+                    f"{post['body_offset_m'] * 1e3:.0f} mm")
+            if post["contained"] is not None:
+                msg += (f" ({'within' if post['contained'] else 'past'} the containment "
+                        f"offset {post['containment_offset_m'] * 1e3:.0f} mm)")
+        return msg
     if run.status == L.STATUS_DONE:
         rocked = f"; {_side_lift_note(run.info)} and landed" if rocking else ""
         return f"completed {t_end:g} s without derailment{rocked}"
@@ -242,13 +297,16 @@ def simulate(scenario, *, duration: float | None = None, initial=None, dof_mask=
                                      for s in (0, 1)],
               "landing_steps": int(run.info[L.I_LANDING_STEPS]),
               **model.track_info}
+    if float(model.scenario.data["solver"]["after_derailment"]) > 0.0 and derailed:
+        info_d["post_derailment"] = post_derailment(run, model)
     return Result(time=run.out_t[:n].copy(), state=run.out_y[:n].copy(), wheel=wheel,
                   status=run.status, derailed=derailed,
                   derail_mode=mode if derailed else "",
                   derail_time=t_stop if derailed else float("nan"),
                   derail_wheel=wheel_i if derailed else -1,
                   derail_rocking=derailed and L.rocked(run.info),
-                  message=_message(run, t_end, wheel_i, mode, t_stop, model.track_info),
+                  message=_message(run, t_end, wheel_i, mode, t_stop, model.track_info,
+                                   info_d.get("post_derailment")),
                   info=info_d,
                   static_state=model.y_static.copy(), static_wheel_load=model.ps.copy(),
                   scenario=model.scenario.data, parameters=_parameters(model),

@@ -76,8 +76,8 @@ def test_every_group_of_a_trajectory_opens_in_xarray_without_phony_dims(short_ru
     np.testing.assert_array_equal(qp[p > 1.0], q[p > 1.0] / p[p > 1.0])
     c = wheels["contact"]
     assert c.dtype == np.int8 and c.attrs["flag_meanings"].split() == [
-        "air", "tread", "two_point", "flange"]
-    assert list(c.attrs["flag_values"]) == [0, 1, 2, 3]
+        "air", "tread", "two_point", "flange", "head_top", "head_side", "bed"]
+    assert list(c.attrs["flag_values"]) == [0, 1, 2, 3, 4, 5, 6]
     root = xr.open_dataset(path, engine="h5netcdf")
     assert root["static_wheel_load"].dims == ("wheel_name",)
     state = xr.open_dataset(path, engine="h5netcdf", group="state")

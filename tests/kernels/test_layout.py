@@ -24,7 +24,8 @@ GROUPS = [
 # names whose constant is spelt otherwise (the constant keeps the kernels' short name)
 SPELLING = {
     "W_": {"Tx": "TX", "T": "T", "y_wr": "YWR", "Q_guard": "QG", "N_tread": "NT",
-           "N_flange": "NF", "P_flange": "PF", "Q_wheel": "QW", "F_rail": "FRAIL"},
+           "N_flange": "NF", "P_flange": "PF", "Q_wheel": "QW", "F_rail": "FRAIL",
+           "F_bed": "BED", "F_guide": "GUIDE"},
     "I_": {"coarse_steps": "N_COARSE", "fine_steps": "N_FINE", "normal_iterations": "NT_ITER",
            "rhs_calls": "RHS", "below_table_steps": "BELOW_TABLE", "n_out": "N_OUT"},
     "RP_": {"a_r": "AR", "Cw": "CW", "K_y": "KY", "EI_y": "EIY"},

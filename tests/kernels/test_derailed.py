@@ -1,0 +1,117 @@
+"""The contact laws a wheel meets after its derailment (``derail.kernels.derailed``, issue 41):
+Coulomb friction as regularised, and the bed's spring and damper checked against a drop's
+energy."""
+
+import math
+
+import numpy as np
+import pytest
+
+from derail.kernels import derailed as kd
+from derail.kernels import layout as L
+from derail.track.containment import Bed
+from derail.vehicle.parameters import GRAVITY
+
+
+def test_friction_opposes_sliding_and_saturates():
+    """Coulomb's law as regularised: odd in the speed, mu N once the speed is a few slip
+    speeds, none at rest."""
+    assert kd.sliding(0.0, 0.02) == 0.0
+    assert kd.sliding(0.2, 0.02) == pytest.approx(1.0, abs=1e-8)
+    assert kd.sliding(-0.2, 0.02) == pytest.approx(-1.0, abs=1e-8)
+
+
+def _drop_peak(k, c, m, h, dt=1e-6):
+    """A mass m dropped from h onto the bed's law (``derailed.on_bed``, its stiffness k and
+    damping c), RK4 in z: the largest bed force and the highest rebound after the impact."""
+    par = np.zeros(L.N_PAR)
+    par[L.P_BED_K], par[L.P_BED_C], par[L.P_BED_MU], par[L.P_SLIP_V] = k, c, 0.5, 0.02
+    par[L.P_BED_HEIGHT] = 0.0
+
+    def acc(z, v):
+        return kd.on_bed(par, 0.0, z, v, 0.0)[1] / m - GRAVITY
+
+    z, v, peak, touched, rebound = h, 0.0, 0.0, False, 0.0
+    for _ in range(int(3.0 * math.sqrt(2 * h / GRAVITY) / dt) + 200000):
+        k1 = (v, acc(z, v))
+        k2 = (v + 0.5 * dt * k1[1], acc(z + 0.5 * dt * k1[0], v + 0.5 * dt * k1[1]))
+        k3 = (v + 0.5 * dt * k2[1], acc(z + 0.5 * dt * k2[0], v + 0.5 * dt * k2[1]))
+        k4 = (v + dt * k3[1], acc(z + dt * k3[0], v + dt * k3[1]))
+        z += dt / 6 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0])
+        v += dt / 6 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1])
+        f = kd.on_bed(par, 0.0, z, v, 0.0)[1]
+        peak = max(peak, f)
+        touched = touched or z < 0.0
+        if touched and z > 0.0:
+            rebound = max(rebound, z)
+    return peak, rebound
+
+
+def test_a_drop_onto_the_bed_meets_the_energy_bound():
+    """Undamped, the largest force of a mass m dropped from h onto a spring k is, from energy,
+    m g + sqrt((m g)^2 + 2 m g h k) (the spring stores m g (h + x)); with the bed's damping the
+    mass rebounds to less than the drop."""
+    bed = Bed()
+    m, h = 900.0, 0.17  # half a wheelset, from the rail top onto the bed on its flange tip
+    w = m * GRAVITY
+    peak, rebound = _drop_peak(bed.stiffness, 0.0, m, h)
+    assert peak == pytest.approx(w + math.sqrt(w * w + 2 * w * h * bed.stiffness), rel=0.005)
+    assert rebound == pytest.approx(h, rel=0.005)  # no loss without damping
+    peak_c, rebound_c = _drop_peak(bed.stiffness, bed.damping, m, h)
+    assert rebound_c < 0.8 * h
+
+
+def test_a_face_pushes_back_only_while_pressed():
+    """A face's force grows with its depth and its rate of pressing, never pulls, and its
+    friction opposes the wheel's vertical motion."""
+    f, fz = kd.face_force(5e8, 2.7e5, 1e-3, 0.0, 0.25, -0.5, 0.02)
+    assert f == pytest.approx(5e5) and fz == pytest.approx(0.25 * 5e5, rel=1e-6)  # up
+    assert kd.face_force(5e8, 2.7e5, 1e-4, -1.0, 0.25, 0.0, 0.02) == (0.0, 0.0)  # leaving
+
+
+def _par():
+    par = np.zeros(L.N_PAR)
+    par[L.P_KV], par[L.P_CV], par[L.P_MU], par[L.P_SLIP_V] = 1e9, 2e5, 0.25, 0.02
+    par[L.P_Y_TABLE_END], par[L.P_Y_TABLE_START] = 0.07, -0.03
+    par[L.P_EDGE_OUT], par[L.P_EDGE_IN], par[L.P_HEAD_W] = 0.09, -0.09, 0.067
+    par[L.P_H_END], par[L.P_H_START], par[L.P_BED_HEIGHT] = 0.03, 0.0, -0.17
+    par[L.P_BED_K], par[L.P_BED_C], par[L.P_BED_MU] = 3e8, 0.0, 0.5
+    par[L.P_FACE_K], par[L.P_FACE_C] = 5e8, 0.0
+    par[L.P_GUIDE_GAP], par[L.P_GUIDE_CLEAR], par[L.P_GUIDE_K] = 0.2, 0.05, 2e8
+    return par
+
+
+def test_where_a_wheel_past_the_tables_rests():
+    """The point-in-a-box rule at the rail head: the flange tip over the head and above its
+    top is in the air; a little below the top it stands on it (the tread's spring); deep
+    below, having come from the field side, it presses the field face; past the edge it is
+    on the bed. Inward, the tread on the head is the tables' contact (not handled)."""
+    par = _par()
+    ps = 6e4
+    eps0 = ps / par[L.P_KV]
+    air = kd.off_rail(par, ps, 0.08, 0.0, 0.04 + eps0, 0.0, 0.0)
+    assert air[0] and air[1] == L.CONTACT_AIR and air[7] == pytest.approx(0.01)
+    top = kd.off_rail(par, ps, 0.08, 0.0, 0.03 + eps0 - 1e-4, 0.0, 0.0)
+    assert top[1] == L.CONTACT_HEAD and top[3] == pytest.approx(1e9 * 1e-4)
+    face = kd.off_rail(par, ps, 0.085, 0.0, -0.1, 0.0, 0.0)  # 5 mm inside the field edge
+    assert face[1] == L.CONTACT_FACE and face[2] == pytest.approx(-5e8 * 0.005)
+    bed = kd.off_rail(par, ps, 0.2, 0.0, -0.17 + eps0 - 1e-3, 0.0, 1.0)
+    assert bed[1] == L.CONTACT_BED and bed[3] == pytest.approx(3e5)
+    assert bed[4] == pytest.approx(0.5 * 3e5, rel=1e-6) and bed[2] == 0.0  # not on the rail
+    assert not kd.off_rail(par, ps, -0.05, 0.0, 0.0, 0.0, 0.0)[0]
+    gauge = kd.off_rail(par, ps, -0.085, 0.0, -0.1, 0.0, 0.0)
+    assert gauge[1] == L.CONTACT_FACE and gauge[2] == pytest.approx(5e8 * 0.005)
+
+
+def test_a_guide_stops_or_rides_over():
+    """The guide clears the rail in running; once the wheelset has moved inward past its gap
+    with the guide below the rail top it presses the field face; shallower than it is over
+    the head it rides on the top; past the head's width it has crossed the rail."""
+    par = _par()
+    assert kd.guide(par, -0.1, 0.0, 0.0, 0.0) == (0.0, 0.0, 0.0)  # not past the gap
+    assert kd.guide(par, -0.25, 0.0, 0.0, 0.0) == (0.0, 0.0, 0.0)  # guide above the top
+    q, fz, size = kd.guide(par, -0.21, 0.0, -0.17, 0.0)
+    assert q == pytest.approx(-2e8 * 0.01) and size == pytest.approx(2e8 * 0.01)
+    q, fz, size = kd.guide(par, -0.25, 0.0, -0.06, 0.0)  # 10 mm deep, 50 mm over the head
+    assert fz == pytest.approx(2e8 * 0.01) and q == 0.0
+    assert kd.guide(par, -0.28, 0.0, -0.17, 0.0) == (0.0, 0.0, 0.0)  # crossed the rail
