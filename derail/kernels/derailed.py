@@ -9,11 +9,11 @@ plane ``depth`` below the rail top:
   the head's top (the vertical contact spring of the tread, Coulomb friction across the head),
   or, when it is lower than the top by more than it is inside the head's field edge, it has come
   from the field side and presses the head's field face (a face spring and damper, Coulomb
-  friction along it);
+  friction along it), its tip on the bed if it has reached it;
 * inward, while the wheel's field-side rim is over the head (y_wr above ``edge_in``): the tread
   on the head is the tables' own contact (returned as not handled), unless the wheel is lower
   than the top by more than it is inside the head's gauge edge: then its rim presses the
-  head's gauge face;
+  head's gauge face, its flange tip on the bed if it has reached it;
 * past either edge: the flange tip, the wheel's lowest point, on the bed (stiffness, damping,
   Coulomb friction against the bed's own motion, the track's).
 
@@ -119,7 +119,8 @@ def off_rail(par, p_static, ywr, ywr_d, dz0, dzd0, v_bed):
                 q = mu * p * sliding(ywr_d, vr)
                 return True, CONTACT_HEAD, q, p, q, arm, rr, 0.0, 0.0
             f, fz = face_force(par[P_FACE_K], par[P_FACE_C], dl, -ywr_d, mu, dzd0, vr)
-            return True, CONTACT_FACE, -f, fz, -f, arm, rr, 0.0, 0.0
+            _, p, q, lift = on_bed(par, eps0, dz0, dzd0, v_bed)  # and its tip on the bed
+            return True, CONTACT_FACE, -f, fz + p, q - f, arm, rr, lift, p
     else:
         dl = ywr - par[P_EDGE_IN]
         if dl > 0.0:
@@ -127,7 +128,9 @@ def off_rail(par, p_static, ywr, ywr_d, dz0, dzd0, v_bed):
             if -gap <= dl:
                 return False, CONTACT_AIR, 0.0, 0.0, 0.0, arm, rr, 0.0, 0.0
             f, fz = face_force(par[P_FACE_K], par[P_FACE_C], dl, ywr_d, mu, dzd0, vr)
-            return True, CONTACT_FACE, f, fz, f, par[P_BW] + par[P_RIM_Y], par[P_R0], 0.0, 0.0
+            _, p, q, lift = on_bed(par, eps0, dz0, dzd0, v_bed)
+            return (True, CONTACT_FACE, f, fz + p, q + f, par[P_BW] + par[P_RIM_Y], par[P_R0],
+                    lift, p)
     code, p, q, lift = on_bed(par, eps0, dz0, dzd0, v_bed)
     return True, code, 0.0, p, q, arm, rr, lift, p
 

@@ -99,6 +99,7 @@ from .layout import (
     TT_VER_V,
     W_CONTACT,
     W_FRAIL,
+    W_GUIDE,
     WS0,
     WS_NQ,
     WS_ROLL,
@@ -378,8 +379,9 @@ def stable_substeps(t, y, par, ps, geo, ttab, xtab, minv, work, row, grid, dt):
     ver = sample_uniform(ttab, TT_VER, t0, tdt, t, EXTRAP_HOLD)
     ver_v = sample_uniform(ttab, TT_VER_V, t0, tdt, t, EXTRAP_ZERO)
     for j in range(N_WHEELSET):
-        if (work[2 * j, W_CONTACT] < CONTACT_TWO_POINT
-                and work[2 * j + 1, W_CONTACT] < CONTACT_TWO_POINT):
+        if (work[2 * j, W_CONTACT] < CONTACT_TWO_POINT and work[2 * j, W_GUIDE] <= 0.0
+                and work[2 * j + 1, W_CONTACT] < CONTACT_TWO_POINT
+                and work[2 * j + 1, W_GUIDE] <= 0.0):
             continue
         x_j = par[P_SPEED] * t - par[P_L0 + j]
         yg, ygd, psi_r, zg_l, zgd_l, zg_r, zgd_r = track_at_wheelset(par, xtab, x_j, lat,
@@ -389,7 +391,7 @@ def stable_substeps(t, y, par, ps, geo, ttab, xtab, minv, work, row, grid, dt):
               y[N_DOF + q + WS_Z], y[N_DOF + q + WS_ROLL], y[N_DOF + q + WS_YAW])
         for side in range(2):
             i = 2 * j + side
-            if work[i, W_CONTACT] < CONTACT_TWO_POINT:
+            if work[i, W_CONTACT] < CONTACT_TWO_POINT and work[i, W_GUIDE] <= 0.0:
                 continue
             s = -1.0 if side == 0 else 1.0
             track = ((yg, ygd, psi_r, zg_r, zgd_r) if side == 0

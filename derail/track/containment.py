@@ -99,8 +99,12 @@ class Guides:
                non_negative=("clearance", "damping", "friction"))
 
 
-#: m/s: Coulomb friction is mu N tanh(v / SLIP_V): full at a few cm/s of sliding
-SLIP_V = 0.02
+#: m/s: Coulomb friction is mu N tanh(v / SLIP_V), full (99.5 %) past 0.3 m/s of sliding.
+#: Its slope mu N / SLIP_V is a damper on what slides: on the 100 kg rail mass under a wheel
+#: or guide on its head, or on a wheelset on the bed under an impact of 1 MN, 0.02 m/s gave
+#: modes past RK-Gill's reach at the sub-steps the stability rule allows (runs diverged);
+#: 0.1 m/s keeps the wheelset's within two sub-steps and leaves the rail's to the rule
+SLIP_V = 0.1
 
 
 def table(owner: str, cls, raw):

@@ -62,7 +62,8 @@ def _momentum(res, model):
 def test_a_car_sliding_on_the_bed_decelerates_at_mu_g(model):
     """The car on the bed beside its rails, sliding sideways at 1.5 m/s: the bed's friction is
     mu_bed times the sum of the wheels' loads, which is the car's weight, so the car
-    decelerates at mu_bed g (within 2 %) while it slides, and stops after v / (mu_bed g)."""
+    decelerates at mu_bed g (within 2 %) while it slides fast enough for full friction
+    (sliding.SLIP_V), and has slowed to 0.3 m/s after (1.5 - 0.3) / (mu_bed g)."""
     mu = model.par[L.P_BED_MU]
     res = simulate(model.scenario, model=model, initial=_beside(model, 0.12, 1.5), duration=1.2)
     assert res.derailed and "post_derailment" in res.info
@@ -75,8 +76,8 @@ def test_a_car_sliding_on_the_bed_decelerates_at_mu_g(model):
     assert decel == pytest.approx(mu * GRAVITY, rel=0.02)
     assert np.sum(res.wheel["F_bed"][win], axis=1).mean() == pytest.approx(mass * GRAVITY,
                                                                           rel=0.02)
-    t_stop = res.time[np.argmax(p <= 0.0)]
-    assert t_stop == pytest.approx(1.5 / (mu * GRAVITY), rel=0.05)
+    t_slow = res.time[np.argmax(p <= 0.3 * mass)]  # down to 0.3 m/s, friction still full
+    assert t_slow == pytest.approx((1.5 - 0.3) / (mu * GRAVITY), rel=0.03)
 
 
 def test_the_car_dropped_beside_its_rails_lands_and_rebounds_below_the_drop(model):
@@ -99,8 +100,9 @@ def test_guides_stop_the_wheelsets_within_their_gap_and_deflection():
     goes no further than the gap plus its guide's deflection under the largest force it
     took, F / k, and the wheelsets (whose roll under the stop moves the axle box against the
     centre by r0 sin(roll)) stop within 20 mm past the gap. Without guides the car's centre of
-    mass slides on to 0.12 + v^2 / (2 mu g) (within 2 %; its wheelsets, braked first, stop
-    short of it and the body swings past) and the wheelsets well past the gap."""
+    mass has slid to 0.12 + (v^2 - 0.3^2) / (2 mu g) when it is down to 0.3 m/s (within 2 %;
+    its wheelsets, braked first, lag and the body swings ahead) and the wheelsets go well
+    past the gap."""
     g = Guides(enabled=True)
     with_g = _model(guides=True)
     res = simulate(with_g.scenario, model=with_g, initial=_beside(with_g, 0.12, 1.0))
@@ -119,7 +121,9 @@ def test_guides_stop_the_wheelsets_within_their_gap_and_deflection():
     res_free = simulate(free.scenario, model=free, initial=_beside(free, 0.12, 1.0))
     mu = free.par[L.P_BED_MU]
     y = res_free.state[:, LATERAL] @ free.masses[LATERAL] / free.masses[LATERAL].sum()
-    assert y.max() == pytest.approx(0.12 + 1.0 ** 2 / (2 * mu * GRAVITY), rel=0.02)
+    p_free, m_free = _momentum(res_free, free)
+    k = np.argmax(p_free <= 0.3 * m_free)  # at 0.3 m/s, friction still full
+    assert y[k] == pytest.approx(0.12 + (1.0 - 0.3 ** 2) / (2 * mu * GRAVITY), rel=0.02)
     assert max(res_free.info["post_derailment"]["wheelset_offset_m"]) > g.gap + 0.05
 
 
