@@ -15,7 +15,7 @@ import sys
 
 def _load():
     # isort: off
-    from . import inputs, runs, curves, bands, calibration, reports, linear  # noqa: F401, I001
+    from . import inputs, runs, curves, post_derailment, bands, calibration, reports, linear  # noqa: F401, I001
     # isort: on
     from . import _app
 

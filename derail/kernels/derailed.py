@@ -19,7 +19,9 @@ plane ``depth`` below the rail top:
 
 Which of top and face a wheel inside the head's rectangle meets is decided by the smaller of
 its two penetrations, as for a point in a box: no state is kept, so a wheel that has left its
-rail comes back over it, or is held by it, by the same rule. Coulomb friction is regularised
+rail comes back over it, or is held by it, by the same rule. A wheel within the tables' range
+but sunk below the rail top (``SUNK``) has come from beside the head: it presses the nearer
+face. Coulomb friction is regularised
 as mu N tanh(v / slip_v). Heights are the tables' rigid heights of the wheel's contact point
 above its static position, less the static compression p_s / k_v, as ``wheel_rail`` measures
 a wheel's lift.
@@ -59,6 +61,7 @@ from .layout import (
     P_TIP_R,
     P_TIP_Y,
     P_Y_TABLE_END,
+    P_Y_TABLE_START,
 )
 
 
@@ -92,6 +95,20 @@ def face_force(k, c, depth, rate, mu, dzd0, v_reg):
     return f, -mu * f * sliding(dzd0, v_reg)
 
 
+#: m: a wheel inside the tables' range this far below the rail top has come from beside the
+#: head (a contact spring is never pressed so deep: the static 0.06 mm, a few mm in impacts)
+SUNK = 0.02
+
+
+@kernel
+def past_tables(par, ywr, dz0):
+    """The wheel's contact is not the tables': its y_wr is past their range, or it is SUNK
+    below the rail top beside the head."""
+    if ywr > par[P_Y_TABLE_END] or ywr < par[P_Y_TABLE_START]:
+        return True
+    return dz0 < par[P_H_START] - SUNK
+
+
 @kernel
 def off_rail(par, p_static, ywr, ywr_d, dz0, dzd0, v_bed):
     """Wheel past its contact tables (module docstring). ``ywr``, ``ywr_d``: its outward
@@ -121,6 +138,16 @@ def off_rail(par, p_static, ywr, ywr_d, dz0, dzd0, v_bed):
             f, fz = face_force(par[P_FACE_K], par[P_FACE_C], dl, -ywr_d, mu, dzd0, vr)
             _, p, q, lift = on_bed(par, eps0, dz0, dzd0, v_bed)  # and its tip on the bed
             return True, CONTACT_FACE, -f, fz + p, q - f, arm, rr, lift, p
+    elif ywr >= par[P_Y_TABLE_START]:  # sunk beside the head within the tables' range
+        out = par[P_EDGE_OUT] - ywr
+        inn = ywr - par[P_EDGE_IN]
+        _, p, q, lift = on_bed(par, eps0, dz0, dzd0, v_bed)
+        if out < inn:  # nearer the field face
+            f, fz = face_force(par[P_FACE_K], par[P_FACE_C], out, -ywr_d, mu, dzd0, vr)
+            return True, CONTACT_FACE, -f, fz + p, q - f, arm, rr, lift, p
+        f, fz = face_force(par[P_FACE_K], par[P_FACE_C], inn, ywr_d, mu, dzd0, vr)
+        return (True, CONTACT_FACE, f, fz + p, q + f, par[P_BW] + par[P_RIM_Y], par[P_R0],
+                lift, p)
     else:
         dl = ywr - par[P_EDGE_IN]
         if dl > 0.0:

@@ -111,6 +111,7 @@ from .outcome import (
     derailment,
     landing_ahead,
     needs_fine_step,
+    overturning,
     update_peak_load,
     update_records,
 )
@@ -441,11 +442,11 @@ def run(y, t_start, t_end, dt_coarse, n_fine, decimate, go_on, par, ps, geo, tta
         out_t, out_y, out_w, info):
     """Integrate y from t_start to t_end with Runge-Kutta-Gill: coarse steps ``dt_coarse``,
     each cut into ``substeps``; record every ``decimate`` coarse steps (the first record at
-    t_start); stop at t_end, ``go_on`` seconds after a derailment (< 0: never; 0: at it), on
-    NaN or overflow. ``work`` (the N-T
-    guesses), ``hist`` (each wheel's climb), ``ring`` and ``indices`` (the indirect indices)
-    carry over between calls, so a run may be cut into chunks. Counters and the outcome go to
-    ``info`` (I_* slots)."""
+    t_start); stop at t_end, ``go_on`` seconds after a derailment (< 0: never; 0: at it) or
+    once after it the car body has rolled past its overturning roll, on NaN or overflow.
+    ``work`` (the N-T guesses), ``hist`` (each wheel's climb), ``ring`` and ``indices`` (the
+    indirect indices) carry over between calls, so a run may be cut into chunks. Counters and
+    the outcome go to ``info`` (I_* slots)."""
     n = y.size
     frames = np.zeros((N_BODY, N_FRAME))
     ext_buf = np.zeros(el_i.shape[0])
@@ -497,7 +498,8 @@ def run(y, t_start, t_end, dt_coarse, n_fine, decimate, go_on, par, ps, geo, tta
                 info[I_MODE_LOAD] = share
                 info[I_OVERTURN] = kind
                 info[I_TIME] = t
-        if status == STATUS_DERAILED and go_on >= 0.0 and t >= info[I_TIME] + go_on - 1e-9:
+        if status == STATUS_DERAILED and go_on >= 0.0 and (  # over: not contained
+                t >= info[I_TIME] + go_on - 1e-9 or overturning(y, par) != OVERTURN_NONE):
             break
         if flag == TABLE_ABOVE and status != STATUS_DERAILED:
             status = STATUS_LEFT_TABLE

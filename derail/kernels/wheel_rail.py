@@ -11,7 +11,7 @@ otherwise. Nothing here raises.
 import math
 
 from ._jit import inline_kernel, kernel
-from .derailed import guide, off_rail
+from .derailed import guide, off_rail, past_tables
 from .fastsim import creep_forces, patch_grid
 from .geometry_table import table_position, table_value
 from .layout import (
@@ -63,8 +63,6 @@ from .layout import (
     P_X_DX,
     P_X_X0,
     P_Y_JUMP,
-    P_Y_TABLE_END,
-    P_Y_TABLE_START,
     P_YE_FLOOR,
     P_YE_GAMMA,
     P_YE_KB,
@@ -400,7 +398,7 @@ def wheel_contact(par, geo, p_static, s, ws, rail, track, work, i, scratch=None)
     step = par[P_GEO_STEP]
     ywr, ywr_d = wheel_rail_displacement(s, yw, ywd, ph, phd, yr, yrd, r0, b)
     work[i, W_OFFSET] = yw - yg
-    if par[P_OFF_RAIL] > 0.0 and (ywr > par[P_Y_TABLE_END] or ywr < par[P_Y_TABLE_START]):
+    if par[P_OFF_RAIL] > 0.0:  # past the tables, or sunk below the head beside it
         done, fy, fz, mx, mz, f_rail = derailed_wheel(par, p_static, s, ws, rail, track, work, i,
                                                       ywr, ywr_d)
         if done:
@@ -506,6 +504,8 @@ def derailed_wheel(par, p_static, s, ws, rail, track, work, i, ywr, ywr_d):
     r0 = par[P_R0]
     b = par[P_ROLL_ARM]
     dz0, dzd0 = contact_rise(s, zw, zwd, ph, phd, r0, b, 0.0, 0.0, ywr_d, zg, zgd)
+    if not past_tables(par, ywr, dz0):
+        return False, 0.0, 0.0, 0.0, 0.0, 0.0
     v_bed = ywr_d + yrd - s * ygd  # the wheel's outward sliding over the bed (moving as y_g)
     done, code, q_r, load, q_w, arm, rr, lift, f_bed = off_rail(par, p_static, ywr, ywr_d, dz0,
                                                                 dzd0, v_bed)

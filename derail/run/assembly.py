@@ -131,9 +131,9 @@ def _off_rail_parameters(par, d, tables, bed, faces, guides) -> None:
     """The par slots of the contact after a derailment and of the guides
     (``kernels.derailed``): where the tables end, the rail head's edges as y_wr (from the
     profiles the tables were built of), the heights of the flange tip on the head and on the
-    bed, the bed, the faces and the guides (``derail.track.containment``)."""
+    bed, the bed, the faces and the guides (``derail.track.off_rail``)."""
     from derail.contact.profiles import load_profile
-    from derail.track.containment import SLIP_V
+    from derail.track.off_rail import SLIP_V
 
     wheel = load_profile(tables.setup["wheel"], "wheel")
     rail = load_profile(tables.setup["rail"], "rail")

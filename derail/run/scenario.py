@@ -29,13 +29,13 @@ DEFAULTS = {
               "back_to_back": 1.360, "friction": 0.25, "table_step": 2e-5,
               "creep_method": "fastsim",
               "rail_parameters": {}, "guard": {"enabled": False},
-              # after a derailment (solver.after_derailment > 0; derail.track.containment):
+              # after a derailment (solver.after_derailment > 0; derail.track.off_rail):
               # the bed and the rail head's faces a wheel meets, and the offset from the
               # track a wheelset may reach (0: none given)
               "bed": {}, "faces": {}, "containment_offset": 0.0},
     "excitation": {"lateral": {"type": "none"}, "vertical": {"type": "none"}},
     "irregularity": {},
-    # L-shaped guides on the axle boxes (derail.track.containment.Guides)
+    # L-shaped guides on the axle boxes (derail.track.off_rail.Guides)
     "guides": {"enabled": False},
     "solver": {"dt_tread": 1e-3, "fine_steps": 3, "fine_step_rule": "stability",
                "contact_steps": 2,
@@ -353,8 +353,8 @@ def _validate(sc: Scenario) -> None:
 
 def _containment(sc: Scenario):
     """The bed, faces and guides a run after its derailment uses, each checked as a table of
-    ``derail.track.containment`` (unknown keys and bad values named with the file)."""
-    from derail.track import containment as C
+    ``derail.track.off_rail`` (unknown keys and bad values named with the file)."""
+    from derail.track import off_rail as C
 
     d = sc.data
     try:

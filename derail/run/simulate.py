@@ -143,6 +143,8 @@ def post_derailment(run: _Run, model: Model) -> dict:
     ws = [peak(off[:, j]) for j in range(L.N_WHEELSET)]
     limit = float(model.scenario.data["track"]["containment_offset"])
     worst = int(np.argmax([w[0] for w in ws]))
+    # the run ends early once the body has rolled past its overturning roll: not contained
+    overturned = bool(abs(roll[-1]) > model.par[L.P_ROLL_LIMIT])
     out = {"after_s": float(model.scenario.data["solver"]["after_derailment"]),
            "until_s": float(t[-1]),
            "wheelset_offset_m": [w[0] for w in ws], "wheelset_offset_time_s": [w[1] for w in ws],
@@ -150,9 +152,10 @@ def post_derailment(run: _Run, model: Model) -> dict:
            "body_offset_m": peak(body)[0], "body_offset_time_s": peak(body)[1],
            "body_roll_rad": peak(roll)[0], "body_roll_time_s": peak(roll)[1],
            "max_bed_force_N": float(max(0.0, np.max(run.indices[:, L.IX_BED_MAX]))),
-           "guides": bool(model.par[L.P_GUIDE_ON] > 0.0),
+           "guides": bool(model.par[L.P_GUIDE_ON] > 0.0), "overturned": overturned,
            "containment_offset_m": limit,
-           "contained": (None if limit <= 0.0 else bool(max(w[0] for w in ws) <= limit))}
+           "contained": (None if limit <= 0.0 else
+                         bool(max(w[0] for w in ws) <= limit and not overturned))}
     return out
 
 
@@ -193,6 +196,8 @@ def _message(run: _Run, t_end, wheel_i, mode, t_stop, track_info, post=None) -> 
                     f"{post['wheelset_offset_m'][j - 1] * 1e3:.0f} mm off its track at "
                     f"{post['wheelset_offset_time_s'][j - 1]:.2f} s, the body "
                     f"{post['body_offset_m'] * 1e3:.0f} mm")
+            if post["overturned"]:
+                msg += "; the car body rolled past its overturning roll (the run ends there)"
             if post["contained"] is not None:
                 msg += (f" ({'within' if post['contained'] else 'past'} the containment "
                         f"offset {post['containment_offset_m'] * 1e3:.0f} mm)")

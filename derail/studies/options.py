@@ -22,6 +22,7 @@ MODELS = ("39dof", "9dof", "3dof")
 #: bracket grown from the limit of the previous frequency of the same chain; margin: the
 #: bracket search steered by the safe runs' safety margins (derail.studies.search)
 SEARCHES = ("margin", "bracket", "bisection")
+LIMITS = ("derailment", "containment")  # what a curve's limit is of (CurveOptions.limit)
 #: the finest tolerance of a search [m]: a hundredth of a millimetre, 200 times finer than
 #: the step-size convergence allowance (benchmarks/bench_convergence.py: 2 mm); finer only
 #: adds runs (a search takes about log2((amp_max_m - amp_min_m) / tol) of them)
@@ -109,6 +110,9 @@ class CurveOptions:
     #: the plane models' Q/P criterion as the paper states it (``plane._qp_criterion``)
     qp_limit: float | None = None
     scenario: dict = dataclasses.field(default_factory=dict)
+    #: what a point's limit is of: the derailment, or (``containment``) a wheelset passing the
+    #: scenario's track.containment_offset within solver.after_derailment of its derailment
+    limit: str = "derailment"
 
     def run_duration(self, f: float) -> float:
         """Simulated time of a run at f [Hz]: the lead-in, the wave's five cycles, the settle."""
@@ -197,6 +201,10 @@ class CurveOptions:
             raise InputError(f"`qp_limit` is a Q/P ratio above 0 for `model` 3dof or 9dof "
                              f"(the 39dof model detects the derailment itself), got "
                              f"{self.qp_limit!r} with `model` {self.model}")
+        if self.limit not in LIMITS:
+            raise InputError(f"`limit` must be one of {', '.join(LIMITS)}, got {self.limit!r}")
+        if self.limit == "containment":
+            _check_containment(self)
         if self.grid_amplitudes is not None:
             a = [float(x) for x in self.grid_amplitudes]
             if not a or any(x < 0 for x in a):
@@ -213,6 +221,19 @@ class CurveOptions:
         d = dataclasses.asdict(self)
         d.pop("frequencies")
         return d
+
+
+def _check_containment(o: CurveOptions) -> None:
+    """A containment limit: 39 DOF, runs going on past their derailment, an offset to pass."""
+    after = ((o.scenario or {}).get("solver") or {}).get("after_derailment", 0.0)
+    offset = ((o.scenario or {}).get("track") or {}).get("containment_offset", 0.0)
+    if o.model != "39dof" or not after > 0 or not offset > 0 or o.search == "margin" or \
+            o.scan_step_m:
+        raise InputError("`limit` containment needs `model` 39dof, a scenario with "
+                         "solver.after_derailment > 0 and track.containment_offset > 0, and "
+                         "`search` bracket or bisection with `scan_step_m` 0 (the margins steer "
+                         f"by the derailment), got {o.model}, {after!r} s, {offset!r} m, "
+                         f"{o.search}, {o.scan_step_m!r} m")
 
 
 def base_scenario(opts: CurveOptions) -> dict:

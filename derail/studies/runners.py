@@ -72,9 +72,13 @@ class WaveRunner:
         par[L.P_T_T0] = t0
         par[L.P_T_DT] = dt
         model = dataclasses.replace(self.model, ttab=ttab, par=par)
-        res = simulate(model.scenario, model=model, duration=dur, stop=self.stop)
+        after = float(model.scenario.data["solver"]["after_derailment"])  # room to go on
+        res = simulate(model.scenario, model=model, duration=dur + after, stop=self.stop)
         ind = res.indices()
-        return CurveRun(**{"frequency_hz": f, "amplitude_m": a, "derailed": bool(res.derailed),
+        derailed = bool(res.derailed)
+        if o.limit == "containment":  # past the limit: a wheelset beyond the offset
+            derailed = derailed and res.info["post_derailment"]["contained"] is False
+        return CurveRun(**{"frequency_hz": f, "amplitude_m": a, "derailed": derailed,
                 "status": int(res.status), "mode": res.derail_mode,
                 "wheel": int(res.derail_wheel),
                 "time_s": float(res.derail_time) if res.derailed else float("nan"),

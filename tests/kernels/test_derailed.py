@@ -9,7 +9,7 @@ import pytest
 
 from derail.kernels import derailed as kd
 from derail.kernels import layout as L
-from derail.track.containment import Bed
+from derail.track.off_rail import Bed
 from derail.vehicle.parameters import GRAVITY
 
 

@@ -2,6 +2,7 @@
 
 import pytest
 
+from derail.plot import containment_figure as containment
 from derail.plot import curve_figure as curve
 from derail.plot import input_figures as inputs
 from derail.plot import mode_figures as modes
@@ -22,6 +23,7 @@ def drawn(monkeypatch, tmp_path):
         figs.append(fig)
         return save(fig, path, dpi)
 
-    for module in (inputs, run, curve, modes, mounting_plot, seismic, band_figures):
+    for module in (inputs, run, curve, modes, mounting_plot, seismic, band_figures,
+                   containment):
         monkeypatch.setattr(module, "_save", keep)
     return figs

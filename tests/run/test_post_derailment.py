@@ -15,7 +15,7 @@ from derail.kernels import layout as L
 from derail.run.assembly import build_model, static_equilibrium
 from derail.run.scenario import load_scenario
 from derail.run.simulate import simulate
-from derail.track.containment import Guides
+from derail.track.off_rail import Guides
 from derail.vehicle.parameters import GRAVITY
 
 LATERAL = ([L.wheelset_dof(j, L.WS_Y) for j in range(L.N_WHEELSET)]

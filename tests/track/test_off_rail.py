@@ -5,7 +5,7 @@ import pytest
 
 from derail.errors import InputError
 from derail.run.scenario import load_scenario
-from derail.track.containment import Bed, Guides
+from derail.track.off_rail import Bed, Guides
 
 
 def test_the_defaults_fit_the_geometry_they_describe():
