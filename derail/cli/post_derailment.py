@@ -64,17 +64,17 @@ def containment(
             curve={"tol_m": 1e-2 if quick else tol, "amp_max_m": amp_max, "speed_kmh": speed,
                    "check_monotonic": not quick}).validated()
         check_scheduler(scheduler)
-        n = len(opts.curves()) * len(freqs)
+        n = (len(opts.derailment_curves()) + len(opts.devices)) * len(freqs)
         t0 = _t.perf_counter()
         with _CurveProgress(n, enabled=not (as_json or quiet), label="containment") as bar:
             res = study(opts, out, workers=workers, scheduler=scheduler, progress=bar.update,
                         fresh=fresh)
         rows = _rows(res, opts)
         csv = out / "containment.csv"
-        csv.write_text("device,frequency_hz,derailment_limit_m,containment_limit_m\n"
+        csv.write_text("device,frequency_hz,derailment_limit_m,containment_limit_m,note\n"
                        + "".join(f"{r['device']},{r['frequency_hz']:g},{r['derailment_m']:.6g},"
-                                 f"{r['containment_m']:.6g}\n" for r in rows))
-        fig = containment_figure({k: list(v) for k, v in res.items()}, out / "containment.png",
+                                 f"{r['containment_m']:.6g},\"{r['note']}\"\n" for r in rows))
+        fig = containment_figure(res, out / "containment.png",
                                  title=f"derailment and containment ({offset:g} m within "
                                        f"{after:g} s) limits, artificial wave, {speed:g} km/h")
         wall = _t.perf_counter() - t0
@@ -84,7 +84,7 @@ def containment(
     typer.echo(f"{'device':>7} {'f [Hz]':>6} {'derailment':>11} {'containment':>12} [mm]")
     for r in rows:
         typer.echo(f"{r['device']:>7} {r['frequency_hz']:6.2f} {_mm(r['derailment_m']):>11} "
-                   f"{_mm(r['containment_m']):>12}")
+                   f"{_mm(r['containment_m']):>12}  {r['note']}")
     typer.echo(f"wrote {csv}, {fig} and the curves in {out} ({elapsed(wall, 'study')})")
 
 
@@ -95,7 +95,7 @@ def _rows(res, opts) -> list:
         for p in res[(device, "containment")]:
             f = p["frequency_hz"]
             rows.append({"device": device, "frequency_hz": f, "derailment_m": der[f],
-                         "containment_m": p["limit_amplitude_m"]})
+                         "containment_m": p["limit_amplitude_m"], "note": p["note"]})
     return rows
 
 

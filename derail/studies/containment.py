@@ -1,21 +1,24 @@
 """Containment limits (docs/post-derailment.md): per frequency of the artificial wave the
 derailment limit and the containment limit, the smallest amplitude at which a wheelset passes
-the containment offset within ``after_derailment_s`` of its derailment, for the car with each
-containment device and without.
+the containment offset within ``after_derailment_s`` of its derailment (or the car overturns),
+for the car with each containment device and without.
 
-Both are limit curves (``derail.studies.limit_curve``), so they share its search, proof (a run
-past the limit at it and one within ``tol_m`` below that is not), resume, Dask and files: the
-containment curve's runs go on past their derailment (``solver.after_derailment``) and count
-as past their limit when a wheelset's offset passed ``track.containment_offset``
-(``CurveOptions.limit``). Its search is the unsteered bracket: the runs' margins are those of
-the derailment. The axle boxes' guides touch nothing before a derailment (a guide reaches the
-rail only once a wheel has dropped off it), so the car with guides has the derailment limit of
-the car without; that curve is computed once.
+The derailment limits are one limit curve per device (``derail.studies.limit_curve``). Each
+containment limit is a limit curve of its own frequency (``CurveOptions.limit``: its runs go
+on past their derailment and count as past the limit once a wheelset passed
+``track.containment_offset``), searched by the unsteered bracket (the runs' margins are the
+derailment's) between the derailment limit less the tolerance, where the car does not derail,
+and CAP times the derailment limit: the same proof, resume and files as any limit curve. A
+point whose car stays contained up to the bracket's top, or whose run diverges (never a
+result), has no containment limit and says why. The axle boxes' guides touch nothing before a
+derailment (a guide reaches the rail only once a wheel has dropped off it), so the car with
+guides has the derailment limit of the car without; that curve is computed once.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import threading
 from pathlib import Path
 
 from derail.errors import InputError
@@ -26,6 +29,8 @@ from derail.studies.options import CurveOptions
 #: linear spring past its gap: it holds the wheelset at any offset, so its containment limit
 #: is an upper bound; it is not a guard a wheel can climb over)
 DEVICES = ("none", "guides", "guard")
+#: the containment bracket's top, as a multiple of the derailment limit
+CAP = 4.0
 
 
 @dataclasses.dataclass
@@ -54,51 +59,90 @@ class ContainmentOptions:
                 raise InputError(f"`curve` may not set {key!r}: the study sets it per curve")
         return self
 
-    def curves(self) -> list:
-        """(device, limit, CurveOptions) of every curve the study computes, in order."""
+    def derailment_curves(self) -> list:
+        """(device, CurveOptions) of the derailment curves, the guides' being the car's own."""
         out = []
         for device in self.devices:
-            scenario = {"guides": {"enabled": device == "guides"}}
-            common = dict(self.curve, frequencies=list(self.frequencies),
-                          guard=device == "guard")
-            if device != "guides":
-                out.append((device, "derailment",
-                            CurveOptions(**common, scenario=scenario).validated()))
-            contained = {**scenario, "solver": {"after_derailment": self.after_derailment_s},
-                         "track": {"containment_offset": self.containment_offset_m}}
-            out.append((device, "containment", CurveOptions(
-                **common, limit="containment", search="bracket", scan_step_m=0.0,
-                scenario=contained).validated()))
+            d = "none" if device == "guides" else device
+            if d not in [x for x, _ in out]:
+                out.append((d, CurveOptions(**dict(self.curve, frequencies=list(
+                    self.frequencies), guard=d == "guard")).validated()))
         return out
+
+    def containment_curve(self, device: str, f: float, limit_m: float) -> CurveOptions:
+        """The containment curve at frequency f over its bracket from the derailment limit."""
+        tol = self.curve.get("tol_m", 1e-3)
+        top = min(self.curve.get("amp_max_m", 1.0), CAP * limit_m)
+        scenario = {"guides": {"enabled": device == "guides"},
+                    "solver": {"after_derailment": self.after_derailment_s},
+                    "track": {"containment_offset": self.containment_offset_m}}
+        return CurveOptions(**dict(self.curve, frequencies=[f], guard=device == "guard",
+                                   amp_min_m=max(0.0, limit_m - tol), amp_max_m=top,
+                                   limit="containment", search="bracket", scan_step_m=0.0,
+                                   check_monotonic=False, scenario=scenario)).validated()
 
 
 def containment(opts: ContainmentOptions, out, *, workers=None, scheduler=None, progress=None,
                 fresh: bool = False) -> dict:
-    """Every curve of the study into ``out`` (a folder: DEVICE-LIMIT.h5, each resumable as a
-    limit curve). Returns {(device, "derailment" | "containment"): CurveResult}; the guides'
-    derailment curve is the car's without a device."""
-    from derail.studies.limit_curve import limit_curve
+    """Every curve of the study into ``out`` (a folder: DEVICE-derailment.h5, and
+    DEVICE-containment-F.h5 per frequency F, each resumable as a limit curve). Returns
+    {(device, "derailment"): the curve's points, (device, "containment"): a point per
+    frequency, dicts with ``frequency_hz``, ``limit_amplitude_m`` (NaN: none found) and
+    ``note``}."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    from derail.studies.limit_curve import BracketError, limit_curve
 
     opts = opts.validated()
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    curves = opts.curves()
     res = {}
+    lock = threading.Lock()
+    der = opts.derailment_curves()
     n = len(opts.frequencies)
-    for k, (device, limit, co) in enumerate(curves):
-        def step(done, total, note, k=k, device=device, limit=limit):
-            if progress is not None:
-                progress(k * n + done, len(curves) * n, f"{device}, {limit}: {note}")
+    total = (len(der) + len(opts.devices)) * n
 
-        res[(device, limit)] = limit_curve(co, out / f"{device}-{limit}.h5", workers=workers,
-                                           scheduler=scheduler, progress=step, fresh=fresh)
+    def report(k, note):  # progress(points done, points, note), under one lock
+        if progress is not None:
+            with lock:
+                progress(k, total, note)
+
+    for k, (device, co) in enumerate(der):
+        def step(d, _t, note, k=k, device=device):
+            report(k * n + d, f"{device}, derailment: {note}")
+
+        res[(device, "derailment")] = list(limit_curve(co, out / f"{device}-derailment.h5",
+                                                       workers=workers, scheduler=scheduler,
+                                                       progress=step, fresh=fresh))
     if "guides" in opts.devices:
-        if ("none", "derailment") not in res:  # the car's own, without a device
-            base = CurveOptions(**dict(opts.curve, frequencies=list(opts.frequencies)))
-            res[("none", "derailment")] = limit_curve(base.validated(),
-                                                      out / "none-derailment.h5",
-                                                      workers=workers, scheduler=scheduler,
-                                                      fresh=fresh)
         res[("guides", "derailment")] = res[("none", "derailment")]
-    return res
+    tasks = [(d, p["frequency_hz"], p["limit_amplitude_m"]) for d in opts.devices
+             for p in res[(d, "derailment")]]
+    done = []
 
+    def one(task):
+        device, f, lim = task
+        co = opts.containment_curve(device, f, lim)
+        try:
+            p = limit_curve(co, out / f"{device}-containment-{f:g}Hz.h5", workers=1,
+                            scheduler=scheduler, fresh=fresh)[0]
+            row = {"frequency_hz": f, "limit_amplitude_m": p.limit_amplitude_m, "note": ""}
+        except BracketError as exc:
+            if not exc.safe_at_max:
+                raise
+            row = {"frequency_hz": f, "limit_amplitude_m": float("nan"),
+                   "note": f"contained up to {co.amp_max_m * 1e3:g} mm"}
+        except InputError as exc:
+            if "diverged" not in str(exc):
+                raise
+            row = {"frequency_hz": f, "limit_amplitude_m": float("nan"),
+                   "note": f"a run diverged ({exc}): no limit"}
+        done.append(task)
+        report(len(der) * n + len(done), f"{device}, containment at {f:g} Hz: " + (
+            row["note"] or f"{row['limit_amplitude_m'] * 1e3:.0f} mm"))
+        return device, row
+
+    with ThreadPoolExecutor(max(1, workers or 2)) as pool:
+        for device, row in pool.map(one, tasks):
+            res.setdefault((device, "containment"), []).append(row)
+    return res

@@ -27,23 +27,37 @@ def test_the_options_name_what_is_wrong():
 def test_a_study_proves_both_limits_and_resumes(tmp_path):
     """At 2 Hz, to 20 mm: each containment limit is at or above its derailment limit (a run
     must derail before a wheelset can leave), proven like a limit (a run past it at it, one
-    within the tolerance below that is not); the guides' derailment curve is the car's own;
-    the same call again reads every curve back and runs nothing."""
+    within the tolerance below that is not) inside its bracket from the derailment limit; the
+    guides' derailment curve is the car's own; each curve resumes from its file."""
+    from derail.studies.limit_curve import limit_curve, read_curve
+
     opts = ContainmentOptions([2.0], devices=("none", "guides"),
                               curve={"tol_m": 0.02, "check_monotonic": False})
     res = containment(opts, tmp_path, workers=2)
     assert set(res) == {(d, k) for d in ("none", "guides") for k in ("derailment",
                                                                       "containment")}
     assert res[("guides", "derailment")] is res[("none", "derailment")]
+    der = res[("none", "derailment")][0].limit_amplitude_m
     for device in ("none", "guides"):
-        der = res[(device, "derailment")][0].limit_amplitude_m
-        point = res[(device, "containment")][0]
-        con = point.limit_amplitude_m
-        assert con >= der - 1e-9
-        runs = {round(r["amplitude_m"], 6): r["derailed"] for r in point.runs}
+        (row,) = res[(device, "containment")]
+        con = row["limit_amplitude_m"]
+        assert con >= der - 1e-9 and row["note"] == ""
+        (point,) = read_curve(tmp_path / f"{device}-containment-2Hz.h5")["points"]
+        runs = {round(r["amplitude_m"], 6): r["derailed"] for r in point["runs"]}
         assert runs[round(con, 6)] and not runs.get(round(con - 0.02, 6), False)
-    assert (res[("guides", "containment")][0].limit_amplitude_m
-            >= res[("none", "containment")][0].limit_amplitude_m)
-    again = containment(opts, tmp_path, workers=2)
-    assert all(c.runs == 0 and c.read_back == 1 for c in again.values())
-    assert (tmp_path / "guides-containment.h5").exists()
+        again = limit_curve(opts.containment_curve(device, 2.0, der),
+                            tmp_path / f"{device}-containment-2Hz.h5", workers=1)
+        assert again.runs == 0 and again.read_back == 1
+    assert (res[("guides", "containment")][0]["limit_amplitude_m"]
+            >= res[("none", "containment")][0]["limit_amplitude_m"])
+
+
+def test_a_point_contained_up_to_the_top_has_no_limit(tmp_path):
+    """With an offset no wheelset reaches (50 m) and a bracket whose top (100 mm) does not
+    overturn the car, the point has no containment limit and says how far it was searched."""
+    opts = ContainmentOptions([2.0], devices=("none",), containment_offset_m=50.0,
+                              curve={"tol_m": 0.02, "check_monotonic": False,
+                                     "amp_max_m": 0.1})
+    (row,) = containment(opts, tmp_path, workers=1)[("none", "containment")]
+    assert row["limit_amplitude_m"] != row["limit_amplitude_m"]  # NaN
+    assert row["note"] == "contained up to 100 mm"
