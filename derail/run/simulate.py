@@ -9,6 +9,7 @@ The names of those modules that users call are re-exported here.
 from __future__ import annotations
 
 import dataclasses
+import math
 import time as _time
 
 import numpy as np
@@ -75,8 +76,10 @@ def _integrate(model: Model, y, t_end, progress, stop) -> _Run:
         raise InputError(f"a run of {t_end:g} s with solver.dt_tread = {dt:g} s takes "
                          f"{n_steps} steps; at least {MIN_STEPS} (a longer duration or a "
                          "shorter step)")
-    n_out = n_steps // dec + 1
-    check_memory(t_end, float(sv["output_dt"]), n_out)
+    after = float(sv["after_derailment"])  # > 0: the run goes on that long past a derailment
+    n_more = n_steps + int(math.ceil(after / dt))  # ... even past t_end
+    n_out = n_more // dec + 1
+    check_memory(t_end + after, float(sv["output_dt"]), n_out)
     run = _Run(np.zeros(n_out), np.zeros((n_out, L.N_STATE)),
                np.zeros((n_out, L.N_WHEEL, L.N_WORK)), np.zeros(L.N_INFO),
                np.full((L.N_WHEEL, L.N_INDEX), -np.inf))
@@ -84,11 +87,10 @@ def _integrate(model: Model, y, t_end, progress, stop) -> _Run:
     hist = np.zeros((L.N_WHEEL, L.N_HIST))
     ring = np.zeros((L.N_WHEEL, max(1, int(round(L.QP_HOLD / dt)))))
     chunk = max(1, int(round(1.0 / (dt * dec)))) * dec
-    after = float(sv["after_derailment"])  # > 0: the run goes on that long past a derailment
     go_on = after if after > 0.0 else (0.0 if sv["stop_on_derailment"] else -1.0)
     k0 = 0
     while True:
-        k1 = min(k0 + chunk, n_steps)
+        k1 = min(k0 + chunk, n_more if run.status == L.STATUS_DERAILED else n_steps)
         if stop is not None and stop.is_set():
             raise RunInterrupted(f"stopped at t = {k0 * dt:.3f} s")
         try:
@@ -102,10 +104,9 @@ def _integrate(model: Model, y, t_end, progress, stop) -> _Run:
         run.status = int(run.info[L.I_STATUS])
         for key, slot in _TOTAL_SLOTS.items():
             run.totals[key] += int(run.info[slot])
-        going = run.status == L.STATUS_DONE
+        last = k1 < n_steps and run.status == L.STATUS_DONE
         if after > 0.0 and run.status == L.STATUS_DERAILED:  # on until t_derail + after
-            going = run.info[L.I_TIME] + after > k1 * dt + 0.5 * dt
-        last = k1 < n_steps and going
+            last = k1 < n_more and run.info[L.I_TIME] + after > k1 * dt + 0.5 * dt
         # the last record of a chunk is the first of the next: keep it once
         run.n += got - 1 if last else got
         if progress is not None:

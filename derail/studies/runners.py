@@ -72,8 +72,7 @@ class WaveRunner:
         par[L.P_T_T0] = t0
         par[L.P_T_DT] = dt
         model = dataclasses.replace(self.model, ttab=ttab, par=par)
-        after = float(model.scenario.data["solver"]["after_derailment"])  # room to go on
-        res = simulate(model.scenario, model=model, duration=dur + after, stop=self.stop)
+        res = simulate(model.scenario, model=model, duration=dur, stop=self.stop)
         ind = res.indices()
         derailed = bool(res.derailed)
         if o.limit == "containment":  # past the limit: a wheelset beyond the offset
