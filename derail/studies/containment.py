@@ -7,8 +7,11 @@ The derailment limits are one limit curve per device (``derail.studies.limit_cur
 containment limit is a limit curve of its own frequency (``CurveOptions.limit``: its runs go
 on past their derailment and count as past the limit once a wheelset passed
 ``track.containment_offset``), searched by the unsteered bracket (the runs' margins are the
-derailment's) between the derailment limit less the tolerance, where the car does not derail,
-and CAP times the derailment limit: the same proof, resume and files as any limit curve. A
+derailment's) up to CAP times the derailment limit: the same proof, resume and files as any
+limit curve. (Not from the derailment limit up: a wheel that slides inward past its rail
+head's gauge edge before any flange passes its crown stays on the tables' first row in a run
+that stops at its derailment, and drops off the rail in one that goes on; docs/
+post-derailment.md.) A
 point whose car stays contained up to the bracket's top, or whose run diverges (never a
 result), has no containment limit and says why. The axle boxes' guides touch nothing before a
 derailment (a guide reaches the rail only once a wheel has dropped off it), so the car with
@@ -71,13 +74,12 @@ class ContainmentOptions:
 
     def containment_curve(self, device: str, f: float, limit_m: float) -> CurveOptions:
         """The containment curve at frequency f over its bracket from the derailment limit."""
-        tol = self.curve.get("tol_m", 1e-3)
         top = min(self.curve.get("amp_max_m", 1.0), CAP * limit_m)
         scenario = {"guides": {"enabled": device == "guides"},
                     "solver": {"after_derailment": self.after_derailment_s},
                     "track": {"containment_offset": self.containment_offset_m}}
         return CurveOptions(**dict(self.curve, frequencies=[f], guard=device == "guard",
-                                   amp_min_m=max(0.0, limit_m - tol), amp_max_m=top,
+                                   amp_min_m=0.0, amp_max_m=top,
                                    limit="containment", search="bracket", scan_step_m=0.0,
                                    check_monotonic=False, scenario=scenario)).validated()
 
