@@ -41,11 +41,14 @@ from .layout import (
     P_GUARD_ARM,
     P_GUARD_C,
     P_GUARD_GAP,
+    P_GUARD_H,
     P_GUARD_K,
     P_GUARD_ON,
+    P_GUARD_W,
     P_GUIDE_ARM,
     P_GUIDE_ON,
     P_H0,
+    P_H_END,
     P_KRY,
     P_M_WHEEL,
     P_MU,
@@ -447,17 +450,11 @@ def wheel_contact(par, geo, p_static, s, ws, rail, track, work, i, scratch=None)
         fz_tot += fz
         mx_tot += mx
         mz_tot += mz
-    qg, fy_g, mx_g = guard_on_wheelset(par, s, yw - yg, ywd - ygd, ph)
-    fy_tot += fy_g
-    mx_tot += mx_g
-    q_rail = q_tot
+    qg, fy_g, fz_g, mx_g, mz_g, q_dev = devices_on_wheel(par, s, ws, track, ywr, ywr_d,
+                                                         psi_rel, work, i)
+    fy_tot, fz_tot, mx_tot, mz_tot = fy_tot + fy_g, fz_tot + fz_g, mx_tot + mx_g, mz_tot + mz_g
+    q_rail = q_tot + q_dev
     work[i, W_BED] = 0.0
-    if par[P_GUIDE_ON] > 0.0:  # (off, work[i, W_GUIDE] stays 0)
-        dz0, dzd0 = contact_rise(s, zw, zwd, ph, phd, r0, b, 0.0, 0.0, ywr_d, zg, zgd)
-        gfy, gfz, gmx, gmz, gq = guide_on_wheel(par, s, ywr, ywr_d, dz0, dzd0, psi_rel, ph,
-                                                work, i)
-        fy_tot, fz_tot, mx_tot, mz_tot = fy_tot + gfy, fz_tot + gfz, mx_tot + gmx, mz_tot + gmz
-        q_rail += gq
     f_rail = rail_lateral_force(par, s, yr, yrd, yg, ygd, ycr_w / p if p > 0.0 else 0.0, p,
                                 q_rail)
     work[i, W_P] = p
@@ -494,6 +491,50 @@ def guide_on_wheel(par, s, ywr, ywr_d, dz0, dzd0, psi_rel, ph, work, i):
 
 
 @kernel
+def devices_on_wheel(par, s, ws, track, ywr, ywr_d, psi_rel, work, i):
+    """The track's guard and the axle box's guide at wheel i: (Q_G, F_y, F_z, M_x, M_z on the
+    wheelset, outward force on the rail). A guard with a top (P_GUARD_H > 0) is climbed over
+    once the flange tip is above it, and ridden on while the tip is less deep below its top
+    than the flange back is past its face (``guard_with_top``); the paper's has no top."""
+    yw, zw, ph, psi, ywd, zwd, phd, psd = ws
+    yg, ygd, psi_r, zg, zgd = track
+    dz0, dzd0 = 0.0, 0.0
+    if par[P_GUARD_H] > 0.0 or par[P_GUIDE_ON] > 0.0:
+        dz0, dzd0 = contact_rise(s, zw, zwd, ph, phd, par[P_R0], par[P_ROLL_ARM], 0.0, 0.0,
+                                 ywr_d, zg, zgd)
+    qg, fy, mx = guard_on_wheelset(par, s, yw - yg, ywd - ygd, ph)
+    fz = 0.0
+    mz = 0.0
+    if qg > 0.0 and par[P_GUARD_H] > 0.0:
+        qg, fy, fz, mx = guard_with_top(par, s, yw - yg, ph, dz0, dzd0, qg, fy, mx)
+    q_rail = 0.0
+    if par[P_GUIDE_ON] > 0.0:  # (off, work[i, W_GUIDE] stays 0)
+        gfy, gfz, gmx, gmz, q_rail = guide_on_wheel(par, s, ywr, ywr_d, dz0, dzd0, psi_rel, ph,
+                                                    work, i)
+        fy, fz, mx, mz = fy + gfy, fz + gfz, mx + gmx, mz + gmz
+    return qg, fy, fz, mx, mz, q_rail
+
+
+@kernel
+def guard_with_top(par, s, y_track, ph, dz0, dzd0, qg, fy, mx):
+    """The guard as a body of height P_GUARD_H above the rail top and width P_GUARD_W, the
+    flange back pressing it by ``pen``: climbed over (nothing) once the flange tip is above
+    its top or past its width, ridden on (its stiffness and damping upward, at the guard's arm)
+    while the tip is less deep below the top than ``pen``; else the face force (Q_G, F_y, M_x)
+    given. Returns (Q_G, F_y, F_z, M_x)."""
+    pen = -s * y_track - par[P_GUARD_GAP]
+    dv = par[P_GUARD_H] + par[P_H_END] - dz0  # the flange tip below the guard's top
+    if dv <= 0.0 or pen >= par[P_GUARD_W]:
+        return 0.0, 0.0, 0.0, 0.0
+    if dv < pen:
+        p = par[P_GUARD_K] * dv - par[P_GUARD_C] * dzd0
+        if p <= 0.0:
+            return 0.0, 0.0, 0.0, 0.0
+        return 0.0, 0.0, p, s * par[P_GUARD_ARM] * math.cos(ph) * p
+    return qg, fy, 0.0, mx
+
+
+@kernel
 def derailed_wheel(par, p_static, s, ws, rail, track, work, i, ywr, ywr_d):
     """A wheel past its contact tables after a derailment (``derailed.off_rail``): fills row i
     of ``work`` and returns (handled, F_y, F_z, M_x, M_z on the wheelset, force on the rail);
@@ -513,21 +554,15 @@ def derailed_wheel(par, p_static, s, ws, rail, track, work, i, ywr, ywr_d):
         return False, 0.0, 0.0, 0.0, 0.0, 0.0
     psi_rel = psi - psi_r
     fy, fz, mx, mz = contact_moments(s, q_w, load, 0.0, arm, rr, 0.0, psi_rel, ph)
-    work[i, W_GUIDE] = 0.0
-    if par[P_GUIDE_ON] > 0.0:
-        gfy, gfz, gmx, gmz, gq = guide_on_wheel(par, s, ywr, ywr_d, dz0, dzd0, psi_rel, ph,
-                                                work, i)
-        fy += gfy
-        fz += gfz
-        mx += gmx
-        mz += gmz
-        q_r += gq
-    f_rail = rail_lateral_force(par, s, yr, yrd, yg, ygd, 0.0, 0.0, q_r)
+    qg, fy_g, fz_g, mx_g, mz_g, q_dev = devices_on_wheel(par, s, ws, track, ywr, ywr_d,
+                                                         psi_rel, work, i)
+    fy, fz, mx, mz = fy + fy_g, fz + fz_g, mx + mx_g, mz + mz_g
+    f_rail = rail_lateral_force(par, s, yr, yrd, yg, ygd, 0.0, 0.0, q_r + q_dev)
     p = load if load > 0.0 else 0.0
     work[i, W_P] = p
     work[i, W_Q] = q_w
     work[i, W_QW] = q_w
-    work[i, W_QG] = 0.0
+    work[i, W_QG] = qg
     work[i, W_TX] = 0.0
     work[i, W_T] = 0.0
     work[i, W_YWR] = ywr

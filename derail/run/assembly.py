@@ -100,6 +100,7 @@ def _kernel_parameters(d, veh, tables, rail, guard, offsets) -> np.ndarray:
     par[L.P_GUARD_K] = guard.stiffness
     par[L.P_GUARD_C] = guard.damping
     par[L.P_GUARD_ARM] = tr["back_to_back"] / 2.0
+    par[L.P_GUARD_H], par[L.P_GUARD_W] = guard.height, guard.width
     par[L.P_GEO_Y0] = tables.y_wr[0]
     par[L.P_GEO_STEP] = tables.step
     par[L.P_Y_JUMP] = tables.y_jump

@@ -28,10 +28,13 @@ from derail.errors import InputError
 from derail.studies.options import CurveOptions
 
 #: the devices a study compares: none, the axle boxes' L-shaped guides
-#: (``derail.track.off_rail.Guides``), the paper's guard inside the gauge (Eq. 19-20, a
-#: linear spring past its gap: it holds the wheelset at any offset, so its containment limit
-#: is an upper bound; it is not a guard a wheel can climb over)
+#: (``derail.track.off_rail.Guides``), the paper's guard inside the gauge (Eq. 19-20) given a
+#: top GUARD_TOP above the rail top, so that a wheel can climb over it
+#: (``derail.track.rail.Guard.height``)
 DEVICES = ("none", "guides", "guard")
+#: m: the guard's top above the rail top in the study (estimate: no guard's height was in
+#: reach; a flange lifted 80 mm, its height and this, climbs it)
+GUARD_TOP = 0.05
 #: the containment bracket's top, as a multiple of the derailment limit
 CAP = 4.0
 
@@ -69,7 +72,7 @@ class ContainmentOptions:
             d = "none" if device == "guides" else device
             if d not in [x for x, _ in out]:
                 out.append((d, CurveOptions(**dict(self.curve, frequencies=list(
-                    self.frequencies), guard=d == "guard")).validated()))
+                    self.frequencies), guard=d == "guard"), scenario=_guard(d)).validated()))
         return out
 
     def containment_curve(self, device: str, f: float, limit_m: float) -> CurveOptions:
@@ -77,22 +80,28 @@ class ContainmentOptions:
         top = min(self.curve.get("amp_max_m", 1.0), CAP * limit_m)
         scenario = {"guides": {"enabled": device == "guides"},
                     "solver": {"after_derailment": self.after_derailment_s},
-                    "track": {"containment_offset": self.containment_offset_m}}
+                    "track": {"containment_offset": self.containment_offset_m,
+                              **_guard(device).get("track", {})}}
         return CurveOptions(**dict(self.curve, frequencies=[f], guard=device == "guard",
                                    amp_min_m=0.0, amp_max_m=top,
                                    limit="containment", search="bracket", scan_step_m=0.0,
                                    check_monotonic=False, scenario=scenario)).validated()
 
 
+def _guard(device: str) -> dict:
+    return {"track": {"guard": {"height": GUARD_TOP}}} if device == "guard" else {}
+
+
 def containment(opts: ContainmentOptions, out, *, workers=None, scheduler=None, progress=None,
                 fresh: bool = False) -> dict:
     """Every curve of the study into ``out`` (a folder: DEVICE-derailment.h5, and
-    DEVICE-containment-F.h5 per frequency F, each resumable as a limit curve). Returns
+    DEVICE-containment-F.h5 per frequency F, each resumable as a limit curve; the points on
+    the local cores through the one sweep driver, ``engine.sweep``). Returns
     {(device, "derailment"): the curve's points, (device, "containment"): a point per
     frequency, dicts with ``frequency_hz``, ``limit_amplitude_m`` (NaN: none found) and
     ``note``}."""
-    from concurrent.futures import ThreadPoolExecutor
-
+    from derail.studies.engine import sweep
+    from derail.studies.executor import Executor
     from derail.studies.limit_curve import BracketError, limit_curve
 
     opts = opts.validated()
@@ -144,7 +153,16 @@ def containment(opts: ContainmentOptions, out, *, workers=None, scheduler=None, 
             row["note"] or f"{row['limit_amplitude_m'] * 1e3:.0f} mm"))
         return device, row
 
-    with ThreadPoolExecutor(max(1, workers or 2)) as pool:
-        for device, row in pool.map(one, tasks):
-            res.setdefault((device, "containment"), []).append(row)
+    def solve(task, finished, _report):  # one point: its own curve, on one thread
+        device, row = one(task)
+        finished({**row, "device": device})
+        return []
+
+    points = sweep(Executor(workers), tasks, solve, key=lambda p: (p["device"],
+                                                                   p["frequency_hz"]),
+                   total=len(tasks), known={})
+    for device, f, _ in tasks:
+        row = dict(points[(device, f)])
+        row.pop("device")
+        res.setdefault((device, "containment"), []).append(row)
     return res

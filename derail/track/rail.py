@@ -174,9 +174,15 @@ class Guard:
     gap: float = 0.03             # m, u_G: flange-back clearance to the guard
     stiffness: float = 15.0e6     # N/m, k_Gy
     damping: float = 7.756e3      # N s/m, c_Gy
+    #: m, its top above the rail top; 0: the paper's, a spring without a top that no wheel
+    #: climbs. With a top, a flange tip lifted above it climbs over, and one less deep below
+    #: it than its back is past the face rides on it (docs/post-derailment.md)
+    height: float = 0.0
+    #: m, its width: a flange back pressed past it has crossed it
+    width: float = 0.05
 
     def __post_init__(self):
-        for name in ("gap", "stiffness", "damping"):
+        for name in ("gap", "stiffness", "damping", "height", "width"):
             v = getattr(self, name)
             if not isinstance(v, (int, float)) or math.isnan(v) or v < 0.0:
                 raise InputError(f"guard {name} must be a number >= 0, got {v!r}")

@@ -115,3 +115,23 @@ def test_a_guide_stops_or_rides_over():
     q, fz, size = kd.guide(par, -0.25, 0.0, -0.06, 0.0)  # 10 mm deep, 50 mm over the head
     assert fz == pytest.approx(2e8 * 0.01) and q == 0.0
     assert kd.guide(par, -0.28, 0.0, -0.17, 0.0) == (0.0, 0.0, 0.0)  # crossed the rail
+
+
+def test_a_guard_with_a_top_is_climbed_over_or_ridden_on():
+    """The paper's guard given a top 50 mm above the rail: pressed by its flange back with the
+    tip well below the top, it pushes as the paper's does; with the tip lifted above its top
+    it holds nothing (climbed over); less deep below the top than past the face, the flange
+    rides on it (its stiffness, upward); past its width it has been crossed."""
+    from derail.kernels import wheel_rail as wr
+
+    par = _par()
+    par[L.P_GUARD_ON], par[L.P_GUARD_GAP], par[L.P_GUARD_K] = 1.0, 0.03, 15e6
+    par[L.P_GUARD_H], par[L.P_GUARD_W], par[L.P_GUARD_ARM] = 0.05, 0.05, 0.68
+    s, y = -1.0, 0.04  # the right wheel moved inward 40 mm: 10 mm into the guard
+    qg, fy, mx = wr.guard_on_wheelset(par, s, y, 0.0, 0.0)
+    assert qg == pytest.approx(15e6 * 0.01)
+    assert wr.guard_with_top(par, s, y, 0.0, 0.0, 0.0, qg, fy, mx) == (qg, fy, 0.0, mx)
+    assert wr.guard_with_top(par, s, y, 0.0, 0.09, 0.0, qg, fy, mx) == (0.0, 0.0, 0.0, 0.0)
+    q, f_y, f_z, m_x = wr.guard_with_top(par, s, y, 0.0, 0.075, 0.0, qg, fy, mx)  # 5 mm deep
+    assert q == 0.0 and f_y == 0.0 and f_z == pytest.approx(15e6 * 0.005)
+    assert wr.guard_with_top(par, s, 0.09, 0.0, 0.0, 0.0, qg, fy, mx) == (0.0, 0.0, 0.0, 0.0)
