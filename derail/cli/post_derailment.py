@@ -70,10 +70,7 @@ def containment(
             res = study(opts, out, workers=workers, scheduler=scheduler, progress=bar.update,
                         fresh=fresh)
         rows = _rows(res, opts)
-        csv = out / "containment.csv"
-        csv.write_text("device,frequency_hz,derailment_limit_m,containment_limit_m,note\n"
-                       + "".join(f"{r['device']},{r['frequency_hz']:g},{r['derailment_m']:.6g},"
-                                 f"{r['containment_m']:.6g},\"{r['note']}\"\n" for r in rows))
+        csv = _write_csv(out / "containment.csv", rows)
         fig = containment_figure(res, out / "containment.png",
                                  title=f"derailment and containment ({offset:g} m within "
                                        f"{after:g} s) limits, artificial wave, {speed:g} km/h")
@@ -86,6 +83,20 @@ def containment(
         typer.echo(f"{r['device']:>7} {r['frequency_hz']:6.2f} {_mm(r['derailment_m']):>11} "
                    f"{_mm(r['containment_m']):>12}  {r['note']}")
     typer.echo(f"wrote {csv}, {fig} and the curves in {out} ({elapsed(wall, 'study')})")
+
+
+def _write_csv(path: Path, rows) -> Path:
+    """The study's table, a row per device and frequency (limits in m, NaN: none found)."""
+    import csv
+
+    with open(path, "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["device", "frequency_hz", "derailment_limit_m", "containment_limit_m",
+                    "note"])
+        for r in rows:
+            w.writerow([r["device"], f"{r['frequency_hz']:g}", f"{r['derailment_m']:.6g}",
+                        f"{r['containment_m']:.6g}", r["note"]])
+    return path
 
 
 def _rows(res, opts) -> list:
