@@ -105,8 +105,10 @@ def _integrate(model: Model, y, t_end, progress, stop) -> _Run:
         for key, slot in _TOTAL_SLOTS.items():
             run.totals[key] += int(run.info[slot])
         last = k1 < n_steps and run.status == L.STATUS_DONE
-        if after > 0.0 and run.status == L.STATUS_DERAILED:  # on until t_derail + after
-            last = k1 < n_more and run.info[L.I_TIME] + after > k1 * dt + 0.5 * dt
+        if after > 0.0 and run.status == L.STATUS_DERAILED:  # on until t_derail + after,
+            # unless the loop stopped inside this chunk: the body past its overturning roll
+            last = (k1 < n_more and run.info[L.I_TIME] + after > k1 * dt + 0.5 * dt
+                    and not abs(y[L.body_dof_slot(L.CB_ROLL)]) > model.par[L.P_ROLL_LIMIT])
         # the last record of a chunk is the first of the next: keep it once
         run.n += got - 1 if last else got
         if progress is not None:
@@ -142,6 +144,7 @@ def post_derailment(run: _Run, model: Model) -> dict:
         return float(a[k]), float(ta[k])
 
     ws = [peak(off[:, j]) for j in range(L.N_WHEELSET)]
+    body_peak, roll_peak = peak(body), peak(roll)
     limit = float(model.scenario.data["track"]["containment_offset"])
     worst = int(np.argmax([w[0] for w in ws]))
     # the run ends early once the body has rolled past its overturning roll: not contained
@@ -150,8 +153,8 @@ def post_derailment(run: _Run, model: Model) -> dict:
            "until_s": float(t[-1]),
            "wheelset_offset_m": [w[0] for w in ws], "wheelset_offset_time_s": [w[1] for w in ws],
            "largest_offset_wheelset": worst + 1,
-           "body_offset_m": peak(body)[0], "body_offset_time_s": peak(body)[1],
-           "body_roll_rad": peak(roll)[0], "body_roll_time_s": peak(roll)[1],
+           "body_offset_m": body_peak[0], "body_offset_time_s": body_peak[1],
+           "body_roll_rad": roll_peak[0], "body_roll_time_s": roll_peak[1],
            "max_bed_force_N": float(max(0.0, np.max(run.indices[:, L.IX_BED_MAX]))),
            "guides": bool(model.par[L.P_GUIDE_ON] > 0.0), "overturned": overturned,
            "containment_offset_m": limit,

@@ -164,3 +164,20 @@ def test_the_largest_offset_converges_with_the_step(kobe):
     b = max(half.info["post_derailment"]["wheelset_offset_m"])
     assert a > 0.1  # it did leave its track
     assert b == pytest.approx(a, rel=0.05)
+
+
+def test_a_car_overturning_after_its_derailment_ends_the_run_there():
+    """Shaken far past its limit (1 m at 2 Hz) with guides, the car rolls past its overturning
+    roll within the 2 s after its derailment: the run ends at that step, not contained, and
+    its records run on in output steps to it (none after, none stale)."""
+    res = simulate(load_scenario("artificial_wave", {
+        "excitation.lateral.amplitude": 1.0, "excitation.lateral.frequency": 2.0,
+        "duration": 3.3, "solver.after_derailment": 2.0, "guides.enabled": True,
+        "track.containment_offset": 0.5}))
+    post = res.info["post_derailment"]
+    assert res.derailed and post["overturned"] and post["contained"] is False
+    assert post["until_s"] < res.derail_time + 2.0
+    step = res.scenario["solver"]["output_dt"]
+    assert np.max(np.diff(res.time)) == pytest.approx(step, rel=1e-6)
+    roll = res.state[-1, L.body_dof_slot(L.CB_ROLL)]
+    assert abs(roll) > res.parameters["par"]["roll_limit"]
