@@ -450,8 +450,11 @@ def wheel_contact(par, geo, p_static, s, ws, rail, track, work, i, scratch=None)
         fz_tot += fz
         mx_tot += mx
         mz_tot += mz
-    qg, fy_g, fz_g, mx_g, mz_g, q_dev = devices_on_wheel(par, s, ws, track, ywr, ywr_d,
-                                                         psi_rel, work, i)
+    dz0, dzd0 = 0.0, 0.0  # the devices' need of the wheel's rise
+    if par[P_GUARD_H] > 0.0 or par[P_GUIDE_ON] > 0.0:
+        dz0, dzd0 = contact_rise(s, zw, zwd, ph, phd, r0, b, 0.0, 0.0, ywr_d, zg, zgd)
+    qg, fy_g, fz_g, mx_g, mz_g, q_dev = devices_on_wheel(par, s, ws, track, ywr, ywr_d, dz0,
+                                                         dzd0, psi_rel, work, i)
     fy_tot, fz_tot, mx_tot, mz_tot = fy_tot + fy_g, fz_tot + fz_g, mx_tot + mx_g, mz_tot + mz_g
     q_rail = q_tot + q_dev
     work[i, W_BED] = 0.0
@@ -491,17 +494,15 @@ def guide_on_wheel(par, s, ywr, ywr_d, dz0, dzd0, psi_rel, ph, work, i):
 
 
 @kernel
-def devices_on_wheel(par, s, ws, track, ywr, ywr_d, psi_rel, work, i):
-    """The track's guard and the axle box's guide at wheel i: (Q_G, F_y, F_z, M_x, M_z on the
-    wheelset, outward force on the rail). A guard with a top (P_GUARD_H > 0) is climbed over
-    once the flange tip is above it, and ridden on while the tip is less deep below its top
-    than the flange back is past its face (``guard_with_top``); the paper's has no top."""
+def devices_on_wheel(par, s, ws, track, ywr, ywr_d, dz0, dzd0, psi_rel, work, i):
+    """The track's guard and the axle box's guide at wheel i, whose contact point has risen
+    dz0 (rate dzd0; ``contact_rise`` at rigid height 0, needed only by a guard with a top or
+    the guides): (Q_G, F_y, F_z, M_x, M_z on the wheelset, outward force on the rail). A guard
+    with a top (P_GUARD_H > 0) is climbed over once the flange tip is above it, and ridden on
+    while the tip is less deep below its top than the flange back is past its face
+    (``guard_with_top``); the paper's has no top."""
     yw, zw, ph, psi, ywd, zwd, phd, psd = ws
     yg, ygd, psi_r, zg, zgd = track
-    dz0, dzd0 = 0.0, 0.0
-    if par[P_GUARD_H] > 0.0 or par[P_GUIDE_ON] > 0.0:
-        dz0, dzd0 = contact_rise(s, zw, zwd, ph, phd, par[P_R0], par[P_ROLL_ARM], 0.0, 0.0,
-                                 ywr_d, zg, zgd)
     qg, fy, mx = guard_on_wheelset(par, s, yw - yg, ywd - ygd, ph)
     fz = 0.0
     mz = 0.0
@@ -554,8 +555,8 @@ def derailed_wheel(par, p_static, s, ws, rail, track, work, i, ywr, ywr_d):
         return False, 0.0, 0.0, 0.0, 0.0, 0.0
     psi_rel = psi - psi_r
     fy, fz, mx, mz = contact_moments(s, q_w, load, 0.0, arm, rr, 0.0, psi_rel, ph)
-    qg, fy_g, fz_g, mx_g, mz_g, q_dev = devices_on_wheel(par, s, ws, track, ywr, ywr_d,
-                                                         psi_rel, work, i)
+    qg, fy_g, fz_g, mx_g, mz_g, q_dev = devices_on_wheel(par, s, ws, track, ywr, ywr_d, dz0,
+                                                         dzd0, psi_rel, work, i)
     fy, fz, mx, mz = fy + fy_g, fz + fz_g, mx + mx_g, mz + mz_g
     f_rail = rail_lateral_force(par, s, yr, yrd, yg, ygd, 0.0, 0.0, q_r + q_dev)
     p = load if load > 0.0 else 0.0

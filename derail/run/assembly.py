@@ -24,6 +24,7 @@ from derail.run.scenario import (
     irregularity_for,
     kmh_to_m_s,
     load_scenario,
+    off_rail_tables,
 )
 from derail.track.rail import Guard, RailParameters
 from derail.vehicle.criteria import JUMP_LOAD_SHARE, climb_end, overturning_roll
@@ -314,9 +315,7 @@ def build_model(scenario, dof_mask=None) -> Model:
         minv = np.where(dof_mask_array(dof_mask), minv, 0.0)
     grav = gravity_vector(veh)
     par = _kernel_parameters(d, veh, tables, rail, guard, offsets)
-    from derail.run.scenario import _containment
-
-    _off_rail_parameters(par, d, tables, *_containment(sc))
+    _off_rail_parameters(par, d, tables, *off_rail_tables(sc))
     check_step(sc, par[L.P_KRY], rail.m_r)
     ext0, ext1 = _external_forces(d, par)
     ttab, xtab, track_info = _track_tables(sc, par, offsets)

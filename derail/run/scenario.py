@@ -17,6 +17,7 @@ from derail._data import DATA
 from derail.errors import InputError
 from derail.io import read_toml
 from derail.kernels import layout as L
+from derail.track import off_rail
 
 SCENARIO_DIR = DATA / "scenarios"
 
@@ -218,9 +219,11 @@ def _check_override(key: str) -> None:
                          f"of {sorted(k for k in DEFAULTS if isinstance(DEFAULTS[k], dict))}")
 ALLOWED["derailment"] = {"criterion"}
 ALLOWED["structure"] = {"period", "damping", "vertical_period"}
-ALLOWED["guides"] = {"enabled", "gap", "clearance", "stiffness", "damping", "friction", "arm"}
-ALLOWED["track.bed"] = {"depth", "stiffness", "damping", "friction"}
-ALLOWED["track.faces"] = {"stiffness", "damping"}
+#: the tables of what a wheel meets after its derailment, one per dataclass of
+#: derail.track.off_rail (their keys are its fields)
+OFF_RAIL_TABLES = (("track.bed", off_rail.Bed), ("track.faces", off_rail.Faces),
+                   ("guides", off_rail.Guides))
+ALLOWED.update({section: off_rail.keys(cls) for section, cls in OFF_RAIL_TABLES})
 
 
 def _check_keys(sc: Scenario) -> None:
@@ -317,7 +320,7 @@ def _validate(sc: Scenario) -> None:
         raise InputError(f"solver.slender_strips must be an integer from 0 (the base grid's) "
                          f"to 400, got {ss!r}", path=where)
     choice("derailment.criterion", L.CRITERION_NAMES)
-    _containment(sc)
+    off_rail_tables(sc)
     _numerical(sc)
     _check_irregularity(sc)
     from derail.track.structure import check_structure
@@ -351,22 +354,12 @@ def _validate(sc: Scenario) -> None:
                              path=where)
 
 
-def _containment(sc: Scenario):
-    """The bed, faces and guides a run after its derailment uses, each checked as a table of
-    ``derail.track.off_rail`` (unknown keys and bad values named with the file)."""
-    from derail.track import off_rail as C
-
-    d = sc.data
+def off_rail_tables(sc: Scenario) -> tuple:
+    """(Bed, Faces, Guides) of ``derail.track.off_rail`` from the scenario's tables (their
+    keys checked by ``_check_keys``; a bad value named with the file)."""
     try:
-        return (C.table("track.bed", C.Bed, d["track"].get("bed")),
-                C.table("track.faces", C.Faces, d["track"].get("faces")),
-                C.table("guides", C.Guides, d.get("guides")))
-    except TypeError as exc:
-        raise InputError(f"[track.bed] / [track.faces] / [guides]: {exc}",
-                         path=sc.path or None) from None
+        return tuple(cls(**(_leaf(sc, section) or {})) for section, cls in OFF_RAIL_TABLES)
     except InputError as exc:
-        if exc.path is not None:
-            raise
         raise InputError(str(exc), path=sc.path or None) from None
 
 

@@ -76,7 +76,8 @@ class ContainmentOptions:
         return out
 
     def containment_curve(self, device: str, f: float, limit_m: float) -> CurveOptions:
-        """The containment curve at frequency f over its bracket from the derailment limit."""
+        """The containment curve at frequency f, bracketed from 0 to CAP times the derailment
+        limit ``limit_m`` (or ``amp_max_m``, if lower)."""
         top = min(self.curve.get("amp_max_m", 1.0), CAP * limit_m)
         scenario = {"guides": {"enabled": device == "guides"},
                     "solver": {"after_derailment": self.after_derailment_s},
@@ -102,7 +103,7 @@ def containment(opts: ContainmentOptions, out, *, workers=None, scheduler=None, 
     ``note``}."""
     from derail.studies.engine import sweep
     from derail.studies.executor import Executor
-    from derail.studies.limit_curve import BracketError, limit_curve
+    from derail.studies.limit_curve import BracketError, DivergedRun, limit_curve
 
     opts = opts.validated()
     out = Path(out)
@@ -143,9 +144,7 @@ def containment(opts: ContainmentOptions, out, *, workers=None, scheduler=None, 
                 raise
             row = {"frequency_hz": f, "limit_amplitude_m": float("nan"),
                    "note": f"contained up to {co.amp_max_m * 1e3:g} mm"}
-        except InputError as exc:
-            if "diverged" not in str(exc):
-                raise
+        except DivergedRun as exc:
             row = {"frequency_hz": f, "limit_amplitude_m": float("nan"),
                    "note": f"a run diverged ({exc}): no limit"}
         done.append(task)

@@ -81,6 +81,10 @@ class BracketError(InputError):
         self.safe_at_max = safe_at_max
 
 
+class DivergedRun(InputError):
+    """A run of the search diverged: the point has no limit (a diverged run is never one)."""
+
+
 def solve_point(evaluate, f: float, opts: CurveOptions, on_run=None, guess=None,
                 slope=None) -> CurvePoint:
     """Bisection, the bracket or margin search (from ``guess``, a neighbour's limit, and
@@ -91,7 +95,7 @@ def solve_point(evaluate, f: float, opts: CurveOptions, on_run=None, guess=None,
     def run(a):
         r = evaluate(f, a)
         if r["status"] not in (0, 1):
-            raise InputError(f"the run at {f:g} Hz, {a * 1e3:g} mm diverged (status "
+            raise DivergedRun(f"the run at {f:g} Hz, {a * 1e3:g} mm diverged (status "
                              f"{r['status']}): the model cannot follow this shaking (a "
                              "diverged run is never a point); lower `amp_max_m`, or set a shorter "
                              "solver.dt_tread in the scenario of CurveOptions")

@@ -107,15 +107,6 @@ class Guides:
 SLIP_V = 0.1
 
 
-def table(owner: str, cls, raw):
-    """A dataclass of the scenario's table ``raw`` (None: the defaults), with unknown keys
-    named."""
-    raw = raw or {}
-    if not isinstance(raw, dict):
-        raise InputError(f"[{owner}] must be a table, got {raw!r}")
-    known = {f.name for f in dataclasses.fields(cls)}
-    unknown = sorted(set(raw) - known)
-    if unknown:
-        raise InputError(f"[{owner}] has unknown keys {unknown}; expected some of "
-                         f"{sorted(known)}")
-    return cls(**raw)
+def keys(cls) -> set:
+    """The keys a scenario table of ``cls`` may have (its fields)."""
+    return {f.name for f in dataclasses.fields(cls)}
