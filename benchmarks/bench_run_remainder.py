@@ -119,7 +119,11 @@ def main() -> None:
                      f"{'; '.join(moved) or 'none'} |")
     pts = one["points"]
     total = sum(p["run_wall_s"] for p in pts)
-    chains = [pts[k:k + 3] for k in range(0, len(pts), 3)]
+    from derail.studies.engine import chains as cut
+    from derail.studies.options import CurveOptions
+
+    by_f = {p["f"]: p for p in pts}  # the curve's own chains, as the sweep cuts them
+    chains = [[by_f[f] for f in c] for c in cut(by_f, CurveOptions(frequencies=[1.0]).chain)]
     chain_s = [sum(p["run_wall_s"] for p in c) for c in chains]
     lines += [
         "",
@@ -132,7 +136,7 @@ def main() -> None:
         "| " + " | ".join(f"{p['runs']} ({p['safe_runs']}), {p['run_wall_s']:.1f} s"
                           for p in pts) + " |",
         "",
-        "Chains (three neighbours each, `engine.chains`): "
+        "Chains (`engine.chains`, as the sweep cuts them): "
         + ", ".join(f"{c[0]['f']:g}-{c[-1]['f']:g} Hz {s:.1f} s" for c, s in
                     zip(chains, chain_s, strict=True))
         + f"; on two threads the wall is at least the longest chain ({max(chain_s):.1f} s) and "
