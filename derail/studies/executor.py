@@ -115,9 +115,14 @@ def dask_client(scheduler):
         # (Ctrl-C) would print heartbeat tracebacks that say nothing to the user
         os.environ.setdefault("DASK_LOGGING__DISTRIBUTED", "critical")
         try:
-            cluster = LocalCluster(n_workers=os.cpu_count() or 1, threads_per_worker=1,
-                                   processes=True, dashboard_address=None)
-            client = Client(cluster)
+            with _sigint_deferred() as got:  # the workers start whole, then Ctrl-C acts
+                cluster = LocalCluster(n_workers=os.cpu_count() or 1, threads_per_worker=1,
+                                       processes=True, dashboard_address=None)
+                client = Client(cluster)
+            if got:
+                client.close()
+                cluster.close()
+                raise KeyboardInterrupt
         except BaseException:  # Ctrl-C while the cluster starts
             _quiet_cluster_logs()  # its half-started workers' tasks log at garbage collection
             _abandon_local_clusters()
@@ -137,6 +142,24 @@ def dask_client(scheduler):
             except BaseException:
                 _abandon_local_clusters()
                 raise
+
+
+@contextmanager
+def _sigint_deferred():
+    """Ctrl-C waits for the block (it yields a list that holds the signal if one came): a
+    worker process interrupted while its nanny spawns it prints the spawn's own traceback
+    from a process of its own, which no handler here can quiet. Only in the main thread."""
+    import signal
+
+    got = []
+    if threading.current_thread() is not threading.main_thread():
+        yield got
+        return
+    old = signal.signal(signal.SIGINT, lambda signum, frame: got.append(signum))
+    try:
+        yield got
+    finally:
+        signal.signal(signal.SIGINT, old)
 
 
 #: how long a scheduler may take to answer [s]; the wait holds whatever the peer does
