@@ -3,7 +3,9 @@ vehicles, materials, scenarios, records) and reads it through importlib.resource
 builds the wheel, installs it into a fresh virtual environment (its dependencies are this
 environment's, made visible by a path file, so nothing is downloaded but the build backend)
 and, from a folder outside the repository, runs ``derail geometry --json``, ``derail run`` on a
-scenario file given by path, and the README's Python block."""
+scenario file given by path, the README's Python block and ``derail paper --quick``; every
+module of the checkout is in the wheel (setuptools finds the packages: a list by hand had
+left one out)."""
 
 import json
 import os
@@ -11,6 +13,7 @@ import re
 import subprocess
 import sys
 import sysconfig
+import zipfile
 from pathlib import Path
 
 import pytest
@@ -34,6 +37,8 @@ def installed(tmp_path_factory):
     subprocess.run([*pip, "wheel", "--no-deps", "-q", "-w", str(tmp / "dist"), str(ROOT)],
                    check=True, cwd=tmp)
     wheel = next((tmp / "dist").glob("derail-*.whl"))
+    with zipfile.ZipFile(wheel) as z:
+        (tmp / "names.txt").write_text("\n".join(z.namelist()))
     venv = tmp / "venv"
     subprocess.run([sys.executable, "-m", "venv", "--without-pip", str(venv)], check=True)
     py = venv / "bin" / "python"
@@ -48,6 +53,15 @@ def installed(tmp_path_factory):
     away = tmp / "elsewhere"
     away.mkdir()
     return venv, away
+
+
+def test_every_module_of_the_checkout_is_in_the_wheel(installed):
+    venv, away = installed
+    names = set((away.parent / "names.txt").read_text().splitlines())
+    expect = {"derail/" + p.relative_to(ROOT / "derail").as_posix()
+              for p in (ROOT / "derail").rglob("*.py")}
+    expect |= {"derail/data/__init__.py", "derail/docs/__init__.py"}
+    assert expect - names == set()
 
 
 def _clean_env():
@@ -99,3 +113,11 @@ def test_the_readme_python_block(installed):
     r = _run(venv, away, [str(venv / "bin" / "python"), "-c", code])
     assert r.returncode == 0, r.stderr[-2000:]
     assert (away / "wave.h5").exists() and (away / "curve.h5").exists()
+
+
+def test_the_paper_report_from_the_wheel(installed):
+    venv, away = installed
+    r = _run(venv, away, [str(venv / "bin" / "derail"), "paper", "--quick", "-o",
+                          str(away / "paper")])
+    assert r.returncode == 0, r.stderr[-2000:]
+    assert (away / "paper" / "report.md").exists()
