@@ -119,12 +119,13 @@ def _integrate(model: Model, y, t_end, progress, stop) -> _Run:
     return run
 
 
-def post_derailment(run: _Run, model: Model) -> dict:
+def post_derailment(run: _Run, model: Model, y_end) -> dict:
     """What a run that went on after its derailment measured from then on (docs/
     post-derailment.md): per wheelset the largest lateral offset from its track position and
     when, the car body's largest offset (from the mean of the wheelsets' track positions) and
     roll, the largest force of the bed on a wheel, and whether the scenario's containment
-    offset was passed."""
+    offset was passed. ``y_end``: the state the run ended in (the records are every
+    ``output_dt``, so the last record may come before the step the run stopped at)."""
     n = run.n
     t = run.out_t[:n]
     t_d = float(run.info[L.I_TIME])
@@ -147,8 +148,10 @@ def post_derailment(run: _Run, model: Model) -> dict:
     body_peak, roll_peak = peak(body), peak(roll)
     limit = float(model.scenario.data["track"]["containment_offset"])
     worst = int(np.argmax([w[0] for w in ws]))
-    # the run ends early once the body has rolled past its overturning roll: not contained
-    overturned = bool(abs(roll[-1]) > model.par[L.P_ROLL_LIMIT])
+    # the run ends early once the body has rolled past its overturning roll (its derailment
+    # itself, or later): not contained
+    overturned = bool(int(run.info[L.I_MODE]) == L.MODE_OVERTURNING
+                      or abs(y_end[L.body_dof_slot(L.CB_ROLL)]) > model.par[L.P_ROLL_LIMIT])
     out = {"after_s": float(model.scenario.data["solver"]["after_derailment"]),
            "until_s": float(t[-1]),
            "wheelset_offset_m": [w[0] for w in ws], "wheelset_offset_time_s": [w[1] for w in ws],
@@ -307,7 +310,7 @@ def simulate(scenario, *, duration: float | None = None, initial=None, dof_mask=
               "landing_steps": int(run.info[L.I_LANDING_STEPS]),
               **model.track_info}
     if float(model.scenario.data["solver"]["after_derailment"]) > 0.0 and derailed:
-        info_d["post_derailment"] = post_derailment(run, model)
+        info_d["post_derailment"] = post_derailment(run, model, y)
     return Result(time=run.out_t[:n].copy(), state=run.out_y[:n].copy(), wheel=wheel,
                   status=run.status, derailed=derailed,
                   derail_mode=mode if derailed else "",

@@ -61,3 +61,17 @@ def test_a_point_contained_up_to_the_top_has_no_limit(tmp_path):
     (row,) = containment(opts, tmp_path, workers=1)[("none", "containment")]
     assert row["limit_amplitude_m"] != row["limit_amplitude_m"]  # NaN
     assert row["note"] == "contained up to 100 mm"
+
+
+def test_a_car_that_overturns_is_past_the_containment_limit(tmp_path):
+    """The definition (docs/post-derailment.md): a car that overturns is not contained. At
+    0.5 Hz the default car's derailment is the body's roll past its CG over the lower rail;
+    the run stops there (its last record may come before that step), and the study's run
+    must count it as past the containment limit, as ``derail run`` says it is."""
+    from derail.studies.runners import WaveRunner
+
+    opts = ContainmentOptions([0.5], devices=("none",))
+    co = opts.containment_curve("none", 0.5, 0.37)
+    run = WaveRunner(co)(0.5, 0.375)
+    assert run.mode == "overturning"
+    assert run.derailed
