@@ -32,8 +32,10 @@ SCENARIO_HELP = ("scenario TOML file, or the name of a bundled one: "
 @app.command(short_help="Simulate a scenario to derailment; write HDF5.")
 def run(
     scenario: Annotated[Path, typer.Argument(help=SCENARIO_HELP)],
-    output: Annotated[Path, typer.Option("-o", "--out", "--output",
-                                         help="trajectory file (HDF5)")] = Path("results/run.h5"),
+    output: Annotated[Path | None, typer.Option(
+        "-o", "--out", "--output",
+        help="trajectory file (HDF5); default: results/SCENARIO.h5, after the scenario's "
+             "name")] = None,
     duration: Annotated[float | None, typer.Option(help="override the duration [s]")] = None,
     set_: Annotated[list[str] | None, typer.Option(
         "--set", metavar="KEY=VALUE",
@@ -59,6 +61,8 @@ def run(
     from derail.kernels.layout import wheel_name
     from derail.run.simulate import build_model, load_scenario, simulate, static_equilibrium
 
+    if output is None:
+        output = Path("results") / f"{Path(scenario).stem}.h5"
     written = []
 
     def interrupted():  # says truthfully what is on disk
@@ -110,7 +114,7 @@ def run(
                 bar.__exit__(None, None, None)
         with signals_deferred():  # the write completes, then a Ctrl-C or SIGTERM acts
             res.to_hdf5(output)
-        written.append(output)
+            written.append(output)  # before the deferred signal: the message says it is there
         fig = None
         if plot:
             from derail.plot.run_figure import trajectory_figure

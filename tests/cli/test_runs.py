@@ -64,3 +64,35 @@ def test_a_derailing_run_names_its_wheel(tmp_path):
     assert f"the {side} wheel of wheelset {j}" in doc["message"]
     back = read_result(out)
     assert back.derail_wheel == 2 * (int(j) - 1) + (0 if side == "right" else 1)
+
+
+def test_ctrl_c_during_the_write_says_the_trajectory_is_on_disk(tmp_path, monkeypatch):
+    """A Ctrl-C that comes while the trajectory is written waits for the write, then the
+    command exits 130 saying what is on disk: the file is there, so the message says so."""
+    import os
+    import signal
+
+    from derail.run.result import Result
+
+    write = Result.to_hdf5
+
+    def write_then_signal(self, path):
+        out = write(self, path)
+        os.kill(os.getpid(), signal.SIGINT)
+        return out
+
+    monkeypatch.setattr(Result, "to_hdf5", write_then_signal)
+    out = tmp_path / "x.h5"
+    res = runner.invoke(app, ["run", "artificial_wave", "-o", str(out), "--duration", "0.2",
+                              "--no-plot"])
+    assert res.exit_code == 130 and out.exists()
+    assert f"its trajectory was written to {out}" in res.stderr, res.stderr
+    assert "no trajectory written" not in res.stderr
+
+
+def test_the_default_output_is_named_after_the_scenario(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    res = runner.invoke(app, ["run", "artificial_wave", "--duration", "0.2", "--no-plot"])
+    assert res.exit_code == 0, res.output
+    assert (tmp_path / "results" / "artificial_wave.h5").exists()
+    assert not (tmp_path / "results" / "run.h5").exists()
