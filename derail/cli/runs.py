@@ -140,7 +140,8 @@ def run(
 def plot_cmd(
     trajectory: Annotated[Path, typer.Argument(help="trajectory file from derail run")],
     wheelset: Annotated[int | None, typer.Option(help="wheelset to show, 1 to 4 (1 the front, "
-                                                      "as the paper counts)")] = None,
+                                                      "as the paper counts); default: the "
+                                                      "derailing wheel's, else 2")] = None,
     output: Annotated[Path | None, typer.Option("-o", "--out", "--output",
                                                 help="figure file")] = None,
     overwrite: Annotated[bool, typer.Option(help="replace the figure if it exists")] = False,

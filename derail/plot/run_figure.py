@@ -10,34 +10,54 @@ from derail.plot.canvas import G, _plt, _save
 
 RUN_PANELS = ("lateral", "acceleration", "y_wr", "load", "qp", "lift", "roll", "offset")
 DEFAULT_RUN_PANELS = ("lateral", "y_wr", "load", "qp", "lift", "roll")
-SIDES = (("right", "C0"), ("left", "C3"))
+#: the wheels' names, colours and widths: the right wheel's line the wider, so that it shows
+#: around the left one where the two coincide (a car at rest)
+SIDES = (("right", "C0", 1.6), ("left", "C3", 0.9))
 
 
 def _excitation_text(sc: dict) -> str:
+    """The lateral input as it ran (after any override): its kind and values."""
     ex = (sc.get("excitation") or {}).get("lateral") or {}
     kind = ex.get("type", "none")
     if kind in ("sine", "artificial"):
         return (f"{kind} lateral wave {float(ex.get('amplitude', 0)) * 1e3:g} mm at "
                 f"{float(ex.get('frequency', 0)):g} Hz")
     if kind == "record":
-        return f"record {Path(str(ex.get('file', ''))).name}"
+        factor = float(ex.get("factor", 1.0))
+        return (f"record {Path(str(ex.get('file', ''))).name}"
+                + (f" x {factor:g}" if factor != 1.0 else ""))
     return "irregularity" if sc.get("irregularity") else "no shaking"
 
 
-def _run_title(result) -> str:
-    """Two or three lines: what ran (scenario, vehicle, speed, input), then the outcome."""
-    import textwrap
+#: the derailment instant's mark: a colour no wheel, wheelset or limit line of the figure has
+DERAIL_MARK = {"color": "m", "lw": 1.2, "ls": "-"}
 
+
+def _run_title(result) -> str:
+    """Two lines: the scenario's name and what ran (vehicle, speed, input: the values of the
+    run, not those of the file it came from), then the outcome in short (the whole message
+    is the command's)."""
     from derail.contact.profiles import profile_label
+    from derail.run.result import wheel_label
 
     sc = result.scenario
     veh = profile_label((sc.get("vehicle") or {}).get("name", ""))
     name = sc.get("name") or "run"
-    speed = "" if "km/h" in name else f" at {float(sc.get('speed_kmh', 0)):g} km/h"
-    what = _excitation_text(sc)
-    shaking = "" if what.startswith(("sine", "artificial")) and "Hz" in name else f", {what}"
-    head = f"{name}: {veh} car{speed}{shaking}"  # what the name says, said once
-    return head + "\n" + textwrap.fill(result.message, 110)
+    head = (f"{name}: {veh} car at {float(sc.get('speed_kmh', 0)):g} km/h, "
+            f"{_excitation_text(sc)}")
+    if result.derailed:
+        from derail.run.simulate import outcome_name
+
+        what = (f"derailed: {outcome_name(result.derail_mode, result.derail_rocking)} of "
+                f"{wheel_label(result.derail_wheel)} at {result.derail_time:.3f} s")
+        post = result.info.get("post_derailment")
+        if post:
+            j = post["largest_offset_wheelset"]
+            what += (f"; then wheelset {j} {post['wheelset_offset_m'][j - 1] * 1e3:.0f} mm "
+                     "off its track" + ("; the car overturned" if post["overturned"] else ""))
+    else:
+        what = result.message.split(";")[0]
+    return head + "\n" + what
 
 
 def trajectory_figure(result, path, wheelset: int | None = None, panels=None) -> Path:
@@ -72,9 +92,9 @@ def trajectory_figure(result, path, wheelset: int | None = None, panels=None) ->
         return result.state[:, STATE_NAMES.index(name)]
 
     def wheels(ax, values, unit_scale=1.0):
-        for side, (label, color) in enumerate(SIDES):
-            ax.plot(t, values(2 * j + side) * unit_scale, color=color, lw=0.9,
-                    label=f"{label} wheel")
+        for side, (label, color, width) in enumerate(SIDES):
+            ax.plot(t, values(2 * j + side) * unit_scale, color=color, lw=width,
+                    label=f"wheelset {j + 1} {label}")
 
     for ax, name in zip(axes, panels, strict=True):
         if name == "lateral":
@@ -129,7 +149,7 @@ def trajectory_figure(result, path, wheelset: int | None = None, panels=None) ->
             _offset_panel(ax, result, post)
         ax.grid(alpha=0.3)
         if result.derailed:
-            ax.axvline(result.derail_time, color="r", lw=0.8, label="derailment")
+            ax.axvline(result.derail_time, label="derailment", **DERAIL_MARK)
         ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0, fontsize=8)
     axes[-1].set_xlabel("time [s]")
     fig.suptitle(_run_title(result), fontsize=9)
@@ -141,8 +161,10 @@ def _offset_panel(ax, result, post) -> None:
     mean of theirs) against the scenario's containment offset, if it gives one."""
     t = result.time
     off = result.wheel["offset"][:, 0::2]
-    for k in range(off.shape[1]):
-        ax.plot(t, off[:, k] * 1e3, lw=0.9, label=f"wheelset {k + 1}")
+    n = off.shape[1]
+    for k in range(n):  # the wheelsets often move as one: wider lines first, each seen
+        ax.plot(t, off[:, k] * 1e3, lw=0.9 + 1.3 * (n - 1 - k), alpha=0.8,
+                label=f"wheelset {k + 1}")
     ws = [f"wheelset{k + 1}_y" for k in range(off.shape[1])]
     from derail.vehicle.parameters import STATE_NAMES
 

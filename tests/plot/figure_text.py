@@ -27,7 +27,71 @@ def text_problems(fig) -> list:
     for (t1, b1), (t2, b2) in itertools.combinations(boxes, 2):
         if b1.overlaps(b2):
             out.append(f"overlap: {t1.get_text()!r} / {t2.get_text()!r}")
-    return out + unreachable_legend_entries(fig)
+    return (out + unreachable_legend_entries(fig) + hidden_lines(fig)
+            + legend_lines_without_lines(fig) + long_titles(fig))
+
+
+def _xy(line):
+    return (np.asarray(line.get_xdata(), float).ravel(),
+            np.asarray(line.get_ydata(), float).ravel())
+
+
+def hidden_lines(fig) -> list:
+    """A legend entry whose line a later one covers: the same points, drawn after it no
+    thinner, so that nothing of it shows (issue 48: wheelsets under wheelset 4, a curve
+    under its mirror image, one device's curve under another's)."""
+    out = []
+    for ax in fig.axes:
+        lines = [ln for ln in ax.get_lines() if not ln.get_label().startswith("_")
+                 and ln.get_visible() and ln.get_transform() == ax.transData]
+        for a, b in itertools.combinations(lines, 2):  # b drawn after a
+            (xa, ya), (xb, yb) = _xy(a), _xy(b)
+            if xa.shape != xb.shape or not xa.size:
+                continue
+            same = np.allclose(xa, xb, equal_nan=True) and np.allclose(ya, yb, equal_nan=True)
+            if same and b.get_zorder() >= a.get_zorder() and \
+                    b.get_linewidth() >= a.get_linewidth() and a.get_marker() in ("None", ""):
+                out.append(f"line hidden: {a.get_label()!r} under {b.get_label()!r}")
+    return out
+
+
+def legend_lines_without_lines(fig) -> list:
+    """A legend entry for a line that draws nothing: one point and no marker (an empty line
+    is a legend key on purpose: a style drawn elsewhere)."""
+    out = []
+    for ax in fig.axes:
+        for ln in ax.get_lines():
+            if ln.get_label().startswith("_") or ln.get_transform() != ax.transData:
+                continue
+            x, y = _xy(ln)
+            shown = np.isfinite(x) & np.isfinite(y)
+            if shown.sum() == 1 and ln.get_marker() in ("None", "", None):
+                out.append(f"legend entry without a line: {ln.get_label()!r}")
+    return out
+
+
+def long_titles(fig, most: int = 3) -> list:
+    """A title of more than ``most`` lines (a suptitle wrapped to four lines)."""
+    titles = list(fig.texts) + [t for ax in fig.axes for t in
+                                (ax.title, ax._left_title, ax._right_title)]
+    return [f"title of {t.get_text().count(chr(10)) + 1} lines: {t.get_text()[:60]!r}"
+            for t in titles if t.get_text().count("\n") >= most]
+
+
+def colour_of(fig, label_start: str) -> set:
+    """The colours of the lines whose label starts with ``label_start``."""
+    from matplotlib.colors import to_hex
+
+    return {to_hex(ln.get_color()) for ax in fig.axes for ln in ax.get_lines()
+            if ln.get_label().startswith(label_start)}
+
+
+def other_colours(fig, label_start: str) -> set:
+    """The colours of every other labelled line (wheels, wheelsets, limits)."""
+    from matplotlib.colors import to_hex
+
+    return {to_hex(ln.get_color()) for ax in fig.axes for ln in ax.get_lines()
+            if not ln.get_label().startswith(("_", label_start))}
 
 
 def unreachable_legend_entries(fig) -> list:

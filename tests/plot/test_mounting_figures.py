@@ -15,7 +15,7 @@ def test_irregularity_and_mounting_figures(drawn, tmp_path):
     irr = Irregularity(0.25, v, np.zeros_like(v), np.zeros_like(v), slope)
     inputs.irregularity_figure(irr, {"lateral": ("paper-lateral", v)}, tmp_path / "i.png")
     t = np.linspace(0.0, 2.0, 400)
-    recs = [{"time": t, "q_over_p": 0.6 * t, "contact": np.where(t > 1.0, 3, 1),
+    recs = [{"time": t, "q_over_p": (0.6 + 5 * a) * t, "contact": np.where(t > 1.0, 3, 1),
              "lateral_m": -0.004 * t, "attack_angle_rad": a, "mu": mu,
              "message": "derailed: mounting of the right wheel of wheelset 1 at 1.904 s "
                         "(flange tip over the rail crown)",

@@ -4,7 +4,7 @@ import pytest
 
 from derail.plot import run_figure as run
 
-from .figure_text import _check, text_problems  # noqa: F401
+from .figure_text import _check, colour_of, other_colours, text_problems  # noqa: F401
 
 
 @pytest.mark.slow
@@ -12,4 +12,29 @@ def test_run_figure(drawn, tmp_path):
     from derail.run.simulate import simulate
 
     run.trajectory_figure(simulate("artificial_wave", duration=1.0), tmp_path / "r.png")
+    _check(drawn)
+
+
+@pytest.mark.slow
+def test_a_derailment_figure_says_what_ran_and_marks_it_apart(drawn, tmp_path):
+    """A run past its derailment with the speed set from outside: the title gives the speed
+    that ran, in two lines; the derailment's mark has a colour no other line has; the
+    wheelsets moving as one in the offset panel are each seen; every wheel panel names its
+    wheelset."""
+    from derail.run.simulate import simulate
+
+    res = simulate({"name": "wave", "speed_kmh": 300.0, "duration": 4.0,
+                    "excitation": {"lateral": {"type": "artificial", "amplitude": 0.2,
+                                               "frequency": 1.5, "t_start": 0.0}},
+                    "solver": {"after_derailment": 1.0}})
+    assert res.derailed
+    run.trajectory_figure(res, tmp_path / "d.png")
+    (fig,) = drawn
+    title = fig.texts[0].get_text()
+    assert "300 km/h" in title and "200 km/h" not in title and title.count("\n") == 1
+    assert colour_of(fig, "derailment").isdisjoint(other_colours(fig, "derailment"))
+    for ax in fig.axes:
+        labels = [ln.get_label() for ln in ax.get_lines()]
+        if any(lab.endswith(("right", "left")) for lab in labels):
+            assert any(lab.startswith("wheelset ") for lab in labels), labels
     _check(drawn)
