@@ -1,0 +1,118 @@
+"""The tables of docs/ that quote a command's numbers, written by that command: each such table
+stands between two marks in its page,
+
+    <!-- table NAME: python scripts/doc_tables.py NAME -->
+    | ... |
+    <!-- end table NAME -->
+
+and this script runs the command behind NAME and writes the table between them, so that a
+page cannot hold numbers the code no longer gives. ``--check`` writes nothing and exits 1 if a
+table differs (tests/system/test_doc_tables.py reruns a row of each table in the suite).
+
+    python scripts/doc_tables.py                 # every table
+    python scripts/doc_tables.py containment     # one (names: --list)
+    python scripts/doc_tables.py --check
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import re
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+DOCS = ROOT / "docs"
+MARK = re.compile(r"(<!-- table (?P<name>[\w-]+): [^\n]*-->\n)(?P<body>.*?)(<!-- end table "
+                  r"(?P=name) -->)", re.S)
+
+
+def derail(*args) -> dict:
+    """``derail ARGS --json`` as a user runs it (the console script beside this Python), its
+    JSON answer."""
+    exe = Path(sys.executable).parent / "derail"
+    out = subprocess.run([str(exe), *args, "--json"], check=True, capture_output=True,
+                         text=True, cwd=ROOT).stdout
+    return json.loads(out.strip().splitlines()[-1])
+
+
+def containment_rows(*args) -> list:
+    """The rows of ``derail containment ARGS`` (a fresh study in a temporary folder)."""
+    with tempfile.TemporaryDirectory() as tmp:
+        return derail("containment", "-o", str(Path(tmp) / "c"), "--quiet", *args)["rows"]
+
+
+def containment_table(rows) -> str:
+    """docs/post-derailment.md's containment table from ``derail containment --json`` rows."""
+    def mm(v):
+        return "-" if v is None or v != v else f"{v * 1e3:.0f}"
+
+    lines = ["| device | f [Hz] | derailment limit [mm] | containment limit [mm] | note |",
+             "|---|---|---|---|---|"]
+    for r in rows:
+        lines.append(f"| {r['device']} | {r['frequency_hz']:.2f} | {mm(r['derailment_m'])} | "
+                     f"{mm(r['containment_m'])} | {r['note']} |")
+    return "\n".join(lines)
+
+
+def post_derailment_table() -> str:
+    sys.path.insert(0, str(ROOT / "scripts"))
+    from concurrent.futures import ThreadPoolExecutor
+
+    import post_derailment
+
+    with ThreadPoolExecutor(2) as pool:
+        rows = list(pool.map(post_derailment.run_case, post_derailment.cases(2.0)))
+    return post_derailment.table(rows)
+
+
+#: NAME: (page, function giving the table's text)
+TABLES = {
+    "containment": ("post-derailment.md", lambda: containment_table(containment_rows())),
+    "post-derailment": ("post-derailment.md", post_derailment_table),
+}
+
+
+def blocks(text: str) -> dict:
+    """{NAME: the table's text} of the marked tables in a page."""
+    return {m["name"]: m["body"].strip() for m in MARK.finditer(text)}
+
+
+def write(name: str, table: str, check: bool) -> bool:
+    """Put ``table`` between NAME's marks; True if it differed."""
+    page = DOCS / TABLES[name][0]
+    text = page.read_text()
+    m = next((m for m in MARK.finditer(text) if m["name"] == name), None)
+    if m is None:
+        raise SystemExit(f"{page}: no marks for table {name!r}")
+    differs = m["body"].strip() != table.strip()
+    if differs and not check:
+        page.write_text(text[:m.start("body")] + table.strip() + "\n" + text[m.end("body"):])
+    return differs
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("names", nargs="*", help="tables to write (default: all)")
+    ap.add_argument("--check", action="store_true", help="write nothing; exit 1 on a change")
+    ap.add_argument("--list", action="store_true", help="name the tables and their pages")
+    args = ap.parse_args()
+    if args.list:
+        for name, (page, _) in TABLES.items():
+            print(f"{name}: docs/{page}")
+        return
+    bad = [n for n in args.names if n not in TABLES]
+    if bad:
+        raise SystemExit(f"no table {bad[0]!r}; the tables: {', '.join(TABLES)}")
+    changed = [n for n in (args.names or TABLES) if write(n, TABLES[n][1](), args.check)]
+    for n in changed:
+        print(f"{'differs' if args.check else 'rewrote'}: table {n} in docs/{TABLES[n][0]}")
+    if args.check and changed:
+        sys.exit(1)
+
+
+if __name__ == "__main__":
+    main()

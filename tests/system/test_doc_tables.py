@@ -1,0 +1,75 @@
+"""The tables of docs/ that quote a command (scripts/doc_tables.py writes them between marks):
+each marked table names a command the script knows, and a row of each, rerun here, is the
+row the page holds. A table that drifts from the code fails here; the script rewrites it."""
+
+import importlib.util
+import json
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def _script(name):
+    spec = importlib.util.spec_from_file_location(name, ROOT / "scripts" / f"{name}.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+doc_tables = _script("doc_tables")
+
+
+def _row(table: str, *first_cells) -> str:
+    """The line of a markdown table whose first cells are ``first_cells``."""
+    for line in table.splitlines():
+        cells = [c.strip() for c in line.strip("|").split("|")]
+        if cells[:len(first_cells)] == list(first_cells):
+            return line
+    raise AssertionError(f"no row {first_cells} in\n{table}")
+
+
+def test_every_marked_table_names_a_command_the_script_knows():
+    marked = {}
+    for page in sorted((ROOT / "docs").glob("*.md")):
+        for name in doc_tables.blocks(page.read_text()):
+            marked[name] = page.name
+    assert marked == {name: page for name, (page, _) in doc_tables.TABLES.items()}
+
+
+def test_a_table_is_written_between_its_marks_only(tmp_path, monkeypatch):
+    page = tmp_path / "p.md"
+    page.write_text("before\n<!-- table t: x -->\n| a |\n<!-- end table t -->\nafter\n")
+    monkeypatch.setattr(doc_tables, "DOCS", tmp_path)
+    monkeypatch.setitem(doc_tables.TABLES, "t", ("p.md", lambda: "| b |"))
+    assert doc_tables.write("t", "| b |", check=True) and "| a |" in page.read_text()
+    assert doc_tables.write("t", "| b |", check=False)
+    assert page.read_text() == "before\n<!-- table t: x -->\n| b |\n<!-- end table t -->\nafter\n"
+    assert not doc_tables.write("t", "| b |", check=False)
+
+
+@pytest.mark.slow
+def test_the_containment_table_holds_what_the_command_gives(tmp_path):
+    """One row of docs/post-derailment.md's containment table (the car without a device at
+    2 Hz), rerun with the command's defaults."""
+    from derail.cli import app
+
+    res = CliRunner().invoke(app, ["containment", "--frequencies", "2.0", "--devices", "none",
+                                   "-o", str(tmp_path / "c"), "--json", "--quiet"])
+    assert res.exit_code == 0, res.output
+    got = doc_tables.containment_table(json.loads(res.output)["rows"])
+    page = doc_tables.blocks((ROOT / "docs" / "post-derailment.md").read_text())
+    assert _row(got, "none", "2.00") == _row(page["containment"], "none", "2.00")
+
+
+@pytest.mark.slow
+def test_the_post_derailment_table_holds_what_the_runs_give():
+    """One row of docs/post-derailment.md's table of runs past their derailment: Kobe x 1.3
+    without guides."""
+    post = _script("post_derailment")
+    case = next(c for c in post.cases(2.0) if c[0] == "Kobe x 1.3" and not c[1])
+    got = post.table([post.run_case(case)])
+    page = doc_tables.blocks((ROOT / "docs" / "post-derailment.md").read_text())
+    assert _row(got, "Kobe x 1.3", "off") == _row(page["post-derailment"], "Kobe x 1.3", "off")
