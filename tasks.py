@@ -227,7 +227,7 @@ def main(argv: list[str]) -> int:
                 _run([BIN / "derail", "limit-curve", "--out", "results/limit-curve",
                       *argv[1:]], env=env)
             else:
-                _run([BIN / "derail", "paper", "--out", "results/paper", *argv[1:]], env=env)
+                _run([BIN / "derail", "paper", *argv[1:]], env=env)  # --quick: its own folder
         else:
             env = dict(os.environ)
             scratch = tempfile.mkdtemp(prefix="derail-numba-")

@@ -47,8 +47,9 @@ def _label(i) -> str:
 
 
 def paper(
-    out: Annotated[Path, typer.Option("-o", "--out", help="report folder")] = (
-        Path("results/paper")),
+    out: Annotated[Path | None, typer.Option(
+        "-o", "--out", help="report folder (default: results/paper; with --quick "
+                            "results/paper-quick)")] = None,
     quick: Annotated[bool, typer.Option(help="reduced sets, coarse tolerance: about a minute "
                                              "on two cores (a smoke test, not the comparison)")]
     = False,
@@ -67,6 +68,9 @@ def paper(
     """Run the paper's studies (Figs. 2-3, 8-10, 11, 12-13, 14) and write OUT/report.md with
     its figures; studies already run with the same inputs and code are read back."""
     from derail.report.paper import run_report
+
+    if out is None:  # a quick report never lands beside the full one
+        out = Path("results/paper-quick" if quick else "results/paper")
 
     def progress(k, n, note):
         if not quiet:

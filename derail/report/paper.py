@@ -112,11 +112,25 @@ def run_report(out, *, quick: bool = False, only=None, progress=None, band=None,
         folder.mkdir(parents=True, exist_ok=True)
         done.setdefault(v, []).append(_one(name, folder, quick, v, band, band_3dof, k,
                                            len(steps), progress))
+    if only:  # the report is of every study in the folder: those run before read back
+        for i, v in enumerate(cars):
+            folder = out if i == 0 else out / f"car-{Path(v).stem}"
+            got = {st.key: st for st in done[v]}
+            for name in STUDIES:
+                if name not in got and name not in READ_ONLY and (
+                        i == 0 or name not in SAME_FOR_EVERY_CAR):
+                    st = _load(_cache_path(folder, name, quick, v), _inputs(name, quick, v))
+                    if st is not None:
+                        got[name] = st
+            done[v] = [got[k] for k in STUDIES if k in got]
+        names = [k for k in STUDIES if any(st.key == k for v in cars for st in done[v])]
     by_car = {v: done[v] if v == cars[0] else _with_shared(done[v], done[cars[0]], names)
               for v in cars}
     wall = time.perf_counter() - t0
     report = out / "report.md"
-    write_text(report, render(by_car[cars[0]], quick, wall, out, cars=by_car))
+    missing = [k for k in STUDIES if k not in names]
+    write_text(report, render(by_car[cars[0]], quick, wall, out, cars=by_car,
+                              missing=missing))
     return {"studies": by_car[cars[0]], "cars": by_car, "wall_s": wall, "report": report}
 
 
@@ -130,7 +144,7 @@ def _one(name, folder, quick, vehicle, band, band_3dof, k, n, progress) -> Study
             progress(k + 1, n, f"{name} read")
         return st
     inputs = _inputs(name, quick, vehicle)
-    cache = folder / "cache" / f"{name}-{digest(json.dumps(inputs, sort_keys=True))}.h5"
+    cache = _cache_path(folder, name, quick, vehicle)
     cache.parent.mkdir(parents=True, exist_ok=True)
     st = _load(cache, inputs)
     if st is None:
@@ -144,6 +158,12 @@ def _one(name, folder, quick, vehicle, band, band_3dof, k, n, progress) -> Study
     if progress is not None:
         progress(k + 1, n, f"{name} done")
     return st
+
+
+def _cache_path(folder, name, quick, vehicle) -> Path:
+    """Where a study of these inputs is kept: its name and the digest of its inputs."""
+    inputs = _inputs(name, quick, vehicle)
+    return Path(folder) / "cache" / f"{name}-{digest(json.dumps(inputs, sort_keys=True))}.h5"
 
 
 def _with_shared(mine, first, names) -> list:
@@ -202,9 +222,11 @@ def docs_link(page: str, out: Path | None = None) -> str:
     return f"docs/{name}"
 
 
-def render(studies, quick: bool, wall: float, out: Path | None = None, cars=None) -> str:
+def render(studies, quick: bool, wall: float, out: Path | None = None, cars=None,
+           missing=()) -> str:
     """The report: the summary table (a column of ours and its verdict per car of ``cars``
-    {car: [Study]}), then each study of the first car in full."""
+    {car: [Study]}), then each study of the first car in full; ``missing``: the studies it
+    does not hold (not run on these inputs), said in its head."""
     from derail import __version__
 
     cars = cars or {DEFAULT_CAR: studies}
@@ -212,7 +234,9 @@ def render(studies, quick: bool, wall: float, out: Path | None = None, cars=None
     lines = ["# derail reproduces the paper: report", "",
              f"derail {__version__}, code {code_digest()}; "
              + ("**quick variant** (reduced sets, coarse tolerance: a smoke test, not the "
-                "paper comparison)" if quick else "full studies on the default inputs") + ".",
+                "paper comparison)" if quick else "full studies on the default inputs") + (
+                 f"; without the studies {', '.join(missing)} (not run on these inputs: "
+                 "`derail paper` runs them)" if missing else "") + ".",
              "Agree: our number is within the tolerance of the row; differ: it is not (the "
              "linked page explains why); no value: the paper shows a figure but states no "
              "number.", "", "Cars: " + "; ".join(

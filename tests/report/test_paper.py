@@ -65,6 +65,34 @@ def test_rerun_reads_the_studies_back(quick):
     assert "derail uncertainty" in band.rows[0].ours
 
 
+def test_only_one_study_writes_the_report_of_the_whole_folder(quick):
+    """--only reruns one study; the report holds every study of the folder, read back, and
+    a folder lacking some says which in its head."""
+    out, _ = quick
+    rep = run_report(out, quick=True, only=["geometry"], band=out / "no-band",
+                     band_3dof=out / "no-band")
+    keys = [st.key for st in rep["studies"]]
+    assert keys == [k for k in STUDIES if k not in READ_ONLY]
+    text = rep["report"].read_text()
+    assert "without the studies band" in text
+    alone = run_report(out / "alone", quick=True, only=["geometry"])
+    assert [st.key for st in alone["studies"]] == ["geometry"]
+    head = alone["report"].read_text().split("## Summary")[0]
+    assert "without the studies mounting" in head
+
+
+def test_a_quick_report_has_its_own_folder(tmp_path, monkeypatch):
+    from typer.testing import CliRunner
+
+    from derail.cli import app
+
+    monkeypatch.chdir(tmp_path)
+    res = CliRunner().invoke(app, ["paper", "--quick", "--only", "geometry", "--quiet"])
+    assert res.exit_code == 0, res.output
+    assert (tmp_path / "results" / "paper-quick" / "report.md").exists()
+    assert not (tmp_path / "results" / "paper").exists()
+
+
 def test_unknown_study_is_refused(tmp_path):
     with pytest.raises(InputError, match="unknown study 'fig99'"):
         run_report(tmp_path, only=["fig99"])
