@@ -213,11 +213,15 @@ def _wheel_short(i) -> str:
 
 
 def _curve_table(points) -> None:
+    """The printed table of a curve; its last column says what else holds of a point
+    (rocking: a whole side lifted before it derailed; non-monotonic: a run above the limit
+    was safe, docs/limit-curves.md)."""
     typer.echo(f"{'f [Hz]':>7} {'limit [mm]':>10} {'mode':>11} {'wheel':>5} {'t [s]':>6} "
-               f"{'Q/P':>5} {'Q/P 15ms':>8} {'unload':>6} {'lift [mm]':>9} {'runs':>4}")
+               f"{'Q/P':>5} {'Q/P 15ms':>8} {'unload':>6} {'lift [mm]':>9} {'runs':>4}  notes")
     for p in points:
-        flag = ("  rocking" if p.get("rocking") else "") + (
-            "  non-monotonic" if p["non_monotonic"] else "")
+        flag = ", ".join(n for n, on in (("rocking", p.get("rocking")),
+                                         ("non-monotonic", p["non_monotonic"])) if on)
+        flag = f"  {flag}" if flag else ""
         typer.echo(f"{p['frequency_hz']:7.3g} {p['limit_amplitude_m'] * 1e3:10.1f} "
                    f"{p['mode']:>11} {_wheel_short(p['wheel']):>5} {p['time_s']:6.2f} "
                    f"{p['max_q_over_p']:5.2f} {p.get('max_q_over_p_15ms', float('nan')):8.2f} "

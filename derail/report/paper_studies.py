@@ -191,6 +191,7 @@ def _curve(out: Path, name: str, quick: bool, vehicle: str = DEFAULT_CAR, **kw):
 
 def limit_curve_study(out: Path, quick: bool, vehicle: str = DEFAULT_CAR) -> Study:
     from derail.plot.curve_figure import limit_curve_figure
+    from derail.studies.limit_curve import CurveOptions
     from derail.studies.uncertainty import PAPER_POINTS
 
     st = Study("limit-curve", "Derailment-limit curve, artificial lateral wave (6(4))",
@@ -202,8 +203,15 @@ def limit_curve_study(out: Path, quick: bool, vehicle: str = DEFAULT_CAR) -> Stu
         warnings.simplefilter("ignore", PlausibilityWarning)
         three = _curve(out, "3dof", quick, vehicle, model="3dof", qp_limit=QP_LIMIT_3DOF,
                        amp_max_m=PLANE_AMP_MAX_M)
+    # the axis to the 39-DOF curves and the paper's marks: the plane models' larger limits at
+    # low frequency are named at the top edge
+    top = 1.3 * max([p["limit_amplitude_m"] for c in (base, guard, nine) for p in c
+                     if math.isfinite(p["limit_amplitude_m"])] + [a for _, a, _ in PAPER_POINTS])
     limit_curve_figure(base, out / "fig14_limit_curve.png",
-                       title="derailment limit: 39-DOF model, guard, 9DOF and 3DOF",
+                       title=f"derailment limit (Fig. 14): {Path(vehicle).stem} car, "
+                             f"{CurveOptions.speed_kmh:g} km/h, artificial lateral wave; "
+                             "39-DOF model, with guard, 9DOF and 3DOF",
+                       label="39-DOF", top_m=top,
                        others={"39-DOF with guard": guard, "9DOF plane model": nine,
                                f"3DOF plane model (Q/P > {QP_LIMIT_3DOF:g})": three},
                        paper_points=PAPER_POINTS)

@@ -29,3 +29,30 @@ def test_geometry_and_limit_curve_figures(drawn, tmp_path):
                                title="derailment limit: shinkansen car, its own wheel on "
                                      "jis60 rail, artificial wave, 200 km/h, 39dof")
     _check(drawn)
+
+
+def test_compared_curves_each_in_its_colour_and_a_lone_point_drawn(drawn, tmp_path):
+    """--compare: every curve in a colour of its own (not all grey), a one-frequency curve
+    drawn with a marker and an axis wider than its one point; a compared curve far above the
+    others is named at the top edge when the axis is set to them (the paper's Fig. 14)."""
+    from matplotlib.colors import to_hex
+
+    from derail.studies.points import CurvePoint
+
+    def pt(f, lim, mono=False):
+        return CurvePoint(frequency_hz=f, limit_amplitude_m=lim, mode="jumping", wheel=3,
+                          rocking=False, non_monotonic=mono, method="margin", runs=[])
+
+    one = [pt(1.5, 0.13, mono=True)]
+    curve.limit_curve_figure(one, tmp_path / "a.png", others={
+        "b": [pt(1.5, 0.12)], "c": [pt(1.0, 0.9), pt(1.5, 0.1)]}, top_m=0.3)
+    (fig,) = drawn
+    ax = fig.axes[0]
+    lo, hi = ax.get_xlim()
+    assert hi - lo >= 0.9
+    colours = {ln.get_label(): to_hex(ln.get_color()) for ln in ax.get_lines()}
+    assert len({colours["b"], colours["c"], colours["derailment limit (this run)"]}) == 3
+    assert any("c: 900 mm" in t.get_text() for t in ax.texts)
+    labels = ax.get_legend_handles_labels()[1]
+    assert any(lab.startswith("non-monotonic:") for lab in labels)
+    _check(drawn)
