@@ -56,7 +56,10 @@ def containment(
 
     if quick and out == DEFAULT_OUT:
         out = QUICK_OUT
-    with command_errors(out, quiet=True, lock=out / "containment.png"):
+    said = (f"interrupted: the runs in flight are not kept (an interrupted run is not a "
+            f"result); the finished points are in the curve files of {out}, and the same "
+            "command goes on from them")
+    with command_errors(out, said, quiet=True, lock=out / "containment.png"):
         freqs = parse_frequencies(QUICK_FREQUENCIES if quick else frequencies)
         opts = ContainmentOptions(
             freqs, devices=tuple(d.strip() for d in devices.split(",") if d.strip()),
@@ -78,10 +81,11 @@ def containment(
     if as_json:
         _echo_json({"containment_offset_m": offset, "after_derailment_s": after, "rows": rows})
         return
-    typer.echo(f"{'device':>7} {'f [Hz]':>6} {'derailment':>11} {'containment':>12} [mm]")
+    typer.echo(f"{'device':>7} {'f [Hz]':>6} {'derailment [mm]':>15} "
+               f"{'containment [mm]':>16}  note")
     for r in rows:
-        typer.echo(f"{r['device']:>7} {r['frequency_hz']:6.2f} {_mm(r['derailment_m']):>11} "
-                   f"{_mm(r['containment_m']):>12}  {r['note']}")
+        typer.echo(f"{r['device']:>7} {r['frequency_hz']:6.2f} {_mm(r['derailment_m']):>15} "
+                   f"{_mm(r['containment_m']):>16}  {r['note']}")
     typer.echo(f"wrote {csv}, {fig} and the curves in {out} ({elapsed(wall, 'study')})")
 
 

@@ -99,7 +99,8 @@ def containment(opts: ContainmentOptions, out, *, workers=None, scheduler=None, 
     DEVICE-containment-F.h5 per frequency F, each resumable as a limit curve; the points on
     the local cores through the one sweep driver, ``engine.sweep``). Returns
     {(device, "derailment"): the curve's points, (device, "containment"): a point per
-    frequency, dicts with ``frequency_hz``, ``limit_amplitude_m`` (NaN: none found) and
+    frequency, dicts with ``frequency_hz``, ``limit_amplitude_m`` (NaN: none found),
+    ``contained_to_m`` (where none was found below the search's top: that top, else NaN) and
     ``note``}."""
     from derail.studies.engine import sweep
     from derail.studies.executor import Executor
@@ -138,15 +139,19 @@ def containment(opts: ContainmentOptions, out, *, workers=None, scheduler=None, 
         try:
             p = limit_curve(co, out / f"{device}-containment-{f:g}Hz.h5", workers=1,
                             scheduler=scheduler, fresh=fresh)[0]
-            row = {"frequency_hz": f, "limit_amplitude_m": p.limit_amplitude_m, "note": ""}
+            row = {"frequency_hz": f, "limit_amplitude_m": p.limit_amplitude_m, "note": "",
+                   "contained_to_m": float("nan")}
         except BracketError as exc:
             if not exc.safe_at_max:
                 raise
             row = {"frequency_hz": f, "limit_amplitude_m": float("nan"),
-                   "note": f"contained up to {co.amp_max_m * 1e3:g} mm"}
+                   "note": f"contained up to {co.amp_max_m * 1e3:g} mm (the search's top: "
+                           + (f"{CAP:g} x the derailment limit)"
+                              if co.amp_max_m >= CAP * lim - 1e-12 else "amp_max_m)"),
+                   "contained_to_m": co.amp_max_m}
         except DivergedRun as exc:
             row = {"frequency_hz": f, "limit_amplitude_m": float("nan"),
-                   "note": f"a run diverged ({exc}): no limit"}
+                   "note": f"a run diverged ({exc}): no limit", "contained_to_m": float("nan")}
         done.append(task)
         report(len(der) * n + len(done), f"{device}, containment at {f:g} Hz: " + (
             row["note"] or f"{row['limit_amplitude_m'] * 1e3:.0f} mm"))

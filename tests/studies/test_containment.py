@@ -60,7 +60,7 @@ def test_a_point_contained_up_to_the_top_has_no_limit(tmp_path):
                                      "amp_max_m": 0.1})
     (row,) = containment(opts, tmp_path, workers=1)[("none", "containment")]
     assert row["limit_amplitude_m"] != row["limit_amplitude_m"]  # NaN
-    assert row["note"] == "contained up to 100 mm"
+    assert row["note"] == "contained up to 100 mm (the search's top: amp_max_m)"
 
 
 def test_a_car_that_overturns_is_past_the_containment_limit(tmp_path):
