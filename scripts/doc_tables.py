@@ -69,10 +69,18 @@ def post_derailment_table() -> str:
     return post_derailment.table(rows)
 
 
+def cg_height_table() -> str:
+    sys.path.insert(0, str(ROOT / "scripts"))
+    import cg_height_scan
+
+    return cg_height_scan.table(cg_height_scan.rows())
+
+
 #: NAME: (page, function giving the table's text)
 TABLES = {
     "containment": ("post-derailment.md", lambda: containment_table(containment_rows())),
     "post-derailment": ("post-derailment.md", post_derailment_table),
+    "cg-height": ("limit-curves.md", cg_height_table),
 }
 
 

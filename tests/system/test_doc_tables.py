@@ -73,3 +73,12 @@ def test_the_post_derailment_table_holds_what_the_runs_give():
     got = post.table([post.run_case(case)])
     page = doc_tables.blocks((ROOT / "docs" / "post-derailment.md").read_text())
     assert _row(got, "Kobe x 1.3", "off") == _row(page["post-derailment"], "Kobe x 1.3", "off")
+
+
+@pytest.mark.slow
+def test_the_cg_height_table_holds_what_the_runs_give():
+    """One row of docs/limit-curves.md's CG-height scan: the factor 1.25."""
+    scan = _script("cg_height_scan")
+    got = scan.table([scan.point(1.25)])
+    page = doc_tables.blocks((ROOT / "docs" / "limit-curves.md").read_text())
+    assert _row(got, "1.250") == _row(page["cg-height"], "1.250")
