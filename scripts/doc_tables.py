@@ -76,11 +76,35 @@ def cg_height_table() -> str:
     return cg_height_scan.table(cg_height_scan.rows())
 
 
+def modes_table() -> str:
+    """The car's modes below 40 Hz as `derail modes` gives them (200 km/h), a row a mode;
+    the car body's sway modes with their roll centre above the rail."""
+    from derail.kernels import layout as L
+    from derail.studies.modes import linear_model, natural_modes
+
+    model = linear_model()
+    modes = natural_modes(model)
+    cg = model.vehicle.values["car_body.cg_height"]
+    lines = ["| mode | f [Hz] | damping ratio | roll centre |", "|---|---|---|---|"]
+    for k, name in enumerate(modes.name):
+        if modes.frequency_hz[k] > 40.0:
+            break
+        centre = "-"
+        if "sway" in name and not name.startswith(("bogie", "wheelset")):
+            shape = modes.shapes[k]
+            h = cg + (shape[L.CB0 + L.CB_Y] / shape[L.CB0 + L.CB_ROLL]).real
+            centre = f"{abs(h):.2f} m {'above' if h >= 0 else 'below'} rail level"
+        lines.append(f"| {name} | {modes.frequency_hz[k]:.2f} | {modes.damping_ratio[k]:.2f} "
+                     f"| {centre} |")
+    return "\n".join(lines)
+
+
 #: NAME: (page, function giving the table's text)
 TABLES = {
     "containment": ("post-derailment.md", lambda: containment_table(containment_rows())),
     "post-derailment": ("post-derailment.md", post_derailment_table),
     "cg-height": ("limit-curves.md", cg_height_table),
+    "modes": ("limit-curves.md", modes_table),
 }
 
 

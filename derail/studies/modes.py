@@ -198,7 +198,7 @@ def natural_modes(model) -> Modes:
     masses = model.masses[active]
     klingel = klingel_frequency(model)
     shapes = np.zeros((order.size, L.N_DOF), dtype=complex)
-    names, shares = [], []
+    names, shares, motions = [], [], []
     for m, k in enumerate(order):
         q = vec[:n, k]
         big = int(np.argmax(np.abs(q)))
@@ -213,8 +213,10 @@ def natural_modes(model) -> Modes:
             share[g] += float(ek)
             motion[(g, mo)] = motion.get((g, mo), 0.0) + float(ek)
         shares.append({g: round(v, 6) for g, v in share.items() if v > 0.0})
+        motions.append(motion)
         names.append(mode_name(share, motion, shapes[m], lam[k].imag / (2 * math.pi),
                                klingel))
+    names = distinct_names(names, shares, motions, shapes)
     lam_k = lam[order]
     return Modes(speed_kmh=model.scenario.data["speed_kmh"],
                  frequency_hz=np.abs(lam_k) / (2 * math.pi),
@@ -270,6 +272,79 @@ def mode_name(share: dict, motion: dict, shape: np.ndarray, frequency_hz: float 
         return what + ("" if together else f" {group[-1]}")
     what = f"bogie {MOTION[top]}"
     return what + ("" if together else f" {group[-1]}")
+
+
+#: a coupled group's share of a mode's energy that names it beside the mode's own body
+COUPLED = 0.2
+
+
+def _coordinate(shape, group: str, motion: str) -> complex:
+    """A mode's complex amplitude of one group's motion ("truck1", "y")."""
+    return shape[next(d for d in range(L.N_DOF) if _group_of(d) == (group, motion))]
+
+
+def _signs(shape, kind: str, motion: str) -> str:
+    """The like bodies' (bogies', wheelsets') ``motion`` in a mode, front first, against the
+    first that moves: "+" with it, "-" against it, "0" still (below a tenth of the largest):
+    "(+ + - -)"."""
+    n = L.N_TRUCK if kind == "truck" else L.N_WHEELSET
+    q = [_coordinate(shape, f"{kind}{j + 1}", motion) for j in range(n)]
+    big = max(abs(v) for v in q)
+    ref = next(v for v in q if abs(v) >= 0.1 * big)
+    out = []
+    for v in q:
+        if abs(v) < 0.1 * big:
+            out.append("0")
+        else:
+            out.append("+" if (v * np.conj(ref)).real >= 0.0 else "-")
+    return "(" + " ".join(out) + ")"
+
+
+def distinct_names(names, shares, motions, shapes) -> list:
+    """Names that tell the modes apart (issue 48): where a name repeats, a car-body mode says
+    what it moves with (the bogies in phase or out of phase, the body's yaw), a bogie or
+    wheelset mode how its like bodies move, front first ("wheelset sway (+ + - -)": the
+    front bogie's wheelsets against the rear one's; "0": still); a name still repeated takes
+    its order by frequency (the first stays plain)."""
+    from collections import Counter
+
+    def base(name):  # a bogie's or wheelset's mode without the number of the one that moves
+        head, _, last = name.rpartition(" ")
+        return head if name.startswith(("bogie ", "wheelset ")) and last.isdigit() else name
+
+    count = Counter(base(n) for n in names)
+    out = list(names)
+    for m, name in enumerate(names):
+        b = base(name)
+        if count[b] < 2:
+            continue
+        sh, mo, shape = shares[m], motions[m], shapes[m]
+        if b in ("upper sway", "lower sway", "car-body sway"):
+            body = max(sh.get("body", 0.0), 1e-30)
+            if sh.get("truck1", 0.0) + sh.get("truck2", 0.0) >= COUPLED:
+                phase = _signs(shape, "truck", "y")
+                out[m] = (f"{b}, bogies in phase" if phase == "(+ +)" else
+                          f"{b}, bogies out of phase" if phase == "(+ -)" else f"{b}, bogies "
+                          + phase)
+            elif mo.get(("body", "yaw"), 0.0) >= COUPLED * body:
+                out[m] = f"{b}, with body yaw"
+        elif b.startswith(("bogie ", "wheelset ")):
+            kind = "truck" if b.startswith("bogie ") else "wheelset"
+            word = b.split()[1]
+            motion = next((k for k, v in MOTION.items() if v == word), "y")
+            out[m] = f"{b} {_signs(shape, kind, motion)}"
+    total = Counter(out)
+    seen = Counter()
+    final = []
+    for name in out:
+        seen[name] += 1
+        final.append(name if total[name] < 2 or seen[name] == 1 else
+                     f"{name} ({_ordinal(seen[name])})")
+    return final
+
+
+def _ordinal(k: int) -> str:
+    return {1: "1st", 2: "2nd", 3: "3rd"}.get(k, f"{k}th")
 
 
 def speed_sweep(speeds, scenario=None, dof_mask=None, progress=None) -> dict:

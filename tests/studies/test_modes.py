@@ -152,6 +152,30 @@ def test_the_car_has_its_body_modes_in_the_usual_bands(car):
     assert np.all(car.damping_ratio > 0.0)
 
 
+def test_every_mode_has_a_name_of_its_own(car):
+    """Names tell the modes apart: no two alike, the bogies' modes say how the two bogies
+    move (no "bogie sway" beside "bogie sway 2"), and the car body's upper sway modes say
+    what they move with."""
+    assert len(set(car.name)) == len(car.name), car.name
+    bogie = [n for n in car.name if n.startswith("bogie ")]
+    assert bogie and all("(" in n for n in bogie), bogie
+    assert car.name.count("upper sway") == 1
+
+
+def test_names_of_like_bodies_follow_their_signs():
+    """The sign pattern of like bodies: front first, against the first that moves, 0 for one
+    that keeps still (a hand-made shape of the two bogies' sway)."""
+    from derail.kernels import layout as L
+    from derail.studies.modes import _signs
+
+    shape = np.zeros(L.N_DOF, dtype=complex)
+    y1 = L.TR0 + L.TR_Q_NAMES.index("y")
+    shape[y1], shape[y1 + L.TR_NQ] = -1.0, 1.0
+    assert _signs(shape, "truck", "y") == "(+ -)"
+    shape[y1] = 0.01
+    assert _signs(shape, "truck", "y") == "(0 +)"
+
+
 def test_modes_command_json(tmp_path):
     r = CliRunner().invoke(app, ["modes", "--json", "-o", str(tmp_path / "m")])
     assert r.exit_code == 0, r.output

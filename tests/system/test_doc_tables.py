@@ -82,3 +82,9 @@ def test_the_cg_height_table_holds_what_the_runs_give():
     got = scan.table([scan.point(1.25)])
     page = doc_tables.blocks((ROOT / "docs" / "limit-curves.md").read_text())
     assert _row(got, "1.250") == _row(page["cg-height"], "1.250")
+
+
+@pytest.mark.slow
+def test_the_modes_table_is_what_derail_modes_gives():
+    page = doc_tables.blocks((ROOT / "docs" / "limit-curves.md").read_text())
+    assert doc_tables.modes_table().strip() == page["modes"]
