@@ -33,7 +33,8 @@ def modes_figure(modes, path, sweep=None, n_lateral=4) -> Path:
     from derail.kernels import layout as L
 
     plt = _plt()
-    picks = [k for k, n in enumerate(modes.name) if n.startswith(("lower sway", "upper sway"))][:n_lateral]
+    picks = [k for k, n in enumerate(modes.name)
+             if n.startswith(("lower sway", "upper sway"))][:n_lateral]
     cols = max(1, len(picks)) + (1 if sweep else 0)
     fig, axes = plt.subplots(1, cols, figsize=(3.2 * cols + 0.6, 4.2), squeeze=False)
     axes = axes[0]
