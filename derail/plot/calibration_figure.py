@@ -56,7 +56,16 @@ def calibration_figure(res, path, title="") -> Path:
 
 
 def _label(t) -> str:
-    return f"{t.name} [{'mm' if t.kind == 'limit' else '1'}]"
+    """An axis' name: what the target is, in words, and its unit."""
+    a = t.args or {}
+    if t.kind == "limit":
+        return (f"derailment limit at {float(a.get('frequency_hz', math.nan)):g} Hz, "
+                f"artificial wave [mm]")
+    if t.kind == "record_scale":
+        rec = Path(str(a.get("record", "record"))).stem
+        ver = f" + {Path(str(a['vertical'])).stem}" if a.get("vertical") else ""
+        return f"critical scale of {rec}{ver} [-]"
+    return f"{t.name} [-]"
 
 
 def _box(ax, tx, ty) -> None:
@@ -111,6 +120,12 @@ def _spans(bx, res) -> None:
     bx.set_xlim(-0.02, 1.02)
     bx.invert_yaxis()
     bx.set_xlabel("place in the span (0: low end, 1: high end; log where wider than x3)")
-    bx.set_title("accepted cars (dots; square: their mean), | nominal, diamond nearest, blue "
-                 "line not-implausible extent;\nthe values the accepted cars pull furthest "
-                 "from the design's mean first", fontsize=8)
+    n = len(shown)
+    of = f"{n} of the {len(names)} values" if n < len(names) else f"the {n} values"
+    if ok:
+        bx.set_title(f"{of}, those the accepted cars pull furthest from the design's mean "
+                     "first:\naccepted cars (dots; square: their mean), | nominal, diamond "
+                     "nearest, blue line not-implausible extent", fontsize=8)
+    else:
+        bx.set_title(f"{of}: no car accepted; | nominal, blue line not-implausible extent",
+                     fontsize=8)
