@@ -90,6 +90,11 @@ def paper(
                f"({elapsed(rep['wall_s'], 'studies')})")
 
 
+def _records(record, vertical) -> str:
+    """The records of a study for a title: "kobe-ns + kobe-ud"."""
+    return Path(str(record)).stem + (f" + {Path(str(vertical)).stem}" if vertical else "")
+
+
 def record_limit_cmd(
     record: Annotated[Path, typer.Argument(help=RECORD_HELP)],
     vertical: Annotated[Path | None, typer.Option(
@@ -138,7 +143,9 @@ def record_limit_cmd(
                     0 if "mirror image" in p["note"] else len(p["runs"])] for p in pts))
         responses = critical_runs(o, pts, workers=workers)  # the vehicle's response
         record_limit_figure(_ground(o), pts, files[2], responses=responses,
-                            title=f"{record.name}: critical run, the derailing wheel's response"
+                            title=f"{_records(record, vertical)}, {speed:g} km/h, "
+                                  f"{Path(vehicle).stem} car: critical run, the derailing "
+                                  "wheel's response"
                             + (f" on a deck T = {structure_period:g} s"
                                if structure_period else ""))
     if as_json:
@@ -207,8 +214,9 @@ def safety_diagram_cmd(
                     int(bool(p.get("rocking"))), _label(p["wheel"]), f"{p['time_s']:.4f}",
                     f"{p['ground_pga_m_s2']:.5g}", f"{p['deck_pga_m_s2']:.5g}"] for p in pts))
         safety_diagram_figure(pts, out / "safety_diagram.png",
-                              title=f"running-safety diagram: {record.name}, damping "
-                                    f"{damping:g}")
+                              title=f"running-safety diagram: {_records(record, vertical)},"
+                                    f" {speed:g} km/h, {Path(vehicle).stem} car, deck damping"
+                                    f" {damping:g}")
 
     def col(pol):
         return [next((p["critical_scale"] if math.isfinite(p["critical_scale"]) else None

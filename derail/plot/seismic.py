@@ -24,6 +24,8 @@ def record_limit_figure(ground, points, path, title="", responses=None) -> Path:
     from derail.run.result import wheel_label
 
     responses = responses or {}
+    images = [p for p in points if is_mirror_image(p)]  # not runs of their own: said once
+    points = [p for p in points if not is_mirror_image(p)] or list(points)
     rows = 4 if responses else 1
     zooms = [bool(p["mode"]) and math.isfinite(p["time_s"]) for p in points]
     cols = [c for p, z in zip(points, zooms, strict=True)
@@ -43,7 +45,10 @@ def record_limit_figure(ground, points, path, title="", responses=None) -> Path:
             ax.set_title(f"polarity {p['polarity']:+d}: the last {ZOOM_BEFORE_S:g} s",
                          fontsize=9)
         else:
-            ax.set_title(f"polarity {p['polarity']:+d}: critical scale "
+            mirror = [q for q in images if q["polarity"] == -p["polarity"]]
+            also = (f" (polarity {-p['polarity']:+d}: its mirror image)" if mirror
+                    and points is not images else "")
+            ax.set_title(f"polarity {p['polarity']:+d}{also}: critical scale "
                          f"{p['critical_scale']:.3g}" + (f"\n{what}" if what else ""),
                          fontsize=9)
         res, wheel = responses.get(p["polarity"], (None, -1))
@@ -63,6 +68,12 @@ def record_limit_figure(ground, points, path, title="", responses=None) -> Path:
         axes[r, 0].set_ylabel(labels[r])
     fig.suptitle(title or "critical run of the record", fontsize=10)
     return _save(fig, path)
+
+
+def is_mirror_image(p) -> bool:
+    """A point of the other polarity that was not run: the mirror image of its original
+    (``derail.studies.record_limit.mirrored``)."""
+    return "mirror image" in (p.get("note") or "")
 
 
 def _marked_level(ax, y, ls, text) -> None:
@@ -97,15 +108,19 @@ def safety_diagram_figure(points, path, title="") -> Path:
     the deck's PGA at that scale."""
     plt = _plt()
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(9, 7), sharex=True)
-    for pol, style in ((1, "o-"), (-1, "s--")):
+    pols = [pol for pol in (1, -1) if any(p["polarity"] == pol for p in points)]
+    run = [pol for pol in pols if not all(is_mirror_image(p) for p in points
+                                          if p["polarity"] == pol)] or pols
+    for pol, style in zip(run, ("o-", "s--"), strict=False):
         ps = [p for p in points if p["polarity"] == pol]
         t = [p["period_s"] for p in ps]
-        a1.plot(t, [p["critical_scale"] for p in ps], style, ms=4,
-                label=f"polarity {pol:+d}")
+        name = (f"polarity {pol:+d}" if len(run) > 1 or len(pols) < 2 else
+                f"polarity {pol:+d} (and {-pol:+d}, its mirror image)")
+        a1.plot(t, [p["critical_scale"] for p in ps], style, ms=4, label=name)
         a2.plot(t, [p["ground_pga_m_s2"] for p in ps], style, ms=4, color="C2",
-                label=f"ground PGA, polarity {pol:+d}")
+                label=f"ground PGA, {name}")
         a2.plot(t, [p["deck_pga_m_s2"] for p in ps], style, ms=4, color="C3",
-                label=f"deck PGA, polarity {pol:+d}")
+                label=f"deck PGA, {name}")
     a1.axhline(1.0, color="k", lw=0.8, ls=":", label="the record as recorded (scale 1)")
     finite = [p["critical_scale"] for p in points if np.isfinite(p["critical_scale"])]
     a1.set_ylim(0.0, 1.15 * max(finite + [1.0]))  # from 0: the scales' ratios read true

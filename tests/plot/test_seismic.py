@@ -56,3 +56,29 @@ def test_record_limit_figure_with_the_vehicle_response(drawn, tmp_path):
                                       "wheel's response")
     _check(drawn)
     assert len(drawn[0].axes) == 16  # input, y_wr, lift, load per polarity, and its zoom
+
+
+def test_a_mirror_image_is_not_drawn_as_a_run_of_its_own(drawn, tmp_path):
+    """The other polarity of a mirror-symmetric car is its original's mirror image, not a
+    run: the record figure has the original's columns only and says so; the safety diagram
+    one line per quantity, named for both polarities."""
+    import dataclasses
+
+    from derail.run.scenario import SCENARIO_DIR
+    from derail.studies.record_limit import mirrored
+    from derail.track import excitation as ex
+
+    rec = ex.process_record(ex.read_record(SCENARIO_DIR.parent / "records" / "kobe_kjma_rsn1106"
+                                           / "RSN1106_KOBE_KJM000.AT2"), highpass_hz=0.05)
+    first = [p for p in _scale_points() if p.polarity == -1]
+    pts = [q for p in first for q in (dataclasses.replace(p, runs=[]),
+                                      mirrored(dataclasses.replace(p, runs=[])))]
+    seismic.record_limit_figure(rec, pts[:2], tmp_path / "r.png")
+    seismic.safety_diagram_figure(pts, tmp_path / "s.png")
+    rfig, sfig = drawn
+    assert len(rfig.axes) == 2  # polarity -1 and its zoom
+    assert "(polarity +1: its mirror image)" in rfig.axes[0].get_title()
+    labels = sfig.axes[0].get_legend_handles_labels()[1]
+    assert labels[0] == "polarity -1 (and +1, its mirror image)" and len(labels) == 2
+    assert len(sfig.axes[1].get_lines()) == 2
+    _check(drawn)
