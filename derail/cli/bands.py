@@ -12,7 +12,7 @@ import typer
 from derail.errors import DerailError
 
 from ._app import app
-from .util import _CurveProgress, _echo_json, command_errors, elapsed
+from .util import StartOver, _CurveProgress, _echo_json, command_errors, elapsed
 
 DEFAULT_OUT = Path("results/uncertainty")
 QUICK_OUT = Path("results/uncertainty-quick")
@@ -43,8 +43,7 @@ def uncertainty(
     out: Annotated[Path, typer.Option("-o", "--out", help="output folder")] = DEFAULT_OUT,
     quick: Annotated[bool, typer.Option(help=f"{QUICK_SAMPLES} samples at {QUICK_FREQUENCIES} "
                                              f"Hz to 10 mm, into {QUICK_OUT}")] = False,
-    fresh: Annotated[bool, typer.Option(help="start over: replace OUT/uncertainty.h5 even if "
-                                             "it holds other inputs")] = False,
+    overwrite: StartOver = False,
     quiet: Annotated[bool, typer.Option(help="no progress")] = False,
     as_json: Annotated[bool, typer.Option("--json", help="print the band as JSON")] = False,
 ):
@@ -74,7 +73,7 @@ def uncertainty(
         with _CurveProgress(uo.samples + 1, enabled=not (as_json or quiet),
                             label="uncertainty (curves)") as bar:
             res = uq.uncertainty(uo, path, workers=workers, scheduler=scheduler,
-                                 progress=bar.update, fresh=fresh)
+                                 progress=bar.update, fresh=overwrite)
         b = uq.band(res)
         infl = uq.influence(res)
         files = uq.write_tables(res, b, infl, out) + _figures(uq, res, b, out, vehicle)

@@ -12,7 +12,7 @@ import typer
 from derail.errors import DerailError
 
 from ._app import app
-from .util import _CurveProgress, _echo_json, command_errors, elapsed
+from .util import StartOver, _CurveProgress, _echo_json, command_errors, elapsed
 
 DEFAULT_OUT = Path("results/calibration")
 QUICK_OUT = Path("results/calibration-quick")
@@ -40,8 +40,7 @@ def calibrate(
     quick: Annotated[bool, typer.Option(help=f"{QUICK['samples']} + {QUICK['wave_size']} "
                                              "cars, tolerances x 5, into "
                                              f"{QUICK_OUT}")] = False,
-    fresh: Annotated[bool, typer.Option(help="start over: replace OUT/calibration.h5 even "
-                                             "if it holds other inputs")] = False,
+    overwrite: StartOver = False,
     quiet: Annotated[bool, typer.Option(help="no progress")] = False,
     as_json: Annotated[bool, typer.Option("--json", help="print the result as JSON")] = False,
 ):
@@ -72,7 +71,7 @@ def calibrate(
         with _CurveProgress(total, enabled=not (as_json or quiet), label="calibration (cars)") \
                 as bar:
             res = cal.calibrate(co, path, workers=workers, scheduler=scheduler,
-                                progress=bar.update, fresh=fresh)
+                                progress=bar.update, fresh=overwrite)
         files = write_tables(res, out) + [_figure(res, out, vehicle)]
         stem = Path(str(vehicle)).stem
         if res.nearest is not None:

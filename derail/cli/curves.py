@@ -17,6 +17,7 @@ from derail.io import output_lock
 from ._app import app
 from .util import (
     CREEP_HELP,
+    StartOver,
     _amplitudes,
     _curve_label,
     _curve_table,
@@ -80,8 +81,7 @@ def limit_curve_cmd(
         metavar="FILE", help="another limit_curve.h5 to draw beside (repeatable)")] = None,
     quick: Annotated[bool, typer.Option(help="coarse curve: 1.0, 1.5, 2.0 Hz to 10 mm, into "
                                              f"{QUICK_CURVE_OUT} by default")] = False,
-    fresh: Annotated[bool, typer.Option(help="start over: replace OUT/limit_curve.h5 even if "
-                                             "it holds other inputs")] = False,
+    overwrite: StartOver = False,
     quiet: Annotated[bool, typer.Option(help="no progress bar")] = False,
     as_json: Annotated[bool, typer.Option("--json", help="print the curve as JSON")] = False,
 ):
@@ -117,10 +117,11 @@ def limit_curve_cmd(
         t0 = _t.perf_counter()
         with _CurveProgress(len(freqs), enabled=not (as_json or quiet)) as bar:
             points = lc.limit_curve(opts, path, workers=workers, scheduler=scheduler,
-                                    progress=bar.update, fresh=fresh)
-        lc.to_csv(points, out / "limit_curve.csv")
+                                    progress=bar.update, fresh=overwrite)
+        whole = lc.read_curve(path)  # the table and figure beside a file are of all of it
+        lc.to_csv(whole, out / "limit_curve.csv")
         fig = limit_curve_figure(
-            points, out / "limit_curve.png", others=others,
+            whole, out / "limit_curve.png", others=others,
             title=_curve_title(vehicle, wheel, rail, wave, speed, opts))
         wall = _t.perf_counter() - t0
     if as_json:
@@ -128,7 +129,10 @@ def limit_curve_cmd(
                                                          "mode", "rocking")})
         return
     _curve_table(points)
-    typer.echo(f"wrote {path}, {out / 'limit_curve.csv'}, {fig} ({elapsed(wall, 'curve')})")
+    more = (f" (all {len(whole)} points of the file: {len(whole) - len(points)} from earlier "
+            "runs of the same inputs)" if len(whole) > len(points) else "")
+    typer.echo(f"wrote {path}, {out / 'limit_curve.csv'}, {fig}{more} "
+               f"({elapsed(wall, 'curve')})")
 
 
 #: the figures of a mounting sweep (derail.plot.mounting_figures.mounting_figures)

@@ -8,8 +8,9 @@ import re
 #: the Python names the library's errors give (in backticks), as this CLI's flags where they
 #: are not --the-name-with-dashes
 FLAGS = {"tol_m": "--tol", "amp_min_m": "--amp-min", "amp_max_m": "--amp-max",
-         "scan_step_m": "--scan-step", "duration_s": "--duration", "fresh=True": "--fresh",
-         "overrides": "--set", "parameters": "--parameter", "periods": "--periods"}
+         "scan_step_m": "--scan-step", "duration_s": "--duration", "fresh=True": "--overwrite",
+         "overrides": "--set", "parameters": "--parameter", "periods": "--periods",
+         "containment_offset_m": "--offset", "after_derailment_s": "--after"}
 
 
 def as_flags(text: str) -> str:

@@ -9,7 +9,7 @@ from typing import Annotated
 import typer
 
 from ._app import app
-from .util import _CurveProgress, _echo_json, command_errors, elapsed
+from .util import StartOver, _CurveProgress, _echo_json, command_errors, elapsed
 
 DEFAULT_OUT = Path("results/containment")
 QUICK_OUT = Path("results/containment-quick")
@@ -36,8 +36,7 @@ def containment(
     out: Annotated[Path, typer.Option("-o", "--out", help="output folder")] = DEFAULT_OUT,
     quick: Annotated[bool, typer.Option(help=f"{QUICK_FREQUENCIES} Hz to 10 mm, into "
                                              f"{QUICK_OUT}")] = False,
-    fresh: Annotated[bool, typer.Option(help="start over: replace the study's curve files")] = (
-        False),
+    overwrite: StartOver = False,
     quiet: Annotated[bool, typer.Option(help="no progress")] = False,
     as_json: Annotated[bool, typer.Option("--json", help="print the limits as JSON")] = False,
 ):
@@ -71,7 +70,7 @@ def containment(
         t0 = _t.perf_counter()
         with _CurveProgress(n, enabled=not (as_json or quiet), label="containment") as bar:
             res = study(opts, out, workers=workers, scheduler=scheduler, progress=bar.update,
-                        fresh=fresh)
+                        fresh=overwrite)
         rows = _rows(res, opts)
         csv = _write_csv(out / "containment.csv", rows)
         fig = containment_figure(res, out / "containment.png",
@@ -104,8 +103,9 @@ def _write_csv(path: Path, rows) -> Path:
 
 
 def _rows(res, opts) -> list:
+    """A row per device and frequency of the folder's study (the earlier rows too)."""
     rows = []
-    for device in opts.devices:
+    for device in dict.fromkeys(d for d, kind in res if kind == "containment"):
         der = {p["frequency_hz"]: p["limit_amplitude_m"] for p in res[(device, "derailment")]}
         for p in res[(device, "containment")]:
             f = p["frequency_hz"]

@@ -15,6 +15,7 @@ from derail.io import write_csv
 from ._app import app
 from .util import (
     PAPER_INTERRUPTED,
+    StartOver,
     _CurveProgress,
     _echo_json,
     _refuse_overwrite,
@@ -25,10 +26,6 @@ from .util import (
 
 RECORD_HELP = ("ground-motion record (lateral): PEER .AT2, K-NET/KiK-net ASCII or CSV, or a "
                "bundled record's name (kobe-ns; `derail records` lists them)")
-#: a study's --overwrite, also spelt --fresh: without it an interrupted study resumes
-StartOver = Annotated[bool, typer.Option(
-    "--overwrite", "--fresh", help="start over and replace earlier results in OUT (without it "
-                                   "an interrupted study resumes)")]
 POLARITY_HELP = "both | + | -: the record's lateral component along +y or -y of the track"
 
 
@@ -63,6 +60,7 @@ def paper(
     vehicle: Annotated[list[str] | None, typer.Option(
         help="a car (name or TOML file), repeatable: each is a column of the report "
              "(default: shinkansen, the representative car)")] = None,
+    overwrite: StartOver = False,
     quiet: Annotated[bool, typer.Option(help="no progress lines")] = False,
 ):
     """Run the paper's studies (Figs. 2-3, 8-10, 11, 12-13, 14) and write OUT/report.md with
@@ -78,7 +76,8 @@ def paper(
 
     with command_errors(out, PAPER_INTERRUPTED, quiet=quiet, lock=out / "report.md"):
         rep = run_report(out, quick=quick, only=only, progress=progress, band=band,
-                         band_3dof=band_3dof, vehicles=vehicle or ("shinkansen",))
+                         band_3dof=band_3dof, vehicles=vehicle or ("shinkansen",),
+                         fresh=overwrite)
     counts = []
     for car, studies in rep["cars"].items():
         n = {v: sum(r.verdict == v for st in studies for r in st.rows)
@@ -184,7 +183,7 @@ def safety_diagram_cmd(
     workers: Annotated[int | None, typer.Option(help="threads (default: all cores)")] = None,
     scheduler: Annotated[str | None, typer.Option(help="Dask scheduler tcp://HOST:PORT, or "
                                                        "'local'")] = None,
-    fresh: Annotated[bool, typer.Option(help="start over instead of resuming")] = False,
+    overwrite: StartOver = False,
     quiet: Annotated[bool, typer.Option(help="no progress bar")] = False,
     out: Annotated[Path, typer.Option("-o", "--out", help="output folder")] = (
         Path("results/safety-diagram")),
@@ -205,7 +204,7 @@ def safety_diagram_cmd(
         with _CurveProgress(len(ps) * len(pols), enabled=not (quiet or as_json),
                             label="periods") as bar:
             pts = safety_diagram(o, ps, out / "safety_diagram.h5", workers=workers,
-                                 fresh=fresh, polarities=pols, scheduler=scheduler,
+                                 fresh=overwrite, polarities=pols, scheduler=scheduler,
                                  progress=lambda d, n, note: bar.update(d, n, note))
         write_csv(out / "safety_diagram.csv",
                   ["period_s", "polarity", "critical_scale", "mode", "rocking", "wheel",

@@ -7,6 +7,7 @@ import json
 import sys
 from contextlib import contextmanager
 from pathlib import Path
+from typing import Annotated
 
 import typer
 
@@ -228,6 +229,14 @@ def _curve_table(points) -> None:
                    f"{p.get('max_unloading', float('nan')):6.2f} "
                    f"{p['max_lift_m'] * 1e3:9.1f} {len(p['runs']):4d}{flag}")
 
+
+#: every command's one flag to start over (README: every command refuses to replace an output
+#: without it): a command's output is replaced; a study's files in OUT are replaced and the
+#: study runs afresh (without it a study resumes from its own files of the same inputs and
+#: adds to them, and refuses files of other inputs)
+StartOver = Annotated[bool, typer.Option(
+    "--overwrite", help="start over: replace the outputs in OUT (without it a study resumes "
+                        "from its own files of the same inputs, and refuses others)")]
 
 RUNS_INTERRUPTED = ("interrupted: the runs in flight are not kept (an interrupted run is not "
                     "a result)")

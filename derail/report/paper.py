@@ -85,7 +85,7 @@ def _save(st: Study, path: Path, inputs: dict) -> None:
 
 
 def run_report(out, *, quick: bool = False, only=None, progress=None, band=None,
-               band_3dof=None, vehicles=(DEFAULT_CAR,)) -> dict:
+               band_3dof=None, vehicles=(DEFAULT_CAR,), fresh: bool = False) -> dict:
     """Run (or read back) every study, write ``out/report.md``; returns
     {"studies": [Study] (the first car's), "cars": {car: [Study]}, "wall_s": s, "report":
     path}. ``band``, ``band_3dof``: the folders of ``derail uncertainty`` the band study
@@ -111,7 +111,7 @@ def run_report(out, *, quick: bool = False, only=None, progress=None, band=None,
         folder = out if v == cars[0] else out / f"car-{Path(v).stem}"
         folder.mkdir(parents=True, exist_ok=True)
         done.setdefault(v, []).append(_one(name, folder, quick, v, band, band_3dof, k,
-                                           len(steps), progress))
+                                           len(steps), progress, fresh))
     if only:  # the report is of every study in the folder: those run before read back
         for i, v in enumerate(cars):
             folder = out if i == 0 else out / f"car-{Path(v).stem}"
@@ -134,7 +134,8 @@ def run_report(out, *, quick: bool = False, only=None, progress=None, band=None,
     return {"studies": by_car[cars[0]], "cars": by_car, "wall_s": wall, "report": report}
 
 
-def _one(name, folder, quick, vehicle, band, band_3dof, k, n, progress) -> Study:
+def _one(name, folder, quick, vehicle, band, band_3dof, k, n, progress,
+         fresh=False) -> Study:
     """One study of one car, read from its cache when its inputs are unchanged."""
     if name in READ_ONLY:
         t1 = time.perf_counter()
@@ -146,7 +147,7 @@ def _one(name, folder, quick, vehicle, band, band_3dof, k, n, progress) -> Study
     inputs = _inputs(name, quick, vehicle)
     cache = _cache_path(folder, name, quick, vehicle)
     cache.parent.mkdir(parents=True, exist_ok=True)
-    st = _load(cache, inputs)
+    st = None if fresh else _load(cache, inputs)
     if st is None:
         if progress is not None:
             progress(k, n, f"running {name}" + (f" ({vehicle})" if vehicle != DEFAULT_CAR

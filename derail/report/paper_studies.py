@@ -88,7 +88,8 @@ def mounting_study(out: Path, quick: bool, vehicle: str = DEFAULT_CAR) -> Study:
     angles = [-0.05, 0.0, 0.05] if quick else [round(-0.05 + 0.01 * k, 3) for k in range(11)]
     mus = [0.25] if quick else [0.1, 0.25]
     for method in ("fastsim", "paper"):
-        recs = mt.sweep(angles, mus, creep_method=method, out=out / f"mounting_{method}.h5")
+        recs = own_file(mt.sweep, angles, mus, creep_method=method,
+                        out=out / f"mounting_{method}.h5")
         folder = out / f"mounting_{method}"
         folder.mkdir(exist_ok=True)
         st.figures += [str(Path(p).relative_to(out)) for p in mounting_figures(recs, folder)]
@@ -186,7 +187,19 @@ def _curve(out: Path, name: str, quick: bool, vehicle: str = DEFAULT_CAR, **kw):
     f = [1.0, 1.5, 2.0] if quick else parse_frequencies("0.5:3.0:0.25")
     sc = {} if vehicle == DEFAULT_CAR else {"scenario": {"vehicle": {"name": vehicle}}}
     opts = CurveOptions(frequencies=f, tol_m=0.01 if quick else 1e-3, **sc, **kw)
-    return limit_curve(opts, out / f"limit_curve_{name}.h5")
+    return own_file(limit_curve, opts, out / f"limit_curve_{name}.h5")
+
+
+def own_file(study, *args, **kw):
+    """A study into a file the report owns: resumed when it holds the same inputs (an
+    interrupted report), replaced when it holds others (the report's cache for these
+    inputs is gone, so the file is of an earlier code or input)."""
+    from derail.studies.store import OtherInputs
+
+    try:
+        return study(*args, **kw)
+    except OtherInputs:
+        return study(*args, fresh=True, **kw)
 
 
 def limit_curve_study(out: Path, quick: bool, vehicle: str = DEFAULT_CAR) -> Study:

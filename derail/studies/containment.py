@@ -21,6 +21,7 @@ guides has the derailment limit of the car without; that curve is computed once.
 from __future__ import annotations
 
 import dataclasses
+import json
 import threading
 from pathlib import Path
 
@@ -37,6 +38,12 @@ DEVICES = ("none", "guides", "guard")
 GUARD_TOP = 0.05
 #: the containment bracket's top, as a multiple of the derailment limit
 CAP = 4.0
+#: m: the largest containment offset taken (a parapet or the next track is a few metres
+#: away; past this the question is not containment)
+OFFSET_MAX = 20.0
+#: s: the longest time a run goes on past its derailment in the study (the car has come to
+#: rest on the bed or overturned well within it)
+AFTER_MAX = 60.0
 
 
 @dataclasses.dataclass
@@ -56,10 +63,12 @@ class ContainmentOptions:
         if bad or not self.devices:
             raise InputError(f"`devices` must be some of {', '.join(DEVICES)}, got "
                              f"{list(self.devices)!r}")
-        for name in ("containment_offset_m", "after_derailment_s"):
+        for name, top, unit in (("containment_offset_m", OFFSET_MAX, "m"),
+                                ("after_derailment_s", AFTER_MAX, "s")):
             v = getattr(self, name)
-            if isinstance(v, bool) or not isinstance(v, int | float) or not 0 < v < 100:
-                raise InputError(f"`{name}` must be a number above 0, got {v!r}")
+            if isinstance(v, bool) or not isinstance(v, int | float) or not 0 < v <= top:
+                raise InputError(f"`{name}` must be a number of {unit} above 0 and at most "
+                                 f"{top:g}, got {v!r}")
         for key in ("frequencies", "guard", "limit", "search", "scan_step_m", "scenario"):
             if key in self.curve:
                 raise InputError(f"`curve` may not set {key!r}: the study sets it per curve")
@@ -93,22 +102,58 @@ def _guard(device: str) -> dict:
     return {"track": {"guard": {"height": GUARD_TOP}}} if device == "guard" else {}
 
 
+#: the kind of the study's own file (OUT/containment.h5: its rows, the table of the study)
+KIND = "containment study"
+
+
+def open_containment_store(out: Path, opts: ContainmentOptions):
+    """The study's own file in ``out``: a row per device and frequency, with the options and
+    the code they come from. The study may grow by frequencies and devices; another offset,
+    time after the derailment or curve option is another study (refused before any file is
+    written)."""
+    from derail import __version__
+    from derail.provenance import code_digest, digest
+    from derail.studies.store import Store
+
+    options = dataclasses.asdict(opts)
+    fixed = {k: v for k, v in options.items() if k not in ("frequencies", "devices")}
+    return Store(out / "containment.h5", KIND,
+                 {"options": digest(json.dumps(fixed, sort_keys=True, default=str)),
+                  "package code": code_digest(), "derail version": __version__},
+                 key=lambda r: (r["device"], float(r["frequency_hz"])), options=options,
+                 grows=("frequencies", "devices"))
+
+
 def containment(opts: ContainmentOptions, out, *, workers=None, scheduler=None, progress=None,
                 fresh: bool = False) -> dict:
     """Every curve of the study into ``out`` (a folder: DEVICE-derailment.h5, and
-    DEVICE-containment-F.h5 per frequency F, each resumable as a limit curve; the points on
-    the local cores through the one sweep driver, ``engine.sweep``). Returns
+    DEVICE-containment-F.h5 per frequency F, each resumable as a limit curve, and the
+    study's rows in containment.h5; the points on the local cores through the one sweep
+    driver, ``engine.sweep``). A folder holding a study of other inputs is refused before
+    anything runs (``fresh``: start over, every file of the study replaced). Returns
     {(device, "derailment"): the curve's points, (device, "containment"): a point per
-    frequency, dicts with ``frequency_hz``, ``limit_amplitude_m`` (NaN: none found),
-    ``contained_to_m`` (where none was found below the search's top: that top, else NaN) and
-    ``note``}."""
-    from derail.studies.engine import sweep
-    from derail.studies.executor import Executor
-    from derail.studies.limit_curve import BracketError, DivergedRun, limit_curve
+    frequency of every row in the folder's study, dicts with ``frequency_hz``,
+    ``limit_amplitude_m`` (NaN: none found), ``contained_to_m`` (where none was found below
+    the search's top: that top, else NaN) and ``note``}."""
+    from derail.studies.engine import open_study
 
     opts = opts.validated()
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
+    with open_study(open_containment_store(out, opts), fresh) as store:
+        if fresh:  # start over: no file of the earlier study stays beside the new one
+            for f in [*out.glob("*-derailment.h5"), *out.glob("*-containment-*Hz.h5"),
+                      out / "containment.csv", out / "containment.png"]:
+                f.unlink(missing_ok=True)
+        return _study(opts, out, store, workers, scheduler, progress, fresh)
+
+
+def _study(opts, out, store, workers, scheduler, progress, fresh) -> dict:
+    """The study on its open store (``containment``)."""
+    from derail.studies.engine import sweep
+    from derail.studies.executor import Executor
+    from derail.studies.limit_curve import BracketError, DivergedRun, limit_curve
+
     res = {}
     lock = threading.Lock()
     der = opts.derailment_curves()
@@ -129,8 +174,9 @@ def containment(opts: ContainmentOptions, out, *, workers=None, scheduler=None, 
                                                        progress=step, fresh=fresh))
     if "guides" in opts.devices:
         res[("guides", "derailment")] = res[("none", "derailment")]
+    known = {k: r for k, r in store.points.items()}
     tasks = [(d, p["frequency_hz"], p["limit_amplitude_m"]) for d in opts.devices
-             for p in res[(d, "derailment")]]
+             for p in res[(d, "derailment")] if (d, float(p["frequency_hz"])) not in known]
     done = []
 
     def one(task):
@@ -152,21 +198,32 @@ def containment(opts: ContainmentOptions, out, *, workers=None, scheduler=None, 
         except DivergedRun as exc:
             row = {"frequency_hz": f, "limit_amplitude_m": float("nan"),
                    "note": f"a run diverged ({exc}): no limit", "contained_to_m": float("nan")}
-        done.append(task)
-        report(len(der) * n + len(done), f"{device}, containment at {f:g} Hz: " + (
-            row["note"] or f"{row['limit_amplitude_m'] * 1e3:.0f} mm"))
+        with lock:
+            done.append(task)
+        report(len(der) * n + len(known) + len(done), f"{device}, containment at {f:g} Hz: "
+               + (row["note"] or f"{row['limit_amplitude_m'] * 1e3:.0f} mm"))
         return device, row
 
     def solve(task, finished, _report):  # one point: its own curve, on one thread
         device, row = one(task)
-        finished({**row, "device": device})
+        finished({**row, "device": device, "derailment_m": _limit_at(res, device, row)})
         return []
 
-    points = sweep(Executor(workers), tasks, solve, key=lambda p: (p["device"],
-                                                                   p["frequency_hz"]),
-                   total=len(tasks), known={})
-    for device, f, _ in tasks:
-        row = dict(points[(device, f)])
-        row.pop("device")
-        res.setdefault((device, "containment"), []).append(row)
+    sweep(Executor(workers), tasks, solve, store=store, total=len(tasks) + len(known),
+          known=known)
+    for r in store.sorted_points():  # every row of the folder's study, the earlier ones too
+        row = {k: v for k, v in r.items() if k not in ("device", "derailment_m")}
+        res.setdefault((r["device"], "containment"), []).append(row)
+        ders = res.setdefault((r["device"], "derailment"), [])
+        if all(abs(p["frequency_hz"] - r["frequency_hz"]) > 1e-9 for p in ders):
+            ders.append({"frequency_hz": r["frequency_hz"],
+                         "limit_amplitude_m": r["derailment_m"]})
+    for key in res:
+        res[key] = sorted(res[key], key=lambda p: p["frequency_hz"])
     return res
+
+
+def _limit_at(res, device, row) -> float:
+    """The derailment limit of ``device`` at the row's frequency [m]."""
+    return next(p["limit_amplitude_m"] for p in res[(device, "derailment")]
+                if abs(p["frequency_hz"] - row["frequency_hz"]) < 1e-9)

@@ -21,6 +21,11 @@ from derail.provenance import digest
 HINT = "rerun with `fresh=True` to replace it, or give another `out`"
 
 
+
+class OtherInputs(InputError):
+    """A study's file holds a study of other inputs (or of other code): never resumed, never
+    replaced unless asked (``fresh``)."""
+
 class Store:
     """Points of one study (``kind``: "limit curve", "safety diagram", ...) in ``path``.
 
@@ -90,7 +95,7 @@ class Store:
         changed = [k for k in sorted(set(stored["provenance"]) | set(self.provenance))
                    if stored["provenance"].get(k) != self.provenance.get(k)]
         if changed:
-            raise InputError(f"holds a {self.kind} of other inputs "
+            raise OtherInputs(f"holds a {self.kind} of other inputs "
                              f"({'; '.join(self._what(k, stored) for k in changed)}); {HINT}",
                              path=str(self.path))
         pts = stored["points"]

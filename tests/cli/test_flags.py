@@ -7,7 +7,7 @@ def test_parameters_in_backticks_become_flags():
     assert as_flags("`tol_m` must be at least 1e-05 m") == "--tol must be at least 1e-05 m"
     assert as_flags("`speed_kmh` must be > 0") == "--speed-kmh must be > 0"
     assert as_flags("rerun with `fresh=True`, or give another `out`") == (
-        "rerun with --fresh, or give another --out")
+        "rerun with --overwrite, or give another --out")
     assert as_flags("`overrides` solver.dt: no such key") == "--set solver.dt: no such key"
 
 

@@ -11,7 +11,8 @@ from derail.studies.options import CurveOptions
 def test_the_options_name_what_is_wrong():
     with pytest.raises(InputError, match="`devices` must be some of none, guides, guard"):
         ContainmentOptions([1.0], devices=("rails",)).validated()
-    with pytest.raises(InputError, match="`containment_offset_m` must be a number above 0"):
+    with pytest.raises(InputError, match="`containment_offset_m` must be a number of m above 0 "
+                                         "and at most 20"):
         ContainmentOptions([1.0], containment_offset_m=0.0).validated()
     with pytest.raises(InputError, match="`curve` may not set 'guard'"):
         ContainmentOptions([1.0], curve={"guard": True}).validated()
@@ -36,7 +37,7 @@ def test_a_study_proves_both_limits_and_resumes(tmp_path):
     res = containment(opts, tmp_path, workers=2)
     assert set(res) == {(d, k) for d in ("none", "guides") for k in ("derailment",
                                                                       "containment")}
-    assert res[("guides", "derailment")] is res[("none", "derailment")]
+    assert res[("guides", "derailment")] == res[("none", "derailment")]
     der = res[("none", "derailment")][0].limit_amplitude_m
     for device in ("none", "guides"):
         (row,) = res[(device, "containment")]
@@ -53,9 +54,9 @@ def test_a_study_proves_both_limits_and_resumes(tmp_path):
 
 
 def test_a_point_contained_up_to_the_top_has_no_limit(tmp_path):
-    """With an offset no wheelset reaches (50 m) and a bracket whose top (100 mm) does not
+    """With an offset no wheelset reaches (20 m) and a bracket whose top (100 mm) does not
     overturn the car, the point has no containment limit and says how far it was searched."""
-    opts = ContainmentOptions([2.0], devices=("none",), containment_offset_m=50.0,
+    opts = ContainmentOptions([2.0], devices=("none",), containment_offset_m=20.0,
                               curve={"tol_m": 0.02, "check_monotonic": False,
                                      "amp_max_m": 0.1})
     (row,) = containment(opts, tmp_path, workers=1)[("none", "containment")]
@@ -75,3 +76,26 @@ def test_a_car_that_overturns_is_past_the_containment_limit(tmp_path):
     run = WaveRunner(co)(0.5, 0.375)
     assert run.mode == "overturning"
     assert run.derailed
+
+
+def test_a_folder_is_one_study_that_grows_by_frequencies(tmp_path):
+    """The folder's own file (containment.h5) keeps the rows: a rerun reads them back, a
+    rerun at another frequency adds its row and answers for both, and another offset is
+    another study, refused before any file is written (``fresh`` starts over)."""
+    from derail.studies.store import OtherInputs
+
+    curve = {"tol_m": 0.02, "check_monotonic": False}
+    containment(ContainmentOptions([2.5], devices=("none",), curve=curve), tmp_path, workers=1)
+    res = containment(ContainmentOptions([3.0], devices=("none",), curve=curve), tmp_path,
+                      workers=1)
+    assert [r["frequency_hz"] for r in res[("none", "containment")]] == [2.5, 3.0]
+    assert [p["frequency_hz"] for p in res[("none", "derailment")]] == [2.5, 3.0]
+    files = sorted(p.name for p in tmp_path.iterdir())
+    with pytest.raises(OtherInputs, match="containment_offset_m"):
+        containment(ContainmentOptions([2.0], devices=("none",), containment_offset_m=0.3,
+                                       curve=curve), tmp_path, workers=1)
+    assert sorted(p.name for p in tmp_path.iterdir()) == files
+    again = containment(ContainmentOptions([3.0], devices=("none",), containment_offset_m=0.3,
+                                           curve=curve), tmp_path, workers=1, fresh=True)
+    assert [r["frequency_hz"] for r in again[("none", "containment")]] == [3.0]
+    assert not (tmp_path / "none-containment-2.5Hz.h5").exists()

@@ -65,5 +65,5 @@ def test_library_errors_name_parameters_and_the_cli_says_flags():
         derail.CurveOptions(frequencies=[1.5], tol_m=1e-9).validated()
     assert as_flags("`tol_m` must be at least 1e-05 m") == "--tol must be at least 1e-05 m"
     assert as_flags("rerun with `fresh=True`, or give another `out`") == (
-        "rerun with --fresh, or give another --out")
+        "rerun with --overwrite, or give another --out")
     assert as_flags("`speed_kmh` must be > 0") == "--speed-kmh must be > 0"

@@ -173,7 +173,7 @@ def test_corrupt_result_file_gets_a_one_line_error(tmp_path):
     res = runner.invoke(app, ["limit-curve", *CURVE_ARGS, "--out", str(out)])
     assert res.exit_code == 2
     err = res.stderr.strip()
-    assert "limit_curve.h5" in err and "--fresh" in err and "\n" not in err
+    assert "limit_curve.h5" in err and "--overwrite" in err and "\n" not in err
     assert (out / "limit_curve.h5").read_bytes() == b"not hdf5 at all"  # not replaced
 
 
