@@ -77,18 +77,12 @@ def run(
         if duration is not None and not (duration > 0 and duration < 1e5):
             raise DerailError(f"--duration must be a number of seconds > 0, got {duration}")
         sets = _parse_sets(set_)
-        if creep_method is not None:
-            sets["track.creep_method"] = creep_method
-        for key, v in (("period", structure_period), ("damping", structure_damping)):
-            if v is not None:
-                sets[f"structure.{key}"] = v
-        if after_derailment is not None:
-            if not (after_derailment >= 0 and after_derailment < 1e4):
-                raise DerailError("--after-derailment must be a number of seconds >= 0, got "
-                                  f"{after_derailment}")
-            sets["solver.after_derailment"] = after_derailment
-        if guides is not None:
-            sets["guides.enabled"] = guides
+        for key, v in (("track.creep_method", creep_method), ("structure.period",
+                       structure_period), ("structure.damping", structure_damping),
+                       ("solver.after_derailment", after_derailment),
+                       ("guides.enabled", guides)):
+            if v is not None:  # a flag is a scenario value, checked as the file's would be
+                sets[key] = v
         sc = load_scenario(scenario, sets)
         if duration is not None:
             sc.data["duration"] = duration

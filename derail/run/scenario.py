@@ -181,6 +181,11 @@ NUMBERS = (("track.inclination", 0.0, False), ("track.gauge", 0.0, True),
            ("track.back_to_back", 0.0, True), ("track.table_step", 0.0, True),
            ("solver.normal_tolerance", 0.0, True), ("solver.two_point_floor", 0.0, False),
            ("solver.after_derailment", 0.0, False), ("track.containment_offset", 0.0, False))
+#: upper bounds of some of them (key: (bound, unit, why))
+UPPER = {"solver.after_derailment": (60.0, "s", "the car is on the bed or on its side well "
+                                                 "within a minute"),
+         "track.containment_offset": (20.0, "m", "a parapet or the next track is a few metres "
+                                                 "away")}
 #: names of files or of the package's data: text only
 TEXTS = ("name", "vehicle.name", "track.wheel", "track.rail")
 
@@ -287,7 +292,11 @@ def _validate(sc: Scenario) -> None:
             raise InputError(f"{key} must be true or false, got {v!r}", path=where)
     for key, lo, strict in NUMBERS:
         if _leaf(sc, key) is not None:
-            num(key, lo, strict)
+            v = num(key, lo, strict)
+            top, unit, why = UPPER.get(key, (math.inf, "", ""))
+            if v > top:
+                raise InputError(f"{key} must be at most {top:g} {unit} ({why}), got {v:g}",
+                                 path=where)
     for key in TEXTS:
         v = _leaf(sc, key)
         if v is not None and not isinstance(v, str | os.PathLike):

@@ -82,12 +82,13 @@ def open_store(path, co: CalibrationOptions):
     from derail.run.scenario import scenario_inputs
 
     names = free(co.vehicle_data())
+    specs = read_targets(co.targets)
     prov = {"options": digest(json.dumps(dataclasses.asdict(co), sort_keys=True)),
             "targets file": file_digest(co.targets), "package code": code_digest(),
             **scenario_inputs({"vehicle": {"name": co.vehicle}})}
     return store.Store(path, KIND, prov, key=lambda c: (int(c["wave"]), int(c["index"])),
                        options=dataclasses.asdict(co), record=CalibrationCase,
-                       layout=lambda h, pts: layout(h, pts, names),
+                       layout=lambda h, pts: layout(h, pts, names, specs),
                        verify=lambda c: unproven(c, co))
 
 

@@ -142,18 +142,34 @@ def accepted(case: CalibrationCase, specs) -> bool:
     return all(s.target.accepts(case.outputs[s.name]) for s in specs)
 
 
-def layout(h, cases, names) -> None:
-    """The store's datasets: the cases' values and outputs over ``case``."""
+def layout(h, cases, names, specs=()) -> None:
+    """The store's datasets: the cases' values and outputs over the dimension ``case``, each
+    with its unit and what it is (xarray opens the group on named dimensions)."""
+    from derail.io import hdf5_axis, hdf5_column
+    from derail.vehicle.parameters import unit_of
+
     if not cases:
         return
     g = h.create_group("cases")
-    g.create_dataset("wave", data=np.array([c.wave for c in cases], np.int32))
-    g.create_dataset("index", data=np.array([c.index for c in cases], np.int32))
+    axis = hdf5_axis(g, "case", np.arange(len(cases), dtype=np.int64), "1",
+                     "case of the calibration (the nominal car, then the design's cars)")
+    hdf5_column(g, "wave", np.array([c.wave for c in cases], np.int32), axis, "1",
+                "wave of the design (-1: the nominal car)")
+    hdf5_column(g, "index", np.array([c.index for c in cases], np.int32), axis, "1",
+                "the car's index within its wave")
     for k in names:
-        g.create_dataset(k, data=np.array([c.values[k] for c in cases], float))
+        hdf5_column(g, k, np.array([c.values[k] for c in cases], float), axis, unit_of(k),
+                    f"the car's {k}")
+    kinds = {s.name: s.kind for s in specs}
     for t in cases[0].outputs:
-        g.create_dataset("output_" + t, data=np.array([c.outputs.get(t, math.nan)
-                                                       for c in cases], float))
+        hdf5_column(g, "output_" + t, np.array([c.outputs.get(t, math.nan) for c in cases],
+                                               float), axis, target_unit(kinds.get(t, "")),
+                    f"the car's {t} (its own runs)")
+
+
+def target_unit(kind: str) -> str:
+    """The unit of a target's output as the files keep it."""
+    return {"limit": "m", "record_scale": "1"}.get(kind, "1")
 
 
 def write_tables(res, out: Path) -> list:
@@ -164,7 +180,11 @@ def write_tables(res, out: Path) -> list:
     names = list(res.parameters)
     tnames = [s.name for s in res.targets]
     files = [out / "calibration_cases.csv", out / "calibration_region.csv"]
-    write_csv(files[0], ["wave", "index", *tnames, "accepted", *names],
+    from derail.vehicle.parameters import unit_of
+
+    kinds = {s.name: s.kind for s in res.targets}
+    write_csv(files[0], ["wave", "index", *(f"{t} [{target_unit(kinds[t])}]" for t in tnames),
+                         "accepted", *(f"{k} [{unit_of(k)}]" for k in names)],
               ([c.wave, c.index, *(f"{c.outputs[t]:.6g}" for t in tnames),
                 int(c in res.accepted), *(f"{c.values[k]:.6g}" for k in names)]
                for c in res.cases))

@@ -26,6 +26,7 @@ import threading
 from pathlib import Path
 
 from derail.errors import InputError
+from derail.run.scenario import UPPER
 from derail.studies.options import CurveOptions
 
 #: the devices a study compares: none, the axle boxes' L-shaped guides
@@ -38,12 +39,9 @@ DEVICES = ("none", "guides", "guard")
 GUARD_TOP = 0.05
 #: the containment bracket's top, as a multiple of the derailment limit
 CAP = 4.0
-#: m: the largest containment offset taken (a parapet or the next track is a few metres
-#: away; past this the question is not containment)
-OFFSET_MAX = 20.0
-#: s: the longest time a run goes on past its derailment in the study (the car has come to
-#: rest on the bed or overturned well within it)
-AFTER_MAX = 60.0
+#: the largest containment offset [m] and time after the derailment [s]: the scenario's
+OFFSET_MAX = UPPER["track.containment_offset"][0]
+AFTER_MAX = UPPER["solver.after_derailment"][0]
 
 
 @dataclasses.dataclass

@@ -95,6 +95,16 @@ USUAL = {"car_body.cg_height": (0.8, 5.0, "0.8 to 2.5 m above the rail"),
          "wheelset.wheel_radius": (0.3, 0.7, "0.3 to 0.55 m")}
 
 
+def unit_of(full: str) -> str:
+    """The unit of a vehicle value by its dotted name ("car_body.cg_height" -> "m"), as the
+    vehicle files must give it."""
+    section, _, key = full.partition(".")
+    for table in (REQUIRED, OPTIONAL):
+        if key in table.get(section, {}):
+            return table[section][key]
+    raise InputError(f"no vehicle value {full!r}")
+
+
 def _plausible(veh) -> None:
     from derail.errors import implausible
 

@@ -30,7 +30,8 @@ def test_a_stand_in_calibration_writes_its_files_and_json(tmp_path):
     assert any(s.startswith("inferred by `derail calibrate`") for s in fit.sources.values())
     assert len(list((out / "accepted").glob("*.toml"))) == d["accepted"]
     rows = (out / "calibration_cases.csv").read_text().splitlines()
-    assert len(rows) == 1 + 17 and rows[0].startswith("wave,index,limit,scale,accepted,")
+    assert len(rows) == 1 + 17 and rows[0].startswith("wave,index,limit [1],scale [1],accepted,")
+    assert all("[" in h for h in rows[0].split(",") if h not in ("wave", "index", "accepted"))
 
 
 def test_bad_input_is_one_line_and_nothing_is_written(tmp_path):

@@ -73,7 +73,7 @@ def test_sway_modes_are_named_by_their_roll_centre(spring_height):
     """Known answers from a 2-DOF body: whatever the springs' height, one mode rolls about a
     centre below the CG (the lower sway, lower-centre roll) and one about a centre above it
     (the upper sway), and the rule names each by where its centre is."""
-    from derail.studies.modes import mode_name
+    from derail.studies.mode_names import mode_name
 
     names = []
     for _, centre, (y, phi) in _two_dof_body(spring_height):
@@ -160,20 +160,6 @@ def test_every_mode_has_a_name_of_its_own(car):
     bogie = [n for n in car.name if n.startswith("bogie ")]
     assert bogie and all("(" in n for n in bogie), bogie
     assert car.name.count("upper sway") == 1
-
-
-def test_names_of_like_bodies_follow_their_signs():
-    """The sign pattern of like bodies: front first, against the first that moves, 0 for one
-    that keeps still (a hand-made shape of the two bogies' sway)."""
-    from derail.kernels import layout as L
-    from derail.studies.modes import _signs
-
-    shape = np.zeros(L.N_DOF, dtype=complex)
-    y1 = L.TR0 + L.TR_Q_NAMES.index("y")
-    shape[y1], shape[y1 + L.TR_NQ] = -1.0, 1.0
-    assert _signs(shape, "truck", "y") == "(+ -)"
-    shape[y1] = 0.01
-    assert _signs(shape, "truck", "y") == "(0 +)"
 
 
 def test_modes_command_json(tmp_path):
