@@ -42,7 +42,7 @@ def main() -> None:
 
     from derail.run.simulate import simulate
 
-    simulate("artificial_wave", duration=0.2)  # compile or load the kernels first
+    simulate("artificial_wave", duration_s=0.2)  # compile or load the kernels first
     res = {"machine": machine_info(), "cases": cases()}
     save_results("curve_cost", res)
     m = res["machine"]

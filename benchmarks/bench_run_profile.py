@@ -330,7 +330,7 @@ t0 = time.perf_counter()
 m = assembly.static_equilibrium(m)
 t_static = time.perf_counter() - t0
 t0 = time.perf_counter()
-r = S.simulate(sc, model=m, duration=0.05)
+r = S.simulate(sc, model=m, duration_s=0.05)
 t_run = time.perf_counter() - t0
 print(json.dumps({"import_s": t_import, "tables_s": t_tables, "build_s": t_build,
                   "statics_s": t_static, "first_run_s": t_run}))

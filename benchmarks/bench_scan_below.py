@@ -38,7 +38,7 @@ def main() -> None:
 
     from derail.run.simulate import simulate
 
-    simulate("artificial_wave", duration=0.2)  # compile or load the kernels first
+    simulate("artificial_wave", duration_s=0.2)  # compile or load the kernels first
     full = "0.5:3.0:0.25"
     cases = [curve(full, guard, step) for guard in (False, True) for step in (0.005, 0.0)]
     at15 = [curve(f, True, step) for f in ("1.0:2.0:0.5", "1.5") for step in (0.005, 0.0)]

@@ -153,7 +153,7 @@ def main() -> None:
     from derail.run.simulate import simulate
 
     t0 = time.perf_counter()
-    simulate("artificial_wave", duration=0.2)  # compile or load the kernels first
+    simulate("artificial_wave", duration_s=0.2)  # compile or load the kernels first
     res = {"machine": machine_info(), "warm_up_s": time.perf_counter() - t0}
     res.update(record_cases(a.quick))
     res.update(curve_cases())

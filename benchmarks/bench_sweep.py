@@ -48,7 +48,7 @@ def _curve(lc, tmp, name, **kw):
     run_wall = sum(r["wall_s"] for p in pts for r in p["runs"])
     safe = [r for p in pts for r in p["runs"] if not r["derailed"]]
     # the share of each safe run's simulated time after the wave, of its wall
-    settle = sum(r["wall_s"] * opts.settle / opts.run_duration(r["frequency_hz"]) for r in safe)
+    settle = sum(r["wall_s"] * opts.settle_s / opts.run_duration(r["frequency_hz"]) for r in safe)
     return {"wall_s": wall, "points": len(pts), "runs": runs, "runs_per_point": runs / len(pts),
             "run_wall_s": run_wall, "safe_runs": len(safe),
             "safe_run_wall_s": sum(r["wall_s"] for r in safe), "safe_settle_wall_s": settle,
@@ -80,7 +80,7 @@ def settle_share(lc, freqs, limits_mm, at=(0.5, 1.5, 2.5, 3.0)) -> dict:
         a = (lim[f] - 1.0) * 1e-3
         walls = []
         for settle in (0.5, 0.0):
-            ev = lc.WaveRunner(lc.CurveOptions(frequencies=[f], settle=settle).validated())
+            ev = lc.WaveRunner(lc.CurveOptions(frequencies=[f], settle_s=settle).validated())
             walls.append(min(ev(f, a)["wall_s"] for _ in range(2)))
         out[f"{f:g}"] = {"amplitude_mm": round(a * 1e3, 1), "with_settle_s": walls[0],
                          "wave_only_s": walls[1], "share": 1.0 - walls[1] / walls[0]}

@@ -129,7 +129,7 @@ def record_limit_cmd(
         _refuse_overwrite(files[1:], overwrite)
         o = RecordOptions(str(record), str(vertical) if vertical else None, speed_kmh=speed,
                           duration_s=duration, scale_max=scale_max, tol=tol,
-                          structure_period=structure_period,
+                          structure_period_s=structure_period,
                           structure_damping=structure_damping, guard=guard,
                           scenario={"vehicle": {"name": vehicle}}).validated()
         pols = _polarities(polarity)

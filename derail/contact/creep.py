@@ -64,16 +64,16 @@ def parse_grid(text) -> tuple[int, int]:
     return int(ny), int(nx)
 
 
-def creep_force(a, b, normal_force, mu, *, xi=0.0, eta=0.0, phi=0.0,
+def creep_force(a_m, b_m, normal_force_n, mu, *, xi=0.0, eta=0.0, phi=0.0,
                 shear_modulus=STEEL.shear_modulus, poisson=STEEL.poisson, method="fastsim",
                 grid=None, grid_rule=None, slender=None) -> CreepResult:
     """Creep forces on one elliptic contact patch (Kalker's simplified theory).
 
     Parameters
     ----------
-    a, b : float
-        Semi-axes of the patch [m], along and across the rolling direction.
-    normal_force : float
+    a_m, b_m : float
+        Semi-axes of the patch [m], along and across the rolling direction (Kalker's a, b).
+    normal_force_n : float
         Normal force [N].
     mu : float
         Friction coefficient [1].
@@ -109,13 +109,13 @@ def creep_force(a, b, normal_force, mu, *, xi=0.0, eta=0.0, phi=0.0,
     >>> bool(f.Fx < 0.0 and 0.0 < f.adhesion_fraction <= 1.0)
     True
     """
-    a = require_positive("semi-axis a", a, "m")
-    b = require_positive("semi-axis b", b, "m")
+    a = require_positive("semi-axis a", a_m, "m")
+    b = require_positive("semi-axis b", b_m, "m")
     for name, v in (("a", a), ("b", b)):
         if not MIN_SEMI_AXIS <= v <= MAX_SEMI_AXIS:
             raise InputError(f"semi-axis {name} must be between {MIN_SEMI_AXIS:g} and "
                              f"{MAX_SEMI_AXIS:g} m (a few mm = 0.00x m), got {v:g}")
-    normal_force = require_nonnegative("normal force", normal_force, "N")
+    normal_force = require_nonnegative("normal force", normal_force_n, "N")
     mu = require_nonnegative("friction coefficient mu", mu, "")
     shear_modulus = require_positive("shear modulus", shear_modulus, "Pa")
     poisson = float(poisson)

@@ -227,7 +227,7 @@ class Result:
     Examples
     --------
     >>> from derail import simulate
-    >>> res = simulate("artificial_wave", duration=0.1)
+    >>> res = simulate("artificial_wave", duration_s=0.1)
     >>> res.column("wheelset1_y").shape == res.time.shape
     True
     >>> res.derailed, res.derail_mode

@@ -237,8 +237,9 @@ def _parameters(model: Model) -> dict:
             "tables_setup": t.setup, "rail": dataclasses.asdict(model.rail), "par": p}
 
 
-def simulate(scenario, *, duration: float | None = None, initial=None, dof_mask=None,
-             progress=None, model: Model | None = None, stop=None) -> Result:
+def simulate(scenario, *, duration_s: float | None = None, initial=None, dof_mask=None,
+             progress=None, model: Model | None = None, stop=None,
+             duration: float | None = None) -> Result:
     """Run a scenario from its static equilibrium: the 39-DOF vehicle on the shaken track,
     up to the derailment (or the end).
 
@@ -247,8 +248,9 @@ def simulate(scenario, *, duration: float | None = None, initial=None, dof_mask=
     scenario : str, Path, dict or Scenario
         A bundled scenario's name (``"kobe_200kmh"``), a TOML file, or a dict of the same
         sections (``load_scenario``).
-    duration : float, optional
-        Simulated time [s] (default: the scenario's ``duration``).
+    duration_s : float, optional
+        Simulated time [s] (default: the scenario's ``duration``; ``duration``, its name
+        before 0.4, is taken with a warning).
     initial : array of 78 floats, optional
         Added to the static state (displacements [m, rad], then velocities [m/s, rad/s]).
     dof_mask : array of 39 bools, optional
@@ -276,14 +278,26 @@ def simulate(scenario, *, duration: float | None = None, initial=None, dof_mask=
     Examples
     --------
     >>> from derail import simulate
-    >>> res = simulate("artificial_wave", duration=0.2)
+    >>> res = simulate("artificial_wave", duration_s=0.2)
     >>> res.derailed, bool(res.time[-1] >= 0.2 - 1e-9)
     (False, True)
     """
+    if duration is not None:
+        import warnings
+
+        if duration_s is not None:
+            raise TypeError("simulate() got both duration and duration_s: use duration_s")
+        warnings.warn("simulate(duration=...) is deprecated: use duration_s", DeprecationWarning,
+                      stacklevel=2)
+        duration_s = duration
+    _check_scenario_argument(scenario, model)
+    if duration_s is not None and (isinstance(duration_s, bool)
+                                   or not isinstance(duration_s, int | float)):
+        raise InputError(f"`duration_s` must be a number of seconds, got {duration_s!r}")
     model = with_statics(model if model is not None else build_model(scenario, dof_mask))
-    t_end = float(duration if duration is not None else model.scenario.data["duration"])
+    t_end = float(duration_s if duration_s is not None else model.scenario.data["duration"])
     if not t_end > 0:
-        raise InputError(f"duration must be > 0 s, got {t_end}")
+        raise InputError(f"`duration_s` must be > 0 s, got {t_end}")
     y = model.y_static.copy()
     if initial is not None:
         y += np.asarray(initial, dtype=float)
@@ -325,6 +339,16 @@ def simulate(scenario, *, duration: float | None = None, initial=None, dof_mask=
                   track=_track(model))
 
 
+def _check_scenario_argument(scenario, model) -> None:
+    """A scenario is a name, a file, a dict or a Scenario: anything else is refused with what
+    it was, before anything is built from it."""
+    import os
+
+    if model is None and not isinstance(scenario, str | os.PathLike | dict | Scenario):
+        raise InputError(f"`scenario` must be a bundled scenario's name, a TOML file, a dict "
+                         f"or a Scenario, got {type(scenario).__name__} {scenario!r:.60}")
+
+
 def _track(model: Model) -> dict:
     p = model.par
     return {"t0": p[L.P_T_T0], "dt": p[L.P_T_DT], "x0": p[L.P_X_X0], "dx": p[L.P_X_DX],
@@ -348,4 +372,4 @@ def rerun(path) -> Result:
     par[L.P_X_X0], par[L.P_X_DX], par[L.P_USE_IRR] = tr["x0"], tr["dx"], tr["use_irregularity"]
     model = dataclasses.replace(model, par=par, ttab=np.ascontiguousarray(tr["ttab"]),
                                 xtab=np.ascontiguousarray(tr["xtab"]))
-    return simulate(data, model=model, duration=res.info.get("duration_s"))
+    return simulate(data, model=model, duration_s=res.info.get("duration_s"))

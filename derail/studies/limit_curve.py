@@ -199,6 +199,8 @@ def limit_curve(opts: CurveOptions, out=None, *, workers: int | None = None,
         finish.
     fresh : bool
         Start over: the points in ``out`` are not read back, and ``out`` is replaced.
+    resume : bool, optional
+        Deprecated (before 0.3): ``resume=False`` is ``fresh=True``; it warns.
 
     Returns
     -------

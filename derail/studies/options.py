@@ -34,7 +34,7 @@ MAX_FREQUENCY_HZ = 1.0 / (20 * WAVE_DT)
 
 
 @renamed({"amp_min": "amp_min_m", "amp_max": "amp_max_m", "tol": "tol_m",
-          "scan_step": "scan_step_m"})
+          "scan_step": "scan_step_m", "t_start": "t_start_s", "settle": "settle_s"})
 @dataclasses.dataclass
 class CurveOptions:
     """The options of a derailment-limit curve.
@@ -50,8 +50,8 @@ class CurveOptions:
         The tolerance of the limit [m]: a safe run within it below the limit proves it.
     wave : str
         "artificial" (the paper's wave: five cycles under an envelope) or "sine".
-    t_start : float
-        Lead-in before the wave [s]. ``settle``: time after it [s].
+    t_start_s : float
+        Lead-in before the wave [s]. ``settle_s``: time after it [s].
     speed_kmh : float
         Running speed [km/h].
     guard : bool
@@ -70,8 +70,8 @@ class CurveOptions:
         "margin" (default), "bracket" or "bisection" (``derail.studies.search``).
     chain : int
         Neighbouring frequencies per chain (each search seeded by its predecessor).
-    scan_step_m, scan_margin : float
-        The check below a found limit: the grid [m] and the climb margin it scans while.
+    scan_step_m : float
+        The check below a found limit: its grid [m]; ``scan_margin`` [1]: the climb margin.
     qp_limit : float, optional
         The plane models' Q/P criterion.
     scenario : dict
@@ -90,8 +90,8 @@ class CurveOptions:
     amp_max_m: float = 1.0
     tol_m: float = 1e-3
     wave: str = "artificial"
-    t_start: float = 0.3
-    settle: float = 0.5
+    t_start_s: float = 0.3
+    settle_s: float = 0.5
     speed_kmh: float = 200.0
     guard: bool = False
     vertical_ratio: float = 0.0
@@ -116,7 +116,7 @@ class CurveOptions:
 
     def run_duration(self, f: float) -> float:
         """Simulated time of a run at f [Hz]: the lead-in, the wave's five cycles, the settle."""
-        return self.t_start + 5.0 / f + self.settle
+        return self.t_start_s + 5.0 / f + self.settle_s
 
     def validated(self) -> CurveOptions:
         check_types(self, {"guard": bool, "check_monotonic": bool, "scenario": dict})
@@ -139,8 +139,8 @@ class CurveOptions:
         self.frequencies = f
         for name, v in (("`amp_min_m`", self.amp_min_m), ("`amp_max_m`", self.amp_max_m),
                          ("`tol_m`", self.tol_m), ("`vertical_ratio`", self.vertical_ratio),
-                         ("`speed_kmh`", self.speed_kmh), ("t_start", self.t_start),
-                         ("settle", self.settle), ("`scan_step_m`", self.scan_step_m),
+                         ("`speed_kmh`", self.speed_kmh), ("`t_start_s`", self.t_start_s),
+                         ("`settle_s`", self.settle_s), ("`scan_step_m`", self.scan_step_m),
                          ("`scan_margin`", self.scan_margin)):
             if not isinstance(v, (int, float)) or isinstance(v, bool) or not math.isfinite(v):
                 raise InputError(f"{name} must be a finite number, got {v!r}")
@@ -177,8 +177,8 @@ class CurveOptions:
         if not 0.0 < self.speed_kmh <= MAX_SPEED_KMH:
             raise InputError(f"`speed_kmh` must be between 0 and {MAX_SPEED_KMH:g} km/h, got "
                              f"{self.speed_kmh:g}")
-        if self.t_start < 0 or self.settle < 0:
-            raise InputError("t_start and settle must be >= 0 s")
+        if self.t_start_s < 0 or self.settle_s < 0:
+            raise InputError("`t_start_s` and `settle_s` must be >= 0 s")
         if self.wave not in ("artificial", "sine"):
             raise InputError(f"wave must be artificial or sine, got {self.wave!r}")
         if self.model not in MODELS:

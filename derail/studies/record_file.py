@@ -115,7 +115,7 @@ def _limit_layout(h, points, o: RecordOptions) -> None:
     hdf5_column(h, "critical_scale", np.array([p["critical_scale"] for p in points]),
                 axis, "1", "smallest scale of the record that derails the car")
     scale_point_columns(h, points, axis,
-                        ground_pga=_ground_pga(o) if not o.structure_period else None)
+                        ground_pga=_ground_pga(o) if not o.structure_period_s else None)
 
 
 def limit_store(path, o: RecordOptions):

@@ -19,7 +19,7 @@ from derail.track.excitation import find_record
 POLARITIES = (1, -1)
 
 
-@renamed({"duration": "duration_s"})
+@renamed({"duration": "duration_s", "structure_period": "structure_period_s"})
 @dataclasses.dataclass
 class RecordOptions:
     """The options of the record studies (``record_limit``, ``safety_diagram``).
@@ -41,7 +41,7 @@ class RecordOptions:
         The largest scale tried [1].
     tol : float
         Tolerance on the critical scale [1].
-    structure_period : float
+    structure_period_s : float
         Natural period of a viaduct deck under the track [s] (0: the ground).
     structure_damping : float
         Its damping ratio [1].
@@ -66,7 +66,7 @@ class RecordOptions:
     highpass_hz: float = 0.05
     scale_max: float = 4.0
     tol: float = 0.01
-    structure_period: float = 0.0
+    structure_period_s: float = 0.0
     structure_damping: float = 0.05
     guard: bool = False
     scenario: dict = dataclasses.field(default_factory=dict)
@@ -97,7 +97,7 @@ class RecordOptions:
             raise InputError(f"`duration_s` must be > 0 s, got {self.duration_s:g}")
         if not 0.0 < self.speed_kmh <= 600.0:
             raise InputError(f"`speed_kmh` must be between 0 and 600, got {self.speed_kmh:g}")
-        check_structure(self.structure_period, self.structure_damping, "`structure_period`")
+        check_structure(self.structure_period_s, self.structure_damping, "`structure_period_s`")
         if self.search not in ("margin", "bisection"):
             raise InputError(f"`search` must be margin or bisection, got {self.search!r}")
         return dataclasses.replace(self, **files)  # a bundled record's name: its file
@@ -149,7 +149,7 @@ def scenario_for(o: RecordOptions, period: float | None = None) -> dict:
     sc = {"name": f"record limit: {Path(o.record).name}", "duration": o.duration_s or 1.0,
           "speed_kmh": o.speed_kmh, "excitation": ex,
           "track": {"guard": {"enabled": bool(o.guard)}},
-          "structure": {"period": o.structure_period if period is None else period,
+          "structure": {"period": o.structure_period_s if period is None else period,
                         "damping": o.structure_damping},
           "solver": {"output_dt": 5e-3, "stop_on_derailment": True}}
     return merge(sc, o.scenario or {})

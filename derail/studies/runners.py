@@ -48,12 +48,12 @@ class WaveRunner:
         dur = o.run_duration(f)
         make = ex.artificial_wave if o.wave == "artificial" else None
         if make is not None:
-            lat = make(a, f, dt=WAVE_DT, t_start=o.t_start, duration=dur + 1.0)
-            ver = (make(a * o.vertical_ratio, f, dt=WAVE_DT, t_start=o.t_start,
+            lat = make(a, f, dt=WAVE_DT, t_start=o.t_start_s, duration=dur + 1.0)
+            ver = (make(a * o.vertical_ratio, f, dt=WAVE_DT, t_start=o.t_start_s,
                         duration=dur + 1.0) if o.vertical_ratio else None)
         else:
-            lat = ex.sine(a, f, dur + 1.0, WAVE_DT, o.t_start)
-            ver = ex.sine(a * o.vertical_ratio, f, dur + 1.0, WAVE_DT, o.t_start) \
+            lat = ex.sine(a, f, dur + 1.0, WAVE_DT, o.t_start_s)
+            ver = ex.sine(a * o.vertical_ratio, f, dur + 1.0, WAVE_DT, o.t_start_s) \
                 if o.vertical_ratio else None
         t0, dt, ttab = ex.time_table(lat, ver, WAVE_DT, dur + 1.0)
         if o.model in ("3dof", "9dof"):
@@ -72,7 +72,7 @@ class WaveRunner:
         par[L.P_T_T0] = t0
         par[L.P_T_DT] = dt
         model = dataclasses.replace(self.model, ttab=ttab, par=par)
-        res = simulate(model.scenario, model=model, duration=dur, stop=self.stop)
+        res = simulate(model.scenario, model=model, duration_s=dur, stop=self.stop)
         ind = res.indices()
         derailed = bool(res.derailed)
         if o.limit == "containment":  # past the limit: a wheelset beyond the offset
@@ -119,7 +119,7 @@ class RecordRunner:
         tt[[L.TT_LAT, L.TT_LAT_V]] *= polarity * scale
         tt[[L.TT_VER, L.TT_VER_V]] *= scale
         model = dataclasses.replace(self.model, ttab=np.ascontiguousarray(tt))
-        return simulate(model.scenario, model=model, duration=self.duration, stop=self.stop)
+        return simulate(model.scenario, model=model, duration_s=self.duration, stop=self.stop)
 
     def __call__(self, scale: float, polarity: int) -> ScaleRun:
         res = self.result(scale, polarity)

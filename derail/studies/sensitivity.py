@@ -63,15 +63,16 @@ def _case_options(frequency, tol_m, case, bases, curve_kw):
                         **curve_kw).validated()
 
 
-def sensitivity(frequency: float, parameters, factors, *, tol_m=1e-3, out=None, workers=None,
-                scheduler=None, progress=None, fresh: bool = False, tol=None,
-                **curve_kw) -> SensitivityResult:
+def sensitivity(frequency_hz: float | None = None, parameters=(), factors=(), *, tol_m=1e-3,
+                out=None, workers=None, scheduler=None, progress=None, fresh: bool = False,
+                tol=None, frequency=None, **curve_kw) -> SensitivityResult:
     """The limit amplitude at one frequency with each vehicle value scaled by each factor.
 
     Parameters
     ----------
-    frequency : float
-        The artificial wave's frequency [Hz].
+    frequency_hz : float
+        The artificial wave's frequency [Hz] (``frequency``, its name before 0.4, is taken
+        with a warning).
     parameters : list of str
         Values of the vehicle file by their dotted names (``lateral_damper.damping``).
     factors : list of float
@@ -102,14 +103,23 @@ def sensitivity(frequency: float, parameters, factors, *, tol_m=1e-3, out=None, 
     >>> base_value("car_body.mass") > 0
     True
     """
+    import warnings
+
     from derail.vehicle.parameters import load_vehicle
 
     if tol is not None:
-        import warnings
-
         warnings.warn("sensitivity(tol=...) is deprecated: use tol_m", DeprecationWarning,
                       stacklevel=2)
         tol_m = tol
+    if frequency is not None:
+        warnings.warn("sensitivity(frequency=...) is deprecated: use frequency_hz",
+                      DeprecationWarning, stacklevel=2)
+        frequency_hz = frequency
+    if isinstance(frequency_hz, bool) or not isinstance(frequency_hz, int | float) or not (
+            math.isfinite(frequency_hz) and frequency_hz > 0):
+        raise InputError(f"`frequency_hz` must be a frequency in Hz above 0, got "
+                         f"{frequency_hz!r}")
+    frequency = float(frequency_hz)
     if not parameters:
         raise InputError("give at least one `parameters` SECTION.KEY")
     if not factors or any(not (f > 0 and math.isfinite(f)) for f in factors):

@@ -46,7 +46,7 @@ def short_run(tmp_path_factory):
     from derail.run.simulate import simulate
 
     path = tmp_path_factory.mktemp("run") / "r.h5"
-    res = simulate("artificial_wave", duration=0.3)
+    res = simulate("artificial_wave", duration_s=0.3)
     res.to_hdf5(path)
     return path, res
 

@@ -11,7 +11,7 @@ from .figure_text import _check, colour_of, other_colours, text_problems  # noqa
 def test_run_figure(drawn, tmp_path):
     from derail.run.simulate import simulate
 
-    run.trajectory_figure(simulate("artificial_wave", duration=1.0), tmp_path / "r.png")
+    run.trajectory_figure(simulate("artificial_wave", duration_s=1.0), tmp_path / "r.png")
     _check(drawn)
 
 

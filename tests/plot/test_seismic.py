@@ -48,7 +48,7 @@ def test_record_limit_figure_with_the_vehicle_response(drawn, tmp_path):
 
     rec = ex.process_record(ex.read_record(SCENARIO_DIR.parent / "records" / "kobe_kjma_rsn1106"
                                            / "RSN1106_KOBE_KJM000.AT2"), highpass_hz=0.05)
-    run = simulate("artificial_wave", duration=2.0)
+    run = simulate("artificial_wave", duration_s=2.0)
     pts = _scale_points()[:2]
     seismic.record_limit_figure(rec, pts, tmp_path / "r.png",
                                 responses={1: (run, 6), -1: (run, 7)},

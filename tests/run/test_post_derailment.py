@@ -65,7 +65,7 @@ def test_a_car_sliding_on_the_bed_decelerates_at_mu_g(model):
     decelerates at mu_bed g (within 2 %) while it slides fast enough for full friction
     (sliding.SLIP_V), and has slowed to 0.3 m/s after (1.5 - 0.3) / (mu_bed g)."""
     mu = model.par[L.P_BED_MU]
-    res = simulate(model.scenario, model=model, initial=_beside(model, 0.12, 1.5), duration=1.2)
+    res = simulate(model.scenario, model=model, initial=_beside(model, 0.12, 1.5), duration_s=1.2)
     assert res.derailed and "post_derailment" in res.info
     p, mass = _momentum(res, model)
     win = (res.time > 0.1) & (res.time < 0.4)

@@ -12,7 +12,7 @@ from derail.run.result import read_result
 def run():
     from derail.run.simulate import simulate
 
-    return simulate("artificial_wave", duration=0.3)
+    return simulate("artificial_wave", duration_s=0.3)
 
 
 def test_a_result_is_read_back_as_it_was_written(run, tmp_path):

@@ -47,3 +47,26 @@ def test_the_inferred_vehicle_file_loads_and_says_what_moved(tmp_path):
     assert "Series 300 data" in fit.sources[K] and fit.ranges[K] == veh.ranges[K]
     assert all(fit[k] == veh[k] for k in veh.values if k != K)
     assert fit.sources[M] == veh.sources[M]
+
+
+def test_the_cases_open_on_named_dimensions_with_units(tmp_path):
+    """calibration.h5 /cases is like every other file: a named dimension (no phony_dim_0
+    for xarray) and a unit and long name on every variable."""
+    import warnings
+
+    import pytest
+
+    from derail.studies import calibrate as cal
+
+    from .test_calibrate import _co
+
+    xr = pytest.importorskip("xarray")
+    path = tmp_path / "calibration.h5"
+    cal.calibrate(_co(tmp_path, samples=8, waves=1, wave_size=4), path)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # h5netcdf warns when it makes up a dimension
+        ds = xr.open_dataset(path, engine="h5netcdf", group="cases")
+    assert list(ds.dims) == ["case"]
+    for v in ds.variables:
+        assert "units" in ds[v].attrs and "long_name" in ds[v].attrs, v
+    assert ds["car_body.cg_height"].attrs["units"] == "m"

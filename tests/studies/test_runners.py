@@ -41,7 +41,7 @@ def test_a_record_run_scales_only_its_track_motion(monkeypatch):
     rr = runners.RecordRunner(RecordOptions("kobe-ns", duration_s=1.0).validated())
     seen = {}
 
-    def fake(scenario, *, model, duration, stop):
+    def fake(scenario, *, model, duration_s, stop):
         seen["ttab"] = model.ttab
         raise RunInterrupted("enough")
 

@@ -67,3 +67,57 @@ def test_library_errors_name_parameters_and_the_cli_says_flags():
     assert as_flags("rerun with `fresh=True`, or give another `out`") == (
         "rerun with --overwrite, or give another --out")
     assert as_flags("`speed_kmh` must be > 0") == "--speed-kmh must be > 0"
+
+
+#: a parameter's unit (as its docstring gives it in brackets) -> the suffix its name carries
+UNIT_SUFFIX = {"m": "_m", "s": "_s", "Hz": "_hz", "km/h": "_kmh", "m/s": "_m_s", "rad": "_rad",
+               "N": "_n", "mm": "_mm"}
+#: records the library returns, not inputs (their fields keep the names of the files)
+OUTPUTS = {"Result"}
+
+
+def _parameters(doc: str) -> list:
+    """(names, type, description) of a numpydoc Parameters section."""
+    import re
+
+    m = re.search(r"Parameters\n\s*-+\n(.*?)(\n\s*\n\s*[A-Z][a-z]+\n\s*-+|\Z)", doc, re.S)
+    if not m:
+        return []
+    lines = m.group(1).splitlines()
+    base = min(len(x) - len(x.lstrip()) for x in lines if x.strip())
+    out = []
+    for line in lines:
+        if line.strip() and len(line) - len(line.lstrip()) == base and " : " in line:
+            names, typ = line.strip().split(" : ", 1)
+            out.append([[n.strip() for n in names.split(",")], typ, ""])
+        elif out:
+            out[-1][2] += " " + line.strip()
+    return out
+
+
+@pytest.mark.parametrize("name", sorted(set(derail.__all__) - OUTPUTS))
+def test_every_quantity_parameter_says_its_unit(name):
+    """A number with a unit is named with it (``duration_s``, ``frequency_hz``, ``tol_m``):
+    a user who reads a call reads its units."""
+    import re
+
+    bad = []
+    for names, typ, desc in _parameters(getattr(derail, name).__doc__ or ""):
+        units = [u for u in re.findall(r"\[([^\]]+)\]", desc) if u in UNIT_SUFFIX]
+        if typ.startswith("float") and units:
+            bad += [n for n in names if not n.endswith(UNIT_SUFFIX[units[0]])]
+    assert not bad, f"{name}: {bad} have units but no unit in their names"
+
+
+def test_the_renamed_quantities_warn_and_still_work():
+    from derail import CurveOptions, RecordOptions, sensitivity, simulate
+
+    with pytest.warns(DeprecationWarning, match="use t_start_s"):
+        assert CurveOptions(frequencies=[1.5], t_start=0.2).t_start_s == 0.2
+    with pytest.warns(DeprecationWarning, match="use structure_period_s"):
+        assert RecordOptions("kobe-ns", structure_period=0.5).structure_period_s == 0.5
+    with pytest.warns(DeprecationWarning, match="use duration_s"):
+        assert simulate("artificial_wave", duration=0.05).time[-1] == pytest.approx(0.05)
+    with pytest.warns(DeprecationWarning, match="use frequency_hz"), \
+            pytest.raises(derail.InputError, match="at least one"):
+        sensitivity(frequency=1.5, parameters=[], factors=[1.0])

@@ -59,7 +59,7 @@ def trajectory(tmp_path_factory):
     from derail.run.simulate import simulate
 
     path = tmp_path_factory.mktemp("traj") / "good.h5"
-    simulate("artificial_wave", duration=0.1).to_hdf5(path)
+    simulate("artificial_wave", duration_s=0.1).to_hdf5(path)
     return path
 
 

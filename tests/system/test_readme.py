@@ -83,7 +83,7 @@ def kobe_file(tmp_path_factory):
     from derail.run.simulate import load_scenario, simulate
 
     path = tmp_path_factory.mktemp("kobe") / "kobe.h5"
-    res = simulate(load_scenario(SCENARIO_DIR / "kobe_200kmh.toml"), duration=3.0)
+    res = simulate(load_scenario(SCENARIO_DIR / "kobe_200kmh.toml"), duration_s=3.0)
     res.to_hdf5(path)
     return path, res
 
