@@ -119,6 +119,10 @@ def limit_curve_cmd(
             points = lc.limit_curve(opts, path, workers=workers, scheduler=scheduler,
                                     progress=bar.update, fresh=overwrite)
         whole = lc.read_curve(path)  # the table and figure beside a file are of all of it
+        from derail.errors import wave_plausible
+
+        for p in points:  # a limit beyond any recorded shaking is said, not hidden
+            wave_plausible("the limit", p["frequency_hz"], p["limit_amplitude_m"])
         lc.to_csv(whole, out / "limit_curve.csv")
         fig = limit_curve_figure(
             whole, out / "limit_curve.png", others=others,

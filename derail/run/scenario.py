@@ -151,6 +151,11 @@ def load_scenario(spec, overrides: dict | None = None) -> Scenario:
         _check_top(raw, str(path))
         sc = Scenario(merge(DEFAULTS, raw), str(path))
     for key, value in (overrides or {}).items():
+        head, _, rest = str(key).partition(".")
+        if head == "vehicle" and "." in rest:  # vehicle.car_body.cg_height: a vehicle value
+            sc.data["vehicle"]["overrides"] = {**(sc.data["vehicle"].get("overrides") or {}),
+                                               rest: value}
+            continue
         _check_override(key)
         node = sc.data
         parts = key.split(".")
@@ -253,11 +258,20 @@ def _plausible(sc: Scenario) -> None:
     mu = _leaf(sc, "track.friction")
     if isinstance(mu, int | float) and not isinstance(mu, bool) and mu > 1.0:
         implausible("track.friction", mu, "0.1 to 0.6 for steel on steel")
+    from derail.errors import wave_plausible
+
+    def number(v):
+        return isinstance(v, int | float) and not isinstance(v, bool)
+
     for side in ("lateral", "vertical"):
-        a = (sc.data.get("excitation", {}).get(side) or {}).get("amplitude")
-        if isinstance(a, int | float) and not isinstance(a, bool) and abs(a) > 1.0:
+        ex = sc.data.get("excitation", {}).get(side) or {}
+        a = ex.get("amplitude")
+        if number(a) and abs(a) > 1.0:
             implausible(f"excitation.{side}.amplitude", a, "up to a few hundred mm",
                         f"amplitudes are in metres: did you mean {a / 1000:g} m?")
+        f = ex.get("frequency")
+        if ex.get("type") in ("sine", "artificial") and number(f) and f > 0:
+            wave_plausible(f"excitation.{side}.frequency", f, a if number(a) else None)
 
 
 def _leaf(sc: Scenario, key: str):

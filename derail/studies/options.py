@@ -11,7 +11,7 @@ import math
 import numpy as np
 
 from derail import __version__
-from derail.errors import InputError, implausible
+from derail.errors import InputError, implausible, wave_plausible
 from derail.kernels import layout as L
 from derail.provenance import digest
 from derail.run.scenario import MAX_SPEED_KMH  # noqa: F401  (the curve's limit too)
@@ -137,6 +137,8 @@ class CurveOptions:
                              f"sampled every {WAVE_DT * 1e3:g} ms, 20 samples a period; the "
                              f"paper's curves span 0.5-3 Hz), got {max(f):g} Hz")
         self.frequencies = f
+        for x in sorted(set(f)):
+            wave_plausible("`frequencies`", x)
         for name, v in (("`amp_min_m`", self.amp_min_m), ("`amp_max_m`", self.amp_max_m),
                          ("`tol_m`", self.tol_m), ("`vertical_ratio`", self.vertical_ratio),
                          ("`speed_kmh`", self.speed_kmh), ("`t_start_s`", self.t_start_s),
@@ -179,19 +181,14 @@ class CurveOptions:
                              f"{self.speed_kmh:g}")
         if self.t_start_s < 0 or self.settle_s < 0:
             raise InputError("`t_start_s` and `settle_s` must be >= 0 s")
-        if self.wave not in ("artificial", "sine"):
-            raise InputError(f"wave must be artificial or sine, got {self.wave!r}")
-        if self.model not in MODELS:
-            raise InputError(f"model must be one of {', '.join(MODELS)}, got {self.model!r}")
-        if self.creep_method not in L.VEHICLE_CREEP_METHODS:
-            raise InputError(f"creep method must be one of {', '.join(L.VEHICLE_CREEP_METHODS)}"
-                             f", got {self.creep_method!r}")
-        if self.criterion not in L.CRITERION_NAMES:
-            raise InputError(f"criterion must be one of {', '.join(L.CRITERION_NAMES)}, got "
-                             f"{self.criterion!r}")
-        if self.search not in SEARCHES:
-            raise InputError(f"`search` must be one of {', '.join(SEARCHES)}, got "
-                             f"{self.search!r}")
+        for name, v, allowed in (("`wave`", self.wave, ("artificial", "sine")),
+                                 ("`model`", self.model, MODELS),
+                                 ("`creep_method`", self.creep_method,
+                                  L.VEHICLE_CREEP_METHODS),
+                                 ("`criterion`", self.criterion, L.CRITERION_NAMES),
+                                 ("`search`", self.search, SEARCHES)):
+            if v not in allowed:
+                raise InputError(f"{name} must be one of {', '.join(allowed)}, got {v!r}")
         if not (isinstance(self.chain, int) and 1 <= self.chain <= 1000):
             raise InputError(f"`chain` must be a whole number of frequencies, 1 or more, got "
                              f"{self.chain!r}")

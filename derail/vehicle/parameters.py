@@ -85,7 +85,12 @@ class Vehicle:
         vals = dict(self.values)
         for k, v in changes.items():
             if k not in vals:
-                raise InputError(f"vehicle has no parameter {k!r}")
+                import difflib
+
+                near = difflib.get_close_matches(k, vals, n=3)
+                raise InputError(f"vehicle has no parameter {k!r}" + (
+                    f"; did you mean {' or '.join(near)}?" if near else
+                    " (SECTION.KEY of its file, e.g. car_body.cg_height)"))
             vals[k] = check_value(k, v, "vehicle override")
         return dataclasses.replace(self, values=vals)
 
@@ -169,6 +174,9 @@ def load_vehicle(spec="shinkansen", overrides: dict | None = None) -> Vehicle:
     _consistent_ranges(veh, where)
     if overrides:
         veh = veh.replace(**overrides)
+        for k in overrides:
+            if k in veh.ranges:
+                outside_span(k, veh.values[k], veh.ranges[k], f"override of {where}")
     _plausible(veh)
     _consistent(veh.values, where)
     return veh
@@ -200,14 +208,30 @@ def _range(full: str, entry: dict, value: float, where: str):
         raise InputError(f"{full}: range must be [low, high] in {entry.get('unit')}, got "
                          f"{span!r}", path=where)
     lo, hi = (check_value(full, v, where, f"{full}.range") for v in span)
-    if not lo <= value <= hi:
-        raise InputError(f"{full}: range [{lo:g}, {hi:g}] must contain the value {value:g}",
-                         path=where)
+    if not lo <= hi:
+        raise InputError(f"{full}: range must be [low, high] with low <= high, got "
+                         f"[{lo:g}, {hi:g}]", path=where)
+    outside_span(full, value, (lo, hi), where)
     src = entry.get("range_source")
     if not isinstance(src, str) or not src.strip():
         raise InputError(f"{full}: a range needs a range_source saying where its span comes "
                          "from (published spread, tolerance, scatter of a part)", path=where)
     return (lo, hi), src
+
+
+def outside_span(full: str, value: float, span, where: str) -> None:
+    """A value outside its span is taken, with one warning line: the span is the uncertainty
+    of the car's value (``derail uncertainty`` samples it), not a physical limit, which
+    ``check_value`` and the model's own checks enforce."""
+    lo, hi = span
+    if not lo <= value <= hi:
+        import warnings
+
+        from derail.errors import PlausibilityWarning
+
+        warnings.warn(f"{full} = {value:g} is outside its span [{lo:g}, {hi:g}] ({where}): "
+                      "taken as given; the span is the uncertainty of this car's value, not a "
+                      "limit", PlausibilityWarning, stacklevel=3)
 
 
 def _consistent_ranges(veh: Vehicle, where: str) -> None:

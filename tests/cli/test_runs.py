@@ -96,3 +96,25 @@ def test_the_default_output_is_named_after_the_scenario(tmp_path, monkeypatch):
     assert res.exit_code == 0, res.output
     assert (tmp_path / "results" / "artificial_wave.h5").exists()
     assert not (tmp_path / "results" / "run.h5").exists()
+
+
+def test_a_vehicle_value_is_set_from_the_command_line_and_a_far_one_said(tmp_path):
+    """--set vehicle.SECTION.KEY=V sets a value of the car as the scenario's own values are
+    set; outside its span it is taken with one warning line, and a shaking frequency far
+    above the field's, with its peak acceleration, is said too (issue 48, items 20-21)."""
+    out = tmp_path / "v.h5"
+    res = runner.invoke(app, ["run", "artificial_wave", "--duration", "0.2", "--no-plot",
+                              "-o", str(out), "--json", "--set",
+                              "vehicle.car_body.cg_height=2.0", "--set",
+                              "excitation.lateral.frequency=8"])
+    assert res.exit_code == 0, res.output
+    said = res.stderr  # the console script makes each a 'warning:' line (test_faults)
+    assert "cg_height = 2 is outside its span [1.4, 1.8]" in said
+    assert "excitation.lateral.frequency = 8 is far outside" in said
+    assert "peak acceleration" in said
+    from derail.run.result import read_result
+
+    assert read_result(out).parameters["vehicle"]["car_body.cg_height"] == 2.0
+    typo = runner.invoke(app, ["run", "artificial_wave", "--set",
+                               "vehicle.car_body.cg_heigt=2.0", "-o", str(tmp_path / "t.h5")])
+    assert typo.exit_code == 2 and "did you mean car_body.cg_height" in typo.stderr

@@ -32,8 +32,23 @@ def test_every_value_of_the_default_car_has_a_span_or_a_reason_to_be_exact():
     assert data and all(veh.ranges[k][0] < veh[k] < veh.ranges[k][1] for k in data)
 
 
+def test_a_value_outside_its_span_is_taken_with_one_warning(tmp_path):
+    """The span is the value's uncertainty, not a limit (README): a copied file whose CG is
+    2.0 m, past its span, loads with a warning naming the value, the span and the file; an
+    override past it likewise."""
+    from derail.errors import PlausibilityWarning
+
+    p = vehicle_file(tmp_path, GOOD.replace(RANGE, "range = [85000.0, 107000.0]", 1))
+    with pytest.warns(PlausibilityWarning, match=r"roll_inertia = 80000 is outside its span "
+                                                 r"\[85000, 107000\]") as rec:
+        veh = load_vehicle(p)
+    assert veh["car_body.roll_inertia"] == 8.0e4 and str(p) in str(rec[0].message)
+    with pytest.warns(PlausibilityWarning, match="cg_height = 2 is outside its span"):
+        assert load_vehicle("shinkansen", {"car_body.cg_height": 2.0})["car_body.cg_height"] == 2
+
+
 @pytest.mark.parametrize("old, new, message", [
-    (RANGE, "range = [85000.0, 107000.0]", "must contain the value"),
+    (RANGE, "range = [107000.0, 85000.0]", "with low <= high"),
     (RANGE, "range = [-1.0, 107000.0]", "roll_inertia.range: value must be > 0"),
     (RANGE, "range = [60000.0]", r"range must be \[low, high\]"),
     (RANGE, 'range = ["low", 107000.0]', "must be a finite number"),
