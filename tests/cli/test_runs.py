@@ -102,13 +102,18 @@ def test_a_vehicle_value_is_set_from_the_command_line_and_a_far_one_said(tmp_pat
     """--set vehicle.SECTION.KEY=V sets a value of the car as the scenario's own values are
     set; outside its span it is taken with one warning line, and a shaking frequency far
     above the field's, with its peak acceleration, is said too (issue 48, items 20-21)."""
+    import pytest
+
+    from derail.errors import PlausibilityWarning
+
     out = tmp_path / "v.h5"
-    res = runner.invoke(app, ["run", "artificial_wave", "--duration", "0.2", "--no-plot",
-                              "-o", str(out), "--json", "--set",
-                              "vehicle.car_body.cg_height=2.0", "--set",
-                              "excitation.lateral.frequency=8"])
+    with pytest.warns(PlausibilityWarning) as rec:  # the console script: 'warning:' lines
+        res = runner.invoke(app, ["run", "artificial_wave", "--duration", "0.2", "--no-plot",
+                                  "-o", str(out), "--json", "--set",
+                                  "vehicle.car_body.cg_height=2.0", "--set",
+                                  "excitation.lateral.frequency=8"])
     assert res.exit_code == 0, res.output
-    said = res.stderr  # the console script makes each a 'warning:' line (test_faults)
+    said = " ".join(str(w.message) for w in rec)
     assert "cg_height = 2 is outside its span [1.4, 1.8]" in said
     assert "excitation.lateral.frequency = 8 is far outside" in said
     assert "peak acceleration" in said
