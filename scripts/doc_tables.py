@@ -99,12 +99,49 @@ def modes_table() -> str:
     return "\n".join(lines)
 
 
+#: what each bundled car is for (docs/vehicles.md)
+CAR_USE = {
+    "shinkansen": "every study by default: the car whose values are sourced (data, or "
+                  "estimates with their basis)",
+    "shinkansen_arb": "a calibration that lets an anti-roll bar of unknown stiffness vary "
+                      "(`derail calibrate --vehicle shinkansen_arb`)",
+    "shinkansen_arb_paper": "what the paper's car may be: comparisons with the paper, never a "
+                            "limit of a real car",
+    "shinkansen_paper": "the values-only calibration's answer: a sensitivity check of the "
+                        "values, not a car to trust",
+}
+
+
+def vehicles_table() -> str:
+    """Each bundled car: what it is, its limit at 1.5 Hz (`derail limit-curve
+    --frequencies 1.5 --vehicle NAME`, 1 mm) and what it is for."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    from derail.studies.limit_curve import CurveOptions, limit_curve
+    from derail.vehicle.parameters import bundled_vehicles
+
+    cars = bundled_vehicles()
+
+    def limit(name):
+        opts = CurveOptions(frequencies=[1.5], scenario={"vehicle": {"name": name}})
+        return limit_curve(opts, None, workers=1)[0]["limit_amplitude_m"]
+
+    with ThreadPoolExecutor(2) as pool:
+        limits = dict(zip(cars, pool.map(limit, cars), strict=True))
+    lines = ["| car | what it is | limit at 1.5 Hz [mm] | use it for |", "|---|---|---|---|"]
+    for name, (label, _) in cars.items():
+        lines.append(f"| `{name}` | {label} | {limits[name] * 1e3:.0f} | "
+                     f"{CAR_USE.get(name, '')} |")
+    return "\n".join(lines)
+
+
 #: NAME: (page, function giving the table's text)
 TABLES = {
     "containment": ("post-derailment.md", lambda: containment_table(containment_rows())),
     "post-derailment": ("post-derailment.md", post_derailment_table),
     "cg-height": ("limit-curves.md", cg_height_table),
     "modes": ("limit-curves.md", modes_table),
+    "vehicles": ("vehicles.md", vehicles_table),
 }
 
 

@@ -346,6 +346,29 @@ def records(
         typer.echo(f"    file {Path(e['file']).name}; {e['source']}")
 
 
+@app.command(short_help="The bundled vehicles: what each car is and its description.")
+def vehicles(
+    as_json: Annotated[bool, typer.Option("--json", help="print the list as JSON")] = False,
+):
+    """The cars the package ships (data/vehicles; every command that takes --vehicle accepts
+    their names, or a TOML file of one's own): the representative car, its model-form
+    variants and the inferred cars, each with its description. docs/vehicles.md says which
+    to use for what."""
+    from derail.vehicle.parameters import bundled_vehicles
+
+    try:
+        cars = bundled_vehicles()
+    except DerailError as exc:
+        _fail(exc)
+    if as_json:
+        _echo_json({name: {"label": label, "description": text}
+                    for name, (label, text) in cars.items()})
+        return
+    for name, (label, text) in cars.items():
+        typer.echo(f"{name} ({label})")
+        typer.echo(f"    {text}")
+
+
 @app.command(short_help="Where derail keeps its caches; --clear empties them.")
 def cache(
     clear: Annotated[bool, typer.Option(help="remove the cached contact tables and compiled "

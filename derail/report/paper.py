@@ -179,23 +179,6 @@ def _ours(r) -> str:
     return f"{_fmt(r.ours)}{unit}"
 
 
-def _car_label(v: str) -> str:
-    """What a car of the report is: inferred (a calibration wrote it), the representative
-    car, a model-form variant (it carries optional forms: which), or another car."""
-    from derail.vehicle.parameters import OPTIONAL, VEHICLE_DIR, load_vehicle
-
-    veh = load_vehicle(v)
-    text = Path(veh.path).read_text()
-    forms = sorted({k.split(".")[0] for k in veh.values} & set(OPTIONAL))
-    if "INFERRED" in text[:2000]:
-        kind = "inferred"
-    elif Path(veh.path).resolve() == (VEHICLE_DIR / "shinkansen.toml").resolve():
-        kind = "representative"
-    else:
-        kind = "model-form variant" if forms else "another car"
-    return f"{kind}: {', '.join(forms)}" if forms else kind
-
-
 def _fmt(v) -> str:
     if isinstance(v, float):
         return "nan" if not math.isfinite(v) else f"{v:.3g}" if abs(v) < 100 else f"{v:.1f}"
@@ -229,6 +212,7 @@ def render(studies, quick: bool, wall: float, out: Path | None = None, cars=None
     {car: [Study]}), then each study of the first car in full; ``missing``: the studies it
     does not hold (not run on these inputs), said in its head."""
     from derail import __version__
+    from derail.vehicle.parameters import car_label
 
     cars = cars or {DEFAULT_CAR: studies}
     names = list(cars)
@@ -241,7 +225,7 @@ def render(studies, quick: bool, wall: float, out: Path | None = None, cars=None
              "Agree: our number is within the tolerance of the row; differ: it is not (the "
              "linked page explains why); no value: the paper shows a figure but states no "
              "number.", "", "Cars: " + "; ".join(
-                 f"`{v}` ({_car_label(v)})" for v in names) + ".", "", "## Summary", "",
+                 f"`{v}` ({car_label(v)})" for v in names) + ".", "", "## Summary", "",
              "| study | paper's figures | quantity | paper | "
              + " | ".join(f"ours: {Path(v).stem} | verdict" for v in names) + " |",
              "|---|---|---|---|" + "---|---|" * len(names)]

@@ -100,6 +100,34 @@ USUAL = {"car_body.cg_height": (0.8, 5.0, "0.8 to 2.5 m above the rail"),
          "wheelset.wheel_radius": (0.3, 0.7, "0.3 to 0.55 m")}
 
 
+def car_label(spec) -> str:
+    """What a car is: inferred (a calibration or a scan fitted it to targets: its file says
+    INFERRED), the representative car, a model-form variant (it carries optional forms:
+    which), or another car."""
+    veh = load_vehicle(spec)
+    text = Path(veh.path).read_text()
+    forms = sorted({k.split(".")[0] for k in veh.values} & set(OPTIONAL))
+    if "INFERRED" in text[:2000]:
+        kind = "inferred"
+    elif Path(veh.path).resolve() == (VEHICLE_DIR / "shinkansen.toml").resolve():
+        kind = "representative"
+    else:
+        kind = "model-form variant" if forms else "another car"
+    return f"{kind}: {', '.join(forms)}" if forms else kind
+
+
+def bundled_vehicles() -> dict:
+    """{name: (label, description)} of the cars the package ships (data/vehicles)."""
+    import tomllib
+
+    out = {}
+    for p in sorted(VEHICLE_DIR.glob("*.toml")):
+        with open(p, "rb") as fh:
+            meta = tomllib.load(fh).get("meta", {})
+        out[p.stem] = (car_label(p.stem), str(meta.get("description", "")))
+    return out
+
+
 def unit_of(full: str) -> str:
     """The unit of a vehicle value by its dotted name ("car_body.cg_height" -> "m"), as the
     vehicle files must give it."""
@@ -136,7 +164,9 @@ def load_vehicle(spec="shinkansen", overrides: dict | None = None) -> Vehicle:
     if not path.suffix:
         path = VEHICLE_DIR / f"{spec}.toml"
     where = str(path)
-    doc = read_toml(path, "no such vehicle file (give a name from data/vehicles or a path)")
+    doc = read_toml(path, "no such vehicle file, nor a bundled car of that name (bundled: "
+                    + ", ".join(sorted(p.stem for p in VEHICLE_DIR.glob("*.toml")))
+                    + "; `derail vehicles` says what each is)")
     values, sources, ranges, range_sources = {}, {}, {}, {}
     sections = dict(REQUIRED)
     sections.update({k: v for k, v in OPTIONAL.items() if k in doc})

@@ -145,3 +145,20 @@ def test_cache_lists_and_clears_its_folders(tmp_path, monkeypatch):
     res = runner.invoke(app, ["cache", "--clear"])
     assert res.exit_code == 0 and "cleared 1 entries" in res.stdout
     assert not (tables / "geometry-abc.h5").exists() and (tables / "mine.txt").exists()
+
+
+def test_vehicles_lists_each_bundled_car_for_what_it_is():
+    import json
+
+    from typer.testing import CliRunner
+
+    from derail.cli import app
+
+    res = CliRunner().invoke(app, ["vehicles", "--json"])
+    assert res.exit_code == 0, res.output
+    cars = json.loads(res.output)
+    assert cars["shinkansen"]["label"] == "representative"
+    assert cars["shinkansen_paper"]["label"] == "inferred"
+    assert cars["shinkansen_arb"]["label"].startswith("model-form variant")
+    bad = CliRunner().invoke(app, ["limit-curve", "--vehicle", "shinkansn", "-o", "x"])
+    assert bad.exit_code == 2 and "shinkansen_arb_paper" in bad.stderr

@@ -88,3 +88,17 @@ def test_the_cg_height_table_holds_what_the_runs_give():
 def test_the_modes_table_is_what_derail_modes_gives():
     page = doc_tables.blocks((ROOT / "docs" / "limit-curves.md").read_text())
     assert doc_tables.modes_table().strip() == page["modes"]
+
+
+@pytest.mark.slow
+def test_the_vehicles_table_holds_what_the_command_gives(monkeypatch):
+    """One row of docs/vehicles.md: the inferred car with the anti-roll bar."""
+    from derail.vehicle import parameters
+
+    every = parameters.bundled_vehicles()
+    monkeypatch.setattr(parameters, "bundled_vehicles", lambda: {
+        "shinkansen_arb_paper": every["shinkansen_arb_paper"]})
+    got = doc_tables.vehicles_table()
+    page = doc_tables.blocks((ROOT / "docs" / "vehicles.md").read_text())
+    assert _row(got, "`shinkansen_arb_paper`") == _row(page["vehicles"],
+                                                        "`shinkansen_arb_paper`")
