@@ -217,12 +217,10 @@ def main(argv: list[str]) -> int:
     try:
         warm = ensure_venv("dev" if argv[0] == "test" else "")
         if argv[0] in ("run", "paper"):
-            # compiled kernels and contact tables in the project's cache folder: the first
-            # command compiles and tabulates once, every later one loads (unless the user
-            # points NUMBA_CACHE_DIR / DERAIL_CACHE_DIR elsewhere)
+            # compiled kernels and contact tables in derail's own default caches (`derail
+            # cache` says where), the ones .venv/bin/derail uses: the first command compiles
+            # and tabulates once, every later one, of either, loads
             env = dict(os.environ)
-            env.setdefault("NUMBA_CACHE_DIR", str(ROOT / ".cache" / "numba"))
-            env.setdefault("DERAIL_CACHE_DIR", str(ROOT / ".cache" / "derail"))
             if argv[0] == "run":
                 _run([BIN / "derail", "limit-curve", "--out", "results/limit-curve",
                       *argv[1:]], env=env)

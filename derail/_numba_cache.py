@@ -10,8 +10,8 @@ entries written by another Numba version.
 
 ``configure()`` runs when the ``derail`` package is imported, before any kernel module (and
 its ``cache=True`` dispatchers) exists: the folder goes under NUMBA_CACHE_DIR when that is
-set (``tasks.py`` sets the project's ``.cache/numba``), else into the kernels'
-``__pycache__``, or the user's cache folder where that is not writable.
+set, else into the kernels' ``__pycache__``, or the user's cache folder where that is not
+writable.
 """
 
 import os

@@ -89,10 +89,13 @@ def uncertainty(
 
 def _figures(uq, res, b, out, vehicle) -> list:
     from derail.plot.band_figures import band_figure, fragility_figure
+    from derail.studies.sampling import free
+    from derail.vehicle.parameters import load_vehicle
 
     o = res["options"]
-    what = (f"{vehicle} car, {o.samples} samples of {len(res['parameters'])} uncertain "
-            f"values (seed {o.seed}), {o.curve.model}, {o.curve.speed_kmh:g} km/h")
+    n = len(free(load_vehicle(vehicle)))  # the values a sample varies (as the calibration's)
+    what = (f"{vehicle} car, {o.samples} samples of {n} uncertain values (seed {o.seed}), "
+            f"{o.curve.model}, {o.curve.speed_kmh:g} km/h")
     paper = uq.PAPER_POINTS if o.curve.model == "39dof" else ()
     at = [f for f in FRAGILITY_AT if f in b["frequency_hz"]] or None
     return [band_figure(b, out / "uncertainty_band.png", paper_points=paper,

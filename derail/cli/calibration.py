@@ -122,7 +122,8 @@ def _summary(res, wall) -> dict:
         return v if math.isfinite(v) else None
 
     return {"cases": len(res.cases) - 1, "accepted": len(res.accepted),
-            "nroy_share": list(res.nroy_share),
+            # the share of the candidate pool still not implausible after each wave
+            "nroy_share_after_wave": {f"wave {w}": s for w, s in enumerate(res.nroy_share)},
             "nominal": {k: num(v) for k, v in res.nominal.outputs.items()},
             "nearest": None if res.nearest is None else {
                 "wave": res.nearest.wave, "index": res.nearest.index,

@@ -58,7 +58,6 @@ def run(
     as_json: Annotated[bool, typer.Option("--json", help="print a JSON summary")] = False,
 ):
     """Simulate a scenario to its end or to derailment; write the trajectory to HDF5."""
-    from derail.kernels.layout import wheel_name
     from derail.run.simulate import build_model, load_scenario, simulate, static_equilibrium
 
     if output is None:
@@ -115,19 +114,34 @@ def run(
 
             fig = trajectory_figure(res, output.with_suffix(".png"))
     if as_json:
-        _echo_json({"derailed": res.derailed, "derail_mode": res.derail_mode,
-                    "rocking": res.derail_rocking, "derail_time_s": res.derail_time,
-                    "derail_wheel": wheel_name(res.derail_wheel) or None,
-                    "status": res.status,
-                    "message": res.message, "output": str(output),
-                    **({"post_derailment": res.info["post_derailment"]}
-                       if "post_derailment" in res.info else {})})
+        _echo_json(run_summary(res, output))
     else:
         typer.echo(res.message)
         typer.echo(f"wrote {output}" + (f", {fig}" if fig else "")
                    + f" ({elapsed(res.info['wall_s'])})")
     if res.status not in (0, 1):
         raise typer.Exit(3)
+
+
+def run_summary(res, output) -> dict:
+    """derail run --json: the outcome, each absent value null (no derailment: no mode, wheel
+    or time), the status by code and name, wheels and wheelsets named as the messages name
+    them, and what the run measured after its derailment."""
+    from derail.kernels.layout import STATUS_NAMES, wheel_name
+
+    out = {"derailed": res.derailed, "derail_mode": res.derail_mode or None,
+           "rocking": res.derail_rocking,
+           "derail_time_s": res.derail_time if res.derailed else None,
+           "derail_wheel": wheel_name(res.derail_wheel) or None,
+           "status": res.status, "status_name": STATUS_NAMES[res.status],
+           "message": res.message, "output": str(output)}
+    post = res.info.get("post_derailment")
+    if post is not None:
+        post = dict(post, largest_offset_wheelset=f"wheelset {post['largest_offset_wheelset']}")
+        if post["contained"] is None:  # no containment offset was given: nothing to judge
+            del post["contained"]
+        out["post_derailment"] = post
+    return out
 
 
 @app.command(name="plot", short_help="Figures of a run (the paper's Figs. 11-13).")

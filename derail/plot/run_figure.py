@@ -60,14 +60,17 @@ def _run_title(result) -> str:
     return head + "\n" + what
 
 
-def trajectory_figure(result, path, wheelset: int | None = None, panels=None) -> Path:
+def trajectory_figure(result, path, wheelset: int | None = None, panels=None,
+                      paper_axis_s: float | None = None) -> Path:
     """A run at a glance, like the paper's Figs. 11-13, for one wheelset (right and left
     wheel in each panel): the lateral motion of the wheelset and the rails, the car body's
     lateral acceleration over the wheelset's truck, y_wr against the flange (y_J) and tip
     (y_tip) lines fitted to the data, the wheel load P/P_s, Q/P with Nadal's limit, the wheel
     lift with the flange height, the car body's roll with the overturning roll; the
     derailment instant marked in every panel. ``wheelset`` is the array index 0..3 (labels
-    count from 1, front first, as the paper does); ``panels`` a choice of RUN_PANELS."""
+    count from 1, front first, as the paper does); ``panels`` a choice of RUN_PANELS;
+    ``paper_axis_s``: a second time axis on top, the run's time less this (the paper's own
+    axis for a record it plots from another start)."""
     from derail.vehicle.parameters import STATE_NAMES
 
     post = result.info.get("post_derailment")
@@ -152,6 +155,11 @@ def trajectory_figure(result, path, wheelset: int | None = None, panels=None) ->
             ax.axvline(result.derail_time, label="derailment", **DERAIL_MARK)
         ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0, fontsize=8)
     axes[-1].set_xlabel("time [s]")
+    if paper_axis_s is not None:
+        top = axes[0].secondary_xaxis("top", functions=(lambda x: x - paper_axis_s,
+                                                        lambda x: x + paper_axis_s))
+        top.set_xlabel(f"time on the paper's axis [s] (the record's less {paper_axis_s:g} s)",
+                       fontsize=8)
     fig.suptitle(_run_title(result), fontsize=9)
     return _save(fig, path, dpi=100)
 

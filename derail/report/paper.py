@@ -65,7 +65,8 @@ def _load(path: Path, inputs: dict):
     """The study cached in ``path``, or None (absent, damaged, or of other inputs)."""
     store = _store(path, inputs)
     try:
-        store.load()
+        with store:  # taken to read, and given back (its lock file too)
+            store.load()
     except InputError:
         return None
     d = store.points.get(inputs["study"])

@@ -114,7 +114,7 @@ def mounting_study(out: Path, quick: bool, vehicle: str = DEFAULT_CAR) -> Study:
     return st
 
 
-def _run_scenario(name, out_file, sets=None, duration=None):
+def _run_scenario(name, out_file, sets=None, duration=None, paper_axis_s=None):
     from derail.plot.run_figure import trajectory_figure
     from derail.run.simulate import build_model, load_scenario, simulate, static_equilibrium
 
@@ -123,7 +123,7 @@ def _run_scenario(name, out_file, sets=None, duration=None):
         sc.data["duration"] = duration
     res = simulate(sc, model=static_equilibrium(build_model(sc)))
     res.to_hdf5(out_file)
-    trajectory_figure(res, out_file.with_suffix(".png"))
+    trajectory_figure(res, out_file.with_suffix(".png"), paper_axis_s=paper_axis_s)
     return res
 
 
@@ -153,7 +153,7 @@ def kobe_study(out: Path, quick: bool, vehicle: str = DEFAULT_CAR) -> Study:
     for pol in (-1, 1):
         res = _run_scenario("kobe_200kmh.toml", out / f"fig12_13_kobe_polarity{pol:+d}.h5",
                             {"excitation.lateral.polarity": pol, "vehicle.name": vehicle},
-                            duration=9.0 if quick else None)
+                            duration=9.0 if quick else None, paper_axis_s=KOBE_PAPER_AXIS_S)
         st.figures.append(f"fig12_13_kobe_polarity{pol:+d}.png")
         wheel = wheel_label(res.derail_wheel) if res.derailed else "none"
         st.rows += [

@@ -20,7 +20,8 @@ def test_a_stand_in_calibration_writes_its_files_and_json(tmp_path):
                                    "--json"])
     assert res.exit_code == 0, res.output
     d = json.loads(res.output)
-    assert d["cases"] == 16 and 0 < d["accepted"] <= 16 and len(d["nroy_share"]) == 2
+    assert d["cases"] == 16 and 0 < d["accepted"] <= 16
+    assert list(d["nroy_share_after_wave"]) == ["wave 0", "wave 1"]
     assert set(d["nominal"]) == {"limit", "scale"} and d["runs"] == 0
     for f in ("calibration.h5", "calibration_cases.csv", "calibration_region.csv",
               "calibration.png", "shinkansen_fit.toml"):

@@ -123,3 +123,22 @@ def test_a_vehicle_value_is_set_from_the_command_line_and_a_far_one_said(tmp_pat
     typo = runner.invoke(app, ["run", "artificial_wave", "--set",
                                "vehicle.car_body.cg_heigt=2.0", "-o", str(tmp_path / "t.h5")])
     assert typo.exit_code == 2 and "did you mean car_body.cg_height" in typo.stderr
+
+
+def test_run_json_says_absent_values_as_null_and_names_what_it_counts(tmp_path):
+    """No derailment: mode, wheel and time are all null (not "" beside null); the status has
+    its name; after a derailment the largest offset's wheelset is named, and "contained" is
+    given only where a containment offset was."""
+    res = runner.invoke(app, ["run", "artificial_wave", "--duration", "0.2", "--no-plot",
+                              "-o", str(tmp_path / "a.h5"), "--json"])
+    doc = json.loads(res.stdout)
+    assert doc["derail_mode"] is None and doc["derail_wheel"] is None
+    assert doc["derail_time_s"] is None and doc["status_name"] == "completed"
+    res = runner.invoke(app, ["run", "artificial_wave", "--no-plot", "-o",
+                              str(tmp_path / "b.h5"), "--json", "--after-derailment", "0.3",
+                              "--set", "excitation.lateral.amplitude=0.2"])
+    doc = json.loads(res.stdout)
+    post = doc["post_derailment"]
+    assert doc["status_name"] == "derailed" and doc["derail_mode"] == "jumping"
+    assert post["largest_offset_wheelset"].startswith("wheelset ")
+    assert "contained" not in post

@@ -38,3 +38,18 @@ def test_a_derailment_figure_says_what_ran_and_marks_it_apart(drawn, tmp_path):
         if any(lab.endswith(("right", "left")) for lab in labels):
             assert any(lab.startswith("wheelset ") for lab in labels), labels
     _check(drawn)
+
+
+@pytest.mark.slow
+def test_a_second_time_axis_on_the_papers_time(drawn, tmp_path):
+    """The Kobe figures carry the paper's time axis on top (the report compares times on it):
+    a tick at t on the bottom is t - offset on the top, and the labels stay readable."""
+    from derail.run.simulate import simulate
+
+    run.trajectory_figure(simulate("artificial_wave", duration_s=1.0), tmp_path / "r.png",
+                          paper_axis_s=3.0)
+    (fig,) = drawn
+    top = [a for a in fig.axes[0].child_axes]
+    assert top and "paper's axis" in top[0].get_xlabel()
+    assert top[0]._functions[0](8.6) == pytest.approx(5.6)
+    _check(drawn)

@@ -135,3 +135,11 @@ def test_each_car_is_named_for_what_it_is(tmp_path):
     assert _car_label("shinkansen_paper") == "inferred"
     assert _car_label("shinkansen_arb") == "model-form variant: anti_roll_bar"
     assert _car_label(str(copy)) == "another car"
+
+
+def test_no_lock_file_is_left_behind(quick):
+    """A study read back from the cache gives its file back: no PATH.lock stays (a lock
+    file is a command's, removed when it ends)."""
+    out, _ = quick
+    run_report(out, quick=True, band=out / "no-band", band_3dof=out / "no-band")
+    assert not list(out.rglob("*.lock"))
