@@ -99,6 +99,30 @@ def modes_table() -> str:
     return "\n".join(lines)
 
 
+def default_curve_table(points=None) -> str:
+    """docs/limit-curves.md's table of the default curve (`derail limit-curve` on its
+    defaults), from its points (default: the curve computed now, 25 s on two cores)."""
+    import math
+
+    from derail.run.simulate import outcome_name
+    from derail.studies import limit_curve as lc
+
+    if points is None:
+        points = lc.limit_curve(lc.CurveOptions(frequencies=lc.parse_frequencies(
+            "0.5:3.0:0.25")), workers=2)
+    lines = ["| f [Hz] | limit [mm] | outcome | climb load [P_s] | Q/P | Q/P held 15 ms | "
+             "lift [mm] | side lift [mm] | acc. [g] |", "|---|---|---|---|---|---|---|---|---|"]
+    for p in points:
+        f, a = p["frequency_hz"], p["limit_amplitude_m"]
+        load = "-" if p["mode"] == "overturning" else f"{p['mode_load']:.2f}"
+        acc = (2 * math.pi * f) ** 2 * a / 9.80665
+        lines.append(f"| {f:g} | {a * 1e3:.0f} | {outcome_name(p['mode'], p['rocking'])} | "
+                     f"{load} | {p['max_q_over_p']:.2f} | {p['max_q_over_p_15ms']:.2f} | "
+                     f"{p['max_lift_m'] * 1e3:.0f} | {p['side_lift_m'] * 1e3:.0f} | "
+                     f"{acc:.2f} |")
+    return "\n".join(lines)
+
+
 #: what each bundled car is for (docs/vehicles.md)
 CAR_USE = {
     "shinkansen": "every study by default: the car whose values are sourced (data, or "
@@ -141,6 +165,7 @@ TABLES = {
     "post-derailment": ("post-derailment.md", post_derailment_table),
     "cg-height": ("limit-curves.md", cg_height_table),
     "modes": ("limit-curves.md", modes_table),
+    "default-curve": ("limit-curves.md", default_curve_table),
     "vehicles": ("vehicles.md", vehicles_table),
 }
 

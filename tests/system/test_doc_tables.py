@@ -102,3 +102,17 @@ def test_the_vehicles_table_holds_what_the_command_gives(monkeypatch):
     page = doc_tables.blocks((ROOT / "docs" / "vehicles.md").read_text())
     assert _row(got, "`shinkansen_arb_paper`") == _row(page["vehicles"],
                                                         "`shinkansen_arb_paper`")
+
+
+def test_the_default_curve_table_is_the_golden_curve():
+    """docs/limit-curves.md's default curve against the golden file (which
+    test_golden.py holds to the code): each frequency's limit and outcome, exactly."""
+    from derail.run.simulate import outcome_name
+
+    golden = json.loads((ROOT / "tests" / "system" / "golden" / "default_curve.json")
+                        .read_text())["points"]
+    page = doc_tables.blocks((ROOT / "docs" / "limit-curves.md").read_text())["default-curve"]
+    rows = [[c.strip() for c in line.strip("|").split("|")][:3]
+            for line in page.splitlines()[2:]]
+    assert rows == [[f"{g['frequency_hz']:g}", f"{g['limit_amplitude_m'] * 1e3:.0f}",
+                     outcome_name(g["mode"], g["rocking"])] for g in golden]
