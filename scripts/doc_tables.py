@@ -99,6 +99,12 @@ def modes_table() -> str:
     return "\n".join(lines)
 
 
+def _hz(f: float) -> str:
+    """A frequency as the tables write it: 0.5, 0.75, 1.0."""
+    text = f"{f:g}"
+    return text if "." in text else text + ".0"
+
+
 def default_curve_table(points=None) -> str:
     """docs/limit-curves.md's table of the default curve (`derail limit-curve` on its
     defaults), from its points (default: the curve computed now, 25 s on two cores)."""
@@ -116,7 +122,7 @@ def default_curve_table(points=None) -> str:
         f, a = p["frequency_hz"], p["limit_amplitude_m"]
         load = "-" if p["mode"] == "overturning" else f"{p['mode_load']:.2f}"
         acc = (2 * math.pi * f) ** 2 * a / 9.80665
-        lines.append(f"| {f:g} | {a * 1e3:.0f} | {outcome_name(p['mode'], p['rocking'])} | "
+        lines.append(f"| {_hz(f)} | {a * 1e3:.0f} | {outcome_name(p['mode'], p['rocking'])} | "
                      f"{load} | {p['max_q_over_p']:.2f} | {p['max_q_over_p_15ms']:.2f} | "
                      f"{p['max_lift_m'] * 1e3:.0f} | {p['side_lift_m'] * 1e3:.0f} | "
                      f"{acc:.2f} |")

@@ -114,5 +114,5 @@ def test_the_default_curve_table_is_the_golden_curve():
     page = doc_tables.blocks((ROOT / "docs" / "limit-curves.md").read_text())["default-curve"]
     rows = [[c.strip() for c in line.strip("|").split("|")][:3]
             for line in page.splitlines()[2:]]
-    assert rows == [[f"{g['frequency_hz']:g}", f"{g['limit_amplitude_m'] * 1e3:.0f}",
+    assert rows == [[doc_tables._hz(g["frequency_hz"]), f"{g['limit_amplitude_m'] * 1e3:.0f}",
                      outcome_name(g["mode"], g["rocking"])] for g in golden]
