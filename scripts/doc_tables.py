@@ -129,6 +129,64 @@ def default_curve_table(points=None) -> str:
     return "\n".join(lines)
 
 
+def mounting_table() -> str:
+    """docs/mounting.md's mounting-limit Q/P per attack angle: `derail mounting` (its default
+    sweep: -0.05 to 0.05 rad every 0.01, mu 0.1 and 0.25), and with `--creep-method paper`."""
+    from derail.studies import mounting as mt
+    from derail.studies.options import parse_frequencies
+
+    sweep = parse_frequencies("-0.05:0.05:0.01")  # the command's own angles, to the bit
+    shown = (-0.05, -0.03, -0.01, 0.0, 0.01, 0.03, 0.05)
+    lines = ["| attack angle [rad] | " + " | ".join("0" if a == 0 else f"{a:+.2f}"
+                                                     for a in shown) + " |",
+             "|---" * (len(shown) + 1) + "|"]
+    recs = {m: mt.sweep(sweep, (0.1, 0.25), creep_method=m, workers=2)
+            for m in ("fastsim", "paper")}
+    for mu in (0.25, 0.1):
+        for method, label in (("fastsim", "`fastsim` (default)"), ("paper", "`paper`")):
+            by = {round(r["attack_angle_rad"], 6): r["limit_q_over_p"] for r in recs[method]
+                  if r["mu"] == mu}
+            lines.append(f"| {label}, mu = {mu:g} | "
+                         + " | ".join(f"{by[round(a, 6)]:.2f}" for a in shown) + " |")
+    return "\n".join(lines)
+
+
+def _curve_row(label, **kw) -> str:
+    """A row of a limit curve over 0.5-3.0 Hz every 0.25 Hz [mm] (1 mm)."""
+    import warnings
+
+    from derail.errors import PlausibilityWarning
+    from derail.studies import limit_curve as lc
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", PlausibilityWarning)  # the plane models' wide bracket
+        pts = lc.limit_curve(lc.CurveOptions(frequencies=lc.parse_frequencies("0.5:3.0:0.25"),
+                                             **kw), workers=2)
+    return f"| {label} | " + " | ".join(f"{p['limit_amplitude_m'] * 1e3:.0f}" for p in pts) + " |"
+
+
+CURVE_HEAD = ("| f [Hz] | 0.5 | 0.75 | 1.0 | 1.25 | 1.5 | 1.75 | 2.0 | 2.25 | 2.5 | 2.75 | 3.0 |\n"
+              "|---|---|---|---|---|---|---|---|---|---|---|---|")
+
+
+def plane_3dof_table() -> str:
+    """docs/limit-curves.md: the 39-DOF curve beside the 3DOF model's, with either criterion
+    (`derail limit-curve --model 3dof [--qp-limit 2]`)."""
+    return "\n".join([CURVE_HEAD, _curve_row("39DOF direct [mm]"),
+                      _curve_row("3DOF, Nadal 1.48 or unloading [mm]", model="3dof"),
+                      _curve_row("3DOF, Q/P > 2 only (`--qp-limit 2`) [mm]", model="3dof",
+                                 qp_limit=2.0)])
+
+
+def plane_9dof_table() -> str:
+    """docs/limit-curves.md: the 39-DOF curves (direct and lift criterion), the 9DOF and the
+    3DOF model's."""
+    return "\n".join([CURVE_HEAD, _curve_row("39DOF direct [mm]"),
+                      _curve_row("39DOF, lift criterion [mm]", criterion="lift"),
+                      _curve_row("9DOF (lift or Q/P) [mm]", model="9dof"),
+                      _curve_row("3DOF, Nadal or unloading [mm]", model="3dof")])
+
+
 #: what each bundled car is for (docs/vehicles.md)
 CAR_USE = {
     "shinkansen": "every study by default: the car whose values are sourced (data, or "
@@ -172,6 +230,9 @@ TABLES = {
     "cg-height": ("limit-curves.md", cg_height_table),
     "modes": ("limit-curves.md", modes_table),
     "default-curve": ("limit-curves.md", default_curve_table),
+    "plane-3dof": ("limit-curves.md", plane_3dof_table),
+    "plane-9dof": ("limit-curves.md", plane_9dof_table),
+    "mounting": ("mounting.md", mounting_table),
     "vehicles": ("vehicles.md", vehicles_table),
 }
 

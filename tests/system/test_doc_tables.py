@@ -116,3 +116,25 @@ def test_the_default_curve_table_is_the_golden_curve():
             for line in page.splitlines()[2:]]
     assert rows == [[doc_tables._hz(g["frequency_hz"]), f"{g['limit_amplitude_m'] * 1e3:.0f}",
                      outcome_name(g["mode"], g["rocking"])] for g in golden]
+
+
+@pytest.mark.slow
+def test_the_mounting_table_holds_what_the_command_gives():
+    """One value of docs/mounting.md's table, rerun as `derail mounting` runs it: the default
+    creep at mu 0.25 and +0.03 rad."""
+    from derail.studies import mounting as mt
+    from derail.studies.options import parse_frequencies
+
+    a = next(x for x in parse_frequencies("-0.05:0.05:0.01") if abs(x - 0.03) < 1e-9)
+    (rec,) = mt.sweep([a], (0.25,), workers=1)
+    page = doc_tables.blocks((ROOT / "docs" / "mounting.md").read_text())["mounting"]
+    row = _row(page, "`fastsim` (default), mu = 0.25").strip("|").split("|")
+    assert row[6].strip() == f"{rec['limit_q_over_p']:.2f}"
+
+
+@pytest.mark.slow
+def test_the_plane_model_rows_hold_what_the_command_gives():
+    """The 9DOF row of docs/limit-curves.md's reduced-model table, rerun."""
+    page = doc_tables.blocks((ROOT / "docs" / "limit-curves.md").read_text())["plane-9dof"]
+    label = "9DOF (lift or Q/P) [mm]"
+    assert doc_tables._curve_row(label, model="9dof") == _row(page, label)
