@@ -237,6 +237,67 @@ TABLES = {
 }
 
 
+#: tables of docs/ that quote no command's numbers (definitions, parameters and their
+#: sources, lists of checks and their tests), by page and header
+NOT_COMMAND_OUTPUT = {
+    "api.md": ["| name | what it is |"],
+    "calibration.md": ["| value | nominal | span | basis |",
+                       "| target | what is run | accepted | sigma |"],
+    "contact.md": ["| name | kind | definition |", "| check | reference | result | test |"],
+    "model.md": ["| check | test |"],
+    "post-derailment.md": ["| table | key | default | unit | source |"],
+    "seismic.md": ["| command | computes | inputs | outputs |"],
+    "track.md": ["| symbol | value | meaning |", "| name | S(f) |"],
+}
+#: tables that quote a command whose run takes minutes to an hour (the band, the
+#: calibrations, the safety diagram) or a benchmark: not yet written by this script; each with
+#: what gives its numbers. A new table must be written by its command or listed here.
+NOT_YET_WRITTEN = {
+    "calibration.md": {
+        "| wave | cars | accepted on their own runs | not implausible after it (share of the "
+        "cube) |": "derail calibrate (784 s)",
+        "| statement of the paper (not fitted) | representative car | paper-fit car |":
+            "derail paper --vehicle shinkansen --vehicle shinkansen_paper (174 s)",
+        "| form (per truck) | upper sway mode [Hz] | limit at 1.5 Hz | Kobe critical scale, the "
+        "wheel derailing at it |": "python scripts/model_forms.py",
+        "| statement of the paper | none | bar 2 x | bar 8 x | relief 0.1 m/s |":
+            "python scripts/model_forms.py",
+        "| wave | cars | accepted on their own runs | not implausible after it |":
+            "derail calibrate --vehicle shinkansen_arb (609 s)"},
+    "contact.md": {
+        "| method, grid | Fy / (mu N) | from exact (+0.024) |":
+            "tests/kernels/test_fastsim.py::test_flange_contact_within_002_mu_n_of_exact_theory",
+        "| grid | fastsim | fastsim, no spin | paper | us per call (fastsim) |":
+            "benchmarks/bench_contact.py (timings: benchmarks/RESULTS.md)"},
+    "limit-curves.md": {"| variant | 1.0 Hz | 1.5 Hz | 2.0 Hz |":
+                        "python scripts/limit_sensitivity.py"},
+    "seismic.md": {
+        "| T [s] | 0.1 | 0.2 | 0.3 | 0.4 | 0.5 | 0.6 | 0.7 | 0.8 | 0.9 | 1.0 |":
+            "derail safety-diagram kobe-ns --vertical kobe-ud",
+        "| T [s] | 1.1 | 1.2 | 1.3 | 1.4 | 1.5 | 1.6 | 1.7 | 1.8 | 1.9 | 2.0 |":
+            "derail safety-diagram kobe-ns --vertical kobe-ud",
+        "| value (estimate in the vehicle file) | x 0.5 | x 1.5 |": "derail sensitivity"},
+    "uncertainty.md": {
+        "| f [Hz] | nominal [mm] | p05 | p50 | p95 | jumping | mounting | overturning | theta "
+        "[mm] | beta |": "derail uncertainty (688 s)",
+        "| f [Hz] | first | second | third |": "derail uncertainty (688 s)",
+        "| statement of the paper | ours over the 64 samples | verdict |":
+            "derail paper (its band study)"},
+}
+
+
+def unmarked_tables(text: str) -> list:
+    """The header lines of a page's tables that stand outside every table's marks."""
+    spans = [(m.start(), m.end()) for m in MARK.finditer(text)]
+    lines = text.split("\n")
+    out, pos = [], 0
+    for i, line in enumerate(lines):
+        if line.startswith("|---") and i and not any(a <= pos <= b for a, b in spans):
+            out.append(lines[i - 1])
+        pos += len(line) + 1
+    return out
+
+
 def blocks(text: str) -> dict:
     """{NAME: the table's text} of the marked tables in a page."""
     return {m["name"]: m["body"].strip() for m in MARK.finditer(text)}

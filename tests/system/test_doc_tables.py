@@ -138,3 +138,14 @@ def test_the_plane_model_rows_hold_what_the_command_gives():
     page = doc_tables.blocks((ROOT / "docs" / "limit-curves.md").read_text())["plane-9dof"]
     label = "9DOF (lift or Q/P) [mm]"
     assert doc_tables._curve_row(label, model="9dof") == _row(page, label)
+
+
+def test_every_table_of_the_docs_is_accounted_for():
+    """Each table of docs/ is written by its command between marks, or declared as quoting
+    no command, or declared as not yet written with what gives its numbers: a new table of
+    a command's numbers cannot be typed in unnoticed."""
+    for page in sorted((ROOT / "docs").glob("*.md")):
+        declared = (doc_tables.NOT_COMMAND_OUTPUT.get(page.name, [])
+                    + list(doc_tables.NOT_YET_WRITTEN.get(page.name, {})))
+        found = doc_tables.unmarked_tables(page.read_text())
+        assert sorted(found) == sorted(declared), page.name
