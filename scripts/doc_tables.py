@@ -187,6 +187,15 @@ def plane_9dof_table() -> str:
                       _curve_row("3DOF, Nadal or unloading [mm]", model="3dof")])
 
 
+def variants_table() -> str:
+    """docs/limit-curves.md: the limit at 1.0, 1.5 and 2.0 Hz with one reading of the
+    vehicle file undone (scripts/limit_sensitivity.py)."""
+    sys.path.insert(0, str(ROOT / "scripts"))
+    import limit_sensitivity as ls
+
+    return ls.table({name: ls.variant(o) for name, o in ls.VARIANTS.items()})
+
+
 #: what each bundled car is for (docs/vehicles.md)
 CAR_USE = {
     "shinkansen": "every study by default: the car whose values are sourced (data, or "
@@ -233,6 +242,7 @@ TABLES = {
     "plane-3dof": ("limit-curves.md", plane_3dof_table),
     "plane-9dof": ("limit-curves.md", plane_9dof_table),
     "mounting": ("mounting.md", mounting_table),
+    "variants": ("limit-curves.md", variants_table),
     "vehicles": ("vehicles.md", vehicles_table),
 }
 
@@ -269,8 +279,6 @@ NOT_YET_WRITTEN = {
             "tests/kernels/test_fastsim.py::test_flange_contact_within_002_mu_n_of_exact_theory",
         "| grid | fastsim | fastsim, no spin | paper | us per call (fastsim) |":
             "benchmarks/bench_contact.py (timings: benchmarks/RESULTS.md)"},
-    "limit-curves.md": {"| variant | 1.0 Hz | 1.5 Hz | 2.0 Hz |":
-                        "python scripts/limit_sensitivity.py"},
     "seismic.md": {
         "| T [s] | 0.1 | 0.2 | 0.3 | 0.4 | 0.5 | 0.6 | 0.7 | 0.8 | 0.9 | 1.0 |":
             "derail safety-diagram kobe-ns --vertical kobe-ud",

@@ -1,12 +1,12 @@
 """Which physical change of issue 11 sets the limit (a finding for docs/limit-curves.md, not
 tuning): the limit at 1.0, 1.5 and 2.0 Hz for the default car and for variants that undo one
-change in the vehicle file. Usage: python scripts/limit_sensitivity.py OUT.json (about 5 min
-on two cores)."""
+change in the vehicle file. Usage: python scripts/limit_sensitivity.py OUT.json (about 40 s
+on two cores); docs/limit-curves.md's table: python scripts/doc_tables.py variants."""
 
 import json
 import sys
 
-from derail import limit as lc
+from derail.studies import limit_curve as lc
 
 VARIANTS = {
     "default": {},
@@ -17,16 +17,27 @@ VARIANTS = {
 }
 
 
+def variant(overrides: dict) -> list:
+    """(frequency [Hz], limit [mm], mode) at 1.0, 1.5 and 2.0 Hz of the car with
+    ``overrides`` (2 mm)."""
+    opts = lc.CurveOptions(frequencies=[1.0, 1.5, 2.0], tol_m=2e-3, amp_max_m=0.6,
+                           check_monotonic=False,
+                           scenario={"vehicle": {"name": "shinkansen", "overrides": overrides}})
+    return [(p["frequency_hz"], round(p["limit_amplitude_m"] * 1e3, 1), p["mode"])
+            for p in lc.limit_curve(opts, workers=2)]
+
+
+def table(result: dict) -> str:
+    lines = ["| variant | 1.0 Hz | 1.5 Hz | 2.0 Hz |", "|---|---|---|---|"]
+    for name, pts in result.items():
+        lines.append(f"| {name} | " + " | ".join(f"{a:.0f} {m}" for _, a, m in pts) + " |")
+    return "\n".join(lines)
+
+
 def main(out: str) -> None:
     result = {}
     for name, overrides in VARIANTS.items():
-        opts = lc.CurveOptions(frequencies=[1.0, 1.5, 2.0], tol_m=2e-3, amp_max_m=0.6,
-                               check_monotonic=False,
-                               scenario={"vehicle": {"name": "shinkansen",
-                                                     "overrides": overrides}})
-        points = lc.limit_curve(opts, workers=2)
-        result[name] = [(p["frequency_hz"], round(p["limit_amplitude_m"] * 1e3, 1), p["mode"])
-                        for p in points]
+        result[name] = variant(overrides)
         print(name, result[name], flush=True)
     with open(out, "w") as f:
         json.dump(result, f, indent=1)

@@ -199,6 +199,9 @@ def export(
         if not targets:
             raise DerailError("give --csv OUT.csv and/or --mat OUT.mat")
         res = read_result(trajectory)
+        if res.status not in (0, 1):  # its rows from the divergence on are not numbers
+            typer.echo(f"warning: {trajectory} is of a run that diverged ({res.message}); "
+                       "its rows past that are NaN, and the command exits 3", err=True)
         names = [c.strip() for c in columns.split(",") if c.strip()] if columns else None
         names, units, data = res.table(names)
         _refuse_overwrite(targets, overwrite)
@@ -219,3 +222,5 @@ def export(
         _fail(f"cannot write {targets[0]}: {exc.strerror or exc}")
     typer.echo(f"wrote {', '.join(str(f) for f in targets)}: {len(names)} columns, "
                f"{data.shape[0]} samples")
+    if res.status not in (0, 1):
+        raise typer.Exit(3)

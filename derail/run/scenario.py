@@ -260,6 +260,18 @@ def _plausible(sc: Scenario) -> None:
         implausible("track.friction", mu, "0.1 to 0.6 for steel on steel")
     from derail.errors import wave_plausible
 
+    if _leaf(sc, "solver.stop_on_derailment") is False and not _leaf(
+            sc, "solver.after_derailment"):
+        import warnings
+
+        from derail.errors import PlausibilityWarning
+
+        warnings.warn("solver.stop_on_derailment = false with solver.after_derailment = 0: the "
+                      "run goes on past its derailment on the contact tables alone, which do "
+                      "not hold a wheel past its rail (it floats where it would fall); give "
+                      "solver.after_derailment to go on with the contact past the tables "
+                      "(docs/post-derailment.md)", PlausibilityWarning, stacklevel=3)
+
     def number(v):
         return isinstance(v, int | float) and not isinstance(v, bool)
 
@@ -487,10 +499,17 @@ def _history(sc: Scenario, side: str, spec: dict):
             path = sc.base_dir / path
         rec = ex.read_record(path)
         window = tuple(spec["window"]) if "window" in spec else None
-        return ex.process_record(rec, highpass_hz=spec.get("highpass_hz", 0.05) or None,
-                                 window=window, scale_pga=spec.get("scale_pga"),
-                                 scale_pgd=spec.get("scale_pgd"),
-                                 factor=float(spec.get("factor", 1.0)))
+        th = ex.process_record(rec, highpass_hz=spec.get("highpass_hz", 0.05) or None,
+                               window=window, scale_pga=spec.get("scale_pga"),
+                               scale_pgd=spec.get("scale_pgd"),
+                               factor=float(spec.get("factor", 1.0)))
+        from derail.errors import USUAL_PEAK_ACCELERATION_G, implausible
+
+        g = th.summary()["pga_m_s2"] / 9.80665
+        if g > USUAL_PEAK_ACCELERATION_G:  # a factor of 1e6 is 8e5 g: a result, but of what
+            implausible(f"{key}'s peak acceleration in g (the record scaled)", g,
+                        f"strong motion reaches {USUAL_PEAK_ACCELERATION_G:g} g at the most")
+        return th
     except KeyError as exc:
         raise InputError(f"{key}: missing {exc.args[0]!r} for type {kind!r}",
                          path=sc.path or None) from None

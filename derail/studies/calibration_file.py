@@ -88,6 +88,13 @@ def _target(row: dict, name: str, where: str) -> TargetSpec:
         raise InputError(f"target {name}: needs a source naming the statement it comes from",
                          path=where)
     args = {k: row.get(k, d) for k, d in KINDS[kind].items()}
+    if kind == "record_scale" and args["polarity"] not in (1, -1):  # 2 doubled the record
+        raise InputError(f"target {name}: polarity must be 1 or -1 (the record along +y or "
+                         f"-y of the track), got {args['polarity']!r}", path=where)
+    if kind == "limit" and (isinstance(args["frequency_hz"], bool) or not isinstance(
+            args["frequency_hz"], int | float) or not args["frequency_hz"] > 0):
+        raise InputError(f"target {name}: a limit target needs frequency_hz, the wave's "
+                         f"frequency in Hz, got {args['frequency_hz']!r}", path=where)
     return TargetSpec(name, kind, args, _bounds(args, name, where), src)
 
 
@@ -98,7 +105,12 @@ def _number(v, what: str, where: str) -> float:
 
 
 def _bounds(a: dict, name: str, where: str) -> Target:
-    """value + accept = [low, high] (sigma (high - low) / 6), or at_most + sigma."""
+    """value + accept = [low, high] (sigma (high - low) / 6), or at_most + sigma: one or
+    the other (both would drop one without a word)."""
+    both = [k for k in ("value", "accept") if a.get(k) is not None]
+    if both and a.get("at_most") is not None:
+        raise InputError(f"target {name}: give value and accept, or at_most and sigma, not "
+                         f"both ({', '.join(both)} beside at_most)", path=where)
     if a.get("value") is not None:
         z = _number(a["value"], f"target {name}: value", where)
         acc = a.get("accept")

@@ -62,6 +62,11 @@ class Faces:
         _check("track.faces", self, positive=("stiffness",), non_negative=("damping",))
 
 
+#: m: the guides' smallest gap (the wheelset's offset when a wheel drops off the other
+#: rail's field edge: the head's half width and the flange's reach, Guides.gap says why)
+GUIDE_GAP_MIN = 0.09
+
+
 @dataclasses.dataclass(frozen=True)
 class Guides:
     """L-shaped guides under the axle boxes, outside each wheel (JR East's "vehicle guide",
@@ -97,6 +102,11 @@ class Guides:
             raise InputError(f"guides.enabled must be true or false, got {self.enabled!r}")
         _check("guides", self, positive=("gap", "stiffness", "arm"),
                non_negative=("clearance", "damping", "friction"))
+        if self.gap <= GUIDE_GAP_MIN:  # such guides never meet their rail: a silent no-op
+            raise InputError(f"guides.gap must exceed {GUIDE_GAP_MIN:g} m (the wheelset has "
+                             f"moved that far when a wheel drops off the other rail's field "
+                             f"edge; a guide nearer its rail lands on the rail's head and never "
+                             f"beside it), got {self.gap:g} m")
 
 
 #: m/s: Coulomb friction is mu N tanh(v / SLIP_V), full (99.5 %) past 0.3 m/s of sliding.

@@ -142,3 +142,27 @@ def test_run_json_says_absent_values_as_null_and_names_what_it_counts(tmp_path):
     assert doc["status_name"] == "derailed" and doc["derail_mode"] == "jumping"
     assert post["largest_offset_wheelset"].startswith("wheelset ")
     assert "contained" not in post
+
+
+def test_answers_that_look_right_are_said(tmp_path):
+    """Issue 49: a run going on past its derailment on the tables alone is said; a record
+    scaled beyond any strong motion is said; the export of a diverged run says its rows
+    are NaN past the divergence and exits 3, as the run did."""
+    import pytest
+
+    from derail.errors import PlausibilityWarning
+    from derail.run.scenario import load_scenario
+
+    with pytest.warns(PlausibilityWarning, match="on the contact tables alone"):
+        load_scenario("artificial_wave", {"solver.stop_on_derailment": False})
+    from derail.run.assembly import build_model
+
+    with pytest.warns(PlausibilityWarning, match="peak acceleration in g"):
+        build_model(load_scenario("kobe_200kmh", {"excitation.lateral.factor": 1e6}))
+    out = tmp_path / "d.h5"
+    with pytest.warns(PlausibilityWarning):
+        run = runner.invoke(app, ["run", "kobe_200kmh", "--duration", "0.5", "--no-plot",
+                                  "-o", str(out), "--set", "excitation.lateral.factor=1e300"])
+    assert run.exit_code == 3 and out.exists(), run.output
+    exp = runner.invoke(app, ["export", str(out), "--csv", str(tmp_path / "d.csv")])
+    assert exp.exit_code == 3 and "diverged" in exp.stderr and (tmp_path / "d.csv").exists()

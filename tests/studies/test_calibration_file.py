@@ -70,3 +70,30 @@ def test_the_cases_open_on_named_dimensions_with_units(tmp_path):
     for v in ds.variables:
         assert "units" in ds[v].attrs and "long_name" in ds[v].attrs, v
     assert ds["car_body.cg_height"].attrs["units"] == "m"
+
+
+
+@pytest.mark.parametrize("old, new, says", [
+    ("polarity = -1", "polarity = 2", "polarity must be 1 or -1"),
+    ("frequency_hz = 1.5", "", "needs frequency_hz"),
+])
+def test_answers_that_look_right_are_refused(tmp_path, old, new, says):
+    """Issue 49: a record target with polarity 2 doubled the record sideways; value and
+    at_most together dropped at_most; a limit target without its frequency was a TypeError."""
+    from derail.studies.calibration_file import find_targets
+
+    text = find_targets("paper").read_text()
+    assert old in text
+    p = tmp_path / "t.toml"
+    p.write_text(text.replace(old, new, 1))
+    with pytest.raises(InputError) as err:
+        read_targets(p)
+    assert says in str(err.value) and str(p) in str(err.value)
+
+
+def test_a_target_with_both_bounds_is_refused(tmp_path):
+    p = tmp_path / "t.toml"
+    p.write_text(STAND_IN.replace("accept = [0.070, 0.090]", "accept = [0.070, 0.090]\n"
+                                  "at_most = 0.1", 1))
+    with pytest.raises(InputError, match=r"not both \(value, accept beside at_most\)"):
+        read_targets(p)

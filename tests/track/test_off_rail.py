@@ -27,3 +27,5 @@ def test_bad_containment_inputs_are_named():
         load_scenario({"solver": {"after_derailment": -1.0}})
     with pytest.raises(InputError, match=r"guides.enabled must be true or false"):
         load_scenario({"guides": {"enabled": "yes"}})
+    with pytest.raises(InputError, match=r"guides.gap must exceed 0.09 m"):  # never touched
+        load_scenario({"guides": {"enabled": True, "gap": 0.05}})
