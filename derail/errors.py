@@ -61,9 +61,10 @@ def implausible(name: str, value, usual: str, hint: str = "") -> None:
 #: the ground motion that sways a car on its suspension (body modes 0.5-1.3 Hz) carries its
 #: energy below about 5 Hz
 USUAL_FREQUENCY_HZ = 5.0
-#: g: a peak acceleration of the track beyond any recorded strong motion's (the largest PGAs
-#: recorded are 2-3 g, e.g. 2.7 g at K-NET MYG004 in 2011; Kobe JMA 0.83 g)
-USUAL_PEAK_ACCELERATION_G = 2.0
+#: g: a peak acceleration of the track beyond any recorded strong motion's (the largest PGA
+#: recorded is about 4 g, KiK-net IWTH25 in the 2008 Iwate-Miyagi earthquake; 2.7 g at K-NET
+#: MYG004 in 2011; Kobe JMA 0.83 g)
+USUAL_PEAK_ACCELERATION_G = 4.0
 
 
 def wave_plausible(name: str, frequency_hz: float, amplitude_m: float | None = None) -> None:

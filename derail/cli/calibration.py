@@ -74,6 +74,15 @@ def calibrate(
                                 progress=bar.update, fresh=overwrite)
         files = write_tables(res, out) + [_figure(res, out, vehicle)]
         stem = Path(str(vehicle)).stem
+        # the cars of an earlier study in OUT are not this one's: none stays beside it
+        stale = [out / f"{stem}_fit.toml", *sorted((out / "accepted").glob(f"{stem}_w*.toml"))]
+        keep = {out / "accepted" / f"{stem}_w{c.wave}_c{c.index + 1}.toml"
+                for c in res.accepted}
+        if res.nearest is not None:
+            keep.add(out / f"{stem}_fit.toml")
+        for f in stale:
+            if f not in keep:
+                f.unlink(missing_ok=True)
         if res.nearest is not None:
             files.append(write_vehicle(vehicle, res.nearest.values, out / f"{stem}_fit.toml",
                                        f"{stem}_fit", _note(res), _tname(res)))

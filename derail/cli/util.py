@@ -37,7 +37,12 @@ def elapsed(work_s: float, what: str = "integration") -> str:
 
 
 def _refuse_overwrite(paths, overwrite: bool) -> None:
-    """No output is replaced silently: an existing file needs --overwrite."""
+    """No output is replaced silently: an existing file needs --overwrite; a folder where an
+    output file goes is refused before anything runs (the command would fail at its end,
+    with some outputs written and others not)."""
+    for p in paths:
+        if Path(p).is_dir():
+            raise DerailError(f"{p} is a folder: an output file goes there; give another path")
     if overwrite:
         return
     for p in paths:

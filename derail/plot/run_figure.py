@@ -156,12 +156,16 @@ def trajectory_figure(result, path, wheelset: int | None = None, panels=None,
         ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0, fontsize=8)
     axes[-1].set_xlabel("time [s]")
     if paper_axis_s is not None:
-        top = axes[0].secondary_xaxis("top", functions=(lambda x: x - paper_axis_s,
-                                                        lambda x: x + paper_axis_s))
-        top.set_xlabel(f"time on the paper's axis [s] (the record's less {paper_axis_s:g} s)",
-                       fontsize=8)
+        _paper_axis(axes[0], paper_axis_s)
     fig.suptitle(_run_title(result), fontsize=9)
     return _save(fig, path, dpi=100)
+
+
+def _paper_axis(ax, offset: float) -> None:
+    """A second time axis on top of ``ax``: the run's time less ``offset``."""
+    top = ax.secondary_xaxis("top", functions=(lambda x: x - offset, lambda x: x + offset))
+    top.set_xlabel(f"time on the paper's axis [s] (the record's less {offset:g} s)",
+                   fontsize=8)
 
 
 def _offset_panel(ax, result, post) -> None:

@@ -186,6 +186,20 @@ NUMBERS = (("track.inclination", 0.0, False), ("track.gauge", 0.0, True),
            ("track.back_to_back", 0.0, True), ("track.table_step", 0.0, True),
            ("solver.normal_tolerance", 0.0, True), ("solver.two_point_floor", 0.0, False),
            ("solver.after_derailment", 0.0, False), ("track.containment_offset", 0.0, False))
+#: s: the shortest coarse step taken (a run of seconds at 1e-8 s is already hours)
+MIN_STEP_S = 1e-8
+#: the most coarse steps of one call of the run loop, which is handed whole records and
+#: answers a signal between its calls: MAX_CALL_STEPS, and fewer where a step costs more,
+#: its Q/P held over 15 ms taking a minimum over QP_HOLD / dt values a wheel
+#: (MAX_CALL_HOLD_VALUES of them per call): 0.1-0.7 s of wall time a call
+MAX_CALL_STEPS = 10_000
+MAX_CALL_HOLD_VALUES = 20_000_000
+
+
+def steps_per_call(dt: float) -> int:
+    """The most coarse steps of ``dt`` one call of the run loop takes."""
+    hold = max(1, int(round(L.QP_HOLD / dt)))
+    return max(1, min(MAX_CALL_STEPS, MAX_CALL_HOLD_VALUES // hold))
 #: upper bounds of some of them (key: (bound, unit, why))
 UPPER = {"solver.after_derailment": (60.0, "s", "the car is on the bed or on its side well "
                                                  "within a minute"),
@@ -293,6 +307,26 @@ def _leaf(sc: Scenario, key: str):
         return None
 
 
+def _check_steps(dt: float, output_dt: float, where) -> None:
+    """The coarse step and the records' interval: a step not so small that a run takes years,
+    records a whole number of steps apart, and no more of them between two records than one
+    call of the run loop takes (it answers a signal between calls)."""
+    if dt < MIN_STEP_S:
+        raise InputError(f"solver.dt_tread must be at least {MIN_STEP_S:g} s (the default is "
+                         f"1e-3; a run of seconds at {dt:g} s would take years), got {dt:g}",
+                         path=where)
+    ratio = output_dt / dt
+    if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
+        raise InputError("solver.output_dt must be a whole multiple of solver.dt_tread",
+                         path=where)
+    most = steps_per_call(dt)
+    if round(ratio) > most:
+        raise InputError(f"solver.output_dt / solver.dt_tread = {round(ratio)} steps between "
+                         f"two records; at most {most} at this step (a run answers Ctrl-C "
+                         f"between records): solver.output_dt at most {most * dt:.3g} s",
+                         path=where)
+
+
 def _validate(sc: Scenario) -> None:
     d = sc.data
     where = sc.path or None
@@ -336,12 +370,7 @@ def _validate(sc: Scenario) -> None:
     num("duration")
     num("speed_kmh")
     num("track.friction", strict=False)
-    num("solver.dt_tread")
-    num("solver.output_dt")
-    ratio = d["solver"]["output_dt"] / d["solver"]["dt_tread"]
-    if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
-        raise InputError("solver.output_dt must be a whole multiple of solver.dt_tread",
-                         path=where)
+    _check_steps(num("solver.dt_tread"), num("solver.output_dt"), where)
     for key in ("fine_steps", "contact_steps"):
         fs = d["solver"][key]
         if not isinstance(fs, int) or isinstance(fs, bool) or not 1 <= fs <= 100:

@@ -25,7 +25,7 @@ from derail.run.assembly import (
     with_statics,
 )
 from derail.run.result import WHEEL_FIELDS, Result, read_result, wheel_label
-from derail.run.scenario import SCENARIO_DIR, Scenario, load_scenario
+from derail.run.scenario import SCENARIO_DIR, Scenario, load_scenario, steps_per_call
 
 __all__ = ["Model", "Result", "RunInterrupted", "SCENARIO_DIR", "Scenario", "build_model",
            "evaluate", "load_scenario", "read_result", "rerun", "simulate",
@@ -60,6 +60,12 @@ _TOTAL_SLOTS = {"coarse_steps": L.I_N_COARSE, "fine_steps": L.I_N_FINE,
 
 #: the fewest coarse steps a run may take
 MIN_STEPS = 10
+#: the wall time [s] past which a run is said to be costly before it starts, and what goes
+#: into that estimate: a coarse step at least (a tread step, one core) and each value of the
+#: 15 ms hold of Q/P that every step takes a minimum over (QP_HOLD / dt a wheel)
+COSTLY_WALL_S = 120.0
+STEP_WALL_S = 25e-6
+HOLD_VALUE_WALL_S = 1e-9
 
 
 def _integrate(model: Model, y, t_end, progress, stop) -> _Run:
@@ -80,13 +86,25 @@ def _integrate(model: Model, y, t_end, progress, stop) -> _Run:
     n_more = n_steps + int(math.ceil(after / dt))  # ... even past t_end
     n_out = n_more // dec + 1
     check_memory(t_end + after, float(sv["output_dt"]), n_out)
+    hold = max(1, int(round(L.QP_HOLD / dt)))
+    wall = n_more * (STEP_WALL_S + L.N_WHEEL * hold * HOLD_VALUE_WALL_S)
+    if wall > COSTLY_WALL_S:  # said before it starts, not found out hours later
+        import warnings
+
+        from derail.errors import PlausibilityWarning
+
+        warnings.warn(f"this run takes {n_more:.3g} coarse steps of {dt:g} s (a default run "
+                      f"takes about 1e4): expect {wall / 60:.0f} minutes or more",
+                      PlausibilityWarning, stacklevel=3)
     run = _Run(np.zeros(n_out), np.zeros((n_out, L.N_STATE)),
                np.zeros((n_out, L.N_WHEEL, L.N_WORK)), np.zeros(L.N_INFO),
                np.full((L.N_WHEEL, L.N_INDEX), -np.inf))
     work = np.zeros((L.N_WHEEL, L.N_WORK))
     hist = np.zeros((L.N_WHEEL, L.N_HIST))
     ring = np.zeros((L.N_WHEEL, max(1, int(round(L.QP_HOLD / dt)))))
-    chunk = max(1, int(round(1.0 / (dt * dec)))) * dec
+    # a chunk of whole records, about 1 s of simulated time and at most steps_per_call(dt)
+    # coarse steps (a signal is answered between chunks: within a second of wall time)
+    chunk = max(1, min(int(round(1.0 / (dt * dec))), steps_per_call(dt) // dec)) * dec
     go_on = after if after > 0.0 else (0.0 if sv["stop_on_derailment"] else -1.0)
     k0 = 0
     while True:

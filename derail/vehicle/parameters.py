@@ -166,7 +166,7 @@ def load_vehicle(spec="shinkansen", overrides: dict | None = None) -> Vehicle:
     where = str(path)
     doc = read_toml(path, "no such vehicle file, nor a bundled car of that name (bundled: "
                     + ", ".join(sorted(p.stem for p in VEHICLE_DIR.glob("*.toml")))
-                    + "; `derail vehicles` says what each is)")
+                    + "; derail vehicles says what each is)")
     values, sources, ranges, range_sources = {}, {}, {}, {}
     sections = dict(REQUIRED)
     sections.update({k: v for k, v in OPTIONAL.items() if k in doc})

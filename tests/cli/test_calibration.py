@@ -33,6 +33,17 @@ def test_a_stand_in_calibration_writes_its_files_and_json(tmp_path):
     rows = (out / "calibration_cases.csv").read_text().splitlines()
     assert len(rows) == 1 + 17 and rows[0].startswith("wave,index,limit [1],scale [1],accepted,")
     assert all("[" in h for h in rows[0].split(",") if h not in ("wave", "index", "accepted"))
+    # the same folder started over with targets no car meets: no car of the earlier study
+    # stays beside the new one (issue 49)
+    t.write_text(STAND_IN.replace("accept = [0.070, 0.090]", "accept = [0.001, 0.002]")
+                 .replace("value = 0.080", "value = 0.0015"))
+    again = CliRunner().invoke(app, ["calibrate", "--targets", str(t), "--samples", "12",
+                                     "--waves", "1", "--wave-size", "4", "-o", str(out),
+                                     "--json", "--overwrite"])
+    assert again.exit_code == 0, again.output
+    assert json.loads(again.output)["accepted"] == 0
+    assert not (out / "shinkansen_fit.toml").exists()
+    assert not list((out / "accepted").glob("*.toml"))
 
 
 def test_bad_input_is_one_line_and_nothing_is_written(tmp_path):

@@ -109,3 +109,13 @@ def test_paper_overwrite_runs_its_studies_again(tmp_path):
     assert run_report(out, quick=True, only=["geometry"])["studies"][0].cached
     assert runner.invoke(app, [*args, "--overwrite"]).exit_code == 0
     assert not run_report(out, quick=True, only=["geometry"], fresh=True)["studies"][0].cached
+
+
+def test_a_folder_where_an_output_goes_is_refused_before_the_run(tmp_path):
+    """Issue 49: `run -o z.h5 --overwrite` with z.png a folder wrote z.h5, then failed on
+    the figure blaming z.h5. Now it is refused first, and nothing is written."""
+    (tmp_path / "z.png").mkdir()
+    res = runner.invoke(app, ["run", "artificial_wave", "--duration", "0.2", "-o",
+                              str(tmp_path / "z.h5"), "--overwrite"])
+    assert res.exit_code == 2 and "z.png is a folder" in res.stderr
+    assert not (tmp_path / "z.h5").exists()

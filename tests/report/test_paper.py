@@ -126,8 +126,8 @@ def test_each_car_is_named_for_what_it_is(tmp_path):
     """The report's column heads: the bundled car is the representative one, a calibration's
     file inferred, a car with optional model forms a variant naming them, any other file
     another car (a copy of the representative file is not it)."""
-    from derail.report.paper import _car_label
     from derail.vehicle.parameters import VEHICLE_DIR
+    from derail.vehicle.parameters import car_label as _car_label
 
     copy = tmp_path / "copy.toml"
     copy.write_text((VEHICLE_DIR / "shinkansen.toml").read_text())

@@ -177,6 +177,33 @@ def test_sigterm_ends_a_run_like_ctrl_c_and_exits_143(tmp_path):
 
 
 @pytest.mark.slow
+def test_a_signal_during_a_run_of_a_tiny_step_is_answered_at_once(tmp_path):
+    """Issue 49: the run loop went back to Python once a simulated second, so at a step of
+    1e-6 s a SIGTERM waited 34 s (1e-9: 15 minutes). Chunks are now at most
+    steps_per_call(dt) coarse steps: the run says it is costly before it starts, and a
+    signal ends it within a chunk (under 1 s here; the bound asserted is loose, for loaded
+    machines)."""
+    out = tmp_path / "t.h5"
+    p = subprocess.Popen(_derail("run", str(SCENARIO), "-o", str(out), "--no-plot",
+                                 "--set", "solver.dt_tread=1e-6"),
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                         cwd=tmp_path)
+    t0 = time.time()
+    line = ""
+    while "coarse steps" not in line:  # the warning comes right before the run loop
+        assert p.poll() is None and time.time() - t0 < 120, line
+        line = p.stderr.readline()
+    time.sleep(3.0)  # inside the loop, past its compilation
+    p.send_signal(signal.SIGTERM)
+    t1 = time.time()
+    _, err = p.communicate(timeout=60)
+    waited = time.time() - t1
+    assert p.returncode == 143, err
+    assert "expect about" in line and "interrupted" in err
+    assert waited < 10.0, waited
+
+
+@pytest.mark.slow
 def test_two_sweeps_into_one_folder_the_second_refuses(tmp_path):
     out = tmp_path / "curve"
     first = subprocess.Popen(_derail("limit-curve", "--frequencies", "1.0,2.5", "--tol",
