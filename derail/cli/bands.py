@@ -12,7 +12,7 @@ import typer
 from derail.errors import DerailError
 
 from ._app import app
-from .util import StartOver, _CurveProgress, _echo_json, command_errors, elapsed
+from .util import StartOver, _CurveProgress, _echo_json, command_errors, elapsed, quick_alone
 
 DEFAULT_OUT = Path("results/uncertainty")
 QUICK_OUT = Path("results/uncertainty-quick")
@@ -60,6 +60,7 @@ def uncertainty(
         out = QUICK_OUT
     path = out / "uncertainty.h5"
     with command_errors(out, lambda: _interrupted(path), quiet=True, lock=path):
+        quick_alone(quick, frequencies=(frequencies, "0.5:3.0:0.25"), tol=(tol, 1e-3))
         freqs = parse_frequencies(QUICK_FREQUENCIES if quick else frequencies)
         curve = CurveOptions(frequencies=freqs, tol_m=1e-2 if quick else tol, amp_max_m=amp_max,
                              speed_kmh=speed, model=model, qp_limit=qp_limit,

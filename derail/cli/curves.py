@@ -30,6 +30,7 @@ from .util import (
     command_errors,
     elapsed,
     note_first_compile,
+    quick_alone,
 )
 
 DEFAULT_CURVE_OUT = Path("results/limit-curve")
@@ -88,7 +89,6 @@ def limit_curve_cmd(
     """Derailment-limit curve: per frequency the smallest derailing amplitude (Figure 14)."""
     import time as _t
 
-    from derail.plot.curve_figure import limit_curve_figure
     from derail.studies import limit_curve as lc
     from derail.studies.executor import check_scheduler
 
@@ -96,6 +96,7 @@ def limit_curve_cmd(
         out = QUICK_CURVE_OUT  # a first look never replaces the full curve
     path = out / "limit_curve.h5"
     with command_errors(out, lambda: _interrupted_curve(path), quiet=True, lock=path):
+        quick_alone(quick, frequencies=(frequencies, "0.5:3.0:0.25"), tol=(tol, 1e-3))
         freqs = lc.parse_frequencies("1.0,1.5,2.0" if quick else frequencies)
         opts = lc.CurveOptions(
             frequencies=freqs, amp_min_m=amp_min, amp_max_m=amp_max,
@@ -118,15 +119,8 @@ def limit_curve_cmd(
         with _CurveProgress(len(freqs), enabled=not (as_json or quiet)) as bar:
             points = lc.limit_curve(opts, path, workers=workers, scheduler=scheduler,
                                     progress=bar.update, fresh=overwrite)
-        whole = lc.read_curve(path)  # the table and figure beside a file are of all of it
-        from derail.errors import wave_plausible
-
-        for p in points:  # a limit beyond any recorded shaking is said, not hidden
-            wave_plausible("the limit", p["frequency_hz"], p["limit_amplitude_m"])
-        lc.to_csv(whole, out / "limit_curve.csv")
-        fig = limit_curve_figure(
-            whole, out / "limit_curve.png", others=others,
-            title=_curve_title(vehicle, wheel, rail, wave, speed, opts))
+        whole, fig = _curve_files(points, path, others,
+                                  _curve_title(vehicle, wheel, rail, wave, speed, opts))
         wall = _t.perf_counter() - t0
     if as_json:
         _echo_json({k: [p[k] for p in points] for k in ("frequency_hz", "limit_amplitude_m",
@@ -137,6 +131,22 @@ def limit_curve_cmd(
             "runs of the same inputs)" if len(whole) > len(points) else "")
     typer.echo(f"wrote {path}, {out / 'limit_curve.csv'}, {fig}{more} "
                f"({elapsed(wall, 'curve')})")
+
+
+def _curve_files(points, path: Path, others, title: str):
+    """The table and figure beside a curve's file, of all its points (the earlier ones of
+    the same inputs too); a limit beyond any recorded shaking said. Returns (the file's
+    points, the figure)."""
+    from derail.errors import wave_plausible
+    from derail.plot.curve_figure import limit_curve_figure
+    from derail.studies import limit_curve as lc
+
+    whole = lc.read_curve(path)
+    for p in points:
+        wave_plausible("the limit", p["frequency_hz"], p["limit_amplitude_m"])
+    lc.to_csv(whole, path.with_suffix(".csv"))
+    fig = limit_curve_figure(whole, path.with_suffix(".png"), others=others, title=title)
+    return whole, fig
 
 
 #: the figures of a mounting sweep (derail.plot.mounting_figures.mounting_figures)

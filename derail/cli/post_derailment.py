@@ -9,7 +9,7 @@ from typing import Annotated
 import typer
 
 from ._app import app
-from .util import StartOver, _CurveProgress, _echo_json, command_errors, elapsed
+from .util import StartOver, _CurveProgress, _echo_json, command_errors, elapsed, quick_alone
 
 DEFAULT_OUT = Path("results/containment")
 QUICK_OUT = Path("results/containment-quick")
@@ -59,6 +59,7 @@ def containment(
             f"result); the finished points are in the curve files of {out}, and the same "
             "command goes on from them")
     with command_errors(out, said, quiet=True, lock=out / "containment.png"):
+        quick_alone(quick, frequencies=(frequencies, "0.5:3.0:0.5"), tol=(tol, 5e-3))
         freqs = parse_frequencies(QUICK_FREQUENCIES if quick else frequencies)
         opts = ContainmentOptions(
             freqs, devices=tuple(d.strip() for d in devices.split(",") if d.strip()),

@@ -50,6 +50,17 @@ def _refuse_overwrite(paths, overwrite: bool) -> None:
             raise DerailError(f"{p} exists; give --overwrite to replace it, or another path")
 
 
+def quick_alone(quick: bool, **given) -> None:
+    """--quick sets some flags itself: one of them given beside it (a value other than its
+    default, as ``given`` {flag: (value, default)}) is refused, never silently replaced."""
+    if not quick:
+        return
+    clash = [f"--{k.replace('_', '-')}" for k, (v, d) in given.items() if v != d]
+    if clash:
+        raise DerailError(f"--quick sets {', '.join(clash)} itself: give --quick or "
+                          f"{' and '.join(clash)}, not both")
+
+
 def _finite_json(value):
     """JSON has no NaN or Infinity: such a value becomes null, and its place is listed."""
     import math

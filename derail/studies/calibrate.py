@@ -38,6 +38,7 @@ from derail.studies.calibration_runs import (  # noqa: F401  (the options: the s
 )
 from derail.studies.engine import StudyResult, open_study, sweep
 from derail.studies.executor import Executor
+from derail.studies.fields import options
 from derail.studies.history_matching import maximin, refocus
 from derail.studies.sampling import free, from_unit, hypercube, to_unit
 
@@ -123,7 +124,7 @@ def calibrate(co: CalibrationOptions, out=None, *, workers=None, scheduler=None,
     >>> co.samples, co.wave_size
     (64, 32)
     """
-    co = co.validated()
+    co = options(co, CalibrationOptions, "co")
     executor = Executor(workers, scheduler)
     veh, specs = co.vehicle_data(), read_targets(co.targets)
     names = free(veh)

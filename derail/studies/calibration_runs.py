@@ -59,6 +59,12 @@ class CalibrationOptions:
                 raise InputError(f"`{name}` must be a whole number >= {lo}, got {v!r}")
         if not (isinstance(self.tol_scale, int | float) and 0 < self.tol_scale <= 20):
             raise InputError(f"`tol_scale` must be in (0, 20], got {self.tol_scale!r}")
+        import os
+
+        for name in ("vehicle", "targets"):
+            v = getattr(self, name)
+            if not isinstance(v, str | os.PathLike):
+                raise InputError(f"`{name}` must be a name or a file path, got {v!r}")
         self.targets = str(find_targets(self.targets))
         read_targets(self.targets)
         if not free(self.vehicle_data()):

@@ -58,9 +58,14 @@ class ContainmentOptions:
 
     def validated(self) -> ContainmentOptions:
         bad = [d for d in self.devices if d not in DEVICES]
-        if bad or not self.devices:
-            raise InputError(f"`devices` must be some of {', '.join(DEVICES)}, got "
+        if bad or not self.devices or len(set(self.devices)) < len(self.devices):
+            raise InputError(f"`devices` must be some of {', '.join(DEVICES)}, each once, got "
                              f"{list(self.devices)!r}")
+        names = [f"{float(f):g}" for f in self.frequencies]  # each point's file is F Hz
+        if len(set(names)) < len(names):
+            raise InputError(f"`frequencies` must differ as their files are named (one per "
+                             f"frequency: {', '.join(n + ' Hz' for n in names)}), got "
+                             f"{list(self.frequencies)!r}")
         for name, top, unit in (("containment_offset_m", OFFSET_MAX, "m"),
                                 ("after_derailment_s", AFTER_MAX, "s")):
             v = getattr(self, name)

@@ -17,6 +17,24 @@ def check_types(opts, kinds: dict) -> None:
             raise InputError(f"`{name}` must be {what}, got {v!r}")
 
 
+def options(value, cls, name: str):
+    """``value`` validated as the options ``cls`` a study takes: anything else (a result of
+    another study, a dict) is refused with what it is and what was expected."""
+    if not isinstance(value, cls):
+        raise InputError(f"`{name}` must be a {cls.__name__} (derail.{cls.__name__}(...)), got "
+                         f"{type(value).__name__}")
+    return value.validated()
+
+
+def polarities_of(polarities) -> list:
+    """The polarities of a record study: some of 1 and -1, each once, at least one."""
+    pols = list(polarities) if isinstance(polarities, list | tuple) else None
+    if not pols or any(p not in (1, -1) or isinstance(p, bool) for p in pols) or len(
+            set(pols)) < len(pols):
+        raise InputError(f"`polarities` must be 1, -1 or both, each once, got {polarities!r}")
+    return pols
+
+
 def renamed(old_to_new: dict):
     """A dataclass decorator: the field names of earlier versions (``old_to_new``) are still
     taken as keywords and read as attributes for one release, with a DeprecationWarning that

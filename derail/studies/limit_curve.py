@@ -54,6 +54,7 @@ from derail.studies.curve_file import (  # noqa: F401  (the curve file's API)
 )
 from derail.studies.engine import chains, open_study, runs_made, sweep, walk_chain
 from derail.studies.executor import WORKER_CACHE, Cache, Executor
+from derail.studies.fields import options
 from derail.studies.options import (  # noqa: F401  (the options' API)
     CurveOptions,
     parse_frequencies,
@@ -222,7 +223,7 @@ def limit_curve(opts: CurveOptions, out=None, *, workers: int | None = None,
     """
     if resume is not None:
         fresh = fresh or not _deprecated_resume(resume)
-    opts = opts.validated()
+    opts = options(opts, CurveOptions, "opts")
     executor = Executor(workers, scheduler)
     with open_study(open_store(out, opts) if out is not None else None, fresh) as store:
         read = dict(store.points) if store is not None else {}

@@ -296,6 +296,8 @@ class UncertaintyOptions:
         if self.samples > 100000:
             raise InputError(f"`samples` {self.samples} is more than this study is for "
                              "(at most 100000)")
+        if not isinstance(self.curve, CurveOptions):
+            raise InputError(f"`curve` must be a CurveOptions, got {type(self.curve).__name__}")
         self.curve = self.curve.validated()
         if self.curve.grid_amplitudes is not None:
             raise InputError("the uncertainty study finds each sample's limit by search; "

@@ -20,6 +20,7 @@ from pathlib import Path
 
 from derail.studies.engine import StudyResult, open_study, runs_made, sweep
 from derail.studies.executor import WORKER_CACHE, Cache, Executor
+from derail.studies.fields import options, polarities_of
 from derail.studies.points import ScalePoint
 from derail.studies.record_file import (  # noqa: F401  (the record files' API)
     SCALE_POINT_COLUMNS,
@@ -176,9 +177,9 @@ def record_limit(o: RecordOptions, polarities=POLARITIES, out=None, *, workers=N
     >>> RecordOptions("kobe-ns", scale_max=2.0).validated().scale_max
     2.0
     """
-    o = o.validated()
+    o = options(o, RecordOptions, "o")
     executor = Executor(workers, scheduler)
-    pols = list(dict.fromkeys(polarities))
+    pols = polarities_of(polarities)
     run = pols[:1] if mirror and len(pols) == 2 and not asymmetry(o) else pols
     cache = Cache()
     with open_study(limit_store(out, o) if out is not None else None, fresh) as store:

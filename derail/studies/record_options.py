@@ -93,6 +93,10 @@ class RecordOptions:
         if not (0.0 < self.tol < self.scale_max <= 100.0):
             raise InputError(f"need 0 < `tol` < `scale_max` <= 100, got tol {self.tol:g}, "
                              f"scale max {self.scale_max:g}")
+        if self.duration_s is not None and (isinstance(self.duration_s, bool) or not isinstance(
+                self.duration_s, int | float)):
+            raise InputError(f"`duration_s` must be a number of seconds or None, got "
+                             f"{self.duration_s!r}")
         if self.duration_s is not None and not 0.0 < self.duration_s < 1e4:
             raise InputError(f"`duration_s` must be > 0 s, got {self.duration_s:g}")
         if not 0.0 < self.speed_kmh <= 600.0:

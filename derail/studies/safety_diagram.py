@@ -17,6 +17,7 @@ from derail.errors import InputError
 from derail.kernels import layout as L
 from derail.studies.engine import StudyResult, chains, open_study, runs_made, sweep, walk_chain
 from derail.studies.executor import WORKER_CACHE, Cache, Executor
+from derail.studies.fields import options, polarities_of
 from derail.studies.options import parse_values
 from derail.studies.points import ScalePoint
 from derail.studies.record_file import (  # noqa: F401  (the diagram file's API)
@@ -114,7 +115,8 @@ def safety_diagram(o: RecordOptions, periods, out, *, workers=None, fresh=False,
     >>> parse_periods("0.5:1.5:0.5")
     [0.5, 1.0, 1.5]
     """
-    o = o.validated()
+    o = options(o, RecordOptions, "o")
+    polarities = polarities_of(polarities)
     executor = Executor(workers, scheduler)
     with open_study(diagram_store(out, o, periods), fresh) as store:
         read = dict(store.points)

@@ -158,8 +158,12 @@ class Store:
 def read(path, kind: str, hint: str = "") -> dict:
     """{"points", "options", "provenance"} of a store file of ``kind``, or an InputError
     naming the file (missing, another kind, damaged)."""
+    import os
+
     import h5py
 
+    if not isinstance(path, str | os.PathLike):
+        raise InputError(f"`path` must be a file path, got {path!r}")
     path = Path(path)
     tail = f"; {hint}" if hint else ""
     label = kind.replace(" ", "-")  # "no such limit-curve file"

@@ -35,6 +35,7 @@ from derail.studies.band import (  # noqa: F401  (the band's API, as before the 
 from derail.studies.curve_file import unproven as point_unproven
 from derail.studies.engine import StudyResult, open_study, runs_made, sweep, walk_chain
 from derail.studies.executor import Executor
+from derail.studies.fields import options
 from derail.studies.limit_curve import BracketError, WaveRunner, solve_point, sweep_curve
 from derail.studies.options import (  # noqa: F401  (vehicle_of: the study's API)
     CurveOptions,
@@ -188,7 +189,7 @@ def uncertainty(uo: UncertaintyOptions, out=None, *, workers=None, scheduler=Non
     >>> uo.samples
     8
     """
-    uo = uo.validated()
+    uo = options(uo, UncertaintyOptions, "uo")
     executor = Executor(workers, scheduler)
     with open_study(open_store(out, uo) if out is not None else None, fresh) as st:
         read = dict(st.points) if st is not None else {}

@@ -23,6 +23,11 @@ def _check(owner: str, obj, positive=(), non_negative=()) -> None:
         if not ok or (v <= 0.0 if name in positive else v < 0.0):
             raise InputError(f"{owner}.{name} must be a number {'>' if name in positive else '>='}"
                              f" 0, got {v!r}")
+    mu = getattr(obj, "friction", None)
+    if mu is not None and mu > 1.0:  # said as track.friction's is
+        from derail.errors import implausible
+
+        implausible(f"{owner}.friction", mu, "0.2 to 0.6 for steel on steel or on concrete")
 
 
 @dataclasses.dataclass(frozen=True)

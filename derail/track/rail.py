@@ -184,8 +184,9 @@ class Guard:
     def __post_init__(self):
         for name in ("gap", "stiffness", "damping", "height", "width"):
             v = getattr(self, name)
-            if not isinstance(v, (int, float)) or math.isnan(v) or v < 0.0:
-                raise InputError(f"guard {name} must be a number >= 0, got {v!r}")
+            if (isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v)
+                    or v < 0.0):  # an infinite stiffness diverged the run
+                raise InputError(f"guard {name} must be a finite number >= 0, got {v!r}")
 
     def force(self, y_out: float, ydot_out: float = 0.0) -> float:
         """Q_G [N] on a wheel displaced ``y_out`` outward relative to the track."""

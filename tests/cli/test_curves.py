@@ -66,3 +66,36 @@ def test_compared_curves_of_other_criteria_keep_their_own_labels(tmp_path):
         st.write()
         files.append(path)
     assert list(_compared(files)) == ["39dof", "39dof (b)"]
+
+
+def test_quick_beside_the_flags_it_sets_is_refused(tmp_path):
+    """Issue 49: --quick silently replaced --frequencies a --tol 0."""
+    from typer.testing import CliRunner
+
+    from derail.cli import app
+
+    for cmd in ("limit-curve", "containment", "uncertainty"):
+        res = CliRunner().invoke(app, [cmd, "--quick", "--frequencies", "a", "--tol", "0",
+                                       "-o", str(tmp_path / cmd)])
+        assert res.exit_code == 2 and "--quick sets --frequencies, --tol itself" in res.stderr
+        assert not (tmp_path / cmd).exists()
+
+
+def test_device_values_past_physics_are_refused_and_far_ones_said():
+    """Issue 49: an infinite guard stiffness was taken (the run diverged); a bed's or guide's
+    friction of 100 passed without the warning track.friction gets."""
+    import pytest
+
+    from derail.errors import InputError, PlausibilityWarning
+    from derail.run.scenario import load_scenario
+    from derail.track.off_rail import Bed, Guides
+    from derail.track.rail import Guard
+
+    with pytest.raises(InputError, match="guard stiffness must be a finite number"):
+        Guard(enabled=True, stiffness=float("inf"))
+    with pytest.warns(PlausibilityWarning, match="track.bed.friction = 100"):
+        Bed(friction=100.0)
+    with pytest.warns(PlausibilityWarning, match="guides.friction = 5"):
+        Guides(friction=5.0)
+    with pytest.raises(InputError, match="containment"):
+        load_scenario({"track": {"containment_offset": 50.0}})

@@ -3,6 +3,7 @@ parameters and an example that runs, loaded without Numba until used; the names 
 versions still taken for one release, with a warning."""
 
 import doctest
+import re
 import subprocess
 import sys
 import warnings
@@ -121,3 +122,26 @@ def test_the_renamed_quantities_warn_and_still_work():
     with pytest.warns(DeprecationWarning, match="use frequency_hz"), \
             pytest.raises(derail.InputError, match="at least one"):
         sensitivity(frequency=1.5, parameters=[], factors=[1.0])
+
+
+@pytest.mark.parametrize("call, says", [
+    (lambda d: d.read_curve(None), "`path` must be a file path"),
+    (lambda d: d.limit_curve(d.Result), "`opts` must be a CurveOptions"),
+    (lambda d: d.CalibrationOptions(vehicle=123).validated(), "`vehicle` must be a name"),
+    (lambda d: d.RecordOptions("kobe-ns", duration_s="5").validated(),
+     "`duration_s` must be a number"),
+    (lambda d: d.record_limit(d.RecordOptions("kobe-ns"), polarities=(2,)),
+     "`polarities` must be 1, -1 or both"),
+    (lambda d: d.record_limit(d.RecordOptions("kobe-ns"), polarities=()),
+     "`polarities` must be 1, -1 or both"),
+    (lambda d: d.uncertainty(d.UncertaintyOptions(curve={"frequencies": [1.5]})),
+     "`curve` must be a CurveOptions"),
+    (lambda d: d.simulate(123), "`scenario` must be a bundled scenario's name"),
+    (lambda d: d.simulate(None), "`scenario` must be a bundled scenario's name"),
+    (lambda d: d.simulate("artificial_wave", duration_s="1"), "`duration_s` must be a number"),
+])
+def test_a_wrong_argument_is_an_input_error_naming_it(call, says):
+    """Issue 49: each of these was a TypeError, AttributeError or ValueError from deep
+    inside, or (no polarity) a study of no point."""
+    with pytest.raises(derail.InputError, match=re.escape(says)):
+        call(derail)
