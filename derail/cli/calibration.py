@@ -166,9 +166,9 @@ def _interrupted(path: Path) -> None:
     from derail.studies.store import read
 
     try:
-        n = sum(1 for p in read(path, "calibration")["points"] if p["wave"] >= 0)
+        n = len(read(path, "calibration")["points"])  # the nominal car's case too
     except DerailError:
         n = 0
-    typer.echo(f"interrupted: {n} finished car(s) are kept in {path}; the runs in flight "
-               "were dropped; the same command resumes" if n else
-               "interrupted before any car finished: nothing written", err=True)
+    typer.echo(f"interrupted: {n} finished car(s) are kept in {path} (the nominal car "
+               "among them); the runs in flight were dropped; the same command resumes" if n
+               else "interrupted before any car finished: nothing written", err=True)

@@ -422,7 +422,14 @@ def static_equilibrium(model: Model) -> Model:
     y[active] = sol.x
     acc = evaluate(unloaded, y)[0][N_DOF:]
     if not sol.success and np.max(np.abs(acc)) > 1e-6:
-        raise DerailError(f"static equilibrium not found: {sol.message}")
+        veh = model.vehicle
+        far = [f"{k} = {v:g} (span {veh.ranges[k][0]:g} to {veh.ranges[k][1]:g})"
+               for k, v in veh.values.items()
+               if k in veh.ranges and not veh.ranges[k][0] <= v <= veh.ranges[k][1]]
+        why = (f"; outside their spans: {', '.join(far)}" if far else "")
+        raise DerailError(f"static equilibrium not found: the car's values may not make a car "
+                          f"that stands at rest{why} (the solver: "
+                          f"{' '.join(str(sol.message).split())})")
     return dataclasses.replace(model, y_static=y.copy())
 
 

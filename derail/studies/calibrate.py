@@ -30,10 +30,11 @@ from derail.studies.calibration_file import (
     layout,
     read_targets,
 )
-from derail.studies.calibration_runs import (  # noqa: F401  (the options: the study's API)
-    CalibrationOptions,
+from derail.studies.calibration_runs import (
+    CalibrationOptions,  # noqa: F401  (the options: the study's API)
     _case_task,
     case_outputs,
+    check_targets,
     unproven,
 )
 from derail.studies.engine import StudyResult, open_study, sweep
@@ -128,6 +129,13 @@ def calibrate(co: CalibrationOptions, out=None, *, workers=None, scheduler=None,
     executor = Executor(workers, scheduler)
     veh, specs = co.vehicle_data(), read_targets(co.targets)
     names = free(veh)
+    for spec in specs:  # a stand-in's slope on a value the study does not vary
+        bad = [k for k in (spec.args.get("slopes") or {}) if k not in names]
+        if spec.kind == "stand-in" and bad:
+            raise InputError(f"target {spec.name}: slopes on {', '.join(bad)}, which the "
+                             f"calibration does not vary (misspelt, or a value without a span "
+                             f"in {veh.path})", path=co.targets)
+    check_targets(co, specs)
     total = 1 + co.samples + co.waves * co.wave_size
     with open_study(open_store(out, co) if out is not None else None, fresh) as st:
         done = dict(st.points) if st is not None else {}

@@ -88,6 +88,15 @@ def _target(row: dict, name: str, where: str) -> TargetSpec:
         raise InputError(f"target {name}: needs a source naming the statement it comes from",
                          path=where)
     args = {k: row.get(k, d) for k, d in KINDS[kind].items()}
+    if kind == "stand-in":
+        slopes = args["slopes"]
+        if not isinstance(slopes, dict) or not slopes:
+            raise InputError(f"target {name}: slopes must be a table of vehicle values and "
+                             f"numbers ({{ \"car_body.mass\" = 0.01 }}), got {slopes!r}",
+                             path=where)
+        _number(args["intercept"], f"target {name}: intercept", where)
+        for k, v in slopes.items():
+            _number(v, f"target {name}: slopes.{k}", where)
     if kind == "record_scale" and args["polarity"] not in (1, -1):  # 2 doubled the record
         raise InputError(f"target {name}: polarity must be 1 or -1 (the record along +y or "
                          f"-y of the track), got {args['polarity']!r}", path=where)

@@ -4,6 +4,7 @@ scale by the record limit's) and the check of a case read back."""
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import math
 
@@ -125,18 +126,44 @@ def _curve_options(spec, co, scen):
     from derail.studies.limit_curve import CurveOptions
 
     a = spec.args
-    return CurveOptions(frequencies=[float(a["frequency_hz"])], speed_kmh=a["speed_kmh"],
-                        tol_m=a["tol_m"] * co.tol_scale, amp_max_m=a["amp_max_m"],
-                        check_monotonic=co.tol_scale == 1.0, scenario=scen).validated()
+    with _as_target(spec, co):
+        return CurveOptions(frequencies=[float(a["frequency_hz"])], speed_kmh=a["speed_kmh"],
+                            tol_m=a["tol_m"] * co.tol_scale, amp_max_m=a["amp_max_m"],
+                            check_monotonic=co.tol_scale == 1.0, scenario=scen).validated()
 
 
 def _record_options(spec, co, scen):
     from derail.studies.record_options import RecordOptions
 
     a = spec.args
-    return RecordOptions(a["record"], a["vertical"], speed_kmh=a["speed_kmh"],
-                         duration_s=a["duration_s"], tol=a["tol"] * co.tol_scale,
-                         scale_max=a["scale_max"], scenario=scen).validated()
+    with _as_target(spec, co):
+        return RecordOptions(a["record"], a["vertical"], speed_kmh=a["speed_kmh"],
+                             duration_s=a["duration_s"], tol=a["tol"] * co.tol_scale,
+                             scale_max=a["scale_max"], scenario=scen).validated()
+
+
+def check_targets(co, specs) -> None:
+    """Every target's runs' options checked before any run, on the nominal car: an error
+    names the targets file, the target and its keys (not a study's flags)."""
+    scen = {"vehicle": {"name": co.vehicle}}
+    for spec in specs:
+        if spec.kind == "limit":
+            _curve_options(spec, co, scen)
+        elif spec.kind == "record_scale":
+            _record_options(spec, co, scen)
+
+
+@contextlib.contextmanager
+def _as_target(spec, co):
+    """An options error said as the targets file's: the target, its keys as the file spells
+    them, the tolerances as given there (a quick study scales them by ``tol_scale``)."""
+    try:
+        yield
+    except InputError as exc:
+        text = str(exc).replace("`", "")
+        scaled = (f" (tolerances as run: the file's x {co.tol_scale:g})"
+                  if co.tol_scale != 1.0 else "")
+        raise InputError(f"target {spec.name}: {text}{scaled}", path=co.targets) from None
 
 
 def unproven(c: CalibrationCase, co: CalibrationOptions) -> str | None:

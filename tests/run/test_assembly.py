@@ -310,3 +310,19 @@ def test_bad_scenarios(tmp_path):
     p.write_text("[track]\ninclinaton = 0.05\n")  # misspelt: must not fall back silently
     with pytest.raises(InputError, match=r"\[track\] has unknown keys \['inclinaton'\]"):
         load_scenario(p)
+
+
+def test_a_car_that_cannot_stand_names_the_values_outside_their_spans():
+    """Issue 49: a primary stiffness of 1e13 N/m gave two lines of scipy's message, naming
+    no value."""
+    import warnings
+
+    from derail.errors import DerailError
+    from derail.run.assembly import build_model, static_equilibrium
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # its span's warning
+        model = build_model({"vehicle": {"overrides": {"primary.vertical_stiffness": 1e13}}})
+    with pytest.raises(DerailError, match=r"primary.vertical_stiffness = 1e\+13 \(span") as e:
+        static_equilibrium(model)
+    assert "\n" not in str(e.value)

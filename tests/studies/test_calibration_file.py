@@ -97,3 +97,39 @@ def test_a_target_with_both_bounds_is_refused(tmp_path):
                                   "at_most = 0.1", 1))
     with pytest.raises(InputError, match=r"not both \(value, accept beside at_most\)"):
         read_targets(p)
+
+
+@pytest.mark.parametrize("old, new, says", [
+    ('"car_body.mass" = 0.005', '"car_body.mas" = 0.005', "slopes on car_body.mas"),
+    ('"car_body.mass" = 0.005', '"wheelset.wheel_radius" = 0.005',
+     "slopes on wheelset.wheel_radius"),
+    ('slopes = { "secondary.vertical_stiffness" = 0.4 }', "slopes = 3", "slopes must be a table"),
+    ('slopes = { "secondary.vertical_stiffness" = 0.4 }',
+     'slopes = { "secondary.vertical_stiffness" = "x" }', "must be a finite number"),
+])
+def test_a_stand_in_slope_on_a_value_not_varied_is_refused(tmp_path, old, new, says):
+    """Issue 49: a misspelt value was a KeyError, a fixed one (span collapsed) a
+    ZeroDivisionError, slopes as a number or text a TypeError."""
+    from derail.studies import calibrate as cal
+
+    p = tmp_path / "t.toml"
+    p.write_text(STAND_IN.replace(old, new, 1))
+    with pytest.raises(InputError, match=says) as err:
+        cal.calibrate(cal.CalibrationOptions(targets=str(p), samples=4, waves=0), None)
+    assert str(p) in str(err.value)
+
+
+def test_a_target_whose_runs_cannot_be_made_is_named_in_its_file(tmp_path):
+    """Issue 49: the error named flags calibrate has not (--tol), showed the quick study's
+    tolerance x 5 as if it were the file's, and no targets file."""
+    from derail.studies import calibrate as cal
+    from derail.studies.calibration_file import find_targets
+
+    p = tmp_path / "t.toml"
+    p.write_text(find_targets("paper").read_text().replace("tol_m = 0.001", "tol_m = 1e-9"))
+    with pytest.raises(InputError) as err:
+        cal.calibrate(cal.CalibrationOptions(targets=str(p), samples=4, waves=0,
+                                             tol_scale=5.0), None)
+    text = str(err.value)
+    assert text.startswith(f"{p}: target limit_1.5hz: tol_m must be at least")
+    assert "`" not in text and "the file's x 5" in text
