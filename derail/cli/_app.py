@@ -127,6 +127,12 @@ def main() -> None:
             typer.echo("interrupted", err=True)
         if exc.code == 130:
             _exit_interrupted()
+        # the command is over, its outputs complete and said: a signal now (the interpreter
+        # closing down) has nothing left to stop, and would end the process by the signal,
+        # without a word (-15 seen by a parent, measured)
+        signal.signal(signal.SIGTERM, signal.SIG_IGN)
+        if signal.getsignal(signal.SIGINT) is not signal.SIG_IGN:
+            signal.signal(signal.SIGINT, signal.SIG_IGN)
         raise
     except KeyboardInterrupt:
         typer.echo("interrupted", err=True)

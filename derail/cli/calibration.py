@@ -131,6 +131,8 @@ def _summary(res, wall) -> dict:
         return v if math.isfinite(v) else None
 
     return {"cases": len(res.cases) - 1, "accepted": len(res.accepted),
+            # cars whose runs diverged: kept with their values, no output, in no emulator
+            "diverged": [{"wave": c.wave, "index": c.index} for c in res.diverged],
             # the share of the candidate pool still not implausible after each wave
             "nroy_share_after_wave": {f"wave {w}": s for w, s in enumerate(res.nroy_share)},
             "nominal": {k: num(v) for k, v in res.nominal.outputs.items()},
@@ -153,6 +155,9 @@ def _print(res) -> None:
         typer.echo(f"emulator {k}: {sum(abs(x) < 2 for x in v)} of {len(v)} leave-one-out "
                    "errors within 2 sd; follows " + ", ".join(
                        n for n, _ in res.important.get(k, [])[:3]))
+    if res.diverged:
+        typer.echo(f"{len(res.diverged)} car(s) whose runs diverged: kept with their values in "
+                   "calibration_cases.csv, no output, left out of the emulators")
     if res.nearest is None:
         typer.echo("no car met every target on its own runs")
         return

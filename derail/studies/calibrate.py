@@ -58,6 +58,8 @@ class CalibrationResult(StudyResult):
 
     targets: tuple = ()
     parameters: tuple = ()
+    #: the cars whose runs diverged: kept with their values, no output, in no emulator
+    diverged: tuple = ()
     nominal: CalibrationCase | None = None
     accepted: tuple = ()
     nearest: CalibrationCase | None = None
@@ -143,6 +145,9 @@ def calibrate(co: CalibrationOptions, out=None, *, workers=None, scheduler=None,
         nominal_vals = from_unit(veh, [], [])
         said = {"read back": len(read)}  # said once, by the first sweep
         _run(co, executor, st, done, [(NOMINAL, nominal_vals)], {}, total, progress, said)
+        if diverged(done[NOMINAL]):
+            raise InputError(f"the nominal car's runs diverged ({diverged(done[NOMINAL])}): "
+                             "a calibration needs its own car to run", path=co.targets)
         guesses = {s.name: done[NOMINAL].outputs[s.name] for s in specs}
         pool = hypercube(len(names), co.pool, co.seed + 1)
         nroy, shares, wave = np.ones(len(pool), bool), [], None
@@ -150,7 +155,8 @@ def calibrate(co: CalibrationOptions, out=None, *, workers=None, scheduler=None,
         for w in range(co.waves + 1):
             cars = [((w, i), from_unit(veh, names, row)) for i, row in enumerate(design)]
             _run(co, executor, st, done, cars, guesses, total, progress, said)
-            cases = [done[k] for k in sorted(done) if k[0] <= w]  # what wave w knew
+            cases = [done[k] for k in sorted(done)  # what wave w knew, of the cars that ran
+                     if k[0] <= w and not diverged(done[k])]
             x = np.array([to_unit(veh, names, c.values) for c in cases])
             ys = {s.name: _finite(np.array([c.outputs[s.name] for c in cases]), spec=s)
                   for s in specs}
@@ -162,6 +168,12 @@ def calibrate(co: CalibrationOptions, out=None, *, workers=None, scheduler=None,
             left = pool[nroy]
             design = left[maximin(left, co.wave_size, co.seed + w)]
         return _result(co, veh, specs, names, done, read, pool[nroy], shares, wave, out)
+
+
+def diverged(case) -> str:
+    """Why a car's runs diverged ('' when none did): such a car is kept with its values and
+    no output, meets no target, and is left out of the emulators (the rule of the study)."""
+    return "; ".join(p["diverged"] for p in case.proofs.values() if "diverged" in p)
 
 
 def _finite(y, spec):
@@ -238,6 +250,7 @@ def _result(co, veh, specs, names, done, read, left, shares, wave, out):
         nroy_extent=extent([from_unit(veh, names, r) for r in left]),
         accepted_extent=extent([c.values for c in ok]),
         nroy_share=tuple(shares), region=left,
+        diverged=tuple(c for c in cases if diverged(c)),
         loo={k: [float(x) for x in v] for k, v in (wave.loo.items() if wave else ())},
         important={k: e.important(names) for k, e in (wave.emulators.items() if wave else ())},
         options=co)

@@ -83,9 +83,14 @@ def case_outputs(co: CalibrationOptions, values: dict, guesses: dict, stop=None,
                  on_run=None) -> tuple:
     """({target: output}, {target: proof}) of the car with ``values``, each from its own
     runs; ``guesses`` {target: the nominal car's output} place the first run only."""
+    from derail.studies.runners import DivergedRun
+
     outs, proofs = {}, {}
     for spec in read_targets(co.targets):
-        y, proof = _evaluate(spec, co, values, guesses.get(spec.name), stop, on_run)
+        try:
+            y, proof = _evaluate(spec, co, values, guesses.get(spec.name), stop, on_run)
+        except DivergedRun as exc:  # an outcome of the study: the car has no output here
+            y, proof = math.nan, {"diverged": str(exc)}
         outs[spec.name], proofs[spec.name] = y, proof
     return outs, proofs
 
@@ -178,6 +183,10 @@ def unproven(c: CalibrationCase, co: CalibrationOptions) -> str | None:
         if spec.name not in c.outputs:
             return f"{where}: no output of {spec.name}"
         y, proof = c.outputs[spec.name], c.proofs.get(spec.name) or {}
+        if "diverged" in proof:  # no output, and said so
+            if y == y:
+                return f"{where}: {spec.name} diverged, yet has an output"
+            continue
         scen = {"vehicle": {"name": co.vehicle, "overrides": dict(c.values)}}
         if spec.kind == "limit" and "censored_runs" not in proof:
             p = CurvePoint.from_dict(proof)

@@ -155,7 +155,8 @@ def _study(opts, out, store, workers, scheduler, progress, fresh) -> dict:
     """The study on its open store (``containment``)."""
     from derail.studies.engine import sweep
     from derail.studies.executor import Executor
-    from derail.studies.limit_curve import BracketError, DivergedRun, limit_curve
+    from derail.studies.limit_curve import BracketError, limit_curve
+    from derail.studies.runners import DivergedRun
 
     res = {}
     lock = threading.Lock()

@@ -61,7 +61,10 @@ from derail.studies.options import (  # noqa: F401  (the options' API)
     parse_values,
 )
 from derail.studies.points import CurvePoint
-from derail.studies.runners import WaveRunner  # noqa: F401  (the curve's runner)
+from derail.studies.runners import (  # noqa: F401  (the curve's runner)
+    DivergedRun,
+    WaveRunner,
+)
 from derail.studies.search import (  # noqa: F401  (BRACKET_STEP, bisect_edge: the searches' API)
     BRACKET_STEP,
     bisect_edge,
@@ -80,10 +83,6 @@ class BracketError(InputError):
         super().__init__(message)
         self.runs = list(runs)
         self.safe_at_max = safe_at_max
-
-
-class DivergedRun(InputError):
-    """A run of the search diverged: the point has no limit (a diverged run is never one)."""
 
 
 def solve_point(evaluate, f: float, opts: CurveOptions, on_run=None, guess=None,

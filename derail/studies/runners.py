@@ -19,6 +19,11 @@ from derail.studies.points import CurveRun, ScaleRun
 from derail.studies.record_options import RecordOptions, record_duration, scenario_for
 
 
+class DivergedRun(InputError):
+    """A run diverged (the model could not follow the shaking): never a result; the point or
+    the car it was for has none."""
+
+
 class WaveRunner:
     """Runs the wave of the curve's options at one (frequency, amplitude) on a shared model
     (thread-safe: a run swaps in its own track-motion table); returns the run's record."""
@@ -124,7 +129,7 @@ class RecordRunner:
     def __call__(self, scale: float, polarity: int) -> ScaleRun:
         res = self.result(scale, polarity)
         if res.status not in (0, 1):
-            raise InputError(f"the run at scale {scale:g}, polarity {polarity:+d} diverged "
+            raise DivergedRun(f"the run at scale {scale:g}, polarity {polarity:+d} diverged "
                              f"(status {res.status}): the model cannot follow this shaking "
                              "(a diverged run is never a point); lower `scale_max`")
         return ScaleRun(scale=scale, polarity=polarity, derailed=bool(res.derailed),

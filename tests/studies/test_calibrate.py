@@ -85,3 +85,29 @@ def test_threads_and_a_local_dask_cluster_give_the_same_cases(tmp_path):
                          scheduler="local")
     assert [c.to_dict() for c in dask.cases] == [c.to_dict() for c in threads.cases]
     assert [c.key for c in dask.accepted] == [c.key for c in threads.accepted]
+
+
+def test_a_car_whose_runs_diverge_is_an_outcome_not_the_end(tmp_path, monkeypatch):
+    """Issue 49: one diverging car (a span up to 1e13 N/m) stopped the whole study on it.
+    Now such a car is kept with its values and no output, meets no target, is left out of
+    the emulators, and the study goes on; the nominal car diverging is said as such."""
+    from derail.studies import calibration_runs as runs
+    from derail.studies.runners import DivergedRun
+
+    evaluate = runs._evaluate
+
+    def stiff_cars_diverge(spec, co, values, guess, stop, on_run):
+        if values[K] > 1.8e6:  # the stiff end of the primary's span
+            raise DivergedRun("the run at 1.5 Hz, 100 mm diverged (status 2)")
+        return evaluate(spec, co, values, guess, stop, on_run)
+
+    monkeypatch.setattr(runs, "_evaluate", stiff_cars_diverge)
+    res = cal.calibrate(_co(tmp_path), tmp_path / "c.h5")
+    assert res.diverged and all(c.values[K] > 1.8e6 for c in res.diverged)
+    assert not set(c.key for c in res.diverged) & set(c.key for c in res.accepted)
+    again = cal.calibrate(_co(tmp_path), tmp_path / "c.h5")  # read back, proofs and all
+    assert again.read_back == len(res.cases) and len(again.diverged) == len(res.diverged)
+    monkeypatch.setattr(runs, "_evaluate", lambda *a: (_ for _ in ()).throw(
+        DivergedRun("the run diverged")))
+    with pytest.raises(InputError, match="the nominal car's runs diverged"):
+        cal.calibrate(_co(tmp_path), None)
