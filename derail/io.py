@@ -27,11 +27,21 @@ def atomic_hdf5(path):
         f.write(buf.getbuffer())
 
 
+def resolved(path) -> Path:
+    """``path`` with its links followed; a link that leads back to itself (a loop) is an
+    InputError naming it, not the RuntimeError of pathlib."""
+    try:
+        return Path(path).resolve()
+    except RuntimeError:
+        raise InputError("is a symbolic link that leads back to itself (a loop): give "
+                         "another path", path=str(path)) from None
+
+
 def target_of(path) -> Path:
     """Where a write to ``path`` lands: through a symbolic link to its target (a link is
     never replaced by a regular file while its target keeps the old data)."""
     path = Path(path)
-    return path.resolve() if path.is_symlink() else path
+    return resolved(path) if path.is_symlink() else path
 
 
 @contextlib.contextmanager
@@ -163,7 +173,7 @@ def acquire_output(path) -> None:
     import fcntl
 
     path = Path(path)
-    key = str(path.resolve())
+    key = str(resolved(path))
     with _HELD_GUARD:
         if key in _HELD:
             if _HELD[key][3] != threading.get_ident():
@@ -208,7 +218,7 @@ def acquire_output(path) -> None:
 
 def release_output(path) -> None:
     """Give ``path`` back (the last release removes the lock file)."""
-    key = str(Path(path).resolve())
+    key = str(resolved(path))
     with _HELD_GUARD:
         held = _HELD.get(key)
         if held is None:

@@ -72,7 +72,8 @@ def run(
             typer.echo(RUN_INTERRUPTED, err=True)
 
     with command_errors(output, interrupted, quiet=True, lock=output):  # one per output
-        _refuse_overwrite([output] + ([output.with_suffix(".png")] if plot else []), overwrite)
+        _refuse_overwrite([output] + ([output.with_suffix(".png")] if plot else []), overwrite,
+                          inputs=[scenario])
         if duration is not None and not (duration > 0 and duration < 1e5):
             raise DerailError(f"--duration must be a number of seconds > 0, got {duration}")
         sets = _parse_sets(set_)
@@ -165,8 +166,8 @@ def plot_cmd(
     try:
         if wheelset is not None and not 1 <= wheelset <= 4:
             raise DerailError(f"--wheelset must be 1 to 4 (1 the front), got {wheelset}")
+        _refuse_overwrite([target], overwrite, inputs=[trajectory])
         res = read_result(trajectory)
-        _refuse_overwrite([target], overwrite)
         chosen = [x.strip() for x in panels.split(",") if x.strip()] if panels else None
         fig = trajectory_figure(res, target, None if wheelset is None else wheelset - 1,
                                 panels=chosen)
@@ -204,7 +205,7 @@ def export(
                        "its rows past that are NaN, and the command exits 3", err=True)
         names = [c.strip() for c in columns.split(",") if c.strip()] if columns else None
         names, units, data = res.table(names)
-        _refuse_overwrite(targets, overwrite)
+        _refuse_overwrite(targets, overwrite, inputs=[trajectory])
         from derail.io import atomic_write, write_csv
 
         if csv is not None:  # an --overwrite that fails keeps the old file

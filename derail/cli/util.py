@@ -4,6 +4,7 @@ limit curve's progress bar and table."""
 from __future__ import annotations
 
 import json
+import os
 import sys
 from contextlib import contextmanager
 from pathlib import Path
@@ -36,13 +37,18 @@ def elapsed(work_s: float, what: str = "integration") -> str:
     return f"{what} {work_s:.1f} s; {total:.1f} s with start-up and compilation"
 
 
-def _refuse_overwrite(paths, overwrite: bool) -> None:
+def _refuse_overwrite(paths, overwrite: bool, inputs=()) -> None:
     """No output is replaced silently: an existing file needs --overwrite; a folder where an
     output file goes is refused before anything runs (the command would fail at its end,
     with some outputs written and others not)."""
     for p in paths:
         if Path(p).is_dir():
             raise DerailError(f"{p} is a folder: an output file goes there; give another path")
+        for src in inputs:  # as cp refuses to copy a file onto itself, by any path to it
+            if src is not None and Path(p).exists() and Path(src).exists() and \
+                    os.path.samefile(p, src):
+                raise DerailError(f"{p} is the command's own input {src}: give another "
+                                  "output path (--overwrite or not)")
     if overwrite:
         return
     for p in paths:
@@ -133,8 +139,13 @@ def _curve_label(options: dict, path=None) -> str:
 def _amplitudes(grid):
     if not grid:
         return None
+    import math
+
     try:
-        return [float(x) for x in grid.split(",")]
+        vals = [float(x) for x in grid.split(",")]
+        if not all(map(math.isfinite, vals)) or len(vals) > 10_000:
+            raise ValueError
+        return vals
     except ValueError:
         raise DerailError(f"--grid takes amplitudes in m as a comma list, like 0.05,0.1,0.2; "
                           f"got {grid!r}") from None

@@ -4,6 +4,8 @@ versions (taken for one release, with a warning)."""
 
 from __future__ import annotations
 
+import math
+
 from derail.errors import InputError
 
 
@@ -84,3 +86,52 @@ def from_stored(cls, d: dict):
     ones without a warning (a file is not the user's code)."""
     names = getattr(cls, "RENAMED", {})
     return cls(**{names.get(k, k): v for k, v in d.items()})
+
+
+class TooManyValues(InputError):
+    """A list option that would hold more than MAX_LIST_VALUES values."""
+
+
+#: the most values a list option (START:STOP:STEP) may hold: sized before it is built
+MAX_LIST_VALUES = 10_000
+
+
+def parse_frequencies(text: str) -> list:
+    """'0.5:3.0:0.25' (start:stop:step, stop included) or '0.8,1.2,1.5'; finite numbers, at
+    most MAX_LIST_VALUES of them (counted before the list is made)."""
+    text = str(text).strip()
+    try:
+        if ":" in text:
+            parts = [float(x) for x in text.split(":")]
+            if len(parts) != 3 or parts[2] <= 0 or not all(map(math.isfinite, parts)):
+                raise ValueError
+            a, b, s = parts
+            n = int(math.floor((b - a) / s + 1e-9)) + 1
+            if n > MAX_LIST_VALUES:
+                raise TooManyValues(f"{text!r} holds {n:.3g} values; at most "
+                                    f"{MAX_LIST_VALUES} (a larger step)")
+            return [round(a + k * s, 10) for k in range(max(n, 0))]
+        vals = [float(x) for x in text.split(",") if x.strip()]
+        if not all(map(math.isfinite, vals)) or len(vals) > MAX_LIST_VALUES:
+            raise ValueError
+        return vals
+    except TooManyValues:
+        raise
+    except ValueError:
+        raise InputError(f"frequencies must be START:STOP:STEP or a comma list, got "
+                         f"{text!r}") from None
+
+
+def parse_values(text: str, option: str, unit: str, ok, expect: str) -> list:
+    """A list option (START:STOP:STEP or a comma list, as ``parse_frequencies``) whose every
+    value passes ``ok``; the error names the option, the unit and what is ``expect``-ed."""
+    try:
+        vals = parse_frequencies(text)
+    except TooManyValues as exc:
+        raise InputError(f"{option}: {exc}") from None
+    except InputError:
+        raise InputError(f"{option} must be START:STOP:STEP or a comma list of {unit}, got "
+                         f"{text!r}") from None
+    if not vals or not all(ok(v) for v in vals):
+        raise InputError(f"{option} must be {expect}, got {text!r}")
+    return vals

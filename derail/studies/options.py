@@ -15,7 +15,14 @@ from derail.errors import InputError, implausible, wave_plausible
 from derail.kernels import layout as L
 from derail.provenance import digest
 from derail.run.scenario import MAX_SPEED_KMH  # noqa: F401  (the curve's limit too)
-from derail.studies.fields import check_types, from_stored, renamed  # noqa: F401
+from derail.studies.fields import (  # noqa: F401  (the list parsers: the options' API)
+    MAX_LIST_VALUES,
+    check_types,
+    from_stored,
+    parse_frequencies,
+    parse_values,
+    renamed,
+)
 
 MODELS = ("39dof", "9dof", "3dof")
 #: bisection: halve [amp_min_m, amp_max_m] to tol; bracket: amplitudes on the grid of tol, a first
@@ -316,33 +323,3 @@ def vehicle_of(curve_opts):
     veh = base_scenario(curve_opts).get("vehicle", {})
     return load_vehicle(veh.get("file") or veh.get("name", "shinkansen"),
                         veh.get("overrides") or None)
-
-
-def parse_values(text: str, option: str, unit: str, ok, expect: str) -> list:
-    """A list option (START:STOP:STEP or a comma list, as ``parse_frequencies``) whose every
-    value passes ``ok``; the error names the option, the unit and what is ``expect``-ed."""
-    try:
-        vals = parse_frequencies(text)
-    except InputError:
-        raise InputError(f"{option} must be START:STOP:STEP or a comma list of {unit}, got "
-                         f"{text!r}") from None
-    if not vals or not all(ok(v) for v in vals):
-        raise InputError(f"{option} must be {expect}, got {text!r}")
-    return vals
-
-
-def parse_frequencies(text: str) -> list:
-    """'0.5:3.0:0.25' (start:stop:step, stop included) or '0.8,1.2,1.5'."""
-    text = str(text).strip()
-    try:
-        if ":" in text:
-            parts = [float(x) for x in text.split(":")]
-            if len(parts) != 3 or parts[2] <= 0:
-                raise ValueError
-            a, b, s = parts
-            n = int(math.floor((b - a) / s + 1e-9)) + 1
-            return [round(a + k * s, 10) for k in range(max(n, 0))]
-        return [float(x) for x in text.split(",") if x.strip()]
-    except ValueError:
-        raise InputError(f"frequencies must be START:STOP:STEP or a comma list, got "
-                         f"{text!r}") from None

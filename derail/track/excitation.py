@@ -144,10 +144,14 @@ def _numbers(lines, first_line_no, where):
     for k, line in enumerate(lines):
         for tok in line.replace(",", " ").split():
             try:
-                vals.append(float(tok))
+                v = float(tok)
             except ValueError:
                 raise InputError(f"not a number: {tok!r}", path=where,
                                  line=first_line_no + k) from None
+            if not math.isfinite(v):  # "nan" and "inf" read as numbers
+                raise InputError(f"not a finite number: {tok!r}", path=where,
+                                 line=first_line_no + k)
+            vals.append(v)
     return np.asarray(vals)
 
 
@@ -167,8 +171,8 @@ def read_at2(path) -> Record:
         raise InputError(f"expected 'NPTS= n, DT= dt SEC' on line 4, got {lines[3].strip()!r}",
                          path=where, line=4)
     npts, dt = int(m.group(1)), float(m.group(2))
-    if not dt > 0.0:
-        raise InputError(f"DT must be > 0 s, got {dt}", path=where, line=4)
+    if not (dt > 0.0 and math.isfinite(dt)):
+        raise InputError(f"DT must be a finite number > 0 s, got {dt}", path=where, line=4)
     vals = _numbers(lines[4:], 5, where)
     if vals.size < npts:
         raise InputError(f"NPTS = {npts} but only {vals.size} values: truncated file?",
@@ -213,8 +217,12 @@ def read_knet(path) -> Record:
     if fs is None or scale is None or start is None:
         raise InputError("not a K-NET/KiK-net ASCII file (Sampling Freq, Scale Factor and "
                          "Memo. lines expected)", path=where)
-    if not fs > 0.0:
-        raise InputError(f"sampling frequency must be > 0 Hz, got {fs}", path=where)
+    if not (fs > 0.0 and math.isfinite(fs)):
+        raise InputError(f"sampling frequency must be a finite number > 0 Hz, got {fs}",
+                         path=where)
+    if not (math.isfinite(scale) and scale != 0.0):
+        raise InputError(f"the scale factor must be a finite number other than 0, got {scale}",
+                         path=where)
     counts = _numbers(lines[start:], start + 1, where)
     if counts.size < 10:
         raise InputError("fewer than 10 samples after the header: truncated file?", path=where)

@@ -119,3 +119,29 @@ def test_a_folder_where_an_output_goes_is_refused_before_the_run(tmp_path):
                               str(tmp_path / "z.h5"), "--overwrite"])
     assert res.exit_code == 2 and "z.png is a folder" in res.stderr
     assert not (tmp_path / "z.h5").exists()
+
+
+def test_an_output_that_is_an_input_or_a_link_loop_is_refused(tmp_path):
+    """Issue 49: as cp refuses to copy a file onto itself, by any path to it; a symbolic
+    link leading back to itself was a RuntimeError in every writer."""
+    out = tmp_path / "r.h5"
+    assert runner.invoke(app, ["run", "artificial_wave", "--duration", "0.1", "--no-plot",
+                               "-o", str(out)]).exit_code == 0
+    before = out.read_bytes()
+    link = tmp_path / "same.h5"
+    link.symlink_to(out)
+    for args in (["plot", str(out), "-o", str(out), "--overwrite"],
+                 ["export", str(out), "--csv", str(link), "--overwrite"]):
+        res = runner.invoke(app, args)
+        assert res.exit_code == 2 and "is the command's own input" in res.stderr, args
+    assert out.read_bytes() == before
+    a, b = tmp_path / "a", tmp_path / "b"
+    a.symlink_to(b)
+    b.symlink_to(a)
+    res = runner.invoke(app, ["run", "artificial_wave", "--duration", "0.1", "-o", str(a)])
+    assert res.exit_code == 2 and "leads back to itself" in res.stderr
+
+
+def test_a_list_option_is_sized_before_it_is_built():
+    res = runner.invoke(app, ["limit-curve", "--frequencies", "0.5:3.0:1e-9"])
+    assert res.exit_code == 2 and "holds 2.5e+09 values; at most 10000" in res.stderr

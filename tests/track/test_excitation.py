@@ -84,7 +84,9 @@ AT2_HEAD = ("PEER NGA STRONG MOTION DATABASE RECORD\nTest, station, 0\n"
     ("NPTS=   10, DT= .010 SEC\n 0.1 0.2 0.3 0.4 0.5\n 0.6 0.7\n", "truncated", 6),
     ("NPTS=    5, DT= .010 SEC\n 0.1 0.2 0.3 0.4 0.5\n 0.6 0.7\n", "7 values", 4),
     ("NPTS=    5, DT= .010 SEC\n 0.1 0.2 abc 0.4 0.5\n", "not a number", 5),
-    ("NPTS=    5, DT= 0.0 SEC\n 0.1 0.2 0.3 0.4 0.5\n", "DT must be > 0", 4),
+    ("NPTS=    5, DT= 0.0 SEC\n 0.1 0.2 0.3 0.4 0.5\n", "DT must be a finite number > 0", 4),
+    ("NPTS=    5, DT= 1e999 SEC\n 0.1 0.2 0.3 0.4 0.5\n", "DT must be a finite number", 4),
+    ("NPTS=    5, DT= .010 SEC\n 0.1 0.2 nan 0.4 0.5\n", "not a finite number: 'nan'", 5),
     ("NPTS=    5, DT= -.01 SEC\n 0.1 0.2 0.3 0.4 0.5\n", "DT", 4),
     ("5 points at 0.01 s\n 0.1 0.2 0.3 0.4 0.5\n", "NPTS", 4),
 ])
@@ -114,6 +116,20 @@ def test_knet_reader(tmp_path):
     scale = 7845 / 8223790 * 0.01
     assert r.dt == pytest.approx(0.01) and r.component == "N-S"
     np.testing.assert_allclose(r.acc, (counts - counts.mean()) * scale, atol=1e-15)
+
+
+def test_knet_numbers_are_finite(tmp_path):
+    """Every number a record file holds is finite (issue 49): 'nan' and 'inf' read as
+    numbers, a scale factor of 1e999 as infinity."""
+    head = ("Sampling Freq(Hz) 100Hz\nDir.              N-S\n"
+            "Scale Factor      7845(gal)/8223790\nMemo.\n")
+    p = _write(tmp_path, head + " ".join(["100"] * 11 + ["inf"]) + "\n", "T.NS")
+    with pytest.raises(InputError, match="not a finite number: 'inf'"):
+        ex.read_knet(p)
+    p = _write(tmp_path, head.replace("7845(gal)", "1e999(gal)") + " ".join(["100"] * 12)
+               + "\n", "U.NS")
+    with pytest.raises(InputError, match="scale factor must be a finite number"):
+        ex.read_knet(p)
 
 
 def test_csv_record(tmp_path):
