@@ -53,11 +53,12 @@ class CalibrationOptions:
     tol_scale: float = 1.0
 
     def validated(self) -> CalibrationOptions:
-        for name, lo in (("samples", 2), ("waves", 0), ("wave_size", 1), ("pool", 100),
-                         ("seed", 0)):
+        for name, lo, hi in (("samples", 2, 100_000), ("waves", 0, 100),
+                             ("wave_size", 1, 100_000), ("pool", 100, 10_000_000),
+                             ("seed", 0, 2**32 - 1)):  # each sizes the study's work or memory
             v = getattr(self, name)
-            if isinstance(v, bool) or not isinstance(v, int) or v < lo:
-                raise InputError(f"`{name}` must be a whole number >= {lo}, got {v!r}")
+            if isinstance(v, bool) or not isinstance(v, int) or not lo <= v <= hi:
+                raise InputError(f"`{name}` must be a whole number from {lo} to {hi}, got {v!r}")
         if not (isinstance(self.tol_scale, int | float) and 0 < self.tol_scale <= 20):
             raise InputError(f"`tol_scale` must be in (0, 20], got {self.tol_scale!r}")
         import os

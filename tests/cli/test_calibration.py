@@ -49,7 +49,7 @@ def test_a_stand_in_calibration_writes_its_files_and_json(tmp_path):
 def test_bad_input_is_one_line_and_nothing_is_written(tmp_path):
     out = tmp_path / "o"
     for args, says in ((["--targets", "no_such_targets"], "no such targets file"),
-                       (["--samples", "1"], "--samples must be a whole number >= 2"),
+                       (["--samples", "1"], "--samples must be a whole number from 2 to 100000"),
                        (["--vehicle", "no_such_car"], "no_such_car")):
         res = CliRunner().invoke(app, ["calibrate", *args, "-o", str(out)])
         assert res.exit_code == 2 and says in res.output, res.output
