@@ -199,7 +199,7 @@ def test_a_signal_during_a_run_of_a_tiny_step_is_answered_at_once(tmp_path):
     _, err = p.communicate(timeout=60)
     waited = time.time() - t1
     assert p.returncode == 143, err
-    assert "expect about" in line and "interrupted" in err
+    assert "minutes or more" in line and "interrupted" in err
     assert waited < 10.0, waited
 
 
