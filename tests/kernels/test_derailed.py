@@ -135,3 +135,74 @@ def test_a_guard_with_a_top_is_climbed_over_or_ridden_on():
     q, f_y, f_z, m_x = wr.guard_with_top(par, s, y, 0.0, 0.075, 0.0, qg, fy, mx)  # 5 mm deep
     assert q == 0.0 and f_y == 0.0 and f_z == pytest.approx(15e6 * 0.005)
     assert wr.guard_with_top(par, s, 0.09, 0.0, 0.0, 0.0, qg, fy, mx) == (0.0, 0.0, 0.0, 0.0)
+
+
+def _slots(**slots):
+    par = np.zeros(L.N_PAR)
+    for k, v in slots.items():
+        par[getattr(L, "P_" + k.upper())] = v
+    return par
+
+
+#: a wheel past the tables' end, its flange tip 1 mm into the head's top (1 MN on 1e9 N/m)
+OFF_HEAD = dict(y_table_end=0.01, y_table_start=-0.03, edge_out=0.05, edge_in=-0.08, h_end=0.0,
+            h_start=0.0, kv=1e9, mu=0.3, slip_v=0.1, bw=0.7, tip_y=0.01, rim_y=0.13,
+            r0=0.43, tip_r=0.46, face_k=5e8, bed_k=3e8, bed_height=-0.2, bed_mu=0.5)
+
+
+@pytest.mark.parametrize("speed", [1.0, -1.0])
+def test_friction_on_the_heads_top_opposes_the_wheels_sliding(speed):
+    """Issue 54: a flange tip sliding on the head's top drags the rail along its sliding
+    (the force on the rail has the sign of the wheel's outward speed), so that the friction
+    on the wheel, its opposite, opposes the sliding: mu P at a speed of ten slip speeds."""
+    out = kd.off_rail(_slots(**OFF_HEAD), 0.0, 0.02, speed, -0.001, 0.0, 0.0)
+    handled, code, f_rail, p, q = out[:5]
+    assert handled and code == L.CONTACT_HEAD and p == pytest.approx(1e6)
+    assert f_rail == pytest.approx(math.copysign(0.3e6, speed), rel=1e-6)
+    assert q == pytest.approx(f_rail)
+
+
+@pytest.mark.parametrize("speed", [1.0, -1.0])
+def test_a_guide_riding_on_the_head_is_held_back_by_friction(speed):
+    """The guide on the head's top (20 mm of the head under it, 10 mm pressed in): the
+    force on the rail follows the guide's sliding, the friction on the guide opposes it."""
+    par = _slots(guide_gap=0.2, guide_clear=0.05, head_w=0.065, guide_k=2e8, guide_mu=0.25,
+               slip_v=0.1)
+    f_rail, p, size = kd.guide(par, -0.22, speed, -0.06, 0.0)
+    assert p == pytest.approx(2e6)
+    assert f_rail == pytest.approx(math.copysign(0.25 * 2e6, speed), rel=1e-6)
+    assert size == pytest.approx(math.hypot(p, f_rail))
+
+
+def test_a_wheel_sunk_beside_the_head_is_past_the_tables_a_pressed_one_is_not():
+    """Within the tables' range, a contact spring is pressed a fraction of a millimetre (the
+    static 0.06 mm, a few in an impact): 10 mm below the rail top is still the tables' own
+    contact, 30 mm below has come from beside the head and presses a face."""
+    par = _slots(**OFF_HEAD)
+    assert not kd.past_tables(par, 0.0, -0.01)
+    assert kd.past_tables(par, 0.0, -0.03)
+    handled, code = kd.off_rail(par, 0.0, -0.02, 0.0, -0.03, 0.0, 0.0)[:2]
+    assert handled and code == L.CONTACT_FACE
+
+
+def test_the_gauge_face_presses_the_wheels_rim_not_its_flange():
+    """A wheel sunk inward beside the head presses the head's gauge face with its field-side
+    rim: in the car's own geometry the force's arm from the wheelset centre is the rim's,
+    more than 0.1 m outboard of the flange tip's (a 135 mm wheel), and its radius the
+    tread's; the field face presses the flange tip, at the tip's arm."""
+    from derail.run.assembly import build_model
+
+    par = build_model("artificial_wave").par
+    tip_arm = par[L.P_BW] + par[L.P_TIP_Y]
+    y_in = 0.5 * (par[L.P_EDGE_IN] + par[L.P_Y_TABLE_START])  # inward, the head outside it
+    got = kd.off_rail(par, 0.0, y_in, 0.0, par[L.P_H_START] - 0.05, 0.0, 0.0)
+    assert got[1] == L.CONTACT_FACE and got[2] > 0.0  # the head pushed outward
+    assert got[5] > tip_arm + 0.1 and got[6] == pytest.approx(par[L.P_R0])
+    y_sunk = par[L.P_Y_TABLE_START] + 1e-4  # within the tables, sunk, the gauge face nearer
+    assert y_sunk - par[L.P_EDGE_IN] < par[L.P_EDGE_OUT] - y_sunk
+    got = kd.off_rail(par, 0.0, y_sunk, 0.0, par[L.P_H_START] - 0.05, 0.0, 0.0)
+    assert got[1] == L.CONTACT_FACE and got[2] > 0.0
+    assert got[5] > tip_arm + 0.1 and got[6] == pytest.approx(par[L.P_R0])
+    y_out = 0.5 * (par[L.P_Y_TABLE_END] + par[L.P_EDGE_OUT])
+    field = kd.off_rail(par, 0.0, y_out, 0.0, par[L.P_H_END] - 0.05, 0.0, 0.0)
+    assert field[1] == L.CONTACT_FACE and field[2] < 0.0 and field[5] == pytest.approx(tip_arm)
