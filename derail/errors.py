@@ -57,33 +57,6 @@ def implausible(name: str, value, usual: str, hint: str = "") -> None:
                   + (f"; {hint}" if hint else ""), PlausibilityWarning, stacklevel=3)
 
 
-#: Hz: the shaking frequencies studied for running safety: the paper sweeps 0.5-3.0 Hz, and
-#: the ground motion that sways a car on its suspension (body modes 0.5-1.3 Hz) carries its
-#: energy below about 5 Hz
-USUAL_FREQUENCY_HZ = 5.0
-#: g: a peak acceleration of the track beyond any recorded strong motion's (the largest PGA
-#: recorded is about 4 g, KiK-net IWTH25 in the 2008 Iwate-Miyagi earthquake; 2.7 g at K-NET
-#: MYG004 in 2011; Kobe JMA 0.83 g)
-USUAL_PEAK_ACCELERATION_G = 4.0
-
-
-def wave_plausible(name: str, frequency_hz: float, amplitude_m: float | None = None) -> None:
-    """Warn (one line) of a wave beyond the shaking the field studies: a frequency above
-    USUAL_FREQUENCY_HZ, or a peak acceleration (2 pi f)^2 A above USUAL_PEAK_ACCELERATION_G."""
-    import math
-
-    if frequency_hz > USUAL_FREQUENCY_HZ:
-        implausible(name, frequency_hz, f"running-safety studies shake at up to "
-                    f"{USUAL_FREQUENCY_HZ:g} Hz; the paper at 0.5-3 Hz", "at a higher "
-                    "frequency a few centimetres are already several g of shaking")
-    if amplitude_m is not None:
-        g = (2 * math.pi * frequency_hz) ** 2 * abs(amplitude_m) / 9.80665
-        if g > USUAL_PEAK_ACCELERATION_G:
-            implausible(f"the peak acceleration of {name} at {frequency_hz:g} Hz", g,
-                        f"strong motion reaches {USUAL_PEAK_ACCELERATION_G:g} g at the most; "
-                        "value in g")
-
-
 def require_positive(name: str, value: float, unit: str) -> float:
     """Return ``value`` as float or raise InputError naming ``name`` if it is not finite and > 0."""
     v = float(value)

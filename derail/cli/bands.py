@@ -25,6 +25,7 @@ FRAGILITY_AT = (0.5, 1.0, 1.5, 2.0, 2.5, 3.0)
 
 @app.command(short_help="Band of the limit over the vehicle's uncertain values; fragility.")
 def uncertainty(
+    ctx: typer.Context,
     vehicle: Annotated[str, typer.Option(help="vehicle name or TOML file; its values with a "
                                               "range = [low, high] are sampled")] = "shinkansen",
     samples: Annotated[int, typer.Option(help="Latin-hypercube samples")] = 64,
@@ -60,7 +61,7 @@ def uncertainty(
         out = QUICK_OUT
     path = out / "uncertainty.h5"
     with command_errors(out, lambda: _interrupted(path), quiet=True, lock=path):
-        quick_alone(quick, frequencies=(frequencies, "0.5:3.0:0.25"), tol=(tol, 1e-3))
+        quick_alone(ctx, quick, "frequencies", "tol")
         freqs = parse_frequencies(QUICK_FREQUENCIES if quick else frequencies)
         curve = CurveOptions(frequencies=freqs, tol_m=1e-2 if quick else tol, amp_max_m=amp_max,
                              speed_kmh=speed, model=model, qp_limit=qp_limit,

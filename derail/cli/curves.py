@@ -39,6 +39,7 @@ QUICK_CURVE_OUT = Path("results/limit-curve-quick")
 
 @app.command(name="limit-curve", short_help="Derailment-limit curve against frequency (Fig. 14).")
 def limit_curve_cmd(
+    ctx: typer.Context,
     frequencies: Annotated[str, typer.Option(help="START:STOP:STEP or a comma list [Hz]")] = (
         "0.5:3.0:0.25"),
     amp_min: Annotated[float, typer.Option(help="safe end of the bracket [m]")] = 0.0,
@@ -96,7 +97,7 @@ def limit_curve_cmd(
         out = QUICK_CURVE_OUT  # a first look never replaces the full curve
     path = out / "limit_curve.h5"
     with command_errors(out, lambda: _interrupted_curve(path), quiet=True, lock=path):
-        quick_alone(quick, frequencies=(frequencies, "0.5:3.0:0.25"), tol=(tol, 1e-3))
+        quick_alone(ctx, quick, "frequencies", "tol")
         freqs = lc.parse_frequencies("1.0,1.5,2.0" if quick else frequencies)
         opts = lc.CurveOptions(
             frequencies=freqs, amp_min_m=amp_min, amp_max_m=amp_max,
@@ -137,9 +138,9 @@ def _curve_files(points, path: Path, others, title: str):
     """The table and figure beside a curve's file, of all its points (the earlier ones of
     the same inputs too); a limit beyond any recorded shaking said. Returns (the file's
     points, the figure)."""
-    from derail.errors import wave_plausible
     from derail.plot.curve_figure import limit_curve_figure
     from derail.studies import limit_curve as lc
+    from derail.track.excitation import wave_plausible
 
     whole = lc.read_curve(path)
     for p in points:

@@ -19,6 +19,7 @@ QUICK_FREQUENCIES = "1.0,2.0"
 
 @app.command(short_help="Derailment and containment limits per device (after derailment).")
 def containment(
+    ctx: typer.Context,
     frequencies: Annotated[str, typer.Option(help="START:STOP:STEP or a comma list [Hz]")] = (
         "0.5:3.0:0.5"),
     devices: Annotated[str, typer.Option(help="comma list of none, guides (the axle boxes' "
@@ -59,7 +60,7 @@ def containment(
             f"result); the finished points are in the curve files of {out}, and the same "
             "command goes on from them")
     with command_errors(out, said, quiet=True, lock=out / "containment.png"):
-        quick_alone(quick, frequencies=(frequencies, "0.5:3.0:0.5"), tol=(tol, 5e-3))
+        quick_alone(ctx, quick, "frequencies", "tol")
         freqs = parse_frequencies(QUICK_FREQUENCIES if quick else frequencies)
         opts = ContainmentOptions(
             freqs, devices=tuple(d.strip() for d in devices.split(",") if d.strip()),

@@ -56,12 +56,14 @@ def _refuse_overwrite(paths, overwrite: bool, inputs=()) -> None:
             raise DerailError(f"{p} exists; give --overwrite to replace it, or another path")
 
 
-def quick_alone(quick: bool, **given) -> None:
-    """--quick sets some flags itself: one of them given beside it (a value other than its
-    default, as ``given`` {flag: (value, default)}) is refused, never silently replaced."""
+def quick_alone(ctx, quick: bool, *flags: str) -> None:
+    """--quick sets ``flags`` itself (the command's parameter names: "tol"): one of them
+    given on the command line beside it is refused, never silently replaced. ``ctx``: the
+    command's typer.Context."""
     if not quick:
         return
-    clash = [f"--{k.replace('_', '-')}" for k, (v, d) in given.items() if v != d]
+    clash = [f"--{f.replace('_', '-')}" for f in flags
+             if getattr(ctx.get_parameter_source(f), "name", "") == "COMMANDLINE"]
     if clash:
         raise DerailError(f"--quick sets {', '.join(clash)} itself: give --quick or "
                           f"{' and '.join(clash)}, not both")
@@ -141,9 +143,11 @@ def _amplitudes(grid):
         return None
     import math
 
+    from derail.studies.fields import MAX_LIST_VALUES
+
     try:
         vals = [float(x) for x in grid.split(",")]
-        if not all(map(math.isfinite, vals)) or len(vals) > 10_000:
+        if not all(map(math.isfinite, vals)) or len(vals) > MAX_LIST_VALUES:
             raise ValueError
         return vals
     except ValueError:

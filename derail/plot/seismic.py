@@ -46,8 +46,7 @@ def record_limit_figure(ground, points, path, title="", responses=None) -> Path:
                          fontsize=9)
         else:
             mirror = [q for q in images if q["polarity"] == -p["polarity"]]
-            also = (f" (polarity {-p['polarity']:+d}: its mirror image)" if mirror
-                    and points is not images else "")
+            also = f" (polarity {-p['polarity']:+d}: its mirror image)" if mirror else ""
             ax.set_title(f"polarity {p['polarity']:+d}{also}: critical scale "
                          f"{p['critical_scale']:.3g}" + (f"\n{what}" if what else ""),
                          fontsize=9)

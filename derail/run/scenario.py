@@ -200,6 +200,8 @@ def steps_per_call(dt: float) -> int:
     """The most coarse steps of ``dt`` one call of the run loop takes."""
     hold = max(1, int(round(L.QP_HOLD / dt)))
     return max(1, min(MAX_CALL_STEPS, MAX_CALL_HOLD_VALUES // hold))
+
+
 #: upper bounds of some of them (key: (bound, unit, why))
 UPPER = {"solver.after_derailment": (60.0, "s", "the car is on the bed or on its side well "
                                                  "within a minute"),
@@ -272,7 +274,7 @@ def _plausible(sc: Scenario) -> None:
     mu = _leaf(sc, "track.friction")
     if isinstance(mu, int | float) and not isinstance(mu, bool) and mu > 1.0:
         implausible("track.friction", mu, "0.1 to 0.6 for steel on steel")
-    from derail.errors import wave_plausible
+    from derail.track.excitation import wave_plausible
 
     if _leaf(sc, "solver.stop_on_derailment") is False and not _leaf(
             sc, "solver.after_derailment"):
@@ -532,12 +534,9 @@ def _history(sc: Scenario, side: str, spec: dict):
                                window=window, scale_pga=spec.get("scale_pga"),
                                scale_pgd=spec.get("scale_pgd"),
                                factor=float(spec.get("factor", 1.0)))
-        from derail.errors import USUAL_PEAK_ACCELERATION_G, implausible
-
-        g = th.summary()["pga_m_s2"] / 9.80665
-        if g > USUAL_PEAK_ACCELERATION_G:  # a factor of 1e6 is 8e5 g: a result, but of what
-            implausible(f"{key}'s peak acceleration in g (the record scaled)", g,
-                        f"strong motion reaches {USUAL_PEAK_ACCELERATION_G:g} g at the most")
+        # a factor of 1e6 is 8e5 g: a result, but of what
+        ex.acceleration_plausible(f"{key}'s peak acceleration in g (the record scaled)",
+                                  th.summary()["pga_m_s2"] / ex.G)
         return th
     except KeyError as exc:
         raise InputError(f"{key}: missing {exc.args[0]!r} for type {kind!r}",

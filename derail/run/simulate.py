@@ -101,7 +101,7 @@ def _integrate(model: Model, y, t_end, progress, stop) -> _Run:
                np.full((L.N_WHEEL, L.N_INDEX), -np.inf))
     work = np.zeros((L.N_WHEEL, L.N_WORK))
     hist = np.zeros((L.N_WHEEL, L.N_HIST))
-    ring = np.zeros((L.N_WHEEL, max(1, int(round(L.QP_HOLD / dt)))))
+    ring = np.zeros((L.N_WHEEL, hold))
     # a chunk of whole records, about 1 s of simulated time and at most steps_per_call(dt)
     # coarse steps (a signal is answered between chunks: within a second of wall time)
     chunk = max(1, min(int(round(1.0 / (dt * dec))), steps_per_call(dt) // dec)) * dec

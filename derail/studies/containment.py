@@ -178,7 +178,7 @@ def _study(opts, out, store, workers, scheduler, progress, fresh) -> dict:
                                                        progress=step, fresh=fresh))
     if "guides" in opts.devices:
         res[("guides", "derailment")] = res[("none", "derailment")]
-    known = {k: r for k, r in store.points.items()}
+    known = dict(store.points)
     tasks = [(d, p["frequency_hz"], p["limit_amplitude_m"]) for d in opts.devices
              for p in res[(d, "derailment")] if (d, float(p["frequency_hz"])) not in known]
     done = []

@@ -11,7 +11,7 @@ import math
 import numpy as np
 
 from derail import __version__
-from derail.errors import InputError, implausible, wave_plausible
+from derail.errors import InputError, implausible
 from derail.kernels import layout as L
 from derail.provenance import digest
 from derail.run.scenario import MAX_SPEED_KMH  # noqa: F401  (the curve's limit too)
@@ -144,6 +144,8 @@ class CurveOptions:
                              f"sampled every {WAVE_DT * 1e3:g} ms, 20 samples a period; the "
                              f"paper's curves span 0.5-3 Hz), got {max(f):g} Hz")
         self.frequencies = f
+        from derail.track.excitation import wave_plausible
+
         for x in sorted(set(f)):
             wave_plausible("`frequencies`", x)
         for name, v in (("`amp_min_m`", self.amp_min_m), ("`amp_max_m`", self.amp_max_m),

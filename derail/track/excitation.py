@@ -23,7 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
-from derail.errors import InputError, require_finite, require_positive
+from derail.errors import InputError, implausible, require_finite, require_positive
 from derail.io import read_lines
 from derail.kernels import layout
 
@@ -136,6 +136,36 @@ def artificial_wave(amplitude: float, frequency: float, dt: float = 1e-3, t_star
                        name=f"artificial wave {frequency:g} Hz",
                        meta={"kind": "artificial", "amplitude_m": a, "frequency_hz": frequency,
                              "t_start_s": t_start})
+
+
+#: Hz: the shaking frequencies studied for running safety: the paper sweeps 0.5-3.0 Hz, and
+#: the ground motion that sways a car on its suspension (body modes 0.5-1.3 Hz) carries its
+#: energy below about 5 Hz
+USUAL_FREQUENCY_HZ = 5.0
+#: g: a peak acceleration of the track beyond any recorded strong motion's (the largest PGA
+#: recorded is about 4 g, KiK-net IWTH25 in the 2008 Iwate-Miyagi earthquake; 2.7 g at K-NET
+#: MYG004 in 2011; Kobe JMA 0.83 g)
+USUAL_PEAK_ACCELERATION_G = 4.0
+
+
+def wave_plausible(name: str, frequency_hz: float, amplitude_m: float | None = None) -> None:
+    """Warn (one line) of a wave beyond the shaking the field studies: a frequency above
+    USUAL_FREQUENCY_HZ, or a peak acceleration (2 pi f)^2 A above USUAL_PEAK_ACCELERATION_G."""
+    if frequency_hz > USUAL_FREQUENCY_HZ:
+        implausible(name, frequency_hz, f"running-safety studies shake at up to "
+                    f"{USUAL_FREQUENCY_HZ:g} Hz; the paper at 0.5-3 Hz", "at a higher "
+                    "frequency a few centimetres are already several g of shaking")
+    if amplitude_m is not None:
+        acceleration_plausible(f"the peak acceleration of {name} at {frequency_hz:g} Hz in g",
+                               (2 * math.pi * frequency_hz) ** 2 * abs(amplitude_m) / G)
+
+
+def acceleration_plausible(name: str, g: float) -> None:
+    """Warn (one line) of a peak acceleration ``g`` [g] beyond any recorded strong motion's;
+    ``name`` says what it is of, in g."""
+    if g > USUAL_PEAK_ACCELERATION_G:
+        implausible(name, g, f"strong motion reaches {USUAL_PEAK_ACCELERATION_G:g} g "
+                    "at the most")
 
 
 # ------------------------------------------------------------------------ record readers
