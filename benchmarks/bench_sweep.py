@@ -90,7 +90,7 @@ def settle_share(lc, freqs, limits_mm, at=(0.5, 1.5, 2.5, 3.0)) -> dict:
 def clone_run() -> dict:
     """``python3 tasks.py run`` in a fresh clone: once with everything cold (venv, install
     from the package index with empty pip and uv caches, Numba cache, contact tables), then
-    ``--fresh`` (the whole curve again on the warm caches), then once more as it is (the
+    ``--overwrite`` (the whole curve again on the warm caches), then once more as it is (the
     finished curve read back). Each is split into the set-up and the ``derail limit-curve``
     command, timed apart (``tasks.py`` prints a line before each command it starts)."""
     d = Path(tempfile.mkdtemp()) / "clone"
@@ -100,7 +100,7 @@ def clone_run() -> dict:
         "UV_CACHE_DIR")}
     env["HOME"] = str(d.parent)  # no user cache (pip, uv) from earlier runs
     out = {}
-    for name, extra in (("first", []), ("fresh_warm", ["--fresh"]), ("again", [])):
+    for name, extra in (("first", []), ("fresh_warm", ["--overwrite"]), ("again", [])):
         t0 = time.perf_counter()
         proc = subprocess.Popen([sys.executable, "tasks.py", "run", "--quiet", *extra], cwd=d,
                                 env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
@@ -240,7 +240,7 @@ def write_markdown(r) -> None:
                       "caches; their bytecode is written beside the command) and "
                       f"{c['first_s'] - c['first_setup_s']:.0f} s for `derail limit-curve` "
                       "(Numba compile, contact tables, the curve); "
-                      f"{c['fresh_warm_s']:.0f} s for `tasks.py run --fresh` after it (the "
+                      f"{c['fresh_warm_s']:.0f} s for `tasks.py run --overwrite` after it (the "
                       "whole curve again on the warm caches in the clone's `.cache/`); "
                       f"{c['again_s']:.0f} s for a third `tasks.py run` (the finished curve "
                       "is read back, nothing is recomputed)."]

@@ -75,7 +75,7 @@ def main(out: str) -> None:
         modes = _cli("modes", "--vehicle", veh, "-o", str(root / f"modes_{i}"), "--overwrite",
                      "--quiet")
         lc = _cli("limit-curve", "--vehicle", veh, "--frequencies", "1.5", "-o",
-                  str(root / f"curve_{i}"), "--fresh", "--quiet")
+                  str(root / f"curve_{i}"), "--overwrite", "--quiet")
         kobe = _cli("record-limit", "kobe-ns", "--vertical", "kobe-ud", "--polarity", "-",
                     "--scale-max", "4", "--tol", "0.01", "--vehicle", veh, "-o",
                     str(root / f"kobe_{i}"), "--overwrite")
