@@ -9,9 +9,14 @@ and this script runs the command behind NAME and writes the table between them, 
 page cannot hold numbers the code no longer gives. ``--check`` writes nothing and exits 1 if a
 table differs (tests/system/test_doc_tables.py reruns a row of each table in the suite).
 
-    python scripts/doc_tables.py                 # every table
+    python scripts/doc_tables.py                 # every table (about an hour on two cores)
+    python scripts/doc_tables.py --short         # the tables of quick commands (minutes)
     python scripts/doc_tables.py containment     # one (names: --list)
     python scripts/doc_tables.py --check
+
+The long ones (the band, the calibrations, the safety diagram, the model forms, the paper's
+report on several cars) are built in scripts/doc_tables_long.py from the files their commands
+write into results/doc-tables (``--studies DIR``), where a rerun resumes.
 """
 
 from __future__ import annotations
@@ -232,8 +237,67 @@ def vehicles_table() -> str:
     return "\n".join(lines)
 
 
+#: Fy / (mu N) of the audit's flange case by Kalker's exact theory and by CONTACT's own
+#: FASTSIM (CONTACT's outputs for the case, MODEL section 8; the values the suite's
+#: test_flange_contact_within_002_mu_n_of_exact_theory holds us to)
+FLANGE_EXACT, FLANGE_CONTACT_FASTSIM = 0.024, 0.028
+#: the audit's flange case: the 70 deg flank of the Shinkansen wheel on JIS 60 at 51 kN
+FLANGE = dict(a_m=0.012204070364817812, b_m=0.0006683586336212653, normal_force_n=51e3,
+              mu=0.25, xi=-0.025, eta=4e-4, phi=-2.133455975919514)
+
+
+def flange_table() -> str:
+    """docs/contact.md: the flange case's lateral creep force by each method and grid
+    (`derail.creep_force`), against the exact theory."""
+    from derail.contact.creep import creep_force
+
+    def fy(**kw):
+        return creep_force(**FLANGE, **kw).Fy / (FLANGE["mu"] * FLANGE["normal_force_n"])
+
+    rows = [("Kalker's exact theory (CONTACT)", FLANGE_EXACT),
+            ("CONTACT's FASTSIM (blended)", FLANGE_CONTACT_FASTSIM),
+            ("ours, `fastsim` (blended), elongated 6 x 55 (the vehicle's default)", fy()),
+            ("ours, `fastsim` (blended), elongated 10 x 92 (`slender_strips = 0`, before issue "
+             "13)", fy(slender=0)),
+            ("ours, `fastsim` (blended), 20 x 800", fy(grid="20x800")),
+            ("ours, `fastsim-classic`, 10 x 10 (the first version's vehicle)",
+             fy(method="fastsim-classic", grid=10)),
+            ("ours, `fastsim-classic`, 200 x 200", fy(method="fastsim-classic", grid=200)),
+            ("ours, `paper`, the default grid", fy(method="paper")),
+            ("ours, `paper`, 40 x 40", fy(method="paper", grid=40))]
+    lines = [f"| method, grid | Fy / (mu N) | from exact ({FLANGE_EXACT:+.3f}) |", "|---|---|---|"]
+    for label, v in rows:
+        d = v - FLANGE_EXACT
+        lines.append(f"| {label} | {v:+.3f} | {'0' if abs(d) < 5e-4 else f'{d:+.3f}'} |")
+    return "\n".join(lines)
+
+
+def contact_grid_table() -> str:
+    """docs/contact.md: the grid's largest force error against a 400 x 400 grid
+    (benchmarks/bench_contact.py's accuracy set; its timings are in benchmarks/RESULTS.md)."""
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    import bench_contact
+
+    grids = (5, 10, 20, 40)
+    acc = bench_contact.accuracy(grids)
+    lines = ["| grid | fastsim | fastsim, no spin | paper |", "|---|---|---|---|"]
+    for g in grids:
+        f, p = acc["fastsim"][g], acc["paper"][g]
+        lines.append(f"| {g} x {g} | {_pct(f['max_error_all'])} | "
+                     f"{_pct(f['max_error_no_spin'])} | {_pct(p['max_error_all'])} |")
+    return "\n".join(lines)
+
+
+def _pct(x: float) -> str:
+    """A share of mu N in %, to the digits the error needs: 13.9, 5.0, 0.07, 0.02."""
+    v = x * 100
+    return f"{v:.1f}" if v >= 1 else f"{v:.2g}"
+
+
 #: NAME: (page, function giving the table's text)
 TABLES = {
+    "flange": ("contact.md", flange_table),
+    "contact-grid": ("contact.md", contact_grid_table),
     "containment": ("post-derailment.md", lambda: containment_table(containment_rows())),
     "post-derailment": ("post-derailment.md", post_derailment_table),
     "cg-height": ("limit-curves.md", cg_height_table),
@@ -247,6 +311,13 @@ TABLES = {
 }
 
 
+sys.path.insert(0, str(ROOT / "scripts"))
+import doc_tables_long  # noqa: E402
+
+#: the tables whose commands take minutes to an hour (scripts/doc_tables_long.py)
+LONG = set(doc_tables_long.TABLES)
+TABLES |= doc_tables_long.TABLES
+
 #: tables of docs/ that quote no command's numbers (definitions, parameters and their
 #: sources, lists of checks and their tests), by page and header
 NOT_COMMAND_OUTPUT = {
@@ -259,41 +330,6 @@ NOT_COMMAND_OUTPUT = {
     "seismic.md": ["| command | computes | inputs | outputs |"],
     "track.md": ["| symbol | value | meaning |", "| name | S(f) |"],
 }
-#: tables that quote a command whose run takes minutes to an hour (the band, the
-#: calibrations, the safety diagram) or a benchmark: not yet written by this script; each with
-#: what gives its numbers. A new table must be written by its command or listed here.
-NOT_YET_WRITTEN = {
-    "calibration.md": {
-        "| wave | cars | accepted on their own runs | not implausible after it (share of the "
-        "cube) |": "derail calibrate (784 s)",
-        "| statement of the paper (not fitted) | representative car | paper-fit car |":
-            "derail paper --vehicle shinkansen --vehicle shinkansen_paper (174 s)",
-        "| form (per truck) | upper sway mode [Hz] | limit at 1.5 Hz | Kobe critical scale, the "
-        "wheel derailing at it |": "python scripts/model_forms.py",
-        "| statement of the paper | none | bar 2 x | bar 8 x | relief 0.1 m/s |":
-            "python scripts/model_forms.py",
-        "| wave | cars | accepted on their own runs | not implausible after it |":
-            "derail calibrate --vehicle shinkansen_arb (609 s)"},
-    "contact.md": {
-        "| method, grid | Fy / (mu N) | from exact (+0.024) |":
-            "tests/kernels/test_fastsim.py::test_flange_contact_within_002_mu_n_of_exact_theory",
-        "| grid | fastsim | fastsim, no spin | paper | us per call (fastsim) |":
-            "benchmarks/bench_contact.py (timings: benchmarks/RESULTS.md)"},
-    "seismic.md": {
-        "| T [s] | 0.1 | 0.2 | 0.3 | 0.4 | 0.5 | 0.6 | 0.7 | 0.8 | 0.9 | 1.0 |":
-            "derail safety-diagram kobe-ns --vertical kobe-ud",
-        "| T [s] | 1.1 | 1.2 | 1.3 | 1.4 | 1.5 | 1.6 | 1.7 | 1.8 | 1.9 | 2.0 |":
-            "derail safety-diagram kobe-ns --vertical kobe-ud",
-        "| value (estimate in the vehicle file) | x 0.5 | x 1.5 |": "derail sensitivity"},
-    "uncertainty.md": {
-        "| f [Hz] | nominal [mm] | p05 | p50 | p95 | jumping | mounting | overturning | theta "
-        "[mm] | beta |": "derail uncertainty (688 s)",
-        "| f [Hz] | first | second | third |": "derail uncertainty (688 s)",
-        "| statement of the paper | ours over the 64 samples | verdict |":
-            "derail paper (its band study)"},
-}
-
-
 def unmarked_tables(text: str) -> list:
     """The header lines of a page's tables that stand outside every table's marks."""
     spans = [(m.start(), m.end()) for m in MARK.finditer(text)]
@@ -329,7 +365,14 @@ def main() -> None:
     ap.add_argument("names", nargs="*", help="tables to write (default: all)")
     ap.add_argument("--check", action="store_true", help="write nothing; exit 1 on a change")
     ap.add_argument("--list", action="store_true", help="name the tables and their pages")
+    ap.add_argument("--long", action="store_true", help="only the tables whose commands take "
+                    "minutes to an hour (the band, the calibrations, ...)")
+    ap.add_argument("--short", action="store_true", help="only the others (a few minutes)")
+    ap.add_argument("--studies", type=Path, help="folder the long tables' commands write to "
+                    "and resume from (default: results/doc-tables)")
     args = ap.parse_args()
+    if args.studies:
+        doc_tables_long.STUDIES = args.studies.resolve()
     if args.list:
         for name, (page, _) in TABLES.items():
             print(f"{name}: docs/{page}")
@@ -337,7 +380,9 @@ def main() -> None:
     bad = [n for n in args.names if n not in TABLES]
     if bad:
         raise SystemExit(f"no table {bad[0]!r}; the tables: {', '.join(TABLES)}")
-    changed = [n for n in (args.names or TABLES) if write(n, TABLES[n][1](), args.check)]
+    names = args.names or [n for n in TABLES if not (args.long and n not in LONG)
+                           and not (args.short and n in LONG)]
+    changed = [n for n in names if write(n, TABLES[n][1](), args.check)]
     for n in changed:
         print(f"{'differs' if args.check else 'rewrote'}: table {n} in docs/{TABLES[n][0]}")
     if args.check and changed:

@@ -81,7 +81,9 @@ def main(out: str) -> None:
                     str(root / f"kobe_{i}"), "--overwrite")
         body = [round(f, 2) for f, n in zip(modes["frequency_hz"], modes["name"], strict=True)
                 if f < 2.0 and ("sway" in n or "car-body" in n)]
-        result[name] = {"vehicle": veh, "body_modes_hz": body,
+        upper = next((round(f, 2) for f, n in zip(modes["frequency_hz"], modes["name"],
+                                                  strict=True) if n == "upper sway"), None)
+        result[name] = {"vehicle": veh, "body_modes_hz": body, "upper_sway_hz": upper,
                         "limit_1.5hz_mm": round(lc["limit_amplitude_m"][0] * 1e3, 1),
                         "mode_1.5hz": lc["mode"][0], "kobe_scale": kobe["critical_scale"][0],
                         "kobe_wheel": kobe["wheel"][0]}

@@ -142,10 +142,64 @@ def test_the_plane_model_rows_hold_what_the_command_gives():
 
 def test_every_table_of_the_docs_is_accounted_for():
     """Each table of docs/ is written by its command between marks, or declared as quoting
-    no command, or declared as not yet written with what gives its numbers: a new table of
-    a command's numbers cannot be typed in unnoticed."""
+    no command: a new table of a command's numbers cannot be typed in unnoticed."""
     for page in sorted((ROOT / "docs").glob("*.md")):
-        declared = (doc_tables.NOT_COMMAND_OUTPUT.get(page.name, [])
-                    + list(doc_tables.NOT_YET_WRITTEN.get(page.name, {})))
+        declared = doc_tables.NOT_COMMAND_OUTPUT.get(page.name, [])
         found = doc_tables.unmarked_tables(page.read_text())
         assert sorted(found) == sorted(declared), page.name
+
+
+def test_the_contact_tables_are_what_the_kernels_give():
+    """docs/contact.md's flange case and grid convergence, computed again whole (a second on
+    the kernels)."""
+    page = doc_tables.blocks((ROOT / "docs" / "contact.md").read_text())
+    assert doc_tables.flange_table().strip() == page["flange"]
+    assert doc_tables.contact_grid_table().strip() == page["contact-grid"]
+
+
+long_tables = _script("doc_tables_long")
+
+
+def test_the_long_tables_builders_read_their_commands_files():
+    """The long tables' builders on small inputs of the commands' file formats: a band row's
+    shares and fragility, the PRCC's p marks (below 1e-3, above 1e-2), a wave's accepted cars,
+    a safety diagram whose polarities differ at one period."""
+    band = long_tables.band_table([{
+        "frequency_hz": "1.5", "nominal_m": "0.13", "p05_m": "0.089", "p50_m": "0.117",
+        "p95_m": "0.18", "share_jumping": "0.41", "share_mounting": "0.59",
+        "fragility_theta_m": "0.12", "fragility_beta": "0.2161"}])
+    assert _row(band, "1.5") == "| 1.5 | 130 | 89 | 117 | 180 | 0.41 | 0.59 | 120 | 0.216 |"
+    infl = long_tables.influence_table([
+        {"frequency_hz": "1.5", "rank": str(k + 1), "parameter": n, "prcc": r, "p_value": p}
+        for k, (n, r, p) in enumerate([("a.x", "0.72", "1e-4"), ("b.y", "-0.71", "0.005"),
+                                       ("c.z", "-0.3", "0.02"), ("d.w", "0.1", "0.5")])])
+    assert _row(infl, "1.5") == "| 1.5 | a.x (+0.72)¹ | b.y (-0.71) | c.z (-0.30)² |"
+    waves = long_tables.waves_table(
+        {"nroy_share_after_wave": {"wave 0": 0.287, "wave 1": 0.273}},
+        [{"wave": "-1", "accepted": "0"}] + [{"wave": "0", "accepted": str(k % 2)}
+                                              for k in range(4)] + [{"wave": "1",
+                                                                     "accepted": "1"}])
+    assert _row(waves, "0 (Latin hypercube)") == "| 0 (Latin hypercube) | 4 | 2 | 28.7 % |"
+    assert _row(waves, "1") == "| 1 | 1 | 1 | 27.3 % |"
+    rows = [{"period_s": t, "polarity": pol, "critical_scale": s, "deck_pga_m_s2": "5.05"}
+            for t, pol, s in (("0.1", "1", "1.02"), ("0.1", "-1", "1.02"), ("0.2", "1", "0.98"),
+                              ("0.2", "-1", "0.90"))]
+    one = long_tables.safety_table(rows[:2], [0.1])
+    assert _row(one, "scale") == "| scale | 1.02 |"
+    two = long_tables.safety_table(rows, [0.1, 0.2])
+    assert _row(two, "scale (-1)") == "| scale (-1) | 1.02 | 0.90 |"
+    assert _row(two, "deck PGA [m/s^2]") == "| deck PGA [m/s^2] | 5.05 | 5.05 |"
+
+
+def test_a_report_summary_gives_a_column_per_car(tmp_path):
+    """The paper's report on two cars read back as doc_tables_long reads it: the rows every
+    car has a value for, each car's column under its label."""
+    report = tmp_path / "report.md"
+    report.write_text("## Summary\n\n| study | paper's figures | quantity | paper | ours: a | "
+                      "verdict | ours: b | verdict |\n|---|---|---|---|---|---|---|---|\n"
+                      "| kobe | Fig. 12 | mode | jumping | none | differ | jumping | agree |\n"
+                      "| geometry | Fig. 2 | slope | 0.1 | 0.1 | agree |  |  |\n\nmore\n")
+    got = long_tables.cars_table(report, {"a": "car A"})
+    assert got.splitlines()[0] == ("| study | statement of the paper | paper | car A | verdict "
+                                   "| b | verdict |")
+    assert got.splitlines()[2:] == ["| kobe | mode | jumping | none | differ | jumping | agree |"]
