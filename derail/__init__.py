@@ -1,19 +1,15 @@
 """derail: direct simulation of railway-vehicle derailment on tracks shaken by earthquakes.
 
 The public API is the names of ``__all__`` (docs/api.md), loaded on first use: ``import
-derail`` imports neither Numba nor the kernels.
+derail`` imports neither Numba nor the kernels, and changes nothing of the process (its
+environment, loggers, signal handlers): that is the command line's to set.
 
 >>> import derail
 >>> "limit_curve" in derail.__all__
 True
 """
 
-from . import _numba_cache
-
 __version__ = "0.3.0"
-
-# before any kernel module is imported: compiled code is cached per version of the kernels
-_numba_cache.configure()
 
 #: the public API: each name and the module that defines it
 _API = {

@@ -8,61 +8,99 @@ every kernel module's source: changed kernels compile afresh, and the folder of 
 version is no longer read (``tests/test_numba_cache.py``). Numba's own index already refuses
 entries written by another Numba version.
 
-``configure()`` runs when the ``derail`` package is imported, before any kernel module (and
-its ``cache=True`` dispatchers) exists: the folder goes under NUMBA_CACHE_DIR when that is
-set, else into the kernels' ``__pycache__``, or the user's cache folder where that is not
-writable.
+The folder is derail's own: ``install()`` (run by ``derail.kernels._jit`` before the first
+kernel is decorated, never by ``import derail``) puts a cache locator first in Numba's list
+that answers for the files of ``derail/kernels`` alone, so the process's environment and
+every other library's cached functions stay as they were. The folder goes under Numba's
+cache folder when one is set (NUMBA_CACHE_DIR), else into the kernels' ``__pycache__``, or
+the user's cache folder where that is not writable.
 """
 
+import functools
 import os
-import sys
 from pathlib import Path
 
 KERNELS = Path(__file__).resolve().parent / "kernels"
 
 
+@functools.cache
 def kernel_digest() -> str:
-    """The digest of every kernel module's name and source (16 hex digits). Cheap (well under
-    a millisecond), as it runs in every process that imports derail, Dask's workers included."""
+    """The digest of every kernel module's name and source (16 hex digits), once a process."""
     from derail.provenance import tree_digest
 
     return tree_digest(KERNELS, "*.py", recursive=False)
 
 
-KERNEL_DIGEST = kernel_digest()
-FOLDER = f"derail-{KERNEL_DIGEST}"
+def folder_name() -> str:
+    """This version's folder name, ``derail-<digest>``."""
+    return f"derail-{kernel_digest()}"
 
 
 def cache_dir(base: str | None) -> str:
-    """This version's folder under ``base`` (kept as it is if it is that folder already, as
-    in a child process that inherited it)."""
+    """This version's folder under ``base`` (kept as it is if it is that folder already)."""
     if base:
         b = Path(base)
-        return str(b if b.name == FOLDER else b / FOLDER)
+        return str(b if b.name == folder_name() else b / folder_name())
     if os.access(KERNELS, os.W_OK):
-        return str(KERNELS / "__pycache__" / FOLDER)
+        return str(KERNELS / "__pycache__" / folder_name())
     user = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache")
-    return str(user / "derail" / "numba" / FOLDER)
+    return str(user / "derail" / "numba" / folder_name())
 
 
-def configure() -> str:
-    """Point Numba's cache at this version's folder; returns it. Numba reads NUMBA_CACHE_DIR
-    when it is imported, so before that the variable is set (child processes inherit it),
-    and after it Numba's config itself."""
-    numba = sys.modules.get("numba")
-    config = getattr(numba, "config", None)
+def numba_base() -> str | None:
+    """Numba's own cache folder setting: its config once Numba is imported (it reads
+    NUMBA_CACHE_DIR then), else the variable."""
+    import sys
+
+    config = getattr(sys.modules.get("numba"), "config", None)
     if config is not None:
-        config.CACHE_DIR = cache_dir(config.CACHE_DIR)
-        return config.CACHE_DIR
-    path = cache_dir(os.environ.get("NUMBA_CACHE_DIR"))
-    os.environ["NUMBA_CACHE_DIR"] = path
-    return path
+        return config.CACHE_DIR or None
+    return os.environ.get("NUMBA_CACHE_DIR") or None
+
+
+def folder() -> str:
+    """The folder this process caches derail's kernels in."""
+    return cache_dir(numba_base())
+
+
+def _locator_class():
+    from numba.core.caching import _CacheLocator, _SourceFileBackedLocatorMixin
+
+    class KernelCacheLocator(_SourceFileBackedLocatorMixin, _CacheLocator):
+        """derail's kernels in this version's folder; any other file: not ours (None)."""
+
+        def __init__(self, py_func, py_file):
+            self._py_file = py_file
+            self._lineno = py_func.__code__.co_firstlineno
+            self._cache_path = os.path.join(folder(),
+                                            self.get_suitable_cache_subpath(py_file))
+
+        def get_cache_path(self):
+            return self._cache_path
+
+        @classmethod
+        def from_function(cls, py_func, py_file):
+            try:
+                ours = Path(py_file).resolve().parent == KERNELS
+            except (OSError, ValueError):
+                ours = False
+            return super().from_function(py_func, py_file) if ours else None
+
+    return KernelCacheLocator
+
+
+def install() -> None:
+    """Put derail's locator first in Numba's list (once; before the kernels are decorated)."""
+    from numba.core.caching import CompileResultCacheImpl
+
+    classes = CompileResultCacheImpl._locator_classes
+    if not any(getattr(c, "__name__", "") == "KernelCacheLocator" for c in classes):
+        CompileResultCacheImpl._locator_classes = [_locator_class(), *classes]
 
 
 def has_compiled(stem: str = "dynamics") -> bool:
     """True when this version's cache folder holds compiled code of ``kernels/<stem>.py``
     (False on the first run after an install or an edit of a kernel: it will compile)."""
-    folder = os.environ.get("NUMBA_CACHE_DIR")
-    if not folder or os.environ.get("NUMBA_DISABLE_JIT", "0") == "1":
+    if os.environ.get("NUMBA_DISABLE_JIT", "0") == "1":
         return True
-    return any(Path(folder).rglob(f"{stem}.*.nbi"))
+    return any(Path(folder()).rglob(f"{stem}.*.nbi"))

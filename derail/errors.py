@@ -45,6 +45,12 @@ class OutputError(DerailError, OSError):
         super().__init__(f"{path}: {message}" if path is not None else message)
 
 
+class SchedulerError(DerailError, RuntimeError):
+    """A Dask scheduler that cannot be reached, does not answer as one, has lost its workers
+    or was lost: names its address and what was not finished (the finished points are
+    kept; the same call resumes)."""
+
+
 class PlausibilityWarning(UserWarning):
     """A value far outside what the field uses: taken as given, and said once."""
 

@@ -29,12 +29,33 @@ def _lateral_force(pkg, cache):
 
 
 def test_cache_folder_is_named_by_the_kernels_digest():
-    assert Path(numba.config.CACHE_DIR).name == f"derail-{_numba_cache.KERNEL_DIGEST}"
-    assert len(_numba_cache.KERNEL_DIGEST) == 16
-    # a child process that inherits the folder keeps it, another base gets its own
-    here = numba.config.CACHE_DIR
+    from derail.kernels import fastsim
+
+    where = Path(fastsim.creep_forces._cache._cache_path)
+    assert where.parent == Path(_numba_cache.folder())
+    assert where.parent.name == f"derail-{_numba_cache.kernel_digest()}"
+    assert len(_numba_cache.kernel_digest()) == 16
+    # under Numba's own folder when one is set (the suite sets NUMBA_CACHE_DIR)
+    assert where.parent.parent == Path(numba.config.CACHE_DIR)
+    here = _numba_cache.folder()
     assert _numba_cache.cache_dir(here) == here
-    assert Path(_numba_cache.cache_dir("/x")) == Path("/x") / _numba_cache.FOLDER
+    assert Path(_numba_cache.cache_dir("/x")) == Path("/x") / _numba_cache.folder_name()
+
+
+def test_another_librarys_cache_stays_where_numba_puts_it(tmp_path, monkeypatch):
+    """derail's locator answers for derail's kernels alone: a cached function of another
+    module is cached by Numba's own rule, not in derail's folder."""
+    import derail.kernels.fastsim  # noqa: F401  (the locator is installed)
+
+    (tmp_path / "other_lib.py").write_text(
+        "from numba import njit\n\n@njit(cache=True)\ndef twice(x):\n    return 2 * x\n")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    import other_lib
+
+    assert other_lib.twice(2) == 4
+    where = Path(other_lib.twice._cache._cache_path)
+    assert _numba_cache.folder_name() not in where.parts
+    assert where.parent == Path(numba.config.CACHE_DIR)
 
 
 @pytest.mark.slow

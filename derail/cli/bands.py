@@ -12,7 +12,15 @@ import typer
 from derail.errors import DerailError
 
 from ._app import app
-from .util import StartOver, _CurveProgress, _echo_json, command_errors, elapsed, quick_alone
+from .util import (
+    StartOver,
+    _CurveProgress,
+    _echo_json,
+    command_errors,
+    elapsed,
+    quick_alone,
+    use_scheduler,
+)
 
 DEFAULT_OUT = Path("results/uncertainty")
 QUICK_OUT = Path("results/uncertainty-quick")
@@ -54,7 +62,6 @@ def uncertainty(
     import time as _t
 
     from derail.studies import uncertainty as uq
-    from derail.studies.executor import check_scheduler
     from derail.studies.limit_curve import CurveOptions, parse_frequencies
 
     if quick and out == DEFAULT_OUT:
@@ -69,7 +76,7 @@ def uncertainty(
                              scenario={"vehicle": {"name": vehicle}})
         uo = uq.UncertaintyOptions(curve, samples=QUICK_SAMPLES if quick else samples,
                                    seed=seed).validated()
-        check_scheduler(scheduler)
+        use_scheduler(scheduler)
         out.mkdir(parents=True, exist_ok=True)
         t0 = _t.perf_counter()
         with _CurveProgress(uo.samples + 1, enabled=not (as_json or quiet),

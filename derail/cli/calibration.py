@@ -12,7 +12,7 @@ import typer
 from derail.errors import DerailError
 
 from ._app import app
-from .util import StartOver, _CurveProgress, _echo_json, command_errors, elapsed
+from .util import StartOver, _CurveProgress, _echo_json, command_errors, elapsed, use_scheduler
 
 DEFAULT_OUT = Path("results/calibration")
 QUICK_OUT = Path("results/calibration-quick")
@@ -54,7 +54,6 @@ def calibrate(
 
     from derail.studies import calibrate as cal
     from derail.studies.calibration_file import write_tables, write_vehicle
-    from derail.studies.executor import check_scheduler
 
     if quick and out == DEFAULT_OUT:
         out = QUICK_OUT
@@ -64,7 +63,7 @@ def calibrate(
                                           "wave_size": wave_size}
         co = cal.CalibrationOptions(vehicle=vehicle, targets=targets, seed=seed,
                                     **opts).validated()
-        check_scheduler(scheduler)
+        use_scheduler(scheduler)
         out.mkdir(parents=True, exist_ok=True)
         t0 = _t.perf_counter()
         total = 1 + co.samples + co.waves * co.wave_size

@@ -31,6 +31,7 @@ from .util import (
     elapsed,
     note_first_compile,
     quick_alone,
+    use_scheduler,
 )
 
 DEFAULT_CURVE_OUT = Path("results/limit-curve")
@@ -91,7 +92,6 @@ def limit_curve_cmd(
     import time as _t
 
     from derail.studies import limit_curve as lc
-    from derail.studies.executor import check_scheduler
 
     if quick and out == DEFAULT_CURVE_OUT:
         out = QUICK_CURVE_OUT  # a first look never replaces the full curve
@@ -112,7 +112,7 @@ def limit_curve_cmd(
         opts.validated()
         if workers is not None and workers < 1:
             raise DerailError(f"--workers must be 1 or more, got {workers}")
-        check_scheduler(scheduler)
+        use_scheduler(scheduler)
         others = _compared(compare)
         out.mkdir(parents=True, exist_ok=True)
         note_first_compile(quiet)

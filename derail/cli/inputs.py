@@ -378,15 +378,12 @@ def cache(
     """derail's caches: the contact-geometry tables (DERAIL_CACHE_DIR, default
     ~/.cache/derail) and the compiled kernels (NUMBA_CACHE_DIR, default the kernels'
     __pycache__ or ~/.cache/derail/numba). Both are rebuilt when needed."""
-    import os
     import shutil
 
-    from derail._numba_cache import FOLDER
+    from derail._numba_cache import folder as kernel_folder
     from derail.contact.geometry import cache_dir
 
-    numba_dir = Path(os.environ.get("NUMBA_CACHE_DIR") or "")
-    if numba_dir.name == FOLDER:
-        numba_dir = numba_dir.parent
+    numba_dir = Path(kernel_folder()).parent
     places = [("contact tables", cache_dir(), "geometry-*.h5"),
               ("compiled kernels", numba_dir, "derail-*")]
     for what, folder, pattern in places:

@@ -9,7 +9,15 @@ from typing import Annotated
 import typer
 
 from ._app import app
-from .util import StartOver, _CurveProgress, _echo_json, command_errors, elapsed, quick_alone
+from .util import (
+    StartOver,
+    _CurveProgress,
+    _echo_json,
+    command_errors,
+    elapsed,
+    quick_alone,
+    use_scheduler,
+)
 
 DEFAULT_OUT = Path("results/containment")
 QUICK_OUT = Path("results/containment-quick")
@@ -51,7 +59,6 @@ def containment(
     from derail.plot.containment_figure import containment_figure
     from derail.studies.containment import ContainmentOptions
     from derail.studies.containment import containment as study
-    from derail.studies.executor import check_scheduler
     from derail.studies.limit_curve import parse_frequencies
 
     if quick and out == DEFAULT_OUT:
@@ -67,7 +74,7 @@ def containment(
             containment_offset_m=offset, after_derailment_s=after,
             curve={"tol_m": 1e-2 if quick else tol, "amp_max_m": amp_max, "speed_kmh": speed,
                    "check_monotonic": not quick}).validated()
-        check_scheduler(scheduler)
+        use_scheduler(scheduler)
         n = (len(opts.derailment_curves()) + len(opts.devices)) * len(freqs)
         t0 = _t.perf_counter()
         with _CurveProgress(n, enabled=not (as_json or quiet), label="containment") as bar:

@@ -22,6 +22,7 @@ from .util import (
     _wheel_short,
     command_errors,
     elapsed,
+    use_scheduler,
 )
 
 RECORD_HELP = ("ground-motion record (lateral): PEER .AT2, K-NET/KiK-net ASCII or CSV, or a "
@@ -196,6 +197,7 @@ def safety_diagram_cmd(
     from derail.studies.safety_diagram import parse_periods, safety_diagram
 
     with command_errors(out, quiet=quiet, lock=out / "safety_diagram.h5"):
+        use_scheduler(scheduler)
         o = RecordOptions(str(record), str(vertical) if vertical else None, speed_kmh=speed,
                           duration_s=duration, scale_max=scale_max, tol=tol,
                           structure_damping=damping,

@@ -319,6 +319,30 @@ def note_first_compile(quiet: bool = False) -> None:
         typer.echo(FIRST_COMPILE_NOTE, err=True)
 
 
+def use_scheduler(scheduler) -> None:
+    """A command on Dask (``scheduler`` not None): its address checked, and the cluster's
+    loggers in this process set to what is critical. The command says in one line what
+    happened (a lost scheduler or worker, Ctrl-C); the teardown of a cluster after it, and
+    the client's dropped connections, would print tracebacks a user cannot act on. Process
+    state is the command line's to set, not the library's."""
+    import logging
+
+    from derail.studies.executor import check_scheduler
+
+    check_scheduler(scheduler)
+    if scheduler is None:
+        return
+    roots = ("distributed", "tornado", "asyncio")
+    import distributed  # noqa: F401  (its loggers exist once it is imported)
+
+    # distributed gives some of its loggers levels of their own (distributed.client): each
+    # one is set, not only the roots
+    names = [n for n in list(logging.root.manager.loggerDict)
+             if n.split(".")[0] in roots] + list(roots)
+    for name in names:
+        logging.getLogger(name).setLevel(logging.CRITICAL)
+
+
 @contextmanager
 def command_errors(out, interrupted=RUNS_INTERRUPTED, quiet: bool = False, lock=None):
     """A command's endings: Ctrl-C exits 130 saying what is kept (``interrupted``: the line,

@@ -1,8 +1,8 @@
 """The one place that owns the Numba decorator options.
 
 ``cache=True`` keeps compiled code between runs, in a folder per version of the kernels'
-source (``derail._numba_cache``, set up when the package is imported: Numba alone would not
-notice an edit of a file whose functions a cached one has compiled in). ``nogil=True`` lets
+source (``derail._numba_cache``, installed below before any kernel exists: Numba alone would
+not notice an edit of a file whose functions a cached one has compiled in). ``nogil=True`` lets
 sweeps run kernels in threads. ``fastmath`` stays off: archived results must not depend on
 reassociation, and the NaN checks that report divergence must keep working.
 ``no_cfunc_wrapper``: no kernel is used as a first-class function value, so the C-callable
@@ -22,6 +22,10 @@ if os.environ.get("NUMBA_DISABLE_JIT", "0") == "1":
         return lambda fn: fn
 else:
     from numba import njit
+
+    from derail import _numba_cache
+
+    _numba_cache.install()  # before the first kernel is decorated (typed ones compile now)
 
 JIT_OPTIONS = {"cache": True, "nogil": True, "fastmath": False, "error_model": "numpy",
                "no_cfunc_wrapper": True}

@@ -12,7 +12,7 @@ import os
 import threading
 from contextlib import contextmanager
 
-from derail.errors import InputError
+from derail.errors import InputError, SchedulerError
 
 
 class Cache:
@@ -110,56 +110,65 @@ def dask_client(scheduler):
     check_scheduler(scheduler)
     cluster = None
     if scheduler == "local":
-        # our own cluster's worker processes log only what is critical: a task's error reaches
-        # the caller as an exception anyway, and the teardown of workers busy with a task
-        # (Ctrl-C) would print heartbeat tracebacks that say nothing to the user
-        os.environ.setdefault("DASK_LOGGING__DISTRIBUTED", "critical")
-        try:
-            with _sigint_deferred() as got:  # the workers start whole, then Ctrl-C acts
-                cluster = LocalCluster(n_workers=os.cpu_count() or 1, threads_per_worker=1,
-                                       processes=True, dashboard_address=None)
-                client = Client(cluster)
-            if got:
-                client.close()
-                cluster.close()
-                raise KeyboardInterrupt
-        except BaseException:  # Ctrl-C while the cluster starts
-            _quiet_cluster_logs()  # its half-started workers' tasks log at garbage collection
-            _abandon_local_clusters()
-            raise
+        cluster, client = _local_cluster(LocalCluster, Client)
     else:
         client = _connect(Client, scheduler)
-        # the client's loggers print a traceback for every dropped connection; a lost
-        # scheduler or worker is said in one line by dask_results
-        _quiet_cluster_logs()
     try:
         yield client
     finally:
         client.close()
         if cluster is not None:
-            try:
-                cluster.close()
-            except BaseException:
-                _abandon_local_clusters()
-                raise
+            _close(cluster)
 
 
-@contextmanager
-def _sigint_deferred():
-    """Ctrl-C waits for the block (it yields a list that holds the signal if one came): a
-    worker process interrupted while its nanny spawns it prints the spawn's own traceback
-    from a process of its own, which no handler here can quiet. Only in the main thread."""
-    import signal
+def _local_cluster(cluster_class, client_class):
+    """A cluster of one process per core and its client. The cluster starts in a thread of
+    its own, so that Ctrl-C (the main thread's) waits for it to start whole, then closes it
+    and goes on: a worker process interrupted while its nanny spawns it would print the
+    spawn's traceback from a process of its own. Its workers log only what is critical: a
+    task's error reaches the caller as an exception anyway, and the teardown of workers busy
+    with a task would print heartbeat tracebacks that say nothing to the user."""
+    import logging
 
-    got = []
-    if threading.current_thread() is not threading.main_thread():
-        yield got
-        return
-    old = signal.signal(signal.SIGINT, lambda signum, frame: got.append(signum))
+    made = {}
+
+    def start():
+        try:
+            made["cluster"] = cluster_class(n_workers=os.cpu_count() or 1,
+                                            threads_per_worker=1, processes=True,
+                                            dashboard_address=None,
+                                            silence_logs=logging.CRITICAL)
+            made["client"] = client_class(made["cluster"])
+        except BaseException as exc:  # noqa: BLE001  (raised below, in the caller's thread)
+            made["error"] = exc
+
+    th = threading.Thread(target=start, daemon=True, name="derail-dask-start")
+    th.start()
+    interrupted = False
+    while th.is_alive():
+        try:
+            th.join(0.05)
+        except KeyboardInterrupt:
+            interrupted = True
+    if interrupted or "error" in made:
+        if "client" in made:
+            made["client"].close()
+        if "cluster" in made:
+            _close(made["cluster"])
+        if interrupted:
+            raise KeyboardInterrupt
+        raise made["error"]
+    return made["cluster"], made["client"]
+
+
+def _close(cluster) -> None:
+    """Close a local cluster; on a second Ctrl-C while it closes, leave it to the exit hook
+    without a traceback (nothing of it is kept)."""
     try:
-        yield got
-    finally:
-        signal.signal(signal.SIGINT, old)
+        cluster.close(timeout=10)
+    except BaseException:
+        cluster.shutdown_on_close = False
+        raise
 
 
 #: how long a scheduler may take to answer [s]; the wait holds whatever the peer does
@@ -167,7 +176,7 @@ CONNECT_TIMEOUT = 20.0
 
 
 def _connect(client_class, scheduler):
-    """A Client on ``scheduler``, or an InputError within CONNECT_TIMEOUT (+ a second):
+    """A Client on ``scheduler``, or a SchedulerError within CONNECT_TIMEOUT (+ a second):
     a peer that accepts and stays silent, or answers another protocol, cannot hang the
     command (the connection is made in a daemon thread that is abandoned on time out)."""
     result = {}
@@ -184,31 +193,15 @@ def _connect(client_class, scheduler):
     if "client" in result:
         return result["client"]
     if th.is_alive():
-        raise InputError(f"the Dask scheduler at {scheduler} did not answer within "
+        raise SchedulerError(f"the Dask scheduler at {scheduler} did not answer within "
                          f"{CONNECT_TIMEOUT:g} s (expected a Dask scheduler there: "
                          "dask scheduler, or `scheduler` local)")
     exc = result.get("error")
     if isinstance(exc, OSError | TimeoutError):
-        raise InputError(f"cannot reach the Dask scheduler at {scheduler}: {exc}") from None
-    raise InputError(f"{scheduler} answered, but not as a Dask scheduler "
+        raise SchedulerError(f"cannot reach the Dask scheduler at {scheduler}: {exc}") from None
+    raise SchedulerError(f"{scheduler} answered, but not as a Dask scheduler "
                      f"({type(exc).__name__}); expected one there (dask scheduler, or "
                      "`scheduler` local)") from None
-
-
-def _abandon_local_clusters() -> None:
-    """Close what an interrupted start or stop of a local cluster left behind, so that
-    distributed's exit hook finds nothing to close (it prints a traceback when a worker is
-    caught half-started)."""
-    try:
-        from distributed.deploy.spec import SpecCluster
-    except ImportError:
-        return
-    for c in list(getattr(SpecCluster, "_instances", ())):
-        try:
-            c.close(timeout=10)
-        except BaseException:  # already stopping on Ctrl-C: nothing of the cluster is kept
-            pass
-        c.shutdown_on_close = False
 
 
 #: how often a sweep on Dask looks at its scheduler while no task finishes [s]
@@ -229,9 +222,9 @@ def worker_wait_s() -> float:
 def dask_results(client, futs, address="local"):
     """(future, result) as they finish. Every wait is bounded: a task lost with its worker is
     rerun by Dask where another worker exists; with no worker for ``worker_wait_s`` seconds,
-    or the scheduler lost, the sweep stops with an InputError naming ``address`` and what
+    or the scheduler lost, the sweep stops with a SchedulerError naming ``address`` and what
     was not finished (the finished points are already kept). On Ctrl-C or an error the tasks
-    in flight are cancelled (never counted) and the cluster's loggers quieted."""
+    in flight are cancelled (never counted)."""
     import time
 
     from dask.distributed import wait
@@ -257,11 +250,10 @@ def dask_results(client, futs, address="local"):
             elif alone_since is None:
                 alone_since = time.monotonic()
             elif time.monotonic() - alone_since > worker_wait_s():
-                raise InputError(f"the Dask scheduler at {address} has had no worker for "
+                raise SchedulerError(f"the Dask scheduler at {address} has had no worker for "
                                  f"{worker_wait_s():g} s; {len(pending)} task(s) not finished "
                                  "(the finished points are kept: the same command resumes)")
     except BaseException:
-        _quiet_cluster_logs()
         try:
             client.cancel(list(futs))
         except Exception:  # noqa: BLE001  (a lost scheduler cannot cancel; nothing to keep)
@@ -274,8 +266,8 @@ def dask_results(client, futs, address="local"):
 CANCELLED = (asyncio.CancelledError, concurrent.futures.CancelledError)
 
 
-def _lost(address, n) -> InputError:
-    return InputError(f"lost the Dask scheduler at {address}; {n} task(s) not finished (the "
+def _lost(address, n) -> SchedulerError:
+    return SchedulerError(f"lost the Dask scheduler at {address}; {n} task(s) not finished (the "
                       "finished points are kept: the same command resumes once it is back)")
 
 
@@ -291,26 +283,11 @@ def _task_result(fu, address, n):
 
 
 def _workers(client, address, n) -> int:
-    """The scheduler's number of workers (an InputError if it no longer answers)."""
+    """The scheduler's number of workers (a SchedulerError if it no longer answers)."""
     try:
         return len(client.scheduler_info().get("workers", {}))
     except (OSError, TimeoutError, RuntimeError) as exc:
         raise _lost(address, n) from exc
-
-
-def _quiet_cluster_logs() -> None:
-    """Only what is critical from the cluster's loggers from now on: after Ctrl-C or an error
-    its teardown (workers caught half-started, tasks never retrieved) says nothing a user can
-    act on, and the command says what happened in one line."""
-    import logging
-
-    roots = ("distributed", "tornado", "asyncio")
-    # distributed gives some of its loggers levels of their own (distributed.client): each
-    # one is set, not only the roots
-    names = [n for n in list(logging.root.manager.loggerDict)
-             if n.split(".")[0] in roots] + list(roots)
-    for name in names:
-        logging.getLogger(name).setLevel(logging.CRITICAL)
 
 
 def check_scheduler(scheduler) -> None:

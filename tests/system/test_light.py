@@ -7,6 +7,7 @@ import json
 import os
 import subprocess
 import sys
+from pathlib import Path
 
 from derail import _numba_cache
 from derail.cli import util
@@ -32,22 +33,28 @@ def test_creep_runs_the_plain_kernels_with_the_compiled_numbers():
 
 
 def test_a_cold_cache_is_announced_on_a_terminal(tmp_path, monkeypatch, capsys):
-    monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path))
+    import numba
+
+    monkeypatch.setattr(numba.config, "CACHE_DIR", str(tmp_path))
     assert not _numba_cache.has_compiled("dynamics")
     monkeypatch.setattr(sys.stderr, "isatty", lambda: True, raising=False)
     util.note_first_compile()
     assert "compiling" in capsys.readouterr().err
     util.note_first_compile(quiet=True)
     assert capsys.readouterr().err == ""
-    (tmp_path / "k").mkdir()
-    (tmp_path / "k" / "dynamics.run-501.py311.nbi").write_bytes(b"")
+    mine = Path(_numba_cache.folder()) / "kernels_x"
+    assert mine.is_relative_to(tmp_path)
+    mine.mkdir(parents=True)
+    (mine / "dynamics.run-501.py311.nbi").write_bytes(b"")
     assert _numba_cache.has_compiled("dynamics")
     util.note_first_compile()
     assert capsys.readouterr().err == ""
 
 
 def test_no_note_in_a_log(tmp_path, monkeypatch, capsys):
-    monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path))
+    import numba
+
+    monkeypatch.setattr(numba.config, "CACHE_DIR", str(tmp_path))
     monkeypatch.setattr(sys.stderr, "isatty", lambda: False, raising=False)
     util.note_first_compile()
     assert capsys.readouterr().err == ""
