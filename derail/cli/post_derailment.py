@@ -56,6 +56,7 @@ def containment(
     OUT/containment.csv."""
     import time as _t
 
+    from derail.io import write_csv
     from derail.plot.containment_figure import containment_figure
     from derail.studies.containment import ContainmentOptions
     from derail.studies.containment import containment as study
@@ -80,9 +81,14 @@ def containment(
         with _CurveProgress(n, enabled=not (as_json or quiet), label="containment") as bar:
             res = study(opts, out, workers=workers, scheduler=scheduler, progress=bar.update,
                         fresh=overwrite)
-        rows = _rows(res, opts)
-        csv = _write_csv(out / "containment.csv", rows)
-        fig = containment_figure(res, out / "containment.png",
+        rows = [{k: r[k] for k in ("device", "frequency_hz", "derailment_m", "containment_m",
+                                   "note")} for r in res]
+        csv = out / "containment.csv"
+        write_csv(csv, ["device", "frequency_hz", "derailment_limit_m", "containment_limit_m",
+                        "note"],
+                  ([r.device, f"{r.frequency_hz:g}", f"{r.derailment_m:.6g}",
+                    f"{r.containment_m:.6g}", r.note] for r in res))
+        fig = containment_figure(res.curves, out / "containment.png",
                                  title=f"derailment and containment ({offset:g} m within "
                                        f"{after:g} s) limits, artificial wave, {speed:g} km/h")
         wall = _t.perf_counter() - t0
@@ -95,32 +101,6 @@ def containment(
         typer.echo(f"{r['device']:>7} {r['frequency_hz']:6.2f} {_mm(r['derailment_m']):>15} "
                    f"{_mm(r['containment_m']):>16}  {r['note']}")
     typer.echo(f"wrote {csv}, {fig} and the curves in {out} ({elapsed(wall, 'study')})")
-
-
-def _write_csv(path: Path, rows) -> Path:
-    """The study's table, a row per device and frequency (limits in m, NaN: none found)."""
-    import csv
-
-    with open(path, "w", newline="") as fh:
-        w = csv.writer(fh)
-        w.writerow(["device", "frequency_hz", "derailment_limit_m", "containment_limit_m",
-                    "note"])
-        for r in rows:
-            w.writerow([r["device"], f"{r['frequency_hz']:g}", f"{r['derailment_m']:.6g}",
-                        f"{r['containment_m']:.6g}", r["note"]])
-    return path
-
-
-def _rows(res, opts) -> list:
-    """A row per device and frequency of the folder's study (the earlier rows too)."""
-    rows = []
-    for device in dict.fromkeys(d for d, kind in res if kind == "containment"):
-        der = {p["frequency_hz"]: p["limit_amplitude_m"] for p in res[(device, "derailment")]}
-        for p in res[(device, "containment")]:
-            f = p["frequency_hz"]
-            rows.append({"device": device, "frequency_hz": f, "derailment_m": der[f],
-                         "containment_m": p["limit_amplitude_m"], "note": p["note"]})
-    return rows
 
 
 def _mm(v) -> str:

@@ -22,12 +22,15 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import math
 import threading
 from pathlib import Path
 
 from derail.errors import InputError
 from derail.run.scenario import UPPER
+from derail.studies.engine import StudyResult
 from derail.studies.options import CurveOptions
+from derail.studies.points import Record
 
 #: the devices a study compares: none, the axle boxes' L-shaped guides
 #: (``derail.track.off_rail.Guides``), the paper's guard inside the gauge (Eq. 19-20) given a
@@ -127,17 +130,55 @@ def open_containment_store(out: Path, opts: ContainmentOptions):
                  grows=("frequencies", "devices"))
 
 
+@dataclasses.dataclass(frozen=True)
+class ContainmentRow(Record):
+    """A device's two limits at one frequency [m]: ``containment_m`` NaN where none was
+    found (``contained_to_m``: the search's top where the car stayed contained up to it,
+    else NaN; ``note`` says why)."""
+
+    device: str
+    frequency_hz: float
+    derailment_m: float
+    containment_m: float
+    contained_to_m: float = math.nan
+    note: str = ""
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class ContainmentResult(StudyResult):
+    """A containment study: its points are the rows (``ContainmentRow``, by device in
+    DEVICES' order, then frequency) of every row of the folder's study, the earlier ones
+    too; ``derailment`` {device: the derailment curve's points} (the guides' is the car's
+    own); ``options`` the study's."""
+
+    derailment: dict = dataclasses.field(default_factory=dict)
+    options: ContainmentOptions | None = None
+
+    @property
+    def curves(self) -> dict:
+        """{(device, "derailment" | "containment"): points}, the figure's form: the
+        derailment curves' points and, per row, its containment limit as a point
+        (``limit_amplitude_m``, ``contained_to_m``, ``note``)."""
+        out = {}
+        for r in self.points:
+            out.setdefault((r.device, "derailment"), [
+                p for p in self.derailment.get(r.device, ())])
+            out.setdefault((r.device, "containment"), []).append({
+                "frequency_hz": r.frequency_hz, "limit_amplitude_m": r.containment_m,
+                "contained_to_m": r.contained_to_m, "note": r.note})
+        return out
+
+
 def containment(opts: ContainmentOptions, out, *, workers=None, scheduler=None, progress=None,
-                fresh: bool = False) -> dict:
+                fresh: bool = False) -> ContainmentResult:
     """Every curve of the study into ``out`` (a folder: DEVICE-derailment.h5, and
     DEVICE-containment-F.h5 per frequency F, each resumable as a limit curve, and the
-    study's rows in containment.h5; the points on the local cores through the one sweep
-    driver, ``engine.sweep``). A folder holding a study of other inputs is refused before
-    anything runs (``fresh``: start over, every file of the study replaced). Returns
-    {(device, "derailment"): the curve's points, (device, "containment"): a point per
-    frequency of every row in the folder's study, dicts with ``frequency_hz``,
-    ``limit_amplitude_m`` (NaN: none found), ``contained_to_m`` (where none was found below
-    the search's top: that top, else NaN) and ``note``}."""
+    study's rows in containment.h5). The derailment curves run one after another, each on
+    the executor; then the containment points are the tasks of one sweep (``engine.sweep``)
+    on the same engine, each point's curve computed within its task (on one thread; on Dask
+    on its worker, whose point curve is not kept as a file: the row is). A folder holding a
+    study of other inputs is refused before anything runs (``fresh``: start over, every file
+    of the study replaced). Returns the rows of the folder's study (``ContainmentResult``)."""
     from derail.studies.engine import open_study
 
     opts = opts.validated()
@@ -151,83 +192,103 @@ def containment(opts: ContainmentOptions, out, *, workers=None, scheduler=None, 
         return _study(opts, out, store, workers, scheduler, progress, fresh)
 
 
-def _study(opts, out, store, workers, scheduler, progress, fresh) -> dict:
-    """The study on its open store (``containment``)."""
-    from derail.studies.engine import sweep
-    from derail.studies.executor import Executor
+def containment_row(opts: ContainmentOptions, device: str, f: float, lim: float,
+                    path=None, fresh: bool = False) -> tuple:
+    """One point: the containment curve of ``device`` at ``f`` from the derailment limit
+    ``lim`` [m], on this thread (its curve in ``path``, None: not kept): (the store's row,
+    without its device and derailment limit; the runs it made)."""
     from derail.studies.limit_curve import BracketError, limit_curve
     from derail.studies.runners import DivergedRun
 
-    res = {}
+    co = opts.containment_curve(device, f, lim)
+    try:
+        res = limit_curve(co, path, workers=1, fresh=fresh)
+        return {"frequency_hz": f, "limit_amplitude_m": res[0].limit_amplitude_m, "note": "",
+                "contained_to_m": math.nan}, res.runs
+    except BracketError as exc:
+        if not exc.safe_at_max:
+            raise
+        return {"frequency_hz": f, "limit_amplitude_m": math.nan,
+                "note": f"contained up to {co.amp_max_m * 1e3:g} mm (the search's top: "
+                        + (f"{CAP:g} x the derailment limit)"
+                           if co.amp_max_m >= CAP * lim - 1e-12 else "amp_max_m)"),
+                "contained_to_m": co.amp_max_m}, 0
+    except DivergedRun as exc:
+        return {"frequency_hz": f, "limit_amplitude_m": math.nan,
+                "note": f"a run diverged ({exc}): no limit", "contained_to_m": math.nan}, 0
+
+
+def _remote_row(opts, device, f, lim) -> list:
+    """A Dask task: one point's row, its device and derailment limit with it."""
+    row, _ = containment_row(opts, device, f, lim)
+    return [{**row, "device": device, "derailment_m": lim}]
+
+
+def _study(opts, out, store, workers, scheduler, progress, fresh) -> ContainmentResult:
+    """The study on its open store (``containment``)."""
+    from derail.studies.engine import sweep
+    from derail.studies.executor import Executor
+    from derail.studies.limit_curve import limit_curve
+
+    der = {}
+    made = [0]  # runs made by this call
     lock = threading.Lock()
-    der = opts.derailment_curves()
+    curves = opts.derailment_curves()
     n = len(opts.frequencies)
-    total = (len(der) + len(opts.devices)) * n
+    total = (len(curves) + len(opts.devices)) * n
 
-    def report(k, note):  # progress(points done, points, note), under one lock
-        if progress is not None:
-            with lock:
-                progress(k, total, note)
-
-    for k, (device, co) in enumerate(der):
+    for k, (device, co) in enumerate(curves):
         def step(d, _t, note, k=k, device=device):
-            report(k * n + d, f"{device}, derailment: {note}")
+            if progress is not None:
+                progress(k * n + d, total, f"{device}, derailment: {note}")
 
-        res[(device, "derailment")] = list(limit_curve(co, out / f"{device}-derailment.h5",
-                                                       workers=workers, scheduler=scheduler,
-                                                       progress=step, fresh=fresh))
+        res = limit_curve(co, out / f"{device}-derailment.h5", workers=workers,
+                          scheduler=scheduler, progress=step, fresh=fresh)
+        der[device] = tuple(res)
+        made[0] += res.runs
     if "guides" in opts.devices:
-        res[("guides", "derailment")] = res[("none", "derailment")]
+        der["guides"] = der["none"]
     known = dict(store.points)
-    tasks = [(d, p["frequency_hz"], p["limit_amplitude_m"]) for d in opts.devices
-             for p in res[(d, "derailment")] if (d, float(p["frequency_hz"])) not in known]
-    done = []
+    tasks = [(d, p.frequency_hz, p.limit_amplitude_m) for d in opts.devices
+             for p in der[d] if (d, float(p.frequency_hz)) not in known]
 
-    def one(task):
+    def solve(task, finished, _report):  # one point: its own curve, on this thread
         device, f, lim = task
-        co = opts.containment_curve(device, f, lim)
-        try:
-            p = limit_curve(co, out / f"{device}-containment-{f:g}Hz.h5", workers=1,
-                            scheduler=scheduler, fresh=fresh)[0]
-            row = {"frequency_hz": f, "limit_amplitude_m": p.limit_amplitude_m, "note": "",
-                   "contained_to_m": float("nan")}
-        except BracketError as exc:
-            if not exc.safe_at_max:
-                raise
-            row = {"frequency_hz": f, "limit_amplitude_m": float("nan"),
-                   "note": f"contained up to {co.amp_max_m * 1e3:g} mm (the search's top: "
-                           + (f"{CAP:g} x the derailment limit)"
-                              if co.amp_max_m >= CAP * lim - 1e-12 else "amp_max_m)"),
-                   "contained_to_m": co.amp_max_m}
-        except DivergedRun as exc:
-            row = {"frequency_hz": f, "limit_amplitude_m": float("nan"),
-                   "note": f"a run diverged ({exc}): no limit", "contained_to_m": float("nan")}
+        row, runs = containment_row(opts, device, f, lim,
+                                    out / f"{device}-containment-{f:g}Hz.h5", fresh)
         with lock:
-            done.append(task)
-        report(len(der) * n + len(known) + len(done), f"{device}, containment at {f:g} Hz: "
-               + (row["note"] or f"{row['limit_amplitude_m'] * 1e3:.0f} mm"))
-        return device, row
-
-    def solve(task, finished, _report):  # one point: its own curve, on one thread
-        device, row = one(task)
-        finished({**row, "device": device, "derailment_m": _limit_at(res, device, row)})
+            made[0] += runs
+        finished({**row, "device": device, "derailment_m": lim})
         return []
 
-    sweep(Executor(workers), tasks, solve, store=store, total=len(tasks) + len(known),
-          known=known)
-    for r in store.sorted_points():  # every row of the folder's study, the earlier ones too
-        row = {k: v for k, v in r.items() if k not in ("device", "derailment_m")}
-        res.setdefault((r["device"], "containment"), []).append(row)
-        ders = res.setdefault((r["device"], "derailment"), [])
-        if all(abs(p["frequency_hz"] - r["frequency_hz"]) > 1e-9 for p in ders):
-            ders.append({"frequency_hz": r["frequency_hz"],
-                         "limit_amplitude_m": r["derailment_m"]})
-    for key in res:
-        res[key] = sorted(res[key], key=lambda p: p["frequency_hz"])
-    return res
+    def note(r):
+        return (f"{r['device']}, containment at {r['frequency_hz']:g} Hz: "
+                + (r["note"] or f"{r['limit_amplitude_m'] * 1e3:.0f} mm"))
+
+    done = len(curves) * n
+
+    def step(d, _t, text):
+        if progress is not None:
+            progress(done + d, total, text)
+
+    sweep(Executor(workers, scheduler), tasks, solve,
+          lambda t: (_remote_row, opts, *t), store=store, total=len(tasks) + len(known),
+          known=known, progress=step, describe=note)
+    rows = sorted((_row(r) for r in store.sorted_points()),
+                  key=lambda r: (DEVICES.index(r.device), r.frequency_hz))
+    for r in rows:  # a row of an earlier call at a frequency this call did not ask for
+        pts = der.setdefault(r.device, ())
+        if all(abs(p["frequency_hz"] - r.frequency_hz) > 1e-9 for p in pts):
+            der[r.device] = tuple(sorted(
+                [*pts, {"frequency_hz": r.frequency_hz, "limit_amplitude_m": r.derailment_m}],
+                key=lambda p: p["frequency_hz"]))
+    return ContainmentResult(points=tuple(rows), out=out, runs=made[0],
+                             read_back=len(known), derailment=der, options=opts)
 
 
-def _limit_at(res, device, row) -> float:
-    """The derailment limit of ``device`` at the row's frequency [m]."""
-    return next(p["limit_amplitude_m"] for p in res[(device, "derailment")]
-                if abs(p["frequency_hz"] - row["frequency_hz"]) < 1e-9)
+def _row(r: dict) -> ContainmentRow:
+    return ContainmentRow(device=r["device"], frequency_hz=float(r["frequency_hz"]),
+                          derailment_m=float(r["derailment_m"]),
+                          containment_m=float(r["limit_amplitude_m"]),
+                          contained_to_m=float(r.get("contained_to_m", math.nan)),
+                          note=r.get("note", ""))

@@ -35,22 +35,26 @@ def test_a_study_proves_both_limits_and_resumes(tmp_path):
     opts = ContainmentOptions([2.0], devices=("none", "guides"),
                               curve={"tol_m": 0.02, "check_monotonic": False})
     res = containment(opts, tmp_path, workers=2)
-    assert set(res) == {(d, k) for d in ("none", "guides") for k in ("derailment",
-                                                                      "containment")}
-    assert res[("guides", "derailment")] == res[("none", "derailment")]
-    der = res[("none", "derailment")][0].limit_amplitude_m
-    for device in ("none", "guides"):
-        (row,) = res[(device, "containment")]
-        con = row["limit_amplitude_m"]
-        assert con >= der - 1e-9 and row["note"] == ""
+    assert [(r.device, r.frequency_hz) for r in res] == [("none", 2.0), ("guides", 2.0)]
+    assert res.derailment["guides"] == res.derailment["none"]
+    der = res.derailment["none"][0].limit_amplitude_m
+    assert res.runs > 0 and res.read_back == 0
+    for row in res:
+        device, con = row.device, row.containment_m
+        assert row.derailment_m == der
+        assert con >= der - 1e-9 and row.note == ""
         (point,) = read_curve(tmp_path / f"{device}-containment-2Hz.h5")["points"]
         runs = {round(r["amplitude_m"], 6): r["derailed"] for r in point["runs"]}
         assert runs[round(con, 6)] and not runs.get(round(con - 0.02, 6), False)
         again = limit_curve(opts.containment_curve(device, 2.0, der),
                             tmp_path / f"{device}-containment-2Hz.h5", workers=1)
         assert again.runs == 0 and again.read_back == 1
-    assert (res[("guides", "containment")][0]["limit_amplitude_m"]
-            >= res[("none", "containment")][0]["limit_amplitude_m"])
+    assert res[1].containment_m >= res[0].containment_m
+    again = containment(opts, tmp_path, workers=2)
+    def limits(r):
+        return [(x.device, x.frequency_hz, x.derailment_m, x.containment_m) for x in r]
+
+    assert limits(again) == limits(res) and again.runs == 0 and again.read_back == 2
 
 
 def test_a_point_contained_up_to_the_top_has_no_limit(tmp_path):
@@ -59,9 +63,10 @@ def test_a_point_contained_up_to_the_top_has_no_limit(tmp_path):
     opts = ContainmentOptions([2.0], devices=("none",), containment_offset_m=20.0,
                               curve={"tol_m": 0.02, "check_monotonic": False,
                                      "amp_max_m": 0.1})
-    (row,) = containment(opts, tmp_path, workers=1)[("none", "containment")]
-    assert row["limit_amplitude_m"] != row["limit_amplitude_m"]  # NaN
-    assert row["note"] == "contained up to 100 mm (the search's top: amp_max_m)"
+    (row,) = containment(opts, tmp_path, workers=1)
+    assert row.containment_m != row.containment_m  # NaN
+    assert row.contained_to_m == 0.1
+    assert row.note == "contained up to 100 mm (the search's top: amp_max_m)"
 
 
 def test_a_car_that_overturns_is_past_the_containment_limit(tmp_path):
@@ -88,8 +93,8 @@ def test_a_folder_is_one_study_that_grows_by_frequencies(tmp_path):
     containment(ContainmentOptions([2.5], devices=("none",), curve=curve), tmp_path, workers=1)
     res = containment(ContainmentOptions([3.0], devices=("none",), curve=curve), tmp_path,
                       workers=1)
-    assert [r["frequency_hz"] for r in res[("none", "containment")]] == [2.5, 3.0]
-    assert [p["frequency_hz"] for p in res[("none", "derailment")]] == [2.5, 3.0]
+    assert [r.frequency_hz for r in res] == [2.5, 3.0]
+    assert [p["frequency_hz"] for p in res.derailment["none"]] == [2.5, 3.0]
     files = sorted(p.name for p in tmp_path.iterdir())
     with pytest.raises(OtherInputs, match="containment_offset_m"):
         containment(ContainmentOptions([2.0], devices=("none",), containment_offset_m=0.3,
@@ -97,5 +102,27 @@ def test_a_folder_is_one_study_that_grows_by_frequencies(tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == files
     again = containment(ContainmentOptions([3.0], devices=("none",), containment_offset_m=0.3,
                                            curve=curve), tmp_path, workers=1, fresh=True)
-    assert [r["frequency_hz"] for r in again[("none", "containment")]] == [3.0]
+    assert [r.frequency_hz for r in again] == [3.0]
     assert not (tmp_path / "none-containment-2.5Hz.h5").exists()
+
+
+def test_the_points_run_on_the_studys_engine_not_one_of_their_own(tmp_path, monkeypatch):
+    """The derailment curves get the study's workers and scheduler; each containment point's
+    curve runs within its task on one thread, with no scheduler (a local Dask cluster per
+    point, before), so that --scheduler local starts one cluster for the study."""
+    from derail.studies import limit_curve as lc
+
+    calls = []
+    real = lc.limit_curve
+
+    def spy(co, out=None, *, workers=None, scheduler=None, **kw):
+        calls.append((co.limit, workers, scheduler))
+        return real(co, out, workers=workers, scheduler=scheduler, **kw)
+
+    monkeypatch.setattr(lc, "limit_curve", spy)
+    opts = ContainmentOptions([2.0, 2.5], devices=("none",),
+                              curve={"tol_m": 0.02, "check_monotonic": False})
+    res = containment(opts, tmp_path, workers=2)
+    assert len(res) == 2
+    assert calls[0] == ("derailment", 2, None)
+    assert sorted(calls[1:]) == [("containment", 1, None)] * 2
