@@ -21,7 +21,8 @@ TOL = 1e-3
 
 
 def curve(dt: float):
-    from derail.studies.limit_curve import CurveOptions, limit_curve
+    from derail.studies.curves.curve_options import CurveOptions
+    from derail.studies.curves.limit_curve import limit_curve
 
     opts = CurveOptions(frequencies=list(FREQS), tol_m=TOL,
                         scenario={"solver": {"dt_tread": dt, "output_dt": 5e-3}})

@@ -20,12 +20,14 @@ TOLERANCES_MM = (1, 2, 5, 10)
 
 
 def cases() -> list:
-    from derail.studies import limit_curve as lc
+    from derail.studies.curves import limit_curve as lc
+    from derail.studies.curves.curve_options import CurveOptions
+    from derail.studies.engine import fields
 
     out = []
     for tol in TOLERANCES_MM:
         for check in (True, False):
-            o = lc.CurveOptions(frequencies=lc.parse_frequencies("0.5:3.0:0.25"),
+            o = CurveOptions(frequencies=fields.parse_frequencies("0.5:3.0:0.25"),
                                 tol_m=tol * 1e-3, check_monotonic=check)
             t0 = time.perf_counter()
             pts = lc.limit_curve(o)

@@ -28,7 +28,7 @@ sys.path.insert(0, str(HERE))
 
 CURVE = r"""
 import json, time
-from derail.studies.limit_curve import CurveOptions, limit_curve, parse_frequencies
+from derail.studies.curves.limit_curve import CurveOptions, limit_curve, parse_frequencies
 t0 = time.perf_counter()
 res = limit_curve(CurveOptions(frequencies=parse_frequencies("0.5:3.0:0.25")), workers=2)
 print(json.dumps({"wall_s": time.perf_counter() - t0, "runs": sum(len(p.runs) for p in res),

@@ -53,8 +53,9 @@ def profiled_curve(freqs):
     """The default curve on one thread; per run its counters and sampled (model, t, y)."""
     import derail.run.simulate as S
     from derail.kernels import layout as L
-    from derail.studies.limit_curve import CurveOptions, limit_curve
-    from derail.studies.runners import WaveRunner
+    from derail.studies.curves.curve_options import CurveOptions
+    from derail.studies.curves.limit_curve import limit_curve
+    from derail.studies.engine.runners import WaveRunner
 
     orig_sim, orig_call = S.simulate, WaveRunner.__call__
     runs, samples, lock = [], [], threading.Lock()
@@ -300,7 +301,7 @@ def largest_eigenvalue(model, t, y):
     """The Jacobian's largest |eigenvalue| at (t, y), and the stability rule's estimate of it:
     the largest root of each rail mass's own mode s^2 + c s + k (the Jacobian's rail rows)."""
     from derail.kernels import layout as L
-    from derail.studies.modes import jacobian
+    from derail.studies.analyses.modes import jacobian
 
     jac, active = jacobian(model, y, t)
     col = {k: c for c, k in enumerate(np.concatenate([active, L.N_DOF + active]))}

@@ -33,7 +33,7 @@ sys.path.insert(0, str(HERE))
 CURVE = r"""
 import json, sys, time
 t0 = time.perf_counter()
-from derail.studies.limit_curve import CurveOptions, limit_curve, parse_frequencies
+from derail.studies.curves.limit_curve import CurveOptions, limit_curve, parse_frequencies
 opts = CurveOptions(frequencies=parse_frequencies("0.5:3.0:0.25"),
                     scenario=json.loads(sys.argv[1]))
 workers = int(sys.argv[2])
@@ -119,8 +119,8 @@ def main() -> None:
                      f"{'; '.join(moved) or 'none'} |")
     pts = one["points"]
     total = sum(p["run_wall_s"] for p in pts)
-    from derail.studies.engine import chains as cut
-    from derail.studies.options import CurveOptions
+    from derail.studies.curves.curve_options import CurveOptions
+    from derail.studies.engine.driver import chains as cut
 
     by_f = {p["f"]: p for p in pts}  # the curve's own chains, as the sweep cuts them
     chains = [[by_f[f] for f in c] for c in cut(by_f, CurveOptions(frequencies=[1.0]).chain)]

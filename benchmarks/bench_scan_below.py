@@ -19,9 +19,11 @@ sys.path.insert(0, str(HERE))
 
 
 def curve(freqs: str, guard: bool, scan_step: float) -> dict:
-    from derail.studies import limit_curve as lc
+    from derail.studies.curves import limit_curve as lc
+    from derail.studies.curves.curve_options import CurveOptions
+    from derail.studies.engine import fields
 
-    o = lc.CurveOptions(frequencies=lc.parse_frequencies(freqs), guard=guard,
+    o = CurveOptions(frequencies=fields.parse_frequencies(freqs), guard=guard,
                         scan_step_m=scan_step)
     t0 = time.perf_counter()
     pts = lc.limit_curve(o)

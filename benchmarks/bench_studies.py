@@ -49,13 +49,14 @@ def _scale_points(pts) -> dict:
 
 
 def record_cases(quick: bool) -> dict:
-    from derail.studies import record_limit as rl
-    from derail.studies import safety_diagram as sd
+    from derail.studies.records import record_limit as rl
+    from derail.studies.records import safety_diagram as sd
+    from derail.studies.records.record_options import RecordOptions
 
     ns, ud = str(K / "RSN1106_KOBE_KJM000.AT2"), str(K / "RSN1106_KOBE_KJM-UP.AT2")
     out = {}
     for name, search, mirror in (("previous", "bisection", False), ("current", "margin", True)):
-        o = rl.RecordOptions(ns, ud, search=search)
+        o = RecordOptions(ns, ud, search=search)
         wall, res = timed(lambda o=o, m=mirror: rl.record_limit(o, mirror=m))
         out[f"record_limit_{name}"] = {"wall_s": wall, **_scale_points(res["points"])}
     periods = [0.5, 1.0, 1.5] if quick else sd.parse_periods("0.1:2.0:0.1")
@@ -64,7 +65,7 @@ def record_cases(quick: bool) -> dict:
         for name, search, mirror, length in (("previous", "bisection", False, chain),
                                              ("current", "margin", True, chain),
                                              ("chains_of_two", "margin", True, 2)):
-            o = rl.RecordOptions(ns, ud, search=search, tol=0.02)
+            o = RecordOptions(ns, ud, search=search, tol=0.02)
             sd.DIAGRAM_CHAIN = length
             try:
                 wall, pts = timed(lambda o=o, n=name, m=mirror: sd.safety_diagram(
@@ -79,12 +80,14 @@ def record_cases(quick: bool) -> dict:
 def curve_cases() -> dict:
     """The default curve and the guard curve, each by bisection of every point on its own
     (previous) and by the margin search in chains (current)."""
-    from derail.studies import limit_curve as lc
+    from derail.studies.curves import limit_curve as lc
+    from derail.studies.curves.curve_options import CurveOptions
+    from derail.studies.engine import fields
 
     out = {}
     for curve, guard in (("default_curve", False), ("guard_curve", True)):
         for name, search in (("previous", "bisection"), ("current", "margin")):
-            opts = lc.CurveOptions(frequencies=lc.parse_frequencies("0.5:3.0:0.25"),
+            opts = CurveOptions(frequencies=fields.parse_frequencies("0.5:3.0:0.25"),
                                    guard=guard, search=search)
             with tempfile.TemporaryDirectory() as tmp:
                 wall, pts = timed(lambda o=opts, t=tmp: lc.limit_curve(o, Path(t) / "c.h5"))
@@ -100,17 +103,21 @@ def band_case() -> dict:
     """The 16-sample study (each sample's searches start from the nominal limit) and, as the
     baseline, the same 16 samples' curves by the plain curve sweep (chains of neighbouring
     frequencies, each chain's first point from scratch)."""
-    from derail.studies import limit_curve as lc
-    from derail.studies import uncertainty as uq
+    from derail.studies.curves import limit_curve as lc
+    from derail.studies.curves.curve_options import CurveOptions
+    from derail.studies.engine import fields
+    from derail.studies.uncertainty import sampling, uncertainty_options
+    from derail.studies.uncertainty import uncertainty_study as uq
+    from derail.studies.uncertainty.uncertainty_options import UncertaintyOptions
 
-    uo = uq.UncertaintyOptions(lc.CurveOptions(frequencies=lc.parse_frequencies(
+    uo = UncertaintyOptions(CurveOptions(frequencies=fields.parse_frequencies(
         "0.5:3.0:0.25")), samples=16, seed=1)
     with tempfile.TemporaryDirectory() as tmp:
         wall, res = timed(lambda: uq.uncertainty(uo, Path(tmp) / "u.h5"))
     pts = [p for s in res["samples"] for p in s.points]
     runs = sum(len(p.runs) for p in pts)
     nominal = sum(len(p.runs) for p in res["nominal"])
-    values = uq.draw(uq.vehicle_of(uo.curve), 16, 1)
+    values = sampling.draw(uncertainty_options.vehicle_of(uo.curve), 16, 1)
     t0 = time.perf_counter()
     plain = [lc.limit_curve(uq.sample_options(uo.curve, v)) for v in values]
     wall_plain = time.perf_counter() - t0
@@ -129,16 +136,16 @@ def paper_case(search: str) -> dict:
     """The full paper report in a new folder (every study computed; kernels warm), its limit
     curves by ``search`` (bisection: the previous search; the other studies do not search)."""
     from derail.report.paper import run_report
-    from derail.studies import limit_curve as lc
+    from derail.studies.curves import curve_options
 
-    plain = lc.CurveOptions
-    lc.CurveOptions = functools.partial(plain, search=search)  # read by paper._curve
+    plain = curve_options.CurveOptions
+    curve_options.CurveOptions = functools.partial(plain, search=search)  # read by _curve
     try:
         with tempfile.TemporaryDirectory() as tmp:
             wall, rep = timed(lambda: run_report(Path(tmp), band=Path(tmp) / "none",
                                                  band_3dof=Path(tmp) / "none"))
     finally:
-        lc.CurveOptions = plain
+        curve_options.CurveOptions = plain
     return {"wall_s": wall, "studies": {st.key: round(st.wall_s, 1) for st in rep["studies"]}}
 
 

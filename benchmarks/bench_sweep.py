@@ -42,7 +42,9 @@ def timed(fn):
 
 
 def _curve(lc, tmp, name, **kw):
-    opts = lc.CurveOptions(**kw)
+    from derail.studies.curves.curve_options import CurveOptions
+
+    opts = CurveOptions(**kw)
     wall, pts = timed(lambda: lc.limit_curve(opts, tmp / f"{name}.h5"))
     runs = sum(len(p["runs"]) for p in pts)
     run_wall = sum(r["wall_s"] for p in pts for r in p["runs"])
@@ -74,13 +76,16 @@ def settle_share(lc, freqs, limits_mm, at=(0.5, 1.5, 2.5, 3.0)) -> dict:
     """What stopping a safe run once the wave is over could save at most: the wall of the
     safe run one grid step below each limit, with the 0.5 s settle and without it (best of 2;
     a run cannot be called safe before the wave ends, so this bounds any early stop)."""
+    from derail.studies.curves.curve_options import CurveOptions
+    from derail.studies.engine.runners import WaveRunner
+
     out = {}
     lim = dict(zip(freqs, limits_mm, strict=True))
     for f in at:
         a = (lim[f] - 1.0) * 1e-3
         walls = []
         for settle in (0.5, 0.0):
-            ev = lc.WaveRunner(lc.CurveOptions(frequencies=[f], settle_s=settle).validated())
+            ev = WaveRunner(CurveOptions(frequencies=[f], settle_s=settle).validated())
             walls.append(min(ev(f, a)["wall_s"] for _ in range(2)))
         out[f"{f:g}"] = {"amplitude_mm": round(a * 1e3, 1), "with_settle_s": walls[0],
                          "wave_only_s": walls[1], "share": 1.0 - walls[1] / walls[0]}
@@ -125,13 +130,15 @@ def main() -> None:
     args = ap.parse_args()
     from _machine import machine_info
 
-    from derail.studies import limit_curve as lc
+    from derail.studies.curves import limit_curve as lc
+    from derail.studies.curves.curve_options import CurveOptions
+    from derail.studies.engine import fields
 
     res = {"machine": machine_info()}
     tmp = Path(tempfile.mkdtemp())
     # warm the JIT and the table cache once (what a user's second run sees)
-    lc.limit_curve(lc.CurveOptions(frequencies=[2.0], tol_m=0.1), tmp / "warm.h5", workers=1)
-    sub = lc.CurveOptions(frequencies=[1.0, 1.5, 2.0, 2.5], tol_m=5e-3)
+    lc.limit_curve(CurveOptions(frequencies=[2.0], tol_m=0.1), tmp / "warm.h5", workers=1)
+    sub = CurveOptions(frequencies=[1.0, 1.5, 2.0, 2.5], tol_m=5e-3)
     t1, p1 = timed(lambda: lc.limit_curve(sub, tmp / "w1.h5", workers=1))
     t2, p2 = timed(lambda: lc.limit_curve(sub, tmp / "w2.h5", workers=2))
     td, pd = timed(lambda: lc.limit_curve(sub, tmp / "dask.h5", scheduler="local"))
@@ -141,7 +148,7 @@ def main() -> None:
                      "efficiency_2_threads": t1 / (2 * t2),
                      "identical_1_2_dask": _strip(p1) == _strip(p2) == _strip(pd)}
     if not args.quick:
-        freqs = lc.parse_frequencies("0.5:3.0:0.25")
+        freqs = fields.parse_frequencies("0.5:3.0:0.25")
         res["default"] = compare_searches(lc, tmp, freqs)
         res["guard"] = compare_searches(lc, tmp, freqs, guard=True)
         # the size of a study: the default curve's first 4 points against all 11

@@ -69,7 +69,8 @@ def child(scenario, cache, disable_jit=False):
 def steady(scenario, repeat=7):
     """The fastest of ``repeat`` runs of the scenario on one model (the host is shared:
     its speed moves over minutes, and the fastest run is the one least disturbed)."""
-    from derail.run.simulate import build_model, simulate, static_equilibrium
+    from derail.run.assembly import build_model, static_equilibrium
+    from derail.run.simulate import simulate
 
     m = static_equilibrium(build_model(scenario))
     simulate(dict(scenario, duration=0.05), model=m)

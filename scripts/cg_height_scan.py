@@ -15,8 +15,10 @@ import argparse
 import json
 
 from derail.run.result import wheel_label
-from derail.studies.limit_curve import CurveOptions, limit_curve, parse_frequencies
-from derail.studies.sensitivity import base_value
+from derail.studies.curves.curve_options import CurveOptions
+from derail.studies.curves.limit_curve import limit_curve
+from derail.studies.curves.sensitivity import base_value
+from derail.studies.engine.fields import parse_frequencies
 
 NAME = "car_body.cg_height"
 #: the factors of docs/limit-curves.md's table

@@ -85,7 +85,7 @@ def modes_table() -> str:
     """The car's modes below 40 Hz as `derail modes` gives them (200 km/h), a row a mode;
     the car body's sway modes with their roll centre above the rail."""
     from derail.kernels import layout as L
-    from derail.studies.modes import linear_model, natural_modes
+    from derail.studies.analyses.modes import linear_model, natural_modes
 
     model = linear_model()
     modes = natural_modes(model)
@@ -116,10 +116,12 @@ def default_curve_table(points=None) -> str:
     import math
 
     from derail.run.simulate import outcome_name
-    from derail.studies import limit_curve as lc
+    from derail.studies.curves import limit_curve as lc
+    from derail.studies.curves.curve_options import CurveOptions
+    from derail.studies.engine import fields
 
     if points is None:
-        points = lc.limit_curve(lc.CurveOptions(frequencies=lc.parse_frequencies(
+        points = lc.limit_curve(CurveOptions(frequencies=fields.parse_frequencies(
             "0.5:3.0:0.25")), workers=2)
     lines = ["| f [Hz] | limit [mm] | outcome | climb load [P_s] | Q/P | Q/P held 15 ms | "
              "lift [mm] | side lift [mm] | acc. [g] |", "|---|---|---|---|---|---|---|---|---|"]
@@ -137,8 +139,8 @@ def default_curve_table(points=None) -> str:
 def mounting_table() -> str:
     """docs/mounting.md's mounting-limit Q/P per attack angle: `derail mounting` (its default
     sweep: -0.05 to 0.05 rad every 0.01, mu 0.1 and 0.25), and with `--creep-method paper`."""
-    from derail.studies import mounting as mt
-    from derail.studies.options import parse_frequencies
+    from derail.studies.analyses import mounting as mt
+    from derail.studies.engine.fields import parse_frequencies
 
     sweep = parse_frequencies("-0.05:0.05:0.01")  # the command's own angles, to the bit
     shown = (-0.05, -0.03, -0.01, 0.0, 0.01, 0.03, 0.05)
@@ -161,11 +163,13 @@ def _curve_row(label, **kw) -> str:
     import warnings
 
     from derail.errors import PlausibilityWarning
-    from derail.studies import limit_curve as lc
+    from derail.studies.curves import limit_curve as lc
+    from derail.studies.curves.curve_options import CurveOptions
+    from derail.studies.engine import fields
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", PlausibilityWarning)  # the plane models' wide bracket
-        pts = lc.limit_curve(lc.CurveOptions(frequencies=lc.parse_frequencies("0.5:3.0:0.25"),
+        pts = lc.limit_curve(CurveOptions(frequencies=fields.parse_frequencies("0.5:3.0:0.25"),
                                              **kw), workers=2)
     return f"| {label} | " + " | ".join(f"{p['limit_amplitude_m'] * 1e3:.0f}" for p in pts) + " |"
 
@@ -219,7 +223,8 @@ def vehicles_table() -> str:
     --frequencies 1.5 --vehicle NAME`, 1 mm) and what it is for."""
     from concurrent.futures import ThreadPoolExecutor
 
-    from derail.studies.limit_curve import CurveOptions, limit_curve
+    from derail.studies.curves.curve_options import CurveOptions
+    from derail.studies.curves.limit_curve import limit_curve
     from derail.vehicle.parameters import bundled_vehicles
 
     cars = bundled_vehicles()

@@ -6,7 +6,8 @@ on two cores); docs/limit-curves.md's table: python scripts/doc_tables.py varian
 import json
 import sys
 
-from derail.studies import limit_curve as lc
+from derail.studies.curves import limit_curve as lc
+from derail.studies.curves.curve_options import CurveOptions
 
 VARIANTS = {
     "default": {},
@@ -20,7 +21,7 @@ VARIANTS = {
 def variant(overrides: dict) -> list:
     """(frequency [Hz], limit [mm], mode) at 1.0, 1.5 and 2.0 Hz of the car with
     ``overrides`` (2 mm)."""
-    opts = lc.CurveOptions(frequencies=[1.0, 1.5, 2.0], tol_m=2e-3, amp_max_m=0.6,
+    opts = CurveOptions(frequencies=[1.0, 1.5, 2.0], tol_m=2e-3, amp_max_m=0.6,
                            check_monotonic=False,
                            scenario={"vehicle": {"name": "shinkansen", "overrides": overrides}})
     return [(p["frequency_hz"], round(p["limit_amplitude_m"] * 1e3, 1), p["mode"])

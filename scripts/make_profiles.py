@@ -1,7 +1,7 @@
-"""Regenerate data/profiles/*.csv from the analytic definitions in derail.profile_shapes."""
+"""Regenerate data/profiles/*.csv from the analytic definitions in derail.contact.shapes."""
 
-from derail.profile_shapes import DESCRIPTIONS, GENERATORS, KINDS
-from derail.profiles import PROFILE_DIR, write_csv_profile
+from derail.contact.profiles import PROFILE_DIR, write_csv_profile
+from derail.contact.shapes import DESCRIPTIONS, GENERATORS, KINDS
 
 
 def main() -> None:

@@ -8,7 +8,7 @@ from pathlib import Path
 
 # before numba is imported anywhere. A fresh compiled-code cache for every run (CI, the
 # README's command), or the one DERAIL_TEST_NUMBA_CACHE names (tasks.py test --fast, a
-# developer's loop: derail._numba_cache keys its folders by the kernels' source, so edited
+# developer's loop: derail.kernels._cache keys its folders by the kernels' source, so edited
 # kernels compile afresh there too). Both under one temporary folder, removed when the
 # session ends (they must exist before pytest's tmp_path_factory does)
 SCRATCH = Path(tempfile.mkdtemp(prefix="derail-test-"))

@@ -61,8 +61,12 @@ def uncertainty(
     P(derailment | amplitude) and the parameters' influence (partial rank correlation)."""
     import time as _t
 
-    from derail.studies import uncertainty as uq
-    from derail.studies.limit_curve import CurveOptions, parse_frequencies
+    from derail.studies.curves.curve_options import CurveOptions
+    from derail.studies.engine.fields import parse_frequencies
+    from derail.studies.uncertainty import band
+    from derail.studies.uncertainty import uncertainty_study as uq
+    from derail.studies.uncertainty.uncertainty_file import write_tables
+    from derail.studies.uncertainty.uncertainty_options import UncertaintyOptions
 
     if quick and out == DEFAULT_OUT:
         out = QUICK_OUT
@@ -74,7 +78,7 @@ def uncertainty(
                              speed_kmh=speed, model=model, qp_limit=qp_limit,
                              check_monotonic=not quick,
                              scenario={"vehicle": {"name": vehicle}})
-        uo = uq.UncertaintyOptions(curve, samples=QUICK_SAMPLES if quick else samples,
+        uo = UncertaintyOptions(curve, samples=QUICK_SAMPLES if quick else samples,
                                    seed=seed).validated()
         use_scheduler(scheduler)
         out.mkdir(parents=True, exist_ok=True)
@@ -83,9 +87,9 @@ def uncertainty(
                             label="uncertainty (curves)") as bar:
             res = uq.uncertainty(uo, path, workers=workers, scheduler=scheduler,
                                  progress=bar.update, fresh=overwrite)
-        b = uq.band(res)
-        infl = uq.influence(res)
-        files = uq.write_tables(res, b, infl, out) + _figures(uq, res, b, out, vehicle)
+        b = band.band(res)
+        infl = band.influence(res)
+        files = write_tables(res, b, infl, out) + _figures(res, b, out, vehicle)
         wall = _t.perf_counter() - t0
     if as_json:
         _echo_json({k: b[k] for k in ("frequency_hz", "nominal_m", "p05_m", "p50_m", "p95_m",
@@ -96,20 +100,22 @@ def uncertainty(
                + f" ({elapsed(wall, 'study')})")
 
 
-def _figures(uq, res, b, out, vehicle) -> list:
+def _figures(res, b, out, vehicle) -> list:
     from derail.plot.band_figures import band_figure, fragility_figure
-    from derail.studies.sampling import free
+    from derail.studies.uncertainty import band
+    from derail.studies.uncertainty.sampling import free
+    from derail.studies.uncertainty.uncertainty_file import PAPER_POINTS
     from derail.vehicle.parameters import load_vehicle
 
     o = res["options"]
     n = len(free(load_vehicle(vehicle)))  # the values a sample varies (as the calibration's)
     what = (f"{vehicle} car, {o.samples} samples of {n} uncertain values (seed {o.seed}), "
             f"{o.curve.model}, {o.curve.speed_kmh:g} km/h")
-    paper = uq.PAPER_POINTS if o.curve.model == "39dof" else ()
+    paper = PAPER_POINTS if o.curve.model == "39dof" else ()
     at = [f for f in FRAGILITY_AT if f in b["frequency_hz"]] or None
     return [band_figure(b, out / "uncertainty_band.png", paper_points=paper,
                         title=f"derailment limit, nominal and band: {what}"),
-            fragility_figure(b, uq.limits(res["samples"], b["frequency_hz"]),
+            fragility_figure(b, band.limits(res["samples"], b["frequency_hz"]),
                              out / "uncertainty_fragility.png", frequencies=at,
                              title=f"fragility: {what}")]
 
@@ -132,7 +138,7 @@ def _mm(v, width) -> str:
 
 
 def _interrupted(path: Path) -> None:
-    from derail.studies.store import read
+    from derail.studies.engine.store import read
 
     n = 0
     try:

@@ -1,5 +1,5 @@
 """``derail calibrate``: the cars within the vehicle's spans that give named statements of the
-paper, by history matching (derail.studies.calibrate, docs/calibration.md)."""
+paper, by history matching (derail.studies.calibration.calibrate, docs/calibration.md)."""
 
 from __future__ import annotations
 
@@ -52,8 +52,9 @@ def calibrate(
     nominal as a vehicle file labelled inferred."""
     import time as _t
 
-    from derail.studies import calibrate as cal
-    from derail.studies.calibration_file import write_tables, write_vehicle
+    from derail.studies.calibration import calibrate as cal
+    from derail.studies.calibration.calibration_file import write_tables, write_vehicle
+    from derail.studies.calibration.calibration_runs import CalibrationOptions
 
     if quick and out == DEFAULT_OUT:
         out = QUICK_OUT
@@ -61,7 +62,7 @@ def calibrate(
     with command_errors(out, lambda: _interrupted(path), quiet=True, lock=path):
         opts = dict(QUICK) if quick else {"samples": samples, "waves": waves,
                                           "wave_size": wave_size}
-        co = cal.CalibrationOptions(vehicle=vehicle, targets=targets, seed=seed,
+        co = CalibrationOptions(vehicle=vehicle, targets=targets, seed=seed,
                                     **opts).validated()
         use_scheduler(scheduler)
         out.mkdir(parents=True, exist_ok=True)
@@ -167,7 +168,7 @@ def _print(res) -> None:
 
 
 def _interrupted(path: Path) -> None:
-    from derail.studies.store import read
+    from derail.studies.engine.store import read
 
     try:
         n = len(read(path, "calibration")["points"])  # the nominal car's case too

@@ -91,15 +91,17 @@ def limit_curve_cmd(
     """Derailment-limit curve: per frequency the smallest derailing amplitude (Figure 14)."""
     import time as _t
 
-    from derail.studies import limit_curve as lc
+    from derail.studies.curves import limit_curve as lc
+    from derail.studies.curves.curve_options import CurveOptions
+    from derail.studies.engine import fields
 
     if quick and out == DEFAULT_CURVE_OUT:
         out = QUICK_CURVE_OUT  # a first look never replaces the full curve
     path = out / "limit_curve.h5"
     with command_errors(out, lambda: _interrupted_curve(path), quiet=True, lock=path):
         quick_alone(ctx, quick, "frequencies", "tol")
-        freqs = lc.parse_frequencies("1.0,1.5,2.0" if quick else frequencies)
-        opts = lc.CurveOptions(
+        freqs = fields.parse_frequencies("1.0,1.5,2.0" if quick else frequencies)
+        opts = CurveOptions(
             frequencies=freqs, amp_min_m=amp_min, amp_max_m=amp_max,
             tol_m=1e-2 if quick else tol, wave=wave, speed_kmh=speed, guard=guard,
             vertical_ratio=vertical_ratio, model=model, creep_method=creep_method,
@@ -139,13 +141,13 @@ def _curve_files(points, path: Path, others, title: str):
     the same inputs too); a limit beyond any recorded shaking said. Returns (the file's
     points, the figure)."""
     from derail.plot.curve_figure import limit_curve_figure
-    from derail.studies import limit_curve as lc
+    from derail.studies.curves import curve_file
     from derail.track.excitation import wave_plausible
 
-    whole = lc.read_curve(path)
+    whole = curve_file.read_curve(path)
     for p in points:
         wave_plausible("the limit", p["frequency_hz"], p["limit_amplitude_m"])
-    lc.to_csv(whole, path.with_suffix(".csv"))
+    curve_file.to_csv(whole, path.with_suffix(".csv"))
     fig = limit_curve_figure(whole, path.with_suffix(".png"), others=others, title=title)
     return whole, fig
 
@@ -177,8 +179,8 @@ def mounting(
 ):
     """Single-wheelset flange mounting under ramped loads (the paper's Figures 8 to 10)."""
     from derail.plot.mounting_figures import mounting_figures
-    from derail.studies import mounting as mt
-    from derail.studies.limit_curve import parse_frequencies
+    from derail.studies.analyses import mounting as mt
+    from derail.studies.engine.fields import parse_frequencies
 
     if out is None and not as_json:
         out = Path("results/mounting")
@@ -199,7 +201,7 @@ def mounting(
                                   f"0.1,0.25; got {mus!r}") from None
         many = len(angles) * len(mu_list) > 1
         if out is not None:
-            from derail.studies.store import complete
+            from derail.studies.engine.store import complete
 
             # a finished study is not replaced silently; an interrupted one resumes
             if complete(out / "mounting.h5", mt.KIND):
@@ -242,7 +244,7 @@ def mounting(
 def _compared(files) -> dict:
     """The curves of ``--compare`` files, by their label (two files of the same options get
     their folder's name beside it, never one drawn over the other)."""
-    from derail.studies.curve_file import read_curve
+    from derail.studies.curves.curve_file import read_curve
 
     out = {}
     for c in files or []:

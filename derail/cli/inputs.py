@@ -380,8 +380,8 @@ def cache(
     __pycache__ or ~/.cache/derail/numba). Both are rebuilt when needed."""
     import shutil
 
-    from derail._numba_cache import folder as kernel_folder
     from derail.contact.geometry import cache_dir
+    from derail.kernels._cache import folder as kernel_folder
 
     numba_dir = Path(kernel_folder()).parent
     places = [("contact tables", cache_dir(), "geometry-*.h5"),

@@ -1,4 +1,4 @@
-"""``derail modes``: the vehicle's linearised natural modes (``derail.studies.modes``).
+"""``derail modes``: the vehicle's linearised natural modes (``derail.studies.analyses.modes``).
 Registered on ``derail.cli.app`` when imported."""
 
 from __future__ import annotations
@@ -15,7 +15,7 @@ from .util import _CurveProgress, _echo_json, _refuse_overwrite, command_errors
 
 
 def _speeds(text: str) -> list:
-    from derail.studies.limit_curve import parse_values
+    from derail.studies.engine.fields import parse_values
 
     return parse_values(text, "--speeds", "km/h", lambda v: 0.0 < v <= 1000.0,
                         "positive speeds up to 1000 km/h")
@@ -37,7 +37,7 @@ def modes(
     equilibrium on ideal track (tread contact, linear creep): a table, modes.csv and a figure
     of the car body's sway/roll shapes; with --speeds, the least-damped mode against speed."""
     from derail.plot.mode_figures import modes_figure
-    from derail.studies.modes import linear_model, natural_modes, speed_sweep
+    from derail.studies.analyses.modes import linear_model, natural_modes, speed_sweep
 
     files = [out / "modes.csv", out / "modes.png"] + (
         [out / "modes_speed.csv"] if speeds else [])

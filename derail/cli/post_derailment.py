@@ -58,9 +58,9 @@ def containment(
 
     from derail.io import write_csv
     from derail.plot.containment_figure import containment_figure
-    from derail.studies.containment import ContainmentOptions
-    from derail.studies.containment import containment as study
-    from derail.studies.limit_curve import parse_frequencies
+    from derail.studies.curves.containment import ContainmentOptions
+    from derail.studies.curves.containment import containment as study
+    from derail.studies.engine.fields import parse_frequencies
 
     if quick and out == DEFAULT_OUT:
         out = QUICK_OUT

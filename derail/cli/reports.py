@@ -121,7 +121,9 @@ def record_limit_cmd(
     grid; with car and track mirror-symmetric the other polarity is the first's mirror
     image). Writes HDF5, CSV and the critical run's figure with the vehicle's response."""
     from derail.plot.seismic import record_limit_figure
-    from derail.studies.record_limit import RecordOptions, _ground, critical_runs, record_limit
+    from derail.studies.records.record_file import _ground
+    from derail.studies.records.record_limit import critical_runs, record_limit
+    from derail.studies.records.record_options import RecordOptions
 
     files = [out / "record_limit.h5", out / "record_limit.csv", out / "record_limit.png"]
     with command_errors(out, lock=files[0]):
@@ -193,8 +195,8 @@ def safety_diagram_cmd(
     """The running-safety diagram: per structure period and polarity the critical scale of the
     record (saved as each finishes; a rerun resumes), the ground's and deck's PGA there."""
     from derail.plot.seismic import safety_diagram_figure
-    from derail.studies.record_options import RecordOptions
-    from derail.studies.safety_diagram import parse_periods, safety_diagram
+    from derail.studies.records.record_options import RecordOptions
+    from derail.studies.records.safety_diagram import parse_periods, safety_diagram
 
     with command_errors(out, quiet=quiet, lock=out / "safety_diagram.h5"):
         use_scheduler(scheduler)
@@ -252,7 +254,7 @@ def sensitivity(
     """Derailment limit at one frequency with each named vehicle value scaled by each factor:
     a tornado figure sorted by effect, HDF5 and CSV."""
     from derail.plot.seismic import tornado_figure
-    from derail.studies.sensitivity import sensitivity as run_sensitivity
+    from derail.studies.curves.sensitivity import sensitivity as run_sensitivity
 
     files = [out / "sensitivity.h5", out / "sensitivity.csv", out / "sensitivity.png"]
     with command_errors(out, quiet=quiet, lock=files[0]):

@@ -58,7 +58,9 @@ def run(
     as_json: Annotated[bool, typer.Option("--json", help="print a JSON summary")] = False,
 ):
     """Simulate a scenario to its end or to derailment; write the trajectory to HDF5."""
-    from derail.run.simulate import build_model, load_scenario, simulate, static_equilibrium
+    from derail.run.assembly import build_model, static_equilibrium
+    from derail.run.scenario import load_scenario
+    from derail.run.simulate import simulate
 
     if output is None:
         output = Path("results") / f"{Path(scenario).stem}.h5"
@@ -160,7 +162,7 @@ def plot_cmd(
 ):
     """Figures of a run, like the paper's Figures 11 to 13."""
     from derail.plot.run_figure import trajectory_figure
-    from derail.run.simulate import read_result
+    from derail.run.result import read_result
 
     target = output or trajectory.with_suffix(".png")
     try:
@@ -193,7 +195,7 @@ def export(
     ("wheelset1_y [m]"), every value at full precision."""
     import numpy as np
 
-    from derail.run.simulate import read_result
+    from derail.run.result import read_result
 
     targets = [f for f in (csv, mat) if f is not None]
     try:

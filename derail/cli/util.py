@@ -76,7 +76,7 @@ def _finite_json(value):
     missing = {}
 
     def walk(v, where):
-        if hasattr(v, "to_dict"):  # a study's record (derail.studies.points)
+        if hasattr(v, "to_dict"):  # a study's record (derail.studies.engine.points)
             v = v.to_dict()
         if isinstance(v, float) and not math.isfinite(v):
             missing[where] = "nan" if v != v else ("inf" if v > 0 else "-inf")
@@ -143,7 +143,7 @@ def _amplitudes(grid):
         return None
     import math
 
-    from derail.studies.fields import MAX_LIST_VALUES
+    from derail.studies.engine.fields import MAX_LIST_VALUES
 
     try:
         vals = [float(x) for x in grid.split(",")]
@@ -161,7 +161,7 @@ def _interrupted_curve(path: Path) -> None:
     n = 0
     if path.exists():
         try:
-            from derail.studies.limit_curve import read_curve
+            from derail.studies.curves.curve_file import read_curve
 
             n = len(read_curve(path)["points"])
         except DerailError:
@@ -313,7 +313,7 @@ def note_first_compile(quiet: bool = False) -> None:
     first (a log or a pipe gets no note, as it gets no progress bar)."""
     import sys
 
-    from derail._numba_cache import has_compiled
+    from derail.kernels._cache import has_compiled
 
     if not quiet and sys.stderr.isatty() and not has_compiled("dynamics"):
         typer.echo(FIRST_COMPILE_NOTE, err=True)
@@ -327,7 +327,7 @@ def use_scheduler(scheduler) -> None:
     state is the command line's to set, not the library's."""
     import logging
 
-    from derail.studies.executor import check_scheduler
+    from derail.studies.engine.executor import check_scheduler
 
     check_scheduler(scheduler)
     if scheduler is None:

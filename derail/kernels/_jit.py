@@ -1,7 +1,7 @@
 """The one place that owns the Numba decorator options.
 
 ``cache=True`` keeps compiled code between runs, in a folder per version of the kernels'
-source (``derail._numba_cache``, installed below before any kernel exists: Numba alone would
+source (``derail.kernels._cache``, installed below before any kernel exists: Numba alone would
 not notice an edit of a file whose functions a cached one has compiled in). ``nogil=True`` lets
 sweeps run kernels in threads. ``fastmath`` stays off: archived results must not depend on
 reassociation, and the NaN checks that report divergence must keep working.
@@ -23,9 +23,9 @@ if os.environ.get("NUMBA_DISABLE_JIT", "0") == "1":
 else:
     from numba import njit
 
-    from derail import _numba_cache
+    from derail.kernels import _cache
 
-    _numba_cache.install()  # before the first kernel is decorated (typed ones compile now)
+    _cache.install()  # before the first kernel is decorated (typed ones compile now)
 
 JIT_OPTIONS = {"cache": True, "nogil": True, "fastmath": False, "error_model": "numpy",
                "no_cfunc_wrapper": True}

@@ -1,5 +1,5 @@
-"""Figures of the uncertainty study (derail.studies.uncertainty): the band of the limit
-against frequency with the modes' shares, and the fragility curves."""
+"""Figures of the uncertainty study (derail.studies.uncertainty.uncertainty_study): the
+band of the limit against frequency with the modes' shares, and the fragility curves."""
 
 from __future__ import annotations
 

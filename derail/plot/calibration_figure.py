@@ -1,5 +1,5 @@
-"""The figure of a calibration (derail.studies.calibrate): every car's outputs against the
-targets, and where the not-implausible region and the accepted cars lie in each span."""
+"""The figure of a calibration (derail.studies.calibration.calibrate): every car's outputs
+against the targets, and where the not-implausible region and the accepted cars lie in each span."""
 
 from __future__ import annotations
 

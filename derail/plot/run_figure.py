@@ -71,7 +71,7 @@ def trajectory_figure(result, path, wheelset: int | None = None, panels=None,
     count from 1, front first, as the paper does); ``panels`` a choice of RUN_PANELS;
     ``paper_axis_s``: a second time axis on top, the run's time less this (the paper's own
     axis for a record it plots from another start)."""
-    from derail.vehicle.parameters import STATE_NAMES
+    from derail.kernels.layout import STATE_NAMES
 
     post = result.info.get("post_derailment")
     panels = list(panels or (DEFAULT_RUN_PANELS + (("offset",) if post else ())))
@@ -178,7 +178,7 @@ def _offset_panel(ax, result, post) -> None:
         ax.plot(t, off[:, k] * 1e3, lw=0.9 + 1.3 * (n - 1 - k), alpha=0.8,
                 label=f"wheelset {k + 1}")
     ws = [f"wheelset{k + 1}_y" for k in range(off.shape[1])]
-    from derail.vehicle.parameters import STATE_NAMES
+    from derail.kernels.layout import STATE_NAMES
 
     track = np.mean([result.state[:, STATE_NAMES.index(n)] - off[:, k]
                      for k, n in enumerate(ws)], axis=0)

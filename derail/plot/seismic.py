@@ -1,4 +1,4 @@
-"""Figures of the seismic studies (derail.studies.seismic): the critical run of a record, the
+"""Figures of the seismic studies (derail.studies.records): the critical run of a record, the
 running-safety diagram against the structure's period, the sensitivity tornado."""
 
 from __future__ import annotations
@@ -71,7 +71,7 @@ def record_limit_figure(ground, points, path, title="", responses=None) -> Path:
 
 def is_mirror_image(p) -> bool:
     """A point of the other polarity that was not run: the mirror image of its original
-    (``derail.studies.record_limit.mirrored``)."""
+    (``derail.studies.records.record_limit.mirrored``)."""
     return "mirror image" in (p.get("note") or "")
 
 

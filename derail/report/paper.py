@@ -5,7 +5,7 @@ section 13), written to ``OUT/report.md`` with its figures.
 Each study is cached in ``OUT/cache`` by a digest of its inputs, the package's code and the data
 files it reads: a rerun with nothing changed reads it back, a changed input reruns it, an
 interrupted study leaves nothing behind (the cache entry is written after the study has
-finished). The limit curves also resume point by point (``derail.studies.limit_curve``).
+finished). The limit curves also resume point by point (``derail.studies.curves.limit_curve``).
 ``quick`` runs every study on a reduced set (fewer attack angles and frequencies, a coarse
 tolerance, the Kobe run cut after its strong motion) in about a minute on two cores, for CI;
 its numbers are marked as quick in the report and are not the paper comparison.
@@ -27,7 +27,7 @@ from derail._data import DATA, DOCS
 from derail.errors import InputError
 from derail.io import atomic_write, write_text
 from derail.provenance import code_digest, digest
-from derail.report.paper_studies import (  # noqa: F401
+from derail.report.paper_studies import (
     DEFAULT_CAR,
     READ_ONLY,
     SAME_FOR_EVERY_CAR,
@@ -56,7 +56,7 @@ def _inputs(key: str, quick: bool, vehicle: str = DEFAULT_CAR) -> dict:
 
 
 def _store(path: Path, inputs: dict):
-    from derail.studies.store import Store
+    from derail.studies.engine.store import Store
 
     return Store(path, "paper study", inputs, key=lambda p: p["key"])
 

@@ -81,7 +81,7 @@ def geometry_study(out: Path, quick: bool, vehicle: str = DEFAULT_CAR) -> Study:
 
 def mounting_study(out: Path, quick: bool, vehicle: str = DEFAULT_CAR) -> Study:
     from derail.plot.mounting_figures import mounting_figures
-    from derail.studies import mounting as mt
+    from derail.studies.analyses import mounting as mt
 
     st = Study("mounting", "Single-wheelset flange mounting (section 6(1))", "Figs. 8-10",
                explained_in="docs/mounting.md")
@@ -116,7 +116,9 @@ def mounting_study(out: Path, quick: bool, vehicle: str = DEFAULT_CAR) -> Study:
 
 def _run_scenario(name, out_file, sets=None, duration=None, paper_axis_s=None):
     from derail.plot.run_figure import trajectory_figure
-    from derail.run.simulate import build_model, load_scenario, simulate, static_equilibrium
+    from derail.run.assembly import build_model, static_equilibrium
+    from derail.run.scenario import load_scenario
+    from derail.run.simulate import simulate
 
     sc = load_scenario(SCENARIOS / name, sets or {})
     if duration is not None:
@@ -182,7 +184,9 @@ PLANE_AMP_MAX_M = 4.0
 
 
 def _curve(out: Path, name: str, quick: bool, vehicle: str = DEFAULT_CAR, **kw):
-    from derail.studies.limit_curve import CurveOptions, limit_curve, parse_frequencies
+    from derail.studies.curves.curve_options import CurveOptions
+    from derail.studies.curves.limit_curve import limit_curve
+    from derail.studies.engine.fields import parse_frequencies
 
     f = [1.0, 1.5, 2.0] if quick else parse_frequencies("0.5:3.0:0.25")
     sc = {} if vehicle == DEFAULT_CAR else {"scenario": {"vehicle": {"name": vehicle}}}
@@ -194,7 +198,7 @@ def own_file(study, *args, **kw):
     """A study into a file the report owns: resumed when it holds the same inputs (an
     interrupted report), replaced when it holds others (the report's cache for these
     inputs is gone, so the file is of an earlier code or input)."""
-    from derail.studies.store import OtherInputs
+    from derail.studies.engine.store import OtherInputs
 
     try:
         return study(*args, **kw)
@@ -204,8 +208,8 @@ def own_file(study, *args, **kw):
 
 def limit_curve_study(out: Path, quick: bool, vehicle: str = DEFAULT_CAR) -> Study:
     from derail.plot.curve_figure import limit_curve_figure
-    from derail.studies.limit_curve import CurveOptions
-    from derail.studies.uncertainty import PAPER_POINTS
+    from derail.studies.curves.curve_options import CurveOptions
+    from derail.studies.uncertainty.uncertainty_file import PAPER_POINTS
 
     st = Study("limit-curve", "Derailment-limit curve, artificial lateral wave (6(4))",
                "Fig. 14", explained_in="docs/limit-curves.md")
@@ -282,7 +286,9 @@ def band_study(out: Path, quick: bool, band: Path | None = None,
     (the same samples' 3DOF band); this study runs nothing: a band costs a curve per
     sample."""
     from derail.plot.band_figures import band_figure
-    from derail.studies import uncertainty as uq
+    from derail.studies.uncertainty import band as bands
+    from derail.studies.uncertainty import uncertainty_study as uq
+    from derail.studies.uncertainty.uncertainty_file import PAPER_POINTS
 
     st = Study("band", "The paper's statements inside the band of the uncertain values",
                "Fig. 14", explained_in="docs/uncertainty.md")
@@ -297,9 +303,9 @@ def band_study(out: Path, quick: bool, band: Path | None = None,
                            f"run `{how}` first", "no value"))
         return st
     res = uq.read_uncertainty(path)
-    b = uq.band(res)
+    b = bands.band(res)
     n = b["samples"]
-    band_figure(b, out / "fig14_band.png", paper_points=uq.PAPER_POINTS,
+    band_figure(b, out / "fig14_band.png", paper_points=PAPER_POINTS,
                 title=f"derailment limit: nominal and the band of {n} samples")
     st.figures.append("fig14_band.png")
     fs = b["frequency_hz"]
@@ -312,7 +318,7 @@ def band_study(out: Path, quick: bool, band: Path | None = None,
                            "agree: the paper's value inside the band"))
 
     def share(test):
-        return uq.share_of_samples(res, test)
+        return bands.share_of_samples(res, test)
 
     low = share(lambda pts: all(p.mode == "jumping" for f, p in pts.items() if f < 1.2))
     high = share(lambda pts: all(p.mode == "mounting" for f, p in pts.items() if f > 1.5))
@@ -330,7 +336,7 @@ def band_study(out: Path, quick: bool, band: Path | None = None,
 def _above_3dof(res, path: Path, folder) -> Row:
     """The share of samples whose 39DOF limit is above their 3DOF limit at every frequency
     (the same samples: the same vehicle file, seed, size and frequencies)."""
-    from derail.studies import uncertainty as uq
+    from derail.studies.uncertainty import uncertainty_study as uq
 
     q = "39DOF limit above the 3DOF limit at every frequency: share of samples"
     o = res["options"]

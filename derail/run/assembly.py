@@ -18,6 +18,7 @@ from derail.contact.geometry import TrackSetup, contact_tables
 from derail.contact.materials import Material
 from derail.errors import DerailError, InputError
 from derail.kernels import layout as L
+from derail.kernels.layout import DOF_NAMES, N_DOF
 from derail.run.scenario import (
     Scenario,
     excitation_history,
@@ -29,8 +30,6 @@ from derail.run.scenario import (
 from derail.track.rail import Guard, RailParameters
 from derail.vehicle.criteria import JUMP_LOAD_SHARE, climb_end, overturning_roll
 from derail.vehicle.parameters import (
-    DOF_NAMES,
-    N_DOF,
     body_layout,
     gravity_vector,
     load_vehicle,

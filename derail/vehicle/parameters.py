@@ -17,7 +17,7 @@ from derail._data import DATA
 from derail.errors import InputError
 from derail.io import read_toml
 from derail.kernels import layout as L
-from derail.kernels.layout import DOF_NAMES, DOF_UNITS, N_DOF, STATE_NAMES  # noqa: F401 (re-export)
+from derail.kernels.layout import N_DOF
 
 VEHICLE_DIR = DATA / "vehicles"
 #: standard gravity [m/s^2] (CGPM 1901)

@@ -8,7 +8,7 @@ from typer.testing import CliRunner
 from derail.cli import app
 from derail.vehicle.parameters import load_vehicle
 
-from ..studies.test_calibrate import STAND_IN
+from ..studies.calibration.test_calibrate import STAND_IN
 
 
 def test_a_stand_in_calibration_writes_its_files_and_json(tmp_path):

@@ -50,9 +50,9 @@ def test_compared_curves_of_other_criteria_keep_their_own_labels(tmp_path):
     assert nadal != paper and "Q/P > 2" in paper and "Nadal" in nadal
     assert _curve_label({"model": "39dof"}) == "39dof"
     from derail.cli.curves import _compared
-    from derail.studies.curve_file import open_store
-    from derail.studies.limit_curve import CurveOptions
-    from derail.studies.points import CurvePoint
+    from derail.studies.curves.curve_file import open_store
+    from derail.studies.curves.curve_options import CurveOptions
+    from derail.studies.engine.points import CurvePoint
 
     files = []
     for name in ("a", "b"):

@@ -69,7 +69,7 @@ def test_a_study_refuses_a_file_it_did_not_write_naming_overwrite(command, tmp_p
 
 @pytest.mark.slow
 def test_a_limit_curve_grows_and_its_table_and_figure_are_of_the_whole_file(tmp_path):
-    from derail.studies.limit_curve import read_curve
+    from derail.studies.curves.curve_file import read_curve
 
     out = tmp_path / "c"
     base = ["limit-curve", "--tol", "0.02", "-o", str(out), "--quiet"]

@@ -141,15 +141,16 @@ def test_every_file_the_studies_write_opens_in_xarray(tmp_path):
     from derail.contact.geometry import TrackSetup, contact_tables
     from derail.io import atomic_hdf5
     from derail.run.scenario import SCENARIO_DIR
-    from derail.studies import limit_curve as lc
-    from derail.studies.points import ScalePoint, ScaleRun
-    from derail.studies.record_file import _diagram_layout, limit_store
-    from derail.studies.record_options import RecordOptions
+    from derail.studies.curves import limit_curve as lc
+    from derail.studies.curves.curve_options import CurveOptions
+    from derail.studies.engine.points import ScalePoint, ScaleRun
+    from derail.studies.records.record_file import _diagram_layout, limit_store
+    from derail.studies.records.record_options import RecordOptions
 
     tables = contact_tables(TrackSetup(wheel="shinkansen", rail="jis60", wheel_radius=0.43))
     tables.to_hdf5(tmp_path / "geometry.h5")
     assert set(_opens_cleanly(tmp_path / "geometry.h5")) == {"/", "/tread", "/flange"}
-    pts = lc.limit_curve(lc.CurveOptions(frequencies=[3.0], tol_m=0.1, amp_max_m=0.2,
+    pts = lc.limit_curve(CurveOptions(frequencies=[3.0], tol_m=0.1, amp_max_m=0.2,
                                          check_monotonic=False), tmp_path / "c.h5", workers=1)
     assert _opens_cleanly(tmp_path / "c.h5") == ["/", "/runs"]
     import xarray as xr
@@ -174,10 +175,10 @@ def test_every_file_the_studies_write_opens_in_xarray(tmp_path):
     assert rl["critical_scale"].dims == ("polarity",) and not math.isnan(
         float(rl["critical_scale"][0]))
     _opens_cleanly(tmp_path / "rl.h5")
-    from derail.studies import sensitivity as sn
-    from derail.studies.points import CurvePoint
+    from derail.studies.curves import sensitivity as sn
+    from derail.studies.engine.points import CurvePoint
 
-    base = lc.CurveOptions(frequencies=[1.5]).validated()
+    base = CurveOptions(frequencies=[1.5]).validated()
     cases = [sn.BASE, ("car_body.cg_height", 0.5)]
     st = sn._store(tmp_path / "s.h5", base, cases, {"car_body.cg_height": 2.0})
     st.points = {c: sn._Case(c, CurvePoint(frequency_hz=1.5, limit_amplitude_m=lim, mode=m,
@@ -194,7 +195,7 @@ def test_every_file_the_studies_write_opens_in_xarray(tmp_path):
 
 @pytest.mark.slow
 def test_the_mounting_file_opens_in_xarray(tmp_path):
-    from derail.studies.mounting import sweep
+    from derail.studies.analyses.mounting import sweep
 
     sweep([0.0, 0.01], [0.25], workers=1, out=tmp_path / "m.h5", duration=6.0)
     groups = _opens_cleanly(tmp_path / "m.h5")

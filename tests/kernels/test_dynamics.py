@@ -56,7 +56,7 @@ def test_the_stability_rule_keeps_the_flange_contact_stable(flange_run):
     from derail.kernels import layout as L
     from derail.kernels.fastsim import GRID_SCRATCH
     from derail.run.assembly import build_model, evaluate, static_equilibrium
-    from derail.studies.modes import jacobian
+    from derail.studies.analyses.modes import jacobian
 
     res = flange_run
     assert (res.wheel["contact"][-1] >= L.CONTACT_TWO_POINT).any()

@@ -87,10 +87,11 @@ def test_code_names_in_their_order():
 
 def test_the_modules_use_the_layout_tuples():
     from derail.contact import creep, geometry
+    from derail.kernels.layout import RAIL_PARAM_NAMES
     from derail.track import excitation, irregularity, rail
 
     assert geometry.FIELDS is L.FIELD_NAMES and geometry.BRANCHES is L.BRANCH_NAMES
-    assert rail.RAIL_PARAM_NAMES is L.RAIL_PARAM_NAMES
+    assert RAIL_PARAM_NAMES is L.RAIL_PARAM_NAMES
     assert creep.METHODS is L.CREEP_METHOD_NAMES
     assert excitation.TIME_ROWS is L.TIME_ROWS and irregularity.SPACE_ROWS is L.SPACE_ROWS
     p = rail.RAIL_60KG.kernel_params()
@@ -111,7 +112,8 @@ def test_geometry_table_rows_follow_the_field_names():
 
 
 def test_trajectory_file_labels_the_kernel_parameters(tmp_path):
-    from derail.run.simulate import read_result, simulate
+    from derail.run.result import read_result
+    from derail.run.simulate import simulate
 
     res = simulate({"duration": 0.01})
     path = res.to_hdf5(tmp_path / "run.h5")

@@ -9,7 +9,8 @@ from .figure_text import _check, text_problems  # noqa: F401
 
 def test_uncertainty_figures(drawn, tmp_path, monkeypatch):
     from derail.plot import band_figures
-    from derail.studies.uncertainty import PAPER_POINTS, fragility
+    from derail.studies.uncertainty.band import fragility
+    from derail.studies.uncertainty.uncertainty_file import PAPER_POINTS
 
     f = [0.5, 0.75, 1.0, 1.25, 1.5, 1.75, 2.0, 2.25, 2.5, 2.75, 3.0]
     rng = np.random.default_rng(2)
@@ -33,7 +34,7 @@ def test_uncertainty_figures(drawn, tmp_path, monkeypatch):
 
 
 def figures_point(f, lim):
-    from derail.studies.points import CurvePoint
+    from derail.studies.engine.points import CurvePoint
 
     return CurvePoint(frequency_hz=f, limit_amplitude_m=lim, mode="mounting", wheel=2,
                       rocking=False, non_monotonic=False, method="margin")

@@ -3,9 +3,9 @@
 import dataclasses
 
 from derail.plot.calibration_figure import calibration_figure
-from derail.studies import calibrate as cal
+from derail.studies.calibration import calibrate as cal
 
-from ..studies.test_calibrate import _co
+from ..studies.calibration.test_calibrate import _co
 
 
 def test_the_figure_is_drawn_with_and_without_an_accepted_car(tmp_path):

@@ -9,7 +9,7 @@ from .figure_text import _check, text_problems  # noqa: F401
 
 def test_geometry_and_limit_curve_figures(drawn, tmp_path):
     from derail.contact.geometry import TrackSetup, contact_tables
-    from derail.studies.points import CurvePoint, CurveRun
+    from derail.studies.engine.points import CurvePoint, CurveRun
 
     inputs.geometry_figure(contact_tables(TrackSetup(wheel="shinkansen", rail="jis60",
                                                       wheel_radius=0.43)), tmp_path / "g.png")
@@ -37,7 +37,7 @@ def test_compared_curves_each_in_its_colour_and_a_lone_point_drawn(drawn, tmp_pa
     others is named at the top edge when the axis is set to them (the paper's Fig. 14)."""
     from matplotlib.colors import to_hex
 
-    from derail.studies.points import CurvePoint
+    from derail.studies.engine.points import CurvePoint
 
     def pt(f, lim, mono=False):
         return CurvePoint(frequency_hz=f, limit_amplitude_m=lim, mode="jumping", wheel=3,

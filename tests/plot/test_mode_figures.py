@@ -9,7 +9,7 @@ from .figure_text import _check, text_problems  # noqa: F401
 
 @pytest.mark.slow
 def test_modes_figure(drawn, tmp_path):
-    from derail.studies.modes import linear_model, natural_modes
+    from derail.studies.analyses.modes import linear_model, natural_modes
 
     modes.modes_figure(natural_modes(linear_model()), tmp_path / "m.png")
     _check(drawn)

@@ -18,7 +18,7 @@ def test_tornado_figure(drawn, tmp_path):
 
 
 def _scale_points():
-    from derail.studies.points import ScalePoint
+    from derail.studies.engine.points import ScalePoint
 
     return [ScalePoint(polarity=p, critical_scale=1.2 + 0.3 * t, safe_scale=1.1, mode="jumping",
                        rocking=False, wheel=6, time_s=8.4, period_s=t, ground_pga_m_s2=9.8,
@@ -65,7 +65,7 @@ def test_a_mirror_image_is_not_drawn_as_a_run_of_its_own(drawn, tmp_path):
     import dataclasses
 
     from derail.run.scenario import SCENARIO_DIR
-    from derail.studies.record_limit import mirrored
+    from derail.studies.records.record_limit import mirrored
     from derail.track import excitation as ex
 
     rec = ex.process_record(ex.read_record(SCENARIO_DIR.parent / "records" / "kobe_kjma_rsn1106"

@@ -7,7 +7,8 @@ import re
 import pytest
 
 from derail.errors import InputError
-from derail.report.paper import READ_ONLY, STUDIES, run_report
+from derail.report.paper import run_report
+from derail.report.paper_studies import READ_ONLY, STUDIES
 
 pytestmark = pytest.mark.slow  # whole commands, reports and clusters
 

@@ -9,15 +9,12 @@ import pytest
 
 from derail.errors import InputError
 from derail.kernels import layout as L
-from derail.run.simulate import (
-    build_model,
-    evaluate,
-    load_scenario,
-    read_result,
-    simulate,
-    static_equilibrium,
-)
-from derail.vehicle.parameters import DOF_NAMES, GRAVITY, N_DOF, STATE_NAMES, load_vehicle
+from derail.kernels.layout import DOF_NAMES, N_DOF, STATE_NAMES
+from derail.run.assembly import build_model, evaluate, static_equilibrium
+from derail.run.result import read_result
+from derail.run.scenario import load_scenario
+from derail.run.simulate import simulate
+from derail.vehicle.parameters import GRAVITY, load_vehicle
 
 WAVE = {"type": "artificial", "amplitude": 0.2, "frequency": 1.5, "t_start": 0.3}
 
@@ -262,7 +259,7 @@ def test_trajectory_file(tmp_path):
 def test_kobe_scenario_runs():
     """The paper's earthquake scenario runs from the repository as it stands (its records are
     in data/records) to its end or to a derailment."""
-    from derail.run.simulate import SCENARIO_DIR
+    from derail.run.scenario import SCENARIO_DIR
 
     res = simulate(load_scenario(SCENARIO_DIR / "kobe_200kmh.toml"))
     assert res.status in (0, 1)

@@ -14,7 +14,10 @@ from derail.kernels import layout as L
 from derail.kernels.dynamics import stopper_force
 from derail.run.assembly import build_model, static_equilibrium
 from derail.run.simulate import simulate
-from derail.studies import limit_curve as lc
+from derail.studies.curves import limit_curve as lc
+from derail.studies.curves.curve_options import CurveOptions
+from derail.studies.engine import fields
+from derail.studies.engine.runners import WaveRunner
 from derail.vehicle.criteria import JUMP_LOAD_SHARE, climb_end, overturning_roll
 from derail.vehicle.parameters import GRAVITY, load_vehicle
 
@@ -210,10 +213,10 @@ def test_mode_is_stable_above_the_limit():
     precede.
     The limits come from the default search to 12 mm (the label, not the limit, is under
     test)."""
-    freqs = lc.parse_frequencies("0.5:3.0:0.25")
-    opts = lc.CurveOptions(frequencies=freqs, tol_m=12e-3, check_monotonic=False)
+    freqs = fields.parse_frequencies("0.5:3.0:0.25")
+    opts = CurveOptions(frequencies=freqs, tol_m=12e-3, check_monotonic=False)
     points = lc.limit_curve(opts, workers=2)
-    ev = lc.WaveRunner(opts.validated())
+    ev = WaveRunner(opts.validated())
     from concurrent.futures import ThreadPoolExecutor
 
     probes = [(p, d) for p in points for d in (1e-3, 2e-3, 5e-3)]
@@ -255,12 +258,12 @@ def test_the_rocking_flag_is_in_every_output(tmp_path):
     import h5py
 
     from derail.run.result import read_result
-    from derail.studies.curve_file import read_curve, to_csv
+    from derail.studies.curves.curve_file import read_curve, to_csv
 
     res = simulate(_wave_scenario(0.070, frequency=2.5))
     assert res.derailed and res.derail_rocking and "(rocking)" in res.message
     assert read_result(res.to_hdf5(tmp_path / "run.h5")).derail_rocking
-    opts = lc.CurveOptions(frequencies=[2.5], tol_m=0.01, amp_max_m=0.2, check_monotonic=False)
+    opts = CurveOptions(frequencies=[2.5], tol_m=0.01, amp_max_m=0.2, check_monotonic=False)
     points = lc.limit_curve(opts, tmp_path / "curve.h5", workers=1)
     assert points[0]["rocking"] is True
     with h5py.File(tmp_path / "curve.h5") as h:

@@ -4,7 +4,8 @@ tests."""
 import pytest
 
 from derail.run.scenario import SCENARIO_DIR
-from derail.studies.record_limit import RecordOptions, record_limit
+from derail.studies.records.record_limit import record_limit
+from derail.studies.records.record_options import RecordOptions
 
 RECORDS = SCENARIO_DIR.parent / "records" / "kobe_kjma_rsn1106"
 NS = RECORDS / "RSN1106_KOBE_KJM000.AT2"

@@ -20,8 +20,10 @@ ROOT = PACKAGE.parent
 KERNELS = PACKAGE / "kernels"
 ALLOWED = {"numpy", "numba", "math"}
 #: the decorator module reads NUMBA_DISABLE_JIT to give plain functions without importing
-#: Numba (``derail creep``); no kernel does I/O
-ALSO_ALLOWED = {"derail.kernels._jit": {"os"}}
+#: Numba (``derail creep``); the cache's locator names its folder by the kernels' source;
+#: no kernel does I/O
+ALSO_ALLOWED = {"derail.kernels._jit": {"os"},
+                "derail.kernels._cache": {"os", "hashlib", "pathlib", "functools", "sys"}}
 MAX_MODULE_LINES = 600
 #: a study is a short definition over the engine (issue 37)
 MAX_STUDY_MODULE_LINES = 350
@@ -93,10 +95,10 @@ def test_module_and_function_sizes():
 def test_studies_are_short_and_sweep_only_through_the_engine():
     """Every study module is a short definition over the engine, and only the engine hands
     tasks to the executor: there is one sweep driver."""
-    for path in sorted((PACKAGE / "studies").glob("*.py")):
+    for path in sorted((PACKAGE / "studies").rglob("*.py")):
         text = path.read_text()
         assert len(text.splitlines()) <= MAX_STUDY_MODULE_LINES, path.name
-        if path.name not in ("engine.py", "executor.py"):
+        if path.name not in ("driver.py", "executor.py"):
             assert ".map(" not in text, f"{path.name} drives the executor itself"
             assert "import derail.plot" not in text and "from derail.plot" not in text
 
@@ -131,3 +133,45 @@ def test_every_module_has_its_test_module():
         if not want.exists():
             missing.append(str(want.relative_to(ROOT)))
     assert not missing, f"modules without their test module: {missing}"
+
+
+def _top_level_names(path: Path) -> tuple:
+    """(names a module defines at its top level, names it imports there)."""
+    defined, imported = set(), set()
+    for node in ast.parse(path.read_text()).body:
+        for n in [node] + [s for s in ast.walk(node) if isinstance(node, ast.If | ast.Try)]:
+            if isinstance(n, ast.FunctionDef | ast.AsyncFunctionDef | ast.ClassDef):
+                defined.add(n.name)
+            elif isinstance(n, ast.Assign | ast.AnnAssign):
+                targets = n.targets if isinstance(n, ast.Assign) else [n.target]
+                defined |= {t.id for tgt in targets for t in ast.walk(tgt)
+                            if isinstance(t, ast.Name)}
+            elif isinstance(n, ast.ImportFrom | ast.Import):
+                imported |= {a.asname or a.name for a in n.names}
+    return defined, imported
+
+
+def test_each_name_has_one_import_path():
+    """A name is imported from the module that defines it, never through one that imports it
+    (a re-export gives a name two paths, and a monkeypatch of one misses the other). The
+    package's lazy API (``from derail import limit_curve``) and the CLI's app are the two
+    places that stand for others."""
+    stand_for_others = {"derail", "derail.cli"}
+    files = [p for d in ("derail", "tests", "scripts", "benchmarks")
+             for p in sorted((ROOT / d).rglob("*.py"))]
+    bad = []
+    for path in files:
+        for node in ast.walk(ast.parse(path.read_text())):
+            if not (isinstance(node, ast.ImportFrom) and node.level == 0 and node.module
+                    and node.module.split(".")[0] == "derail"
+                    and node.module not in stand_for_others):
+                continue
+            base = ROOT.joinpath(*node.module.split("."))
+            source = base / "__init__.py" if base.is_dir() else base.with_suffix(".py")
+            defined, _ = _top_level_names(source)
+            for a in node.names:
+                if a.name not in defined and not (base / f"{a.name}.py").exists() and not (
+                        base / a.name / "__init__.py").exists():
+                    bad.append(f"{path.relative_to(ROOT)}:{node.lineno}: {a.name} from "
+                               f"{node.module}")
+    assert not bad, bad

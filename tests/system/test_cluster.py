@@ -14,7 +14,9 @@ from pathlib import Path
 
 import pytest
 
-from derail.studies import limit_curve as lc
+from derail.studies.curves import curve_file
+from derail.studies.curves import limit_curve as lc
+from derail.studies.curves.curve_options import CurveOptions
 
 pytestmark = pytest.mark.slow  # whole commands, reports and clusters
 
@@ -23,7 +25,7 @@ DASK = Path(sys.executable).with_name("dask")
 
 
 def _opts():
-    return lc.CurveOptions(frequencies=[2.0, 2.5, 3.0], amp_max_m=0.4, tol_m=0.05,
+    return CurveOptions(frequencies=[2.0, 2.5, 3.0], amp_max_m=0.4, tol_m=0.05,
                            check_monotonic=False)
 
 
@@ -107,7 +109,7 @@ def test_killed_worker_costs_only_its_task(cluster, threaded, tmp_path):
     pts = lc.limit_curve(_opts(), tmp_path / "k.h5", scheduler=addr, progress=progress)
     assert killed and killed[0].poll() is not None
     assert _strip(pts) == _strip(threaded)
-    assert _strip(lc.read_curve(tmp_path / "k.h5")["points"]) == _strip(threaded)
+    assert _strip(curve_file.read_curve(tmp_path / "k.h5")["points"]) == _strip(threaded)
 
 
 def _one_worker_cluster(tmp_path):
@@ -156,5 +158,5 @@ def test_a_lost_node_stops_the_sweep_in_one_line(tmp_path, kill):
     assert proc.returncode == 2, stderr
     assert len(lines) == 1 and addr in lines[0] and "Traceback" not in stderr, stderr
     assert "not finished" in lines[0] and "unexpected" not in lines[0]
-    kept = lc.read_curve(out / "limit_curve.h5")["points"]
+    kept = curve_file.read_curve(out / "limit_curve.h5")["points"]
     assert 1 <= len(kept) < 3

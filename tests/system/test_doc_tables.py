@@ -122,8 +122,8 @@ def test_the_default_curve_table_is_the_golden_curve():
 def test_the_mounting_table_holds_what_the_command_gives():
     """One value of docs/mounting.md's table, rerun as `derail mounting` runs it: the default
     creep at mu 0.25 and +0.03 rad."""
-    from derail.studies import mounting as mt
-    from derail.studies.options import parse_frequencies
+    from derail.studies.analyses import mounting as mt
+    from derail.studies.engine.fields import parse_frequencies
 
     a = next(x for x in parse_frequencies("-0.05:0.05:0.01") if abs(x - 0.03) < 1e-9)
     (rec,) = mt.sweep([a], (0.25,), workers=1)

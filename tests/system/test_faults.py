@@ -219,7 +219,7 @@ def test_two_sweeps_into_one_folder_the_second_refuses(tmp_path):
     assert second.returncode == 2 and "in use by another derail command" in second.stderr
     _, err = first.communicate(timeout=300)
     assert first.returncode == 0, err
-    from derail.studies.curve_file import read_curve
+    from derail.studies.curves.curve_file import read_curve
 
     assert [p.frequency_hz for p in read_curve(out / "limit_curve.h5")["points"]] == [1.0, 2.5]
 
@@ -244,10 +244,11 @@ def _edit_points(path, edit, redigest):
 @pytest.mark.parametrize("redigest, why", [(False, "do not match their stored digest"),
                                            (True, "no derailing run at the stored limit")])
 def test_an_altered_stored_limit_is_refused_not_resumed(tmp_path, redigest, why):
-    from derail.studies import limit_curve as lc
+    from derail.studies.curves import limit_curve as lc
+    from derail.studies.curves.curve_options import CurveOptions
 
     def opts():
-        return lc.CurveOptions(frequencies=[3.0], tol_m=0.1, amp_max_m=0.2, check_monotonic=False)
+        return CurveOptions(frequencies=[3.0], tol_m=0.1, amp_max_m=0.2, check_monotonic=False)
 
     path = tmp_path / "c.h5"
     (pt,) = lc.limit_curve(opts(), path, workers=1)
@@ -343,7 +344,7 @@ def _server(reply: bytes | None):
                                         (b"\xff" * 64, "answered, but not as a Dask")])
 def test_a_scheduler_that_does_not_speak_dask_is_refused_on_time(tmp_path, monkeypatch,
                                                                   reply, why):
-    from derail.studies import executor
+    from derail.studies.engine import executor
 
     monkeypatch.setattr(executor, "CONNECT_TIMEOUT", 2.0)
     srv, conns = _server(reply)
@@ -395,7 +396,7 @@ def test_messages_name_the_real_cause(tmp_path, make, args, says):
 def test_implausible_values_are_said_not_refused():
     from derail.errors import PlausibilityWarning
     from derail.run.scenario import load_scenario
-    from derail.studies.options import CurveOptions
+    from derail.studies.curves.curve_options import CurveOptions
     from derail.vehicle.parameters import load_vehicle
 
     with pytest.warns(PlausibilityWarning, match="track.friction = 1.5"):

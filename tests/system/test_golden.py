@@ -11,9 +11,11 @@ GOLDEN = Path(__file__).resolve().parent / "golden" / "default_curve.json"
 
 
 def _curve():
-    from derail.studies import limit_curve as lc
+    from derail.studies.curves import limit_curve as lc
+    from derail.studies.curves.curve_options import CurveOptions
+    from derail.studies.engine import fields
 
-    opts = lc.CurveOptions(frequencies=lc.parse_frequencies("0.5:3.0:0.25"))
+    opts = CurveOptions(frequencies=fields.parse_frequencies("0.5:3.0:0.25"))
     return lc.limit_curve(opts, workers=2)
 
 

@@ -9,9 +9,9 @@ import subprocess
 import sys
 from pathlib import Path
 
-from derail import _numba_cache
 from derail.cli import util
 from derail.contact.creep import creep_force
+from derail.kernels import _cache as _numba_cache
 
 ARGS = ["--a", "0.006", "--b", "0.004", "--normal-force", "1e5", "--eta", "1e-3",
         "--phi", "0.5", "--json"]

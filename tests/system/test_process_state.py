@@ -56,7 +56,7 @@ def test_a_study_on_a_local_cluster_changes_no_process_state():
     what distributed changes for any cluster (its nanny's variables), no logger level and
     no signal handler."""
     ours = _changes("""
-from derail.studies.executor import Executor
+from derail.studies.engine.executor import Executor
 ex = Executor(scheduler="local")
 got = sorted(r for _, r in ex.map(abs, [-1, -2], remote=lambda t: (abs, t)))
 assert got == [1, 2], got

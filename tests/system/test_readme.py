@@ -79,8 +79,8 @@ def test_the_readme_python_runs(clone_dir):
 
 @pytest.fixture(scope="module")
 def kobe_file(tmp_path_factory):
-    from derail.run.scenario import SCENARIO_DIR
-    from derail.run.simulate import load_scenario, simulate
+    from derail.run.scenario import SCENARIO_DIR, load_scenario
+    from derail.run.simulate import simulate
 
     path = tmp_path_factory.mktemp("kobe") / "kobe.h5"
     res = simulate(load_scenario(SCENARIO_DIR / "kobe_200kmh.toml"), duration_s=3.0)

@@ -17,9 +17,11 @@ from typer.testing import CliRunner
 from derail.cli import app
 from derail.contact.creep import creep_force
 from derail.errors import InputError
-from derail.studies import limit_curve as lc
+from derail.studies.curves import curve_file
+from derail.studies.curves import limit_curve as lc
+from derail.studies.curves.curve_options import CurveOptions
 
-from ..studies.test_limit_curve import _strip
+from ..studies.curves.test_limit_curve import _strip
 
 runner = CliRunner()
 # a small curve that still takes several seconds (its 1 Hz runs are long), so that a signal
@@ -29,7 +31,7 @@ CURVE_ARGS = ["--frequencies", "1.0,2.5,3.0", "--tol", "0.05", "--amp-max", "0.2
 
 def _cli_opts():
     """The CurveOptions the CLI builds from CURVE_ARGS (same key, same numbers)."""
-    return lc.CurveOptions(frequencies=[1.0, 2.5, 3.0], tol_m=0.05, amp_max_m=0.2,
+    return CurveOptions(frequencies=[1.0, 2.5, 3.0], tol_m=0.05, amp_max_m=0.2,
                            scenario={"vehicle": {"name": "shinkansen"},
                                      "track": {"wheel": "shinkansen", "rail": "jis60"}})
 
@@ -110,7 +112,7 @@ def test_sigint_keeps_only_finished_points_and_resumes_exactly(tmp_path, referen
     assert "interrupted" in stderr and "Traceback" not in stderr
     if path.exists():
         assert str(path) in stderr
-        kept = _comparable(lc.read_curve(path)["points"])
+        kept = _comparable(curve_file.read_curve(path)["points"])
         assert len(kept) < len(reference)
         assert all(p in reference for p in kept)  # never a point of an interrupted run
     else:
@@ -118,7 +120,7 @@ def test_sigint_keeps_only_finished_points_and_resumes_exactly(tmp_path, referen
     done = subprocess.run(cmd, capture_output=True, text=True, timeout=300,
                           preexec_fn=_default_sigint)
     assert done.returncode == 0, done.stderr
-    assert _comparable(lc.read_curve(path)["points"]) == reference
+    assert _comparable(curve_file.read_curve(path)["points"]) == reference
 
 
 @pytest.mark.slow
@@ -134,13 +136,13 @@ def test_sigkill_leaves_a_valid_file_with_every_finished_point(tmp_path, referen
     proc.kill()
     proc.wait()
     assert path.exists()
-    kept = _comparable(lc.read_curve(path)["points"])
+    kept = _comparable(curve_file.read_curve(path)["points"])
     assert 1 <= len(kept) and all(p in reference for p in kept)
     assert not list(out.glob("*.tmp"))  # no half-written file left behind
 
 
 def _one_frequency(vehicle):
-    return lc.CurveOptions(frequencies=[3.0], tol_m=0.1, amp_max_m=0.2, check_monotonic=False,
+    return CurveOptions(frequencies=[3.0], tol_m=0.1, amp_max_m=0.2, check_monotonic=False,
                            scenario={"vehicle": {"name": str(vehicle)}})
 
 

@@ -12,7 +12,7 @@ from derail.errors import InputError
 from derail.kernels import dynamics as kv
 from derail.kernels import layout as L
 from derail.run.assembly import build_model
-from derail.studies.modes import linear_model, natural_modes
+from derail.studies.analyses.modes import linear_model, natural_modes
 from derail.vehicle.parameters import VEHICLE_DIR, body_layout, load_vehicle, suspension_elements
 from derail.vehicle.plane_models import build3, build9
 

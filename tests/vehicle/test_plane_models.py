@@ -58,10 +58,11 @@ def test_options_reach_the_plane_models():
 @pytest.mark.parametrize("kw, text", [({"guard": True}, "guard"),
                                       ({"vertical_ratio": 0.5}, "vertical")])
 def test_plane_models_refuse_options_they_would_ignore(kw, text):
-    from derail.studies import limit_curve as lc
+    from derail.studies.curves.curve_options import CurveOptions
+    from derail.studies.engine.runners import WaveRunner
 
     with pytest.raises(InputError, match=text):
-        lc.WaveRunner(lc.CurveOptions(frequencies=[1.5], model="3dof", **kw))
+        WaveRunner(CurveOptions(frequencies=[1.5], model="3dof", **kw))
 
 
 def test_quasi_static_q_over_p_by_hand(model):
@@ -107,11 +108,12 @@ def test_quasi_static_q_over_p_by_hand(model):
 @pytest.mark.slow
 def test_3dof_curve_below_the_39dof_curve():
     """The paper: direct simulation gives higher limits than the indirect plane model."""
-    from derail.studies import limit_curve as lc
+    from derail.studies.curves import limit_curve as lc
+    from derail.studies.curves.curve_options import CurveOptions
 
     opts = dict(frequencies=[1.5], tol_m=0.01, amp_max_m=0.4, check_monotonic=False)
-    p3 = lc.limit_curve(lc.CurveOptions(model="3dof", **opts), workers=1)[0]
-    p39 = lc.limit_curve(lc.CurveOptions(**opts), workers=1)[0]
+    p3 = lc.limit_curve(CurveOptions(model="3dof", **opts), workers=1)[0]
+    p39 = lc.limit_curve(CurveOptions(**opts), workers=1)[0]
     assert p3["mode"] in ("unloading", "Q/P")
     assert p3["limit_amplitude_m"] < p39["limit_amplitude_m"]
 
@@ -156,7 +158,7 @@ def test_the_papers_qp_criterion_for_the_plane_models(m39):
     load cut to 1 N (so that a wheel's load is at or below zero whenever it unloads), a
     limit of 99 still derails on the first such instant, as Q/P, and does not without the
     rule. The 39-DOF model refuses the option (it detects the derailment itself)."""
-    from derail.studies import limit_curve as lc
+    from derail.studies.curves.curve_options import CurveOptions
     from derail.track import excitation as ex
 
     base = build3(m39)
@@ -183,7 +185,7 @@ def test_the_papers_qp_criterion_for_the_plane_models(m39):
     light[L.PL_QP_ZERO_LOAD] = 0.0
     assert not wave(paper, 0.1, light)["derailed"]
     with pytest.raises(InputError, match="`qp_limit`"):
-        lc.CurveOptions(frequencies=[1.5], qp_limit=2.0).validated()
+        CurveOptions(frequencies=[1.5], qp_limit=2.0).validated()
     with pytest.raises(InputError, match="`qp_limit`"):
-        lc.CurveOptions(frequencies=[1.5], model="3dof", qp_limit=-1.0).validated()
-    lc.CurveOptions(frequencies=[1.5], model="3dof", qp_limit=2.0).validated()
+        CurveOptions(frequencies=[1.5], model="3dof", qp_limit=-1.0).validated()
+    CurveOptions(frequencies=[1.5], model="3dof", qp_limit=2.0).validated()

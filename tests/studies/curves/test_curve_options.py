@@ -1,0 +1,38 @@
+"""The curve's options: bounded searches, the API checked like the CLI, frequencies the wave
+resolves."""
+
+import pytest
+from typer.testing import CliRunner
+
+from derail.cli import app
+from derail.errors import InputError
+from derail.studies.curves.curve_options import CurveOptions
+
+
+def test_a_search_is_bounded():
+    with pytest.raises(InputError, match="`tol_m`"):
+        CurveOptions(frequencies=[1.5], tol_m=1e-300).validated()
+    CurveOptions(frequencies=[1.5], tol_m=1e-5).validated()
+
+
+@pytest.mark.parametrize("field, value", [("guard", "false"), ("check_monotonic", 1),
+                                          ("frequencies", "1.5"), ("frequencies", 1.5),
+                                          ("frequencies", ["1.5"]), ("scenario", "x")])
+def test_api_options_are_checked_like_the_cli(field, value):
+    """CurveOptions(guard="false") switched the guard on, frequencies="1.5" was read one
+    character at a time: the API's types are checked (issue 40)."""
+    with pytest.raises(InputError, match=field):
+        CurveOptions(**{"frequencies": [1.5], field: value}).validated()
+
+
+def test_a_curve_frequency_its_wave_cannot_resolve_is_refused():
+    """--frequencies 1000 ran, diverged and advised a setting the command lacks; the curve's
+    wave is sampled every 1 ms, so 50 Hz is the most it resolves at 20 samples a period."""
+    CurveOptions(frequencies=[50.0]).validated()
+    with pytest.raises(InputError, match="at most 50 Hz"):
+        CurveOptions(frequencies=[1.0, 1000.0]).validated()
+    res = runner.invoke(app, ["limit-curve", "--frequencies", "1000", "--quiet"])
+    assert res.exit_code == 2 and "50 Hz" in res.stderr and "dt_tread" not in res.stderr
+
+
+runner = CliRunner()
