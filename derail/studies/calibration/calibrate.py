@@ -144,8 +144,9 @@ def calibrate(co: CalibrationOptions, out=None, *, workers=None, scheduler=None,
         done = dict(st.points) if st is not None else {}
         read = set(done)
         nominal_vals = from_unit(veh, [], [])
-        said = {"read back": len(read)}  # said once, by the first sweep
-        _run(co, executor, st, done, [(NOMINAL, nominal_vals)], {}, total, progress, said)
+        # the cars read back are said once, by the first sweep
+        note = f"{len(read)} of {total} cars read back" if read else ""
+        _run(co, executor, st, done, [(NOMINAL, nominal_vals)], {}, total, progress, note)
         if diverged(done[NOMINAL]):
             raise InputError(f"the nominal car's runs diverged ({diverged(done[NOMINAL])}): "
                              "a calibration needs its own car to run", path=co.targets)
@@ -155,7 +156,7 @@ def calibrate(co: CalibrationOptions, out=None, *, workers=None, scheduler=None,
         design = hypercube(len(names), co.samples, co.seed)
         for w in range(co.waves + 1):
             cars = [((w, i), from_unit(veh, names, row)) for i, row in enumerate(design)]
-            _run(co, executor, st, done, cars, guesses, total, progress, said)
+            _run(co, executor, st, done, cars, guesses, total, progress, "")
             cases = [done[k] for k in sorted(done)  # what wave w knew, of the cars that ran
                      if k[0] <= w and not diverged(done[k])]
             x = np.array([to_unit(veh, names, c.values) for c in cases])
@@ -185,9 +186,9 @@ def _finite(y, spec):
     return np.where(np.isfinite(y), y, top)
 
 
-def _run(co, executor, st, done, cars, guesses, total, progress, said) -> None:
+def _run(co, executor, st, done, cars, guesses, total, progress, note) -> None:
     """The cars not yet done, each one task, into the store and ``done``; a car read back
-    must be the one the design asks for."""
+    must be the one the design asks for. ``note``: the progress line the sweep starts with."""
     for key, vals in cars:
         if key in done and done[key].values != vals:
             raise InputError(f"holds wave {key[0]}, car {key[1]} with other values than the "
@@ -215,8 +216,6 @@ def _run(co, executor, st, done, cars, guesses, total, progress, said) -> None:
         who = "nominal car" if c.wave < 0 else f"wave {c.wave}, car {c.index + 1}"
         return f"{who}: {outs}"
 
-    n, said["read back"] = said["read back"], 0
-    note = f"{n} of {total} cars read back" if n else ""
     done.update(sweep(executor, todo, solve, remote, store=st, key=lambda c: c.key,
                       total=total, progress=progress, describe=describe, known=done,
                       read_back_note=note))
