@@ -115,6 +115,7 @@ def default_curve_table(points=None) -> str:
     defaults), from its points (default: the curve computed now, 25 s on two cores)."""
     import math
 
+    from derail.constants import GRAVITY
     from derail.run.simulate import outcome_name
     from derail.studies.curves import limit_curve as lc
     from derail.studies.curves.curve_options import CurveOptions
@@ -128,7 +129,7 @@ def default_curve_table(points=None) -> str:
     for p in points:
         f, a = p["frequency_hz"], p["limit_amplitude_m"]
         load = "-" if p["mode"] == "overturning" else f"{p['mode_load']:.2f}"
-        acc = (2 * math.pi * f) ** 2 * a / 9.80665
+        acc = (2 * math.pi * f) ** 2 * a / GRAVITY
         lines.append(f"| {_hz(f)} | {a * 1e3:.0f} | {outcome_name(p['mode'], p['rocking'])} | "
                      f"{load} | {p['max_q_over_p']:.2f} | {p['max_q_over_p_15ms']:.2f} | "
                      f"{p['max_lift_m'] * 1e3:.0f} | {p['side_lift_m'] * 1e3:.0f} | "

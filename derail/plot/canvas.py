@@ -5,8 +5,6 @@ from __future__ import annotations
 
 from pathlib import Path
 
-G = 9.80665  # standard gravity [m/s^2]
-
 
 class _Figures:
     """Figures without pyplot: a ``matplotlib.figure.Figure`` drawn by Agg when saved (no

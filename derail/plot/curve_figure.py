@@ -6,7 +6,8 @@ from pathlib import Path
 
 import numpy as np
 
-from derail.plot.canvas import G, _plt, _save
+from derail.constants import GRAVITY
+from derail.plot.canvas import _plt, _save
 
 #: markers and colours of the derailment modes (also readable in greyscale by the marker)
 MODE_MARKS = {"jumping": ("^", "C3"), "mounting": ("s", "C0"), "overturning": ("D", "C1"),
@@ -102,7 +103,7 @@ def limit_curve_figure(points, path, title="", others=None, paper_points=(),
     ax.set_ylabel("amplitude of the shaking (0-peak) [mm]")
     ax.grid(alpha=0.3)
     if f.size:  # the limit's peak acceleration (2 pi f)^2 A, in g
-        acc = (2 * np.pi * f) ** 2 * lim / 1000 / G
+        acc = (2 * np.pi * f) ** 2 * lim / 1000 / GRAVITY
         ax2 = ax.twinx()
         ax2.plot(f, acc, color="C7", lw=0.9, ls=ACCELERATION_STYLE,
                  marker="_" if one else None, ms=14,

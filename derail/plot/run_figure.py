@@ -6,7 +6,8 @@ from pathlib import Path
 
 import numpy as np
 
-from derail.plot.canvas import G, _plt, _save
+from derail.constants import GRAVITY
+from derail.plot.canvas import _plt, _save
 
 RUN_PANELS = ("lateral", "acceleration", "y_wr", "load", "qp", "lift", "roll", "offset")
 DEFAULT_RUN_PANELS = ("lateral", "y_wr", "load", "qp", "lift", "roll")
@@ -111,7 +112,7 @@ def trajectory_figure(result, path, wheelset: int | None = None, panels=None,
                 truck = j // 2
                 half = par["vehicle"]["truck.half_centre_distance"] * (1 - 2 * truck)
                 vy = col("body_y_dot") + half * col("body_yaw_dot")
-                ax.plot(t, np.gradient(vy, t) / G, color="k", lw=0.8,
+                ax.plot(t, np.gradient(vy, t) / GRAVITY, color="k", lw=0.8,
                         label=f"over truck {truck + 1}")
             ax.set_ylabel("car body lateral\nacceleration [g]")
         elif name == "y_wr":

@@ -68,6 +68,15 @@ STEP_WALL_S = 25e-6
 HOLD_VALUE_WALL_S = 1e-9
 
 
+def overturned(y, par) -> bool:
+    """True once the car body has rolled past its overturning roll: the kernels' own rule
+    (``kernels.outcome.overturning``), called on a state ``y``."""
+    from derail.kernels.outcome import overturning
+
+    return bool(overturning(np.ascontiguousarray(y, dtype=np.float64), par)
+                != L.OVERTURN_NONE)
+
+
 def _integrate(model: Model, y, t_end, progress, stop) -> _Run:
     """Run the compiled loop in chunks of whole output intervals (about 1 s of simulated time
     each), so that a progress bar moves and Ctrl-C or ``stop`` (a threading.Event) ends the run
@@ -126,7 +135,7 @@ def _integrate(model: Model, y, t_end, progress, stop) -> _Run:
         if after > 0.0 and run.status == L.STATUS_DERAILED:  # on until t_derail + after,
             # unless the loop stopped inside this chunk: the body past its overturning roll
             last = (k1 < n_more and run.info[L.I_TIME] + after > k1 * dt + 0.5 * dt
-                    and not abs(y[L.body_dof_slot(L.CB_ROLL)]) > model.par[L.P_ROLL_LIMIT])
+                    and not overturned(y, model.par))
         # the last record of a chunk is the first of the next: keep it once
         run.n += got - 1 if last else got
         if progress is not None:
@@ -168,8 +177,8 @@ def post_derailment(run: _Run, model: Model, y_end) -> dict:
     worst = int(np.argmax([w[0] for w in ws]))
     # the run ends early once the body has rolled past its overturning roll (its derailment
     # itself, or later): not contained
-    overturned = bool(int(run.info[L.I_MODE]) == L.MODE_OVERTURNING
-                      or abs(y_end[L.body_dof_slot(L.CB_ROLL)]) > model.par[L.P_ROLL_LIMIT])
+    over = bool(int(run.info[L.I_MODE]) == L.MODE_OVERTURNING
+                or overturned(y_end, model.par))
     out = {"after_s": float(model.scenario.data["solver"]["after_derailment"]),
            "until_s": float(t[-1]),
            "wheelset_offset_m": [w[0] for w in ws], "wheelset_offset_time_s": [w[1] for w in ws],
@@ -177,10 +186,10 @@ def post_derailment(run: _Run, model: Model, y_end) -> dict:
            "body_offset_m": body_peak[0], "body_offset_time_s": body_peak[1],
            "body_roll_rad": roll_peak[0], "body_roll_time_s": roll_peak[1],
            "max_bed_force_N": float(max(0.0, np.max(run.indices[:, L.IX_BED_MAX]))),
-           "guides": bool(model.par[L.P_GUIDE_ON] > 0.0), "overturned": overturned,
+           "guides": bool(model.par[L.P_GUIDE_ON] > 0.0), "overturned": over,
            "containment_offset_m": limit,
            "contained": (None if limit <= 0.0 else
-                         bool(max(w[0] for w in ws) <= limit and not overturned))}
+                         bool(max(w[0] for w in ws) <= limit and not over))}
     return out
 
 

@@ -23,11 +23,11 @@ from pathlib import Path
 
 import numpy as np
 
+from derail.constants import GRAVITY
 from derail.errors import InputError, implausible, require_finite, require_positive
 from derail.io import read_lines
 from derail.kernels import layout
 
-G = 9.80665  # m/s^2 per g
 GAL = 0.01   # m/s^2 per gal
 
 
@@ -157,7 +157,7 @@ def wave_plausible(name: str, frequency_hz: float, amplitude_m: float | None = N
                     "frequency a few centimetres are already several g of shaking")
     if amplitude_m is not None:
         acceleration_plausible(f"the peak acceleration of {name} at {frequency_hz:g} Hz in g",
-                               (2 * math.pi * frequency_hz) ** 2 * abs(amplitude_m) / G)
+                               (2 * math.pi * frequency_hz) ** 2 * abs(amplitude_m) / GRAVITY)
 
 
 def acceleration_plausible(name: str, g: float) -> None:
@@ -212,7 +212,7 @@ def read_at2(path) -> Record:
     if not np.all(np.isfinite(vals)):
         k = int(np.flatnonzero(~np.isfinite(vals))[0])
         raise InputError(f"value {k + 1} is not finite", path=where)
-    return Record(vals * G, dt, name=lines[1].strip(), source=where,
+    return Record(vals * GRAVITY, dt, name=lines[1].strip(), source=where,
                   component=lines[1].rsplit(",", 1)[-1].strip())
 
 
@@ -271,7 +271,7 @@ def read_csv_record(path) -> Record:
         raise InputError("empty record file", path=where)
     header_no, header = body[0]
     cols = [c.strip().lower() for c in header.split(",")]
-    units = {"acc_m_s2": 1.0, "acc_g": G, "acc_gal": GAL}
+    units = {"acc_m_s2": 1.0, "acc_g": GRAVITY, "acc_gal": GAL}
     if len(cols) != 2 or cols[0] != "time_s" or cols[1] not in units:
         raise InputError(f"header must be 'time_s,acc_m_s2' (or acc_g, acc_gal), got "
                          f"{header.strip()!r}", path=where, line=header_no)

@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from derail._data import DATA
+from derail.constants import GRAVITY
 from derail.errors import InputError
 from derail.io import read_toml
 from derail.kernels import layout as L
@@ -21,7 +22,6 @@ from derail.kernels.layout import N_DOF
 
 VEHICLE_DIR = DATA / "vehicles"
 #: standard gravity [m/s^2] (CGPM 1901)
-GRAVITY = 9.80665
 
 #: required parameters: section -> key -> unit
 REQUIRED = {

@@ -28,9 +28,9 @@ import math
 
 import numpy as np
 
+from derail.constants import GRAVITY
 from derail.kernels import layout as L
 from derail.vehicle.criteria import nadal_limit
-from derail.vehicle.parameters import GRAVITY
 
 #: the fixed steps of the plane models [s]
 DT_3DOF = 1e-3

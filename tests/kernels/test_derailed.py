@@ -7,10 +7,10 @@ import math
 import numpy as np
 import pytest
 
+from derail.constants import GRAVITY
 from derail.kernels import derailed as kd
 from derail.kernels import layout as L
 from derail.track.off_rail import Bed
-from derail.vehicle.parameters import GRAVITY
 
 
 def test_friction_opposes_sliding_and_saturates():

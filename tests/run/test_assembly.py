@@ -7,6 +7,7 @@ import h5py
 import numpy as np
 import pytest
 
+from derail.constants import GRAVITY
 from derail.errors import InputError
 from derail.kernels import layout as L
 from derail.kernels.layout import DOF_NAMES, N_DOF, STATE_NAMES
@@ -14,7 +15,7 @@ from derail.run.assembly import build_model, evaluate, static_equilibrium
 from derail.run.result import read_result
 from derail.run.scenario import load_scenario
 from derail.run.simulate import simulate
-from derail.vehicle.parameters import GRAVITY, load_vehicle
+from derail.vehicle.parameters import load_vehicle
 
 WAVE = {"type": "artificial", "amplitude": 0.2, "frequency": 1.5, "t_start": 0.3}
 

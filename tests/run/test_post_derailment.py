@@ -11,12 +11,12 @@ import math
 import numpy as np
 import pytest
 
+from derail.constants import GRAVITY
 from derail.kernels import layout as L
 from derail.run.assembly import build_model, static_equilibrium
 from derail.run.scenario import load_scenario
 from derail.run.simulate import simulate
 from derail.track.off_rail import Guides
-from derail.vehicle.parameters import GRAVITY
 
 LATERAL = ([L.wheelset_dof(j, L.WS_Y) for j in range(L.N_WHEELSET)]
            + [L.truck_dof(k, L.TR_Y) for k in range(L.N_TRUCK)] + [L.body_dof_slot(L.CB_Y)])

@@ -9,6 +9,7 @@ import math
 import numpy as np
 import pytest
 
+from derail.constants import GRAVITY
 from derail.errors import InputError
 from derail.kernels import layout as L
 from derail.kernels.dynamics import stopper_force
@@ -19,7 +20,7 @@ from derail.studies.curves.curve_options import CurveOptions
 from derail.studies.engine import fields
 from derail.studies.engine.runners import WaveRunner
 from derail.vehicle.criteria import JUMP_LOAD_SHARE, climb_end, overturning_roll
-from derail.vehicle.parameters import GRAVITY, load_vehicle
+from derail.vehicle.parameters import load_vehicle
 
 WAVE = {"type": "artificial", "frequency": 1.5, "t_start": 0.3}
 

@@ -5,6 +5,7 @@ import math
 import numpy as np
 import pytest
 
+from derail.constants import GRAVITY
 from derail.errors import InputError
 from derail.kernels.layout import EXTRAP_HOLD, EXTRAP_ZERO
 from derail.kernels.trackside import sample_uniform
@@ -17,7 +18,7 @@ def test_at2_reader_kobe(records):
     """PEER's record facts: 7500 points, dt 0.02 s, PGA 0.834 g (reference-data README)."""
     r = ex.read_at2(records / KOBE)
     assert r.npts == 7500 and r.dt == 0.02
-    assert r.pga / ex.G == pytest.approx(0.834, abs=5e-4)
+    assert r.pga / GRAVITY == pytest.approx(0.834, abs=5e-4)
 
 
 def test_kobe_displacement_returns_and_peaks_near_peer(records):
@@ -28,7 +29,7 @@ def test_kobe_displacement_returns_and_peaks_near_peer(records):
     assert abs(th.disp[-1]) < 1e-3 and abs(th.vel[-1]) < 1e-3
     assert th.summary()["pgd_m"] == pytest.approx(0.211, rel=0.25)
     # processing keeps the acceleration: PGA within 1 %
-    assert th.summary()["pga_m_s2"] == pytest.approx(0.834 * ex.G, rel=0.01)
+    assert th.summary()["pga_m_s2"] == pytest.approx(0.834 * GRAVITY, rel=0.01)
 
 
 def test_window_and_scaling(records):
@@ -137,7 +138,7 @@ def test_csv_record(tmp_path):
     p = _write(tmp_path, "time_s,acc_g\n" + "\n".join(f"{a},{0.1 * math.sin(a)}" for a in t),
                "r.csv")
     r = ex.read_record(p)
-    assert r.dt == pytest.approx(0.01) and r.pga == pytest.approx(0.1 * math.sin(0.49) * ex.G)
+    assert r.dt == pytest.approx(0.01) and r.pga == pytest.approx(0.1 * math.sin(0.49) * GRAVITY)
     bad = _write(tmp_path, "time_s,acc_g\n0,0\n0.01,0\n0.03,0\n" + "\n".join(
         f"{0.03 + 0.01 * k},0" for k in range(1, 12)), "bad.csv")
     with pytest.raises(InputError, match="not uniform"):

@@ -6,11 +6,12 @@ import dataclasses
 import numpy as np
 import pytest
 
+from derail.constants import GRAVITY
 from derail.errors import InputError
 from derail.kernels import layout as L
 from derail.kernels import plane as kp
 from derail.run.assembly import build_model
-from derail.vehicle.parameters import GRAVITY, load_vehicle
+from derail.vehicle.parameters import load_vehicle
 from derail.vehicle.plane_models import build3, build9, simulate_plane
 
 

@@ -30,6 +30,7 @@ from pathlib import Path
 import numpy as np
 
 from derail import __version__
+from derail.constants import GRAVITY
 from derail.errors import InputError
 from derail.io import hdf5_axis, hdf5_column
 from derail.kernels.layout import DOF_NAMES, N_DOF, VEHICLE_CREEP_METHODS
@@ -39,7 +40,6 @@ from derail.studies.engine.driver import sweep as sweep_cases
 from derail.studies.engine.executor import Executor
 from derail.studies.engine.store import Store
 from derail.vehicle.criteria import nadal_limit
-from derail.vehicle.parameters import GRAVITY
 
 T0 = 4.0
 T1 = 4.0
