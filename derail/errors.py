@@ -63,24 +63,33 @@ def implausible(name: str, value, usual: str, hint: str = "") -> None:
                   + (f"; {hint}" if hint else ""), PlausibilityWarning, stacklevel=3)
 
 
+def finite_number(v) -> bool:
+    """The one rule of a number an input gives: an int or a float (a numpy scalar of either),
+    not a bool (True is not 1 m), finite (no NaN, no infinity)."""
+    import math
+    import numbers
+
+    return (isinstance(v, numbers.Real) and not isinstance(v, bool)
+            and math.isfinite(v))
+
+
 def require_positive(name: str, value: float, unit: str) -> float:
-    """Return ``value`` as float or raise InputError naming ``name`` if it is not finite and > 0."""
-    v = float(value)
-    if not (v > 0.0) or v != v or v == float("inf"):
+    """Return ``value`` as float or raise InputError naming ``name`` if it is not a finite
+    number > 0."""
+    if not (finite_number(value) and value > 0.0):
         raise InputError(f"{name} must be a finite number > 0 {unit}, got {value!r}")
-    return v
+    return float(value)
 
 
 def require_nonnegative(name: str, value: float, unit: str) -> float:
-    """Return ``value`` as float or raise InputError if it is not finite and >= 0."""
-    v = float(value)
-    if not (v >= 0.0) or v == float("inf"):
+    """Return ``value`` as float or raise InputError if it is not a finite number >= 0."""
+    if not (finite_number(value) and value >= 0.0):
         raise InputError(f"{name} must be a finite number >= 0 {unit}, got {value!r}")
-    return v
+    return float(value)
 
 
 def require_finite(name: str, value: float, unit: str) -> float:
-    v = float(value)
-    if v != v or v in (float("inf"), float("-inf")):
+    """Return ``value`` as float or raise InputError if it is not a finite number."""
+    if not finite_number(value):
         raise InputError(f"{name} must be a finite number {unit}, got {value!r}")
-    return v
+    return float(value)

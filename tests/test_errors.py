@@ -41,3 +41,18 @@ def test_an_implausible_value_warns_once_and_is_kept():
         implausible("`mu`", 1.5, "0.1 to 0.6")
     assert len(seen) == 1 and issubclass(seen[0].category, PlausibilityWarning)
     assert "`mu` = 1.5 is far outside what is usual (0.1 to 0.6)" in str(seen[0].message)
+
+
+def test_the_one_rule_of_a_number():
+    """An input's number is an int or a float (numpy's too), never a bool, text, NaN or an
+    infinity: the rule every file, option and argument is checked by."""
+    import math
+
+    import numpy as np
+
+    from derail.errors import finite_number
+
+    for good in (0, 1, -2.5, 1e300, np.float64(0.3), np.int64(3), np.float32(1.5)):
+        assert finite_number(good), good
+    for bad in (True, False, "1", None, math.nan, math.inf, -math.inf, np.nan, [1.0], 1j):
+        assert not finite_number(bad), bad

@@ -14,7 +14,8 @@ from pathlib import Path
 import numpy as np
 
 from derail._data import DATA
-from derail.errors import InputError
+from derail.constants import GRAVITY
+from derail.errors import InputError, finite_number
 from derail.io import read_toml
 from derail.kernels import layout as L
 from derail.track import off_rail
@@ -336,7 +337,7 @@ def _validate(sc: Scenario) -> None:
 
     def num(key, lo=0.0, strict=True):
         v = sc.get(key)
-        if not isinstance(v, (int, float)) or isinstance(v, bool) or not math.isfinite(v):
+        if not finite_number(v):
             raise InputError(f"{key} must be a number, got {v!r}", path=where)
         if (v <= lo) if strict else (v < lo):
             raise InputError(f"{key} must be {'>' if strict else '>='} {lo}, got {v}",
@@ -404,7 +405,7 @@ def _validate(sc: Scenario) -> None:
                     "scale_pgd", "factor"):
             if key in ex and ex[key] is not None:
                 v = ex[key]
-                if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+                if not finite_number(v):
                     raise InputError(f"excitation.{side}.{key} must be a finite number, got "
                                      f"{v!r}", path=where)
         win = ex.get("window")
@@ -445,8 +446,7 @@ def _check_irregularity(sc: Scenario) -> None:
                          f"0 < shortest < longest, got {band!r}", path=where)
     for key, default in (("dx", 0.05), ("fade_in_m", 20.0)):
         v = irr.get(key, default)
-        if isinstance(v, bool) or not isinstance(v, int | float) or not v > 0 \
-                or not math.isfinite(v):
+        if not (finite_number(v) and v > 0):
             raise InputError(f"irregularity.{key} must be a length > 0 m, got {v!r}",
                              path=where)
 
@@ -478,7 +478,7 @@ def _numerical(sc: Scenario) -> None:
         if not isinstance(f, int | float) or isinstance(f, bool) or not f > 0:
             raise InputError(f"excitation.{side}.frequency must be > 0 Hz, got {f!r}",
                              path=where)
-        if isinstance(dt, bool) or not isinstance(dt, int | float) or not dt > 0:
+        if not (finite_number(dt) and dt > 0):
             raise InputError(f"excitation.{side}.dt must be > 0 s, got {dt!r}", path=where)
         most = 1.0 / (WAVE_SAMPLES_PER_PERIOD * f)
         if dt > most:
@@ -511,32 +511,32 @@ def excitation_history(sc: Scenario, side: str):
 
 
 def _history(sc: Scenario, side: str, spec: dict):
-    from derail.track import excitation as ex
+    from derail.track import excitation
 
     kind = spec.get("type", "none")
     key = f"excitation.{side}"
     try:
         if kind == "artificial":
-            return ex.artificial_wave(float(spec["amplitude"]), float(spec["frequency"]),
+            return excitation.artificial_wave(float(spec["amplitude"]), float(spec["frequency"]),
                                       dt=float(spec.get("dt", 1e-3)),
                                       t_start=float(spec.get("t_start", 0.5)),
                                       duration=float(sc.data["duration"]) + 1.0)
         if kind == "sine":
-            return ex.sine(float(spec["amplitude"]), float(spec["frequency"]),
+            return excitation.sine(float(spec["amplitude"]), float(spec["frequency"]),
                            float(sc.data["duration"]) + 1.0, float(spec.get("dt", 1e-3)),
                            float(spec.get("t_start", 0.0)))
         path = Path(spec["file"])
         if not path.is_absolute():
             path = sc.base_dir / path
-        rec = ex.read_record(path)
+        rec = excitation.read_record(path)
         window = tuple(spec["window"]) if "window" in spec else None
-        th = ex.process_record(rec, highpass_hz=spec.get("highpass_hz", 0.05) or None,
+        th = excitation.process_record(rec, highpass_hz=spec.get("highpass_hz", 0.05) or None,
                                window=window, scale_pga=spec.get("scale_pga"),
                                scale_pgd=spec.get("scale_pgd"),
                                factor=float(spec.get("factor", 1.0)))
         # a factor of 1e6 is 8e5 g: a result, but of what
-        ex.acceleration_plausible(f"{key}'s peak acceleration in g (the record scaled)",
-                                  th.summary()["pga_m_s2"] / ex.G)
+        excitation.acceleration_plausible(f"{key}'s peak acceleration in g (the record scaled)",
+                                  th.summary()["pga_m_s2"] / GRAVITY)
         return th
     except KeyError as exc:
         raise InputError(f"{key}: missing {exc.args[0]!r} for type {kind!r}",

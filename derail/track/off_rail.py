@@ -11,16 +11,14 @@ chosen by looking at a result.
 from __future__ import annotations
 
 import dataclasses
-import math
 
-from derail.errors import InputError
+from derail.errors import InputError, finite_number
 
 
 def _check(owner: str, obj, positive=(), non_negative=()) -> None:
     for name in positive + non_negative:
         v = getattr(obj, name)
-        ok = isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(v)
-        if not ok or (v <= 0.0 if name in positive else v < 0.0):
+        if not finite_number(v) or (v <= 0.0 if name in positive else v < 0.0):
             raise InputError(f"{owner}.{name} must be a number {'>' if name in positive else '>='}"
                              f" 0, got {v!r}")
     mu = getattr(obj, "friction", None)

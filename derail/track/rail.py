@@ -13,7 +13,7 @@ import math
 
 import numpy as np
 
-from derail.errors import InputError
+from derail.errors import InputError, finite_number
 from derail.kernels.layout import RAIL_PARAM_NAMES
 
 #: c/k of the paper's guard (7.756 kN s/m over 15,000 kN/m): the loss ratio we give the rail
@@ -184,8 +184,7 @@ class Guard:
     def __post_init__(self):
         for name in ("gap", "stiffness", "damping", "height", "width"):
             v = getattr(self, name)
-            if (isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v)
-                    or v < 0.0):  # an infinite stiffness diverged the run
+            if not finite_number(v) or v < 0.0:  # an infinite stiffness diverged the run
                 raise InputError(f"guard {name} must be a finite number >= 0, got {v!r}")
 
     def force(self, y_out: float, ydot_out: float = 0.0) -> float:

@@ -8,14 +8,13 @@ rail level; truck 0 and wheelsets 0, 1 are at the front.
 from __future__ import annotations
 
 import dataclasses
-import math
 from pathlib import Path
 
 import numpy as np
 
 from derail._data import DATA
 from derail.constants import GRAVITY
-from derail.errors import InputError
+from derail.errors import InputError, finite_number
 from derail.io import read_toml
 from derail.kernels import layout as L
 from derail.kernels.layout import N_DOF
@@ -151,7 +150,7 @@ def check_value(full: str, v, where: str, label: str = "") -> float:
     """A vehicle value ``full`` as the file, its range and an override must give it: a finite
     number, > 0 (>= 0 for MAY_BE_ZERO); errors name ``label`` (default ``full``)."""
     label = label or full
-    if not isinstance(v, (int, float)) or isinstance(v, bool) or not math.isfinite(v):
+    if not finite_number(v):
         raise InputError(f"{label}: value must be a finite number, got {v!r}", path=where)
     if v < 0 or (v == 0 and full not in MAY_BE_ZERO):
         raise InputError(f"{label}: value must be > 0, got {v}", path=where)

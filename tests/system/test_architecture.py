@@ -151,6 +151,46 @@ def _top_level_names(path: Path) -> tuple:
     return defined, imported
 
 
+def _module_source(module: str):
+    base = ROOT.joinpath(*module.split("."))
+    if (base / "__init__.py").exists():
+        return base, base / "__init__.py"
+    return base, base.with_suffix(".py") if base.with_suffix(".py").exists() else None
+
+
+def test_a_module_alias_reads_only_what_its_module_defines():
+    """``lc.CurveOptions`` through a module that only imports it is the second path of a
+    name too: each attribute read on a derail module (``from derail.studies.curves import
+    limit_curve as lc``) is defined in that module."""
+    stand_for_others = {"derail", "derail.cli"}
+    bad = []
+    for path in [p for d in ("derail", "tests", "scripts", "benchmarks")
+                 for p in sorted((ROOT / d).rglob("*.py"))]:
+        tree = ast.parse(path.read_text())
+        aliases = {}
+        for node in ast.walk(tree):
+            if isinstance(node, ast.Import):
+                aliases |= {a.asname: a.name for a in node.names
+                            if a.asname and a.name.split(".")[0] == "derail"}
+            elif (isinstance(node, ast.ImportFrom) and node.level == 0 and node.module
+                  and node.module.split(".")[0] == "derail"):
+                for a in node.names:
+                    full = f"{node.module}.{a.name}"
+                    if _module_source(full)[1] is not None:
+                        aliases[a.asname or a.name] = full
+        for node in ast.walk(tree):
+            if not (isinstance(node, ast.Attribute) and isinstance(node.value, ast.Name)
+                    and node.value.id in aliases
+                    and aliases[node.value.id] not in stand_for_others):
+                continue
+            base, source = _module_source(aliases[node.value.id])
+            defined, _ = _top_level_names(source)
+            if node.attr not in defined and not (base / f"{node.attr}.py").exists():
+                bad.append(f"{path.relative_to(ROOT)}:{node.lineno}: {node.value.id}."
+                           f"{node.attr} ({aliases[node.value.id]})")
+    assert not bad, bad
+
+
 def test_each_name_has_one_import_path():
     """A name is imported from the module that defines it, never through one that imports it
     (a re-export gives a name two paths, and a monkeypatch of one misses the other). The

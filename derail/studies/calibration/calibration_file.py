@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from derail._data import DATA
-from derail.errors import InputError
+from derail.errors import InputError, finite_number
 from derail.io import read_toml
 from derail.studies.calibration.history_matching import Target
 from derail.studies.engine.points import Record
@@ -108,7 +108,7 @@ def _target(row: dict, name: str, where: str) -> TargetSpec:
 
 
 def _number(v, what: str, where: str) -> float:
-    if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
+    if not finite_number(v):
         raise InputError(f"{what} must be a finite number, got {v!r}", path=where)
     return float(v)
 

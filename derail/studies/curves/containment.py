@@ -26,7 +26,7 @@ import math
 import threading
 from pathlib import Path
 
-from derail.errors import InputError
+from derail.errors import InputError, finite_number
 from derail.run.scenario import UPPER
 from derail.studies.curves.curve_options import CurveOptions
 from derail.studies.engine.driver import StudyResult
@@ -72,7 +72,7 @@ class ContainmentOptions:
         for name, top, unit in (("containment_offset_m", OFFSET_MAX, "m"),
                                 ("after_derailment_s", AFTER_MAX, "s")):
             v = getattr(self, name)
-            if isinstance(v, bool) or not isinstance(v, int | float) or not 0 < v <= top:
+            if not (finite_number(v) and 0 < v <= top):
                 raise InputError(f"`{name}` must be a number of {unit} above 0 and at most "
                                  f"{top:g}, got {v!r}")
         for key in ("frequencies", "guard", "limit", "search", "scan_step_m", "scenario"):

@@ -6,12 +6,9 @@ from __future__ import annotations
 
 import dataclasses
 import json
-import math
-
-import numpy as np
 
 from derail import __version__
-from derail.errors import InputError, implausible
+from derail.errors import InputError, finite_number, implausible
 from derail.kernels import layout as L
 from derail.provenance import digest
 from derail.run.scenario import MAX_SPEED_KMH
@@ -127,13 +124,12 @@ class CurveOptions:
                                                                      "__iter__"):
             raise InputError(f"frequencies must be a list of numbers in Hz (parse_frequencies"
                              f" reads '0.5:3.0:0.25' or '1.0,1.5'), got {self.frequencies!r}")
-        if any(isinstance(x, bool) or not isinstance(x, int | float | np.number)
-               for x in self.frequencies):
+        if not all(finite_number(x) for x in self.frequencies):
             raise InputError(f"frequencies must be numbers in Hz, got {self.frequencies!r}")
         f = [float(x) for x in self.frequencies]
         if not f:
             raise InputError("the frequency range is empty: give at least one frequency")
-        if any(not (x > 0 and math.isfinite(x)) for x in f):
+        if any(not x > 0 for x in f):
             raise InputError(f"frequencies must be > 0 Hz, got {f}")
         if max(f) > MAX_FREQUENCY_HZ:
             raise InputError(f"frequencies must be at most {MAX_FREQUENCY_HZ:g} Hz (the wave is "
@@ -149,7 +145,7 @@ class CurveOptions:
                          ("`speed_kmh`", self.speed_kmh), ("`t_start_s`", self.t_start_s),
                          ("`settle_s`", self.settle_s), ("`scan_step_m`", self.scan_step_m),
                          ("`scan_margin`", self.scan_margin)):
-            if not isinstance(v, (int, float)) or isinstance(v, bool) or not math.isfinite(v):
+            if not finite_number(v):
                 raise InputError(f"{name} must be a finite number, got {v!r}")
         if not (0.0 <= self.amp_min_m < self.amp_max_m <= 10.0):
             raise InputError(f"amplitude bracket must satisfy 0 <= `amp_min_m` < `amp_max_m` <= "

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from derail.errors import InputError
+from derail.errors import InputError, finite_number
 from derail.io import hdf5_axis, hdf5_column
 from derail.studies.curves import curve_file
 from derail.studies.curves.curve_options import CurveOptions
@@ -116,8 +116,7 @@ def sensitivity(frequency_hz: float | None = None, parameters=(), factors=(), *,
         warnings.warn("sensitivity(frequency=...) is deprecated: use frequency_hz",
                       DeprecationWarning, stacklevel=2)
         frequency_hz = frequency
-    if isinstance(frequency_hz, bool) or not isinstance(frequency_hz, int | float) or not (
-            math.isfinite(frequency_hz) and frequency_hz > 0):
+    if not (finite_number(frequency_hz) and frequency_hz > 0):
         raise InputError(f"`frequency_hz` must be a frequency in Hz above 0, got "
                          f"{frequency_hz!r}")
     frequency = float(frequency_hz)
