@@ -76,18 +76,15 @@ def run(
     with command_errors(output, interrupted, quiet=True, lock=output):  # one per output
         _refuse_overwrite([output] + ([output.with_suffix(".png")] if plot else []), overwrite,
                           inputs=[scenario])
-        if duration is not None and not (duration > 0 and duration < 1e5):
-            raise DerailError(f"--duration must be a number of seconds > 0, got {duration}")
         sets = _parse_sets(set_)
-        for key, v in (("track.creep_method", creep_method), ("structure.period",
+        for key, v in (("duration", duration), ("track.creep_method", creep_method),
+                       ("structure.period",
                        structure_period), ("structure.damping", structure_damping),
                        ("solver.after_derailment", after_derailment),
                        ("guides.enabled", guides)):
             if v is not None:  # a flag is a scenario value, checked as the file's would be
                 sets[key] = v
         sc = load_scenario(scenario, sets)
-        if duration is not None:
-            sc.data["duration"] = duration
         note_first_compile(quiet)
         model = static_equilibrium(build_model(sc))
         t_end = float(sc.data["duration"])

@@ -186,7 +186,8 @@ BOOLEANS = ("track.guard.enabled", "solver.stop_on_derailment", "guides.enabled"
 NUMBERS = (("track.inclination", 0.0, False), ("track.gauge", 0.0, True),
            ("track.back_to_back", 0.0, True), ("track.table_step", 0.0, True),
            ("solver.normal_tolerance", 0.0, True), ("solver.two_point_floor", 0.0, False),
-           ("solver.after_derailment", 0.0, False), ("track.containment_offset", 0.0, False))
+           ("solver.after_derailment", 0.0, False), ("track.containment_offset", 0.0, False),
+           ("duration", 0.0, True))
 #: s: the shortest coarse step taken (a run of seconds at 1e-8 s is already hours)
 MIN_STEP_S = 1e-8
 #: the most coarse steps of one call of the run loop, which is handed whole records and
@@ -207,7 +208,9 @@ def steps_per_call(dt: float) -> int:
 UPPER = {"solver.after_derailment": (60.0, "s", "the car is on the bed or on its side well "
                                                  "within a minute"),
          "track.containment_offset": (20.0, "m", "a parapet or the next track is a few metres "
-                                                 "away")}
+                                                 "away"),
+         "duration": (1e5, "s", "a day of simulated time, 1e8 steps of the default 1 ms: a "
+                                "typo rather than a study")}
 #: names of files or of the package's data: text only
 TEXTS = ("name", "vehicle.name", "track.wheel", "track.rail")
 
@@ -370,7 +373,6 @@ def _validate(sc: Scenario) -> None:
     for k, v in (d["vehicle"].get("overrides") or {}).items():
         check_value(k, v, where, f"vehicle.overrides.{k}")  # as the file's own values
     _plausible(sc)
-    num("duration")
     num("speed_kmh")
     num("track.friction", strict=False)
     _check_steps(num("solver.dt_tread"), num("solver.output_dt"), where)

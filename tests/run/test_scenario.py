@@ -88,3 +88,15 @@ def test_an_override_may_switch_off_what_the_vehicle_file_may_leave_at_zero():
                                        "overrides": {"anti_roll_bar.roll_stiffness": 0.0}}})
     with pytest.raises(InputError, match=r"vehicle\.overrides\.car_body\.mass: value must be > 0"):
         load_scenario({**base, "vehicle": {"overrides": {"car_body.mass": 0.0}}})
+
+
+def test_the_duration_is_bounded_by_the_library_as_the_command_line_gives_it():
+    """A scenario's duration is checked where every scenario value is (the command line's
+    --duration was checked by the command alone, then written into the checked scenario)."""
+    with pytest.raises(InputError, match="duration must be at most 100000 s"):
+        load_scenario("artificial_wave", {"duration": 2e5})
+    with pytest.raises(InputError, match="duration must be > 0.0"):
+        load_scenario("artificial_wave", {"duration": 0.0})
+    res = CliRunner().invoke(app, ["run", "artificial_wave", "--duration", "2e5", "-o",
+                                   "/nonexistent/x.h5"])
+    assert res.exit_code == 2 and "duration must be at most 100000 s" in res.output
