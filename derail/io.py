@@ -118,6 +118,16 @@ def write_failure(exc: BaseException) -> str | None:
     return None
 
 
+def named_file(spec, folder, suffix: str = ".toml") -> Path:
+    """The one rule of an input given by name or path: a path that exists, else the bundled
+    ``folder/NAME{suffix}`` of a name without a suffix, else the path as given (its reader
+    then says it is missing)."""
+    path = Path(str(spec))
+    if not path.exists() and not path.suffix:
+        return Path(folder) / f"{spec}{suffix}"
+    return path
+
+
 def read_toml(path, missing: str) -> dict:
     """A TOML file as a dict, or an InputError naming the file: ``missing`` when it does not
     exist, the parser's message when it is not TOML, the OS's reason when it cannot be read."""

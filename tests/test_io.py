@@ -6,6 +6,7 @@ refused; a symlinked output keeps being a link to the new data."""
 import os
 import resource
 import threading
+from pathlib import Path
 
 import pytest
 
@@ -125,3 +126,18 @@ def test_a_signal_during_a_write_waits_for_it(tmp_path, signame):
     assert _app._TERMINATED["on"] is (signame == "SIGTERM")
     _app._TERMINATED["on"] = False
     assert {s: signal.getsignal(s) for s in before} == before  # the handlers given back
+
+
+def test_a_name_or_a_path_is_found_by_one_rule(tmp_path, monkeypatch):
+    """An input given by name or path (a scenario, a vehicle, a targets file): a path that
+    exists, else the bundled folder's NAME.toml for a name without a suffix, else the path as
+    given."""
+    from derail.io import named_file
+
+    bundled = tmp_path / "bundled"
+    monkeypatch.chdir(tmp_path)
+    assert named_file("car", bundled) == bundled / "car.toml"
+    (tmp_path / "car").write_text("")
+    assert named_file("car", bundled) == Path("car")  # the file here, not the bundled one
+    assert named_file("mine.toml", bundled).name == "mine.toml"
+    assert named_file(tmp_path / "x.toml", bundled) == tmp_path / "x.toml"

@@ -53,8 +53,9 @@ def calibrate(
     import time as _t
 
     from derail.studies.calibration import calibrate as cal
-    from derail.studies.calibration.calibration_file import write_tables, write_vehicle
+    from derail.studies.calibration.calibration_file import write_tables
     from derail.studies.calibration.calibration_runs import CalibrationOptions
+    from derail.vehicle.vehicle_file import write_vehicle
 
     if quick and out == DEFAULT_OUT:
         out = QUICK_OUT

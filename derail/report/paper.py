@@ -42,14 +42,15 @@ from derail.report.paper_studies import (
 def _inputs(key: str, quick: bool, vehicle: str = DEFAULT_CAR) -> dict:
     """What a study's numbers depend on: its name and size, the car (its file), the package's
     code, every data file (profiles, vehicles, materials, scenarios, records)."""
+    from derail.io import named_file
     from derail.provenance import file_digest
     from derail.vehicle.parameters import VEHICLE_DIR
 
     files = sorted(p for p in DATA.rglob("*") if p.is_file() and p.suffix not in (".py", ".pyc"))
     car = {}
     if vehicle != DEFAULT_CAR:
-        vp = Path(vehicle) if Path(vehicle).suffix else VEHICLE_DIR / f"{vehicle}.toml"
-        car = {"vehicle": vehicle, "vehicle file": file_digest(vp)}
+        car = {"vehicle": vehicle,
+               "vehicle file": file_digest(named_file(vehicle, VEHICLE_DIR))}
     return {"study": key, "quick": str(bool(quick)), **car, "package code": code_digest(),
             "data files": digest(*[x for p in files
                                    for x in (str(p.relative_to(DATA)), p.read_bytes())])}

@@ -16,7 +16,7 @@ import numpy as np
 from derail._data import DATA
 from derail.constants import GRAVITY
 from derail.errors import InputError, finite_number
-from derail.io import read_toml
+from derail.io import named_file, read_toml
 from derail.kernels import layout as L
 from derail.track import off_rail
 
@@ -142,9 +142,7 @@ def load_scenario(spec, overrides: dict | None = None) -> Scenario:
         _check_top(spec, None)
         sc = Scenario(merge(DEFAULTS, spec))
     else:
-        path = Path(spec)
-        if not path.exists() and not path.suffix:
-            path = SCENARIO_DIR / f"{spec}.toml"
+        path = named_file(spec, SCENARIO_DIR)
         if not path.exists():
             raise InputError("no such scenario file, nor a bundled scenario of that name "
                              f"(bundled: {', '.join(bundled_scenarios())})", path=str(spec))

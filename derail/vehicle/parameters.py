@@ -15,7 +15,7 @@ import numpy as np
 from derail._data import DATA
 from derail.constants import GRAVITY
 from derail.errors import InputError, finite_number
-from derail.io import read_toml
+from derail.io import named_file, read_toml
 from derail.kernels import layout as L
 from derail.kernels.layout import N_DOF
 
@@ -159,9 +159,7 @@ def check_value(full: str, v, where: str, label: str = "") -> float:
 
 def load_vehicle(spec="shinkansen", overrides: dict | None = None) -> Vehicle:
     """A vehicle by name (``data/vehicles/NAME.toml``) or TOML path, validated."""
-    path = Path(spec)
-    if not path.suffix:
-        path = VEHICLE_DIR / f"{spec}.toml"
+    path = named_file(spec, VEHICLE_DIR)
     where = str(path)
     doc = read_toml(path, "no such vehicle file, nor a bundled car of that name (bundled: "
                     + ", ".join(sorted(p.stem for p in VEHICLE_DIR.glob("*.toml")))

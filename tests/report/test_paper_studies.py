@@ -26,8 +26,8 @@ def test_the_band_study_without_a_band_folder_says_so(tmp_path):
 def test_a_second_car_is_a_column_of_its_own(tmp_path):
     """`derail paper --vehicle A --vehicle B` (issue 38): a column per car, the car-dependent
     studies run for each (figures in car-NAME/), the car-independent ones once."""
-    from derail.studies.calibration.calibration_file import write_vehicle
     from derail.vehicle.parameters import load_vehicle
+    from derail.vehicle.vehicle_file import write_vehicle
 
     veh = load_vehicle()
     vals = {k: veh[k] for k in veh.ranges}

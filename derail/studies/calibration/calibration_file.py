@@ -1,10 +1,9 @@
 """The calibration's files: the targets file (``read_targets``: data/calibration/*.toml), a
 case as the store keeps it (``CalibrationCase``), the store's datasets and the tables, and
-the vehicle file of an accepted car (``write_vehicle``)."""
+the vehicle file of an accepted car is written by ``derail.vehicle.vehicle_file``."""
 
 from __future__ import annotations
 
-import json
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -48,9 +47,10 @@ class TargetSpec:
 
 
 def find_targets(spec) -> Path:
-    """A targets file by name (data/calibration/NAME.toml) or path."""
-    p = Path(str(spec))
-    return CAL_DIR / f"{spec}.toml" if not p.suffix else p
+    """A targets file by name (data/calibration/NAME.toml) or path (``io.named_file``)."""
+    from derail.io import named_file
+
+    return named_file(spec, CAL_DIR)
 
 
 def read_targets(spec) -> list:
@@ -217,44 +217,3 @@ def write_tables(res, out: Path) -> list:
                 *(f"{v:.6g}" for v in res.accepted_extent.get(k, (math.nan, math.nan))),
                 f"{near.get(k, math.nan):.6g}"] for k in names))
     return files
-
-
-def write_vehicle(src, values: dict, path: Path, name: str, note: str,
-                  targets: str = "its targets") -> Path:
-    """The vehicle file of ``src`` with ``values``: each value that moved takes the new
-    value and a source saying it was inferred from ``targets`` (the header says how:
-    ``note``), beside its original source; its range stays the span it was inferred within."""
-    from derail.vehicle.parameters import VEHICLE_DIR
-
-    p = Path(str(src))
-    p = VEHICLE_DIR / f"{src}.toml" if not p.suffix else p
-    doc = read_toml(p, "no such vehicle file")
-    lines = [f"# INFERRED car: {note}.", f"# Written by `derail calibrate` from {p.name}; "
-             "the values that moved say so in their source. Not the representative car.", ""]
-    for sec, body in doc.items():
-        lines.append(f"[{sec}]")
-        for k, v in body.items():
-            if sec == "meta":
-                v = {"name": name, "description": f"INFERRED by derail calibrate: {note}"}.get(
-                    k, v)
-                lines.append(f"{k} = {json.dumps(v)}")
-                continue
-            full = f"{sec}.{k}"
-            e = dict(v)
-            if full in values and values[full] != e["value"]:
-                e["source"] = (f"inferred by `derail calibrate` from {targets}: was "
-                               f"{e['value']:g} ({e['source']})")
-                e["value"] = float(values[full])
-            lines.append(f"{k} = {{ " + ", ".join(f"{a} = {_toml(b)}" for a, b in e.items())
-                         + " }")
-        lines.append("")
-    path.write_text("\n".join(lines))
-    return path
-
-
-def _toml(v) -> str:
-    if isinstance(v, str):
-        return json.dumps(v)
-    if isinstance(v, list):
-        return "[" + ", ".join(_toml(x) for x in v) + "]"
-    return repr(float(v))

@@ -4,10 +4,9 @@ targets as the issue states them; the inferred vehicle file loads and says what 
 import pytest
 
 from derail.errors import InputError
-from derail.studies.calibration.calibration_file import read_targets, write_vehicle
-from derail.vehicle.parameters import load_vehicle
+from derail.studies.calibration.calibration_file import read_targets
 
-from .test_calibrate import STAND_IN, K, M
+from .test_calibrate import STAND_IN
 
 
 @pytest.mark.parametrize("edit, says", [
@@ -31,22 +30,6 @@ def test_the_paper_targets_read_as_the_issue_states_them():
     assert (lim.kind, lim.args["frequency_hz"], lim.target.low, lim.target.high) == (
         "limit", 1.5, 0.070, 0.090)
     assert kobe.kind == "record_scale" and kobe.target.one_sided and kobe.target.high == 1.0
-
-
-def test_the_inferred_vehicle_file_loads_and_says_what_moved(tmp_path):
-    veh = load_vehicle()
-    vals = {k: veh[k] for k in veh.ranges}
-    vals[K] = 1.5e6
-    p = write_vehicle("shinkansen", vals, tmp_path / "fit.toml", "shinkansen_fit", "test fit",
-                      "paper.toml")
-    fit = load_vehicle(p)
-    assert fit.name == "shinkansen_fit" and fit[K] == 1.5e6
-    assert fit.sources[K].startswith("inferred by `derail calibrate` from paper.toml: was "
-                                     "1.18e+06")
-    assert "INFERRED car: test fit" in p.read_text()
-    assert "Series 300 data" in fit.sources[K] and fit.ranges[K] == veh.ranges[K]
-    assert all(fit[k] == veh[k] for k in veh.values if k != K)
-    assert fit.sources[M] == veh.sources[M]
 
 
 def test_the_cases_open_on_named_dimensions_with_units(tmp_path):
