@@ -83,7 +83,7 @@ def uncertainty(
         use_scheduler(scheduler)
         out.mkdir(parents=True, exist_ok=True)
         t0 = _t.perf_counter()
-        with _CurveProgress(uo.samples + 1, enabled=not (as_json or quiet),
+        with _CurveProgress(enabled=not (as_json or quiet),
                             label="uncertainty (curves)") as bar:
             res = uq.uncertainty(uo, path, workers=workers, scheduler=scheduler,
                                  progress=bar.update, fresh=overwrite)

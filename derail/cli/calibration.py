@@ -68,8 +68,7 @@ def calibrate(
         use_scheduler(scheduler)
         out.mkdir(parents=True, exist_ok=True)
         t0 = _t.perf_counter()
-        total = 1 + co.samples + co.waves * co.wave_size
-        with _CurveProgress(total, enabled=not (as_json or quiet), label="calibration (cars)") \
+        with _CurveProgress(enabled=not (as_json or quiet), label="calibration (cars)") \
                 as bar:
             res = cal.calibrate(co, path, workers=workers, scheduler=scheduler,
                                 progress=bar.update, fresh=overwrite)

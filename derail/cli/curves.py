@@ -119,7 +119,7 @@ def limit_curve_cmd(
         out.mkdir(parents=True, exist_ok=True)
         note_first_compile(quiet)
         t0 = _t.perf_counter()
-        with _CurveProgress(len(freqs), enabled=not (as_json or quiet)) as bar:
+        with _CurveProgress(enabled=not (as_json or quiet)) as bar:
             points = lc.limit_curve(opts, path, workers=workers, scheduler=scheduler,
                                     progress=bar.update, fresh=overwrite)
         whole, fig = _curve_files(points, path, others,
@@ -209,7 +209,7 @@ def mounting(
             _refuse_overwrite([out / n for n in MOUNTING_FIGURES] if many else [], overwrite)
             out.mkdir(parents=True, exist_ok=True)
         note_first_compile(quiet)
-        with _CurveProgress(len(angles) * len(mu_list), enabled=not (quiet or as_json),
+        with _CurveProgress(enabled=not (quiet or as_json),
                             label="mounting cases") as bar:
             recs = mt.sweep(angles, mu_list, workers=workers, fresh=overwrite,
                             out=out / "mounting.h5" if out is not None else None,

@@ -49,7 +49,7 @@ def modes(
         m = natural_modes(linear_model(sc, speed_kmh))
         sweep = None
         if sweep_speeds:
-            with _CurveProgress(len(sweep_speeds), enabled=not (quiet or as_json),
+            with _CurveProgress(enabled=not (quiet or as_json),
                                 label="speeds") as bar:
                 sweep = speed_sweep(sweep_speeds, sc,
                                     progress=lambda d, n, note: bar.update(d, n, note))

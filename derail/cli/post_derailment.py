@@ -76,9 +76,8 @@ def containment(
             curve={"tol_m": 1e-2 if quick else tol, "amp_max_m": amp_max, "speed_kmh": speed,
                    "check_monotonic": not quick}).validated()
         use_scheduler(scheduler)
-        n = (len(opts.derailment_curves()) + len(opts.devices)) * len(freqs)
         t0 = _t.perf_counter()
-        with _CurveProgress(n, enabled=not (as_json or quiet), label="containment") as bar:
+        with _CurveProgress(enabled=not (as_json or quiet), label="containment") as bar:
             res = study(opts, out, workers=workers, scheduler=scheduler, progress=bar.update,
                         fresh=overwrite)
         rows = [{k: r[k] for k in ("device", "frequency_hz", "derailment_m", "containment_m",

@@ -205,7 +205,7 @@ def safety_diagram_cmd(
                           structure_damping=damping,
                           scenario={"vehicle": {"name": vehicle}}).validated()
         ps, pols = parse_periods(periods), _polarities(polarity)
-        with _CurveProgress(len(ps) * len(pols), enabled=not (quiet or as_json),
+        with _CurveProgress(enabled=not (quiet or as_json),
                             label="periods") as bar:
             pts = safety_diagram(o, ps, out / "safety_diagram.h5", workers=workers,
                                  fresh=overwrite, polarities=pols, scheduler=scheduler,
@@ -265,7 +265,7 @@ def sensitivity(
             raise DerailError(f"--factors takes numbers as a comma list, like 0.5,2; got "
                               f"{factors!r}") from None
         names = parameter or []
-        with _CurveProgress(1 + len(names) * len(fs), enabled=not (quiet or as_json),
+        with _CurveProgress(enabled=not (quiet or as_json),
                             label="cases") as bar:
             res = run_sensitivity(frequency, names, fs, tol_m=tol, out=files[0],
                                   workers=workers, fresh=overwrite,

@@ -180,8 +180,8 @@ class _CurveProgress:
     an estimate of the rest, so that a CI log shows the sweep moving. Advanced from worker
     threads under the sweep's lock."""
 
-    def __init__(self, total, enabled, label="limit curve"):
-        self.total = total
+    def __init__(self, total=None, enabled=True, label="limit curve"):
+        self.total = total  # None: the study's own, from its first progress call
         self.label = label
         self.enabled = enabled
         self.tty = enabled and sys.stderr.isatty()
@@ -194,17 +194,26 @@ class _CurveProgress:
         import time
 
         self.t0 = time.perf_counter()
-        if self.tty:
+        if self.total is not None:
+            self._start_bar()
+        return self
+
+    def _start_bar(self) -> None:
+        if self.tty and self.bar is None:
             self.bar = typer.progressbar(length=self.total, label=self.label,
                                          file=sys.stderr, show_eta=True, show_pos=True,
                                          item_show_func=lambda note: note)
             self.bar.__enter__()
-        return self
 
     def update(self, done, total, note=""):
-        """``done`` of ``total`` finished; ``note`` is the status shown beside the bar. The
-        note goes through the bar's ``current_item``: typer's bundled progress bar takes the
-        steps alone (``update(n_steps)``), and a note without a step is drawn at once."""
+        """``done`` of ``total`` finished (the study counts both: the bar takes its total
+        from the first call when it was given none); ``note`` is the status shown beside the
+        bar. The note goes through the bar's ``current_item``: typer's bundled progress bar
+        takes the steps alone (``update(n_steps)``), and a note without a step is drawn at
+        once."""
+        if self.total is None:
+            self.total = total
+            self._start_bar()
         if self.bar is not None:
             self.bar.current_item = note
             if done > self.n:

@@ -66,3 +66,17 @@ def test_progress_bar_on_a_terminal(monkeypatch):
     assert "0.5 Hz: run 1 at 0.5 m" in out
     assert "0.75 Hz: safe (margin 0.93)" in out
     assert "3/3" in out
+
+
+def test_the_bar_counts_the_studys_own_points(monkeypatch):
+    """A command gives its bar no total: the study's first progress call says how many points
+    it has (the commands recomputed the study's totals, and could differ from it)."""
+    from derail.cli.util import _CurveProgress
+
+    term = _Terminal()
+    monkeypatch.setattr(sys, "stderr", term)
+    with _CurveProgress(enabled=True, label="containment") as bar:
+        assert bar.bar is None
+        bar.update(0, 5, "2 of 5 points read back")
+        bar.update(4, 5, "none, containment at 2 Hz: 80 mm")
+    assert bar.total == 5 and "4/5" in term.getvalue()
