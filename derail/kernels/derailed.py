@@ -28,6 +28,7 @@ a wheel's lift.
 """
 
 import math
+from collections import namedtuple
 
 from ._jit import kernel
 from .layout import (
@@ -109,15 +110,22 @@ def past_tables(par, ywr, dz0):
     return dz0 < par[P_H_START] - SUNK
 
 
+#: what ``off_rail`` finds at a wheel past its tables: whether it handled the wheel (False:
+#: the tread is on the head, the tables' own contact), the contact code (CONTACT_*), the
+#: outward force on the rail [N], the vertical force on the wheel [N], the outward force of
+#: the wheel on what it touches [N], the contact's lateral arm from the wheelset centre [m],
+#: its radius below the axle [m], the wheel's lift [m] and the bed's force [N]
+OffRail = namedtuple("OffRail", ("handled", "code", "q_rail", "load", "q_wheel", "arm",
+                                 "radius", "lift", "f_bed"))
+
+
 @kernel
 def off_rail(par, p_static, ywr, ywr_d, dz0, dzd0, v_bed):
     """Wheel past its contact tables (module docstring). ``ywr``, ``ywr_d``: its outward
     displacement from its rail and rate; ``dz0``, ``dzd0``: the rise of its contact point above
     its static position (rigid height 0) and rate; ``v_bed``: its outward sliding speed over
-    the bed. Returns (handled, contact code, outward force on the rail, vertical force on the
-    wheel, outward force of the wheel on what it touches, lateral arm of the contact from the
-    wheelset centre, its radius below the axle, lift, the bed's force). Not handled: the tread
-    is on the head, the tables' own contact."""
+    the bed. Returns an ``OffRail`` (its fields say what each is). Not handled: the tread is
+    on the head, the tables' own contact."""
     eps0 = p_static / par[P_KV]
     mu = par[P_MU]
     vr = par[P_SLIP_V]
@@ -128,38 +136,38 @@ def off_rail(par, p_static, ywr, ywr_d, dz0, dzd0, v_bed):
         if dl > 0.0:
             gap = dz0 - par[P_H_END] - eps0
             if gap >= 0.0:
-                return True, CONTACT_AIR, 0.0, 0.0, 0.0, arm, rr, gap, 0.0
+                return OffRail(True, CONTACT_AIR, 0.0, 0.0, 0.0, arm, rr, gap, 0.0)
             if -gap <= dl:  # standing on the head's top
                 p = -par[P_KV] * gap - par[P_CV] * dzd0
                 if p <= 0.0:
-                    return True, CONTACT_HEAD, 0.0, 0.0, 0.0, arm, rr, 0.0, 0.0
+                    return OffRail(True, CONTACT_HEAD, 0.0, 0.0, 0.0, arm, rr, 0.0, 0.0)
                 q = mu * p * sliding(ywr_d, vr)
-                return True, CONTACT_HEAD, q, p, q, arm, rr, 0.0, 0.0
+                return OffRail(True, CONTACT_HEAD, q, p, q, arm, rr, 0.0, 0.0)
             f, fz = face_force(par[P_FACE_K], par[P_FACE_C], dl, -ywr_d, mu, dzd0, vr)
             _, p, q, lift = on_bed(par, eps0, dz0, dzd0, v_bed)  # and its tip on the bed
-            return True, CONTACT_FACE, -f, fz + p, q - f, arm, rr, lift, p
+            return OffRail(True, CONTACT_FACE, -f, fz + p, q - f, arm, rr, lift, p)
     elif ywr >= par[P_Y_TABLE_START]:  # sunk beside the head within the tables' range
         out = par[P_EDGE_OUT] - ywr
         inn = ywr - par[P_EDGE_IN]
         _, p, q, lift = on_bed(par, eps0, dz0, dzd0, v_bed)
         if out < inn:  # nearer the field face
             f, fz = face_force(par[P_FACE_K], par[P_FACE_C], out, -ywr_d, mu, dzd0, vr)
-            return True, CONTACT_FACE, -f, fz + p, q - f, arm, rr, lift, p
+            return OffRail(True, CONTACT_FACE, -f, fz + p, q - f, arm, rr, lift, p)
         f, fz = face_force(par[P_FACE_K], par[P_FACE_C], inn, ywr_d, mu, dzd0, vr)
-        return (True, CONTACT_FACE, f, fz + p, q + f, par[P_BW] + par[P_RIM_Y], par[P_R0],
-                lift, p)
+        return OffRail(True, CONTACT_FACE, f, fz + p, q + f, par[P_BW] + par[P_RIM_Y],
+                       par[P_R0], lift, p)
     else:
         dl = ywr - par[P_EDGE_IN]
         if dl > 0.0:
             gap = dz0 - par[P_H_START] - eps0
             if -gap <= dl:
-                return False, CONTACT_AIR, 0.0, 0.0, 0.0, arm, rr, 0.0, 0.0
+                return OffRail(False, CONTACT_AIR, 0.0, 0.0, 0.0, arm, rr, 0.0, 0.0)
             f, fz = face_force(par[P_FACE_K], par[P_FACE_C], dl, ywr_d, mu, dzd0, vr)
             _, p, q, lift = on_bed(par, eps0, dz0, dzd0, v_bed)
-            return (True, CONTACT_FACE, f, fz + p, q + f, par[P_BW] + par[P_RIM_Y], par[P_R0],
-                    lift, p)
+            return OffRail(True, CONTACT_FACE, f, fz + p, q + f, par[P_BW] + par[P_RIM_Y],
+                           par[P_R0], lift, p)
     code, p, q, lift = on_bed(par, eps0, dz0, dzd0, v_bed)
-    return True, code, 0.0, p, q, arm, rr, lift, p
+    return OffRail(True, code, 0.0, p, q, arm, rr, lift, p)
 
 
 @kernel

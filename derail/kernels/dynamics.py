@@ -17,12 +17,16 @@ from ._jit import inline_kernel, kernel, typed_kernel
 from .fastsim import GRID_SCRATCH
 from .layout import (
     AXIS_ROLL,
+    AXIS_X,
+    AXIS_Y,
+    AXIS_Z,
     BQ_PITCH,
     BQ_ROLL,
     BQ_Y,
     BQ_YAW,
     BQ_Z,
-    CONTACT_TWO_POINT,
+    CONTACT_AIR,
+    CONTACT_TREAD,
     EF_AX,
     EF_AY,
     EF_AZ,
@@ -45,7 +49,15 @@ from .layout import (
     EXTRAP_HOLD,
     EXTRAP_ZERO,
     FINE_FIXED,
-    FR_R,
+    FR_R00,
+    FR_R01,
+    FR_R02,
+    FR_R10,
+    FR_R11,
+    FR_R12,
+    FR_R20,
+    FR_R21,
+    FR_R22,
     FR_V,
     FR_W,
     FR_X,
@@ -142,15 +154,15 @@ def body_frames(y, body_ref, body_dof, frames):
         frames[b, FR_Y] = body_ref[b, 1] + q0
         frames[b, FR_Z] = body_ref[b, 2] + q1
         # R = Rz Ry Rx, row-major
-        frames[b, FR_R + 0] = cy * cp
-        frames[b, FR_R + 1] = cy * sp * sr - sy * cr
-        frames[b, FR_R + 2] = cy * sp * cr + sy * sr
-        frames[b, FR_R + 3] = sy * cp
-        frames[b, FR_R + 4] = sy * sp * sr + cy * cr
-        frames[b, FR_R + 5] = sy * sp * cr - cy * sr
-        frames[b, FR_R + 6] = -sp
-        frames[b, FR_R + 7] = cp * sr
-        frames[b, FR_R + 8] = cp * cr
+        frames[b, FR_R00] = cy * cp
+        frames[b, FR_R01] = cy * sp * sr - sy * cr
+        frames[b, FR_R02] = cy * sp * cr + sy * sr
+        frames[b, FR_R10] = sy * cp
+        frames[b, FR_R11] = sy * sp * sr + cy * cr
+        frames[b, FR_R12] = sy * sp * cr - cy * sr
+        frames[b, FR_R20] = -sp
+        frames[b, FR_R21] = cp * sr
+        frames[b, FR_R22] = cp * cr
         # velocity (0, y', z') and angular velocity (roll', pitch', yaw'): the body-DOF rates
         # in the order of the frame's slots FR_V + 1 .. FR_W + 2
         frames[b, FR_V] = 0.0
@@ -163,9 +175,9 @@ def body_frames(y, body_ref, body_dof, frames):
 def body_point(frames, b, rx, ry, rz):
     """Global position and velocity of body point r (body frame) and its arm R r. (Indexes
     ``frames`` in two dimensions: a row view would cost a reference count per call.)"""
-    ax = frames[b, FR_R + 0] * rx + frames[b, FR_R + 1] * ry + frames[b, FR_R + 2] * rz
-    ay = frames[b, FR_R + 3] * rx + frames[b, FR_R + 4] * ry + frames[b, FR_R + 5] * rz
-    az = frames[b, FR_R + 6] * rx + frames[b, FR_R + 7] * ry + frames[b, FR_R + 8] * rz
+    ax = frames[b, FR_R00] * rx + frames[b, FR_R01] * ry + frames[b, FR_R02] * rz
+    ay = frames[b, FR_R10] * rx + frames[b, FR_R11] * ry + frames[b, FR_R12] * rz
+    az = frames[b, FR_R20] * rx + frames[b, FR_R21] * ry + frames[b, FR_R22] * rz
     wx, wy, wz = frames[b, FR_W], frames[b, FR_W + 1], frames[b, FR_W + 2]
     vx = frames[b, FR_V] + wy * az - wz * ay
     vy = frames[b, FR_V + 1] + wz * ax - wx * az
@@ -215,8 +227,8 @@ def roll_element(frames, body_dof, el_f, e, a, b, gen):
     """A torsional element (an anti-roll bar) on the relative roll of bodies a and b: the
     moment k d + c d' (d the roll of b less that of a, from each rotation matrix) on a, its
     opposite on b; no force. Returns d less the element's L0."""
-    roll_a = math.atan2(frames[a, FR_R + 7], frames[a, FR_R + 8])
-    roll_b = math.atan2(frames[b, FR_R + 7], frames[b, FR_R + 8])
+    roll_a = math.atan2(frames[a, FR_R21], frames[a, FR_R22])
+    roll_b = math.atan2(frames[b, FR_R21], frames[b, FR_R22])
     d = roll_b - roll_a - el_f[e, EF_L0]
     dd = frames[b, FR_W] - frames[a, FR_W]
     moment = el_f[e, EF_K] * d + el_f[e, EF_C] * dd + el_f[e, EF_F0]
@@ -242,10 +254,10 @@ def suspension_forces(frames, body_dof, el_i, el_f, gen, extension):
             continue
         pa = body_point(frames, a, el_f[e, EF_AX], el_f[e, EF_AY], el_f[e, EF_AZ])
         pb = body_point(frames, b, el_f[e, EF_BX], el_f[e, EF_BY], el_f[e, EF_BZ])
-        if axis == 0:
+        if axis == AXIS_X:
             dlt = pb[0] - pa[0]
             dd = pb[3] - pa[3]
-        elif axis == 1:
+        elif axis == AXIS_Y:
             dlt = pb[1] - pa[1]
             dd = pb[4] - pa[4]
         else:
@@ -257,9 +269,9 @@ def suspension_forces(frames, body_dof, el_i, el_f, gen, extension):
                                                     el_f[e, EF_C_RELIEF]) + el_f[e, EF_F0])
         force += stopper_force(dlt, el_f[e, EF_GAP], el_f[e, EF_K2], el_f[e, EF_GAP2],
                                el_f[e, EF_K3])
-        fx = force if axis == 0 else 0.0
-        fy = force if axis == 1 else 0.0
-        fz = force if axis == 2 else 0.0
+        fx = force if axis == AXIS_X else 0.0
+        fy = force if axis == AXIS_Y else 0.0
+        fz = force if axis == AXIS_Z else 0.0
         apply_force(gen, body_dof, a, fx, fy, fz, pa[6], pa[7], pa[8])
         apply_force(gen, body_dof, b, -fx, -fy, -fz, pb[6], pb[7], pb[8])
 
@@ -362,6 +374,21 @@ def rk_gill_step(t, h, y, par, ps, geo, ttab, xtab, body_ref, body_dof, minv, gr
     return it2 + it3 + it4
 
 
+#: s: a time compared with a sum of times (the derailment's and the time to go on) is taken
+#: as reached within the rounding of that sum
+TIME_ROUNDING_S = 1e-9
+
+
+@inline_kernel
+def resolved_by_coarse_step(work, i):
+    """True where wheel i's contact is one the coarse step resolves: in the air or on its
+    tread, with no axle-box guide on its rail. Every other contact (two-point, flange, and
+    every contact after a derailment: the head's top and side, the bed) is stiff and sets
+    the stability rule's sub-steps."""
+    c = work[i, W_CONTACT]
+    return (c == CONTACT_AIR or c == CONTACT_TREAD) and work[i, W_GUIDE] <= 0.0
+
+
 @inline_kernel
 def stable_substeps(t, y, par, ps, geo, ttab, xtab, minv, work, row, grid, dt):
     """Sub-steps of a coarse step of length ``dt`` in flange, two-point or guard contact by
@@ -380,9 +407,7 @@ def stable_substeps(t, y, par, ps, geo, ttab, xtab, minv, work, row, grid, dt):
     ver = sample_uniform(ttab, TT_VER, t0, tdt, t, EXTRAP_HOLD)
     ver_v = sample_uniform(ttab, TT_VER_V, t0, tdt, t, EXTRAP_ZERO)
     for j in range(N_WHEELSET):
-        if (work[2 * j, W_CONTACT] < CONTACT_TWO_POINT and work[2 * j, W_GUIDE] <= 0.0
-                and work[2 * j + 1, W_CONTACT] < CONTACT_TWO_POINT
-                and work[2 * j + 1, W_GUIDE] <= 0.0):
+        if resolved_by_coarse_step(work, 2 * j) and resolved_by_coarse_step(work, 2 * j + 1):
             continue
         x_j = par[P_SPEED] * t - par[P_L0 + j]
         yg, ygd, psi_r, zg_l, zgd_l, zg_r, zgd_r = track_at_wheelset(par, xtab, x_j, lat,
@@ -392,7 +417,7 @@ def stable_substeps(t, y, par, ps, geo, ttab, xtab, minv, work, row, grid, dt):
               y[N_DOF + q + WS_Z], y[N_DOF + q + WS_ROLL], y[N_DOF + q + WS_YAW])
         for side in range(2):
             i = 2 * j + side
-            if work[i, W_CONTACT] < CONTACT_TWO_POINT and work[i, W_GUIDE] <= 0.0:
+            if resolved_by_coarse_step(work, i):
                 continue
             s = -1.0 if side == 0 else 1.0
             track = ((yg, ygd, psi_r, zg_r, zgd_r) if side == 0
@@ -403,9 +428,9 @@ def stable_substeps(t, y, par, ps, geo, ttab, xtab, minv, work, row, grid, dt):
             yrd = y[N_DOF + RAIL0 + i]
             f0 = row[W_FRAIL]  # at this state, from the step's first evaluation
             fp = wheel_contact(par, geo, ps[i], s, ws, (yr + RAIL_DY, yrd), track, work, i,
-                               grid)[4]
+                               grid).f_rail
             gp = wheel_contact(par, geo, ps[i], s, ws, (yr, yrd + RAIL_DV), track, work, i,
-                               grid)[4]
+                               grid).f_rail
             for k in range(N_WORK):
                 work[i, k] = row[k]
             stiff = -(fp - f0) / RAIL_DY * minv[RAIL0 + i]
@@ -499,7 +524,8 @@ def run(y, t_start, t_end, dt_coarse, n_fine, decimate, go_on, par, ps, geo, tta
                 info[I_OVERTURN] = kind
                 info[I_TIME] = t
         if status == STATUS_DERAILED and go_on >= 0.0 and (  # over: not contained
-                t >= info[I_TIME] + go_on - 1e-9 or overturning(y, par) != OVERTURN_NONE):
+                t >= info[I_TIME] + go_on - TIME_ROUNDING_S
+                or overturning(y, par) != OVERTURN_NONE):
             break
         if flag == TABLE_ABOVE and status != STATUS_DERAILED:
             status = STATUS_LEFT_TABLE

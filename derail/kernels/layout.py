@@ -117,7 +117,8 @@ N_BQ = 5
 # frames[b, FR_*]: centre (3), rotation matrix R = Rz(yaw) Ry(pitch) Rx(roll) row-major (9),
 # centre velocity (3), angular velocity (roll', pitch', yaw') (3)
 FR_X, FR_Y, FR_Z = 0, 1, 2
-FR_R = 3        # R[r, c] at FR_R + 3 r + c
+FR_R = 3        # R[r, c] at FR_R + 3 r + c:
+FR_R00, FR_R01, FR_R02, FR_R10, FR_R11, FR_R12, FR_R20, FR_R21, FR_R22 = range(FR_R, FR_R + 9)
 FR_V = 12       # velocity x, y, z at FR_V + 0..2
 FR_W = 15       # angular velocity at FR_W + 0..2
 N_FRAME = 18
@@ -127,7 +128,7 @@ FRAME_NAMES = (("x", "y", "z") + tuple(f"r{r}{c}" for r in (1, 2, 3) for c in (1
 # ----------------------------------------------------------------------------- parameters
 # par[P_*]: scalars of the 39-DOF kernel, filled by derail.run.assembly.build_model
 PAR_NAMES = (
-    "speed", "r0", "bw", "kv", "cv", "mu", "g", "nu", "kry", "cry", "rail_d", "h0",
+    "speed", "r0", "bw", "kv", "cv", "mu", "shear_modulus", "nu", "kry", "cry", "rail_d", "h0",
     "guard_on", "guard_gap", "guard_k", "guard_c", "geo_y0", "geo_step", "y_jump", "y_tip",
     "ye_floor", "ye_rf", "ye_gamma", "ye_kb", "nx", "ny", "t_t0", "t_dt", "x_x0", "x_dx",
     "l0", "l1", "l2", "l3", "ext_t0", "ext_t1", "nt_tol", "guard_arm", "use_irr", "roll_arm",
@@ -137,7 +138,7 @@ PAR_NAMES = (
     "h_end", "h_start", "bed_height", "bed_k", "bed_c", "bed_mu", "face_k", "face_c",
     "slip_v", "tip_y", "tip_r", "rim_y", "guide_on", "guide_gap", "guide_clear", "guide_k",
     "guide_c", "guide_mu", "guide_arm", "head_w", "guard_h", "guard_w")
-(P_SPEED, P_R0, P_BW, P_KV, P_CV, P_MU, P_G, P_NU, P_KRY, P_CRY, P_RAIL_D, P_H0,
+(P_SPEED, P_R0, P_BW, P_KV, P_CV, P_MU, P_SHEAR_MODULUS, P_NU, P_KRY, P_CRY, P_RAIL_D, P_H0,
  P_GUARD_ON, P_GUARD_GAP, P_GUARD_K, P_GUARD_C, P_GEO_Y0, P_GEO_STEP, P_Y_JUMP, P_Y_TIP,
  P_YE_FLOOR, P_YE_RF, P_YE_GAMMA, P_YE_KB, P_NX, P_NY, P_T_T0, P_T_DT, P_X_X0, P_X_DX,
  P_L0, P_L1, P_L2, P_L3, P_EXT_T0, P_EXT_T1, P_NT_TOL, P_GUARD_ARM, P_USE_IRR, P_ROLL_ARM,
@@ -161,7 +162,7 @@ PAR_MEANING = {
     "bw": "half distance of the rail origins (track frame to wheel frame)",
     "kv": "vertical contact spring at the centred tread (record)",
     "cv": "vertical contact damper at the centred tread (record)", "mu": "friction coefficient",
-    "g": "shear modulus of the steel (FASTSIM)", "nu": "Poisson's ratio of the steel",
+    "shear_modulus": "shear modulus of the steel (FASTSIM)", "nu": "Poisson's ratio of the steel",
     "kry": "lateral rail spring k_ry (Eq. 11)", "cry": "lateral rail damper c_ry",
     "rail_d": "rail torsional compliance d (Eq. 12)",
     "h0": "height of the rail's load point above its shear centre",
@@ -243,6 +244,9 @@ EF_NAMES = ("ax", "ay", "az", "bx", "by", "bz", "k", "c", "gap", "k2", "f0", "l0
             "k3", "relief", "c_relief")
 EF_UNITS = ("m", "m", "m", "m", "m", "m", "N/m", "N s/m", "m", "N/m", "N", "m", "m", "N/m",
             "N", "N s/m")
+#: the units of a torsional element's fields (AXIS_ROLL): its k in N m/rad, its gaps in rad
+EF_UNITS_ROLL = ("m", "m", "m", "m", "m", "m", "N m/rad", "N m s/rad", "rad", "N m/rad",
+                 "N m", "rad", "rad", "N m/rad", "N m", "N m s/rad")
 N_EF = 16
 AXIS_X, AXIS_Y, AXIS_Z, AXIS_ROLL = range(4)
 
@@ -392,9 +396,10 @@ PL_QP_LIMIT, PL_LIFT_LIMIT, PL_UNLOADING, PL_T_T0, PL_T_DT, PL_PS, PL_QP_ZERO_LO
 N_PL_HEAD = 7
 # 3DOF (Matsui): half a car over one truck
 P3_NAMES = PL_HEAD_NAMES + ("mb", "ib", "mt", "mw", "hb", "ht", "hs", "r0", "b", "ksy", "csy",
-                            "gap", "kstop", "kphi", "cphi", "kp", "g", "gap2", "kstop2")
+                            "gap", "kstop", "kphi", "cphi", "kp", "gravity", "gap2", "kstop2")
 (P3_MB, P3_IB, P3_MT, P3_MW, P3_HB, P3_HT, P3_HS, P3_R0, P3_B, P3_KSY, P3_CSY, P3_GAP,
- P3_KSTOP, P3_KPHI, P3_CPHI, P3_KP, P3_G, P3_GAP2, P3_KSTOP2) = range(N_PL_HEAD, N_PL_HEAD + 19)
+ P3_KSTOP, P3_KPHI, P3_CPHI, P3_KP, P3_GRAVITY, P3_GAP2,
+ P3_KSTOP2) = range(N_PL_HEAD, N_PL_HEAD + 19)
 N_P3 = N_PL_HEAD + 19
 X3_NAMES = ("body_y", "body_roll", "truck_y")
 X3_YB, X3_PHB, X3_YT = range(3)
@@ -402,11 +407,11 @@ N_X3 = 6        # X3_NAMES, then their rates
 # 9DOF: body, truck, lumped wheelset each (y, z, roll)
 P9_NAMES = PL_HEAD_NAMES + (
     "mb", "ib", "mt", "it", "mw", "iw", "hb", "ht", "hs", "r0", "b", "bs", "bp", "ksy", "ksz",
-    "csz", "csy", "gap", "kstop", "kpy", "kpz", "cpz", "kv", "cv", "g", "mu", "f22", "v",
+    "csz", "csy", "gap", "kstop", "kpy", "kpz", "cpz", "kv", "cv", "gravity", "mu", "f22", "v",
     "tang", "delta", "kfl", "cfl", "f0s", "f0p", "gap2", "kstop2", "kbar")
 (P9_MB, P9_IB, P9_MT, P9_IT, P9_MW, P9_IW, P9_HB, P9_HT, P9_HS, P9_R0, P9_B, P9_BS, P9_BP,
  P9_KSY, P9_KSZ, P9_CSZ, P9_CSY, P9_GAP, P9_KSTOP, P9_KPY, P9_KPZ, P9_CPZ, P9_KV, P9_CV,
- P9_G, P9_MU, P9_F22, P9_V, P9_TANG, P9_DELTA, P9_KFL, P9_CFL, P9_F0S,
+ P9_GRAVITY, P9_MU, P9_F22, P9_V, P9_TANG, P9_DELTA, P9_KFL, P9_CFL, P9_F0S,
  P9_F0P, P9_GAP2, P9_KSTOP2, P9_KBAR) = range(N_PL_HEAD, N_PL_HEAD + 37)
 N_P9 = N_PL_HEAD + 37
 X9_NAMES = ("body_y", "body_z", "body_roll", "truck_y", "truck_z", "truck_roll",

@@ -36,9 +36,9 @@ from .layout import (
     P3_B,
     P3_CPHI,
     P3_CSY,
-    P3_G,
     P3_GAP,
     P3_GAP2,
+    P3_GRAVITY,
     P3_HB,
     P3_HS,
     P3_HT,
@@ -64,9 +64,9 @@ from .layout import (
     P9_F0P,
     P9_F0S,
     P9_F22,
-    P9_G,
     P9_GAP,
     P9_GAP2,
+    P9_GRAVITY,
     P9_HB,
     P9_HS,
     P9_HT,
@@ -165,7 +165,7 @@ def rhs3(t, x, q, ttab, dxdt, wheel):
     fs = spring_force(q[P3_KSY], q[P3_CSY], d, dd, q[P3_GAP], q[P3_KSTOP], q[P3_GAP2],
                       q[P3_KSTOP2])
     ybdd = -fs / q[P3_MB]
-    phdd = (-(q[P3_KPHI] - q[P3_MB] * q[P3_G] * arm) * ph - q[P3_CPHI] * phd
+    phdd = (-(q[P3_KPHI] - q[P3_MB] * q[P3_GRAVITY] * arm) * ph - q[P3_CPHI] * phd
             - arm * fs) / q[P3_IB]
     fp = q[P3_KP] * (yt - yg)
     ytdd = (fs - fp) / q[P3_MT]
@@ -176,7 +176,7 @@ def rhs3(t, x, q, ttab, dxdt, wheel):
     dxdt[nq + X3_PHB] = phdd
     dxdt[nq + X3_YT] = ytdd
     r = q[P3_MW] * ygdd - 0.5 * fp
-    g = q[P3_G]
+    g = q[P3_GRAVITY]
     s = (q[P3_MB] * (g * (yb - yg) - q[P3_HB] * ybdd) + q[P3_IB] * phdd
          + q[P3_MT] * (g * (yt - yg) - q[P3_HT] * ytdd) - 2.0 * q[P3_MW] * q[P3_R0] * ygdd)
     dp = s / (4.0 * q[P3_B])
@@ -200,7 +200,7 @@ def suspension9(x, r, acc):
     vyb, vzb, vpb = x[n + X9_YB], x[n + X9_ZB], x[n + X9_PB]
     vyt, vzt, vpt = x[n + X9_YT], x[n + X9_ZT], x[n + X9_PT]
     vyw, vzw, vpw = x[n + X9_YW], x[n + X9_ZW], x[n + X9_PW]
-    g = r[P9_G]
+    g = r[P9_GRAVITY]
     acc[X9_ZB] -= r[P9_MB] * g
     acc[X9_ZT] -= r[P9_MT] * g
     acc[X9_ZW] -= r[P9_MW] * g

@@ -9,6 +9,7 @@ otherwise. Nothing here raises.
 """
 
 import math
+from collections import namedtuple
 
 from ._jit import inline_kernel, kernel
 from .derailed import guide, off_rail, past_tables
@@ -33,7 +34,6 @@ from .layout import (
     P_BW,
     P_CREEP_METHOD,
     P_CRY,
-    P_G,
     P_GEO_STEP,
     P_GEO_Y0,
     P_GRID_RULE,
@@ -61,6 +61,7 @@ from .layout import (
     P_RAIL_CZ,
     P_RAIL_D,
     P_ROLL_ARM,
+    P_SHEAR_MODULUS,
     P_SPEED,
     P_USE_IRR,
     P_X_DX,
@@ -297,7 +298,8 @@ def patch_forces(par, geo, branch, it, wt, load, s, psi_rel, ywd, phd, psd, yrd,
     y_cr = table_value(geo, branch, FIELD_Y_CR, it, wt)
     xi, eta, spin = creepages(s, v, r0, par[P_BW] + y_cw, dr, gamma, psi_rel, ywd, phd, psd,
                               yrd)
-    n, tx, ty, iters = normal_tangential(load, gamma, ka, kb, par[P_MU], par[P_G], par[P_NU],
+    n, tx, ty, iters = normal_tangential(load, gamma, ka, kb, par[P_MU], par[P_SHEAR_MODULUS],
+                                         par[P_NU],
                                          xi, eta, spin, int(par[P_CREEP_METHOD]),
                                          int(par[P_NX]), int(par[P_NY]), int(par[P_GRID_RULE]),
                                          par[P_NT_TOL], guess, int(par[P_GRID_SLENDER]),
@@ -382,6 +384,13 @@ def contact_state(p, pt, pf, qg):
     return CONTACT_TWO_POINT
 
 
+#: what ``wheel_contact`` gives: the forces and moments on the wheelset [N, N m] (lateral,
+#: vertical, roll, yaw), the wheel's lateral force on its rail mass [N], the normal-tangential
+#: iterations and the table status (TABLE_*)
+WheelContact = namedtuple("WheelContact", ("fy", "fz", "mx", "mz", "f_rail", "nt_iters",
+                                           "table"))
+
+
 @kernel
 def wheel_contact(par, geo, p_static, s, ws, rail, track, work, i, scratch=None):
     """Everything at one wheel: Eq. 1, 17-18, 22-25, the patches (Eq. 2-3, 9-10), the guard
@@ -390,8 +399,8 @@ def wheel_contact(par, geo, p_static, s, ws, rail, track, work, i, scratch=None)
     Fills row i of ``work`` (W_* slots; W_NT and W_NF carry the N-T guesses between calls;
     indexed in two dimensions, as a row view would cost a reference count per call);
     ``scratch`` is the creep law's work array (``fastsim_grid``).
-    Returns (F_y, F_z, M_x, M_z) on the wheelset, the force on the rail, the N-T iterations
-    and the table status (TABLE_*)."""
+    Returns a ``WheelContact``: (F_y, F_z, M_x, M_z) on the wheelset, the force on the rail,
+    the N-T iterations and the table status (TABLE_*)."""
     yw, zw, ph, psi, ywd, zwd, phd, psd = ws
     yr, yrd = rail
     yg, ygd, psi_r, zg, zgd = track
@@ -405,7 +414,7 @@ def wheel_contact(par, geo, p_static, s, ws, rail, track, work, i, scratch=None)
         done, fy, fz, mx, mz, f_rail = derailed_wheel(par, p_static, s, ws, rail, track, work, i,
                                                       ywr, ywr_d)
         if done:
-            return fy, fz, mx, mz, f_rail, 0, TABLE_OK
+            return WheelContact(fy, fz, mx, mz, f_rail, 0, TABLE_OK)
     it, wt, st = table_position(ywr, par[P_GEO_Y0], step, geo.shape[2])
     carry = BRANCH_FLANGE if ywr >= y_jump else BRANCH_TREAD
     hh = table_value(geo, carry, FIELD_HEIGHT, it, wt)
@@ -476,15 +485,21 @@ def wheel_contact(par, geo, p_static, s, ws, rail, track, work, i, scratch=None)
     work[i, W_FRAIL] = f_rail
     work[i, W_LIFT] = dz - p_static / kv if p <= 0.0 else 0.0
     work[i, W_CONTACT] = contact_state(p, pt, pf, qg)
-    return fy_tot, fz_tot, mx_tot, mz_tot, f_rail, iters, st
+    return WheelContact(fy_tot, fz_tot, mx_tot, mz_tot, f_rail, iters, st)
 
 
 @kernel
-def guide_on_wheel(par, s, ywr, ywr_d, dz0, dzd0, psi_rel, ph, work, i):
+def guide_on_wheel(par, s, ywr, ywr_d, dz0, dzd0, psi_rel, ph, phd, work, i):
     """The axle box guide beside wheel i (``derailed.guide``) as forces and moments on the
     wheelset (F_y, F_z, M_x, M_z) and its outward force on the rail; its size into
-    work[i, W_GUIDE]."""
-    q, fz, size = guide(par, ywr, ywr_d, dz0, dzd0)
+    work[i, W_GUIDE]. The guide rises as its own point does, at its arm (P_GUIDE_ARM) from
+    the wheelset centre, not as the wheel's contact point at the roll arm (Eq. 18's s b
+    sin(roll) with the guide's arm: 20 mm apart at 0.1 rad of roll, against its 50 mm
+    clearance)."""
+    lever = s * (par[P_GUIDE_ARM] - par[P_ROLL_ARM])
+    dz_g = dz0 + lever * math.sin(ph)
+    dzd_g = dzd0 + lever * math.cos(ph) * phd
+    q, fz, size = guide(par, ywr, ywr_d, dz_g, dzd_g)
     work[i, W_GUIDE] = size
     if size <= 0.0:
         return 0.0, 0.0, 0.0, 0.0, 0.0
@@ -511,7 +526,7 @@ def devices_on_wheel(par, s, ws, track, ywr, ywr_d, dz0, dzd0, psi_rel, work, i)
     q_rail = 0.0
     if par[P_GUIDE_ON] > 0.0:  # (off, work[i, W_GUIDE] stays 0)
         gfy, gfz, gmx, gmz, q_rail = guide_on_wheel(par, s, ywr, ywr_d, dz0, dzd0, psi_rel, ph,
-                                                    work, i)
+                                                    phd, work, i)
         fy, fz, mx, mz = fy + gfy, fz + gfz, mx + gmx, mz + gmz
     return qg, fy, fz, mx, mz, q_rail
 

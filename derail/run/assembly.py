@@ -88,7 +88,7 @@ def _kernel_parameters(d, veh, tables, rail, guard, offsets) -> np.ndarray:
     par[L.P_BW] = meta["rail_origin_track_y_m"] + meta["y_offset_wheel_in_rail_m"]
     par[L.P_ROLL_ARM] = tables.b_contact
     par[L.P_MU] = tr["friction"]
-    par[L.P_G] = steel.shear_modulus   # the same E and nu as the tables' Hertz factors
+    par[L.P_SHEAR_MODULUS] = steel.shear_modulus   # the same E and nu as the tables' Hertz factors
     par[L.P_NU] = steel.poisson
     d_rail = rail.torsional_compliance()
     par[L.P_KRY] = rail.lateral_stiffness(d_rail)

@@ -101,7 +101,7 @@ def build3(model, qp_limit: float | None = None) -> PlaneModel:
                     + veh.values.get("anti_roll_bar.roll_stiffness", 0.0))
     q[L.P3_CPHI] = 2.0 * veh["secondary.vertical_damping"] * bs * bs
     q[L.P3_KP] = 4.0 * veh["primary.lateral_stiffness"]
-    q[L.P3_G] = GRAVITY
+    q[L.P3_GRAVITY] = GRAVITY
     _qp_criterion(q, qp_limit)
     return PlaneModel(L.PLANE_3DOF, q, nadal, t.flange_angle, DT_3DOF)
 
@@ -152,9 +152,9 @@ def build9(model, qp_limit: float | None = None) -> PlaneModel:
     r[L.P9_CPZ] = 2.0 * veh["primary.vertical_damping"]
     r[L.P9_KV] = 2.0 * float(model.par[L.P_KV])
     r[L.P9_CV] = 2.0 * float(model.par[L.P_CV])
-    r[L.P9_G] = GRAVITY
+    r[L.P9_GRAVITY] = GRAVITY
     r[L.P9_MU] = mu
-    r[L.P9_F22] = 2.0 * float(model.par[L.P_G]) * a * b * c22
+    r[L.P9_F22] = 2.0 * float(model.par[L.P_SHEAR_MODULUS]) * a * b * c22
     r[L.P9_V] = float(model.par[L.P_SPEED])
     r[L.P9_TANG] = math.tan(tread["gamma"][i0])
     r[L.P9_DELTA] = t.y_jump

@@ -90,17 +90,18 @@ def test_where_a_wheel_past_the_tables_rests():
     ps = 6e4
     eps0 = ps / par[L.P_KV]
     air = kd.off_rail(par, ps, 0.08, 0.0, 0.04 + eps0, 0.0, 0.0)
-    assert air[0] and air[1] == L.CONTACT_AIR and air[7] == pytest.approx(0.01)
+    assert air.handled and air.code == L.CONTACT_AIR and air.lift == pytest.approx(0.01)
     top = kd.off_rail(par, ps, 0.08, 0.0, 0.03 + eps0 - 1e-4, 0.0, 0.0)
-    assert top[1] == L.CONTACT_HEAD and top[3] == pytest.approx(1e9 * 1e-4)
+    assert top.code == L.CONTACT_HEAD and top.load == pytest.approx(1e9 * 1e-4)
     face = kd.off_rail(par, ps, 0.085, 0.0, -0.1, 0.0, 0.0)  # 5 mm inside the field edge
-    assert face[1] == L.CONTACT_FACE and face[2] == pytest.approx(-5e8 * 0.005)
+    assert face.code == L.CONTACT_FACE and face.q_rail == pytest.approx(-5e8 * 0.005)
     bed = kd.off_rail(par, ps, 0.2, 0.0, -0.17 + eps0 - 1e-3, 0.0, 1.0)
-    assert bed[1] == L.CONTACT_BED and bed[3] == pytest.approx(3e5)
-    assert bed[4] == pytest.approx(0.5 * 3e5, rel=1e-6) and bed[2] == 0.0  # not on the rail
-    assert not kd.off_rail(par, ps, -0.05, 0.0, 0.0, 0.0, 0.0)[0]
+    assert bed.code == L.CONTACT_BED and bed.load == pytest.approx(3e5)
+    assert bed.q_wheel == pytest.approx(0.5 * 3e5, rel=1e-6)
+    assert bed.q_rail == 0.0  # not on the rail
+    assert not kd.off_rail(par, ps, -0.05, 0.0, 0.0, 0.0, 0.0).handled
     gauge = kd.off_rail(par, ps, -0.085, 0.0, -0.1, 0.0, 0.0)
-    assert gauge[1] == L.CONTACT_FACE and gauge[2] == pytest.approx(5e8 * 0.005)
+    assert gauge.code == L.CONTACT_FACE and gauge.q_rail == pytest.approx(5e8 * 0.005)
 
 
 def test_a_guide_stops_or_rides_over():
@@ -196,13 +197,13 @@ def test_the_gauge_face_presses_the_wheels_rim_not_its_flange():
     tip_arm = par[L.P_BW] + par[L.P_TIP_Y]
     y_in = 0.5 * (par[L.P_EDGE_IN] + par[L.P_Y_TABLE_START])  # inward, the head outside it
     got = kd.off_rail(par, 0.0, y_in, 0.0, par[L.P_H_START] - 0.05, 0.0, 0.0)
-    assert got[1] == L.CONTACT_FACE and got[2] > 0.0  # the head pushed outward
-    assert got[5] > tip_arm + 0.1 and got[6] == pytest.approx(par[L.P_R0])
+    assert got.code == L.CONTACT_FACE and got.q_rail > 0.0  # the head pushed outward
+    assert got.arm > tip_arm + 0.1 and got.radius == pytest.approx(par[L.P_R0])
     y_sunk = par[L.P_Y_TABLE_START] + 1e-4  # within the tables, sunk, the gauge face nearer
     assert y_sunk - par[L.P_EDGE_IN] < par[L.P_EDGE_OUT] - y_sunk
     got = kd.off_rail(par, 0.0, y_sunk, 0.0, par[L.P_H_START] - 0.05, 0.0, 0.0)
-    assert got[1] == L.CONTACT_FACE and got[2] > 0.0
-    assert got[5] > tip_arm + 0.1 and got[6] == pytest.approx(par[L.P_R0])
+    assert got.code == L.CONTACT_FACE and got.q_rail > 0.0
+    assert got.arm > tip_arm + 0.1 and got.radius == pytest.approx(par[L.P_R0])
     y_out = 0.5 * (par[L.P_Y_TABLE_END] + par[L.P_EDGE_OUT])
     field = kd.off_rail(par, 0.0, y_out, 0.0, par[L.P_H_END] - 0.05, 0.0, 0.0)
     assert field[1] == L.CONTACT_FACE and field[2] < 0.0 and field[5] == pytest.approx(tip_arm)

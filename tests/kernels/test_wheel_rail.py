@@ -272,3 +272,30 @@ def test_wheel_contact_resolves_the_static_wheel():
     assert t != 0.0
     assert n * math.cos(g) + t * math.sin(g) == pytest.approx(work[L.W_P], rel=1e-5)
     assert work[L.W_Q] == pytest.approx(n * math.sin(g) - t * math.cos(g), rel=1e-9)
+
+
+@pytest.mark.parametrize("s", [-1.0, 1.0])
+def test_the_guide_rises_at_its_own_arm(s):
+    """The axle box guide, 0.95 m from the wheelset centre, rises with the wheelset's roll as
+    its own point does (s a sin(roll)), not as the wheel's contact point at 0.75 m: with the
+    contact point 55 mm down the guide (50 mm clearance) is 5 mm into the head's top at no
+    roll (k 5 mm); a roll that lifts its side by (0.95 - 0.75) sin(0.05) = 10 mm more
+    clears it, one that lowers it by as much puts it 15 mm deep, against the field face
+    (deeper than it is past the gap, 10 mm)."""
+    par = np.zeros(L.N_PAR)
+    par[L.P_GUIDE_ON], par[L.P_GUIDE_GAP], par[L.P_GUIDE_CLEAR] = 1.0, 0.2, 0.05
+    par[L.P_GUIDE_K], par[L.P_GUIDE_MU], par[L.P_SLIP_V] = 2e8, 0.25, 0.02
+    par[L.P_GUIDE_ARM], par[L.P_ROLL_ARM], par[L.P_HEAD_W], par[L.P_R0] = 0.95, 0.75, 0.067, 0.43
+    work = np.zeros((L.N_WHEEL, L.N_WORK))
+    ywr, dz0 = -0.21, -0.055  # 10 mm inward past the gap, the contact point 55 mm down
+
+    def press(roll):
+        out = wr.guide_on_wheel(par, s, ywr, 0.0, dz0, 0.0, 0.0, roll, 0.0, work, 0)
+        return out[1], out[4], work[0, L.W_GUIDE]  # F_z on the wheelset, on the rail, size
+
+    fz, q, size = press(0.0)
+    assert size == pytest.approx(2e8 * 0.005) and q == 0.0  # on the top, not sliding
+    lift = 0.05 * s  # the roll that lifts this side: s sin(roll) > 0
+    assert press(lift)[2] == 0.0
+    fz_deep, q_deep, size_deep = press(-lift)
+    assert q_deep == pytest.approx(-2e8 * 0.01) and size_deep == pytest.approx(2e8 * 0.01)

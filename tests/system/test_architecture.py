@@ -18,7 +18,8 @@ import derail
 PACKAGE = Path(derail.__file__).parent
 ROOT = PACKAGE.parent
 KERNELS = PACKAGE / "kernels"
-ALLOWED = {"numpy", "numba", "math"}
+#: (collections: the kernels' named results, ``namedtuple``, which Numba compiles as tuples)
+ALLOWED = {"numpy", "numba", "math", "collections"}
 #: the decorator module reads NUMBA_DISABLE_JIT to give plain functions without importing
 #: Numba (``derail creep``); the cache's locator names its folder by the kernels' source;
 #: no kernel does I/O
