@@ -46,6 +46,20 @@ def _csv(path: Path) -> list:
         return list(csv.DictReader(line for line in f if not line.startswith("#")))
 
 
+def _hz(text: str) -> str:
+    """A frequency as the tables write it: 0.5, 0.75, 1.0."""
+    t = f"{float(text):g}"
+    return t if "." in t else t + ".0"
+
+
+def _value(v: float) -> str:
+    """A vehicle value as the tables write it: 1.6, 0.03, 4.0e4."""
+    if abs(v) < 1e4:
+        return f"{v:g}"
+    m, e = f"{v:.1e}".split("e")
+    return f"{m}e{int(e)}"
+
+
 def _share(x: float) -> str:
     """A share as the tables write it: 0, 1, 0.17, 0.4."""
     text = f"{x:.2f}".rstrip("0").rstrip(".")
@@ -85,13 +99,18 @@ def cars_table(report: Path, labels: dict, studies=None) -> str:
     return "\n".join(lines)
 
 
+#: the report's studies whose statements depend on the car (geometry, mounting and the band
+#: do not: the profiles, a single wheelset under preset loads, the first car's spans)
+CAR_STUDIES = ("irregularity", "kobe", "limit-curve")
+
+
 def paper_fit_table() -> str:
     """docs/calibration.md: the representative and the paper-fit car in one report."""
     report = derail_paper("paper-fit", "--vehicle", "shinkansen", "--vehicle",
                           "shinkansen_paper", "--only", "irregularity", "--only", "kobe",
                           "--only", "limit-curve")
     return cars_table(report, {"shinkansen": "representative car",
-                               "shinkansen_paper": "paper-fit car"})
+                               "shinkansen_paper": "paper-fit car"}, CAR_STUDIES)
 
 
 def model_forms_paper_table() -> str:
@@ -106,7 +125,8 @@ def model_forms_paper_table() -> str:
     report = derail_paper("paper-forms", *args, "--only", "irregularity", "--only", "kobe",
                           "--only", "limit-curve")
     return cars_table(report, {"shinkansen": "none"} | {Path(f).stem: name
-                                                        for name, f in files.items()})
+                                                        for name, f in files.items()},
+                      CAR_STUDIES)
 
 
 def paper_band_table() -> str:
@@ -144,7 +164,7 @@ def band_table(rows=None) -> str:
              + " | theta [mm] | beta |", "|---" * (7 + len(shares)) + "|"]
     for r in rows:
         mm = [f"{float(r[k]) * 1e3:.0f}" for k in ("nominal_m", "p05_m", "p50_m", "p95_m")]
-        lines.append(f"| {r['frequency_hz']} | " + " | ".join(mm) + " | "
+        lines.append(f"| {_hz(r['frequency_hz'])} | " + " | ".join(mm) + " | "
                      + " | ".join(_share(float(r[f"share_{m}"])) for m in shares)
                      + f" | {float(r['fragility_theta_m']) * 1e3:.0f} | "
                        f"{float(r['fragility_beta']):.3f} |")
@@ -165,7 +185,7 @@ def influence_table(rows=None) -> str:
             p = float(r["p_value"])
             mark = "¹" if p < 1e-3 else ("²" if p > 1e-2 else "")
             cells.append(f"{r['parameter']} ({float(r['prcc']):+.2f}){mark}")
-        lines.append(f"| {f} | " + " | ".join(cells) + " |")
+        lines.append(f"| {_hz(f)} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
 
@@ -285,7 +305,7 @@ def sensitivity_table(csv_rows=None) -> str:
     for name in dict.fromkeys(r["parameter"] for r in csv_rows if r["parameter"] != "(base)"):
         mine = {float(r["factor"]): r for r in csv_rows if r["parameter"] == name}
         base = float(mine[0.5]["base_value"])
-        lines.append(f"| {name} ({base:g} {unit_of(name)}) | "
+        lines.append(f"| {name} ({_value(base)} {unit_of(name)}) | "
                      f"{float(mine[0.5]['limit_m']) * 1e3:.0f} mm | "
                      f"{float(mine[1.5]['limit_m']) * 1e3:.0f} mm |")
     return "\n".join(lines)

@@ -111,7 +111,7 @@ def limit_curve_cmd(
             scenario={"vehicle": {"name": vehicle},
                       "track": {"wheel": wheel, "rail": rail}})
         # every input is checked before any output, progress bar or run
-        opts.validated()
+        opts = opts.validated()
         if workers is not None and workers < 1:
             raise DerailError(f"--workers must be 1 or more, got {workers}")
         use_scheduler(scheduler)

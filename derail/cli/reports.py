@@ -127,9 +127,9 @@ def record_limit_cmd(
 
     files = [out / "record_limit.h5", out / "record_limit.csv", out / "record_limit.png"]
     with command_errors(out, lock=files[0]):
-        # a finished study's tables are not replaced silently; its store alone (an
-        # interrupted study) is resumed
-        _refuse_overwrite(files[1:], overwrite)
+        # the tables and figure are drawn again from the whole store (a rerun resumes; a
+        # store of other inputs is refused): only a folder where one goes is refused here
+        _refuse_overwrite(files[1:], overwrite=True)
         o = RecordOptions(str(record), str(vertical) if vertical else None, speed_kmh=speed,
                           duration_s=duration, scale_max=scale_max, tol=tol,
                           structure_period_s=structure_period,
@@ -258,7 +258,7 @@ def sensitivity(
 
     files = [out / "sensitivity.h5", out / "sensitivity.csv", out / "sensitivity.png"]
     with command_errors(out, quiet=quiet, lock=files[0]):
-        _refuse_overwrite(files[1:], overwrite)  # the store alone: an interrupted study
+        _refuse_overwrite(files[1:], overwrite=True)  # as record-limit's
         try:
             fs = [float(x) for x in factors.split(",") if x.strip()]
         except ValueError:

@@ -77,14 +77,12 @@ def run(
         _refuse_overwrite([output] + ([output.with_suffix(".png")] if plot else []), overwrite,
                           inputs=[scenario])
         sets = _parse_sets(set_)
-        for key, v in (("duration", duration), ("track.creep_method", creep_method),
-                       ("structure.period",
-                       structure_period), ("structure.damping", structure_damping),
-                       ("solver.after_derailment", after_derailment),
-                       ("guides.enabled", guides)):
-            if v is not None:  # a flag is a scenario value, checked as the file's would be
-                sets[key] = v
-        sc = load_scenario(scenario, sets)
+        flags = {"duration": duration, "track.creep_method": creep_method,
+                 "structure.period": structure_period, "structure.damping": structure_damping,
+                 "solver.after_derailment": after_derailment, "guides.enabled": guides}
+        given = {k: v for k, v in flags.items() if v is not None}
+        sets.update(given)  # a flag is a scenario value, checked as the file's would be
+        sc = _scenario_of_flags(load_scenario, scenario, sets, given)
         note_first_compile(quiet)
         model = static_equilibrium(build_model(sc))
         t_end = float(sc.data["duration"])
@@ -121,6 +119,30 @@ def run(
                    + f" ({elapsed(res.info['wall_s'])})")
     if res.status not in (0, 1):
         raise typer.Exit(3)
+
+
+#: derail run's flags that set a scenario value, by the value's key
+FLAG_OF_KEY = {"duration": "--duration", "track.creep_method": "--creep-method",
+               "structure.period": "--structure-period",
+               "structure.damping": "--structure-damping",
+               "solver.after_derailment": "--after-derailment", "guides.enabled": "--guides"}
+
+
+def _scenario_of_flags(load, scenario, sets, given):
+    """The scenario with the values; an error about a value a flag gave names the flag (the
+    scenario's check names its key and the scenario's file, where the value is not)."""
+    from derail.errors import InputError
+
+    try:
+        return load(scenario, sets)
+    except InputError as exc:
+        text = str(exc)
+        head = f"{exc.path}: " if exc.path else ""
+        for key in given:
+            if text.startswith(f"{head}{key} "):
+                raise DerailError(f"{FLAG_OF_KEY[key]} {text[len(head) + len(key) + 1:]}") \
+                    from None
+        raise
 
 
 def run_summary(res, output) -> dict:

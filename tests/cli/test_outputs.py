@@ -145,3 +145,22 @@ def test_an_output_that_is_an_input_or_a_link_loop_is_refused(tmp_path):
 def test_a_list_option_is_sized_before_it_is_built():
     res = runner.invoke(app, ["limit-curve", "--frequencies", "0.5:3.0:1e-9"])
     assert res.exit_code == 2 and "holds 2.5e+09 values; at most 10000" in res.stderr
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("command, args", [
+    ("sensitivity", ["--parameter", "car_body.cg_height", "--factors", "1.25", "--tol",
+                     "0.02"]),
+    ("record-limit", ["kobe-ns", "--polarity", "+", "--tol", "0.1", "--scale-max", "2"]),
+], ids=["sensitivity", "record-limit"])
+def test_a_finished_study_reruns_from_its_file(command, args, tmp_path):
+    """The README's rule, for the two studies that refused their own finished tables: the
+    same command again resumes from its file (no run), its table drawn again whole."""
+    out = tmp_path / "o"
+    first = runner.invoke(app, [command, *args, "-o", str(out), "--json"])
+    assert first.exit_code == 0, first.output
+    table = next(out.glob("*.csv")).read_text()
+    again = runner.invoke(app, [command, *args, "-o", str(out), "--json"])
+    assert again.exit_code == 0, again.output
+    assert again.stdout.strip().splitlines()[-1] == first.stdout.strip().splitlines()[-1]
+    assert next(out.glob("*.csv")).read_text() == table

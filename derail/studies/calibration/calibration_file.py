@@ -14,7 +14,7 @@ from derail._data import DATA
 from derail.errors import InputError, finite_number
 from derail.io import read_toml
 from derail.studies.calibration.history_matching import Target
-from derail.studies.engine.points import Record
+from derail.studies.engine.points import PointRecord
 
 KIND = "calibration"
 CAL_DIR = DATA / "calibration"
@@ -142,7 +142,7 @@ def _bounds(a: dict, name: str, where: str) -> Target:
 
 
 @dataclass(frozen=True)
-class CalibrationCase(Record):
+class CalibrationCase(PointRecord):
     """One car of a calibration (``wave`` -1: the nominal car): its values (SI, the vehicle
     file's names), each target's output from its own direct runs (inf: no derailment up to
     the largest amplitude or scale tried) and the point that proves it (its runs)."""

@@ -53,6 +53,8 @@ class CalibrationOptions:
     tol_scale: float = 1.0
 
     def validated(self) -> CalibrationOptions:
+        """The options checked, as new options naming the targets file by its path (these
+        are left as they were); an InputError names the field and what it takes."""
         for name, lo, hi in (("samples", 2, 100_000), ("waves", 0, 100),
                              ("wave_size", 1, 100_000), ("pool", 100, 10_000_000),
                              ("seed", 0, 2**32 - 1)):  # each sizes the study's work or memory
@@ -67,12 +69,12 @@ class CalibrationOptions:
             v = getattr(self, name)
             if not isinstance(v, str | os.PathLike):
                 raise InputError(f"`{name}` must be a name or a file path, got {v!r}")
-        self.targets = str(find_targets(self.targets))
-        read_targets(self.targets)
-        if not free(self.vehicle_data()):
+        checked = dataclasses.replace(self, targets=str(find_targets(self.targets)))
+        read_targets(checked.targets)
+        if not free(checked.vehicle_data()):
             raise InputError("the vehicle has no value with a span to search: give values "
                              "range = [low, high] and range_source", path=self.vehicle)
-        return self
+        return checked
 
     def vehicle_data(self):
         from derail.vehicle.parameters import load_vehicle

@@ -30,7 +30,7 @@ from derail.errors import InputError, finite_number
 from derail.run.scenario import UPPER
 from derail.studies.curves.curve_options import CurveOptions
 from derail.studies.engine.driver import StudyResult
-from derail.studies.engine.points import Record
+from derail.studies.engine.points import PointRecord
 
 #: the devices a study compares: none, the axle boxes' L-shaped guides
 #: (``derail.track.off_rail.Guides``), the paper's guard inside the gauge (Eq. 19-20) given a
@@ -131,7 +131,7 @@ def open_containment_store(out: Path, opts: ContainmentOptions):
 
 
 @dataclasses.dataclass(frozen=True)
-class ContainmentRow(Record):
+class ContainmentRow(PointRecord):
     """A device's two limits at one frequency [m]: ``containment_m`` NaN where none was
     found (``contained_to_m``: the search's top where the car stayed contained up to it,
     else NaN; ``note`` says why)."""

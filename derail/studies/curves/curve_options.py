@@ -119,6 +119,8 @@ class CurveOptions:
         return self.t_start_s + 5.0 / f + self.settle_s
 
     def validated(self) -> CurveOptions:
+        """The options checked, as a new CurveOptions with its lists as floats (this one is
+        left as it was); an InputError names the field and what it takes."""
         check_types(self, {"guard": bool, "check_monotonic": bool, "scenario": dict})
         if isinstance(self.frequencies, str | bytes) or not hasattr(self.frequencies,
                                                                      "__iter__"):
@@ -135,7 +137,7 @@ class CurveOptions:
             raise InputError(f"frequencies must be at most {MAX_FREQUENCY_HZ:g} Hz (the wave is "
                              f"sampled every {WAVE_DT * 1e3:g} ms, 20 samples a period; the "
                              f"paper's curves span 0.5-3 Hz), got {max(f):g} Hz")
-        self.frequencies = f
+        new = {"frequencies": f}
         from derail.track.excitation import wave_plausible
 
         for x in sorted(set(f)):
@@ -207,8 +209,8 @@ class CurveOptions:
             a = [float(x) for x in self.grid_amplitudes]
             if not a or any(x < 0 for x in a):
                 raise InputError("grid amplitudes must be a non-empty list of values >= 0 m")
-            self.grid_amplitudes = a
-        return self
+            new["grid_amplitudes"] = a
+        return dataclasses.replace(self, **new)
 
     def key(self) -> str:
         """A digest of the options (not of the files they name: ``provenance``)."""

@@ -23,7 +23,7 @@ from derail.kernels.layout import MARGIN_NAMES, wheel_name, wheel_of_name
 NAN = math.nan
 
 
-class Record:
+class PointRecord:
     """What every record has: read access by name, and its plain-JSON form."""
 
     def __getitem__(self, name: str):
@@ -86,7 +86,7 @@ class Record:
 
 
 def _plain(v):
-    if isinstance(v, Record):
+    if isinstance(v, PointRecord):
         return v.to_dict()
     if isinstance(v, list | tuple):
         return [_plain(x) for x in v]
@@ -94,7 +94,7 @@ def _plain(v):
 
 
 @dataclass(frozen=True)
-class CurveRun(Record):
+class CurveRun(PointRecord):
     """One run of a limit curve: the shaking, the outcome, the indirect indices and the
     safety margins (the largest share of each derailment threshold it reached; NaN for the
     plane models)."""
@@ -124,7 +124,7 @@ assert tuple("margin_" + k for k in MARGIN_NAMES) == CurveRun.field_names()[-3:]
 
 
 @dataclass(frozen=True)
-class CurvePoint(Record):
+class CurvePoint(PointRecord):
     """One frequency's limit: the smallest derailing amplitude, the derailment at it (mode,
     wheel, rocking, the indices of that run), whether a larger amplitude was safe, the search
     that found it and every run it made."""
@@ -148,7 +148,7 @@ class CurvePoint(Record):
 
 
 @dataclass(frozen=True)
-class ScaleRun(Record):
+class ScaleRun(PointRecord):
     """One run of a record study: the record scaled by ``scale`` with its lateral component
     along ``polarity`` (+1 or -1) of the track."""
 
@@ -171,7 +171,7 @@ class ScaleRun(Record):
 
 
 @dataclass(frozen=True)
-class ScalePoint(Record):
+class ScalePoint(PointRecord):
     """The critical scale of a record for one polarity (inf: no derailment up to the largest
     scale tried), the derailment at it, and, in a safety diagram, the deck's period and the
     accelerations at the critical scale."""
@@ -193,7 +193,7 @@ class ScalePoint(Record):
 
 
 @dataclass(frozen=True)
-class SampleCurve(Record):
+class SampleCurve(PointRecord):
     """One sample's curve of an uncertainty study (``sample`` -1: the nominal one): the
     sampled values (SI, the vehicle file's names) and the proven point of every frequency."""
 

@@ -33,7 +33,7 @@ class Store:
     (a JSON-able dict) is written beside the provenance so that a refusal can name the
     options that changed (``grows``: options a study may extend, such as the frequencies, are
     not named); ``layout(h5file, points)`` adds the study's datasets to each write;
-    ``record`` (a ``records.Record`` class) is what the points read back are made into;
+    ``record`` (a ``points.PointRecord`` class) is what the points read back are made into;
     ``verify(point)`` says what is wrong with a point read back (None: it is proven by its
     own runs). Every write stores a digest of the points, checked on reading back.
     ``total``: the points of the whole study (the file says ``complete`` when it has them

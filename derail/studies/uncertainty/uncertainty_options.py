@@ -33,7 +33,9 @@ class UncertaintyOptions:
     samples: int = 64
     seed: int = 1
 
-    def validated(self):
+    def validated(self) -> UncertaintyOptions:
+        """The options checked, as new options holding the checked curve (these are left as
+        they were); an InputError names the field and what it takes."""
         for name, v, lo in (("`samples`", self.samples, 1), ("`seed`", self.seed, 0)):
             if isinstance(v, bool) or not isinstance(v, int) or v < lo:
                 raise InputError(f"{name} must be a whole number >= {lo}, got {v!r}")
@@ -42,15 +44,15 @@ class UncertaintyOptions:
                              "(at most 100000)")
         if not isinstance(self.curve, CurveOptions):
             raise InputError(f"`curve` must be a CurveOptions, got {type(self.curve).__name__}")
-        self.curve = self.curve.validated()
-        if self.curve.grid_amplitudes is not None:
+        curve = self.curve.validated()
+        if curve.grid_amplitudes is not None:
             raise InputError("the uncertainty study finds each sample's limit by search; "
                              "it takes no grid")
-        veh = vehicle_of(self.curve)
+        veh = vehicle_of(curve)
         if not veh.ranges:
             raise InputError("the vehicle has no ranged value: give an uncertain value "
                              "range = [low, high] and range_source = \"...\"", path=veh.path)
-        return self
+        return dataclasses.replace(self, curve=curve)
 
 
 def vehicle_of(curve_opts):

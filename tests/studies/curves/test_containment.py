@@ -28,8 +28,12 @@ def test_the_options_name_what_is_wrong():
 def test_a_study_proves_both_limits_and_resumes(tmp_path):
     """At 2 Hz, to 20 mm: each containment limit is at or above its derailment limit (a run
     must derail before a wheelset can leave), proven like a limit (a run past it at it, one
-    within the tolerance below that is not) inside its bracket from the derailment limit; the
-    guides' derailment curve is the car's own; each curve resumes from its file."""
+    within the tolerance below that is not) inside its bracket from the derailment limit, or
+    the car is contained up to the bracket's top; the guides contain at least as far as no
+    device; the guides' derailment curve is the car's own; each curve resumes from its
+    file."""
+    import math
+
     from derail.studies.curves.curve_file import read_curve
     from derail.studies.curves.limit_curve import limit_curve
 
@@ -40,9 +44,14 @@ def test_a_study_proves_both_limits_and_resumes(tmp_path):
     assert res.derailment["guides"] == res.derailment["none"]
     der = res.derailment["none"][0].limit_amplitude_m
     assert res.runs > 0 and res.read_back == 0
+    assert math.isfinite(res[0].containment_m)  # without a device: a limit
     for row in res:
         device, con = row.device, row.containment_m
         assert row.derailment_m == der
+        if not math.isfinite(con):
+            assert row.contained_to_m == pytest.approx(4 * der)
+            assert row.note.startswith("contained up to")
+            continue
         assert con >= der - 1e-9 and row.note == ""
         (point,) = read_curve(tmp_path / f"{device}-containment-2Hz.h5")["points"]
         runs = {round(r["amplitude_m"], 6): r["derailed"] for r in point["runs"]}
@@ -50,12 +59,16 @@ def test_a_study_proves_both_limits_and_resumes(tmp_path):
         again = limit_curve(opts.containment_curve(device, 2.0, der),
                             tmp_path / f"{device}-containment-2Hz.h5", workers=1)
         assert again.runs == 0 and again.read_back == 1
-    assert res[1].containment_m >= res[0].containment_m
+    guides = res[1].containment_m if math.isfinite(res[1].containment_m) else (
+        res[1].contained_to_m)
+    assert guides >= res[0].containment_m
     again = containment(opts, tmp_path, workers=2)
-    def limits(r):
-        return [(x.device, x.frequency_hz, x.derailment_m, x.containment_m) for x in r]
 
-    assert limits(again) == limits(res) and again.runs == 0 and again.read_back == 2
+    def limits(r):
+        return [(x.device, x.frequency_hz, x.derailment_m, x.containment_m, x.note) for x in r]
+
+    assert limits(again)[0] == limits(res)[0] and again.runs == 0 and again.read_back == 2
+    assert limits(again)[1][4] == limits(res)[1][4]
 
 
 def test_a_point_contained_up_to_the_top_has_no_limit(tmp_path):

@@ -36,3 +36,22 @@ def test_a_curve_frequency_its_wave_cannot_resolve_is_refused():
 
 
 runner = CliRunner()
+
+
+def test_validated_gives_new_options_and_leaves_these():
+    """``validated()`` returns the checked options and changes nothing of the ones it was
+    called on (it set their lists in place and returned them)."""
+    from derail.studies.calibration.calibration_runs import CalibrationOptions
+    from derail.studies.curves.curve_options import CurveOptions
+    from derail.studies.uncertainty.uncertainty_options import UncertaintyOptions
+
+    o = CurveOptions(frequencies=(1, 2), grid_amplitudes=(0, 1))
+    v = o.validated()
+    assert v is not o and v.frequencies == [1.0, 2.0] and v.grid_amplitudes == [0.0, 1.0]
+    assert o.frequencies == (1, 2) and o.grid_amplitudes == (0, 1)
+    u = UncertaintyOptions(CurveOptions(frequencies=(1.5,)), samples=4)
+    uv = u.validated()
+    assert uv.curve.frequencies == [1.5] and u.curve.frequencies == (1.5,)
+    c = CalibrationOptions(targets="paper")
+    cv = c.validated()
+    assert c.targets == "paper" and cv.targets.endswith("paper.toml")
