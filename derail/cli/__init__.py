@@ -1,5 +1,6 @@
-"""Command line: ``derail --help``. One module per group of commands, each registering its
-commands on the one ``app`` when imported (in the order ``--help`` lists them); heavy modules
+"""Command line: ``derail --help``. One module per command, named after it (``inputs`` and
+``runs`` hold the small commands of inputs and of a run), each registering its commands on the
+one ``app`` by its decorator when imported (in the order ``--help`` lists them); heavy modules
 are imported inside the commands, so that ``--help`` starts fast and never compiles a
 kernel.
 
@@ -15,7 +16,8 @@ import sys
 
 def _load():
     # isort: off
-    from . import inputs, runs, curves, post_derailment, bands, calibration, reports, linear  # noqa: F401, I001
+    from . import (inputs, runs, limit_curve, mounting, containment, uncertainty,  # noqa: F401, I001
+                   calibrate, paper, records, sensitivity, modes)
     # isort: on
     from . import _app
 

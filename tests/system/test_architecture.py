@@ -69,7 +69,9 @@ def test_no_module_imports_one_that_imports_it_back(graph):
 def test_subpackages_show_the_layers():
     subs = {p.name for p in PACKAGE.iterdir() if (p / "__init__.py").exists()}
     assert subs >= {"cli", "contact", "kernels", "plot", "run", "studies", "track", "vehicle"}
-    names = [p.stem for p in PACKAGE.rglob("*.py") if p.stem != "__init__"]
+    # (a command's module is named after its command, as the study it runs is: cli/ apart)
+    names = [p.stem for p in PACKAGE.rglob("*.py") if p.stem != "__init__"
+             and p.parent.name != "cli"]
     dup = sorted({n for n in names if names.count(n) > 1} | (set(names) & subs))
     assert not dup, f"two modules (or a module and a subpackage) named {dup}"
 

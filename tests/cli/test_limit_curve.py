@@ -1,4 +1,4 @@
-"""The curve commands (limit-curve, mounting): JSON, errors, the compared curves' labels."""
+"""The limit-curve command: JSON, errors, the compared curves' labels."""
 
 import json
 
@@ -7,15 +7,6 @@ from typer.testing import CliRunner
 from derail.cli import app
 
 runner = CliRunner()
-
-
-def test_mounting_json_alone_writes_nothing(tmp_path, monkeypatch):
-    """`derail mounting --json` without -o prints only (it wrote results/mounting before)."""
-    monkeypatch.chdir(tmp_path)
-    res = runner.invoke(app, ["mounting", "--attack-angle", "0.0", "--mu", "0.25", "--json"])
-    assert res.exit_code == 0, res.output
-    assert "limit_q_over_p" in json.loads(res.stdout.strip().splitlines()[-1])
-    assert not (tmp_path / "results").exists()
 
 
 def test_limit_curve_cli_json_and_errors(tmp_path):
@@ -49,7 +40,7 @@ def test_compared_curves_of_other_criteria_keep_their_own_labels(tmp_path):
     paper = _curve_label({"model": "3dof", "qp_limit": 2.0})
     assert nadal != paper and "Q/P > 2" in paper and "Nadal" in nadal
     assert _curve_label({"model": "39dof"}) == "39dof"
-    from derail.cli.curves import _compared
+    from derail.cli.limit_curve import _compared
     from derail.studies.curves.curve_file import open_store
     from derail.studies.curves.curve_options import CurveOptions
     from derail.studies.engine.points import CurvePoint

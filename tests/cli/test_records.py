@@ -14,8 +14,6 @@ from derail.cli import app
     (["record-limit", "kobe-ns", "--vehicle", "no_such_car"], "no_such_car"),
     (["safety-diagram", "kobe-ns", "--periods", "0.5", "--vehicle", "no_such_car"],
      "no_such_car"),
-    (["sensitivity", "--parameter", "car_body.mass", "--factors", "0"],
-     "--factors must be positive numbers"),
 ])
 def test_bad_input_names_the_flag(tmp_path, args, says):
     out = tmp_path / "o"

@@ -21,6 +21,7 @@ def _speeds(text: str) -> list:
                         "positive speeds up to 1000 km/h")
 
 
+@app.command(short_help="Natural frequencies and damping of the linearised vehicle.")
 def modes(
     vehicle: Annotated[str, typer.Option(help="vehicle name or TOML file")] = "shinkansen",
     speed_kmh: Annotated[float, typer.Option(help="running speed [km/h]")] = 200.0,
@@ -86,4 +87,3 @@ def modes(
     typer.echo(f"wrote {', '.join(str(f) for f in files)}")
 
 
-app.command(short_help="Natural frequencies and damping of the linearised vehicle.")(modes)

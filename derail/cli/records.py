@@ -1,5 +1,5 @@
-"""The study commands of ``derail``: the paper report, and the seismic studies (record limit,
-running-safety diagram, parameter sensitivity). Registered on ``derail.cli.app`` when imported."""
+"""The record commands: ``record-limit`` (the critical scale of an earthquake record) and
+``safety-diagram`` (the critical scale against the period of the deck under the track)."""
 
 from __future__ import annotations
 
@@ -14,14 +14,12 @@ from derail.io import write_csv
 
 from ._app import app
 from .util import (
-    PAPER_INTERRUPTED,
     StartOver,
     _CurveProgress,
     _echo_json,
     _refuse_overwrite,
     _wheel_short,
     command_errors,
-    elapsed,
     use_scheduler,
 )
 
@@ -44,57 +42,13 @@ def _label(i) -> str:
     return WHEEL_LABELS[i] if 0 <= i < len(WHEEL_LABELS) else ""
 
 
-def paper(
-    out: Annotated[Path | None, typer.Option(
-        "-o", "--out", help="report folder (default: results/paper; with --quick "
-                            "results/paper-quick)")] = None,
-    quick: Annotated[bool, typer.Option(help="reduced sets, coarse tolerance: about a minute "
-                                             "on two cores (a smoke test, not the comparison)")]
-    = False,
-    only: Annotated[list[str] | None, typer.Option(
-        help="run only this study (repeatable): geometry, mounting, irregularity, kobe, "
-             "limit-curve, band (reads the band of `derail uncertainty`)")] = None,
-    band: Annotated[Path, typer.Option(help="folder of `derail uncertainty` whose band the "
-                                            "band study reads")] = Path("results/uncertainty"),
-    band_3dof: Annotated[Path, typer.Option(help="folder of the same samples' 3DOF band")] = (
-        Path("results/uncertainty-3dof")),
-    vehicle: Annotated[list[str] | None, typer.Option(
-        help="a car (name or TOML file), repeatable: each is a column of the report "
-             "(default: shinkansen, the representative car)")] = None,
-    overwrite: StartOver = False,
-    quiet: Annotated[bool, typer.Option(help="no progress lines")] = False,
-):
-    """Run the paper's studies (Figs. 2-3, 8-10, 11, 12-13, 14) and write OUT/report.md with
-    its figures; studies already run with the same inputs and code are read back."""
-    from derail.report.paper import run_report
-
-    if out is None:  # a quick report never lands beside the full one
-        out = Path("results/paper-quick" if quick else "results/paper")
-
-    def progress(k, n, note):
-        if not quiet:
-            typer.echo(f"[{k}/{n}] {note}", err=True)
-
-    with command_errors(out, PAPER_INTERRUPTED, quiet=quiet, lock=out / "report.md"):
-        rep = run_report(out, quick=quick, only=only, progress=progress, band=band,
-                         band_3dof=band_3dof, vehicles=vehicle or ("shinkansen",),
-                         fresh=overwrite)
-    counts = []
-    for car, studies in rep["cars"].items():
-        n = {v: sum(r.verdict == v for st in studies for r in st.rows)
-             for v in ("agree", "differ", "no value")}
-        counts.append((f"{Path(car).stem}: " if len(rep["cars"]) > 1 else "")
-                      + f"{n['agree']} agree, {n['differ']} differ, {n['no value']} without "
-                        "a paper value")
-    typer.echo(f"wrote {rep['report']}: {'; '.join(counts)} "
-               f"({elapsed(rep['wall_s'], 'studies')})")
-
-
 def _records(record, vertical) -> str:
     """The records of a study for a title: "kobe-ns + kobe-ud"."""
     return Path(str(record)).stem + (f" + {Path(str(vertical)).stem}" if vertical else "")
 
 
+@app.command(name="record-limit",
+             short_help="Smallest scale of a record that derails the car.")
 def record_limit_cmd(
     record: Annotated[Path, typer.Argument(help=RECORD_HELP)],
     vertical: Annotated[Path | None, typer.Option(
@@ -170,6 +124,7 @@ def record_limit_cmd(
                                      else "") + "; wrote " + ", ".join(str(f) for f in files))
 
 
+@app.command(name="safety-diagram", short_help="Critical scale against the deck's period.")
 def safety_diagram_cmd(
     record: Annotated[Path, typer.Argument(help=RECORD_HELP)],
     periods: Annotated[str, typer.Option(help="structure periods START:STOP:STEP or list "
@@ -235,65 +190,3 @@ def safety_diagram_cmd(
         typer.echo(f"{t:6.2f} {a if a is not None else math.nan:8.3g} "
                    f"{b if b is not None else math.nan:8.3g}")
     typer.echo(f"wrote {out / 'safety_diagram.h5'}, .csv, .png")
-
-
-def sensitivity(
-    frequency: Annotated[float, typer.Option(help="frequency of the artificial wave [Hz]")] = 1.5,
-    parameter: Annotated[list[str] | None, typer.Option(
-        help="a vehicle value by its dotted name, e.g. lateral_damper.damping "
-             "(repeatable)")] = None,
-    factors: Annotated[str, typer.Option(help="factors, comma list")] = "0.5,2",
-    tol: Annotated[float, typer.Option(help="bisection tolerance [m]")] = 1e-3,
-    workers: Annotated[int | None, typer.Option(help="threads (default: all cores)")] = None,
-    quiet: Annotated[bool, typer.Option(help="no progress bar")] = False,
-    out: Annotated[Path, typer.Option("-o", "--out", help="output folder")] = (
-        Path("results/sensitivity")),
-    overwrite: StartOver = False,
-    as_json: Annotated[bool, typer.Option("--json", help="print one JSON line")] = False,
-):
-    """Derailment limit at one frequency with each named vehicle value scaled by each factor:
-    a tornado figure sorted by effect, HDF5 and CSV."""
-    from derail.plot.seismic import tornado_figure
-    from derail.studies.curves.sensitivity import sensitivity as run_sensitivity
-
-    files = [out / "sensitivity.h5", out / "sensitivity.csv", out / "sensitivity.png"]
-    with command_errors(out, quiet=quiet, lock=files[0]):
-        _refuse_overwrite(files[1:], overwrite=True)  # as record-limit's
-        try:
-            fs = [float(x) for x in factors.split(",") if x.strip()]
-        except ValueError:
-            raise DerailError(f"--factors takes numbers as a comma list, like 0.5,2; got "
-                              f"{factors!r}") from None
-        names = parameter or []
-        with _CurveProgress(enabled=not (quiet or as_json),
-                            label="cases") as bar:
-            res = run_sensitivity(frequency, names, fs, tol_m=tol, out=files[0],
-                                  workers=workers, fresh=overwrite,
-                                  progress=lambda d, n, note: bar.update(d, n, note))
-        write_csv(files[1], ["parameter", "base_value", "factor", "limit_m"],
-                  [["(base)", "", 1, f"{res.base_limit_m:.6g}"]]
-                  + [[name, f"{res.base_values[name]:.6g}", fac, f"{lim:.6g}"]
-                     for name, by_f in res.parameters.items() for fac, lim in by_f.items()])
-        tornado_figure(res, files[2])
-    if as_json:
-        _echo_json({"base_limit_m": res["base_limit_m"], "parameters": res["parameters"]})
-        return
-    typer.echo(f"base limit at {frequency:g} Hz: {res['base_limit_m'] * 1e3:.1f} mm")
-    for name, by_f in res["parameters"].items():
-        typer.echo(f"  {name}: " + ", ".join(f"x{k} {v * 1e3:.1f} mm" for k, v in by_f.items()))
-    typer.echo("wrote " + ", ".join(str(f) for f in files))
-
-
-def register(app) -> None:
-    """Add the study commands to the ``derail`` app (done on import, below)."""
-    app.command(short_help="Every study of the paper, our numbers beside its statements.")(
-        paper)
-    app.command(name="record-limit",
-                short_help="Smallest scale of a record that derails the car.")(record_limit_cmd)
-    app.command(name="safety-diagram",
-                short_help="Critical scale against the deck's period.")(safety_diagram_cmd)
-    app.command(short_help="The limit at one frequency against scaled vehicle values.")(
-        sensitivity)
-
-
-register(app)
