@@ -328,6 +328,25 @@ def note_first_compile(quiet: bool = False) -> None:
         typer.echo(FIRST_COMPILE_NOTE, err=True)
 
 
+@contextmanager
+def sigint_held():
+    """Ctrl-C waits for the block (it yields a list that holds the signal if one came): a
+    worker process interrupted while its nanny spawns it prints the spawn's own traceback
+    from a process of its own, which no handler can quiet. Only in the main thread."""
+    import signal
+    import threading
+
+    got = []
+    if threading.current_thread() is not threading.main_thread():
+        yield got
+        return
+    old = signal.signal(signal.SIGINT, lambda signum, frame: got.append(signum))
+    try:
+        yield got
+    finally:
+        signal.signal(signal.SIGINT, old)
+
+
 def use_scheduler(scheduler) -> None:
     """A command on Dask (``scheduler`` not None): its address checked, and the cluster's
     loggers in this process set to what is critical. The command says in one line what
@@ -341,6 +360,9 @@ def use_scheduler(scheduler) -> None:
     check_scheduler(scheduler)
     if scheduler is None:
         return
+    from derail.studies.engine import executor
+
+    executor.cluster_start_guard = sigint_held  # a local cluster starts whole, then Ctrl-C
     roots = ("distributed", "tornado", "asyncio")
     import distributed  # noqa: F401  (its loggers exist once it is imported)
 

@@ -4,6 +4,7 @@ every number in it is finite, and a rerun reads the studies back from the cache.
 import math
 import re
 
+import matplotlib.image as plt_image
 import pytest
 
 from derail.errors import InputError
@@ -31,8 +32,9 @@ def test_every_section_and_figure_is_there(quick):
         assert re.search(r"^## .*" + re.escape(s), text, re.M), s
     for st in rep["studies"]:
         assert st.rows and (st.figures or st.key in READ_ONLY), st.key
-        for f in st.figures:
-            assert (out / f).stat().st_size > 1000, f
+        for f in st.figures:  # each an image the report links, drawn (not blank)
+            img = plt_image.imread(out / f)
+            assert img.shape[0] > 200 and img.shape[1] > 200 and img.std() > 0.01, f
     assert [st.key for st in rep["studies"]] == list(STUDIES)
 
 

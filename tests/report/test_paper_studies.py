@@ -40,7 +40,10 @@ def test_a_second_car_is_a_column_of_its_own(tmp_path):
     text = rep["report"].read_text()
     assert "| ours: shinkansen | verdict | ours: stiff | verdict |" in text
     assert "`" + str(fit) + "` (inferred)" in text
-    assert (tmp_path / "r" / "car-stiff" / "fig14_limit_curve.png").stat().st_size > 1000
+    import matplotlib.image as plt_image
+
+    img = plt_image.imread(tmp_path / "r" / "car-stiff" / "fig14_limit_curve.png")
+    assert img.shape[0] > 200 and img.shape[1] > 200 and img.std() > 0.01  # drawn
     assert not (tmp_path / "r" / "car-stiff" / "fig02_03_geometry.png").exists()
     row = next(line for line in text.splitlines() if "| limit at 1.5 Hz |" in line)
     cells = [c.strip() for c in row.strip("|").split("|")]

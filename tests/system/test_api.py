@@ -20,7 +20,20 @@ def test_import_derail_lists_the_api_without_numba():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True).stdout.split()
     assert out == [str(len(derail.__all__)), "False"]
-    assert 10 <= len(derail.__all__) <= 20 and len(set(derail.__all__)) == len(derail.__all__)
+    assert len(set(derail.__all__)) == len(derail.__all__)
+
+
+def test_the_api_is_the_table_of_docs_api():
+    """Every name of ``__all__`` has its row in docs/api.md's table of the API, and every name
+    of the table is in ``__all__``: the documented API is the API."""
+    import re
+    from pathlib import Path
+
+    text = (Path(derail.__file__).parents[1] / "docs" / "api.md").read_text()
+    start = text.index("| name | what it is |")
+    table = text[start:text.index("\n\n", start)].splitlines()[2:]
+    named = {m for row in table for m in re.findall(r"`([A-Za-z_]+)[(`]", row.split("|")[1])}
+    assert named == set(derail.__all__)
 
 
 @pytest.mark.parametrize("name", derail.__all__)

@@ -180,7 +180,7 @@ def test_corrupt_result_file_gets_a_one_line_error(tmp_path):
 
 
 def test_quick_has_its_own_folder_and_outputs_are_not_overwritten(tmp_path):
-    from derail.cli import curves as cli
+    from derail.cli import limit_curve as cli
 
     assert cli.QUICK_CURVE_OUT != cli.DEFAULT_CURVE_OUT
     target = tmp_path / "run.h5"

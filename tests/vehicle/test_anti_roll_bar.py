@@ -126,6 +126,9 @@ def test_the_inferred_bar_car_moves_only_the_bar():
     bar = "anti_roll_bar.roll_stiffness"
     assert {k: v for k, v in fit.values.items() if k != bar} == {
         k: v for k, v in arb.values.items() if k != bar}
-    assert fit[bar] == 6.4e6 and fit.ranges[bar] == arb.ranges[bar]
+    # 8 x the air springs' own roll stiffness per truck, 2 k_s b_s^2 (docs/calibration.md),
+    # rounded to 0.01 MN m/rad before the multiple, as scripts/model_forms.py scans it
+    air = 2 * arb["secondary.vertical_stiffness"] * arb["secondary.half_spacing"] ** 2
+    assert fit[bar] == pytest.approx(8 * round(air, -4)) and fit.ranges[bar] == arb.ranges[bar]
     assert "data/calibration/paper.toml" in fit.sources[bar]
     assert "INFERRED" in open(fit.path).read()[:2000]

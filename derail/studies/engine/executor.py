@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import asyncio
 import concurrent.futures
+import contextlib
 import os
 import threading
 from contextlib import contextmanager
@@ -121,6 +122,12 @@ def dask_client(scheduler):
             _close(cluster)
 
 
+#: the context a local cluster starts in: none in the library; the command line sets one that
+#: holds Ctrl-C until the cluster has started (its signal handler is the command line's to
+#: set), which yields a list that holds the signal if one came
+cluster_start_guard = contextlib.nullcontext
+
+
 def _local_cluster(cluster_class, client_class):
     """A cluster of one process per core and its client. The cluster starts in a thread of
     its own, so that Ctrl-C (the main thread's) waits for it to start whole, then closes it
@@ -142,14 +149,16 @@ def _local_cluster(cluster_class, client_class):
         except BaseException as exc:  # noqa: BLE001  (raised below, in the caller's thread)
             made["error"] = exc
 
-    th = threading.Thread(target=start, daemon=True, name="derail-dask-start")
-    th.start()
     interrupted = False
-    while th.is_alive():
-        try:
-            th.join(0.05)
-        except KeyboardInterrupt:
-            interrupted = True
+    with cluster_start_guard() as held:
+        th = threading.Thread(target=start, daemon=True, name="derail-dask-start")
+        th.start()
+        while th.is_alive():
+            try:
+                th.join(0.05)
+            except KeyboardInterrupt:
+                interrupted = True
+    interrupted = interrupted or bool(held)
     if interrupted or "error" in made:
         if "client" in made:
             made["client"].close()

@@ -41,7 +41,18 @@ source = "test"
     veh = load_vehicle()
     vals = {k: veh[k] for k in veh.ranges}
     outs, proofs = calibration_runs.case_outputs(co, vals, {})
-    assert 0.03 < outs["limit"] < 0.2 and 0.5 < outs["kobe"] <= 2.0
+    # each output is its study's own answer for the car: the limit curve's at 2.5 Hz to
+    # 10 mm, the record limit's over 9 s to 0.1 (the same options the targets file gives)
+    from derail.studies.curves.curve_options import CurveOptions
+    from derail.studies.curves.limit_curve import limit_curve
+    from derail.studies.records.record_limit import record_limit
+    from derail.studies.records.record_options import RecordOptions
+
+    (lim,) = limit_curve(CurveOptions(frequencies=[2.5], tol_m=0.01, amp_max_m=0.4), workers=1)
+    assert outs["limit"] == lim.limit_amplitude_m
+    rec = record_limit(RecordOptions("kobe-ns", "kobe-ud", duration_s=9.0, tol=0.1,
+                                     scale_max=2.0), polarities=[-1], workers=1)
+    assert outs["kobe"] == rec[0].critical_scale
     case = CalibrationCase(wave=0, index=0, values=vals, outputs=outs, proofs=proofs)
     assert calibration_runs.unproven(case, co) is None
     bad = CalibrationCase(wave=0, index=0, values=vals,

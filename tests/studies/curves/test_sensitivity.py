@@ -12,7 +12,12 @@ pytestmark = pytest.mark.slow  # record and mounting studies: many runs each
 def test_sensitivity_factor_one_is_the_base_limit():
     res = sensitivity(3.0, ["lateral_damper.damping"], [1.0], tol_m=0.02, amp_max_m=0.2)
     assert res["parameters"]["lateral_damper.damping"]["1"] == res["base_limit_m"]
-    assert 0.0 < res["base_limit_m"] < 0.2
+    # the base limit is the limit curve's own at 3 Hz with the same search
+    from derail.studies.curves.curve_options import CurveOptions
+    from derail.studies.curves.limit_curve import limit_curve
+
+    (p,) = limit_curve(CurveOptions(frequencies=[3.0], tol_m=0.02, amp_max_m=0.2), workers=1)
+    assert res["base_limit_m"] == p.limit_amplitude_m
 
 
 def test_unknown_parameter_names_its_neighbours():

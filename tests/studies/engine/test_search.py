@@ -124,7 +124,7 @@ def test_a_non_monotone_response_still_gives_a_proven_edge():
 
 def test_the_margin_search_takes_fewer_runs_than_the_bracket_search():
     """Over random limits with a threshold-like margin, from a neighbour's limit 0-15 % off,
-    the margins save runs (the reason the search exists: 366 against 443 when written); where
+    the margins save at least 15 % of the runs (the reason the search exists); where
     the climb margin stays at 0 and only the roll rises (to 0.2 at the limit, so that it
     predicts far too low), it costs at most 5 % more than the bracket search."""
     rng = random.Random(7)
