@@ -342,11 +342,11 @@ def suspension_elements(veh: Vehicle, ref):
                 ra = (dx, s * bp, r0 - ht)
                 rb = (0.0, s * bp, 0.0)
                 w = L.BODY_WHEELSET0 + j
-                add(f"primary x ws{j} {side}", t, ra, w, rb, L.AXIS_X,
+                add(f"primary x wheelset{j + 1} {side}", t, ra, w, rb, L.AXIS_X,
                     veh["primary.longitudinal_stiffness"])
-                add(f"primary y ws{j} {side}", t, ra, w, rb, L.AXIS_Y,
+                add(f"primary y wheelset{j + 1} {side}", t, ra, w, rb, L.AXIS_Y,
                     veh["primary.lateral_stiffness"])
-                add(f"primary z ws{j} {side}", t, ra, w, rb, L.AXIS_Z,
+                add(f"primary z wheelset{j + 1} {side}", t, ra, w, rb, L.AXIS_Z,
                     veh["primary.vertical_stiffness"], veh["primary.vertical_damping"],
                     veh["primary.vertical_stopper_gap"],
                     veh["primary.vertical_stopper_stiffness"], carrier=True,
@@ -354,32 +354,32 @@ def suspension_elements(veh: Vehicle, ref):
         for s, side in ((-1, "right"), (1, "left")):
             ra = (xt, s * bs, hs - hb)
             rb = (0.0, s * bs, hs - ht)
-            add(f"air spring z truck{k} {side}", L.BODY_CAR, ra, t, rb, L.AXIS_Z,
+            add(f"air spring z truck{k + 1} {side}", L.BODY_CAR, ra, t, rb, L.AXIS_Z,
                 veh["secondary.vertical_stiffness"], veh["secondary.vertical_damping"],
                 veh["secondary.vertical_stopper_gap"], veh["secondary.vertical_stopper_stiffness"],
                 carrier=True, valve="secondary_vertical")
-            add(f"air spring y truck{k} {side}", L.BODY_CAR, ra, t, rb, L.AXIS_Y,
+            add(f"air spring y truck{k + 1} {side}", L.BODY_CAR, ra, t, rb, L.AXIS_Y,
                 veh["secondary.lateral_stiffness"])
-            add(f"air spring x truck{k} {side}", L.BODY_CAR, ra, t, rb, L.AXIS_X,
+            add(f"air spring x truck{k + 1} {side}", L.BODY_CAR, ra, t, rb, L.AXIS_X,
                 veh["secondary.longitudinal_stiffness"])
             hy = veh["yaw_damper.height"]
             by = veh["yaw_damper.half_spacing"]
-            add(f"yaw damper truck{k} {side}", L.BODY_CAR, (xt, s * by, hy - hb), t,
+            add(f"yaw damper truck{k + 1} {side}", L.BODY_CAR, (xt, s * by, hy - hb), t,
                 (0.0, s * by, hy - ht), L.AXIS_X, 0.0, veh["yaw_damper.damping"],
                 valve="yaw")
             ha = veh["bolster_anchor.height"]
             ba = veh["bolster_anchor.half_spacing"]
-            add(f"bolster anchor truck{k} {side}", L.BODY_CAR, (xt, s * ba, ha - hb), t,
+            add(f"bolster anchor truck{k + 1} {side}", L.BODY_CAR, (xt, s * ba, ha - hb), t,
                 (0.0, s * ba, ha - ht), L.AXIS_X, veh["bolster_anchor.stiffness"])
         k_bar = veh.values.get("anti_roll_bar.roll_stiffness", 0.0)
         if k_bar > 0.0:
-            add(f"anti-roll bar truck{k}", L.BODY_CAR, (xt, 0.0, 0.0), t, (0.0, 0.0, 0.0),
+            add(f"anti-roll bar truck{k + 1}", L.BODY_CAR, (xt, 0.0, 0.0), t, (0.0, 0.0, 0.0),
                 L.AXIS_ROLL, k_bar)
         hl = veh["lateral_damper.height"]
         seat_b, seat_t = (xt, 0.0, hl - hb), (0.0, 0.0, hl - ht)
-        add(f"lateral damper truck{k}", L.BODY_CAR, seat_b, t, seat_t, L.AXIS_Y, 0.0,
+        add(f"lateral damper truck{k + 1}", L.BODY_CAR, seat_b, t, seat_t, L.AXIS_Y, 0.0,
             veh["lateral_damper.damping"], valve="lateral")
-        add(f"lateral stopper truck{k}", L.BODY_CAR, seat_b, t, seat_t, L.AXIS_Y, 0.0, 0.0,
+        add(f"lateral stopper truck{k + 1}", L.BODY_CAR, seat_b, t, seat_t, L.AXIS_Y, 0.0, 0.0,
             veh["lateral_stopper.gap"], veh["lateral_stopper.stiffness"],
             gap2=veh["lateral_stopper.stiff_gap"], k3=veh["lateral_stopper.stiff_stiffness"])
     return (np.array(rows_i, dtype=np.int64), np.array(rows_f, dtype=float), labels,

@@ -68,7 +68,7 @@ def test_only_the_lateral_dampers_relieve(tmp_path):
     f_valve, el_f, labels = _lateral_force_on_body(veh, v)
     f_plain, _, _ = _lateral_force_on_body(plain, v)
     with_valve = [lab for lab, row in zip(labels, el_f, strict=True) if row[L.EF_RELIEF] > 0]
-    assert with_valve == [f"lateral damper truck{k}" for k in range(L.N_TRUCK)]
+    assert with_valve == [f"lateral damper truck{k + 1}" for k in range(L.N_TRUCK)]
     per_damper = c * v - (RELIEF + RATIO * c * (v - RELIEF / c))
     assert f_valve - f_plain == pytest.approx(L.N_TRUCK * per_damper, rel=1e-9)
 
