@@ -39,6 +39,7 @@ class CreepResult:
     adhesion_fraction: float  # share of the patch area in adhesion
 
     def as_json(self) -> dict:
+        """The forces as ``derail creep --json`` prints them, with their units in the keys."""
         return {"Fx_N": self.Fx, "Fy_N": self.Fy, "Mz_Nm": self.Mz,
                 "adhesion_fraction": self.adhesion_fraction}
 

@@ -72,6 +72,7 @@ class TrackSetup:
     flange_back: float | None = None  # override of the wheel's flange-back y [m]
 
     def validated(self) -> TrackSetup:
+        """These settings checked (an InputError names the one out of range); returns them."""
         require_nonnegative("inclination", self.inclination, "(a slope, 0.025 for 1:40)")
         if self.inclination > 0.2:
             raise InputError(f"inclination is a slope (0.025 for 1:40), got {self.inclination}")
@@ -111,6 +112,7 @@ class ContactTables:
 
     @property
     def step(self) -> float:
+        """The tables' step in the wheel/rail displacement [m]."""
         return float(self.y_wr[1] - self.y_wr[0])
 
     def rigid(self, field: str) -> np.ndarray:
@@ -120,6 +122,7 @@ class ContactTables:
         return np.where(use_f, f[field], t[field])
 
     def interp(self, branch: str, field: str, y):
+        """``field`` of ``branch`` (tread or flange) at wheel/rail displacements ``y`` [m]."""
         return np.interp(y, self.y_wr, self.branches[branch][field])
 
     def rolling_radius_difference(self, y_w):
@@ -147,6 +150,8 @@ class ContactTables:
             np.stack([self.branches[b][f] for f in FIELDS]) for b in BRANCHES]), dtype=float)
 
     def summary(self) -> dict:
+        """The tables' landmarks: flange take-over, tip over the crown, split, arm, angle [m,
+        rad]."""
         return {
             "y_jump_m": self.y_jump, "y_tip_m": self.y_tip, "y_split_m": self.y_split,
             "b_contact_m": self.b_contact, "flange_angle_rad": self.flange_angle,
@@ -155,6 +160,7 @@ class ContactTables:
 
     # ---------------------------------------------------------------- HDF5 and CSV
     def to_hdf5(self, path) -> None:
+        """The tables into ``path`` (HDF5), whole or not at all."""
         from derail.io import atomic_hdf5, hdf5_axis
 
         with atomic_hdf5(path) as h:
@@ -179,6 +185,7 @@ class ContactTables:
 
     @classmethod
     def from_hdf5(cls, path) -> ContactTables:
+        """Tables back from ``path``; an InputError if of another table version."""
         import h5py
 
         with h5py.File(path, "r") as h:

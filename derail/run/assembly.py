@@ -65,6 +65,7 @@ class Model:
     track_info: dict = dataclasses.field(default_factory=dict)
 
     def kernel_args(self):
+        """The model's arrays in the order the run loop and the right-hand side take them."""
         return (self.par, self.ps, self.geo, self.ttab, self.xtab, self.body_ref,
                 self.body_dof, self.minv, self.grav, self.ext0, self.ext1, self.el_i,
                 self.el_f)

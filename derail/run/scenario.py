@@ -95,9 +95,11 @@ class Scenario:
 
     @property
     def base_dir(self) -> Path:
+        """The folder the scenario's relative file names are read from (its file's, else here)."""
         return Path(self.path).parent if self.path else Path.cwd()
 
     def get(self, dotted: str):
+        """The value at a dotted key (``solver.dt_tread``)."""
         node = self.data
         for part in dotted.split("."):
             node = node[part]

@@ -43,10 +43,12 @@ class Record:
 
     @property
     def npts(self) -> int:
+        """The number of samples."""
         return int(self.acc.size)
 
     @property
     def pga(self) -> float:
+        """The peak ground acceleration [m/s^2]."""
         return float(np.max(np.abs(self.acc)))
 
 
@@ -64,13 +66,16 @@ class TimeHistory:
 
     @property
     def time(self) -> np.ndarray:
+        """The sample times [s]."""
         return self.t0 + self.dt * np.arange(self.disp.size)
 
     @property
     def t_end(self) -> float:
+        """The last sample's time [s]."""
         return self.t0 + self.dt * (self.disp.size - 1)
 
     def summary(self) -> dict:
+        """Peaks and sampling: points, dt [s], PGA [m/s^2], PGV [m/s], PGD [m], duration [s]."""
         return {"npts": int(self.disp.size), "dt_s": self.dt,
                 "pga_m_s2": float(np.max(np.abs(self.acc))),
                 "pgv_m_s": float(np.max(np.abs(self.vel))),
@@ -78,6 +83,7 @@ class TimeHistory:
                 "duration_s": self.dt * (self.disp.size - 1)}
 
     def scaled(self, factor: float) -> TimeHistory:
+        """The history with displacement, velocity and acceleration times ``factor``."""
         return dataclasses.replace(self, disp=self.disp * factor, vel=self.vel * factor,
                                    acc=self.acc * factor, meta={**self.meta, "scale": factor})
 

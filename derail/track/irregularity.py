@@ -116,6 +116,7 @@ class Irregularity:
 
     @property
     def x(self) -> np.ndarray:
+        """The positions along the track of the samples [m]."""
         return self.x0 + self.dx * np.arange(self.lateral.size)
 
     def _slope(self, v, s):

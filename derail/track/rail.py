@@ -69,6 +69,7 @@ class RailParameters:
         return self.h_rq - self.h0
 
     def kernel_params(self) -> np.ndarray:
+        """The rail's values in the order the kernels read them (RAIL_PARAM_NAMES)."""
         vals = {"h2r": self.h2r}
         return np.array([vals.get(k, getattr(self, k, None)) for k in RAIL_PARAM_NAMES],
                         dtype=float)
@@ -118,6 +119,7 @@ class RailParameters:
         return kp / (1.0 + y_cr * y_cr * d * kp)
 
     def lateral_damping(self) -> float:
+        """The rail's lateral damping [N s/m]: given, or the damping time times the stiffness."""
         return self.c_ry if self.c_ry is not None else self.damping_time * self.lateral_stiffness()
 
     def rail_seat_load(self, wheel_load: float) -> float:

@@ -47,6 +47,7 @@ class PlaneModel:
 
     @property
     def names(self) -> tuple:
+        """The parameter names of this model's array (the 3DOF's or the 9DOF's)."""
         return L.P3_NAMES if self.kind == L.PLANE_3DOF else L.P9_NAMES
 
     def named(self) -> dict:

@@ -218,3 +218,16 @@ def test_each_name_has_one_import_path():
                     bad.append(f"{path.relative_to(ROOT)}:{node.lineno}: {a.name} from "
                                f"{node.module}")
     assert not bad, bad
+
+
+def test_every_public_method_says_what_it_does():
+    """A public class's public methods carry a docstring (27 did not: Executor.map,
+    Store.write, the options' validated, ...)."""
+    missing = []
+    for path in sorted(PACKAGE.rglob("*.py")):
+        for cls in ast.parse(path.read_text()).body:
+            if isinstance(cls, ast.ClassDef) and not cls.name.startswith("_"):
+                missing += [f"{path.relative_to(PACKAGE)}:{cls.name}.{f.name}" for f in cls.body
+                            if isinstance(f, ast.FunctionDef) and not f.name.startswith("_")
+                            and ast.get_docstring(f) is None]
+    assert not missing, missing

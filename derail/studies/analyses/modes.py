@@ -63,6 +63,7 @@ class Modes:
     n_overdamped: int
 
     def to_dict(self) -> dict:
+        """The modes as ``derail modes --json`` prints them."""
         return {"speed_kmh": self.speed_kmh, "frequency_hz": self.frequency_hz.tolist(),
                 "damped_frequency_hz": self.damped_frequency_hz.tolist(),
                 "damping_ratio": self.damping_ratio.tolist(), "name": list(self.name),

@@ -65,6 +65,7 @@ class MountingCase:
     creep_method: str = "fastsim"
 
     def validated(self) -> MountingCase:
+        """This case checked (attack angle in rad, 0 <= mu <= 1); returns it."""
         if not (abs(self.attack_angle) <= 0.2 and math.isfinite(self.attack_angle)):
             raise InputError(f"attack angle is in rad (-0.05 to 0.05 in the paper), got "
                              f"{self.attack_angle}")

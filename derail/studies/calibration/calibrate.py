@@ -76,6 +76,7 @@ class CalibrationResult(StudyResult):
 
     @property
     def cases(self) -> list:
+        """Every case, the nominal car first, by wave and index."""
         return list(self.points)
 
 

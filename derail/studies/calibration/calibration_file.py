@@ -155,6 +155,7 @@ class CalibrationCase(PointRecord):
 
     @property
     def key(self) -> tuple:
+        """The case's place in its study: (wave, index)."""
         return (self.wave, self.index)
 
 

@@ -77,6 +77,7 @@ class CalibrationOptions:
         return checked
 
     def vehicle_data(self):
+        """The vehicle file the calibration varies, loaded."""
         from derail.vehicle.parameters import load_vehicle
 
         return load_vehicle(self.vehicle)

@@ -60,6 +60,8 @@ class ContainmentOptions:
     curve: dict = dataclasses.field(default_factory=dict)
 
     def validated(self) -> ContainmentOptions:
+        """These options checked (an InputError names the field and what it takes); returns
+        them."""
         bad = [d for d in self.devices if d not in DEVICES]
         if bad or not self.devices or len(set(self.devices)) < len(self.devices):
             raise InputError(f"`devices` must be some of {', '.join(DEVICES)}, each once, got "

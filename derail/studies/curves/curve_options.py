@@ -218,6 +218,7 @@ class CurveOptions:
                                  default=str))
 
     def options_dict(self) -> dict:
+        """The options as a plain dict, less the frequencies (a curve grows by frequencies)."""
         d = dataclasses.asdict(self)
         d.pop("frequencies")
         return d

@@ -25,6 +25,8 @@ class Cache:
         self._lock = threading.Lock()
 
     def get(self, key, make):
+        """The object at ``key``, made by ``make()`` under the lock the first time it is asked
+        for."""
         with self._lock:
             if key not in self._items:
                 self._items[key] = make()
@@ -59,6 +61,9 @@ class Executor:
         return bool(self.scheduler)
 
     def map(self, fn, tasks, remote=None):
+        """``(task, fn(task))`` for every task as it finishes (``remote(task)`` = (function,
+        *args) as a Dask task where the executor has a scheduler); on Ctrl-C or an error the
+        runs in flight are stopped and the error goes on."""
         tasks = list(tasks)
         if not tasks:
             return

@@ -36,12 +36,15 @@ class PointRecord:
         return name in self.field_names()
 
     def get(self, name: str, default=None):
+        """A field by name, or ``default``."""
         return getattr(self, name, default)
 
     def keys(self):
+        """The field names."""
         return list(self.field_names())
 
     def items(self):
+        """(name, value) of every field."""
         return [(k, getattr(self, k)) for k in self.field_names()]
 
     def __iter__(self):
@@ -52,9 +55,11 @@ class PointRecord:
 
     @classmethod
     def field_names(cls) -> tuple:
+        """The record type's field names, in order."""
         return tuple(f.name for f in dataclasses.fields(cls))
 
     def to_dict(self) -> dict:
+        """The record as plain JSON (its wheel by name, its runs as dicts)."""
         return {k: wheel_name(v) if k == "wheel" else _plain(v)
                 for k, v in ((k, getattr(self, k)) for k in self.field_names())}
 
@@ -65,6 +70,7 @@ class PointRecord:
 
     @classmethod
     def from_dict(cls, d: dict):
+        """A record back from ``to_dict``'s form; a field it lacks or does not have is an error."""
         names = set(cls.field_names())
         extra = sorted(set(d) - names)
         if extra:

@@ -61,6 +61,7 @@ class Store:
 
     @property
     def format(self) -> str:
+        """The ``format`` attribute the file carries (``derail`` and its kind)."""
         return f"derail {self.kind}"
 
     def load(self, fresh: bool = False) -> int:
@@ -134,9 +135,12 @@ class Store:
             self.write()
 
     def sorted_points(self) -> list:
+        """The points, sorted by their place."""
         return [self.points[k] for k in sorted(self.points)]
 
     def write(self) -> None:
+        """The file written whole (the points, the study's datasets, the provenance),
+        atomically."""
         pts = self.sorted_points()
         # a loaded store holds its file already (and its points may come from worker threads,
         # which are the study's own); a store written whole takes it for the write
