@@ -1,9 +1,11 @@
-"""Planted changes in the contact after a derailment (issue 54, item 2): each a plausible bug
-in derail/kernels/derailed.py, applied one at a time to the source, the kernels' tests of that
-contact run against it, the source restored. A change the tests pass is a survivor: a rule
-no test pins. Outside the CI run (it edits the checkout); results in benchmarks/RESULTS.md.
+"""Planted changes in the contact after a derailment (issue 54, item 2): each a plausible bug in
+derail/kernels/derailed.py or wheel_rail.py (the guard's top, the guide), applied one at a time
+to the source, the kernels' tests of that contact run against it, the source restored. A change
+the tests pass is a survivor: a rule no test pins. Outside the CI run (it edits the checkout);
+results in benchmarks/RESULTS.md.
 
-    python benchmarks/mutants_derailed.py
+    python benchmarks/mutants_derailed.py          # every planted change
+    python benchmarks/mutants_derailed.py 7 8      # some, by their number from 1
 """
 
 from __future__ import annotations
@@ -13,10 +15,10 @@ import sys
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-SOURCE = ROOT / "derail" / "kernels" / "derailed.py"
-TESTS = ["tests/kernels/test_derailed.py"]
+KERNELS = ROOT / "derail" / "kernels"
+TESTS = ["tests/kernels/test_derailed.py", "tests/kernels/test_wheel_rail.py"]
 
-#: (what, the text, its replacement, which occurrence: 0 first, -1 last)
+#: (what, the text, its replacement, which occurrence: 0 first, -1 last[, kernel file])
 MUTANTS = [
     ("friction sign of a flange tip on the head's top",
      "q = mu * p * sliding(ywr_d, vr)", "q = -mu * p * sliding(ywr_d, vr)", 0),
@@ -32,6 +34,11 @@ MUTANTS = [
      "sliding(v_bed", 0),
     ("a face's friction against the vertical motion dropped",
      "return f, -mu * f * sliding(dzd0, v_reg)", "return f, 0.0", 0),
+    ("the guard top's roll moment dropped",
+     "return 0.0, 0.0, p, s * par[P_GUARD_ARM] * math.cos(ph) * p", "return 0.0, 0.0, p, 0.0",
+     0, "wheel_rail.py"),
+    ("the guide's height at the contact point's arm, not its own",
+     "lever = s * (par[P_GUIDE_ARM] - par[P_ROLL_ARM])", "lever = 0.0", 0, "wheel_rail.py"),
 ]
 
 
@@ -41,19 +48,23 @@ def planted(text: str, old: str, new: str, which: int) -> str:
 
 
 def main() -> None:
-    original = SOURCE.read_text()
     rows = []
-    try:
-        for what, old, new, which in MUTANTS:
-            SOURCE.write_text(planted(original, old, new, which))
+    pick = [int(a) for a in sys.argv[1:]]
+    for k, (what, old, new, which, *where) in enumerate(MUTANTS, 1):
+        if pick and k not in pick:
+            continue
+        source = KERNELS / (where[0] if where else "derailed.py")
+        original = source.read_text()
+        try:
+            source.write_text(planted(original, old, new, which))
             r = subprocess.run([sys.executable, "-m", "pytest", "-q", "-x", "-p",
                                 "no:cacheprovider", *TESTS], cwd=ROOT, capture_output=True,
                                text=True)
             rows.append((what, "killed" if r.returncode else "SURVIVED",
                          r.stdout.strip().splitlines()[-1] if r.stdout.strip() else ""))
             print(f"{rows[-1][1]:9} {what}: {rows[-1][2]}", flush=True)
-    finally:
-        SOURCE.write_text(original)
+        finally:
+            source.write_text(original)
     print("\n| planted change | result | tests |\n|---|---|---|")
     for what, res, line in rows:
         print(f"| {what} | {res} | {line} |")

@@ -299,3 +299,22 @@ def test_the_guide_rises_at_its_own_arm(s):
     assert press(lift)[2] == 0.0
     fz_deep, q_deep, size_deep = press(-lift)
     assert q_deep == pytest.approx(-2e8 * 0.01) and size_deep == pytest.approx(2e8 * 0.01)
+
+
+@pytest.mark.parametrize("s", [-1.0, 1.0])
+def test_a_guard_with_a_top_carries_the_wheelset_at_its_arm(s):
+    """Riding on a guard's top (the flange tip less deep below it than the flange back is
+    past its face): an upward force k dv and its roll moment s a cos(roll) k dv about the
+    wheelset centre, at the guard's arm a; no lateral force; climbed over once the tip is
+    above the top."""
+    par = np.zeros(L.N_PAR)
+    par[L.P_GUARD_GAP], par[L.P_GUARD_H], par[L.P_GUARD_W] = 0.01, 0.05, 0.03
+    par[L.P_GUARD_K], par[L.P_GUARD_ARM], par[L.P_H_END] = 1e8, 0.68, 0.03
+    roll, dz0 = 0.04, 0.075  # the tip 5 mm below the top: dv = 0.05 + 0.03 - 0.075
+    y_track = -s * 0.03  # the flange back 20 mm past the guard's face: pen 0.02 > dv
+    qg, fy, fz, mx = wr.guard_with_top(par, s, y_track, roll, dz0, 0.0, 1.0, 2.0, 3.0)
+    p = 1e8 * 0.005
+    assert (qg, fy) == (0.0, 0.0) and fz == pytest.approx(p)
+    assert mx == pytest.approx(s * 0.68 * math.cos(roll) * p)
+    assert wr.guard_with_top(par, s, y_track, roll, 0.081, 0.0, 1.0, 2.0, 3.0) == (
+        0.0, 0.0, 0.0, 0.0)  # the tip above the top: climbed over
