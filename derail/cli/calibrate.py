@@ -12,7 +12,16 @@ import typer
 from derail.errors import DerailError
 
 from ._app import app
-from .util import StartOver, _CurveProgress, _echo_json, command_errors, elapsed, use_scheduler
+from .util import (
+    Scheduler,
+    StartOver,
+    Workers,
+    _CurveProgress,
+    _echo_json,
+    command_errors,
+    elapsed,
+    use_scheduler,
+)
 
 DEFAULT_OUT = Path("results/calibration")
 QUICK_OUT = Path("results/calibration-quick")
@@ -33,9 +42,8 @@ def calibrate(
                                             "region")] = 3,
     wave_size: Annotated[int, typer.Option(help="cars per further wave")] = 32,
     seed: Annotated[int, typer.Option(help="seed of the design")] = 1,
-    workers: Annotated[int | None, typer.Option(help="local threads (default: all cores)")] = None,
-    scheduler: Annotated[str | None, typer.Option(help="Dask scheduler tcp://HOST:PORT, or "
-                                                       "'local'")] = None,
+    workers: Workers = None,
+    scheduler: Scheduler = None,
     out: Annotated[Path, typer.Option("-o", "--out", help="output folder")] = DEFAULT_OUT,
     quick: Annotated[bool, typer.Option(help=f"{QUICK['samples']} + {QUICK['wave_size']} "
                                              "cars, tolerances x 5, into "

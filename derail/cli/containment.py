@@ -10,7 +10,9 @@ import typer
 
 from ._app import app
 from .util import (
+    Scheduler,
     StartOver,
+    Workers,
     _CurveProgress,
     _echo_json,
     command_errors,
@@ -39,9 +41,8 @@ def containment(
     tol: Annotated[float, typer.Option(help="limit tolerance [m]")] = 5e-3,
     amp_max: Annotated[float, typer.Option(help="top of the amplitude bracket [m]")] = 1.0,
     speed: Annotated[float, typer.Option("--speed-kmh", help="running speed [km/h]")] = 200.0,
-    workers: Annotated[int | None, typer.Option(help="local threads (default: all cores)")] = None,
-    scheduler: Annotated[str | None, typer.Option(help="Dask scheduler tcp://HOST:PORT, or "
-                                                       "'local'")] = None,
+    workers: Workers = None,
+    scheduler: Scheduler = None,
     out: Annotated[Path, typer.Option("-o", "--out", help="output folder")] = DEFAULT_OUT,
     quick: Annotated[bool, typer.Option(help=f"{QUICK_FREQUENCIES} Hz to 10 mm, into "
                                              f"{QUICK_OUT}")] = False,

@@ -14,7 +14,9 @@ from derail.errors import DerailError
 from ._app import app
 from .util import (
     CREEP_HELP,
+    Scheduler,
     StartOver,
+    Workers,
     _amplitudes,
     _curve_label,
     _curve_table,
@@ -69,9 +71,8 @@ def limit_curve_cmd(
              "step [m] while the safe runs come near a climb threshold (0: no check)")] = 0.005,
     scan_margin: Annotated[float, typer.Option(
         help="the check goes on down while a safe run's climb margin is at least this")] = 0.5,
-    workers: Annotated[int | None, typer.Option(help="local threads (default: all cores)")] = None,
-    scheduler: Annotated[str | None, typer.Option(help="Dask scheduler tcp://HOST:PORT, or "
-                                                       "'local' for a local cluster")] = None,
+    workers: Workers = None,
+    scheduler: Scheduler = None,
     out: Annotated[Path, typer.Option("-o", "--out", help="output folder")] = (
         DEFAULT_CURVE_OUT),
     compare: Annotated[list[Path] | None, typer.Option(

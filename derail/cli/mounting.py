@@ -15,6 +15,7 @@ from derail.io import output_lock
 from ._app import app
 from .util import (
     CREEP_HELP,
+    Workers,
     _CurveProgress,
     _echo_json,
     _fail,
@@ -39,7 +40,7 @@ def mounting(
     speed: Annotated[float, typer.Option("--speed-kmh", help="running speed [km/h] (the unit "
                                          "is in the name: railway practice)")] = 200.0,
     creep_method: Annotated[str, typer.Option(help=CREEP_HELP)] = "fastsim",
-    workers: Annotated[int | None, typer.Option(help="threads (default: all cores)")] = None,
+    workers: Workers = None,
     quiet: Annotated[bool, typer.Option(help="no progress bar")] = False,
     out: Annotated[Path | None, typer.Option(
         "-o", "--out", help="output folder; default results/mounting, and none with --json "

@@ -14,7 +14,9 @@ from derail.io import write_csv
 
 from ._app import app
 from .util import (
+    Scheduler,
     StartOver,
+    Workers,
     _CurveProgress,
     _echo_json,
     _refuse_overwrite,
@@ -64,7 +66,7 @@ def record_limit_cmd(
     structure_damping: Annotated[float, typer.Option(help="its damping ratio")] = 0.05,
     guard: Annotated[bool, typer.Option(help="with the anti-derailment guard")] = False,
     vehicle: Annotated[str, typer.Option(help="vehicle name or TOML file")] = "shinkansen",
-    workers: Annotated[int | None, typer.Option(help="threads (default: all cores)")] = None,
+    workers: Workers = None,
     out: Annotated[Path, typer.Option("-o", "--out", help="output folder")] = (
         Path("results/record-limit")),
     overwrite: StartOver = False,
@@ -138,9 +140,8 @@ def safety_diagram_cmd(
     duration: Annotated[float | None, typer.Option(help="run length [s]")] = None,
     speed: Annotated[float, typer.Option("--speed-kmh", help="running speed [km/h]")] = 200.0,
     vehicle: Annotated[str, typer.Option(help="vehicle name or TOML file")] = "shinkansen",
-    workers: Annotated[int | None, typer.Option(help="threads (default: all cores)")] = None,
-    scheduler: Annotated[str | None, typer.Option(help="Dask scheduler tcp://HOST:PORT, or "
-                                                       "'local'")] = None,
+    workers: Workers = None,
+    scheduler: Scheduler = None,
     overwrite: StartOver = False,
     quiet: Annotated[bool, typer.Option(help="no progress bar")] = False,
     out: Annotated[Path, typer.Option("-o", "--out", help="output folder")] = (

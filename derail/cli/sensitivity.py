@@ -13,6 +13,7 @@ from derail.io import write_csv
 from ._app import app
 from .util import (
     StartOver,
+    Workers,
     _CurveProgress,
     _echo_json,
     _refuse_overwrite,
@@ -28,7 +29,7 @@ def sensitivity(
              "(repeatable)")] = None,
     factors: Annotated[str, typer.Option(help="factors, comma list")] = "0.5,2",
     tol: Annotated[float, typer.Option(help="bisection tolerance [m]")] = 1e-3,
-    workers: Annotated[int | None, typer.Option(help="threads (default: all cores)")] = None,
+    workers: Workers = None,
     quiet: Annotated[bool, typer.Option(help="no progress bar")] = False,
     out: Annotated[Path, typer.Option("-o", "--out", help="output folder")] = (
         Path("results/sensitivity")),

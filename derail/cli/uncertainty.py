@@ -13,7 +13,9 @@ from derail.errors import DerailError
 
 from ._app import app
 from .util import (
+    Scheduler,
     StartOver,
+    Workers,
     _CurveProgress,
     _echo_json,
     command_errors,
@@ -46,9 +48,8 @@ def uncertainty(
     model: Annotated[str, typer.Option(help="39dof | 9dof | 3dof")] = "39dof",
     qp_limit: Annotated[float | None, typer.Option(help="plane models: Q/P alone above this "
                                                         "derails (the paper's 3DOF: 2)")] = None,
-    workers: Annotated[int | None, typer.Option(help="local threads (default: all cores)")] = None,
-    scheduler: Annotated[str | None, typer.Option(help="Dask scheduler tcp://HOST:PORT, or "
-                                                       "'local'")] = None,
+    workers: Workers = None,
+    scheduler: Scheduler = None,
     out: Annotated[Path, typer.Option("-o", "--out", help="output folder")] = DEFAULT_OUT,
     quick: Annotated[bool, typer.Option(help=f"{QUICK_SAMPLES} samples at {QUICK_FREQUENCIES} "
                                              f"Hz to 10 mm, into {QUICK_OUT}")] = False,

@@ -274,6 +274,10 @@ def _curve_table(points) -> None:
 #: without it): a command's output is replaced; a study's files in OUT are replaced and the
 #: study runs afresh (without it a study resumes from its own files of the same inputs and
 #: adds to them, and refuses files of other inputs)
+#: every study's --workers and --scheduler
+Workers = Annotated[int | None, typer.Option(help="local threads (default: all cores)")]
+Scheduler = Annotated[str | None, typer.Option(help="Dask scheduler tcp://HOST:PORT, or 'local' "
+                                                    "for a cluster on this machine")]
 StartOver = Annotated[bool, typer.Option(
     "--overwrite", help="start over: replace the outputs in OUT (without it a study resumes "
                         "from its own files of the same inputs, and refuses others)")]
