@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import math
+import numbers
+
 
 class DerailError(Exception):
     """Base class of every error this package raises on purpose."""
@@ -66,9 +69,6 @@ def implausible(name: str, value, usual: str, hint: str = "") -> None:
 def finite_number(v) -> bool:
     """The one rule of a number an input gives: an int or a float (a numpy scalar of either),
     not a bool (True is not 1 m), finite (no NaN, no infinity)."""
-    import math
-    import numbers
-
     return (isinstance(v, numbers.Real) and not isinstance(v, bool)
             and math.isfinite(v))
 

@@ -22,32 +22,25 @@ write into results/doc-tables (``--studies DIR``), where a rerun resumes.
 from __future__ import annotations
 
 import argparse
-import json
 import re
-import subprocess
 import sys
 import tempfile
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "scripts"))
+import doc_tables_long  # noqa: E402
+from doc_tables_long import _hz, derail_json  # noqa: E402  (the runs of a command, 1.0 Hz)
+
 DOCS = ROOT / "docs"
 MARK = re.compile(r"(<!-- table (?P<name>[\w-]+): [^\n]*-->\n)(?P<body>.*?)(<!-- end table "
                   r"(?P=name) -->)", re.S)
 
 
-def derail(*args) -> dict:
-    """``derail ARGS --json`` as a user runs it (the console script beside this Python), its
-    JSON answer."""
-    exe = Path(sys.executable).parent / "derail"
-    out = subprocess.run([str(exe), *args, "--json"], check=True, capture_output=True,
-                         text=True, cwd=ROOT).stdout
-    return json.loads(out.strip().splitlines()[-1])
-
-
 def containment_rows(*args) -> list:
     """The rows of ``derail containment ARGS`` (a fresh study in a temporary folder)."""
     with tempfile.TemporaryDirectory() as tmp:
-        return derail("containment", "-o", str(Path(tmp) / "c"), "--quiet", *args)["rows"]
+        return derail_json("containment", "-o", str(Path(tmp) / "c"), *args)["rows"]
 
 
 def containment_table(rows) -> str:
@@ -64,7 +57,6 @@ def containment_table(rows) -> str:
 
 
 def post_derailment_table() -> str:
-    sys.path.insert(0, str(ROOT / "scripts"))
     from concurrent.futures import ThreadPoolExecutor
 
     import post_derailment
@@ -75,7 +67,6 @@ def post_derailment_table() -> str:
 
 
 def cg_height_table() -> str:
-    sys.path.insert(0, str(ROOT / "scripts"))
     import cg_height_scan
 
     return cg_height_scan.table(cg_height_scan.rows())
@@ -102,12 +93,6 @@ def modes_table() -> str:
         lines.append(f"| {name} | {modes.frequency_hz[k]:.2f} | {modes.damping_ratio[k]:.2f} "
                      f"| {centre} |")
     return "\n".join(lines)
-
-
-def _hz(f: float) -> str:
-    """A frequency as the tables write it: 0.5, 0.75, 1.0."""
-    text = f"{f:g}"
-    return text if "." in text else text + ".0"
 
 
 def default_curve_table(points=None) -> str:
@@ -200,7 +185,6 @@ def plane_9dof_table() -> str:
 def variants_table() -> str:
     """docs/limit-curves.md: the limit at 1.0, 1.5 and 2.0 Hz with one reading of the
     vehicle file undone (scripts/limit_sensitivity.py)."""
-    sys.path.insert(0, str(ROOT / "scripts"))
     import limit_sensitivity as ls
 
     return ls.table({name: ls.variant(o) for name, o in ls.VARIANTS.items()})
@@ -316,9 +300,6 @@ TABLES = {
     "vehicles": ("vehicles.md", vehicles_table),
 }
 
-
-sys.path.insert(0, str(ROOT / "scripts"))
-import doc_tables_long  # noqa: E402
 
 #: the tables whose commands take minutes to an hour (scripts/doc_tables_long.py)
 LONG = set(doc_tables_long.TABLES)

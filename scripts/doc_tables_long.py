@@ -46,8 +46,8 @@ def _csv(path: Path) -> list:
         return list(csv.DictReader(line for line in f if not line.startswith("#")))
 
 
-def _hz(text: str) -> str:
-    """A frequency as the tables write it: 0.5, 0.75, 1.0."""
+def _hz(text) -> str:
+    """A frequency (a number or its text) as the tables write it: 0.5, 0.75, 1.0."""
     t = f"{float(text):g}"
     return t if "." in t else t + ".0"
 

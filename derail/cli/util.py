@@ -368,7 +368,10 @@ def use_scheduler(scheduler) -> None:
 
     executor.cluster_start_guard = sigint_held  # a local cluster starts whole, then Ctrl-C
     roots = ("distributed", "tornado", "asyncio")
-    import distributed  # noqa: F401  (its loggers exist once it is imported)
+    try:
+        import distributed  # noqa: F401  (its loggers exist once it is imported)
+    except ImportError:  # the executor says in one line that the package is needed
+        return
 
     # distributed gives some of its loggers levels of their own (distributed.client): each
     # one is set, not only the roots

@@ -209,8 +209,7 @@ def test_each_name_has_one_import_path():
                     and node.module.split(".")[0] == "derail"
                     and node.module not in stand_for_others):
                 continue
-            base = ROOT.joinpath(*node.module.split("."))
-            source = base / "__init__.py" if base.is_dir() else base.with_suffix(".py")
+            base, source = _module_source(node.module)
             defined, _ = _top_level_names(source)
             for a in node.names:
                 if a.name not in defined and not (base / f"{a.name}.py").exists() and not (

@@ -163,8 +163,7 @@ class ContainmentResult(StudyResult):
         (``limit_amplitude_m``, ``contained_to_m``, ``note``)."""
         out = {}
         for r in self.points:
-            out.setdefault((r.device, "derailment"), [
-                p for p in self.derailment.get(r.device, ())])
+            out.setdefault((r.device, "derailment"), list(self.derailment.get(r.device, ())))
             out.setdefault((r.device, "containment"), []).append({
                 "frequency_hz": r.frequency_hz, "limit_amplitude_m": r.containment_m,
                 "contained_to_m": r.contained_to_m, "note": r.note})
@@ -269,13 +268,13 @@ def _study(opts, out, store, workers, scheduler, progress, fresh) -> Containment
 
     done = len(curves) * n
 
-    def step(d, _t, text):
+    def point_step(d, _t, text):  # the points' progress, after the derailment curves'
         if progress is not None:
             progress(done + d, total, text)
 
     sweep(Executor(workers, scheduler), tasks, solve,
           lambda t: (_remote_row, opts, *t), store=store, total=len(tasks) + len(known),
-          known=known, progress=step, describe=note)
+          known=known, progress=point_step, describe=note)
     rows = sorted((_row(r) for r in store.sorted_points()),
                   key=lambda r: (DEVICES.index(r.device), r.frequency_hz))
     for r in rows:  # a row of an earlier call at a frequency this call did not ask for
