@@ -28,7 +28,12 @@ sys.path.insert(0, str(HERE))
 
 CURVE = r"""
 import json, time
-from derail.studies.curves.limit_curve import CurveOptions, limit_curve, parse_frequencies
+try:  # this tree's layout; the commits before issue 54 held the three in one module
+    from derail.studies.curves.curve_options import CurveOptions
+    from derail.studies.curves.limit_curve import limit_curve
+    from derail.studies.engine.fields import parse_frequencies
+except ImportError:
+    from derail.studies.limit_curve import CurveOptions, limit_curve, parse_frequencies
 t0 = time.perf_counter()
 res = limit_curve(CurveOptions(frequencies=parse_frequencies("0.5:3.0:0.25")), workers=2)
 print(json.dumps({"wall_s": time.perf_counter() - t0, "runs": sum(len(p.runs) for p in res),

@@ -49,8 +49,9 @@ RK4_REAL_LIMIT = 2.785
 SAMPLE_EVERY = 200
 
 
-def profiled_curve(freqs):
-    """The default curve on one thread; per run its counters and sampled (model, t, y)."""
+def profiled_curve(freqs, scenario=None):
+    """The default curve on one thread (``scenario``: overrides of its runs' scenario); per
+    run its counters and sampled (model, t, y)."""
     import derail.run.simulate as S
     from derail.kernels import layout as L
     from derail.studies.curves.curve_options import CurveOptions
@@ -97,7 +98,7 @@ def profiled_curve(freqs):
     S.simulate, WaveRunner.__call__ = sim, call
     try:
         t0 = time.perf_counter()
-        res = limit_curve(CurveOptions(frequencies=freqs), workers=1)
+        res = limit_curve(CurveOptions(frequencies=freqs, scenario=scenario or {}), workers=1)
         wall = time.perf_counter() - t0
     finally:
         S.simulate, WaveRunner.__call__ = orig_sim, orig_call
@@ -117,7 +118,7 @@ def timers():
     from derail.kernels.trackside import sample_uniform
 
     @njit
-    def rhs_loop(n, t, y, par, ps, geo, ttab, xtab, body_ref, body_dof, minv, grav, ext0,
+    def rhs_loop(n, t, y, par, ps, geo, ctab, ttab, xtab, body_ref, body_dof, minv, grav, ext0,
                  ext1, el_i, el_f, work):
         dydt = np.zeros(L.N_STATE)
         frames = np.zeros((L.N_BODY, L.N_FRAME))
@@ -126,7 +127,7 @@ def timers():
         grid = np.empty(GRID_SCRATCH)
         it = 0
         for _ in range(n):
-            a, _ = kv.rhs(t, y, par, ps, geo, ttab, xtab, body_ref, body_dof, minv, grav,
+            a, _ = kv.rhs(t, y, par, ps, geo, ctab, ttab, xtab, body_ref, body_dof, minv, grav,
                           ext0, ext1, el_i, el_f, dydt, work, frames, ext, gen, grid)
             it += a
         return it
@@ -142,7 +143,7 @@ def timers():
         return gen[0]
 
     @njit
-    def contact_loop(n, t, y, par, ps, geo, ttab, xtab, work):
+    def contact_loop(n, t, y, par, ps, geo, ctab, ttab, xtab, work):
         """The wheels' part of the right-hand side (as ``rhs`` does it), nothing else."""
         grid = np.empty(GRID_SCRATCH)
         s_ = 0.0
@@ -165,7 +166,7 @@ def timers():
                     s = -1.0 if side == 0 else 1.0
                     track = ((yg, ygd, psi_r, zg_r, zgd_r) if side == 0
                              else (yg, ygd, psi_r, zg_l, zgd_l))
-                    r = wr.wheel_contact(par, geo, ps[i], s, ws,
+                    r = wr.wheel_contact(par, geo, ctab, ps[i], s, ws,
                                          (y[L.RAIL0 + i], y[L.N_DOF + L.RAIL0 + i]), track,
                                          work, i, grid)
                     s_ += r[0]
@@ -216,12 +217,13 @@ def timers():
         return c
 
     @njit
-    def rule_loop(n, t, y, par, ps, geo, ttab, xtab, minv, work):
+    def rule_loop(n, t, y, par, ps, geo, ctab, ttab, xtab, minv, work):
         row = np.empty(L.N_WORK)
         grid = np.empty(GRID_SCRATCH)
         m = 0
         for _ in range(n):
-            m += kv.stable_substeps(t, y, par, ps, geo, ttab, xtab, minv, work, row, grid, 1e-3)
+            m += kv.stable_substeps(t, y, par, ps, geo, ctab, ttab, xtab, minv, work, row, grid,
+                                    1e-3)
         return m
 
     return (rhs_loop, suspension_loop, contact_loop, lookup_loop, bookkeeping_loop,
@@ -264,14 +266,16 @@ def one_state(loops, model, t, y, fine, n):
             "suspension": best_of(lambda k: susp_loop(k, y, model.body_ref, model.body_dof,
                                                       model.el_i, model.el_f), n),
             "contact": best_of(lambda k: contact_loop(k, t, y, model.par, model.ps, model.geo,
-                                                      model.ttab, model.xtab, work), n),
+                                                      model.ctab, model.ttab, model.xtab, work), n),
             "contact_linear": best_of(lambda k: contact_loop(k, t, y, lin, model.ps, model.geo,
-                                                             model.ttab, model.xtab, w_lin), n),
+                                                             model.ctab, model.ttab,
+                                                             model.xtab, w_lin), n),
             "lookups": best_of(lambda k: lookup_loop(k, model.geo, model.par, work), n),
             "bookkeeping": best_of(lambda k: book_loop(k, t, y, model.par, model.ps, work,
                                                        1e-3), n),
             "rule": best_of(lambda k: rule_loop(k, t, y, model.par, model.ps, model.geo,
-                                                model.ttab, model.xtab, model.minv, work), n)}
+                                                model.ctab, model.ttab, model.xtab,
+                                                model.minv, work), n)}
 
 
 def largest_eigenvalues(samples):
@@ -292,7 +296,7 @@ def rule_substeps(model, t, y):
     work = evaluate(model, y, t)[1]
     contact = bool((work[:, L.W_CONTACT] >= L.CONTACT_TWO_POINT).any()
                    or (work[:, L.W_QG] > 0.0).any())
-    return int(kv.substeps(t, y, model.par, model.ps, model.geo, model.ttab, model.xtab,
+    return int(kv.substeps(t, y, model.par, model.ps, model.geo, model.ctab, model.ttab, model.xtab,
                            model.minv, work, np.empty(L.N_WORK), np.empty(GRID_SCRATCH), 1e-3,
                            int(model.scenario.data["solver"]["fine_steps"]), False, contact))
 
@@ -367,11 +371,14 @@ def main() -> None:
     ap.add_argument("--install", action="store_true", help="and a clean clone's set-up")
     ap.add_argument("--quick", action="store_true", help="2.5 and 3.0 Hz only (a smoke test: "
                     "writes no section)")
+    ap.add_argument("--scenario", default="{}", help="JSON overrides of the runs' scenario "
+                    "(a variant: prints its profile, writes no section)")
     args = ap.parse_args()
     from _machine import machine_info, save_results, write_section
 
     m = machine_info()
-    runs, samples, wall, limits = profiled_curve([2.5, 3.0] if args.quick else FREQS)
+    variant = json.loads(args.scenario)
+    runs, samples, wall, limits = profiled_curve([2.5, 3.0] if args.quick else FREQS, variant)
     costs = state_costs(samples)
     for r in costs:
         r["fastsim"] = r["contact"] - r["contact_linear"]
@@ -414,19 +421,22 @@ def main() -> None:
             res["startup"]["install_s"] = install_time()
             startup_rows.append(f"| set-up of a clean clone (`tasks.ensure_venv`) | "
                                 f"{res['startup']['install_s']:.1f} s | - |")
-    if not args.quick:
+    if not args.quick and not variant:
         save_results("run_profile", res)
 
     def share(x):
         return f"{x / tot['loop_s']:.0%}"
 
+    creep = ("table look-up" if (json.loads(args.scenario).get("solver") or {}).get(
+        "creep_forces", "table") == "table" else "FASTSIM grid summation")
     reasons = (f"{tot['fine_flange'] / steps:.0%} flange or two-point contact, "
                f"{tot['fine_guard'] / steps:.0%} the guard alone, "
                f"{tot['fine_landing'] / steps:.0%} the landing hold alone")
     rows = []
     for key, name in (("suspension", "bodies' frames and suspension forces"),
                       ("lookups", "contact geometry table look-ups (8 wheels)"),
-                      ("fastsim", "FASTSIM (the contact less the same with the linear law)"),
+                      ("fastsim", f"creep forces, {creep} (the contact less the same with the "
+                                  "linear law)"),
                       ("contact", "all of the wheels' contact (8 wheels, incl. the two above)"),
                       ("rhs", "one right-hand side")):
         rows.append(f"| {name} | {part[False][key]:.2f} us | {part[True][key]:.2f} us |")
@@ -469,7 +479,7 @@ def main() -> None:
         "|---|---|---|",
         *rows,
         "",
-        f"FASTSIM: {tot['fastsim'] / tot['rhs']:.1f} calls per right-hand side "
+        f"Creep-force evaluations: {tot['fastsim'] / tot['rhs']:.1f} per right-hand side "
         f"over the runs. These times account for {t_coarse + t_fine:.1f} s of the run loop's "
         f"{tot['loop_s']:.1f} s: coarse steps {t_coarse:.1f} s ({share(t_coarse)}), refined "
         f"steps {t_fine:.1f} s ({share(t_fine)}).",
@@ -495,7 +505,7 @@ def main() -> None:
         lines += ["", "Start-up, a fresh process (`derail limit-curve`'s path to its first run):",
                   "", "| step | empty caches | warm caches |", "|---|---|---|", *startup_rows]
     lines += ["", "<!-- /run-profile -->"]
-    if not args.quick:
+    if not args.quick and not variant:
         write_section("run-profile", lines)
     print("\n".join(lines))
 

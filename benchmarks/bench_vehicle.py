@@ -91,8 +91,8 @@ def split(model, y, t, n=2000):
     from derail.kernels.fastsim import GRID_SCRATCH
 
     @njit
-    def loop_rhs(n, t, y, par, ps, geo, ttab, xtab, body_ref, body_dof, minv, grav, ext0, ext1,
-                 el_i, el_f):
+    def loop_rhs(n, t, y, par, ps, geo, ctab, ttab, xtab, body_ref, body_dof, minv, grav, ext0,
+                 ext1, el_i, el_f):
         dydt = np.zeros(L.N_STATE)
         work = np.zeros((L.N_WHEEL, L.N_WORK))
         frames = np.zeros((L.N_BODY, L.N_FRAME))
@@ -102,7 +102,7 @@ def split(model, y, t, n=2000):
         it = 0
         for _ in range(n):
             y[L.WS0 + L.WS_Y] += 1e-12  # a new state each call
-            a, _ = kv.rhs(t, y, par, ps, geo, ttab, xtab, body_ref, body_dof, minv, grav,
+            a, _ = kv.rhs(t, y, par, ps, geo, ctab, ttab, xtab, body_ref, body_dof, minv, grav,
                           ext0, ext1, el_i, el_f, dydt, work, frames, ext, gen, grid)
             it += a
         return it

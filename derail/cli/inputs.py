@@ -371,13 +371,14 @@ def vehicles(
 
 @app.command(short_help="Where derail keeps its caches; --clear empties them.")
 def cache(
-    clear: Annotated[bool, typer.Option(help="remove the cached contact tables and compiled "
-                                             "kernels (they are made again when needed)")]
+    clear: Annotated[bool, typer.Option(help="remove the cached contact and creep tables and "
+                                             "compiled kernels (they are made again when "
+                                             "needed)")]
     = False,
 ):
-    """derail's caches: the contact-geometry tables (DERAIL_CACHE_DIR, default
-    ~/.cache/derail) and the compiled kernels (NUMBA_CACHE_DIR, default the kernels'
-    __pycache__ or ~/.cache/derail/numba). Both are rebuilt when needed."""
+    """derail's caches: the contact-geometry and creep-force tables (DERAIL_CACHE_DIR,
+    default ~/.cache/derail) and the compiled kernels (NUMBA_CACHE_DIR, default the kernels'
+    __pycache__ or ~/.cache/derail/numba). All are rebuilt when needed."""
     import shutil
 
     from derail.contact.geometry import cache_dir
@@ -385,6 +386,7 @@ def cache(
 
     numba_dir = Path(kernel_folder()).parent
     places = [("contact tables", cache_dir(), "geometry-*.h5"),
+              ("creep tables", cache_dir(), "creep-*.npy"),
               ("compiled kernels", numba_dir, "derail-*")]
     for what, folder, pattern in places:
         if not str(folder) or not folder.is_dir():

@@ -277,12 +277,13 @@ def suspension_forces(frames, body_dof, el_i, el_f, gen, extension):
 
 
 @kernel
-def rhs(t, y, par, ps, geo, ttab, xtab, body_ref, body_dof, minv, grav, ext0, ext1, el_i,
+def rhs(t, y, par, ps, geo, ctab, ttab, xtab, body_ref, body_dof, minv, grav, ext0, ext1, el_i,
         el_f, dydt, work, frames, ext_buf, gen, grid):
     """dy/dt at (t, y); per-wheel quantities into ``work``. Returns the number of N-T
-    iterations and the worst table status of the eight wheels (TABLE_*). ``frames``,
-    ``ext_buf``, ``gen`` (N_DOF) and ``grid`` (``fastsim.GRID_SCRATCH``) are arrays to work
-    in, given by the caller so that no evaluation allocates."""
+    iterations and the worst table status of the eight wheels (TABLE_*). ``ctab``: the creep
+    table the patches' forces are looked up in (``creep_table``; empty: each patch's grid is
+    summed). ``frames``, ``ext_buf``, ``gen`` (N_DOF) and ``grid`` (``fastsim.GRID_SCRATCH``)
+    are arrays to work in, given by the caller so that no evaluation allocates."""
     for d in range(N_DOF):
         gen[d] = 0.0
     body_frames(y, body_ref, body_dof, frames)
@@ -308,7 +309,7 @@ def rhs(t, y, par, ps, geo, ttab, xtab, body_ref, body_dof, minv, grav, ext0, ex
             track = ((yg, ygd, psi_r, zg_r, zgd_r) if side == 0
                      else (yg, ygd, psi_r, zg_l, zgd_l))
             fy, fz, mx, mz, f_rail, nit, st = wheel_contact(
-                par, geo, ps[i], s, ws, (y[RAIL0 + i], y[N_DOF + RAIL0 + i]), track, work, i,
+                par, geo, ctab, ps[i], s, ws, (y[RAIL0 + i], y[N_DOF + RAIL0 + i]), track, work, i,
                 grid)
             nt_iters += nit
             if st > table_flag:
@@ -357,18 +358,18 @@ def record(n_out, t, y, work, out_t, out_y, out_w):
 
 
 @inline_kernel
-def rk_gill_step(t, h, y, par, ps, geo, ttab, xtab, body_ref, body_dof, minv, grav, ext0,
+def rk_gill_step(t, h, y, par, ps, geo, ctab, ttab, xtab, body_ref, body_dof, minv, grav, ext0,
                  ext1, el_i, el_f, work, frames, ext_buf, gen, grid, f1, f2, f3, f4, tmp):
     """One Runge-Kutta-Gill step of length h from (t, y), with f1 = f(t, y) given; y in
     place. Returns the N-T iterations of the three further evaluations."""
     gill_stage2(y, h, f1, tmp)
-    it2, _ = rhs(t + 0.5 * h, tmp, par, ps, geo, ttab, xtab, body_ref, body_dof, minv, grav,
+    it2, _ = rhs(t + 0.5 * h, tmp, par, ps, geo, ctab, ttab, xtab, body_ref, body_dof, minv, grav,
                  ext0, ext1, el_i, el_f, f2, work, frames, ext_buf, gen, grid)
     gill_stage3(y, h, f1, f2, tmp)
-    it3, _ = rhs(t + 0.5 * h, tmp, par, ps, geo, ttab, xtab, body_ref, body_dof, minv, grav,
+    it3, _ = rhs(t + 0.5 * h, tmp, par, ps, geo, ctab, ttab, xtab, body_ref, body_dof, minv, grav,
                  ext0, ext1, el_i, el_f, f3, work, frames, ext_buf, gen, grid)
     gill_stage4(y, h, f2, f3, tmp)
-    it4, _ = rhs(t + h, tmp, par, ps, geo, ttab, xtab, body_ref, body_dof, minv, grav, ext0,
+    it4, _ = rhs(t + h, tmp, par, ps, geo, ctab, ttab, xtab, body_ref, body_dof, minv, grav, ext0,
                  ext1, el_i, el_f, f4, work, frames, ext_buf, gen, grid)
     gill_update(y, h, f1, f2, f3, f4)
     return it2 + it3 + it4
@@ -390,7 +391,7 @@ def resolved_by_coarse_step(work, i):
 
 
 @inline_kernel
-def stable_substeps(t, y, par, ps, geo, ttab, xtab, minv, work, row, grid, dt):
+def stable_substeps(t, y, par, ps, geo, ctab, ttab, xtab, minv, work, row, grid, dt):
     """Sub-steps of a coarse step of length ``dt`` in flange, two-point or guard contact by
     the stability rule (FINE_STABILITY): each rail mass under a wheel in two-point or flange
     contact, with the lateral stiffness k and damping c the wheel's contact and the rail's
@@ -427,9 +428,9 @@ def stable_substeps(t, y, par, ps, geo, ttab, xtab, minv, work, row, grid, dt):
             yr = y[RAIL0 + i]
             yrd = y[N_DOF + RAIL0 + i]
             f0 = row[W_FRAIL]  # at this state, from the step's first evaluation
-            fp = wheel_contact(par, geo, ps[i], s, ws, (yr + RAIL_DY, yrd), track, work, i,
+            fp = wheel_contact(par, geo, ctab, ps[i], s, ws, (yr + RAIL_DY, yrd), track, work, i,
                                grid).f_rail
-            gp = wheel_contact(par, geo, ps[i], s, ws, (yr, yrd + RAIL_DV), track, work, i,
+            gp = wheel_contact(par, geo, ctab, ps[i], s, ws, (yr, yrd + RAIL_DV), track, work, i,
                                grid).f_rail
             for k in range(N_WORK):
                 work[i, k] = row[k]
@@ -443,7 +444,7 @@ def stable_substeps(t, y, par, ps, geo, ttab, xtab, minv, work, row, grid, dt):
 
 
 @inline_kernel
-def substeps(t, y, par, ps, geo, ttab, xtab, minv, work, row, grid, dt, n_fine, landing,
+def substeps(t, y, par, ps, geo, ctab, ttab, xtab, minv, work, row, grid, dt, n_fine, landing,
              contact):
     """Sub-steps of the coarse step from (t, y): around a landing at least ``n_fine``; in
     flange, two-point or guard contact (``contact``) ``n_fine`` by the fixed rule, else
@@ -455,14 +456,14 @@ def substeps(t, y, par, ps, geo, ttab, xtab, minv, work, row, grid, dt, n_fine, 
         return m
     if contact:
         m = max(int(par[P_CONTACT_STEPS]),
-                stable_substeps(t, y, par, ps, geo, ttab, xtab, minv, work, row, grid, dt))
+                stable_substeps(t, y, par, ps, geo, ctab, ttab, xtab, minv, work, row, grid, dt))
     if landing:
         m = max(m, n_fine)
     return m
 
 
 @kernel
-def run(y, t_start, t_end, dt_coarse, n_fine, decimate, go_on, par, ps, geo, ttab,
+def run(y, t_start, t_end, dt_coarse, n_fine, decimate, go_on, par, ps, geo, ctab, ttab,
         xtab, body_ref, body_dof, minv, grav, ext0, ext1, el_i, el_f, work, hist, ring, indices,
         out_t, out_y, out_w, info):
     """Integrate y from t_start to t_end with Runge-Kutta-Gill: coarse steps ``dt_coarse``,
@@ -500,7 +501,7 @@ def run(y, t_start, t_end, dt_coarse, n_fine, decimate, go_on, par, ps, geo, tta
         info[I_MODE_LOAD], info[I_OVERTURN] = 0.0, OVERTURN_NONE
     while True:
         # evaluate at the start of the coarse step: outputs, contact state, k1
-        it_, flag = rhs(t, y, par, ps, geo, ttab, xtab, body_ref, body_dof, minv, grav, ext0,
+        it_, flag = rhs(t, y, par, ps, geo, ctab, ttab, xtab, body_ref, body_dof, minv, grav, ext0,
                         ext1, el_i, el_f, f1, work, frames, ext_buf, gen, grid)
         nt_total += it_
         n_rhs += 1
@@ -533,19 +534,19 @@ def run(y, t_start, t_end, dt_coarse, n_fine, decimate, go_on, par, ps, geo, tta
         if k_step >= n_steps:
             break
         landing = landing_ahead(work, hist, info)  # always: it keeps each wheel's lift
-        m = substeps(t, y, par, ps, geo, ttab, xtab, minv, work, row, grid, dt_coarse, n_fine,
+        m = substeps(t, y, par, ps, geo, ctab, ttab, xtab, minv, work, row, grid, dt_coarse, n_fine,
                      landing, needs_fine_step(work))
         fine = m > 1
         h = dt_coarse / m
         for sub in range(m):
             if sub > 0:
-                it_, flag = rhs(t, y, par, ps, geo, ttab, xtab, body_ref, body_dof, minv,
+                it_, flag = rhs(t, y, par, ps, geo, ctab, ttab, xtab, body_ref, body_dof, minv,
                                 grav, ext0, ext1, el_i, el_f, f1, work, frames, ext_buf, gen,
                                 grid)
                 nt_total += it_
                 n_rhs += 1
                 update_peak_load(work, indices)
-            nt_total += rk_gill_step(t, h, y, par, ps, geo, ttab, xtab, body_ref, body_dof,
+            nt_total += rk_gill_step(t, h, y, par, ps, geo, ctab, ttab, xtab, body_ref, body_dof,
                                      minv, grav, ext0, ext1, el_i, el_f, work, frames, ext_buf,
                                      gen, grid, f1, f2, f3, f4, tmp)
             n_rhs += 3

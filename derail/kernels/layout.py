@@ -439,6 +439,9 @@ METHOD_FASTSIM, METHOD_PAPER, METHOD_LINEAR, METHOD_CLASSIC = range(4)
 VEHICLE_CREEP_METHODS = ("fastsim", "paper", "fastsim-classic")
 GRID_FIXED, GRID_ELONGATED = range(2)
 GRID_RULE_NAMES = ("fixed", "elongated")
+#: how a patch's creep forces are evaluated (solver.creep_forces): the grid summation per
+#: call, or a table of it built once per model (kernels/creep_table.py)
+CREEP_FORCE_NAMES = ("grid", "table")
 # rows of fastsim.creep_forces_batch: params[k, BT_*] in, out[k, BO_*] out
 BATCH_COLUMNS = ("a", "b", "normal_force", "mu", "shear_modulus", "nu", "xi", "eta", "phi")
 BT_A, BT_B, BT_N, BT_MU, BT_G, BT_NU, BT_XI, BT_ETA, BT_PHI = range(9)

@@ -12,8 +12,8 @@ import math
 from collections import namedtuple
 
 from ._jit import inline_kernel, kernel
+from .creep_table import patch_creep, patch_shape
 from .derailed import guide, off_rail, past_tables
-from .fastsim import creep_forces, patch_grid
 from .geometry_table import table_position, table_value
 from .layout import (
     BRANCH_FLANGE,
@@ -218,7 +218,7 @@ def creep_slope_share(t, mu_n):
 
 @inline_kernel
 def normal_tangential(load, gamma, ka, kb, mu, g, nu, xi, eta, spin, method, nx, ny, rule,
-                      tol, guess, slender=0, scratch=None):
+                      tol, guess, ctab, branch, slender=0, scratch=None):
     """Eq. 9-10: the normal force N of a patch carrying the vertical load ``load`` at contact
     angle gamma, from P = N cos gamma + T sin gamma, i.e. g(N) = N - P / cos gamma + T(N) tan
     gamma = 0 with T(N) from the creep ``method`` (METHOD_*) on the Hertz patch
@@ -230,10 +230,12 @@ def normal_tangential(load, gamma, ka, kb, mu, g, nu, xi, eta, spin, method, nx,
     gamma is taken without a further creep evaluation, with T carried along the same line,
     so that the returned (N, T) balance the load exactly and T is within tol P / sin gamma
     of the creep law at N. ``scratch``: the creep law's work array (``fastsim_grid``).
-    Returns (N, Tx, T, creep evaluations)."""
+    ``ctab``: a creep table (``creep_table``; empty: none) whose ``branch`` is looked up in
+    place of the grid summation. Returns (N, Tx, T, creep evaluations)."""
     cg = math.cos(gamma)
     tg = math.sin(gamma) / cg
     n0 = load / cg
+    shape = patch_shape(ctab, branch, method, ka, kb, nu)  # what stays while N moves
     n = guess if (guess > 0.0 and guess < 3.0 * n0 + 1.0) else n0
     tx = 0.0
     ty = 0.0
@@ -244,10 +246,8 @@ def normal_tangential(load, gamma, ka, kb, mu, g, nu, xi, eta, spin, method, nx,
     sl_prev = 0.0
     for k in range(20):
         c = n ** (1.0 / 3.0)
-        gx, gy = patch_grid(ka * c, kb * c, nx, ny, rule, slender)
-        r = creep_forces(method, ka * c, kb * c, n, mu, g, nu, xi, eta, spin, gx, gy, scratch)
-        tx = r[0]
-        ty = r[1]
+        tx, ty = patch_creep(shape, ctab, branch, method, ka * c, kb * c, n, mu, g, nu, xi,
+                             eta, spin, nx, ny, rule, slender, scratch)
         iters += 1
         gn = n - n0 + ty * tg
         if abs(gn) <= tol * n0:
@@ -283,7 +283,7 @@ def outward_force(n, t, gamma):
 
 
 @inline_kernel
-def patch_forces(par, geo, branch, it, wt, load, s, psi_rel, ywd, phd, psd, yrd, guess,
+def patch_forces(par, geo, ctab, branch, it, wt, load, s, psi_rel, ywd, phd, psd, yrd, guess,
                  scratch):
     """One contact patch (tread or flange) carrying the vertical load ``load``: table values
     at the wheel's position, Eq. 3, Eq. 9-10. Returns (N, Tx, T, Q, gamma, rolling radius,
@@ -302,8 +302,8 @@ def patch_forces(par, geo, branch, it, wt, load, s, psi_rel, ywd, phd, psd, yrd,
                                          par[P_NU],
                                          xi, eta, spin, int(par[P_CREEP_METHOD]),
                                          int(par[P_NX]), int(par[P_NY]), int(par[P_GRID_RULE]),
-                                         par[P_NT_TOL], guess, int(par[P_GRID_SLENDER]),
-                                         scratch)
+                                         par[P_NT_TOL], guess, ctab, branch,
+                                         int(par[P_GRID_SLENDER]), scratch)
     q = outward_force(n, ty, gamma)
     return n, tx, ty, q, gamma, r0 + dr, y_cw, y_cr, iters, xi, eta, spin
 
@@ -392,7 +392,7 @@ WheelContact = namedtuple("WheelContact", ("fy", "fz", "mx", "mz", "f_rail", "nt
 
 
 @kernel
-def wheel_contact(par, geo, p_static, s, ws, rail, track, work, i, scratch=None):
+def wheel_contact(par, geo, ctab, p_static, s, ws, rail, track, work, i, scratch=None):
     """Everything at one wheel: Eq. 1, 17-18, 22-25, the patches (Eq. 2-3, 9-10), the guard
     (Eq. 19) and the rail (Eq. 36). ``ws`` = (y, z, roll, yaw, y', z', roll', yaw') of the
     wheelset, ``rail`` = (y_r, y_r'), ``track`` = (y_g, y_g', psi_r, z_g, z_g') on this side.
@@ -445,7 +445,8 @@ def wheel_contact(par, geo, p_static, s, ws, rail, track, work, i, scratch=None)
         br = BRANCH_TREAD if part == 0 else BRANCH_FLANGE
         slot = W_NT if part == 0 else W_NF
         n, tx, ty, q, gam, rr, ycw, ycr, nit, cxi, ceta, cspin = patch_forces(
-            par, geo, br, it, wt, load, s, psi_rel, ywd, phd, psd, yrd, work[i, slot], scratch)
+            par, geo, ctab, br, it, wt, load, s, psi_rel, ywd, phd, psd, yrd, work[i, slot],
+            scratch)
         work[i, slot] = n
         iters += nit
         q_tot += q

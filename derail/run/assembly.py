@@ -16,6 +16,7 @@ import numpy as np
 
 from derail.contact.geometry import TrackSetup, contact_tables
 from derail.contact.materials import Material
+from derail.contact.tabulated_creep import creep_table
 from derail.errors import DerailError, InputError
 from derail.kernels import layout as L
 from derail.kernels.layout import DOF_NAMES, N_DOF
@@ -45,6 +46,7 @@ class Model:
     par: np.ndarray
     ps: np.ndarray
     geo: np.ndarray
+    ctab: np.ndarray
     ttab: np.ndarray
     xtab: np.ndarray
     body_ref: np.ndarray
@@ -66,7 +68,7 @@ class Model:
 
     def kernel_args(self):
         """The model's arrays in the order the run loop and the right-hand side take them."""
-        return (self.par, self.ps, self.geo, self.ttab, self.xtab, self.body_ref,
+        return (self.par, self.ps, self.geo, self.ctab, self.ttab, self.xtab, self.body_ref,
                 self.body_dof, self.minv, self.grav, self.ext0, self.ext1, self.el_i,
                 self.el_f)
 
@@ -320,9 +322,11 @@ def build_model(scenario, dof_mask=None) -> Model:
     ext0, ext1 = _external_forces(d, par)
     ttab, xtab, track_info = _track_tables(sc, par, offsets)
     geo = np.ascontiguousarray(tables.kernel_array())
+    ctab = (creep_table(par, geo) if d["solver"]["creep_forces"] == "table"
+            else np.zeros(0))
     i0 = int(np.argmin(np.abs(tables.y_wr)))  # the centred tread
     ps = _preload(par, geo, i0, ref, dof, el_i, el_f, grav, carriers, rail, veh)
-    return Model(par, ps, geo, ttab, xtab, ref, dof, minv, grav, ext0, ext1, el_i, el_f,
+    return Model(par, ps, geo, ctab, ttab, xtab, ref, dof, minv, grav, ext0, ext1, el_i, el_f,
                  labels, tables, veh, rail, sc, masses, track_info=track_info)
 
 

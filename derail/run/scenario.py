@@ -43,6 +43,7 @@ DEFAULTS = {
                "contact_steps": 2,
                "output_dt": 1e-3,
                "stop_on_derailment": True, "grid": 10, "grid_rule": "elongated",
+               "creep_forces": "grid",  # or "table": the grid summation tabulated once
                # normal_tolerance: of P / cos(gamma); 100 times below the N error the flange
                # grid makes through T tan(gamma) (0.017 mu N, docs/contact.md; docs/model.md)
                "slender_strips": 6, "normal_tolerance": 1e-4,
@@ -226,9 +227,8 @@ ALLOWED = {
     "irregularity": {"lateral", "vertical", "cross_level", "seed", "band", "dx", "file",
                      "fade_in_m"},
     "solver": {"dt_tread", "fine_steps", "fine_step_rule", "contact_steps", "output_dt",
-               "stop_on_derailment",
-               "grid", "grid_rule", "slender_strips", "normal_tolerance", "two_point_floor",
-               "after_derailment"},
+               "creep_forces", "stop_on_derailment", "grid", "grid_rule", "slender_strips",
+               "normal_tolerance", "two_point_floor", "after_derailment"},
 }
 ALLOWED["excitation.vertical"] = ALLOWED["excitation.lateral"]
 
@@ -383,6 +383,7 @@ def _validate(sc: Scenario) -> None:
                              path=where)
     choice("track.creep_method", L.VEHICLE_CREEP_METHODS)
     choice("solver.grid_rule", L.GRID_RULE_NAMES)
+    choice("solver.creep_forces", L.CREEP_FORCE_NAMES)
     choice("solver.fine_step_rule", L.FINE_RULE_NAMES)
     ss = d["solver"]["slender_strips"]
     if not isinstance(ss, int) or isinstance(ss, bool) or not 0 <= ss <= 400:

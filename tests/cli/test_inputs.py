@@ -136,15 +136,19 @@ def test_cache_lists_and_clears_its_folders(tmp_path, monkeypatch):
     tables = tmp_path / "tables"
     tables.mkdir()
     (tables / "geometry-abc.h5").write_bytes(b"x" * 100)
+    (tables / "creep-abc.npy").write_bytes(b"x" * 100)
     (tables / "mine.txt").write_text("not derail's")
     monkeypatch.setenv("DERAIL_CACHE_DIR", str(tables))
     res = runner.invoke(app, ["cache"])
-    assert res.exit_code == 0 and str(tables) in res.stdout and "1 entries" in res.stdout
+    assert res.exit_code == 0 and str(tables) in res.stdout
+    lines = {ln.split(":")[0]: ln for ln in res.stdout.splitlines()}
+    assert "(1 entries" in lines["contact tables"] and "(1 entries" in lines["creep tables"]
     assert (tables / "geometry-abc.h5").exists()
     monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path / "numba"))  # not this session's
     res = runner.invoke(app, ["cache", "--clear"])
-    assert res.exit_code == 0 and "cleared 1 entries" in res.stdout
+    assert res.exit_code == 0 and res.stdout.count("cleared 1 entries") >= 2
     assert not (tables / "geometry-abc.h5").exists() and (tables / "mine.txt").exists()
+    assert not (tables / "creep-abc.npy").exists()
 
 
 def test_vehicles_lists_each_bundled_car_for_what_it_is():

@@ -64,7 +64,7 @@ def test_the_stability_rule_keeps_the_flange_contact_stable(flange_run):
     t, y = float(res.time[-1]), res.state[-1].copy()
     work = evaluate(model, y, t)[1]
     before = work.copy()
-    m = kv.stable_substeps(t, y, model.par, model.ps, model.geo, model.ttab, model.xtab,
+    m = kv.stable_substeps(t, y, model.par, model.ps, model.geo, model.ctab, model.ttab, model.xtab,
                            model.minv, work, np.empty(L.N_WORK), np.empty(GRID_SCRATCH), 1e-3)
     np.testing.assert_array_equal(work, before)  # the rows are restored
     lam = np.max(np.abs(np.linalg.eigvals(jacobian(model, y, t)[0])))

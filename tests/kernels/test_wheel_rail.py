@@ -5,6 +5,7 @@ the patch (Eq. 9-10), Nadal's ratio from the force resolution, the moments as r 
 the guard (Eq. 19-20) and the rail's balance (Eq. 36). ``tests/system/test_nojit.py`` runs this file
 again with NUMBA_DISABLE_JIT=1."""
 
+import functools
 import math
 
 import numpy as np
@@ -102,7 +103,21 @@ def _fastsim_args(gamma):
     a_over_n, b_over_n = 1.1e-4, 0.9e-4  # m N^-1/3
     return dict(gamma=gamma, ka=a_over_n, kb=b_over_n, mu=0.25, g=8.2e10, nu=0.28,
                 method=L.METHOD_FASTSIM, nx=10, ny=10, rule=L.GRID_ELONGATED, tol=1e-9,
-                guess=0.0)
+                guess=0.0, ctab=np.zeros(0), branch=0)
+
+
+@functools.cache
+def _small_table():
+    """A coarse creep table of one a/b (the patches of ``_fastsim_args``) on both branches:
+    the N-T solve is checked against the table it uses, whatever its resolution (and the
+    plain-Python run of these tests, tests/system/test_nojit.py, builds it in seconds)."""
+    from derail.kernels import creep_table as ct
+
+    tab = np.zeros(ct.table_size(17, 9, 17, 2, 2))
+    for br in (0, 1):
+        ct.build_branch(tab, br, 17, 9, 17, 2, 1.1 / 0.9, 1.1 / 0.9 * 1.001, 10, 10,
+                        L.GRID_ELONGATED, 6, True)
+    return tab
 
 
 def test_eq9_10_vertical_balance_of_the_patch():
@@ -117,16 +132,21 @@ def test_eq9_10_vertical_balance_of_the_patch():
         assert n * math.cos(gamma) + t * math.sin(gamma) == pytest.approx(60e3, rel=1e-8)
 
 
+@pytest.mark.parametrize("tabulated", [False, True])
 @pytest.mark.parametrize("gamma", [0.025, math.radians(70)])
 @pytest.mark.parametrize("off", [0.0, 1e-4, 1e-2, 0.2])
-def test_eq9_10_newton_meets_the_creep_law_within_tolerance(gamma, off):
+def test_eq9_10_newton_meets_the_creep_law_within_tolerance(gamma, off, tabulated):
     """From a guess ``off`` away, the returned (N, T) balance the load within the tolerance
     and T is the creep law's at N within it too: |N - P / cos + T_law(N) tan| <= 2 tol P / cos;
-    a guess close by costs one creep evaluation on the tread and at most three on the flange."""
+    a guess close by costs one creep evaluation on the tread and at most three on the flange.
+    The same with the creep law looked up in a table (``kernels/creep_table.py``)."""
+    from derail.kernels.creep_table import table_creep_forces
     from derail.kernels.fastsim import creep_forces, patch_grid
 
     kw = _fastsim_args(gamma)
     kw.update(tol=1e-6, slender=6)
+    if tabulated:
+        kw["ctab"] = _small_table()
     load, xi, eta, spin = 60e3, -2e-3, 4e-3, -2.1 if gamma > 1 else -0.05
     n_exact = wr.normal_tangential(load, xi=xi, eta=eta, spin=spin,
                                    **{**kw, "tol": 1e-13})[0]
@@ -136,7 +156,10 @@ def test_eq9_10_newton_meets_the_creep_law_within_tolerance(gamma, off):
     c = n ** (1.0 / 3.0)
     a, b = kw["ka"] * c, kw["kb"] * c
     gx, gy = patch_grid(a, b, kw["nx"], kw["ny"], kw["rule"], kw["slender"])
-    law = creep_forces(kw["method"], a, b, n, kw["mu"], kw["g"], kw["nu"], xi, eta, spin, gx, gy)
+    law = (table_creep_forces(kw["ctab"], 0, kw["method"], a, b, n, kw["mu"], kw["g"], kw["nu"],
+                              xi, eta, spin) if tabulated else
+           creep_forces(kw["method"], a, b, n, kw["mu"], kw["g"], kw["nu"], xi, eta, spin, gx,
+                        gy))
     n0 = load / math.cos(gamma)
     assert abs(n - n0 + law[1] * math.tan(gamma)) <= 2e-6 * n0
     assert n == pytest.approx(n_exact, rel=1e-5)
@@ -261,7 +284,7 @@ def test_wheel_contact_resolves_the_static_wheel():
     m = build_model({"duration": 0.1})
     rows = np.zeros((2, L.N_WORK))
     ws = (0.0,) * 8
-    out = wr.wheel_contact(m.par, m.geo, m.ps[0], -1.0, ws, (0.0, 0.0),
+    out = wr.wheel_contact(m.par, m.geo, m.ctab, m.ps[0], -1.0, ws, (0.0, 0.0),
                            (0.0, 0.0, 0.0, 0.0, 0.0), rows, 1)
     assert not rows[0].any()  # only its own row
     work = rows[1]

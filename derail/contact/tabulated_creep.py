@@ -1,0 +1,115 @@
+"""A model's creep table: the FASTSIM grid summation tabulated once (``kernels/creep_table.py``).
+
+``solver.creep_forces = "table"`` makes the run loop look each patch's (Tx, Ty) up in it
+instead of summing the grid per call. The table depends on the method, the grid and its rule,
+and the range of a/b over each branch of the contact tables; it is kept in memory for the
+process and on disk beside the contact tables (``DERAIL_CACHE_DIR``), keyed by these and by
+the kernels' source, so a sweep, a study's many cars and a new process build it once.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+import os
+from pathlib import Path
+
+import numpy as np
+
+from derail.contact.geometry import cache_dir
+from derail.kernels import _cache
+from derail.kernels import layout as L
+from derail.provenance import digest
+
+#: nodes of the magnitude, the in-plane direction and the spin angle of the creepages: the
+#: largest error of the table against the grid summation over the contact bench's states and
+#: 6,000 random states of both branches (tests/kernels/test_creep_table.py) is within 1.6 %
+#: of mu N at these
+RESOLUTION = (97, 25, 65)
+#: largest step of ln(a/b) between the nodes of a branch (the flange's a/b from 3.4 to 27 on
+#: the default profiles: 6 nodes)
+LN_RATIO_STEP = 0.42
+#: a/b range widened by this share at each end, so that a table's values interpolate inside it
+RATIO_MARGIN = 1e-6
+
+
+def ratio_range(geo: np.ndarray, branch: int) -> tuple[float, float]:
+    """(least, largest) a/b = ka/kb over a branch of the kernel's contact tables."""
+    ka = geo[branch, L.FIELD_KA]
+    kb = geo[branch, L.FIELD_KB]
+    ok = np.isfinite(ka) & np.isfinite(kb) & (ka > 0.0) & (kb > 0.0)
+    if not ok.any():
+        return 1.0, 1.0
+    r = ka[ok] / kb[ok]
+    return float(r.min()) * (1.0 - RATIO_MARGIN), float(r.max()) * (1.0 + RATIO_MARGIN)
+
+
+def ratio_nodes(lo: float, hi: float) -> int:
+    """Nodes of ln(a/b) from lo to hi: at least 2, at most LN_RATIO_STEP apart."""
+    return max(2, int(math.ceil(math.log(hi / lo) / LN_RATIO_STEP)) + 1)
+
+
+def creep_table(par: np.ndarray, geo: np.ndarray) -> np.ndarray:
+    """The creep table of a model (``par``, ``geo``: its kernel parameters and contact
+    tables; read only); an empty array for the linear creep law (nothing to tabulate)."""
+    method = int(par[L.P_CREEP_METHOD])
+    if method == L.METHOD_LINEAR:
+        return np.zeros(0)
+    ranges = tuple(ratio_range(geo, br) for br in (L.BRANCH_TREAD, L.BRANCH_FLANGE))
+    key = (method, int(par[L.P_NX]), int(par[L.P_NY]), int(par[L.P_GRID_RULE]),
+           int(par[L.P_GRID_SLENDER]), *(float(x) for r in ranges for x in r))
+    return _table(key)
+
+
+@functools.lru_cache(maxsize=8)
+def _table(key) -> np.ndarray:
+    from derail.kernels import creep_table as ct  # here: importing derail loads no Numba
+
+    method, nx, ny, rule, slender, t_lo, t_hi, f_lo, f_hi = key
+    path = _cache_path(key)
+    if path.exists():
+        try:
+            tab = np.load(path, allow_pickle=False)
+            if tab.ndim == 1 and tab.dtype == np.float64 and _consistent(tab):
+                tab.flags.writeable = False
+                return tab
+        except (OSError, ValueError):
+            pass
+        path.unlink(missing_ok=True)  # damaged: build it again
+    n1, n2, n3 = RESOLUTION
+    nr = (ratio_nodes(t_lo, t_hi), ratio_nodes(f_lo, f_hi))
+    tab = np.zeros(ct.table_size(n1, n2, n3, nr[0], nr[1]))
+    for br, (lo, hi) in enumerate(((t_lo, t_hi), (f_lo, f_hi))):
+        ct.build_branch(tab, br, n1, n2, n3, nr[br], lo, hi, nx, ny, rule, slender,
+                        ct.marching(method))
+    _save(path, tab)
+    tab.flags.writeable = False
+    return tab
+
+
+def _consistent(tab: np.ndarray) -> bool:
+    """True when a read table's header accounts for its length."""
+    from derail.kernels import creep_table as ct
+
+    if tab.size < ct.CT_BRANCHES * ct.CT_HEADER:
+        return False
+    h = [tab[b * ct.CT_HEADER: (b + 1) * ct.CT_HEADER] for b in range(ct.CT_BRANCHES)]
+    n = ct.CT_BRANCHES * ct.CT_HEADER + sum(
+        2 * int(x[ct.CT_N1] * x[ct.CT_N2] * x[ct.CT_N3] * x[ct.CT_NR]) for x in h)
+    return n == tab.size and bool(np.isfinite(tab).all())
+
+
+def _cache_path(key) -> Path:
+    name = digest(repr((key, RESOLUTION, LN_RATIO_STEP, _cache.kernel_digest())), length=24)
+    return cache_dir() / f"creep-{name}.npy"
+
+
+def _save(path: Path, tab: np.ndarray) -> None:
+    """Write atomically (a half-written file is never read); a read-only folder is no error."""
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        tmp = path.with_name(f"{path.stem}.{os.getpid()}.tmp.npy")
+        np.save(tmp, tab, allow_pickle=False)
+        os.replace(tmp, path)
+    except OSError:
+        pass
