@@ -43,7 +43,7 @@ DEFAULTS = {
                "contact_steps": 2,
                "output_dt": 1e-3,
                "stop_on_derailment": True, "grid": 10, "grid_rule": "elongated",
-               "creep_forces": "grid",  # or "table": the grid summation tabulated once
+               "creep_forces": "table",  # or "grid": the grid summed per patch
                # normal_tolerance: of P / cos(gamma); 100 times below the N error the flange
                # grid makes through T tan(gamma) (0.017 mu N, docs/contact.md; docs/model.md)
                "slender_strips": 6, "normal_tolerance": 1e-4,

@@ -32,6 +32,13 @@ def test_a_model_by_the_table_holds_both_branches(model):
             tc.RESOLUTION
 
 
+def test_the_default_run_looks_its_creep_forces_up():
+    """The default scenario's runs use the table; the golden curve is the table's."""
+    from derail.run.scenario import DEFAULTS
+
+    assert DEFAULTS["solver"]["creep_forces"] == "table"
+
+
 def test_the_grid_summation_stays_an_option():
     """solver.creep_forces = "grid" gives a model without a table (each patch summed over
     its grid, the reference); a misspelt choice is refused by name."""
