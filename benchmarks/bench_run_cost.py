@@ -1,7 +1,7 @@
 """Before and after, in one sitting (issue 39): the default curve and ``derail uncertainty
 --quick`` with this tree's code and with another commit's, run alternately.
 
-    python benchmarks/bench_run_cost.py --base REV [--rounds 3]
+    python benchmarks/bench_run_cost.py --base REV [--base REV2 ...] [--rounds 3]
 
 The other commit is checked out in a temporary git worktree and imported from there
 (``PYTHONPATH``); both use the same interpreter and packages, warm caches (one untimed run of
@@ -60,76 +60,89 @@ def timed(code_root: Path, what: str, scratch: Path) -> dict:
 
 def main() -> None:
     ap = argparse.ArgumentParser()
-    ap.add_argument("--base", required=True, help="the commit to compare against")
+    ap.add_argument("--base", required=True, action="append",
+                    help="a commit to compare against (given again: several, one sitting)")
     ap.add_argument("--rounds", type=int, default=3)
     args = ap.parse_args()
     from _machine import machine_info, save_results, write_section
 
-    base_rev = subprocess.run(["git", "rev-parse", "--short", args.base], cwd=ROOT, check=True,
+    def rev(r):
+        return subprocess.run(["git", "rev-parse", "--short", r], cwd=ROOT, check=True,
                               capture_output=True, text=True).stdout.strip()
-    head = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, check=True,
-                          capture_output=True, text=True).stdout.strip()
+
+    bases = [rev(b) for b in args.base]
+    head = rev("HEAD")
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
-        wt = tmp / "base"
-        subprocess.run(["git", "worktree", "add", "-q", "--detach", str(wt), args.base],
-                       cwd=ROOT, check=True)
+        codes = {"after": ROOT}
         try:
-            codes = {"before": wt, "after": ROOT}
+            for b in bases:
+                wt = tmp / f"base-{b}"
+                subprocess.run(["git", "worktree", "add", "-q", "--detach", str(wt), b],
+                               cwd=ROOT, check=True)
+                codes[b] = wt
             for code in codes.values():  # warm the caches, untimed
                 for what in ("curve", "band"):
                     timed(code, what, tmp)
             walls = {(c, w): [] for c in codes for w in ("curve", "band")}
             last = {}
+            names = [*bases, "after"]
             for k in range(args.rounds):
-                order = ("before", "after") if k % 2 == 0 else ("after", "before")
+                order = names if k % 2 == 0 else names[::-1]
                 for what in ("curve", "band"):
                     for c in order:
                         r = timed(codes[c], what, tmp)
                         walls[(c, what)].append(r["wall_s"])
                         last[(c, what)] = r
         finally:
-            subprocess.run(["git", "worktree", "remove", "--force", str(wt)], cwd=ROOT,
-                           check=False)
+            for c, wt in codes.items():
+                if c != "after":
+                    subprocess.run(["git", "worktree", "remove", "--force", str(wt)],
+                                   cwd=ROOT, check=False)
     m = machine_info()
-    res = {"machine": m, "base": base_rev, "head": head,
+    res = {"machine": m, "bases": bases, "head": head,
            "walls": {f"{c}/{w}": v for (c, w), v in walls.items()},
-           "curve_before": last[("before", "curve")], "curve_after": last[("after", "curve")]}
+           "curves": {c: last[(c, "curve")] for c in codes}}
     save_results("run_cost", res)
 
     def cell(c, w):
-        v = sorted(walls[(c, w)])
-        return f"{v[len(v) // 2]:.1f} s ({', '.join(f'{x:.1f}' for x in walls[(c, w)])})"
+        v = walls[(c, w)]
+        return f"{min(v):.1f} s ({', '.join(f'{x:.1f}' for x in v)})"
 
-    def ratio(w):
-        return [a / b for a, b in zip(walls[("after", w)], walls[("before", w)], strict=True)]
+    def ratios(w):
+        return "; ".join(f"{min(walls[('after', w)]) / min(walls[(b, w)]):.2f} of {b}"
+                         for b in bases)
 
-    same = (last[("before", "curve")]["limits_mm"] == last[("after", "curve")]["limits_mm"]
-            and last[("before", "curve")]["modes"] == last[("after", "curve")]["modes"])
-    limits = " / ".join(f"{x:g}" for x in last[("after", "curve")]["limits_mm"])
+    after = last[("after", "curve")]
     lines = [
         "<!-- run-cost: written by benchmarks/bench_run_cost.py -->",
         "",
-        "## Before and after, one sitting (issue 39)",
+        "## Before and after, one sitting (issues 39, 50)",
         "",
         f"Machine: {m['cpu']}, {m['logical_cores']} cores, Python {m['python']}, numba "
-        f"{m['numba']}; two threads, warm caches; `python benchmarks/bench_run_cost.py --base "
-        f"{base_rev}` at {head}: each command a fresh process, the two codes alternated "
-        f"({args.rounds} rounds, the order flipped every round). Median (every round):",
+        f"{m['numba']}; two threads, warm caches; `python benchmarks/bench_run_cost.py "
+        f"{' '.join('--base ' + b for b in bases)} --rounds {args.rounds}` at {head}: each "
+        f"command a fresh process, the codes alternated ({args.rounds} rounds, the order "
+        "reversed every round). Best (every round):",
         "",
-        f"| command | before ({base_rev}) | after ({head}) | after / before, per round |",
-        "|---|---|---|---|",
-        f"| default curve (0.5-3.0 Hz, 1 mm) | {cell('before', 'curve')} | "
-        f"{cell('after', 'curve')} | {', '.join(f'{x:.2f}' for x in ratio('curve'))} |",
-        f"| `derail uncertainty --quick` | {cell('before', 'band')} | {cell('after', 'band')} "
-        f"| {', '.join(f'{x:.2f}' for x in ratio('band'))} |",
+        "| command | " + " | ".join(f"{b}" for b in bases) + f" | {head} | {head}, best "
+        "against best |",
+        "|---|" + "---|" * (len(bases) + 2),
+        "| default curve (0.5-3.0 Hz, 1 mm) | " + " | ".join(cell(b, "curve") for b in bases)
+        + f" | {cell('after', 'curve')} | {ratios('curve')} |",
+        "| `derail uncertainty --quick` | " + " | ".join(cell(b, "band") for b in bases)
+        + f" | {cell('after', 'band')} | {ratios('band')} |",
         "",
-        f"Default curve: {last[('before', 'curve')]['runs']} runs before, "
-        f"{last[('after', 'curve')]['runs']} after; limits and modes the same: "
-        f"{'yes' if same else 'NO'} ({limits} mm).",
-        "",
-        "<!-- /run-cost -->",
     ]
+    for b in bases:
+        cb = last[(b, "curve")]
+        same = cb["limits_mm"] == after["limits_mm"] and cb["modes"] == after["modes"]
+        worst = max(abs(x - y) for x, y in zip(cb["limits_mm"], after["limits_mm"], strict=True))
+        lines.append(f"Default curve at {b}: {cb['runs']} runs ({after['runs']} at {head}); "
+                     f"limits and modes the same: {'yes' if same else 'no'} (largest limit "
+                     f"difference {worst:g} mm).")
+    lines += ["", f"Limits at {head}: " + " / ".join(f"{x:g}" for x in after["limits_mm"])
+              + " mm.", "", "<!-- /run-cost -->"]
     write_section("run-cost", lines)
     print("\n".join(lines))
 
