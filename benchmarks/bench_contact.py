@@ -95,14 +95,19 @@ def python_dispatch(n=20000):
     return (time.perf_counter() - t0) / n
 
 
-def accuracy(grids, ref_grid=400):
+#: the case set's steel, friction and load
+CASE_G, CASE_NU, CASE_MU, CASE_N = 8.2e10, 0.28, 0.3, 1e5
+
+
+def cases():
+    """The case set, (a, b, xi, eta, phi): a/b = 0.3, 1, 3 at sqrt(ab) = 5 mm; pure xi, pure
+    spin and mixed, at 0.3, 1 and 3 times the creepage at which linear theory reaches mu N."""
     import numpy as np
 
-    from derail.kernels.fastsim import creep_forces
     from derail.kernels.kalker import kalker_coefficients
 
-    G, nu, mu, N = 8.2e10, 0.28, 0.3, 1e5
-    cases = []
+    G, nu, mu, N = CASE_G, CASE_NU, CASE_MU, CASE_N
+    out = []
     for aob in (0.3, 1.0, 3.0):
         b = 0.005 / np.sqrt(aob)
         a = aob * b
@@ -111,17 +116,25 @@ def accuracy(grids, ref_grid=400):
         es = mu * N / (G * a * b * c22)
         ps = mu * N / (G * (a * b) ** 1.5 * c23)
         for f in (0.3, 1.0, 3.0):
-            cases += [(a, b, f * xs, 0, 0), (a, b, 0, 0, f * ps),
-                      (a, b, 0.5 * f * xs, 0.5 * f * es, 0.5 * f * ps)]
+            out += [(a, b, f * xs, 0, 0), (a, b, 0, 0, f * ps),
+                    (a, b, 0.5 * f * xs, 0.5 * f * es, 0.5 * f * ps)]
+    return out
+
+
+def accuracy(grids, ref_grid=400):
+    from derail.kernels.fastsim import creep_forces
+
+    G, nu, mu, N = CASE_G, CASE_NU, CASE_MU, CASE_N
+    cases_ = cases()
     res = {}
     for m, name in ((0, "fastsim"), (1, "paper")):
         ref = [creep_forces(m, a, b, N, mu, G, nu, x, e, p, ref_grid, ref_grid)
-               for a, b, x, e, p in cases]
+               for a, b, x, e, p in cases_]
         res[name] = {}
         for g in grids:
             err_xy = 0.0
             err_x_eta = 0.0
-            for (a, b, x, e, p), r in zip(cases, ref, strict=True):
+            for (a, b, x, e, p), r in zip(cases_, ref, strict=True):
                 q = creep_forces(m, a, b, N, mu, G, nu, x, e, p, g, g)
                 err = max(abs(q[0] - r[0]), abs(q[1] - r[1])) / (mu * N)
                 err_xy = max(err_xy, err)

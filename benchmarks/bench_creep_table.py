@@ -21,7 +21,6 @@ Rewrites the ``creep-table`` section of RESULTS.md.
 from __future__ import annotations
 
 import json
-import math
 import sys
 import time
 from pathlib import Path
@@ -47,40 +46,24 @@ def bench_table(lo, hi, marching=True):
     return tab
 
 
-def bench_states():
-    """bench_contact's case set: (a, b, xi, eta, phi) at N = 1e5, mu = 0.3."""
-    from derail.kernels.kalker import kalker_coefficients
-
-    n, mu = 1e5, 0.3
-    cases = []
-    for aob in (0.3, 1.0, 3.0):
-        b = 0.005 / np.sqrt(aob)
-        a = aob * b
-        c11, c22, c23 = kalker_coefficients(aob, NU)
-        xs = mu * n / (G * a * b * c11)
-        es = mu * n / (G * a * b * c22)
-        ps = mu * n / (G * (a * b) ** 1.5 * c23)
-        for f in (0.3, 1.0, 3.0):
-            cases += [(a, b, f * xs, 0, 0), (a, b, 0, 0, f * ps),
-                      (a, b, 0.5 * f * xs, 0.5 * f * es, 0.5 * f * ps)]
-    return cases, n, mu
-
-
 def bench_accuracy():
+    from bench_contact import CASE_MU, CASE_N, cases
+
     from derail.kernels.creep_table import table_creep_forces
     from derail.kernels.fastsim import creep_forces, patch_grid
 
-    cases, n, mu = bench_states()
+    n, mu = CASE_N, CASE_MU
+    states = cases()
     tab = bench_table(0.3 * 0.999, 3.0 * 1.001)
     worst = {"grid": 0.0, "grid_400": 0.0, "table_400": 0.0}
-    for a, b, xi, eta, phi in cases:
+    for a, b, xi, eta, phi in states:
         gx, gy = patch_grid(a, b, *GRID)
         g = creep_forces(0, a, b, n, mu, G, NU, xi, eta, phi, gx, gy)[:2]
         ref = creep_forces(0, a, b, n, mu, G, NU, xi, eta, phi, 400, 400)[:2]
         t = table_creep_forces(tab, 0, 0, a, b, n, mu, G, NU, xi, eta, phi)
         for key, x, y in (("grid", t, g), ("grid_400", g, ref), ("table_400", t, ref)):
             worst[key] = max(worst[key], max(abs(x[0] - y[0]), abs(x[1] - y[1])) / (mu * n))
-    return worst, len(cases)
+    return worst, len(states)
 
 
 def random_accuracy(model, k=6000):
@@ -88,18 +71,15 @@ def random_accuracy(model, k=6000):
     from derail.kernels.creep_table import table_creep_forces
     from derail.kernels.fastsim import creep_forces, patch_grid
 
+    sys.path.insert(0, str(HERE.parent))
+    from tests.kernels.test_creep_table import random_states
+
     rng = np.random.default_rng(7)
     out = {}
     for br, name in ((0, "tread"), (1, "flange")):
         lo, hi = ratio_range(model.geo, br)
         errs = []
-        for _ in range(k):
-            r = math.exp(rng.uniform(math.log(lo), math.log(hi)))
-            n = 10 ** rng.uniform(3.5, 5.3)
-            c = 1.1e-4 * n ** (1.0 / 3.0)
-            a, b = c * math.sqrt(r), c / math.sqrt(r)
-            xi, eta = (rng.choice((-1, 1)) * 10 ** rng.uniform(-5, -1.5) for _ in range(2))
-            phi = rng.choice((-1, 1)) * 10 ** rng.uniform(-2, 0.7)
+        for a, b, n, xi, eta, phi in random_states(rng, lo, hi, k):
             gx, gy = patch_grid(a, b, *GRID)
             want = creep_forces(0, a, b, n, MU, G, NU, xi, eta, phi, gx, gy)[:2]
             got = table_creep_forces(model.ctab, br, 0, a, b, n, MU, G, NU, xi, eta, phi)

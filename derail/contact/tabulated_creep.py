@@ -29,6 +29,8 @@ RESOLUTION = (97, 25, 65)
 #: largest step of ln(a/b) between the nodes of a branch (the flange's a/b from 3.4 to 27 on
 #: the default profiles: 6 nodes)
 LN_RATIO_STEP = 0.42
+#: the creep methods summed per patch whatever solver.creep_forces says (``creep_table``)
+UNTABULATED = (L.METHOD_LINEAR, L.METHOD_PAPER)
 #: a/b range widened by this share at each end, so that a table's values interpolate inside it
 RATIO_MARGIN = 1e-6
 
@@ -51,9 +53,13 @@ def ratio_nodes(lo: float, hi: float) -> int:
 
 def creep_table(par: np.ndarray, geo: np.ndarray) -> np.ndarray:
     """The creep table of a model (``par``, ``geo``: its kernel parameters and contact
-    tables; read only); an empty array for the linear creep law (nothing to tabulate)."""
+    tables; read only). Empty (each patch's grid summed) for the linear law, which has
+    nothing to tabulate, and for the paper's element-wise variant: its traction, clipped
+    element by element without memory along the strip, is not smooth enough in the
+    creepages for the table (the paper-creep mounting limit at -0.01 rad moved from 4.21
+    to 4.50 with one; docs/mounting.md)."""
     method = int(par[L.P_CREEP_METHOD])
-    if method == L.METHOD_LINEAR:
+    if method in UNTABULATED:
         return np.zeros(0)
     ranges = tuple(ratio_range(geo, br) for br in (L.BRANCH_TREAD, L.BRANCH_FLANGE))
     key = (method, int(par[L.P_NX]), int(par[L.P_NY]), int(par[L.P_GRID_RULE]),

@@ -51,9 +51,12 @@ def test_the_grid_summation_stays_an_option():
         load_scenario("artificial_wave", overrides={"solver.creep_forces": "tabel"})
 
 
-def test_the_linear_law_has_nothing_to_tabulate(model):
+@pytest.mark.parametrize("method", [L.METHOD_LINEAR, L.METHOD_PAPER])
+def test_the_linear_law_and_the_paper_variant_are_summed_per_patch(model, method):
+    """Nothing to tabulate in the linear law; the paper's element-wise variant is not smooth
+    enough for the table: both are summed per patch."""
     par = model.par.copy()
-    par[L.P_CREEP_METHOD] = L.METHOD_LINEAR
+    par[L.P_CREEP_METHOD] = method
     assert tc.creep_table(par, model.geo).size == 0
 
 

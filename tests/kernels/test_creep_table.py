@@ -99,6 +99,19 @@ def test_full_sliding_gives_mu_n_against_the_creepage(tab):
         assert math.atan2(-ty, -tx) == pytest.approx(math.atan2(eta, xi), abs=0.02)
 
 
+def random_states(rng, lo, hi, k):
+    """k patches (a, b, N, xi, eta, phi): a/b log-uniform over [lo, hi], N 3-200 kN on a Hertz
+    patch (sqrt(ab) = 1.1e-4 N^(1/3) m), |xi| and |eta| 1e-5 to 3 %, |phi| 0.01-5 1/m, each
+    of either sign (benchmarks/bench_creep_table.py draws the same)."""
+    for _ in range(k):
+        r = math.exp(rng.uniform(math.log(lo), math.log(hi)))
+        n = 10 ** rng.uniform(3.5, 5.3)
+        c = 1.1e-4 * n ** (1.0 / 3.0)
+        xi, eta = (rng.choice((-1, 1)) * 10 ** rng.uniform(-5, -1.5) for _ in range(2))
+        phi = rng.choice((-1, 1)) * 10 ** rng.uniform(-2, 0.7)
+        yield c * math.sqrt(r), c / math.sqrt(r), n, xi, eta, phi
+
+
 @pytest.mark.parametrize("method", [METHOD_FASTSIM, METHOD_CLASSIC])
 def test_within_two_percent_of_mu_n_of_the_grid_summation(tab, method):
     """Over 3,000 random states of each branch (loads 3-200 kN, creepages 1e-5 to 3 %, spin
@@ -107,13 +120,7 @@ def test_within_two_percent_of_mu_n_of_the_grid_summation(tab, method):
     rng = np.random.default_rng(7)
     worst = 0.0
     for br, (lo, hi) in enumerate((TREAD, FLANGE_R)):
-        for _ in range(3000):
-            r = math.exp(rng.uniform(math.log(lo), math.log(hi)))
-            n = 10 ** rng.uniform(3.5, 5.3)
-            c = 1.1e-4 * n ** (1.0 / 3.0)
-            a, b = c * math.sqrt(r), c / math.sqrt(r)
-            xi, eta = (rng.choice((-1, 1)) * 10 ** rng.uniform(-5, -1.5) for _ in range(2))
-            phi = rng.choice((-1, 1)) * 10 ** rng.uniform(-2, 0.7)
+        for a, b, n, xi, eta, phi in random_states(rng, lo, hi, 3000):
             want = _grid(method, a, b, n, xi, eta, phi)
             got = ct.table_creep_forces(tab, br, method, a, b, n, MU, G, NU, xi, eta, phi)
             worst = max(worst, abs(got[0] - want[0]) / (MU * n),
