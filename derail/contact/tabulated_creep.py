@@ -57,9 +57,11 @@ def creep_table(par: np.ndarray, geo: np.ndarray) -> np.ndarray:
     nothing to tabulate, and for the paper's element-wise variant: its traction, clipped
     element by element without memory along the strip, is not smooth enough in the
     creepages for the table (the paper-creep mounting limit at -0.01 rad moved from 4.21
-    to 4.50 with one; docs/mounting.md)."""
+    to 4.50 with one; docs/mounting.md). Empty as well where the kernels run as plain
+    Python (NUMBA_DISABLE_JIT=1, a debugging mode): its 1.3 million grid summations would
+    take hours there, and the grid summation is the table's reference."""
     method = int(par[L.P_CREEP_METHOD])
-    if method in UNTABULATED:
+    if method in UNTABULATED or os.environ.get("NUMBA_DISABLE_JIT", "0") == "1":
         return np.zeros(0)
     ranges = tuple(ratio_range(geo, br) for br in (L.BRANCH_TREAD, L.BRANCH_FLANGE))
     key = (method, int(par[L.P_NX]), int(par[L.P_NY]), int(par[L.P_GRID_RULE]),

@@ -79,6 +79,13 @@ def test_a_table_is_built_once_and_read_back(model, tmp_path, monkeypatch):
     tc._table.cache_clear()
 
 
+def test_without_the_jit_a_model_sums_its_patches(model, monkeypatch):
+    """NUMBA_DISABLE_JIT=1 (plain-Python kernels): no table is built (hours in plain Python);
+    the grid summation, the table's reference, is used."""
+    monkeypatch.setenv("NUMBA_DISABLE_JIT", "1")
+    assert tc.creep_table(model.par, model.geo).size == 0
+
+
 def test_ratio_nodes_keep_their_step():
     """ln(a/b) nodes at most LN_RATIO_STEP apart, at least two (a branch of one a/b)."""
     assert tc.ratio_nodes(0.8, 0.8) == 2

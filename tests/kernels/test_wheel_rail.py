@@ -109,13 +109,13 @@ def _fastsim_args(gamma):
 @functools.cache
 def _small_table():
     """A coarse creep table of one a/b (the patches of ``_fastsim_args``) on both branches:
-    the N-T solve is checked against the table it uses, whatever its resolution (and the
-    plain-Python run of these tests, tests/system/test_nojit.py, builds it in seconds)."""
+    the N-T solve is checked against the table it uses, whatever its resolution."""
     from derail.kernels import creep_table as ct
 
-    tab = np.zeros(ct.table_size(17, 9, 17, 2, 2))
+    n = (5, 3, 5)  # 300 grid summations: the plain-Python run builds it in seconds
+    tab = np.zeros(ct.table_size(*n, 2, 2))
     for br in (0, 1):
-        ct.build_branch(tab, br, 17, 9, 17, 2, 1.1 / 0.9, 1.1 / 0.9 * 1.001, 10, 10,
+        ct.build_branch(tab, br, *n, 2, 1.1 / 0.9, 1.1 / 0.9 * 1.001, 10, 10,
                         L.GRID_ELONGATED, 6, True)
     return tab
 

@@ -1,7 +1,9 @@
 """The kernels are plain Python under NUMBA_DISABLE_JIT=1 and give the same numbers: the
 compiled code is the code we read (STUMPY and PySDM run both legs). Covered: FASTSIM, the
 right-hand side, the vehicle's run loop (tread and flange contact), both plane models' run
-loop, the track kernels, and every per-equation test of tests/kernels/test_wheel_rail.py."""
+loop, the track kernels, the creep table's look-up, and every per-equation test of
+tests/kernels/test_wheel_rail.py. Without the JIT a model sums each patch's grid (its creep
+table would take hours to build in plain Python), so both legs build theirs that way."""
 
 import json
 import os
@@ -26,13 +28,23 @@ from derail.track.rail import RAIL_60KG
 out = {}
 out["creep"] = list(creep_forces(0, 0.006, 0.004, 1e5, 0.3, 8.2e10, 0.28, 2e-4, -3e-4, 0.4,
                                  10, 10))
-m = build_model({"duration": 0.1})
+m = build_model({"duration": 0.1, "solver": {"creep_forces": "grid"}})
 y = np.zeros(L.N_STATE)
 y[L.wheelset_dof(0, L.WS_Y)] = 0.002
 y[L.N_DOF + L.wheelset_dof(0, L.WS_YAW)] = 0.01
 dydt, work = evaluate(m, y, 0.0)
 out["dydt"] = dydt.tolist()
 out["P"] = work[:, L.W_P].tolist()
+# the creep table's look-up (a small table: the model's is not built without the JIT)
+from dataclasses import replace
+from derail.contact.tabulated_creep import ratio_range
+from derail.kernels import creep_table as ct
+tab = np.zeros(ct.table_size(5, 3, 5, 2, 2))
+for br in (0, 1):
+    ct.build_branch(tab, br, 5, 3, 5, 2, *ratio_range(m.geo, br), 10, 10, 1, 6, True)
+y[L.wheelset_dof(0, L.WS_Y)] = 0.0075  # a flange patch too
+out["dydt_table"] = evaluate(replace(m, ctab=tab), y, 0.0)[0].tolist()
+y[L.wheelset_dof(0, L.WS_Y)] = 0.002
 # the run loop: tread contact, then a wheelset pushed into flange contact (fine steps)
 m = static_equilibrium(m)
 r = simulate({"duration": 0.01}, model=m)
@@ -78,6 +90,7 @@ def test_same_numbers_with_and_without_jit():
     np.testing.assert_allclose(plain["creep"], jit["creep"], rtol=1e-12)
     np.testing.assert_allclose(plain["P"], jit["P"], rtol=1e-12)
     np.testing.assert_allclose(plain["dydt"], jit["dydt"], rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(plain["dydt_table"], jit["dydt_table"], rtol=1e-9, atol=1e-9)
     assert 2 in jit["run_flange_contact"] or 3 in jit["run_flange_contact"]  # flange reached
     for key in ("run_tread", "run_flange", "p3", "p9", "track"):
         np.testing.assert_allclose(plain[key], jit[key], rtol=1e-9, atol=1e-12, err_msg=key)
