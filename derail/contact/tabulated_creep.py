@@ -21,10 +21,10 @@ from derail.kernels import _cache
 from derail.kernels import layout as L
 from derail.provenance import digest
 
-#: nodes of the magnitude, the in-plane direction and the spin angle of the creepages: the
-#: largest error of the table against the grid summation over the contact bench's states and
-#: 6,000 random states of both branches (tests/kernels/test_creep_table.py) is within 1.6 %
-#: of mu N at these
+#: nodes of the magnitude, the in-plane direction and the spin angle of the creepages: at
+#: these the table is within 2 % of mu N of the grid summation (1.96 % over the contact
+#: bench's states, 1.25 % over 6,000 random flange states; benchmarks/RESULTS.md, "Creep
+#: forces from a table")
 RESOLUTION = (97, 25, 65)
 #: largest step of ln(a/b) between the nodes of a branch (the flange's a/b from 3.4 to 27 on
 #: the default profiles: 6 nodes)
@@ -101,10 +101,11 @@ def _consistent(tab: np.ndarray) -> bool:
 
     if tab.size < ct.CT_BRANCHES * ct.CT_HEADER:
         return False
-    h = [tab[b * ct.CT_HEADER: (b + 1) * ct.CT_HEADER] for b in range(ct.CT_BRANCHES)]
-    n = ct.CT_BRANCHES * ct.CT_HEADER + sum(
-        2 * int(x[ct.CT_N1] * x[ct.CT_N2] * x[ct.CT_N3] * x[ct.CT_NR]) for x in h)
-    return n == tab.size and bool(np.isfinite(tab).all())
+    tread, flange = (tab[b * ct.CT_HEADER:] for b in (0, 1))
+    counts = [int(tread[k]) for k in (ct.CT_N1, ct.CT_N2, ct.CT_N3)]
+    n = ct.table_size(*counts, int(tread[ct.CT_NR]), int(flange[ct.CT_NR]))
+    return (n == tab.size and [int(flange[k]) for k in (ct.CT_N1, ct.CT_N2, ct.CT_N3)] == counts
+            and bool(np.isfinite(tab).all()))
 
 
 def _cache_path(key) -> Path:

@@ -21,15 +21,18 @@ y (eta, phi -> -eta, -phi) leaves Tx and reverses Ty. So the table holds A1 >= 0
 A3 of either sign, and every other state is looked up by its mirror: a left and a right wheel
 in mirrored states get mirrored forces to the last bit.
 
-Axes: each creepage on u = A / (|A| + s) in [-1, 1] (s: the size at which linear theory
-alone reaches mu N, 3/8 for A1 and A2 and 4/pi for A3), uniform in u, which puts half the
-nodes inside the linear regime and reaches full sliding at u = 1; a/b on a uniform grid of
-ln(a/b) over the range of the branch's contact table. Multilinear interpolation in the four.
+Axes: the size rho of (A1 / s1, A2 / s2, A3 / s3) (s: the size at which linear theory alone
+reaches mu N, 3/8 for A1 and A2 and 4/pi for A3) on u = rho / (1 + rho) in [0, 1], its
+in-plane direction atan2(A2 / s2, A1 / s1) in [0, pi/2] and its spin angle in [-pi/2, pi/2],
+each uniform; a/b uniform in ln(a/b) over the range of the branch's contact table. (One axis
+per creepage was 15-27 % of mu N off where two are large together: the direction of full
+sliding needs an axis of its own.) The force over u is stored, so that the linear limit
+interpolates as a line and full sliding is a node. Multilinear interpolation in the four.
 One table per contact branch (tread, flange: their a/b differ by an order of magnitude).
 
 Layout of the flat array: a header of CT_HEADER values per branch (counts, the ln(a/b) range,
-the offset of the branch's values), then each branch's nodes, (Fx, Fy) / (mu N) interleaved,
-A1 fastest, then A2, A3, a/b.
+the offset of the branch's values), then each branch's nodes, (Fx, Fy) / (mu N u)
+interleaved, the magnitude fastest, then the in-plane direction, the spin angle, a/b.
 """
 
 import math
