@@ -49,8 +49,6 @@ from .layout import (
     EXTRAP_HOLD,
     EXTRAP_ZERO,
     FINE_FIXED,
-    FINE_MULTIRATE,
-    FINE_MULTIRATE_GROUND,
     FR_R00,
     FR_R01,
     FR_R02,
@@ -114,7 +112,6 @@ from .layout import (
     W_CONTACT,
     W_FRAIL,
     W_GUIDE,
-    W_QG,
     WS0,
     WS_NQ,
     WS_ROLL,
@@ -133,9 +130,6 @@ from .outcome import (
 from .rk_gill import gill_stage2, gill_stage3, gill_stage4, gill_update
 from .trackside import sample_uniform
 from .wheel_rail import track_at_wheelset, wheel_contact
-
-#: every wheel (``wheelset_forces`` with want < 0 reads no flag)
-ALL_WHEELS = np.zeros(N_WHEEL, dtype=np.int64)
 
 #: no body of a running vehicle moves this far off its place [m, rad] or this fast across the
 #: track [m/s, rad/s]: past that the integration has blown up
@@ -282,52 +276,6 @@ def suspension_forces(frames, body_dof, el_i, el_f, gen, extension):
         apply_force(gen, body_dof, b, -fx, -fy, -fz, pb[6], pb[7], pb[8])
 
 
-@inline_kernel
-def track_input(par, ttab, t):
-    """The shaking at time t, common to all wheelsets: (lateral, its rate, vertical, its
-    rate)."""
-    t0 = par[P_T_T0]
-    tdt = par[P_T_DT]
-    return (sample_uniform(ttab, TT_LAT, t0, tdt, t, EXTRAP_HOLD),
-            sample_uniform(ttab, TT_LAT_V, t0, tdt, t, EXTRAP_ZERO),
-            sample_uniform(ttab, TT_VER, t0, tdt, t, EXTRAP_HOLD),
-            sample_uniform(ttab, TT_VER_V, t0, tdt, t, EXTRAP_ZERO))
-
-
-@inline_kernel
-def wheelset_forces(par, ps, geo, ctab, xtab, y, j, t, lat, lat_v, ver, ver_v, gen, work,
-                    grid, fast, want):
-    """Wheelset j's two wheels at (t, y) under the shaking (lat, lat_v, ver, ver_v): their
-    forces and moments added into ``gen`` (the wheelset's and its two rail masses' slots),
-    rows 2j and 2j+1 of ``work`` filled. Returns (N-T iterations, worst table status)."""
-    x_j = par[P_SPEED] * t - par[P_L0 + j]
-    yg, ygd, psi_r, zg_l, zgd_l, zg_r, zgd_r = track_at_wheelset(par, xtab, x_j, lat, lat_v, ver,
-                                                                 ver_v)
-    q = WS0 + WS_NQ * j
-    ws = (y[q + WS_Y], y[q + WS_Z], y[q + WS_ROLL], y[q + WS_YAW], y[N_DOF + q + WS_Y],
-          y[N_DOF + q + WS_Z], y[N_DOF + q + WS_ROLL], y[N_DOF + q + WS_YAW])
-    nt_iters = 0
-    table_flag = 0
-    for side in range(2):
-        i = 2 * j + side
-        if want >= 0 and fast[i] != want:
-            continue
-        s = -1.0 if side == 0 else 1.0
-        track = ((yg, ygd, psi_r, zg_r, zgd_r) if side == 0 else (yg, ygd, psi_r, zg_l, zgd_l))
-        fy, fz, mx, mz, f_rail, nit, st = wheel_contact(
-            par, geo, ctab, ps[i], s, ws, (y[RAIL0 + i], y[N_DOF + RAIL0 + i]), track, work, i,
-            grid)
-        nt_iters += nit
-        if st > table_flag:
-            table_flag = st
-        gen[q + WS_Y] += fy
-        gen[q + WS_Z] += fz
-        gen[q + WS_ROLL] += mx
-        gen[q + WS_YAW] += mz
-        gen[RAIL0 + i] += f_rail
-    return nt_iters, table_flag
-
-
 @kernel
 def rhs(t, y, par, ps, geo, ctab, ttab, xtab, body_ref, body_dof, minv, grav, ext0, ext1, el_i,
         el_f, dydt, work, frames, ext_buf, gen, grid):
@@ -340,14 +288,37 @@ def rhs(t, y, par, ps, geo, ctab, ttab, xtab, body_ref, body_dof, minv, grav, ex
         gen[d] = 0.0
     body_frames(y, body_ref, body_dof, frames)
     suspension_forces(frames, body_dof, el_i, el_f, gen, ext_buf)
-    lat, lat_v, ver, ver_v = track_input(par, ttab, t)
+    t0 = par[P_T_T0]
+    tdt = par[P_T_DT]
+    lat = sample_uniform(ttab, TT_LAT, t0, tdt, t, EXTRAP_HOLD)
+    lat_v = sample_uniform(ttab, TT_LAT_V, t0, tdt, t, EXTRAP_ZERO)
+    ver = sample_uniform(ttab, TT_VER, t0, tdt, t, EXTRAP_HOLD)
+    ver_v = sample_uniform(ttab, TT_VER_V, t0, tdt, t, EXTRAP_ZERO)
     nt_iters = 0
     table_flag = 0
     for j in range(N_WHEELSET):
-        nit, st = wheelset_forces(par, ps, geo, ctab, xtab, y, j, t, lat, lat_v, ver, ver_v, gen,
-                                  work, grid, ALL_WHEELS, -1)
-        nt_iters += nit
-        table_flag = max(table_flag, st)
+        x_j = par[P_SPEED] * t - par[P_L0 + j]
+        yg, ygd, psi_r, zg_l, zgd_l, zg_r, zgd_r = track_at_wheelset(par, xtab, x_j, lat,
+                                                                     lat_v, ver, ver_v)
+        q = WS0 + WS_NQ * j
+        ws = (y[q + WS_Y], y[q + WS_Z], y[q + WS_ROLL], y[q + WS_YAW], y[N_DOF + q + WS_Y],
+              y[N_DOF + q + WS_Z], y[N_DOF + q + WS_ROLL], y[N_DOF + q + WS_YAW])
+        for side in range(2):
+            i = 2 * j + side
+            s = -1.0 if side == 0 else 1.0
+            track = ((yg, ygd, psi_r, zg_r, zgd_r) if side == 0
+                     else (yg, ygd, psi_r, zg_l, zgd_l))
+            fy, fz, mx, mz, f_rail, nit, st = wheel_contact(
+                par, geo, ctab, ps[i], s, ws, (y[RAIL0 + i], y[N_DOF + RAIL0 + i]), track, work, i,
+                grid)
+            nt_iters += nit
+            if st > table_flag:
+                table_flag = st
+            gen[q + WS_Y] += fy
+            gen[q + WS_Z] += fz
+            gen[q + WS_ROLL] += mx
+            gen[q + WS_YAW] += mz
+            gen[RAIL0 + i] += f_rail
     # external forces: ext0 + alpha ext1, alpha = (t - t0) / t1 from t0 on
     alpha = 0.0
     if par[P_EXT_T1] > 0.0 and t > par[P_EXT_T0]:
@@ -402,131 +373,6 @@ def rk_gill_step(t, h, y, par, ps, geo, ctab, ttab, xtab, body_ref, body_dof, mi
                  ext1, el_i, el_f, f4, work, frames, ext_buf, gen, grid)
     gill_update(y, h, f1, f2, f3, f4)
     return it2 + it3 + it4
-
-
-@inline_kernel
-def fast_wheels(work, fast):
-    """fast[i] = 1 for each wheel whose contact the coarse step does not
-    resolve (``resolved_by_coarse_step``) or on its guard, else 0."""
-    for i in range(N_WHEEL):
-        fast[i] = 1 if not resolved_by_coarse_step(work, i) or work[i, W_QG] > 0.0 else 0
-
-
-@inline_kernel
-def any_air(work):
-    """True while any wheel is in the air."""
-    for i in range(N_WHEEL):
-        if work[i, W_CONTACT] == CONTACT_AIR:
-            return True
-    return False
-
-
-@inline_kernel
-def external_share(par, t):
-    """alpha of the external forces ext0 + alpha ext1: (t - t0) / t1 from t0 on."""
-    if par[P_EXT_T1] > 0.0 and t > par[P_EXT_T0]:
-        return (t - par[P_EXT_T0]) / par[P_EXT_T1]
-    return 0.0
-
-
-@kernel
-def slow_forces(t, y, par, ps, geo, ctab, ttab, xtab, body_ref, body_dof, grav, ext0, ext1,
-                el_i, el_f, fast, work, frames, ext_buf, gen, grid, out):
-    """The generalized forces at (t, y) less the stiff wheels' contact: the suspension,
-    gravity, the external forces and the other wheelsets' contact, into ``out``."""
-    for d in range(N_DOF):
-        gen[d] = 0.0
-    body_frames(y, body_ref, body_dof, frames)
-    suspension_forces(frames, body_dof, el_i, el_f, gen, ext_buf)
-    lat, lat_v, ver, ver_v = track_input(par, ttab, t)
-    for j in range(N_WHEELSET):
-        wheelset_forces(par, ps, geo, ctab, xtab, y, j, t, lat, lat_v, ver, ver_v, gen, work,
-                        grid, fast, 0)
-    alpha = external_share(par, t)
-    for d in range(N_DOF):
-        out[d] = gen[d] + grav[d] + ext0[d] + alpha * ext1[d]
-
-
-@kernel
-def fast_rhs(t, y, theta, gs0, gs1, par, ps, geo, ctab, ttab, xtab, minv, fast, dydt, work,
-             gen, grid):
-    """dy/dt at (t, y) with the slow forces taken on the line from ``gs0`` (theta = 0) to
-    ``gs1`` (theta = 1) and the stiff wheels' contact evaluated. Returns the N-T
-    iterations."""
-    for d in range(N_DOF):
-        gen[d] = (1.0 - theta) * gs0[d] + theta * gs1[d]
-    lat, lat_v, ver, ver_v = track_input(par, ttab, t)
-    nt_iters = 0
-    for j in range(N_WHEELSET):
-        nit, _ = wheelset_forces(par, ps, geo, ctab, xtab, y, j, t, lat, lat_v, ver, ver_v, gen,
-                                 work, grid, fast, 1)
-        nt_iters += nit
-    for d in range(N_DOF):
-        dydt[d] = y[N_DOF + d]
-        dydt[N_DOF + d] = minv[d] * gen[d]
-        if minv[d] == 0.0:
-            dydt[d] = 0.0
-    return nt_iters
-
-
-@kernel
-def multirate_step(t, dt, m, y, par, ps, geo, ctab, ttab, xtab, body_ref, body_dof, minv, grav,
-                   ext0, ext1, el_i, el_f, work, frames, ext_buf, gen, grid, f1, f2, f3, f4, tmp,
-                   fast, gs0, gs1, saved, indices):
-    """A refined coarse step of length ``dt`` from (t, y), f1 = f(t, y) given and ``gen``
-    still holding that evaluation's forces: the stiff wheels' contact (``fast_wheels``)
-    is evaluated at each of ``m`` RK-Gill sub-steps, every other force (the slow ones) is
-    taken on the line between its value at t and its value at a state predicted for t + dt
-    (y + dt y' + dt^2/2 y''). y in place; returns (N-T iterations, evaluations)."""
-    fast_wheels(work, fast)
-    # slow forces at t: the evaluation's, less the stiff wheels' contact at the same state
-    for d in range(N_DOF):
-        gs1[d] = 0.0
-    lat, lat_v, ver, ver_v = track_input(par, ttab, t)
-    nt = 0
-    for j in range(N_WHEELSET):
-        nit, _ = wheelset_forces(par, ps, geo, ctab, xtab, y, j, t, lat, lat_v, ver, ver_v, gs1,
-                                 work, grid, fast, 1)
-        nt += nit
-    alpha = external_share(par, t)
-    for d in range(N_DOF):
-        gs0[d] = gen[d] - gs1[d] + grav[d] + ext0[d] + alpha * ext1[d]
-    # slow forces at the predicted end state; the slow wheels' rows of work kept as at t
-    for k in range(N_DOF):
-        tmp[k] = y[k] + dt * y[N_DOF + k] + 0.5 * dt * dt * f1[N_DOF + k]
-        tmp[N_DOF + k] = y[N_DOF + k] + dt * f1[N_DOF + k]
-    for i in range(N_WHEEL):
-        for k in range(N_WORK):
-            saved[i, k] = work[i, k]
-    slow_forces(t + dt, tmp, par, ps, geo, ctab, ttab, xtab, body_ref, body_dof, grav, ext0,
-                ext1, el_i, el_f, fast, work, frames, ext_buf, gen, grid, gs1)
-    for i in range(N_WHEEL):
-        if fast[i] == 0:
-            for k in range(N_WORK):
-                work[i, k] = saved[i, k]
-    n_eval = 2
-    h = dt / m
-    ts = t
-    for sub in range(m):
-        if sub > 0:
-            nt += fast_rhs(ts, y, (ts - t) / dt, gs0, gs1, par, ps, geo, ctab, ttab, xtab, minv,
-                           fast, f1, work, gen, grid)
-            n_eval += 1
-            update_peak_load(work, indices)
-        gill_stage2(y, h, f1, tmp)
-        th = (ts + 0.5 * h - t) / dt
-        nt += fast_rhs(ts + 0.5 * h, tmp, th, gs0, gs1, par, ps, geo, ctab, ttab, xtab, minv,
-                       fast, f2, work, gen, grid)
-        gill_stage3(y, h, f1, f2, tmp)
-        nt += fast_rhs(ts + 0.5 * h, tmp, th, gs0, gs1, par, ps, geo, ctab, ttab, xtab, minv,
-                       fast, f3, work, gen, grid)
-        gill_stage4(y, h, f2, f3, tmp)
-        nt += fast_rhs(ts + h, tmp, (ts + h - t) / dt, gs0, gs1, par, ps, geo, ctab, ttab, xtab,
-                       minv, fast, f4, work, gen, grid)
-        gill_update(y, h, f1, f2, f3, f4)
-        n_eval += 3
-        ts += h
-    return nt, n_eval
 
 
 #: s: a time compared with a sum of times (the derailment's and the time to go on) is taken
@@ -638,10 +484,6 @@ def run(y, t_start, t_end, dt_coarse, n_fine, decimate, go_on, par, ps, geo, cta
     f4 = np.empty(n)
     tmp = np.empty(n)
     row = np.empty(N_WORK)
-    fast = np.zeros(N_WHEEL, dtype=np.int64)
-    gs0 = np.empty(N_DOF)
-    gs1 = np.empty(N_DOF)
-    saved = np.empty((N_WHEEL, N_WORK))
     n_out = 0
     n_coarse = 0
     n_fine_steps = 0
@@ -696,16 +538,6 @@ def run(y, t_start, t_end, dt_coarse, n_fine, decimate, go_on, par, ps, geo, cta
                      landing, needs_fine_step(work))
         fine = m > 1
         h = dt_coarse / m
-        rule = par[P_FINE_RULE]
-        if fine and not landing and (rule == FINE_MULTIRATE or (
-                rule == FINE_MULTIRATE_GROUND and not any_air(work))):
-            nt_, ne_ = multirate_step(t, dt_coarse, m, y, par, ps, geo, ctab, ttab, xtab,
-                                      body_ref, body_dof, minv, grav, ext0, ext1, el_i, el_f,
-                                      work, frames, ext_buf, gen, grid, f1, f2, f3, f4, tmp, fast,
-                                      gs0, gs1, saved, indices)
-            nt_total += nt_
-            n_rhs += ne_
-            m = 0
         for sub in range(m):
             if sub > 0:
                 it_, flag = rhs(t, y, par, ps, geo, ctab, ttab, xtab, body_ref, body_dof, minv,

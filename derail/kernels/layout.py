@@ -327,11 +327,8 @@ IMPACT_STEPS = 10.0
 #: into ``solver.contact_steps`` sub-steps or as many more as the rail masses' stiffest local
 #: mode needs to stay inside RK-Gill's stability region (``kernels.dynamics.stable_substeps``),
 #: ``fixed`` into ``solver.fine_steps`` always (the paper's rule with fine_steps = 5)
-#: (prototype, issue 50) ``multirate``: the stiff wheels' contact at each sub-step, every other
-#: force on a line over the coarse step; ``multirate-ground``: the same while no wheel is in
-#: the air (``kernels.dynamics.multirate_step``)
-FINE_RULE_NAMES = ("stability", "fixed", "multirate", "multirate-ground")
-FINE_STABILITY, FINE_FIXED, FINE_MULTIRATE, FINE_MULTIRATE_GROUND = range(4)
+FINE_RULE_NAMES = ("stability", "fixed")
+FINE_STABILITY, FINE_FIXED = range(2)
 #: RK-Gill's (classical fourth-order Runge-Kutta's) stability limit of |lambda| h on the
 #: negative real axis (2.83 on the imaginary axis)
 RK_REAL_LIMIT = 2.785
