@@ -160,6 +160,34 @@ def _curve_row(label, **kw) -> str:
     return f"| {label} | " + " | ".join(f"{p['limit_amplitude_m'] * 1e3:.0f}" for p in pts) + " |"
 
 
+#: m/s: docs/seismic.md's apparent velocities (relative to the car; None: uniform shaking)
+PASSING_VELOCITIES = (100.0, 200.0, 500.0, 1000.0, 3000.0, -100.0, None)
+
+
+def passing_row(velocity) -> str:
+    """A row of docs/seismic.md's passing-wave table: the limit and mode at 1.0 and 1.5 Hz of
+    `derail limit-curve --apparent-velocity V` (none: uniform)."""
+    from derail.studies.curves import limit_curve as lc
+    from derail.studies.curves.curve_options import CurveOptions
+    from derail.track.excitation import passage_delays
+    from derail.vehicle.parameters import body_layout, load_vehicle
+
+    scenario = {} if velocity is None else {"excitation": {"apparent_velocity": velocity}}
+    pts = lc.limit_curve(CurveOptions(frequencies=[1.0, 1.5], scenario=scenario), workers=2)
+    offsets = body_layout(load_vehicle("shinkansen"))[2]
+    delays = passage_delays(offsets, velocity)
+    name = "uniform" if velocity is None else f"{velocity:g}"
+    cells = [f"{p['limit_amplitude_m'] * 1e3:.0f} ({p['mode']})" for p in pts]
+    return f"| {name} | {delays[1]:.3f} | {delays[2]:.3f} | " + " | ".join(cells) + " |"
+
+
+def passing_table() -> str:
+    """docs/seismic.md: the limit at 1.0 and 1.5 Hz against the apparent velocity."""
+    return "\n".join(["| apparent velocity [m/s] | delay of wheelset 2 [s] | of wheelset 3 [s] "
+                      "| 1.0 Hz [mm] | 1.5 Hz [mm] |", "|---|---|---|---|---|"]
+                     + [passing_row(v) for v in PASSING_VELOCITIES])
+
+
 CURVE_HEAD = ("| f [Hz] | 0.5 | 0.75 | 1.0 | 1.25 | 1.5 | 1.75 | 2.0 | 2.25 | 2.5 | 2.75 | 3.0 |\n"
               "|---|---|---|---|---|---|---|---|---|---|---|---|")
 
@@ -298,6 +326,7 @@ TABLES = {
     "mounting": ("mounting.md", mounting_table),
     "variants": ("limit-curves.md", variants_table),
     "vehicles": ("vehicles.md", vehicles_table),
+    "passing-wave": ("seismic.md", passing_table),
 }
 
 

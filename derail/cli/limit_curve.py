@@ -14,6 +14,7 @@ from derail.errors import DerailError
 from ._app import app
 from .util import (
     CREEP_HELP,
+    ApparentVelocity,
     Scheduler,
     StartOver,
     Workers,
@@ -26,6 +27,7 @@ from .util import (
     command_errors,
     elapsed,
     note_first_compile,
+    passing,
     quick_alone,
     use_scheduler,
 )
@@ -48,6 +50,7 @@ def limit_curve_cmd(
     guard: Annotated[bool, typer.Option(help="anti-derailment guard (paper's values)")] = False,
     vertical_ratio: Annotated[float, typer.Option(help="vertical shaking as a share of the "
                                                       "lateral amplitude")] = 0.0,
+    apparent_velocity: ApparentVelocity = None,
     vehicle: Annotated[str, typer.Option(help="vehicle name or TOML file")] = "shinkansen",
     wheel: Annotated[str, typer.Option(help="wheel profile")] = "shinkansen",
     rail: Annotated[str, typer.Option(help="rail profile")] = "jis60",
@@ -104,7 +107,7 @@ def limit_curve_cmd(
             check_monotonic=not quick, search=search, chain=chain, qp_limit=qp_limit,
             scan_step_m=scan_step, scan_margin=scan_margin,
             scenario={"vehicle": {"name": vehicle},
-                      "track": {"wheel": wheel, "rail": rail}})
+                      "track": {"wheel": wheel, "rail": rail}, **passing(apparent_velocity)})
         # every input is checked before any output, progress bar or run
         opts = opts.validated()
         if workers is not None and workers < 1:
@@ -174,5 +177,7 @@ def _curve_title(vehicle, wheel, rail, wave, speed, opts) -> str:
         model = model.replace(key, name, 1)
     car = profile_label(vehicle) if vehicle == wheel else Path(str(vehicle)).stem
     wheels = "" if wheel == vehicle else f" with {profile_label(wheel)} wheels"
+    v = ((opts.scenario or {}).get("excitation") or {}).get("apparent_velocity")
+    passing = "" if v is None else f" passing at {v:g} m/s"
     return (f"derailment limit: {car} car{wheels} on {profile_label(rail)} rail, {wave} "
-            f"wave at {speed:g} km/h, {model}")
+            f"wave{passing} at {speed:g} km/h, {model}")

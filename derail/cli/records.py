@@ -14,6 +14,7 @@ from derail.io import write_csv
 
 from ._app import app
 from .util import (
+    ApparentVelocity,
     Scheduler,
     StartOver,
     Workers,
@@ -22,6 +23,7 @@ from .util import (
     _refuse_overwrite,
     _wheel_short,
     command_errors,
+    passing,
     use_scheduler,
 )
 
@@ -65,6 +67,7 @@ def record_limit_cmd(
                                                          "(0: track on the ground)")] = 0.0,
     structure_damping: Annotated[float, typer.Option(help="its damping ratio")] = 0.05,
     guard: Annotated[bool, typer.Option(help="with the anti-derailment guard")] = False,
+    apparent_velocity: ApparentVelocity = None,
     vehicle: Annotated[str, typer.Option(help="vehicle name or TOML file")] = "shinkansen",
     workers: Workers = None,
     out: Annotated[Path, typer.Option("-o", "--out", help="output folder")] = (
@@ -90,7 +93,8 @@ def record_limit_cmd(
                           duration_s=duration, scale_max=scale_max, tol=tol,
                           structure_period_s=structure_period,
                           structure_damping=structure_damping, guard=guard,
-                          scenario={"vehicle": {"name": vehicle}}).validated()
+                          scenario={"vehicle": {"name": vehicle},
+                                    **passing(apparent_velocity)}).validated()
         pols = _polarities(polarity)
         res = record_limit(o, pols, files[0], workers=workers, fresh=overwrite)
         pts = res.points

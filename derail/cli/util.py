@@ -282,6 +282,21 @@ StartOver = Annotated[bool, typer.Option(
     "--overwrite", help="start over: replace the outputs in OUT (without it a study resumes "
                         "from its own files of the same inputs, and refuses others)")]
 
+#: every study's --apparent-velocity (``passing``: its part of the study's scenario)
+ApparentVelocity = Annotated[float | None, typer.Option(
+    "--apparent-velocity", metavar="M_PER_S",
+    help="shake as a wave passing along the track at this velocity relative to the car "
+         "[m/s]: it reaches the front wheelset first (negative: the rear one), each behind "
+         "later by its distance over the velocity (default: every wheelset at once)")]
+
+
+def passing(apparent_velocity: float | None) -> dict:
+    """The scenario's part of --apparent-velocity: nothing for uniform shaking."""
+    if apparent_velocity is None:
+        return {}
+    return {"excitation": {"apparent_velocity": apparent_velocity}}
+
+
 RUNS_INTERRUPTED = ("interrupted: the runs in flight are not kept (an interrupted run is not "
                     "a result)")
 RUN_INTERRUPTED = "interrupted: no trajectory written (an interrupted run is not a result)"

@@ -86,6 +86,7 @@ from .layout import (
     N_WORK,
     OVERTURN_NONE,
     P_CONTACT_STEPS,
+    P_DELAY0,
     P_EXT_T0,
     P_EXT_T1,
     P_FINE_RULE,
@@ -276,6 +277,23 @@ def suspension_forces(frames, body_dof, el_i, el_f, gen, extension):
         apply_force(gen, body_dof, b, -fx, -fy, -fz, pb[6], pb[7], pb[8])
 
 
+@inline_kernel
+def shaking_at_wheelset(par, ttab, t, j, shared):
+    """The shaking under wheelset j at time t: ``shared`` (lateral, its rate, vertical, its
+    rate at t, every wheelset's) unless its shaking is delayed (par[P_DELAY0 + j], a wave
+    passing along the track), then the table's at t less the delay."""
+    delay = par[P_DELAY0 + j]
+    if delay == 0.0:
+        return shared
+    t0 = par[P_T_T0]
+    tdt = par[P_T_DT]
+    tj = t - delay
+    return (sample_uniform(ttab, TT_LAT, t0, tdt, tj, EXTRAP_HOLD),
+            sample_uniform(ttab, TT_LAT_V, t0, tdt, tj, EXTRAP_ZERO),
+            sample_uniform(ttab, TT_VER, t0, tdt, tj, EXTRAP_HOLD),
+            sample_uniform(ttab, TT_VER_V, t0, tdt, tj, EXTRAP_ZERO))
+
+
 @kernel
 def rhs(t, y, par, ps, geo, ctab, ttab, xtab, body_ref, body_dof, minv, grav, ext0, ext1, el_i,
         el_f, dydt, work, frames, ext_buf, gen, grid):
@@ -298,8 +316,8 @@ def rhs(t, y, par, ps, geo, ctab, ttab, xtab, body_ref, body_dof, minv, grav, ex
     table_flag = 0
     for j in range(N_WHEELSET):
         x_j = par[P_SPEED] * t - par[P_L0 + j]
-        yg, ygd, psi_r, zg_l, zgd_l, zg_r, zgd_r = track_at_wheelset(par, xtab, x_j, lat,
-                                                                     lat_v, ver, ver_v)
+        sh = shaking_at_wheelset(par, ttab, t, j, (lat, lat_v, ver, ver_v))
+        yg, ygd, psi_r, zg_l, zgd_l, zg_r, zgd_r = track_at_wheelset(par, xtab, x_j, *sh)
         q = WS0 + WS_NQ * j
         ws = (y[q + WS_Y], y[q + WS_Z], y[q + WS_ROLL], y[q + WS_YAW], y[N_DOF + q + WS_Y],
               y[N_DOF + q + WS_Z], y[N_DOF + q + WS_ROLL], y[N_DOF + q + WS_YAW])
@@ -411,8 +429,8 @@ def stable_substeps(t, y, par, ps, geo, ctab, ttab, xtab, minv, work, row, grid,
         if resolved_by_coarse_step(work, 2 * j) and resolved_by_coarse_step(work, 2 * j + 1):
             continue
         x_j = par[P_SPEED] * t - par[P_L0 + j]
-        yg, ygd, psi_r, zg_l, zgd_l, zg_r, zgd_r = track_at_wheelset(par, xtab, x_j, lat,
-                                                                     lat_v, ver, ver_v)
+        sh = shaking_at_wheelset(par, ttab, t, j, (lat, lat_v, ver, ver_v))
+        yg, ygd, psi_r, zg_l, zgd_l, zg_r, zgd_r = track_at_wheelset(par, xtab, x_j, *sh)
         q = WS0 + WS_NQ * j
         ws = (y[q + WS_Y], y[q + WS_Z], y[q + WS_ROLL], y[q + WS_YAW], y[N_DOF + q + WS_Y],
               y[N_DOF + q + WS_Z], y[N_DOF + q + WS_ROLL], y[N_DOF + q + WS_YAW])

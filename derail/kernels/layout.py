@@ -137,7 +137,8 @@ PAR_NAMES = (
     "contact_steps", "off_rail", "y_table_end", "y_table_start", "edge_out", "edge_in",
     "h_end", "h_start", "bed_height", "bed_k", "bed_c", "bed_mu", "face_k", "face_c",
     "slip_v", "tip_y", "tip_r", "rim_y", "guide_on", "guide_gap", "guide_clear", "guide_k",
-    "guide_c", "guide_mu", "guide_arm", "head_w", "guard_h", "guard_w")
+    "guide_c", "guide_mu", "guide_arm", "head_w", "guard_h", "guard_w", "delay0", "delay1",
+    "delay2", "delay3")
 (P_SPEED, P_R0, P_BW, P_KV, P_CV, P_MU, P_SHEAR_MODULUS, P_NU, P_KRY, P_CRY, P_RAIL_D, P_H0,
  P_GUARD_ON, P_GUARD_GAP, P_GUARD_K, P_GUARD_C, P_GEO_Y0, P_GEO_STEP, P_Y_JUMP, P_Y_TIP,
  P_YE_FLOOR, P_YE_RF, P_YE_GAMMA, P_YE_KB, P_NX, P_NY, P_T_T0, P_T_DT, P_X_X0, P_X_DX,
@@ -147,8 +148,9 @@ PAR_NAMES = (
  P_CONTACT_STEPS, P_OFF_RAIL, P_Y_TABLE_END, P_Y_TABLE_START, P_EDGE_OUT, P_EDGE_IN,
  P_H_END, P_H_START, P_BED_HEIGHT, P_BED_K, P_BED_C, P_BED_MU, P_FACE_K, P_FACE_C,
  P_SLIP_V, P_TIP_Y, P_TIP_R, P_RIM_Y, P_GUIDE_ON, P_GUIDE_GAP, P_GUIDE_CLEAR, P_GUIDE_K,
- P_GUIDE_C, P_GUIDE_MU, P_GUIDE_ARM, P_HEAD_W, P_GUARD_H, P_GUARD_W) = range(80)
-N_PAR = 80
+ P_GUIDE_C, P_GUIDE_MU, P_GUIDE_ARM, P_HEAD_W, P_GUARD_H, P_GUARD_W, P_DELAY0, P_DELAY1,
+ P_DELAY2, P_DELAY3) = range(84)
+N_PAR = 84
 PAR_UNITS = (
     "m/s", "m", "m", "N/m", "N s/m", "1", "Pa", "1", "N/m", "N s/m", "rad/(N m)", "m",
     "flag", "m", "N/m", "N s/m", "m", "m", "m", "m",
@@ -156,7 +158,8 @@ PAR_UNITS = (
     "m", "m", "m", "m", "s", "s", "1", "m", "flag", "m",
     "1", "kg", "m/N", "code", "code", "m", "rad", "m", "code", "1", "1", "code", "1",
     "flag", "m", "m", "m", "m", "m", "m", "m", "N/m", "N s/m", "1", "N/m", "N s/m",
-    "m/s", "m", "m", "m", "flag", "m", "m", "N/m", "N s/m", "1", "m", "m", "m", "m")
+    "m/s", "m", "m", "m", "flag", "m", "m", "N/m", "N s/m", "1", "m", "m", "m", "m",
+    "s", "s", "s", "s")
 PAR_MEANING = {
     "speed": "running speed V", "r0": "nominal rolling radius",
     "bw": "half distance of the rail origins (track frame to wheel frame)",
@@ -226,6 +229,10 @@ PAR_MEANING = {
     "head_w": "width of the rail head (a guide past it has ridden over the rail)",
     "guard_h": "height of the guard's top above the rail top (0: no top, the paper's spring)",
     "guard_w": "width of the guard (a flange back past it has climbed over it)",
+    "delay0": "delay of the shaking under wheelset 1 (a wave passing along the track)",
+    "delay1": "delay of the shaking under wheelset 2",
+    "delay2": "delay of the shaking under wheelset 3",
+    "delay3": "delay of the shaking under wheelset 4",
 }
 
 # ----------------------------------------------------------------------------- suspension

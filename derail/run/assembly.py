@@ -28,6 +28,7 @@ from derail.run.scenario import (
     load_scenario,
     off_rail_tables,
 )
+from derail.track.excitation import passage_delays
 from derail.track.rail import Guard, RailParameters
 from derail.vehicle.criteria import JUMP_LOAD_SHARE, climb_end, overturning_roll
 from derail.vehicle.parameters import (
@@ -128,6 +129,8 @@ def _kernel_parameters(d, veh, tables, rail, guard, offsets) -> np.ndarray:
     par[L.P_CRITERION] = L.CRITERION_NAMES.index(d["derailment"]["criterion"])
     par[L.P_JUMP_LOAD] = JUMP_LOAD_SHARE
     par[L.P_L0:L.P_L0 + L.N_WHEELSET] = offsets
+    par[L.P_DELAY0:L.P_DELAY0 + L.N_WHEELSET] = passage_delays(
+        offsets, d["excitation"].get("apparent_velocity"))
     return par
 
 

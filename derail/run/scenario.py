@@ -220,7 +220,7 @@ ALLOWED = {
     "track": {"wheel", "rail", "inclination", "gauge", "back_to_back", "friction", "table_step",
               "rail_parameters", "guard", "creep_method", "bed", "faces",
               "containment_offset"},
-    "excitation": {"lateral", "vertical"},
+    "excitation": {"lateral", "vertical", "apparent_velocity"},
     "excitation.lateral": {"type", "amplitude", "frequency", "t_start", "dt", "file",
                            "highpass_hz", "window", "scale_pga", "scale_pgd", "factor",
                            "polarity"},

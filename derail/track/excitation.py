@@ -174,6 +174,35 @@ def acceleration_plausible(name: str, g: float) -> None:
                     "at the most")
 
 
+#: m/s: seismic waves pass along the ground at about 100 m/s (soft soil, surface waves) to a
+#: few km/s (body waves arriving at a slant); slower than this relative to a train is none
+SLOWEST_APPARENT_VELOCITY = 50.0
+
+
+def passage_delays(offsets, velocity, where: str = "excitation.apparent_velocity"):
+    """The delay [s] of the shaking under each wheelset when it is a wave passing along the
+    track at ``velocity`` [m/s] relative to the train: positive, it reaches the front
+    wheelset first and each one behind it later by its distance over the velocity; negative,
+    it comes from the rear; None or infinite, every wheelset at once (zeros). ``offsets``
+    [m]: each wheelset's distance behind the front one. The scenario's shaking is the motion
+    under the wheelset the wave reaches first. A wave of apparent velocity c along the ground
+    passes a train running at V against it at c + V relative to the train, with it at c - V."""
+    offsets = np.asarray(offsets, dtype=float)
+    if velocity is None:
+        return np.zeros_like(offsets)
+    if (isinstance(velocity, bool) or not isinstance(velocity, (int, float))
+            or math.isnan(velocity) or velocity == 0.0):
+        raise InputError(f"{where} must be a number of m/s other than 0 (positive: the wave "
+                         f"reaches the front wheelset first; inf: uniform), got {velocity!r}")
+    if math.isinf(velocity):
+        return np.zeros_like(offsets)
+    if abs(velocity) < SLOWEST_APPARENT_VELOCITY:
+        implausible(where, velocity, f"seismic waves pass at 100 m/s to a few km/s; under "
+                    f"{SLOWEST_APPARENT_VELOCITY:g} m/s relative to a train is none")
+    ref = offsets[0] if velocity > 0.0 else offsets[-1]
+    return (offsets - ref) / velocity
+
+
 # ------------------------------------------------------------------------ record readers
 def _numbers(lines, first_line_no, where):
     vals = []

@@ -90,3 +90,24 @@ def test_device_values_past_physics_are_refused_and_far_ones_said():
         Guides(friction=5.0)
     with pytest.raises(InputError, match="containment"):
         load_scenario({"track": {"containment_offset": 50.0}})
+
+
+def test_a_passing_wave_is_a_flag_and_bad_velocities_are_refused(tmp_path):
+    """--apparent-velocity reaches the runs (the curve file keeps it in its scenario); 0 m/s
+    and a plane model are refused before anything is written."""
+    import h5py
+
+    out = tmp_path / "lc"
+    res = runner.invoke(app, ["limit-curve", "--frequencies", "1.5", "--grid", "0.05",
+                              "--apparent-velocity", "100", "--out", str(out), "--json"])
+    assert res.exit_code == 0, res.output
+    with h5py.File(out / "limit_curve.h5") as h:
+        assert '"apparent_velocity": 100.0' in json.dumps(json.loads(h.attrs["options"]))
+    for args, words in ((["--apparent-velocity", "0"], "apparent_velocity must be a number"),
+                        (["--apparent-velocity", "300", "--model", "9dof"],
+                         "takes no excitation.apparent_velocity")):
+        res = runner.invoke(app, ["limit-curve", "--frequencies", "1.5", *args, "--out",
+                                  str(tmp_path / "e")])
+        assert res.exit_code == 2, res.output
+        assert words in res.stderr.strip().splitlines()[-1]
+        assert not (tmp_path / "e").exists()

@@ -189,6 +189,40 @@ def test_record_polarity_flips_the_track_motion():
             WAVE, amplitude=0.05, polarity=2)}})
 
 
+
+def _passing(velocity, duration=1.5):
+    sc = _wave_scenario(0.05, duration=duration)
+    if velocity is not None:
+        sc["excitation"]["apparent_velocity"] = velocity
+    return simulate(sc)
+
+
+def test_a_passing_wave_shakes_each_wheelset_after_its_delay():
+    """At 100 m/s relative to the car the track under wheelset j moves as under the front one
+    L_j / (100 m/s) earlier (L_j its distance behind it, 0.2 s for the last): the track under
+    each wheelset read back from the run (y_w less the wheel's offset from its track)."""
+    from derail.kernels.trackside import sample_uniform
+
+    r = _passing(100.0)
+    tr, par = r.track, r.parameters["par"]
+    assert par["delay3"] == pytest.approx(0.2)
+    for j in range(4):
+        delay = par[f"l{j}"] / 100.0
+        assert par[f"delay{j}"] == pytest.approx(delay, abs=1e-15)
+        yg = r.column(f"wheelset{j + 1}_y") - r.wheel["offset"][:, 2 * j]
+        want = [sample_uniform(tr["ttab"], L.TT_LAT, tr["t0"], tr["dt"], t - delay,
+                               L.EXTRAP_HOLD) for t in r.time]
+        np.testing.assert_allclose(yg, want, rtol=0.0, atol=1e-12)
+
+
+def test_a_wave_at_1e9_m_s_is_uniform_shaking():
+    """Delays of 2e-8 s move nothing beyond round-off; an infinite velocity is the uniform
+    run to the last bit."""
+    base = _passing(None)
+    np.testing.assert_array_equal(_passing(math.inf).state, base.state)
+    np.testing.assert_allclose(_passing(1e9).state, base.state, rtol=0.0, atol=1e-7)
+
+
 def test_creep_method_and_criterion_are_checked():
     with pytest.raises(InputError, match="creep_method"):
         build_model({"duration": 0.1, "track": {"creep_method": "exact"}})

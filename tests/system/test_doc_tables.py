@@ -140,6 +140,12 @@ def test_the_plane_model_rows_hold_what_the_command_gives():
     assert doc_tables._curve_row(label, model="9dof") == _row(page, label)
 
 
+
+def test_the_passing_wave_rows_hold_what_the_command_gives():
+    """docs/seismic.md's passing-wave table: the 100 m/s row, rerun."""
+    page = doc_tables.blocks((ROOT / "docs" / "seismic.md").read_text())["passing-wave"]
+    assert doc_tables.passing_row(100.0) == _row(page, "100")
+
 def test_every_table_of_the_docs_is_accounted_for():
     """Each table of docs/ is written by its command between marks, or declared as quoting
     no command: a new table of a command's numbers cannot be typed in unnoticed."""

@@ -155,3 +155,30 @@ def test_time_table_and_kernel_sampling():
     assert sample_uniform(table, 0, t0, dt, 99.0, EXTRAP_HOLD) == table[0, -1]
     assert sample_uniform(table, 1, t0, dt, 99.0, EXTRAP_ZERO) == 0.0
     assert sample_uniform(table, 0, t0, dt, -1.0, EXTRAP_ZERO) == 0.0
+
+
+# the default car's wheelsets: 2.5 m wheelbase, 17.5 m truck centres (data/vehicles/shinkansen.toml)
+OFFSETS = [0.0, 2.5, 17.5, 20.0]
+
+
+def test_passage_delays_by_hand():
+    """A wave at 100 m/s from the front reaches the wheelset 20 m behind 0.2 s later; from the
+    rear, the front one 0.2 s after the last; none or infinite is uniform shaking."""
+    assert ex.passage_delays(OFFSETS, 100.0) == pytest.approx([0.0, 0.025, 0.175, 0.2])
+    assert ex.passage_delays(OFFSETS, -100.0) == pytest.approx([0.2, 0.175, 0.025, 0.0])
+    assert not ex.passage_delays(OFFSETS, None).any()
+    assert not ex.passage_delays(OFFSETS, math.inf).any()
+    assert not ex.passage_delays(OFFSETS, -math.inf).any()
+
+
+@pytest.mark.parametrize("bad", [0.0, 0, math.nan, True, "fast", [300.0]])
+def test_passage_delays_refuse_what_is_no_velocity(bad):
+    with pytest.raises(InputError, match="excitation.apparent_velocity must be a number of m/s"):
+        ex.passage_delays(OFFSETS, bad)
+
+
+def test_a_wave_slower_than_any_seismic_wave_is_said():
+    from derail.errors import PlausibilityWarning
+
+    with pytest.warns(PlausibilityWarning, match="apparent_velocity = 20"):
+        ex.passage_delays(OFFSETS, 20.0)

@@ -260,6 +260,10 @@ def _check_plane_options(opts: CurveOptions) -> None:
     if (opts.scenario or {}).get("irregularity"):
         raise InputError(f"the {opts.model} model runs on the shaking alone; it takes no "
                          "irregularity")
+    velocity = ((opts.scenario or {}).get("excitation") or {}).get("apparent_velocity")
+    if velocity is not None and velocity != float("inf"):
+        raise InputError(f"the {opts.model} model has one wheelset, shaken at once; it takes "
+                         "no excitation.apparent_velocity (use `model` 39dof)")
     if opts.creep_method != "fastsim":
         raise InputError(f"the {opts.model} model has no FASTSIM patch (its creep force is a "
                          "saturating linear law); drop `creep_method`")
