@@ -112,6 +112,7 @@ def timers():
     from derail.kernels import dynamics as kv
     from derail.kernels import layout as L
     from derail.kernels import outcome as ko
+    from derail.kernels import train as kt
     from derail.kernels import wheel_rail as wr
     from derail.kernels.fastsim import GRID_SCRATCH
     from derail.kernels.geometry_table import table_position, table_value
@@ -208,8 +209,8 @@ def timers():
         c = 0
         for _ in range(n):
             ko.update_records(y, work, hist, ps, par, ring, indices, info, t, dt, False)
-            kv.record(0, t, y, work, out_t, out_y, out_w)
-            c += kv.diverged(y, f1)
+            kt.record(0, t, y, work, out_t, out_y, out_w)
+            c += kt.diverged(y, f1)
             w, m, sh, kind = ko.derailment(y, work, hist, ps, par)
             c += w
             if ko.landing_ahead(work, hist, info) or ko.needs_fine_step(work):

@@ -343,7 +343,7 @@ def note_first_compile(quiet: bool = False) -> None:
 
     from derail.kernels._cache import has_compiled
 
-    if not quiet and sys.stderr.isatty() and not has_compiled("dynamics"):
+    if not quiet and sys.stderr.isatty() and not has_compiled("train"):
         typer.echo(FIRST_COMPILE_NOTE, err=True)
 
 

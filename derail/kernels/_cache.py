@@ -2,7 +2,7 @@
 
 Numba checks a cached function against its own source file only, not against the files of
 the functions it has compiled in. After an edit of ``kernels/fastsim.py`` (or an update of
-derail) the cached run loop of ``kernels/dynamics.py`` would keep the old FASTSIM and a run
+derail) the cached run loop of ``kernels/train.py`` would keep the old FASTSIM and a run
 would silently compute with the old kernels. So the cache folder is named by a digest of
 every kernel module's source: changed kernels compile afresh, and the folder of an older
 version is no longer read (``tests/kernels/test_cache.py``). Numba's own index already refuses
@@ -104,7 +104,7 @@ def install() -> None:
         CompileResultCacheImpl._locator_classes = [_locator_class(), *classes]
 
 
-def has_compiled(stem: str = "dynamics") -> bool:
+def has_compiled(stem: str = "train") -> bool:
     """True when this version's cache folder holds compiled code of ``kernels/<stem>.py``
     (False on the first run after an install or an edit of a kernel: it will compile)."""
     if os.environ.get("NUMBA_DISABLE_JIT", "0") == "1":

@@ -1,20 +1,18 @@
-"""The 39-DOF vehicle on 8 lateral rail masses: body kinematics, the suspension, the
-right-hand side and the compiled run loop (MODEL sections 2, 5-7, 9-12; paper Eq. 1-39).
+"""One car: the 39-DOF vehicle on 8 lateral rail masses: body kinematics, the suspension,
+its forces and right-hand side, and how its coarse step is cut (MODEL sections 2, 5-7,
+9-12; paper Eq. 1-39). A train of cars and the compiled run loop are ``kernels.train``'s.
 
 Every slot of the flat arrays (state, par, frames, work, info, suspension rows) is a constant
 of ``derail.kernels.layout``; the wheel/rail equations are the functions of
-``derail.kernels.wheel_rail``, which ``rhs`` calls for each of the eight wheels; what the run
-loop records and decides at each coarse step is in ``derail.kernels.outcome``. Rotations
-R = Rz(yaw) Ry(pitch) Rx(roll), angular velocity (roll', pitch', yaw').
-Nothing here raises: the run returns a status.
+``derail.kernels.wheel_rail``, which ``car_forces`` calls for each of the eight wheels; what
+the run loop records and decides at each coarse step is in ``derail.kernels.outcome``.
+Rotations R = Rz(yaw) Ry(pitch) Rx(roll), angular velocity (roll', pitch', yaw').
+Nothing here raises.
 """
 
 import math
 
-import numpy as np
-
-from ._jit import inline_kernel, kernel, typed_kernel
-from .fastsim import GRID_SCRATCH
+from ._jit import inline_kernel, kernel
 from .layout import (
     AXIS_ROLL,
     AXIS_X,
@@ -63,28 +61,12 @@ from .layout import (
     FR_X,
     FR_Y,
     FR_Z,
-    I_BELOW_TABLE,
-    I_MODE,
-    I_MODE_LOAD,
-    I_N_COARSE,
-    I_N_FINE,
-    I_N_OUT,
-    I_NT_ITER,
-    I_OVERTURN,
-    I_RHS,
-    I_STATUS,
-    I_TIME,
-    I_WHEEL,
     MAX_SUBSTEPS,
-    MODE_NONE,
     N_BODY,
     N_BQ,
     N_DOF,
-    N_FRAME,
-    N_WHEEL,
     N_WHEELSET,
     N_WORK,
-    OVERTURN_NONE,
     P_CONTACT_STEPS,
     P_DELAY0,
     P_EXT_T0,
@@ -99,13 +81,6 @@ from .layout import (
     RAIL_DY,
     RK_REAL_LIMIT,
     STABLE_SHARE,
-    STATUS_DERAILED,
-    STATUS_DONE,
-    STATUS_LEFT_TABLE,
-    STATUS_NAN,
-    STATUS_OVERFLOW,
-    TABLE_ABOVE,
-    TABLE_BELOW,
     TT_LAT,
     TT_LAT_V,
     TT_VER,
@@ -120,22 +95,8 @@ from .layout import (
     WS_YAW,
     WS_Z,
 )
-from .outcome import (
-    derailment,
-    landing_ahead,
-    needs_fine_step,
-    overturning,
-    update_peak_load,
-    update_records,
-)
-from .rk_gill import gill_stage2, gill_stage3, gill_stage4, gill_update
 from .trackside import sample_uniform
 from .wheel_rail import track_at_wheelset, wheel_contact
-
-#: no body of a running vehicle moves this far off its place [m, rad] or this fast across the
-#: track [m/s, rad/s]: past that the integration has blown up
-DIVERGED_DISPLACEMENT = 10.0
-DIVERGED_VELOCITY = 50.0
 
 
 @kernel
@@ -295,13 +256,12 @@ def shaking_at_wheelset(par, ttab, t, j, shared):
 
 
 @kernel
-def rhs(t, y, par, ps, geo, ctab, ttab, xtab, body_ref, body_dof, minv, grav, ext0, ext1, el_i,
-        el_f, dydt, work, frames, ext_buf, gen, grid):
-    """dy/dt at (t, y); per-wheel quantities into ``work``. Returns the number of N-T
-    iterations and the worst table status of the eight wheels (TABLE_*). ``ctab``: the creep
-    table the patches' forces are looked up in (``creep_table``; empty: each patch's grid is
-    summed). ``frames``, ``ext_buf``, ``gen`` (N_DOF) and ``grid`` (``fastsim.GRID_SCRATCH``)
-    are arrays to work in, given by the caller so that no evaluation allocates."""
+def car_forces(t, y, par, ps, geo, ctab, ttab, xtab, body_ref, body_dof, el_i, el_f, work,
+               frames, ext_buf, gen, grid):
+    """One car's generalised forces at (t, y) into ``gen`` (N_DOF): its suspension and its
+    eight wheels (per-wheel quantities into ``work``). Returns the N-T iterations and the
+    worst table status of the wheels (TABLE_*). ``ctab``: the creep table the patches'
+    forces are looked up in (``creep_table``; empty: each patch's grid is summed)."""
     for d in range(N_DOF):
         gen[d] = 0.0
     body_frames(y, body_ref, body_dof, frames)
@@ -337,7 +297,14 @@ def rhs(t, y, par, ps, geo, ctab, ttab, xtab, body_ref, body_dof, minv, grav, ex
             gen[q + WS_ROLL] += mx
             gen[q + WS_YAW] += mz
             gen[RAIL0 + i] += f_rail
-    # external forces: ext0 + alpha ext1, alpha = (t - t0) / t1 from t0 on
+    return nt_iters, table_flag
+
+
+@inline_kernel
+def car_rates(t, y, par, minv, grav, ext0, ext1, gen, dydt):
+    """One car's dy/dt from its generalised forces ``gen`` (``car_forces``, and the couplers'
+    of a train), gravity and the external forces ext0 + alpha ext1, alpha = (t - t0) / t1
+    from t0 on."""
     alpha = 0.0
     if par[P_EXT_T1] > 0.0 and t > par[P_EXT_T0]:
         alpha = (t - par[P_EXT_T0]) / par[P_EXT_T1]
@@ -346,56 +313,20 @@ def rhs(t, y, par, ps, geo, ctab, ttab, xtab, body_ref, body_dof, minv, grav, ex
         dydt[N_DOF + d] = minv[d] * (gen[d] + grav[d] + ext0[d] + alpha * ext1[d])
         if minv[d] == 0.0:
             dydt[d] = 0.0
+
+
+@kernel
+def rhs(t, y, par, ps, geo, ctab, ttab, xtab, body_ref, body_dof, minv, grav, ext0, ext1, el_i,
+        el_f, dydt, work, frames, ext_buf, gen, grid):
+    """dy/dt of one car at (t, y) (a train's is ``kernels.train.train_rhs``); per-wheel
+    quantities into ``work``. Returns the number of N-T iterations and the worst table status
+    of the eight wheels (TABLE_*). ``frames``, ``ext_buf``, ``gen`` (N_DOF) and ``grid``
+    (``fastsim.GRID_SCRATCH``) are arrays to work in, given by the caller so that no
+    evaluation allocates."""
+    nt_iters, table_flag = car_forces(t, y, par, ps, geo, ctab, ttab, xtab, body_ref, body_dof,
+                                      el_i, el_f, work, frames, ext_buf, gen, grid)
+    car_rates(t, y, par, minv, grav, ext0, ext1, gen, dydt)
     return nt_iters, table_flag
-
-
-@inline_kernel
-def diverged(y, f):
-    """STATUS_NAN or STATUS_OVERFLOW when the state or its rate has blown up, else
-    STATUS_DONE."""
-    for k in range(y.size):
-        if not math.isfinite(y[k]) or not math.isfinite(f[k]):
-            return STATUS_NAN
-        if abs(y[k]) > (DIVERGED_DISPLACEMENT if k < N_DOF else DIVERGED_VELOCITY):
-            return STATUS_OVERFLOW
-    return STATUS_DONE
-
-
-# typed: called with the literal 0 row count first, for which Numba would compile it twice
-@typed_kernel("int64(int64, float64, float64[::1], float64[:, ::1], float64[::1], "
-              "float64[:, ::1], float64[:, :, ::1])")
-def record(n_out, t, y, work, out_t, out_y, out_w):
-    """Store one output row; returns the new row count."""
-    out_t[n_out] = t
-    for k in range(y.size):
-        out_y[n_out, k] = y[k]
-    for i in range(N_WHEEL):
-        for k in range(N_WORK):
-            out_w[n_out, i, k] = work[i, k]
-    return n_out + 1
-
-
-@inline_kernel
-def rk_gill_step(t, h, y, par, ps, geo, ctab, ttab, xtab, body_ref, body_dof, minv, grav, ext0,
-                 ext1, el_i, el_f, work, frames, ext_buf, gen, grid, f1, f2, f3, f4, tmp):
-    """One Runge-Kutta-Gill step of length h from (t, y), with f1 = f(t, y) given; y in
-    place. Returns the N-T iterations of the three further evaluations."""
-    gill_stage2(y, h, f1, tmp)
-    it2, _ = rhs(t + 0.5 * h, tmp, par, ps, geo, ctab, ttab, xtab, body_ref, body_dof, minv, grav,
-                 ext0, ext1, el_i, el_f, f2, work, frames, ext_buf, gen, grid)
-    gill_stage3(y, h, f1, f2, tmp)
-    it3, _ = rhs(t + 0.5 * h, tmp, par, ps, geo, ctab, ttab, xtab, body_ref, body_dof, minv, grav,
-                 ext0, ext1, el_i, el_f, f3, work, frames, ext_buf, gen, grid)
-    gill_stage4(y, h, f2, f3, tmp)
-    it4, _ = rhs(t + h, tmp, par, ps, geo, ctab, ttab, xtab, body_ref, body_dof, minv, grav, ext0,
-                 ext1, el_i, el_f, f4, work, frames, ext_buf, gen, grid)
-    gill_update(y, h, f1, f2, f3, f4)
-    return it2 + it3 + it4
-
-
-#: s: a time compared with a sum of times (the derailment's and the time to go on) is taken
-#: as reached within the rounding of that sum
-TIME_ROUNDING_S = 1e-9
 
 
 @inline_kernel
@@ -478,104 +409,3 @@ def substeps(t, y, par, ps, geo, ctab, ttab, xtab, minv, work, row, grid, dt, n_
     if landing:
         m = max(m, n_fine)
     return m
-
-
-@kernel
-def run(y, t_start, t_end, dt_coarse, n_fine, decimate, go_on, par, ps, geo, ctab, ttab,
-        xtab, body_ref, body_dof, minv, grav, ext0, ext1, el_i, el_f, work, hist, ring, indices,
-        out_t, out_y, out_w, info):
-    """Integrate y from t_start to t_end with Runge-Kutta-Gill: coarse steps ``dt_coarse``,
-    each cut into ``substeps``; record every ``decimate`` coarse steps (the first record at
-    t_start); stop at t_end, ``go_on`` seconds after a derailment (< 0: never; 0: at it) or
-    once after it the car body has rolled past its overturning roll, on NaN or overflow.
-    ``work`` (the N-T guesses), ``hist`` (each wheel's climb), ``ring`` and ``indices`` (the
-    indirect indices) carry over between calls, so a run may be cut into chunks. Counters and
-    the outcome go to ``info`` (I_* slots)."""
-    n = y.size
-    frames = np.zeros((N_BODY, N_FRAME))
-    ext_buf = np.zeros(el_i.shape[0])
-    gen = np.empty(N_DOF)
-    grid = np.empty(GRID_SCRATCH)
-    f1 = np.empty(n)
-    f2 = np.empty(n)
-    f3 = np.empty(n)
-    f4 = np.empty(n)
-    tmp = np.empty(n)
-    row = np.empty(N_WORK)
-    n_out = 0
-    n_coarse = 0
-    n_fine_steps = 0
-    nt_total = 0
-    n_rhs = 0
-    below = 0
-    status = STATUS_DONE
-    t = t_start
-    k_step = 0
-    n_steps = int(round((t_end - t_start) / dt_coarse))
-    if info[I_STATUS] == STATUS_DERAILED:  # a chunk of a run going on after its derailment
-        status = STATUS_DERAILED
-    else:
-        info[I_WHEEL], info[I_MODE] = -1, MODE_NONE
-        info[I_MODE_LOAD], info[I_OVERTURN] = 0.0, OVERTURN_NONE
-    while True:
-        # evaluate at the start of the coarse step: outputs, contact state, k1
-        it_, flag = rhs(t, y, par, ps, geo, ctab, ttab, xtab, body_ref, body_dof, minv, grav, ext0,
-                        ext1, el_i, el_f, f1, work, frames, ext_buf, gen, grid)
-        nt_total += it_
-        n_rhs += 1
-        if flag == TABLE_BELOW:
-            below += 1
-        update_records(y, work, hist, ps, par, ring, indices, info, t, dt_coarse,
-                       status == STATUS_DERAILED)
-        if k_step % decimate == 0 and n_out < out_t.shape[0]:
-            n_out = record(n_out, t, y, work, out_t, out_y, out_w)
-        bad = diverged(y, f1)
-        if bad != STATUS_DONE:
-            status = bad
-            break
-        if status != STATUS_DERAILED:
-            wheel, mode, share, kind = derailment(y, work, hist, ps, par)
-            if wheel >= 0:
-                status = STATUS_DERAILED
-                info[I_WHEEL] = wheel
-                info[I_MODE] = mode
-                info[I_MODE_LOAD] = share
-                info[I_OVERTURN] = kind
-                info[I_TIME] = t
-        if status == STATUS_DERAILED and go_on >= 0.0 and (  # over: not contained
-                t >= info[I_TIME] + go_on - TIME_ROUNDING_S
-                or overturning(y, par) != OVERTURN_NONE):
-            break
-        if flag == TABLE_ABOVE and status != STATUS_DERAILED:
-            status = STATUS_LEFT_TABLE
-            break
-        if k_step >= n_steps:
-            break
-        landing = landing_ahead(work, hist, info)  # always: it keeps each wheel's lift
-        m = substeps(t, y, par, ps, geo, ctab, ttab, xtab, minv, work, row, grid, dt_coarse, n_fine,
-                     landing, needs_fine_step(work))
-        fine = m > 1
-        h = dt_coarse / m
-        for sub in range(m):
-            if sub > 0:
-                it_, flag = rhs(t, y, par, ps, geo, ctab, ttab, xtab, body_ref, body_dof, minv,
-                                grav, ext0, ext1, el_i, el_f, f1, work, frames, ext_buf, gen,
-                                grid)
-                nt_total += it_
-                n_rhs += 1
-                update_peak_load(work, indices)
-            nt_total += rk_gill_step(t, h, y, par, ps, geo, ctab, ttab, xtab, body_ref, body_dof,
-                                     minv, grav, ext0, ext1, el_i, el_f, work, frames, ext_buf,
-                                     gen, grid, f1, f2, f3, f4, tmp)
-            n_rhs += 3
-            t += h
-        k_step += 1
-        t = t_start + k_step * dt_coarse  # keep the coarse grid exact
-        n_fine_steps += 1 if fine else 0
-        n_coarse += 0 if fine else 1
-    info[I_STATUS] = status
-    if status != STATUS_DERAILED:
-        info[I_TIME] = t
-    info[I_N_OUT], info[I_N_COARSE], info[I_N_FINE] = n_out, n_coarse, n_fine_steps
-    info[I_NT_ITER], info[I_RHS], info[I_BELOW_TABLE] = nt_total, n_rhs, below
-    return status

@@ -288,7 +288,7 @@ OVERTURN_NONE, OVERTURN_ROLL = range(2)
 OVERTURN_NAMES = ("", "car-body roll past its CG over the lower rail")
 CRITERION_DIRECT, CRITERION_LIFT = range(2)
 CRITERION_NAMES = ("direct", "lift")
-# info[I_*] written by kernels.dynamics.run
+# info[I_*] written by kernels.train.run (a train's; each car's records in its row of car_info)
 (I_STATUS, I_TIME, I_WHEEL, I_MODE, I_N_OUT, I_N_COARSE, I_N_FINE, I_NT_ITER, I_RHS,
  I_BELOW_TABLE, I_MODE_LOAD, I_OVERTURN, I_MARGIN_CLIMB, I_MARGIN_ROLL, I_MARGIN_LIFT,
  I_SIDE_LIFT_RIGHT, I_SIDE_LIFT_LEFT, I_SIDE_LIFTED_TIME_RIGHT, I_SIDE_LIFTED_TIME_LEFT,

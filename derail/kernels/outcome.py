@@ -1,7 +1,7 @@
 """What a run records and decides at each coarse step (MODEL section 12): the step's size
 (fine in flange, two-point or guard contact and around a landing), the indirect indices, each
 wheel's climb, the side lift (rocking) and the safety margins, and the derailment test with its
-mode (jumping, mounting, overturning). Called by the run loop of ``kernels.dynamics``."""
+mode (jumping, mounting, overturning). Called by the run loop of ``kernels.train``."""
 
 
 from ._jit import inline_kernel
@@ -65,7 +65,7 @@ def needs_fine_step(work):
     """A coarse step is refined while any wheel has flange, two-point or guard contact, or
     (after a derailment) stands on a rail head, presses its side, or is on the bed, or an
     axle box's guide touches a rail."""
-    for i in range(N_WHEEL):
+    for i in range(work.shape[0]):
         c = work[i, W_CONTACT]
         if c == CONTACT_TWO_POINT or c == CONTACT_FLANGE or work[i, W_QG] > 0.0:
             return True
@@ -82,7 +82,7 @@ def landing_ahead(work, hist, info):
     contact is made, not after, and holds through the impact). Keeps each wheel's lift and
     impact countdown for the next call, and counts the refined steps (I_LANDING_STEPS)."""
     ahead = False
-    for i in range(N_WHEEL):
+    for i in range(work.shape[0]):
         lift = work[i, W_LIFT]
         before = hist[i, H_LIFT_BEFORE]
         fall = before - lift
@@ -126,7 +126,7 @@ def update_indices(work, ps, ring, k_abs, indices):
 def update_peak_load(work, indices):
     """The largest wheel load also at the start of every fine step (a landing's impact lasts
     a few milliseconds)."""
-    for i in range(N_WHEEL):
+    for i in range(work.shape[0]):
         indices[i, IX_P_MAX] = max(indices[i, IX_P_MAX], work[i, W_P])
         indices[i, IX_BED_MAX] = max(indices[i, IX_BED_MAX], work[i, W_BED])
 

@@ -73,6 +73,17 @@ class Model:
                 self.body_dof, self.minv, self.grav, self.ext0, self.ext1, self.el_i,
                 self.el_f)
 
+    def train_args(self):
+        """The model as a train of one car, in the order ``kernels.train`` takes a train's
+        arrays: each car's arrays stacked (a leading axis of one), and no coupler."""
+        one = (self.par, self.ps, self.body_ref, self.body_dof, self.minv, self.grav,
+               self.ext0, self.ext1, self.el_i, self.el_f)
+        par, ps, body_ref, body_dof, minv, grav, ext0, ext1, el_i, el_f = (
+            np.ascontiguousarray(a[None]) for a in one)
+        return (par, ps, self.geo, self.ctab, self.ttab, self.xtab, body_ref, body_dof, minv,
+                grav, ext0, ext1, el_i, el_f, np.zeros((0, L.N_EI), dtype=self.el_i.dtype),
+                np.zeros((0, L.N_EF)), self.body_dof)
+
     def named_parameters(self) -> dict:
         """``par`` by slot name (layout.PAR_NAMES)."""
         return dict(zip(L.PAR_NAMES, self.par.tolist(), strict=True))

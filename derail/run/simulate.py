@@ -81,7 +81,7 @@ def _integrate(model: Model, y, t_end, progress, stop) -> _Run:
     """Run the compiled loop in chunks of whole output intervals (about 1 s of simulated time
     each), so that a progress bar moves and Ctrl-C or ``stop`` (a threading.Event) ends the run
     within a chunk: then RunInterrupted is raised and nothing of the run is kept."""
-    from derail.kernels import dynamics as kv
+    from derail.kernels import train as kt
 
     sv = model.scenario.data["solver"]
     dt = float(sv["dt_tread"])
@@ -108,6 +108,8 @@ def _integrate(model: Model, y, t_end, progress, stop) -> _Run:
     run = _Run(np.zeros(n_out), np.zeros((n_out, L.N_STATE)),
                np.zeros((n_out, L.N_WHEEL, L.N_WORK)), np.zeros(L.N_INFO),
                np.full((L.N_WHEEL, L.N_INDEX), -np.inf))
+    args = model.train_args()
+    car_info = np.zeros((1, L.N_INFO))  # the car's records (kernels.train.run)
     work = np.zeros((L.N_WHEEL, L.N_WORK))
     hist = np.zeros((L.N_WHEEL, L.N_HIST))
     ring = np.zeros((L.N_WHEEL, hold))
@@ -121,10 +123,9 @@ def _integrate(model: Model, y, t_end, progress, stop) -> _Run:
         if stop is not None and stop.is_set():
             raise RunInterrupted(f"stopped at t = {k0 * dt:.3f} s")
         try:
-            kv.run(y, k0 * dt, k1 * dt, dt, int(sv["fine_steps"]), dec, go_on,
-                   *model.kernel_args(), work, hist, ring,
-                   run.indices, run.out_t[run.n:], run.out_y[run.n:], run.out_w[run.n:],
-                   run.info)
+            kt.run(y, k0 * dt, k1 * dt, dt, int(sv["fine_steps"]), dec, go_on, args, work, hist,
+                   ring, run.indices, run.out_t[run.n:], run.out_y[run.n:], run.out_w[run.n:],
+                   run.info, car_info)
         except KeyboardInterrupt:
             raise RunInterrupted(f"interrupted near t = {k0 * dt:.3f} s") from None
         got = int(run.info[L.I_N_OUT])

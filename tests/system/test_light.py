@@ -36,7 +36,7 @@ def test_a_cold_cache_is_announced_on_a_terminal(tmp_path, monkeypatch, capsys):
     import numba
 
     monkeypatch.setattr(numba.config, "CACHE_DIR", str(tmp_path))
-    assert not _numba_cache.has_compiled("dynamics")
+    assert not _numba_cache.has_compiled("train")
     monkeypatch.setattr(sys.stderr, "isatty", lambda: True, raising=False)
     util.note_first_compile()
     assert "compiling" in capsys.readouterr().err
@@ -45,8 +45,8 @@ def test_a_cold_cache_is_announced_on_a_terminal(tmp_path, monkeypatch, capsys):
     mine = Path(_numba_cache.folder()) / "kernels_x"
     assert mine.is_relative_to(tmp_path)
     mine.mkdir(parents=True)
-    (mine / "dynamics.run-501.py311.nbi").write_bytes(b"")
-    assert _numba_cache.has_compiled("dynamics")
+    (mine / "train.run-501.py311.nbi").write_bytes(b"")
+    assert _numba_cache.has_compiled("train")
     util.note_first_compile()
     assert capsys.readouterr().err == ""
 
