@@ -188,6 +188,48 @@ def passing_table() -> str:
                      + [passing_row(v) for v in PASSING_VELOCITIES])
 
 
+def train_limit(frequency_hz: float, cars: int, joints: bool = True) -> tuple:
+    """The smallest derailing amplitude of the artificial wave [m] for a train of ``cars``
+    (``derail.run.trainset``) by bisection on the 1 mm grid in [0, 0.4 m] (a monotonic limit
+    assumed, which the curve's search does not assume), with the first derailment's car,
+    wheel and mode."""
+    from derail.run.trainset import build_train, simulate_train
+
+    def scenario(a):
+        return {"duration": 0.5 + 10.0 / frequency_hz + 1.0, "solver": {"output_dt": 5e-3},
+                "excitation": {"lateral": {"type": "artificial", "amplitude": a,
+                                           "frequency": frequency_hz, "t_start": 0.5}}}
+
+    lo, hi = 0, 400  # mm: 0 is safe; 400 mm derails every car tried
+    at_hi = simulate_train(scenario(hi * 1e-3), model=build_train(scenario(hi * 1e-3), cars,
+                                                                   joints=joints))
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        res = simulate_train(scenario(mid * 1e-3), cars=cars, joints=joints)
+        if res.derailed:
+            hi, at_hi = mid, res
+        else:
+            lo = mid
+    return hi, at_hi.derail_car, at_hi.derail_wheel, at_hi.derail_mode
+
+
+def train_limits_table() -> str:
+    """docs/trains.md: the limit at 1.0 and 1.5 Hz of the car and of three cars, joined by
+    the bundled train's joints and by nothing."""
+    from derail.run.result import wheel_label
+
+    lines = ["| train | 1.0 Hz [mm] | first to derail | 1.5 Hz [mm] | first to derail |",
+             "|---|---|---|---|---|"]
+    for label, cars, joints in (("one car", 1, True), ("three cars, joined by nothing", 3, False),
+                                ("three cars, couplers and inter-car dampers", 3, True)):
+        cells = []
+        for f in (1.0, 1.5):
+            mm, car, wheel, mode = train_limit(f, cars, joints)
+            cells += [f"{mm}", f"car {car}, {wheel_label(wheel)} ({mode})"]
+        lines.append(f"| {label} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
 CURVE_HEAD = ("| f [Hz] | 0.5 | 0.75 | 1.0 | 1.25 | 1.5 | 1.75 | 2.0 | 2.25 | 2.5 | 2.75 | 3.0 |\n"
               "|---|---|---|---|---|---|---|---|---|---|---|---|")
 
@@ -327,6 +369,7 @@ TABLES = {
     "variants": ("limit-curves.md", variants_table),
     "vehicles": ("vehicles.md", vehicles_table),
     "passing-wave": ("seismic.md", passing_table),
+    "train-limits": ("trains.md", train_limits_table),
 }
 
 

@@ -46,6 +46,7 @@ class _Run:
     out_w: np.ndarray
     info: np.ndarray
     indices: np.ndarray
+    car_info: np.ndarray | None = None  # each car's records (kernels.train.run)
     n: int = 0
     status: int = L.STATUS_DONE
     totals: dict = dataclasses.field(default_factory=lambda: dict.fromkeys(
@@ -77,10 +78,12 @@ def overturned(y, par) -> bool:
                 != L.OVERTURN_NONE)
 
 
-def _integrate(model: Model, y, t_end, progress, stop) -> _Run:
+def _integrate(model: Model, y, t_end, progress, stop, train=None) -> _Run:
     """Run the compiled loop in chunks of whole output intervals (about 1 s of simulated time
     each), so that a progress bar moves and Ctrl-C or ``stop`` (a threading.Event) ends the run
-    within a chunk: then RunInterrupted is raised and nothing of the run is kept."""
+    within a chunk: then RunInterrupted is raised and nothing of the run is kept. ``train``:
+    the stacked arrays of a train of cars (``kernels.train``) whose first car is ``model``;
+    None: the model's car alone."""
     from derail.kernels import train as kt
 
     sv = model.scenario.data["solver"]
@@ -105,14 +108,15 @@ def _integrate(model: Model, y, t_end, progress, stop) -> _Run:
         warnings.warn(f"this run takes {n_more:.3g} coarse steps of {dt:g} s (a default run "
                       f"takes about 1e4): expect {wall / 60:.0f} minutes or more",
                       PlausibilityWarning, stacklevel=3)
-    run = _Run(np.zeros(n_out), np.zeros((n_out, L.N_STATE)),
-               np.zeros((n_out, L.N_WHEEL, L.N_WORK)), np.zeros(L.N_INFO),
-               np.full((L.N_WHEEL, L.N_INDEX), -np.inf))
-    args = model.train_args()
-    car_info = np.zeros((1, L.N_INFO))  # the car's records (kernels.train.run)
-    work = np.zeros((L.N_WHEEL, L.N_WORK))
-    hist = np.zeros((L.N_WHEEL, L.N_HIST))
-    ring = np.zeros((L.N_WHEEL, hold))
+    args = model.train_args() if train is None else train
+    cars = args[0].shape[0]
+    wheels = cars * L.N_WHEEL
+    run = _Run(np.zeros(n_out), np.zeros((n_out, cars * L.N_STATE)),
+               np.zeros((n_out, wheels, L.N_WORK)), np.zeros(L.N_INFO),
+               np.full((wheels, L.N_INDEX), -np.inf), np.zeros((cars, L.N_INFO)))
+    work = np.zeros((wheels, L.N_WORK))
+    hist = np.zeros((wheels, L.N_HIST))
+    ring = np.zeros((wheels, hold))
     # a chunk of whole records, about 1 s of simulated time and at most steps_per_call(dt)
     # coarse steps (a signal is answered between chunks: within a second of wall time)
     chunk = max(1, min(int(round(1.0 / (dt * dec))), steps_per_call(dt) // dec)) * dec
@@ -125,7 +129,7 @@ def _integrate(model: Model, y, t_end, progress, stop) -> _Run:
         try:
             kt.run(y, k0 * dt, k1 * dt, dt, int(sv["fine_steps"]), dec, go_on, args, work, hist,
                    ring, run.indices, run.out_t[run.n:], run.out_y[run.n:], run.out_w[run.n:],
-                   run.info, car_info)
+                   run.info, run.car_info)
         except KeyboardInterrupt:
             raise RunInterrupted(f"interrupted near t = {k0 * dt:.3f} s") from None
         got = int(run.info[L.I_N_OUT])
@@ -136,7 +140,8 @@ def _integrate(model: Model, y, t_end, progress, stop) -> _Run:
         if after > 0.0 and run.status == L.STATUS_DERAILED:  # on until t_derail + after,
             # unless the loop stopped inside this chunk: the body past its overturning roll
             last = (k1 < n_more and run.info[L.I_TIME] + after > k1 * dt + 0.5 * dt
-                    and not overturned(y, model.par))
+                    and not any(overturned(y[c * L.N_STATE:(c + 1) * L.N_STATE], args[0][c])
+                                for c in range(cars)))
         # the last record of a chunk is the first of the next: keep it once
         run.n += got - 1 if last else got
         if progress is not None:
@@ -332,6 +337,12 @@ def simulate(scenario, *, duration_s: float | None = None, initial=None, dof_mas
     t_wall = _time.perf_counter()
     run = _integrate(model, y, t_end, progress, stop)
     wall = _time.perf_counter() - t_wall
+    return car_result(model, run, y, t_end, wall)
+
+
+def car_result(model: Model, run: _Run, y_end, t_end: float, wall: float) -> Result:
+    """One car's Result from what the run loop accumulated for it (``run``: its records,
+    outcome and counters; ``y_end``: the state it ended in)."""
     n = run.n
     wheel = {k: run.out_w[:n, :, L.WORK_NAMES.index(k)].copy() for k in WHEEL_FIELDS}
     derailed = run.status == L.STATUS_DERAILED
@@ -352,7 +363,7 @@ def simulate(scenario, *, duration_s: float | None = None, initial=None, dof_mas
               "landing_steps": int(run.info[L.I_LANDING_STEPS]),
               **model.track_info}
     if float(model.scenario.data["solver"]["after_derailment"]) > 0.0 and derailed:
-        info_d["post_derailment"] = post_derailment(run, model, y)
+        info_d["post_derailment"] = post_derailment(run, model, y_end)
     return Result(time=run.out_t[:n].copy(), state=run.out_y[:n].copy(), wheel=wheel,
                   status=run.status, derailed=derailed,
                   derail_mode=mode if derailed else "",

@@ -43,6 +43,9 @@ SPECTRA = ("paper-lateral", "paper-vertical", "ore-low-alignment", "ore-high-ali
 def target_psd(name: str, f) -> np.ndarray:
     """One-sided PSD [m^2/(1/m)] of spectrum ``name`` at spatial frequencies f [1/m]."""
     f = np.asarray(f, dtype=float)
+    if not isinstance(name, str):
+        raise InputError(f"an irregularity spectrum (irregularity.lateral, .vertical, "
+                         f".cross_level) is a name, one of {', '.join(SPECTRA)}; got {name!r}")
     if name.startswith("paper-"):
         key = name[len("paper-"):]
         if key not in PAPER_A:

@@ -146,27 +146,28 @@ def _plausible(veh) -> None:
             implausible(name, v, usual)
 
 
-def check_value(full: str, v, where: str, label: str = "") -> float:
+def check_value(full: str, v, where: str, label: str = "", zero: bool | None = None) -> float:
     """A vehicle value ``full`` as the file, its range and an override must give it: a finite
-    number, > 0 (>= 0 for MAY_BE_ZERO); errors name ``label`` (default ``full``)."""
+    number, > 0 (>= 0 for MAY_BE_ZERO, or where ``zero`` says so); errors name ``label``
+    (default ``full``)."""
     label = label or full
+    if zero is None:
+        zero = full in MAY_BE_ZERO
     if not finite_number(v):
         raise InputError(f"{label}: value must be a finite number, got {v!r}", path=where)
-    if v < 0 or (v == 0 and full not in MAY_BE_ZERO):
+    if v < 0 or (v == 0 and not zero):
         raise InputError(f"{label}: value must be > 0, got {v}", path=where)
     return float(v)
 
 
-def load_vehicle(spec="shinkansen", overrides: dict | None = None) -> Vehicle:
-    """A vehicle by name (``data/vehicles/NAME.toml``) or TOML path, validated."""
-    path = named_file(spec, VEHICLE_DIR)
-    where = str(path)
-    doc = read_toml(path, "no such vehicle file, nor a bundled car of that name (bundled: "
-                    + ", ".join(sorted(p.stem for p in VEHICLE_DIR.glob("*.toml")))
-                    + "; derail vehicles says what each is)")
+def read_entries(doc: dict, sections: dict, where: str, may_be_zero=None):
+    """The values of a data file in its ``sections`` ({section: {key: unit}}), each entry
+    ``{ value, unit, source[, range, range_source] }`` checked as a vehicle file's are (the
+    unit given, a source, a finite value > 0 or >= 0 where ``may_be_zero`` holds its dotted
+    name (default: the vehicle's MAY_BE_ZERO), its range). Returns (values, sources, ranges,
+    range_sources) by dotted name; errors name ``where`` and the entry."""
+    zero = MAY_BE_ZERO if may_be_zero is None else may_be_zero
     values, sources, ranges, range_sources = {}, {}, {}, {}
-    sections = dict(REQUIRED)
-    sections.update({k: v for k, v in OPTIONAL.items() if k in doc})
     for section, keys in sections.items():
         sec = doc.get(section)
         if not isinstance(sec, dict):
@@ -187,14 +188,28 @@ def load_vehicle(spec="shinkansen", overrides: dict | None = None) -> Vehicle:
             if not entry.get("source"):
                 raise InputError(f"{full}: every value needs a source (provenance)",
                                  path=where)
-            values[full] = check_value(full, entry["value"], where)
+            values[full] = check_value(full, entry["value"], where, zero=full in zero)
             sources[full] = str(entry["source"])
             extra = sorted(set(entry) - ENTRY_KEYS)
             if extra:
                 raise InputError(f"{full}: unknown keys {extra} (an entry takes "
                                  f"{', '.join(sorted(ENTRY_KEYS))})", path=where)
             if "range" in entry or "range_source" in entry:
-                ranges[full], range_sources[full] = _range(full, entry, values[full], where)
+                ranges[full], range_sources[full] = _range(full, entry, values[full], where,
+                                                           zero=full in zero)
+    return values, sources, ranges, range_sources
+
+
+def load_vehicle(spec="shinkansen", overrides: dict | None = None) -> Vehicle:
+    """A vehicle by name (``data/vehicles/NAME.toml``) or TOML path, validated."""
+    path = named_file(spec, VEHICLE_DIR)
+    where = str(path)
+    doc = read_toml(path, "no such vehicle file, nor a bundled car of that name (bundled: "
+                    + ", ".join(sorted(p.stem for p in VEHICLE_DIR.glob("*.toml")))
+                    + "; derail vehicles says what each is)")
+    sections = dict(REQUIRED)
+    sections.update({k: v for k, v in OPTIONAL.items() if k in doc})
+    values, sources, ranges, range_sources = read_entries(doc, sections, where)
     veh = Vehicle(name=str(doc.get("meta", {}).get("name", path.stem)), values=values,
                   sources=sources, path=where, ranges=ranges, range_sources=range_sources)
     _consistent(veh.values, where)
@@ -227,14 +242,14 @@ def _consistent(values: dict, where: str, how: str = "") -> None:
             raise InputError(f"{what} must exceed {small}{how}", path=where)
 
 
-def _range(full: str, entry: dict, value: float, where: str):
+def _range(full: str, entry: dict, value: float, where: str, zero: bool | None = None):
     """``range = [low, high]`` (the value's unit) and its ``range_source``, checked: two
     numbers as the value must be (finite, > 0 or >= 0), low <= value <= high."""
     span = entry.get("range")
     if not (isinstance(span, list) and len(span) == 2):
         raise InputError(f"{full}: range must be [low, high] in {entry.get('unit')}, got "
                          f"{span!r}", path=where)
-    lo, hi = (check_value(full, v, where, f"{full}.range") for v in span)
+    lo, hi = (check_value(full, v, where, f"{full}.range", zero) for v in span)
     if not lo <= hi:
         raise InputError(f"{full}: range must be [low, high] with low <= high, got "
                          f"[{lo:g}, {hi:g}]", path=where)

@@ -146,6 +146,16 @@ def test_the_passing_wave_rows_hold_what_the_command_gives():
     page = doc_tables.blocks((ROOT / "docs" / "seismic.md").read_text())["passing-wave"]
     assert doc_tables.passing_row(100.0) == _row(page, "100")
 
+
+def test_the_train_limits_hold_what_the_runs_give():
+    """docs/trains.md's train table: the one car's 1.5 Hz limit and first wheel, rerun."""
+    page = doc_tables.blocks((ROOT / "docs" / "trains.md").read_text())["train-limits"]
+    cells = [c.strip() for c in _row(page, "one car").strip("|").split("|")]
+    mm, car, wheel, mode = doc_tables.train_limit(1.5, 1)
+    from derail.run.result import wheel_label
+
+    assert cells[3:5] == [f"{mm}", f"car {car}, {wheel_label(wheel)} ({mode})"]
+
 def test_every_table_of_the_docs_is_accounted_for():
     """Each table of docs/ is written by its command between marks, or declared as quoting
     no command: a new table of a command's numbers cannot be typed in unnoticed."""

@@ -90,3 +90,9 @@ def test_read_irregularity_file(tmp_path):
     irr = read_irregularity_csv(p)
     assert irr.dx == pytest.approx(0.25)
     np.testing.assert_allclose(irr.lateral, 0.001 * np.sin(irr.x / 10), atol=1e-12)
+
+
+def test_a_spectrum_that_is_no_name_is_refused_by_name():
+    """A number where a spectrum's name goes is said as such (it was an AttributeError)."""
+    with pytest.raises(InputError, match=r"is a name, one of paper-lateral.*got 1\.0"):
+        target_psd(1.0, np.array([0.1]))

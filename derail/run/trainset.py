@@ -1,0 +1,164 @@
+"""A train of cars run as one (issue 51): the scenario's car repeated, the cars joined at their
+ends by a train file's couplers and inter-car dampers (``derail.vehicle.couplers``), each car a
+block of the flat state of ``kernels.train``, each wheelset shaken where it stands (the
+scenario's ``excitation.apparent_velocity`` delays the shaking along the whole train). A car
+alone is this with one car: ``simulate_train(sc, cars=1)`` is ``simulate(sc)``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time as _time
+
+import numpy as np
+
+from derail.errors import InputError
+from derail.kernels import layout as L
+from derail.run.assembly import Model, build_model, with_statics
+from derail.run.result import wheel_label
+from derail.run.simulate import _integrate, car_result
+from derail.track.excitation import passage_delays
+from derail.vehicle.couplers import TrainSpec, check_cars, joint_elements, load_train
+
+
+@dataclasses.dataclass(frozen=True)
+class TrainModel:
+    """The cars' models (each at its place along the line, its shaking delayed for it), the
+    train file, and the stacked arrays ``kernels.train.run`` takes."""
+
+    cars: list
+    spec: TrainSpec
+    args: tuple
+    labels: list
+
+    @property
+    def y_static(self) -> np.ndarray:
+        """The train at rest: each car's static state (the joints carry no static load: the
+        cars are alike and stand at one height)."""
+        return np.concatenate([m.y_static for m in self.cars])
+
+
+@dataclasses.dataclass(frozen=True)
+class TrainResult:
+    """A train's run: each car's Result (``cars[c]``, its trajectory, wheels and indices) and
+    the train's outcome, its first derailment named by car and wheel."""
+
+    cars: list
+    derailed: bool
+    derail_car: int
+    derail_wheel: int
+    derail_mode: str
+    derail_time: float
+    message: str
+    info: dict
+
+
+def _refuse_what_a_train_lacks(model: Model) -> None:
+    d = model.scenario.data
+    if model.par[L.P_USE_IRR] > 0.0:
+        raise InputError("a train runs on the shaking alone for now: its irregularity table "
+                         "covers one car; drop the scenario's [irregularity]")
+    if float(d["solver"]["after_derailment"]) > 0.0:
+        raise InputError("a train stops at its first derailment for now: set "
+                         "solver.after_derailment = 0")
+    if d.get("external"):
+        raise InputError("a train takes no external forces on its cars for now: drop the "
+                         "scenario's [external]")
+
+
+def build_train(scenario, cars: int | None = None, train="shinkansen_3car",
+                joints: bool = True) -> TrainModel:
+    """The train of ``cars`` (default: the train file's) copies of the scenario's car, each
+    ``car.length`` behind the one before, joined by the train file's joints (``joints`` False:
+    by nothing, N independent cars)."""
+    spec = load_train(train, cars)
+    if not joints:
+        spec = spec.without_joints()
+    n = check_cars(spec.cars)
+    base = with_statics(build_model(scenario))
+    _refuse_what_a_train_lacks(base)
+    offsets = base.par[L.P_L0:L.P_L0 + L.N_WHEELSET]
+    along = np.concatenate([offsets + c * spec["car.length"] for c in range(n)])
+    delays = passage_delays(along, base.scenario.data["excitation"].get("apparent_velocity"))
+    models = []
+    for c in range(n):
+        par = base.par.copy()
+        par[L.P_L0:L.P_L0 + L.N_WHEELSET] = along[c * L.N_WHEELSET:(c + 1) * L.N_WHEELSET]
+        par[L.P_DELAY0:L.P_DELAY0 + L.N_WHEELSET] = delays[c * L.N_WHEELSET:
+                                                            (c + 1) * L.N_WHEELSET]
+        models.append(dataclasses.replace(base, par=par) if c else base)
+    cp_i, cp_f, labels = joint_elements(spec, base.vehicle["car_body.cg_height"], n)
+    per_car = [m.train_args() for m in models]
+    stacked = [np.ascontiguousarray(np.concatenate([a[k] for a in per_car]))
+               for k in (0, 1, 6, 7, 8, 9, 10, 11, 12, 13)]
+    par, ps, body_ref, body_dof, minv, grav, ext0, ext1, el_i, el_f = stacked
+    cp_dof = np.concatenate([np.where(base.body_dof >= 0, base.body_dof + c * L.N_DOF, -1)
+                             for c in range(n)])
+    args = (par, ps, base.geo, base.ctab, base.ttab, base.xtab, body_ref, body_dof, minv, grav,
+            ext0, ext1, el_i, el_f, cp_i, np.ascontiguousarray(cp_f),
+            np.ascontiguousarray(cp_dof))
+    return TrainModel(cars=models, spec=spec, args=args, labels=labels)
+
+
+def car_wheel_label(car: int, wheel: int) -> str:
+    """``"car 2, the right wheel of wheelset 3"`` (car and wheel counted from 1 and 0)."""
+    return f"car {car}, {wheel_label(wheel)}"
+
+
+def simulate_train(scenario, cars: int | None = None, train="shinkansen_3car", *,
+                   joints: bool = True, duration_s: float | None = None, progress=None,
+                   stop=None, model: TrainModel | None = None) -> TrainResult:
+    """Run a scenario with a train of cars from rest, up to the first derailment of any wheel
+    of any car (or the end): ``build_train``'s train, or ``model``. Returns each car's Result
+    and the train's outcome."""
+    tm = model if model is not None else build_train(scenario, cars, train, joints)
+    first = tm.cars[0]
+    t_end = float(duration_s if duration_s is not None else first.scenario.data["duration"])
+    if not t_end > 0:
+        raise InputError(f"`duration_s` must be > 0 s, got {t_end}")
+    y = tm.y_static.copy()
+    t0 = _time.perf_counter()
+    run = _integrate(first, y, t_end, progress, stop, train=tm.args)
+    wall = _time.perf_counter() - t0
+    derailed = run.status == L.STATUS_DERAILED
+    wheel = int(run.info[L.I_WHEEL]) if derailed else -1
+    car_of = wheel // L.N_WHEEL if derailed else -1
+    results = [car_result(m, _car_run(run, c, car_of), y[c * L.N_STATE:(c + 1) * L.N_STATE],
+                          t_end, wall) for c, m in enumerate(tm.cars)]
+    if derailed:
+        local = wheel % L.N_WHEEL
+        message = results[car_of].message.replace(
+            f"of {wheel_label(local)}", f"of {car_wheel_label(car_of + 1, local)}", 1)
+    else:
+        message = f"{len(tm.cars)} cars: " + results[0].message.replace(
+            "without derailment", "without derailment of any car", 1)
+    return TrainResult(cars=results, derailed=derailed, derail_car=car_of + 1 if derailed else 0,
+                       derail_wheel=wheel % L.N_WHEEL if derailed else -1,
+                       derail_mode=results[car_of].derail_mode if derailed else "",
+                       derail_time=float(run.info[L.I_TIME]) if derailed else float("nan"),
+                       message=message,
+                       info={"cars": len(tm.cars), "train": tm.spec.name, "wall_s": wall,
+                             "joints": tm.labels, **run.totals})
+
+
+def _car_run(run, c: int, derailed_car: int):
+    """Car c's share of the train's run: its records, its own margins and side lifts, the
+    train's outcome where the derailment is its own (a car that did not derail stopped with
+    the train)."""
+    from derail.kernels.train import TRAIN_MAXIMA
+
+    info = run.info.copy()
+    for slot in TRAIN_MAXIMA:
+        info[slot] = run.car_info[c, slot]
+    status = run.status
+    if status == L.STATUS_DERAILED:
+        if c == derailed_car:
+            info[L.I_WHEEL] = int(run.info[L.I_WHEEL]) % L.N_WHEEL
+        else:
+            status = L.STATUS_DONE
+            info[L.I_STATUS] = status
+    w = slice(c * L.N_WHEEL, (c + 1) * L.N_WHEEL)
+    return dataclasses.replace(run, out_y=run.out_y[:, c * L.N_STATE:(c + 1) * L.N_STATE],
+                               out_w=run.out_w[:, w], indices=run.indices[w], info=info,
+                               status=status)
+

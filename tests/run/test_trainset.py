@@ -1,0 +1,93 @@
+"""A train of cars (derail.run.trainset): one car is the car's run, cars joined by nothing are
+that many cars each running as the car alone, the joints carry nothing at rest, and the
+shaking of a passing wave reaches each car later by its distance along the train."""
+
+import math
+
+import numpy as np
+import pytest
+
+from derail.errors import InputError
+from derail.kernels import layout as L
+from derail.run.simulate import simulate
+from derail.run.trainset import build_train, simulate_train
+
+#: 1.5 Hz, 130 mm: the default car derails (mounting, wheelset 4) at 2.42 s
+SC = {"duration": 3.0, "excitation": {"lateral": {"type": "artificial", "amplitude": 0.13,
+                                                   "frequency": 1.5, "t_start": 0.5}}}
+
+
+@pytest.fixture(scope="module")
+def car():
+    return simulate(SC)
+
+
+def test_a_train_of_one_car_is_the_car(car):
+    one = simulate_train(SC, cars=1)
+    np.testing.assert_array_equal(one.cars[0].state, car.state)
+    assert one.derailed and car.derailed and one.derail_time == car.derail_time
+    assert (one.derail_car, one.derail_wheel) == (1, car.derail_wheel)
+    assert one.message.startswith("derailed: mounting of car 1, the right wheel of wheelset 4")
+
+
+def test_cars_joined_by_nothing_each_run_as_the_car(car):
+    """Three cars, no joint: each car's trajectory is the car's to the last bit, and the
+    first derailment is the front car's (the cars derail together; the front one is named)."""
+    three = simulate_train(SC, cars=3, joints=False)
+    for res in three.cars:
+        np.testing.assert_array_equal(res.state, car.state)
+    assert three.derail_car == 1 and three.derail_time == car.derail_time
+    assert not three.cars[1].derailed and three.cars[0].derailed
+
+
+def test_the_joints_carry_nothing_at_rest():
+    """The coupled train at rest: every acceleration as small as the car's alone at its
+    static state (the couplers' and dampers' free lengths are the ends' distances at rest)."""
+    from derail.kernels.fastsim import GRID_SCRATCH
+    from derail.kernels.train import train_rhs
+    from derail.run.assembly import evaluate
+
+    tm = build_train(SC, cars=3)
+    y = tm.y_static
+    n = len(tm.cars)
+    dydt = np.zeros_like(y)
+    train_rhs(0.0, y, *tm.args, dydt, np.zeros((n * L.N_WHEEL, L.N_WORK)),
+              np.zeros((n * L.N_BODY, L.N_FRAME)), np.zeros((n, tm.args[12].shape[1])),
+              np.zeros(tm.args[14].shape[0]), np.zeros(n * L.N_DOF), np.empty(GRID_SCRATCH))
+    alone = evaluate(tm.cars[0], tm.cars[0].y_static, 0.0)[0]
+    for c in range(n):
+        np.testing.assert_allclose(dydt[c * L.N_STATE:(c + 1) * L.N_STATE], alone, atol=1e-9)
+    assert len(tm.labels) == 5 * (n - 1)
+
+
+def test_a_passing_wave_reaches_each_car_later_by_its_distance():
+    """At 250 m/s the front wheelset of car 2 (25 m behind car 1's) shakes 0.1 s after car 1's;
+    a wave at 1e9 m/s moves the coupled train as uniform shaking does (its delays of 2.5-4.5e-8
+    s shift no displacement by 1e-7 m; the rail masses' velocities, ringing in contact, by
+    their acceleration times the delay); infinity is the uniform run to the last bit."""
+    sc = {**SC, "excitation": {**SC["excitation"], "apparent_velocity": 250.0}}
+    tm = build_train(sc, cars=3)
+    assert tm.cars[1].par[L.P_DELAY0] == pytest.approx(0.1)
+    assert tm.cars[2].par[L.P_DELAY0 + 3] == pytest.approx((50.0 + 20.0) / 250.0)
+    short = {**SC, "duration": 1.5}
+    fast = {**short, "excitation": {**SC["excitation"], "apparent_velocity": 1e9}}
+    base = simulate_train(short, cars=2)
+    moved = simulate_train(fast, cars=2).cars[1].state
+    np.testing.assert_allclose(moved[:, :L.N_DOF], base.cars[1].state[:, :L.N_DOF], rtol=0.0,
+                               atol=1e-7)
+    inf = {**short, "excitation": {**SC["excitation"], "apparent_velocity": math.inf}}
+    np.testing.assert_array_equal(simulate_train(inf, cars=2).cars[1].state,
+                                  base.cars[1].state)
+
+
+@pytest.mark.parametrize("cars", [0, 17, True, 2.0])
+def test_a_number_of_cars_is_an_integer_from_1_to_16(cars):
+    with pytest.raises(InputError, match="cars must be an integer from 1 to 16"):
+        build_train(SC, cars=cars)
+
+
+def test_what_a_train_does_not_take_yet_is_refused():
+    with pytest.raises(InputError, match="irregularity"):
+        build_train({**SC, "irregularity": {"lateral": "paper-lateral", "seed": 1}}, cars=2)
+    with pytest.raises(InputError, match="after_derailment"):
+        build_train({**SC, "solver": {"after_derailment": 1.0}}, cars=2)
