@@ -188,7 +188,7 @@ def passing_table() -> str:
                      + [passing_row(v) for v in PASSING_VELOCITIES])
 
 
-def train_limit(frequency_hz: float, cars: int, joints: bool = True) -> tuple:
+def train_limit(frequency_hz: float, cars: int, joints: bool = True, phases=None) -> tuple:
     """The smallest derailing amplitude of the artificial wave [m] for a train of ``cars``
     (``derail.run.trainset``) by bisection on the 1 mm grid in [0, 0.4 m] (a monotonic limit
     assumed, which the curve's search does not assume), with the first derailment's car,
@@ -201,11 +201,12 @@ def train_limit(frequency_hz: float, cars: int, joints: bool = True) -> tuple:
                                            "frequency": frequency_hz, "t_start": 0.5}}}
 
     lo, hi = 0, 400  # mm: 0 is safe; 400 mm derails every car tried
-    at_hi = simulate_train(scenario(hi * 1e-3), model=build_train(scenario(hi * 1e-3), cars,
-                                                                   joints=joints))
+    at_hi = simulate_train(scenario(hi * 1e-3), model=build_train(
+        scenario(hi * 1e-3), cars, joints=joints, car_phase_deg=phases))
     while hi - lo > 1:
         mid = (lo + hi) // 2
-        res = simulate_train(scenario(mid * 1e-3), cars=cars, joints=joints)
+        res = simulate_train(scenario(mid * 1e-3), cars=cars, joints=joints,
+                             car_phase_deg=phases)
         if res.derailed:
             hi, at_hi = mid, res
         else:
@@ -220,11 +221,15 @@ def train_limits_table() -> str:
 
     lines = ["| train | 1.0 Hz [mm] | first to derail | 1.5 Hz [mm] | first to derail |",
              "|---|---|---|---|---|"]
-    for label, cars, joints in (("one car", 1, True), ("three cars, joined by nothing", 3, False),
-                                ("three cars, couplers and inter-car dampers", 3, True)):
+    anti = [0.0, 180.0, 0.0]
+    for label, cars, joints, phases in (
+            ("one car", 1, True, None), ("three cars, joined by nothing", 3, False, None),
+            ("three cars, couplers and inter-car dampers", 3, True, None),
+            ("three cars joined, the middle one in anti-phase (0, 180, 0 deg)", 3, True, anti),
+            ("three cars joined by nothing, the middle one in anti-phase", 3, False, anti)):
         cells = []
         for f in (1.0, 1.5):
-            mm, car, wheel, mode = train_limit(f, cars, joints)
+            mm, car, wheel, mode = train_limit(f, cars, joints, phases)
             cells += [f"{mm}", f"car {car}, {wheel_label(wheel)} ({mode})"]
         lines.append(f"| {label} | " + " | ".join(cells) + " |")
     return "\n".join(lines)

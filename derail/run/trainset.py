@@ -12,7 +12,7 @@ import time as _time
 
 import numpy as np
 
-from derail.errors import InputError
+from derail.errors import InputError, finite_number
 from derail.kernels import layout as L
 from derail.run.assembly import Model, build_model, with_statics
 from derail.run.result import wheel_label
@@ -66,11 +66,37 @@ def _refuse_what_a_train_lacks(model: Model) -> None:
                          "scenario's [external]")
 
 
+def car_delays(model: Model, n: int, car_delay_s=None, car_phase_deg=None) -> np.ndarray:
+    """Each car's own delay of the shaking [s]: ``car_delay_s`` as given, or ``car_phase_deg``
+    of the scenario's periodic lateral wave (sine or artificial: phase / 360 / frequency; a
+    car in anti-phase, 180 deg, shakes half a period later); zeros for neither."""
+    if car_delay_s is not None and car_phase_deg is not None:
+        raise InputError("give each car's shaking a delay (car_delay_s) or a phase "
+                         "(car_phase_deg), not both")
+    given, name = ((car_delay_s, "car_delay_s") if car_delay_s is not None
+                   else (car_phase_deg, "car_phase_deg"))
+    if given is None:
+        return np.zeros(n)
+    if (isinstance(given, str | bytes) or not hasattr(given, "__len__") or len(given) != n
+            or not all(finite_number(v) and v >= 0 for v in given)):
+        raise InputError(f"`{name}` must be {n} numbers >= 0, one per car (front first), got "
+                         f"{given!r}")
+    out = np.array([float(v) for v in given])
+    if name == "car_phase_deg":
+        lat = model.scenario.data["excitation"].get("lateral") or {}
+        if lat.get("type") not in ("sine", "artificial"):
+            raise InputError("a car's phase is of a periodic wave (excitation.lateral.type "
+                             "sine or artificial); give a record's cars delays (car_delay_s)")
+        out = out / 360.0 / float(lat["frequency"])
+    return out
+
+
 def build_train(scenario, cars: int | None = None, train="shinkansen_3car",
-                joints: bool = True) -> TrainModel:
+                joints: bool = True, car_delay_s=None, car_phase_deg=None) -> TrainModel:
     """The train of ``cars`` (default: the train file's) copies of the scenario's car, each
     ``car.length`` behind the one before, joined by the train file's joints (``joints`` False:
-    by nothing, N independent cars)."""
+    by nothing, N independent cars). Each wheelset's shaking is delayed by the scenario's
+    passing wave and by its car's ``car_delay_s`` or ``car_phase_deg`` (``car_delays``)."""
     spec = load_train(train, cars)
     if not joints:
         spec = spec.without_joints()
@@ -80,6 +106,7 @@ def build_train(scenario, cars: int | None = None, train="shinkansen_3car",
     offsets = base.par[L.P_L0:L.P_L0 + L.N_WHEELSET]
     along = np.concatenate([offsets + c * spec["car.length"] for c in range(n)])
     delays = passage_delays(along, base.scenario.data["excitation"].get("apparent_velocity"))
+    delays = delays + np.repeat(car_delays(base, n, car_delay_s, car_phase_deg), L.N_WHEELSET)
     models = []
     for c in range(n):
         par = base.par.copy()
@@ -106,12 +133,14 @@ def car_wheel_label(car: int, wheel: int) -> str:
 
 
 def simulate_train(scenario, cars: int | None = None, train="shinkansen_3car", *,
-                   joints: bool = True, duration_s: float | None = None, progress=None,
-                   stop=None, model: TrainModel | None = None) -> TrainResult:
+                   joints: bool = True, car_delay_s=None, car_phase_deg=None,
+                   duration_s: float | None = None, progress=None, stop=None,
+                   model: TrainModel | None = None) -> TrainResult:
     """Run a scenario with a train of cars from rest, up to the first derailment of any wheel
     of any car (or the end): ``build_train``'s train, or ``model``. Returns each car's Result
     and the train's outcome."""
-    tm = model if model is not None else build_train(scenario, cars, train, joints)
+    tm = model if model is not None else build_train(scenario, cars, train, joints,
+                                                     car_delay_s, car_phase_deg)
     first = tm.cars[0]
     t_end = float(duration_s if duration_s is not None else first.scenario.data["duration"])
     if not t_end > 0:

@@ -91,3 +91,22 @@ def test_what_a_train_does_not_take_yet_is_refused():
         build_train({**SC, "irregularity": {"lateral": "paper-lateral", "seed": 1}}, cars=2)
     with pytest.raises(InputError, match="after_derailment"):
         build_train({**SC, "solver": {"after_derailment": 1.0}}, cars=2)
+
+
+def test_a_car_in_anti_phase_shakes_half_a_period_later():
+    """RTRI's experiment: the middle car's shaking 180 deg behind at 1.5 Hz is 1/3 s later,
+    on top of a passing wave's delay; a phase needs a periodic wave, and one per car."""
+    tm = build_train(SC, cars=3, car_phase_deg=[0, 180, 0])
+    assert tm.cars[1].par[L.P_DELAY0 + 2] == pytest.approx(1.0 / 3.0)
+    assert tm.cars[2].par[L.P_DELAY0] == 0.0
+    sc = {**SC, "excitation": {**SC["excitation"], "apparent_velocity": 250.0}}
+    both = build_train(sc, cars=3, car_delay_s=[0.0, 0.5, 0.0])
+    assert both.cars[1].par[L.P_DELAY0] == pytest.approx(0.1 + 0.5)
+    with pytest.raises(InputError, match="3 numbers >= 0, one per car"):
+        build_train(SC, cars=3, car_phase_deg=[0, 180])
+    with pytest.raises(InputError, match="not both"):
+        build_train(SC, cars=3, car_phase_deg=[0, 0, 0], car_delay_s=[0, 0, 0])
+    from derail.run.scenario import SCENARIO_DIR
+
+    with pytest.raises(InputError, match="periodic wave"):
+        build_train(SCENARIO_DIR / "kobe_200kmh.toml", cars=3, car_phase_deg=[0, 180, 0])
