@@ -10,7 +10,8 @@ import re
 FLAGS = {"tol_m": "--tol", "amp_min_m": "--amp-min", "amp_max_m": "--amp-max",
          "scan_step_m": "--scan-step", "duration_s": "--duration", "fresh=True": "--overwrite",
          "overrides": "--set", "parameters": "--parameter", "periods": "--periods",
-         "containment_offset_m": "--offset", "after_derailment_s": "--after"}
+         "containment_offset_m": "--offset", "after_derailment_s": "--after",
+         "car_phase_deg": "--car-phase"}
 
 
 def as_flags(text: str) -> str:

@@ -53,6 +53,13 @@ def run(
     guides: Annotated[bool | None, typer.Option(
         "--guides/--no-guides", help="L-shaped guides on the axle boxes (default: the "
                                      "scenario's guides.enabled)")] = None,
+    cars: Annotated[int, typer.Option(
+        help="a train of this many of the scenario's car, joined by --train's couplers and "
+             "inter-car dampers (docs/trains.md): one file a car, OUTPUT_carN.h5")] = 1,
+    train: Annotated[str, typer.Option(help="train file or bundled name")] = "shinkansen_3car",
+    car_phase: Annotated[str | None, typer.Option(
+        metavar="DEG,DEG,...", help="each car's phase of the periodic wave [deg], front first")
+    ] = None,
     overwrite: Annotated[bool, typer.Option(help="replace OUTPUT and its figure")] = False,
     quiet: Annotated[bool, typer.Option(help="no progress bar")] = False,
     as_json: Annotated[bool, typer.Option("--json", help="print a JSON summary")] = False,
@@ -74,8 +81,9 @@ def run(
             typer.echo(RUN_INTERRUPTED, err=True)
 
     with command_errors(output, interrupted, quiet=True, lock=output):  # one per output
-        _refuse_overwrite([output] + ([output.with_suffix(".png")] if plot else []), overwrite,
-                          inputs=[scenario])
+        outs = [output] if cars == 1 and car_phase is None else car_files(output, cars)
+        _refuse_overwrite(outs + ([o.with_suffix(".png") for o in outs] if plot else []),
+                          overwrite, inputs=[scenario])
         sets = _parse_sets(set_)
         flags = {"duration": duration, "track.creep_method": creep_method,
                  "structure.period": structure_period, "structure.damping": structure_damping,
@@ -85,19 +93,9 @@ def run(
         sc = _scenario_of_flags(load_scenario, scenario, sets, given)
         note_first_compile(quiet)
         model = static_equilibrium(build_model(sc))
-        t_end = float(sc.data["duration"])
-        bar = None
-        if not quiet and not as_json and t_end > 1.0 and sys.stderr.isatty():
-            bar = typer.progressbar(length=1000, label="simulating", file=sys.stderr)
-            bar.__enter__()
-            state = {"done": 0}
-
-            def progress(t, total):
-                k = int(1000 * t / total)
-                bar.update(k - state["done"])
-                state["done"] = k
-        else:
-            progress = None
+        if cars != 1 or car_phase is not None:
+            return _train_run(sc, cars, train, car_phase, output, plot, quiet, as_json, written)
+        bar, progress = _progress(quiet or as_json, float(sc.data["duration"]))
         try:
             res = simulate(sc, model=model, progress=progress)
         finally:
@@ -118,6 +116,77 @@ def run(
         typer.echo(f"wrote {output}" + (f", {fig}" if fig else "")
                    + f" ({elapsed(res.info['wall_s'])})")
     if res.status not in (0, 1):
+        raise typer.Exit(3)
+
+
+def _progress(quiet: bool, t_end: float):
+    """(bar, progress callback) on a terminal's stderr for a run of more than 1 s, else
+    (None, None)."""
+    if quiet or t_end <= 1.0 or not sys.stderr.isatty():
+        return None, None
+    bar = typer.progressbar(length=1000, label="simulating", file=sys.stderr)
+    bar.__enter__()
+    state = {"done": 0}
+
+    def progress(t, total):
+        k = int(1000 * t / total)
+        bar.update(k - state["done"])
+        state["done"] = k
+    return bar, progress
+
+
+def car_files(output: Path, cars) -> list:
+    """A train run's files: OUTPUT_car1.h5, ... (one car's trajectory each)."""
+    n = cars if isinstance(cars, int) and not isinstance(cars, bool) and cars > 0 else 1
+    return [output.with_name(f"{output.stem}_car{c + 1}{output.suffix or '.h5'}")
+            for c in range(n)]
+
+
+def _train_run(sc, cars, train, car_phase, output, plot, quiet, as_json, written):
+    """derail run --cars N: the train's run, one trajectory file a car, the figure of the car
+    that derailed first (or the front car's); the train's outcome printed or as JSON."""
+    from derail.errors import InputError
+    from derail.kernels.layout import wheel_name
+    from derail.run.trainset import build_train, simulate_train
+
+    phases = None
+    if car_phase is not None:
+        try:
+            phases = [float(x) for x in car_phase.split(",")]
+        except ValueError:
+            raise InputError(f"--car-phase must be degrees, one per car, comma separated "
+                             f"(0,180,0), got {car_phase!r}") from None
+    tm = build_train(sc, cars, train, car_phase_deg=phases)
+    bar, progress = _progress(quiet or as_json, float(sc.data["duration"]))
+    try:
+        res = simulate_train(sc, model=tm, progress=progress)
+    finally:
+        if bar is not None:
+            bar.__exit__(None, None, None)
+    files = car_files(output, len(tm.cars))
+    with signals_deferred():
+        for car, path in zip(res.cars, files, strict=True):
+            car.to_hdf5(path)
+            written.append(path)
+    shown = res.derail_car - 1 if res.derailed else 0
+    fig = None
+    if plot:
+        from derail.plot.run_figure import trajectory_figure
+
+        fig = trajectory_figure(res.cars[shown], files[shown].with_suffix(".png"))
+    if as_json:
+        _echo_json({"cars": len(tm.cars), "train": tm.spec.name, "derailed": res.derailed,
+                    "derail_car": res.derail_car or None, "derail_wheel": (
+                        f"car {res.derail_car}, {wheel_name(res.derail_wheel)}"
+                        if res.derailed else None),
+                    "derail_mode": res.derail_mode or None,
+                    "derail_time_s": res.derail_time if res.derailed else None,
+                    "message": res.message, "outputs": [str(f) for f in files]})
+    else:
+        typer.echo(res.message)
+        typer.echo(f"wrote {', '.join(str(f) for f in files)}" + (f", {fig}" if fig else "")
+                   + f" ({elapsed(res.info['wall_s'])})")
+    if any(car.status not in (0, 1) for car in res.cars):
         raise typer.Exit(3)
 
 

@@ -166,3 +166,27 @@ def test_answers_that_look_right_are_said(tmp_path):
     assert run.exit_code == 3 and out.exists(), run.output
     exp = runner.invoke(app, ["export", str(out), "--csv", str(tmp_path / "d.csv")])
     assert exp.exit_code == 3 and "diverged" in exp.stderr and (tmp_path / "d.csv").exists()
+
+
+def test_a_train_runs_from_the_command_line(tmp_path):
+    """derail run --cars 2: one trajectory file a car, the train's outcome in the JSON with
+    its wheel named by car; a phase list of the wrong length and a car count past 16 are
+    refused by their flags before anything is written."""
+    from derail.run.result import read_result
+
+    out = tmp_path / "t" / "aw.h5"
+    res = runner.invoke(app, ["run", "artificial_wave", "--cars", "2", "--duration", "0.3",
+                              "--no-plot", "--out", str(out), "--json"])
+    assert res.exit_code == 0, res.output
+    doc = json.loads(res.stdout)
+    assert doc["cars"] == 2 and doc["derailed"] is False and doc["derail_wheel"] is None
+    assert doc["outputs"] == [str(tmp_path / "t" / f"aw_car{c}.h5") for c in (1, 2)]
+    assert read_result(doc["outputs"][1]).time[-1] >= 0.3 - 1e-9
+    for args, words in ((["--car-phase", "0,180"], "--car-phase must be 3 numbers"),
+                        (["--cars", "17"], "cars must be an integer from 1 to 16")):
+        bad = tmp_path / "bad" / "aw.h5"
+        res = runner.invoke(app, ["run", "artificial_wave", "--cars", "3", *args, "--out",
+                                  str(bad)])
+        assert res.exit_code == 2, res.output
+        assert words in res.stderr.strip().splitlines()[-1]
+        assert not bad.parent.exists() or not any(bad.parent.iterdir())
