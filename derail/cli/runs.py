@@ -92,15 +92,11 @@ def run(
         sets.update(given)  # a flag is a scenario value, checked as the file's would be
         sc = _scenario_of_flags(load_scenario, scenario, sets, given)
         note_first_compile(quiet)
-        model = static_equilibrium(build_model(sc))
         if cars != 1 or car_phase is not None:
             return _train_run(sc, cars, train, car_phase, output, plot, quiet, as_json, written)
-        bar, progress = _progress(quiet or as_json, float(sc.data["duration"]))
-        try:
-            res = simulate(sc, model=model, progress=progress)
-        finally:
-            if bar is not None:
-                bar.__exit__(None, None, None)
+        model = static_equilibrium(build_model(sc))
+        res = _with_progress(lambda p: simulate(sc, model=model, progress=p), quiet or as_json,
+                             float(sc.data["duration"]))
         with signals_deferred():  # the write completes, then a Ctrl-C or SIGTERM acts
             res.to_hdf5(output)
             written.append(output)  # before the deferred signal: the message says it is there
@@ -119,20 +115,18 @@ def run(
         raise typer.Exit(3)
 
 
-def _progress(quiet: bool, t_end: float):
-    """(bar, progress callback) on a terminal's stderr for a run of more than 1 s, else
-    (None, None)."""
+def _with_progress(run, quiet: bool, t_end: float):
+    """``run(progress)`` with a progress bar on a terminal's stderr for a run of more than
+    1 s (``progress`` None otherwise); its result."""
     if quiet or t_end <= 1.0 or not sys.stderr.isatty():
-        return None, None
-    bar = typer.progressbar(length=1000, label="simulating", file=sys.stderr)
-    bar.__enter__()
+        return run(None)
     state = {"done": 0}
-
-    def progress(t, total):
-        k = int(1000 * t / total)
-        bar.update(k - state["done"])
-        state["done"] = k
-    return bar, progress
+    with typer.progressbar(length=1000, label="simulating", file=sys.stderr) as bar:
+        def progress(t, total):
+            k = int(1000 * t / total)
+            bar.update(k - state["done"])
+            state["done"] = k
+        return run(progress)
 
 
 def car_files(output: Path, cars) -> list:
@@ -157,12 +151,8 @@ def _train_run(sc, cars, train, car_phase, output, plot, quiet, as_json, written
             raise InputError(f"--car-phase must be degrees, one per car, comma separated "
                              f"(0,180,0), got {car_phase!r}") from None
     tm = build_train(sc, cars, train, car_phase_deg=phases)
-    bar, progress = _progress(quiet or as_json, float(sc.data["duration"]))
-    try:
-        res = simulate_train(sc, model=tm, progress=progress)
-    finally:
-        if bar is not None:
-            bar.__exit__(None, None, None)
+    res = _with_progress(lambda p: simulate_train(sc, model=tm, progress=p), quiet or as_json,
+                         float(sc.data["duration"]))
     files = car_files(output, len(tm.cars))
     with signals_deferred():
         for car, path in zip(res.cars, files, strict=True):
