@@ -159,8 +159,11 @@ def simulate_train(scenario, cars: int | None = None, train="shinkansen_3car", *
         message = results[car_of].message.replace(
             f"of {wheel_label(local)}", f"of {car_wheel_label(car_of + 1, local)}", 1)
     else:
-        message = f"{len(tm.cars)} cars: " + results[0].message.replace(
+        rocked = [f"car {c + 1}: {res.message.split('; ', 1)[1]}"
+                  for c, res in enumerate(results) if "; " in res.message]
+        message = (f"{len(tm.cars)} cars: " + results[0].message.split("; ", 1)[0].replace(
             "without derailment", "without derailment of any car", 1)
+                   + "".join(f"; {note}" for note in rocked))
     return TrainResult(cars=results, derailed=derailed, derail_car=car_of + 1 if derailed else 0,
                        derail_wheel=wheel % L.N_WHEEL if derailed else -1,
                        derail_mode=results[car_of].derail_mode if derailed else "",

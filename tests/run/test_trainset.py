@@ -110,3 +110,17 @@ def test_a_car_in_anti_phase_shakes_half_a_period_later():
 
     with pytest.raises(InputError, match="periodic wave"):
         build_train(SCENARIO_DIR / "kobe_200kmh.toml", cars=3, car_phase_deg=[0, 180, 0])
+
+
+def test_a_train_that_stays_on_says_which_cars_rocked():
+    """No car derails: the message says so of the train, and names each car whose side
+    rocked off its rails (the bundled Kobe run: the first and the last car among them)."""
+    from derail.run.scenario import SCENARIO_DIR
+
+    quiet = simulate_train({"duration": 0.5}, cars=2)
+    assert quiet.message == "2 cars: completed 0.5 s without derailment of any car"
+    kobe = simulate_train(SCENARIO_DIR / "kobe_200kmh.toml", cars=3)
+    assert not kobe.derailed
+    assert kobe.message.startswith("3 cars: completed 15 s without derailment of any car; "
+                                   "car 1: the right side rocked")
+    assert "; car 3: the right side rocked" in kobe.message
