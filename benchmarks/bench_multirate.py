@@ -159,7 +159,7 @@ def report(cen: dict, pro: dict, rev: str, rounds: int, m: dict) -> list[str]:
         "multirate step leaves out of its sub-steps at most the suspension and the other "
         "side's four wheels (about half of a right-hand side, benchmarks/RESULTS.md \"Where a "
         "run's time goes\"). A prototype that sub-stepped whole wheelsets measured slower "
-        "than today's rule (0.75-3.0 Hz: 1.04-1.16 times its wall, in a hand-run "
+        "than today's rule (0.75-3.0 Hz: 1.04-1.17 times its wall, in a hand-run "
         "sitting of two rounds) and diverged at 0.5 Hz, 360 mm, in rocking: its slow forces "
         "on a line are an explicit two-stage scheme, stable to |lambda| h = 2 where "
         "RK-Gill's coarse step holds to 2.785, and the heavily loaded treads of a rocking "

@@ -239,20 +239,25 @@ def suspension_forces(frames, body_dof, el_i, el_f, gen, extension):
 
 
 @inline_kernel
+def shaking(par, ttab, t):
+    """The track motion of the time table at t: (lateral, its rate, vertical, its rate)."""
+    t0 = par[P_T_T0]
+    tdt = par[P_T_DT]
+    return (sample_uniform(ttab, TT_LAT, t0, tdt, t, EXTRAP_HOLD),
+            sample_uniform(ttab, TT_LAT_V, t0, tdt, t, EXTRAP_ZERO),
+            sample_uniform(ttab, TT_VER, t0, tdt, t, EXTRAP_HOLD),
+            sample_uniform(ttab, TT_VER_V, t0, tdt, t, EXTRAP_ZERO))
+
+
+@inline_kernel
 def shaking_at_wheelset(par, ttab, t, j, shared):
-    """The shaking under wheelset j at time t: ``shared`` (lateral, its rate, vertical, its
-    rate at t, every wheelset's) unless its shaking is delayed (par[P_DELAY0 + j], a wave
-    passing along the track), then the table's at t less the delay."""
+    """The shaking under wheelset j at time t: ``shared`` (``shaking`` at t, every
+    wheelset's) unless its shaking is delayed (par[P_DELAY0 + j], a wave passing along the
+    track), then the table's at t less the delay."""
     delay = par[P_DELAY0 + j]
     if delay == 0.0:
         return shared
-    t0 = par[P_T_T0]
-    tdt = par[P_T_DT]
-    tj = t - delay
-    return (sample_uniform(ttab, TT_LAT, t0, tdt, tj, EXTRAP_HOLD),
-            sample_uniform(ttab, TT_LAT_V, t0, tdt, tj, EXTRAP_ZERO),
-            sample_uniform(ttab, TT_VER, t0, tdt, tj, EXTRAP_HOLD),
-            sample_uniform(ttab, TT_VER_V, t0, tdt, tj, EXTRAP_ZERO))
+    return shaking(par, ttab, t - delay)
 
 
 @kernel
@@ -266,12 +271,7 @@ def car_forces(t, y, par, ps, geo, ctab, ttab, xtab, body_ref, body_dof, el_i, e
         gen[d] = 0.0
     body_frames(y, body_ref, body_dof, frames)
     suspension_forces(frames, body_dof, el_i, el_f, gen, ext_buf)
-    t0 = par[P_T_T0]
-    tdt = par[P_T_DT]
-    lat = sample_uniform(ttab, TT_LAT, t0, tdt, t, EXTRAP_HOLD)
-    lat_v = sample_uniform(ttab, TT_LAT_V, t0, tdt, t, EXTRAP_ZERO)
-    ver = sample_uniform(ttab, TT_VER, t0, tdt, t, EXTRAP_HOLD)
-    ver_v = sample_uniform(ttab, TT_VER_V, t0, tdt, t, EXTRAP_ZERO)
+    lat, lat_v, ver, ver_v = shaking(par, ttab, t)
     nt_iters = 0
     table_flag = 0
     for j in range(N_WHEELSET):
@@ -350,12 +350,7 @@ def stable_substeps(t, y, par, ps, geo, ctab, ttab, xtab, minv, work, row, grid,
     RK_REAL_LIMIT (at least 1, at most MAX_SUBSTEPS). ``work`` rows are restored as they
     were; ``row`` (N_WORK) and ``grid`` are arrays to work in."""
     lam = 0.0
-    t0 = par[P_T_T0]
-    tdt = par[P_T_DT]
-    lat = sample_uniform(ttab, TT_LAT, t0, tdt, t, EXTRAP_HOLD)
-    lat_v = sample_uniform(ttab, TT_LAT_V, t0, tdt, t, EXTRAP_ZERO)
-    ver = sample_uniform(ttab, TT_VER, t0, tdt, t, EXTRAP_HOLD)
-    ver_v = sample_uniform(ttab, TT_VER_V, t0, tdt, t, EXTRAP_ZERO)
+    lat, lat_v, ver, ver_v = shaking(par, ttab, t)
     for j in range(N_WHEELSET):
         if resolved_by_coarse_step(work, 2 * j) and resolved_by_coarse_step(work, 2 * j + 1):
             continue

@@ -16,7 +16,7 @@ from derail.errors import InputError, finite_number
 from derail.kernels import layout as L
 from derail.run.assembly import Model, build_model, with_statics
 from derail.run.result import wheel_label
-from derail.run.simulate import _integrate, car_result
+from derail.run.simulate import _integrate, _side_lift_note, car_result
 from derail.track.excitation import passage_delays
 from derail.vehicle.couplers import TrainSpec, check_cars, joint_elements, load_train
 
@@ -152,18 +152,19 @@ def simulate_train(scenario, cars: int | None = None, train="shinkansen_3car", *
     derailed = run.status == L.STATUS_DERAILED
     wheel = int(run.info[L.I_WHEEL]) if derailed else -1
     car_of = wheel // L.N_WHEEL if derailed else -1
-    results = [car_result(m, _car_run(run, c, car_of), y[c * L.N_STATE:(c + 1) * L.N_STATE],
-                          t_end, wall) for c, m in enumerate(tm.cars)]
+    runs = [_car_run(run, c, car_of) for c in range(len(tm.cars))]
+    results = [car_result(m, r, y[c * L.N_STATE:(c + 1) * L.N_STATE], t_end, wall)
+               for c, (m, r) in enumerate(zip(tm.cars, runs, strict=True))]
     if derailed:
         local = wheel % L.N_WHEEL
         message = results[car_of].message.replace(
             f"of {wheel_label(local)}", f"of {car_wheel_label(car_of + 1, local)}", 1)
+    elif run.status != L.STATUS_DONE:  # diverged, or off the tables: the run says how
+        message = f"{len(tm.cars)} cars: {results[0].message}"
     else:
-        rocked = [f"car {c + 1}: {res.message.split('; ', 1)[1]}"
-                  for c, res in enumerate(results) if "; " in res.message]
-        message = (f"{len(tm.cars)} cars: " + results[0].message.split("; ", 1)[0].replace(
-            "without derailment", "without derailment of any car", 1)
-                   + "".join(f"; {note}" for note in rocked))
+        message = (f"{len(tm.cars)} cars: completed {t_end:g} s without derailment of any car"
+                   + "".join(f"; car {c + 1}: {_side_lift_note(r.info)} and landed"
+                             for c, r in enumerate(runs) if L.rocked(r.info)))
     return TrainResult(cars=results, derailed=derailed, derail_car=car_of + 1 if derailed else 0,
                        derail_wheel=wheel % L.N_WHEEL if derailed else -1,
                        derail_mode=results[car_of].derail_mode if derailed else "",
