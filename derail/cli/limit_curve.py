@@ -15,8 +15,13 @@ from ._app import app
 from .util import (
     CREEP_HELP,
     ApparentVelocity,
+    CarDelay,
+    CarPhase,
+    Cars,
+    Joints,
     Scheduler,
     StartOver,
+    TrainName,
     Workers,
     _amplitudes,
     _curve_label,
@@ -29,6 +34,7 @@ from .util import (
     note_first_compile,
     passing,
     quick_alone,
+    train_of_flags,
     use_scheduler,
 )
 
@@ -51,6 +57,11 @@ def limit_curve_cmd(
     vertical_ratio: Annotated[float, typer.Option(help="vertical shaking as a share of the "
                                                       "lateral amplitude")] = 0.0,
     apparent_velocity: ApparentVelocity = None,
+    cars: Cars = None,
+    train: TrainName = None,
+    joints: Joints = True,
+    car_phase: CarPhase = None,
+    car_delay: CarDelay = None,
     vehicle: Annotated[str, typer.Option(help="vehicle name or TOML file")] = "shinkansen",
     wheel: Annotated[str, typer.Option(help="wheel profile")] = "shinkansen",
     rail: Annotated[str, typer.Option(help="rail profile")] = "jis60",
@@ -107,7 +118,8 @@ def limit_curve_cmd(
             check_monotonic=not quick, search=search, chain=chain, qp_limit=qp_limit,
             scan_step_m=scan_step, scan_margin=scan_margin,
             scenario={"vehicle": {"name": vehicle},
-                      "track": {"wheel": wheel, "rail": rail}, **passing(apparent_velocity)})
+                      "track": {"wheel": wheel, "rail": rail}, **passing(apparent_velocity)},
+            train=train_of_flags(cars, train, joints, car_phase, car_delay))
         # every input is checked before any output, progress bar or run
         opts = opts.validated()
         if workers is not None and workers < 1:
@@ -124,8 +136,9 @@ def limit_curve_cmd(
                                   _curve_title(vehicle, wheel, rail, wave, speed, opts))
         wall = _t.perf_counter() - t0
     if as_json:
-        _echo_json({k: [p[k] for p in points] for k in ("frequency_hz", "limit_amplitude_m",
-                                                         "mode", "rocking")})
+        _echo_json({**{k: [p[k] for p in points] for k in ("frequency_hz", "limit_amplitude_m",
+                                                            "mode", "rocking")},
+                    "wheel": [p.wheel_name or None for p in points]})
         return
     _curve_table(points)
     more = (f" (all {len(whole)} points of the file: {len(whole) - len(points)} from earlier "

@@ -15,8 +15,12 @@ from derail.io import write_csv
 from ._app import app
 from .util import (
     ApparentVelocity,
+    CarDelay,
+    Cars,
+    Joints,
     Scheduler,
     StartOver,
+    TrainName,
     Workers,
     _CurveProgress,
     _echo_json,
@@ -24,6 +28,7 @@ from .util import (
     _wheel_short,
     command_errors,
     passing,
+    train_of_flags,
     use_scheduler,
 )
 
@@ -39,11 +44,12 @@ def _polarities(text: str):
     return table[text]
 
 
-def _label(i) -> str:
-    """The wheel as the paper counts it ("wheelset 2 right"), '' for none."""
-    from derail.run.result import WHEEL_LABELS
+def _label(p) -> str:
+    """A point's wheel as the paper counts it ("wheelset 2 right", in a train "car 3,
+    wheelset 2 right"), '' for none."""
+    from derail.kernels.layout import wheel_name
 
-    return WHEEL_LABELS[i] if 0 <= i < len(WHEEL_LABELS) else ""
+    return wheel_name(p["wheel"], p.get("car", 0))
 
 
 def _records(record, vertical) -> str:
@@ -68,6 +74,10 @@ def record_limit_cmd(
     structure_damping: Annotated[float, typer.Option(help="its damping ratio")] = 0.05,
     guard: Annotated[bool, typer.Option(help="with the anti-derailment guard")] = False,
     apparent_velocity: ApparentVelocity = None,
+    cars: Cars = None,
+    train: TrainName = None,
+    joints: Joints = True,
+    car_delay: CarDelay = None,
     vehicle: Annotated[str, typer.Option(help="vehicle name or TOML file")] = "shinkansen",
     workers: Workers = None,
     out: Annotated[Path, typer.Option("-o", "--out", help="output folder")] = (
@@ -94,14 +104,16 @@ def record_limit_cmd(
                           structure_period_s=structure_period,
                           structure_damping=structure_damping, guard=guard,
                           scenario={"vehicle": {"name": vehicle},
-                                    **passing(apparent_velocity)}).validated()
+                                    **passing(apparent_velocity)},
+                          train=train_of_flags(cars, train, joints, car_delay=car_delay)
+                          ).validated()
         pols = _polarities(polarity)
         res = record_limit(o, pols, files[0], workers=workers, fresh=overwrite)
         pts = res.points
         write_csv(files[1], ["polarity", "critical_scale", "mode", "rocking", "wheel",
                              "time_s", "runs"],
                   ([p["polarity"], f"{p['critical_scale']:.6g}", p["mode"],
-                    int(bool(p.get("rocking"))), _label(p["wheel"]), f"{p['time_s']:.4f}",
+                    int(bool(p.get("rocking"))), _label(p), f"{p['time_s']:.4f}",
                     0 if "mirror image" in p["note"] else len(p["runs"])] for p in pts))
         responses = critical_runs(o, pts, workers=workers)  # the vehicle's response
         record_limit_figure(_ground(o), pts, files[2], responses=responses,
@@ -116,13 +128,14 @@ def record_limit_cmd(
                         p["critical_scale"]) else None for p in pts],
                     "mode": [p["mode"] for p in pts],
                     "rocking": [bool(p.get("rocking")) for p in pts],
-                    "wheel": [_label(p["wheel"]) or None for p in pts],
+                    "wheel": [_label(p) or None for p in pts],
                     "time_s": [p["time_s"] if p["mode"] else None for p in pts]})
         return
     for p in pts:
         image = "mirror image" in p["note"]
         typer.echo(f"polarity {p['polarity']:+d}: critical scale {p['critical_scale']:.3g} "
-                   f"({p['mode'] or p['note']}, wheel {_wheel_short(p['wheel'])}, "
+                   f"({p['mode'] or p['note']}, wheel "
+                   f"{_wheel_short(p['wheel'], p.get('car', 0))}, "
                    f"t = {p['time_s']:.2f} s, "
                    + (f"the mirror image of polarity {-p['polarity']:+d}: car and track are "
                       "mirror-symmetric)" if image else f"{len(p['runs'])} runs)"))
@@ -174,7 +187,7 @@ def safety_diagram_cmd(
                   ["period_s", "polarity", "critical_scale", "mode", "rocking", "wheel",
                    "time_s", "ground_pga_m_s2", "deck_pga_m_s2"],
                   ([p["period_s"], p["polarity"], f"{p['critical_scale']:.6g}", p["mode"],
-                    int(bool(p.get("rocking"))), _label(p["wheel"]), f"{p['time_s']:.4f}",
+                    int(bool(p.get("rocking"))), _label(p), f"{p['time_s']:.4f}",
                     f"{p['ground_pga_m_s2']:.5g}", f"{p['deck_pga_m_s2']:.5g}"] for p in pts))
         safety_diagram_figure(pts, out / "safety_diagram.png",
                               title=f"running-safety diagram: {_records(record, vertical)},"

@@ -12,7 +12,7 @@ from typing import Annotated
 
 import typer
 
-from derail.errors import DerailError
+from derail.errors import DerailError, InputError
 
 CREEP_HELP = ("creep forces in the vehicle: fastsim (Kalker's FASTSIM with blended "
               "flexibilities, closest to exact theory) | paper (the paper's direct variant, "
@@ -245,12 +245,13 @@ class _CurveProgress:
         return False
 
 
-def _wheel_short(i) -> str:
-    """'2R': the right wheel of wheelset 2 (counted from 1, front first), '' for none."""
+def _wheel_short(i, car=0) -> str:
+    """'2R': the right wheel of wheelset 2 (counted from 1, front first), in a train '3:2R'
+    (car 3), '-' for none."""
     i = int(i)
     if i < 0:
         return "-"
-    return f"{i // 2 + 1}{'R' if i % 2 == 0 else 'L'}"
+    return f"{f'{car}:' if car else ''}{i // 2 + 1}{'R' if i % 2 == 0 else 'L'}"
 
 
 def _curve_table(points) -> None:
@@ -264,7 +265,8 @@ def _curve_table(points) -> None:
                                          ("non-monotonic", p["non_monotonic"])) if on)
         flag = f"  {flag}" if flag else ""
         typer.echo(f"{p['frequency_hz']:7.3g} {p['limit_amplitude_m'] * 1e3:10.1f} "
-                   f"{p['mode']:>11} {_wheel_short(p['wheel']):>5} {p['time_s']:6.2f} "
+                   f"{p['mode']:>11} {_wheel_short(p['wheel'], p.get('car', 0)):>5} "
+                   f"{p['time_s']:6.2f} "
                    f"{p['max_q_over_p']:5.2f} {p.get('max_q_over_p_15ms', float('nan')):8.2f} "
                    f"{p.get('max_unloading', float('nan')):6.2f} "
                    f"{p['max_lift_m'] * 1e3:9.1f} {len(p['runs']):4d}{flag}")
@@ -288,6 +290,44 @@ ApparentVelocity = Annotated[float | None, typer.Option(
     help="shake as a wave passing along the track at this velocity relative to the car "
          "[m/s]: it reaches the front wheelset first (negative: the rear one), each behind "
          "later by its distance over the velocity (default: every wheelset at once)")]
+
+
+Cars = Annotated[int | None, typer.Option(
+    help="a train of this many of the car, joined by --train's couplers and inter-car "
+         "dampers (docs/trains.md); its wheels named by car (default: the car alone)")]
+TrainName = Annotated[str | None, typer.Option(
+    "--train", metavar="NAME|FILE", help="train file or bundled name (default "
+                                        "shinkansen_3car: its cars unless --cars)")]
+Joints = Annotated[bool, typer.Option(
+    "--joints/--no-joints", help="a train's cars joined by its couplers and inter-car dampers "
+                                 "(--no-joints: by nothing, each car alone)")]
+CarPhase = Annotated[str | None, typer.Option(
+    metavar="DEG,DEG,...", help="each car's phase of the periodic wave [deg], front first "
+                                "(RTRI's anti-phase middle car: 0,180,0)")]
+CarDelay = Annotated[str | None, typer.Option(
+    metavar="S,S,...", help="each car's delay of the shaking [s], front first")]
+
+
+def per_car_list(text: str | None, flag: str, unit: str) -> list | None:
+    """A comma list of numbers of a per-car flag (``--car-phase 0,180,0``), or an InputError
+    naming the flag."""
+    if text is None:
+        return None
+    try:
+        return [float(x) for x in str(text).split(",")]
+    except ValueError:
+        raise InputError(f"{flag} must be {unit}, one per car, comma separated, got "
+                         f"{text!r}") from None
+
+
+def train_of_flags(cars, train, joints=True, car_phase=None, car_delay=None) -> dict | None:
+    """A study's train (``CurveOptions.train``) from the flags: None (the car alone) unless
+    --cars, --train, --no-joints, --car-phase or --car-delay is given."""
+    if cars is None and train is None and joints and car_phase is None and car_delay is None:
+        return None
+    return {"cars": cars, "train": train or "shinkansen_3car", "joints": joints,
+            "car_phase_deg": per_car_list(car_phase, "--car-phase", "degrees"),
+            "car_delay_s": per_car_list(car_delay, "--car-delay", "seconds")}
 
 
 def passing(apparent_velocity: float | None) -> dict:

@@ -21,24 +21,30 @@ WHEEL_NAMES = tuple(f"wheelset {j + 1} {side}" for j in range(N_WHEELSET)
                     for side in ("right", "left"))
 
 
-def wheel_name(index) -> str:
-    """"wheelset 4 right" for array index 6 ("" for -1, none)."""
+def wheel_name(index, car=0) -> str:
+    """"wheelset 4 right" for array index 6 ("" for -1, none); with ``car`` (counted from 1:
+    a train's car) "car 3, wheelset 4 right"."""
     i = int(index)
-    return WHEEL_NAMES[i] if 0 <= i < len(WHEEL_NAMES) else ""
+    if not 0 <= i < len(WHEEL_NAMES):
+        return ""
+    return f"car {int(car)}, {WHEEL_NAMES[i]}" if car else WHEEL_NAMES[i]
 
 
 def wheel_of_name(name) -> int:
-    """The array index of a wheel's name ("wheelset 4 right" -> 6; "" -> -1); an index is
-    taken as it is."""
+    """The array index of a wheel's name ("wheelset 4 right" -> 6, its car's own index for
+    "car 3, wheelset 4 right"; "" -> -1); an index is taken as it is."""
     if isinstance(name, int) and not isinstance(name, bool):
         return name
     if name == "" or name is None:
         return -1
+    text = str(name)
+    if text.startswith("car ") and ", " in text:
+        text = text.split(", ", 1)[1]
     try:
-        return WHEEL_NAMES.index(str(name))
+        return WHEEL_NAMES.index(text)
     except ValueError:
         raise ValueError(f"no wheel named {name!r} (wheelset 1-{N_WHEELSET} right or "
-                         "left)") from None
+                         "left, after 'car N, ' in a train)") from None
 
 
 N_TRUCK = 2

@@ -30,6 +30,7 @@ class TrainModel:
     spec: TrainSpec
     args: tuple
     labels: list
+    passing: np.ndarray  # each wheelset's delay by the passing wave alone [s], car by car
 
     @property
     def y_static(self) -> np.ndarray:
@@ -44,6 +45,7 @@ class TrainResult:
     the train's outcome, its first derailment named by car and wheel."""
 
     cars: list
+    status: int  # the train's (layout.STATUS_*): a car that did not derail stopped with it
     derailed: bool
     derail_car: int
     derail_wheel: int
@@ -66,28 +68,70 @@ def _refuse_what_a_train_lacks(model: Model) -> None:
                          "scenario's [external]")
 
 
-def car_delays(model: Model, n: int, car_delay_s=None, car_phase_deg=None) -> np.ndarray:
-    """Each car's own delay of the shaking [s]: ``car_delay_s`` as given, or ``car_phase_deg``
-    of the scenario's periodic lateral wave (sine or artificial: phase / 360 / frequency; a
-    car in anti-phase, 180 deg, shakes half a period later); zeros for neither."""
-    if car_delay_s is not None and car_phase_deg is not None:
-        raise InputError("give each car's shaking a delay (car_delay_s) or a phase "
-                         "(car_phase_deg), not both")
-    given, name = ((car_delay_s, "car_delay_s") if car_delay_s is not None
-                   else (car_phase_deg, "car_phase_deg"))
-    if given is None:
-        return np.zeros(n)
+def per_car(given, n: int, name: str) -> list:
+    """``given`` checked as ``n`` numbers >= 0, one per car (front first), as floats."""
     if (isinstance(given, str | bytes) or not hasattr(given, "__len__") or len(given) != n
             or not all(finite_number(v) and v >= 0 for v in given)):
         raise InputError(f"`{name}` must be {n} numbers >= 0, one per car (front first), got "
                          f"{given!r}")
-    out = np.array([float(v) for v in given])
-    if name == "car_phase_deg":
+    return [float(v) for v in given]
+
+
+def car_delays(model: Model, n: int, car_delay_s=None, car_phase_deg=None,
+               frequency_hz=None) -> np.ndarray:
+    """Each car's own delay of the shaking [s]: ``car_delay_s`` as given, or ``car_phase_deg``
+    of the periodic lateral wave of ``frequency_hz`` (default: the scenario's sine or
+    artificial wave's; phase / 360 / frequency: a car in anti-phase, 180 deg, shakes half a
+    period later); zeros for neither."""
+    if car_delay_s is not None and car_phase_deg is not None:
+        raise InputError("give each car's shaking a delay (car_delay_s) or a phase "
+                         "(car_phase_deg), not both")
+    if car_delay_s is not None:
+        return np.array(per_car(car_delay_s, n, "car_delay_s"))
+    if car_phase_deg is None:
+        return np.zeros(n)
+    out = np.array(per_car(car_phase_deg, n, "car_phase_deg"))
+    if frequency_hz is None:
         lat = model.scenario.data["excitation"].get("lateral") or {}
         if lat.get("type") not in ("sine", "artificial"):
             raise InputError("a car's phase is of a periodic wave (excitation.lateral.type "
                              "sine or artificial); give a record's cars delays (car_delay_s)")
-        out = out / 360.0 / float(lat["frequency"])
+        frequency_hz = float(lat["frequency"])
+    return out / 360.0 / float(frequency_hz)
+
+
+#: what a study's train holds (``check_train``): the fields and their defaults
+TRAIN_FIELDS = {"cars": None, "train": "shinkansen_3car", "joints": True,
+                "car_phase_deg": None, "car_delay_s": None}
+
+
+def check_train(given, where: str = "train") -> dict | None:
+    """A study's train (``CurveOptions.train``, ``RecordOptions.train``) checked and filled in:
+    None (the car alone), or {"cars": N (None: the train file's), "train": the train file or
+    name, "joints": bool, "car_phase_deg" or "car_delay_s": one number a car, or None}; an
+    InputError names the field. The train file is read to count its cars."""
+    if given is None:
+        return None
+    if not isinstance(given, dict):
+        raise InputError(f"`{where}` must be a table of {', '.join(TRAIN_FIELDS)}, got "
+                         f"{given!r}")
+    extra = sorted(set(given) - set(TRAIN_FIELDS))
+    if extra:
+        raise InputError(f"`{where}` has no field {', '.join(map(repr, extra))} (it takes "
+                         f"{', '.join(TRAIN_FIELDS)})")
+    out = {**TRAIN_FIELDS, **given}
+    if not isinstance(out["joints"], bool):
+        raise InputError(f"`{where}.joints` must be true or false, got {out['joints']!r}")
+    if out["cars"] is not None:
+        out["cars"] = check_cars(out["cars"], f"{where}.cars")
+    n = load_train(out["train"], out["cars"]).cars
+    if out["car_phase_deg"] is not None and out["car_delay_s"] is not None:
+        raise InputError(f"`{where}`: give each car's shaking a delay (car_delay_s) or a "
+                         "phase (car_phase_deg), not both")
+    for name in ("car_phase_deg", "car_delay_s"):
+        if out[name] is not None:
+            out[name] = per_car(out[name], n, f"{where}.{name}")
+    out["train"] = str(out["train"])
     return out
 
 
@@ -105,8 +149,8 @@ def build_train(scenario, cars: int | None = None, train="shinkansen_3car",
     _refuse_what_a_train_lacks(base)
     offsets = base.par[L.P_L0:L.P_L0 + L.N_WHEELSET]
     along = np.concatenate([offsets + c * spec["car.length"] for c in range(n)])
-    delays = passage_delays(along, base.scenario.data["excitation"].get("apparent_velocity"))
-    delays = delays + np.repeat(car_delays(base, n, car_delay_s, car_phase_deg), L.N_WHEELSET)
+    wave = passage_delays(along, base.scenario.data["excitation"].get("apparent_velocity"))
+    delays = wave + np.repeat(car_delays(base, n, car_delay_s, car_phase_deg), L.N_WHEELSET)
     models = []
     for c in range(n):
         par = base.par.copy()
@@ -124,7 +168,25 @@ def build_train(scenario, cars: int | None = None, train="shinkansen_3car",
     args = (par, ps, base.geo, base.ctab, base.ttab, base.xtab, body_ref, body_dof, minv, grav,
             ext0, ext1, el_i, el_f, cp_i, np.ascontiguousarray(cp_f),
             np.ascontiguousarray(cp_dof))
-    return TrainModel(cars=models, spec=spec, args=args, labels=labels)
+    return TrainModel(cars=models, spec=spec, args=args, labels=labels,
+                      passing=wave)
+
+
+def shaken(tm: TrainModel, ttab: np.ndarray, t0: float, dt: float,
+           car_delay_s=None) -> TrainModel:
+    """The train with another track-motion table (``ttab`` from ``t0`` every ``dt`` [s]) and
+    each car's own delay ``car_delay_s`` [s] (None: none) on top of the passing wave: what a
+    study swaps in per run (the train's statics do not depend on the shaking)."""
+    n = len(tm.cars)
+    extra = np.zeros(n) if car_delay_s is None else np.asarray(car_delay_s, dtype=float)
+    delays = (tm.passing + np.repeat(extra, L.N_WHEELSET)).reshape(n, L.N_WHEELSET)
+    par = tm.args[0].copy()
+    par[:, L.P_T_T0] = t0
+    par[:, L.P_T_DT] = dt
+    par[:, L.P_DELAY0:L.P_DELAY0 + L.N_WHEELSET] = delays
+    cars = [dataclasses.replace(m, par=par[c].copy(), ttab=ttab) for c, m in enumerate(tm.cars)]
+    args = (par, tm.args[1], tm.args[2], tm.args[3], ttab) + tm.args[5:]
+    return dataclasses.replace(tm, cars=cars, args=args)
 
 
 def car_wheel_label(car: int, wheel: int) -> str:
@@ -165,7 +227,8 @@ def simulate_train(scenario, cars: int | None = None, train="shinkansen_3car", *
         message = (f"{len(tm.cars)} cars: completed {t_end:g} s without derailment of any car"
                    + "".join(f"; car {c + 1}: {_side_lift_note(r.info)} and landed"
                              for c, r in enumerate(runs) if L.rocked(r.info)))
-    return TrainResult(cars=results, derailed=derailed, derail_car=car_of + 1 if derailed else 0,
+    return TrainResult(cars=results, status=int(run.status), derailed=derailed,
+                       derail_car=car_of + 1 if derailed else 0,
                        derail_wheel=wheel % L.N_WHEEL if derailed else -1,
                        derail_mode=results[car_of].derail_mode if derailed else "",
                        derail_time=float(run.info[L.I_TIME]) if derailed else float("nan"),

@@ -15,7 +15,7 @@ def test_limit_curve_cli_json_and_errors(tmp_path):
                               "--tol", "0.01", "--out", str(out), "--json"])
     assert res.exit_code == 0, res.output
     doc = json.loads(res.stdout)
-    assert set(doc) == {"frequency_hz", "limit_amplitude_m", "mode", "rocking"}
+    assert set(doc) == {"frequency_hz", "limit_amplitude_m", "mode", "rocking", "wheel"}
     assert all(isinstance(r, bool) for r in doc["rocking"])
     assert doc["frequency_hz"] == [1.0, 2.0] and all(a > 0 for a in doc["limit_amplitude_m"])
     for name in ("limit_curve.h5", "limit_curve.csv", "limit_curve.png"):
@@ -111,3 +111,24 @@ def test_a_passing_wave_is_a_flag_and_bad_velocities_are_refused(tmp_path):
         assert res.exit_code == 2, res.output
         assert words in res.stderr.strip().splitlines()[-1]
         assert not (tmp_path / "e").exists()
+
+
+def test_a_trains_limit_names_its_wheel_with_its_car(tmp_path):
+    """--cars 3: the derailing wheel named with its car in the JSON and the CSV (one grid run
+    of 200 mm at 1.5 Hz: far past the car's 130 mm limit, the paper's 80 mm); a bad phase or
+    a plane model's train are refused by their flags."""
+    out = tmp_path / "train"
+    res = runner.invoke(app, ["limit-curve", "--cars", "3", "--frequencies", "1.5", "--grid",
+                              "0.2", "--out", str(out), "--json"])
+    assert res.exit_code == 0, res.output
+    doc = json.loads(res.stdout)
+    assert doc["limit_amplitude_m"] == [0.2] and doc["wheel"][0].startswith("car ")
+    assert ", wheelset " in (out / "limit_curve.csv").read_text()
+    for args, words in ((["--car-phase", "0,half,0"], "--car-phase must be degrees"),
+                        (["--car-phase", "0,180"], "3 numbers >= 0, one per car"),
+                        (["--cars", "3", "--model", "9dof"], "a train runs the 39dof model"),
+                        (["--cars", "40"], "cars must be an integer from 1 to 16")):
+        res = runner.invoke(app, ["limit-curve", "--frequencies", "1.5", *args, "--out",
+                                  str(tmp_path / "e")])
+        assert res.exit_code == 2, res.output
+        assert words in res.stderr.strip().splitlines()[-1]

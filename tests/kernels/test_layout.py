@@ -125,3 +125,12 @@ def test_trajectory_file_labels_the_kernel_parameters(tmp_path):
         assert h["state"].attrs["state_names"][L.wheelset_dof(1, L.WS_YAW)] == "wheelset2_yaw"
         assert h["state/wheelset2_yaw"].attrs["units"] == "rad"
     assert read_result(path).parameters["par"]["y_tip"] == res.parameters["y_tip_m"]
+
+
+def test_a_wheel_is_named_with_its_car_in_a_train():
+    assert L.wheel_name(6) == "wheelset 4 right" and L.wheel_name(-1, car=2) == ""
+    assert L.wheel_name(6, car=3) == "car 3, wheelset 4 right"
+    assert L.wheel_of_name("car 3, wheelset 4 right") == 6 == L.wheel_of_name(
+        "wheelset 4 right")
+    with pytest.raises(ValueError, match="no wheel named"):
+        L.wheel_of_name("car 3, wheelset 5 right")

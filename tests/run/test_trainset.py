@@ -124,3 +124,50 @@ def test_a_train_that_stays_on_says_which_cars_rocked():
     assert kobe.message.startswith("3 cars: completed 15 s without derailment of any car; "
                                    "car 1: the right side rocked")
     assert "; car 3: the right side rocked" in kobe.message
+
+
+def test_a_study_swaps_a_trains_shaking_as_a_new_train_would_take_it():
+    """``shaken``: another wave and each car's delay on the built train give the arrays a
+    train built with them has (the studies build the train once and swap per run)."""
+    from derail.run.trainset import shaken
+    from derail.track import excitation as ex
+
+    sc = {**SC, "excitation": {**SC["excitation"], "apparent_velocity": 250.0}}
+    built = build_train(sc, cars=3, car_delay_s=[0.0, 0.2, 0.0])
+    plain = build_train(sc, cars=3)
+    t0, dt, ttab = built.cars[0].par[L.P_T_T0], built.cars[0].par[L.P_T_DT], built.args[4]
+    swapped = shaken(plain, ttab, t0, dt, [0.0, 0.2, 0.0])
+    np.testing.assert_array_equal(swapped.args[0], built.args[0])
+    for c in range(3):
+        np.testing.assert_array_equal(swapped.cars[c].par, built.cars[c].par)
+    t1, dt1, other = ex.time_table(ex.sine(0.05, 1.0, 3.0, 1e-3, 0.3), None, 1e-3, 3.0)
+    moved = shaken(plain, other, t1, dt1)
+    assert moved.args[4] is other and moved.cars[2].ttab is other
+    np.testing.assert_array_equal(moved.args[0][:, L.P_DELAY0:L.P_DELAY0 + 4],
+                                  plain.args[0][:, L.P_DELAY0:L.P_DELAY0 + 4])
+    assert (moved.args[0][:, L.P_T_DT] == dt1).all()
+
+
+@pytest.mark.parametrize(("given", "match"), [
+    ([3], "must be a table"),
+    ({"cars": 3, "couplers": 1}, "no field 'couplers'"),
+    ({"cars": 0}, "train.cars must be an integer from 1 to 16"),
+    ({"joints": "yes"}, "train.joints` must be true or false"),
+    ({"cars": 3, "car_phase_deg": [0, 180]}, "train.car_phase_deg` must be 3 numbers"),
+    ({"car_phase_deg": [0, 1, 0], "car_delay_s": [0, 0, 0]}, "not both"),
+    ({"train": "no_such_train"}, "no_such_train"),
+])
+def test_a_studys_train_is_checked_field_by_field(given, match):
+    from derail.run.trainset import check_train
+
+    with pytest.raises(InputError, match=match):
+        check_train(given)
+
+
+def test_a_studys_train_is_filled_in_from_its_file():
+    from derail.run.trainset import check_train
+
+    assert check_train(None) is None
+    t = check_train({"car_phase_deg": [0, 180, 0]})  # the bundled train has three cars
+    assert t == {"cars": None, "train": "shinkansen_3car", "joints": True,
+                 "car_phase_deg": [0.0, 180.0, 0.0], "car_delay_s": None}

@@ -68,7 +68,7 @@ def unproven(p: CurvePoint, opts) -> str | None:
     if not any(abs(a - lim) <= eps for a in derailing):
         return f"{f}: no derailing run at the stored limit"
     at = next(r for r in p.runs if r.derailed and abs(r.amplitude_m - lim) <= eps)
-    for name in ("mode", "wheel", "rocking") + POINT_FROM_RUN:  # the point is its run's
+    for name in ("mode", "wheel", "car", "rocking") + POINT_FROM_RUN:  # the point is its run's
         mine, its = p[name], at[name]
         if not (mine == its or (isinstance(mine, float) and isinstance(its, float)
                                 and math.isnan(mine) and math.isnan(its))):
@@ -172,12 +172,12 @@ def read_curve(path) -> CurveResult:
 
 
 def to_csv(points, path) -> None:
-    """The curve as a table; the wheel as the paper counts it ("wheelset 2 right")."""
-    from derail.run.result import WHEEL_LABELS
+    """The curve as a table; the wheel as the paper counts it ("wheelset 2 right", in a
+    train "car 3, wheelset 2 right")."""
+    from derail.kernels.layout import wheel_name
 
     def wheel(p):
-        w = int(p["wheel"])
-        return WHEEL_LABELS[w] if 0 <= w < len(WHEEL_LABELS) else ""
+        return wheel_name(p["wheel"], p.get("car", 0))
 
     write_csv(path, ("frequency_hz", "limit_amplitude_m", "mode", "rocking", "wheel")
               + POINT_FROM_RUN + ("non_monotonic",),

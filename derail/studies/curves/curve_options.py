@@ -113,6 +113,9 @@ class CurveOptions:
     #: what a point's limit is of: the derailment, or (``containment``) a wheelset passing the
     #: scenario's track.containment_offset within solver.after_derailment of its derailment
     limit: str = "derailment"
+    #: a train of cars in place of the car alone (``derail.run.trainset.check_train``: cars,
+    #: train file, joints, each car's phase or delay); None: the car alone
+    train: dict | None = None
 
     def run_duration(self, f: float) -> float:
         """Simulated time of a run at f [Hz]: the lead-in, the wave's five cycles, the settle."""
@@ -205,6 +208,16 @@ class CurveOptions:
             raise InputError(f"`limit` must be one of {', '.join(LIMITS)}, got {self.limit!r}")
         if self.limit == "containment":
             _check_containment(self)
+        if self.train is not None:
+            from derail.run.trainset import check_train
+
+            if self.model != "39dof":
+                raise InputError(f"a train runs the 39dof model (the {self.model} model is "
+                                 "one car's plane); drop `train` or use `model` 39dof")
+            if self.limit == "containment":
+                raise InputError("a train stops at its first derailment for now: its "
+                                 "containment is not computed; drop `train` or `limit`")
+            new["train"] = check_train(self.train)
         if self.grid_amplitudes is not None:
             a = [float(x) for x in self.grid_amplitudes]
             if not a or any(x < 0 for x in a):
@@ -221,6 +234,8 @@ class CurveOptions:
         """The options as a plain dict, less the frequencies (a curve grows by frequencies)."""
         d = dataclasses.asdict(self)
         d.pop("frequencies")
+        if d["train"] is None:  # a car alone keys as it did before trains
+            d.pop("train")
         return d
 
 

@@ -7,9 +7,11 @@ point with a hole. ``record["field"]`` and ``record.get("field")`` read a field 
 ``record.field`` does (the JSON a store writes and ``--json`` prints has the same names).
 
 ``wheel`` is the wheel's array index in memory (2 (wheelset - 1) + 0 right / 1 left, -1 for
-none: the kernels' order); every plain form a reader sees (``to_dict``: the stores' JSON,
-``--json``) names it as the paper counts, "wheelset 4 right" ("" for none), and ``from_dict``
-reads the name back. ``wheel_name`` gives the name of a record's wheel."""
+none: the kernels' order), in its car ``car`` (counted from 1 in a train, front first; 0 for a
+car run alone); every plain form a reader sees (``to_dict``: the stores' JSON, ``--json``)
+names it as the paper counts, "wheelset 4 right" or in a train "car 3, wheelset 4 right" (""
+for none), and ``from_dict`` reads the name back. ``wheel_name`` gives the name of a record's
+wheel."""
 
 from __future__ import annotations
 
@@ -60,13 +62,14 @@ class PointRecord:
 
     def to_dict(self) -> dict:
         """The record as plain JSON (its wheel by name, its runs as dicts)."""
-        return {k: wheel_name(v) if k == "wheel" else _plain(v)
+        return {k: self.wheel_name if k == "wheel" else _plain(v)
                 for k, v in ((k, getattr(self, k)) for k in self.field_names())}
 
     @property
     def wheel_name(self) -> str:
-        """The wheel as the paper counts it, "wheelset 4 right" ("" for none)."""
-        return wheel_name(self.wheel)
+        """The wheel as the paper counts it, "wheelset 4 right", in a train "car 3, wheelset
+        4 right" ("" for none)."""
+        return wheel_name(self.wheel, getattr(self, "car", 0))
 
     @classmethod
     def from_dict(cls, d: dict):
@@ -121,6 +124,7 @@ class CurveRun(PointRecord):
     rocking: bool
     side_lift_m: float
     wall_s: float
+    car: int = 0  # the derailing wheel's car in a train (from 1), 0: a car alone or none
     margin_climb: float = NAN
     margin_roll: float = NAN
     margin_lift: float = NAN
@@ -150,6 +154,7 @@ class CurvePoint(PointRecord):
     mode_load: float = NAN
     max_lift_m: float = NAN
     side_lift_m: float = NAN
+    car: int = 0  # the car of ``wheel`` in a train (from 1), 0: a car alone or none
     RUN_TYPE: ClassVar[type] = CurveRun
 
 
@@ -166,6 +171,7 @@ class ScaleRun(PointRecord):
     rocking: bool
     time_s: float
     max_q_over_p: float
+    car: int = 0  # the derailing wheel's car in a train (from 1), 0: a car alone or none
     margin_climb: float = NAN
     margin_roll: float = NAN
     margin_lift: float = NAN
@@ -195,6 +201,7 @@ class ScalePoint(PointRecord):
     ground_pga_m_s2: float = NAN
     deck_pgd_m: float = NAN
     deck_pga_m_s2: float = NAN
+    car: int = 0  # the car of ``wheel`` in a train (from 1), 0: a car alone or none
     RUN_TYPE: ClassVar[type] = ScaleRun
 
 

@@ -36,7 +36,7 @@ def scale_unproven(p: ScalePoint, o: RecordOptions) -> str | None:
               None)
     if at is None:
         return f"{where}: no derailing run at the stored critical scale"
-    for name in ("mode", "wheel", "rocking", "time_s"):
+    for name in ("mode", "wheel", "car", "rocking", "time_s"):
         mine, its = p[name], at[name]
         if not (mine == its or (isinstance(mine, float) and math.isnan(mine)
                                 and math.isnan(its))):
@@ -52,7 +52,8 @@ def scale_unproven(p: ScalePoint, o: RecordOptions) -> str | None:
 SCALE_POINT_COLUMNS = (
     ("mode", "", "derailment mode at the critical scale (jumping, mounting, overturning; "
                  "empty: none)"),
-    ("wheel", "", "the derailing wheel, as the paper counts it (wheelset 1 at the front)"),
+    ("wheel", "", "the derailing wheel, as the paper counts it (wheelset 1 at the front; "
+               "in a train 'car 1, ...' at the front)"),
     ("time_s", "s", "time of the derailment in the critical run"),
     ("rocking", "1", "a whole side's lift preceded the derailment (1 yes, 0 no)"),
     ("ground_pga_m_s2", "m/s2", "the ground's peak acceleration at the critical scale"),
@@ -72,7 +73,7 @@ def scale_point_columns(h, points, axis, suffix: str = "", ground_pga=None) -> N
                   else p for p in points]
     for name, units, long_name in SCALE_POINT_COLUMNS:
         if name == "wheel":
-            vals = [L.wheel_name(p["wheel"]) for p in points]
+            vals = [L.wheel_name(p["wheel"], p.get("car", 0)) for p in points]
             hdf5_column(h, name + suffix, vals, axis, units, long_name)
         elif name == "mode":
             hdf5_column(h, name + suffix, [p["mode"] or "" for p in points], axis, units,

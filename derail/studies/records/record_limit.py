@@ -68,7 +68,8 @@ def critical_scale(run, polarity: int, o: RecordOptions, on_run=None,
 
         lo, hi, hi_r = bisect_edge(go, 0.0, o.scale_max, hi_r, o.tol)
     return ScalePoint(polarity=polarity, critical_scale=hi, safe_scale=lo, mode=hi_r.mode,
-                      rocking=hi_r.rocking, wheel=hi_r.wheel, time_s=hi_r.time_s, runs=runs)
+                      rocking=hi_r.rocking, wheel=hi_r.wheel, car=hi_r.car, time_s=hi_r.time_s,
+                      runs=runs)
 
 
 class _SafeAtMax(Exception):

@@ -73,6 +73,9 @@ class RecordOptions:
     #: margin: the bracket search on the grid k x tol steered by the safe runs' margins
     #: (derail.studies.engine.search); bisection: halve [0, scale_max] to tol
     search: str = "margin"
+    #: a train of cars in place of the car alone (``derail.run.trainset.check_train``: cars,
+    #: train file, joints, each car's delay); None: the car alone
+    train: dict | None = None
 
     def validated(self) -> RecordOptions:
         """The options checked (errors name the parameter), a bundled record's name made
@@ -104,14 +107,22 @@ class RecordOptions:
         check_structure(self.structure_period_s, self.structure_damping, "`structure_period_s`")
         if self.search not in ("margin", "bisection"):
             raise InputError(f"`search` must be margin or bisection, got {self.search!r}")
+        from derail.run.trainset import check_train
+
+        files["train"] = check_train(self.train)
+        if files["train"] and files["train"]["car_phase_deg"] is not None:
+            raise InputError("a record has no phase: give the cars of a record study delays "
+                             "(`train.car_delay_s`), not `train.car_phase_deg`")
         return dataclasses.replace(self, **files)  # a bundled record's name: its file
 
     def key(self) -> str:
         """A digest of the options (not of the files they name: ``provenance``)."""
         from derail import __version__
 
-        return digest(json.dumps([dataclasses.asdict(self), __version__], sort_keys=True,
-                                 default=str))
+        d = dataclasses.asdict(self)
+        if d["train"] is None:  # a car alone keys as it did before trains
+            d.pop("train")
+        return digest(json.dumps([d, __version__], sort_keys=True, default=str))
 
     def provenance(self) -> dict:
         """What the numbers depend on: the options, the record files, the vehicle, profiles

@@ -51,3 +51,19 @@ def test_fields_read_by_name_as_in_the_json():
         p["no_such_field"]
     assert list(p.keys()) == list(p.to_dict())
     assert dict(p.items())["runs"][0]["margin_climb"] == 1.2
+
+
+def test_a_trains_wheel_is_named_with_its_car_and_read_back():
+    """A train's point: "car 3, wheelset 2 left" in its JSON, its car and wheel read back; a
+    car alone's (car 0) keeps the name it had before trains; a store's point of before trains
+    (no car field) reads as the car alone's."""
+    p = CurvePoint(frequency_hz=2.0, limit_amplitude_m=0.07, mode="jumping", wheel=3, car=3,
+                   rocking=False, non_monotonic=False, method="margin",
+                   runs=[CurveRun(**RUN, car=3)])
+    d = json.loads(json.dumps(p.to_dict()))
+    assert d["wheel"] == "car 3, wheelset 2 left" and d["runs"][0]["wheel"] == d["wheel"]
+    back = CurvePoint.from_dict(d)
+    assert (back.wheel, back.car, back.runs[0].car) == (3, 3, 3)
+    assert _point().to_dict()["wheel"] == "wheelset 2 left"
+    old = {k: v for k, v in _point().to_dict().items() if k != "car"}
+    assert CurvePoint.from_dict(old).car == 0
