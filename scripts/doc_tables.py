@@ -30,6 +30,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "scripts"))
 import doc_tables_long  # noqa: E402
+import doc_tables_trains  # noqa: E402
 from doc_tables_long import _hz, derail_json  # noqa: E402  (the runs of a command, 1.0 Hz)
 
 DOCS = ROOT / "docs"
@@ -379,8 +380,8 @@ TABLES = {
 
 
 #: the tables whose commands take minutes to an hour (scripts/doc_tables_long.py)
-LONG = set(doc_tables_long.TABLES)
-TABLES |= doc_tables_long.TABLES
+LONG = set(doc_tables_long.TABLES) | set(doc_tables_trains.TABLES)
+TABLES |= doc_tables_long.TABLES | doc_tables_trains.TABLES
 
 #: tables of docs/ that quote no command's numbers (definitions, parameters and their
 #: sources, lists of checks and their tests), by page and header

@@ -57,11 +57,8 @@ def limit_curve_cmd(
     vertical_ratio: Annotated[float, typer.Option(help="vertical shaking as a share of the "
                                                       "lateral amplitude")] = 0.0,
     apparent_velocity: ApparentVelocity = None,
-    cars: Cars = None,
-    train: TrainName = None,
-    joints: Joints = True,
-    car_phase: CarPhase = None,
-    car_delay: CarDelay = None,
+    cars: Cars = None, train: TrainName = None, joints: Joints = True,
+    car_phase: CarPhase = None, car_delay: CarDelay = None,
     vehicle: Annotated[str, typer.Option(help="vehicle name or TOML file")] = "shinkansen",
     wheel: Annotated[str, typer.Option(help="wheel profile")] = "shinkansen",
     rail: Annotated[str, typer.Option(help="rail profile")] = "jis60",
@@ -112,14 +109,14 @@ def limit_curve_cmd(
         freqs = fields.parse_frequencies("1.0,1.5,2.0" if quick else frequencies)
         opts = CurveOptions(
             frequencies=freqs, amp_min_m=amp_min, amp_max_m=amp_max,
+            train=train_of_flags(cars, train, joints, car_phase, car_delay),
             tol_m=1e-2 if quick else tol, wave=wave, speed_kmh=speed, guard=guard,
             vertical_ratio=vertical_ratio, model=model, creep_method=creep_method,
             criterion=criterion, grid_amplitudes=_amplitudes(grid),
             check_monotonic=not quick, search=search, chain=chain, qp_limit=qp_limit,
             scan_step_m=scan_step, scan_margin=scan_margin,
             scenario={"vehicle": {"name": vehicle},
-                      "track": {"wheel": wheel, "rail": rail}, **passing(apparent_velocity)},
-            train=train_of_flags(cars, train, joints, car_phase, car_delay))
+                      "track": {"wheel": wheel, "rail": rail}, **passing(apparent_velocity)})
         # every input is checked before any output, progress bar or run
         opts = opts.validated()
         if workers is not None and workers < 1:
@@ -192,5 +189,6 @@ def _curve_title(vehicle, wheel, rail, wave, speed, opts) -> str:
     wheels = "" if wheel == vehicle else f" with {profile_label(wheel)} wheels"
     v = ((opts.scenario or {}).get("excitation") or {}).get("apparent_velocity")
     passing = "" if v is None else f" passing at {v:g} m/s"
+    sep = "\n" if opts.train else " "  # a train's cars and phases on a line of their own
     return (f"derailment limit: {car} car{wheels} on {profile_label(rail)} rail, {wave} "
-            f"wave{passing} at {speed:g} km/h, {model}")
+            f"wave{passing} at {speed:g} km/h,{sep}{model}")

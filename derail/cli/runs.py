@@ -15,6 +15,9 @@ from ._app import app
 from .util import (
     CREEP_HELP,
     RUN_INTERRUPTED,
+    CarPhase,
+    Cars,
+    TrainName,
     _echo_json,
     _fail,
     _parse_sets,
@@ -53,13 +56,9 @@ def run(
     guides: Annotated[bool | None, typer.Option(
         "--guides/--no-guides", help="L-shaped guides on the axle boxes (default: the "
                                      "scenario's guides.enabled)")] = None,
-    cars: Annotated[int, typer.Option(
-        help="a train of this many of the scenario's car, joined by --train's couplers and "
-             "inter-car dampers (docs/trains.md): one file a car, OUTPUT_carN.h5")] = 1,
-    train: Annotated[str, typer.Option(help="train file or bundled name")] = "shinkansen_3car",
-    car_phase: Annotated[str | None, typer.Option(
-        metavar="DEG,DEG,...", help="each car's phase of the periodic wave [deg], front first")
-    ] = None,
+    cars: Cars = None,
+    train: TrainName = None,
+    car_phase: CarPhase = None,
     overwrite: Annotated[bool, typer.Option(help="replace OUTPUT and its figure")] = False,
     quiet: Annotated[bool, typer.Option(help="no progress bar")] = False,
     as_json: Annotated[bool, typer.Option("--json", help="print a JSON summary")] = False,
@@ -81,9 +80,11 @@ def run(
             typer.echo(RUN_INTERRUPTED, err=True)
 
     with command_errors(output, interrupted, quiet=True, lock=output):  # one per output
-        outs = [output] if cars == 1 and car_phase is None else car_files(output, cars)
-        _refuse_overwrite(outs + ([o.with_suffix(".png") for o in outs] if plot else []),
-                          overwrite, inputs=[scenario])
+        alone = cars in (None, 1) and train is None and car_phase is None
+        # a train: one file a car, OUTPUT_carN.h5, the figure OUTPUT.png
+        outs = [output] if alone else car_files(output, cars or _train_cars(train))
+        _refuse_overwrite(outs + ([output.with_suffix(".png")] if plot else []), overwrite,
+                          inputs=[scenario])
         sets = _parse_sets(set_)
         flags = {"duration": duration, "track.creep_method": creep_method,
                  "structure.period": structure_period, "structure.damping": structure_damping,
@@ -92,7 +93,7 @@ def run(
         sets.update(given)  # a flag is a scenario value, checked as the file's would be
         sc = _scenario_of_flags(load_scenario, scenario, sets, given)
         note_first_compile(quiet)
-        if cars != 1 or car_phase is not None:
+        if not alone:
             return _train_run(sc, cars, train, car_phase, output, plot, quiet, as_json, written)
         model = static_equilibrium(build_model(sc))
         res = _with_progress(lambda p: simulate(sc, model=model, progress=p), quiet or as_json,
@@ -129,6 +130,13 @@ def _with_progress(run, quiet: bool, t_end: float):
         return run(progress)
 
 
+def _train_cars(train) -> int:
+    """The number of cars of a train file (or of the bundled train)."""
+    from derail.vehicle.couplers import load_train
+
+    return load_train(train or "shinkansen_3car").cars
+
+
 def car_files(output: Path, cars) -> list:
     """A train run's files: OUTPUT_car1.h5, ... (one car's trajectory each)."""
     n = cars if isinstance(cars, int) and not isinstance(cars, bool) and cars > 0 else 1
@@ -137,20 +145,16 @@ def car_files(output: Path, cars) -> list:
 
 
 def _train_run(sc, cars, train, car_phase, output, plot, quiet, as_json, written):
-    """derail run --cars N: the train's run, one trajectory file a car, the figure of the car
-    that derailed first (or the front car's); the train's outcome printed or as JSON."""
-    from derail.errors import InputError
+    """derail run --cars N: the train's run, one trajectory file a car, the train's figure
+    (OUTPUT.png: each car, the one that derailed first on top); the train's outcome printed or
+    as JSON."""
     from derail.kernels.layout import wheel_name
     from derail.run.trainset import build_train, simulate_train
 
-    phases = None
-    if car_phase is not None:
-        try:
-            phases = [float(x) for x in car_phase.split(",")]
-        except ValueError:
-            raise InputError(f"--car-phase must be degrees, one per car, comma separated "
-                             f"(0,180,0), got {car_phase!r}") from None
-    tm = build_train(sc, cars, train, car_phase_deg=phases)
+    from .util import per_car_list
+
+    phases = per_car_list(car_phase, "--car-phase", "degrees")
+    tm = build_train(sc, cars, train or "shinkansen_3car", car_phase_deg=phases)
     res = _with_progress(lambda p: simulate_train(sc, model=tm, progress=p), quiet or as_json,
                          float(sc.data["duration"]))
     files = car_files(output, len(tm.cars))
@@ -158,12 +162,11 @@ def _train_run(sc, cars, train, car_phase, output, plot, quiet, as_json, written
         for car, path in zip(res.cars, files, strict=True):
             car.to_hdf5(path)
             written.append(path)
-    shown = res.derail_car - 1 if res.derailed else 0
     fig = None
     if plot:
-        from derail.plot.run_figure import trajectory_figure
+        from derail.plot.train_figure import train_figure
 
-        fig = trajectory_figure(res.cars[shown], files[shown].with_suffix(".png"))
+        fig = train_figure(res, output.with_suffix(".png"))
     if as_json:
         _echo_json({"cars": len(tm.cars), "train": tm.spec.name, "derailed": res.derailed,
                     "derail_car": res.derail_car or None, "derail_wheel": (

@@ -135,7 +135,26 @@ def _curve_label(options: dict, path=None) -> str:
         parts.append(Path(str(veh)).stem)
     if options.get("speed_kmh", 200.0) != 200.0:
         parts.append(f"{options['speed_kmh']:g} km/h")
-    return ", ".join(parts)
+    v = ((options.get("scenario") or {}).get("excitation") or {}).get("apparent_velocity")
+    if v is not None:
+        parts.append(f"passing at {v:g} m/s")
+    return ", ".join(parts + _train_label(options.get("train")))
+
+
+def _train_label(train) -> list:
+    """A curve's train in its label: "3 cars", "joined by nothing", "phases 0/180/0 deg"."""
+    if not train:
+        return []
+    n = train["cars"]
+    out = ["train of one car" if n == 1 else f"{n} cars" if n else "the train file's cars"]
+    if train.get("train", "shinkansen_3car") != "shinkansen_3car":
+        out.append(Path(str(train["train"])).stem)
+    if not train.get("joints", True):
+        out.append("joined by nothing")
+    for key, unit in (("car_phase_deg", "deg"), ("car_delay_s", "s")):
+        if train.get(key) is not None:
+            out.append(f"{key.split('_')[1]}s {'/'.join(f'{x:g}' for x in train[key])} {unit}")
+    return out
 
 
 def _amplitudes(grid):

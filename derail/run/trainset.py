@@ -54,6 +54,22 @@ class TrainResult:
     message: str
     info: dict
 
+    @property
+    def state_names(self) -> list:
+        """The train's state columns: each car's (layout.STATE_NAMES) after its "carN_"."""
+        return [f"car{c + 1}_{n}" for c in range(len(self.cars)) for n in L.STATE_NAMES]
+
+    def column(self, name: str) -> np.ndarray:
+        """A state column of one car by its train name, ``"car2_body_roll"`` (cars counted
+        from 1, front first; after the prefix the car's own names, ``Result.column``)."""
+        head, _, rest = str(name).partition("_")
+        c = head.removeprefix("car")
+        if not (head.startswith("car") and c.isdigit() and 1 <= int(c) <= len(self.cars)):
+            raise InputError(f"no column {name!r}: a train's columns are car1_... to "
+                             f"car{len(self.cars)}_... followed by a car's own name "
+                             "(car2_body_roll)")
+        return self.cars[int(c) - 1].column(rest)
+
 
 def _refuse_what_a_train_lacks(model: Model) -> None:
     d = model.scenario.data

@@ -31,8 +31,10 @@ SECTIONS = {
     "inter_car_damper": {"yaw_damping": "N s/m", "yaw_half_spacing": "m", "yaw_height": "m",
                          "lateral_damping": "N s/m", "lateral_height": "m"},
 }
-#: the values a train file may set to 0 (no damping, no play, no damper)
+#: the values a train file may set to 0 (no damping, no play, no damper; no coupler in that
+#: direction: a study of the joints one by one)
 MAY_BE_ZERO = {"coupler.damping", "coupler.free_play", "inter_car_damper.yaw_damping",
+               "coupler.lateral_stiffness", "coupler.vertical_stiffness",
                "inter_car_damper.lateral_damping"}
 #: the most cars a train takes (a 16-car Shinkansen set)
 MAX_CARS = 16

@@ -176,8 +176,9 @@ def test_a_train_runs_from_the_command_line(tmp_path):
 
     out = tmp_path / "t" / "aw.h5"
     res = runner.invoke(app, ["run", "artificial_wave", "--cars", "2", "--duration", "0.3",
-                              "--no-plot", "--out", str(out), "--json"])
+                              "--out", str(out), "--json"])
     assert res.exit_code == 0, res.output
+    assert out.with_suffix(".png").stat().st_size > 0  # the train's figure: both cars
     doc = json.loads(res.stdout)
     assert doc["cars"] == 2 and doc["derailed"] is False and doc["derail_wheel"] is None
     assert doc["outputs"] == [str(tmp_path / "t" / f"aw_car{c}.h5") for c in (1, 2)]

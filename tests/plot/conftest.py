@@ -9,6 +9,7 @@ from derail.plot import mode_figures as modes
 from derail.plot import mounting_figures as mounting_plot
 from derail.plot import run_figure as run
 from derail.plot import seismic
+from derail.plot import train_figure as train
 
 
 @pytest.fixture
@@ -24,6 +25,6 @@ def drawn(monkeypatch, tmp_path):
         return save(fig, path, dpi)
 
     for module in (inputs, run, curve, modes, mounting_plot, seismic, band_figures,
-                   containment):
+                   containment, train):
         monkeypatch.setattr(module, "_save", keep)
     return figs

@@ -171,3 +171,56 @@ def test_a_studys_train_is_filled_in_from_its_file():
     t = check_train({"car_phase_deg": [0, 180, 0]})  # the bundled train has three cars
     assert t == {"cars": None, "train": "shinkansen_3car", "joints": True,
                  "car_phase_deg": [0.0, 180.0, 0.0], "car_delay_s": None}
+
+
+def test_a_trains_columns_are_named_by_car(car):
+    three = simulate_train(SC, cars=3, joints=False)
+    np.testing.assert_array_equal(three.column("car2_body_roll"), car.column("body_roll"))
+    assert three.state_names[L.N_STATE] == "car2_" + L.STATE_NAMES[0]
+    assert len(three.state_names) == 3 * L.N_STATE
+    for bad in ("car4_body_roll", "body_roll", "carx_body_roll"):
+        with pytest.raises(InputError, match="a train's columns are car1_"):
+            three.column(bad)
+    with pytest.raises(InputError):
+        three.column("car2_no_such_column")
+
+
+def test_the_joints_pull_the_cars_equal_and_opposite_at_every_step():
+    """Newton's third law through a run: a joined train shaken to derailment (1.5 Hz,
+    200 mm), at every 5th output step the joints' generalised forces on the car bodies (the
+    rates with the joints less those without) sum to zero laterally and vertically (to
+    round-off of their kN), and their yaw moments about car 1's centre (car c's centre
+    c x 25 m behind) balance to a millionth of the run's largest: what is left is the second-order
+    moment of the lengthwise dampers' forces over the cars' lateral offsets."""
+    from derail.kernels.fastsim import GRID_SCRATCH
+    from derail.kernels.train import train_rhs
+
+    sc = {"duration": 3.0, "excitation": {"lateral": {"type": "artificial", "amplitude": 0.2,
+                                                       "frequency": 1.5, "t_start": 0.5}}}
+    tm = build_train(sc, cars=3)
+    res = simulate_train(sc, model=tm)
+    assert res.derailed
+    n = len(tm.cars)
+    free = tm.args[:14] + (tm.args[14][:0], tm.args[15][:0], tm.args[16])
+
+    def gen(y, args):
+        g = np.zeros(n * L.N_DOF)
+        train_rhs(0.0, y, *args, np.zeros_like(y), np.zeros((n * L.N_WHEEL, L.N_WORK)),
+                  np.zeros((n * L.N_BODY, L.N_FRAME)), np.zeros((n, args[12].shape[1])),
+                  np.zeros(args[14].shape[0]), g, np.empty(GRID_SCRATCH))
+        return g
+
+    largest = np.zeros(3)
+    moment_left = 0.0
+    for k in range(0, res.cars[0].time.size, 5):
+        j = gen(np.concatenate([c.state[k] for c in res.cars]), tm.args) - gen(
+            np.concatenate([c.state[k] for c in res.cars]), free)
+        body = j.reshape(n, L.N_DOF)[:, L.CB0:L.CB0 + L.CB_NQ]
+        fy, fz = body[:, L.CB_Y], body[:, L.CB_Z]
+        mz = body[:, L.CB_YAW] - 25.0 * np.arange(n) * fy
+        largest = np.maximum(largest, [abs(fy).max(), abs(fz).max(), abs(mz).max()])
+        assert abs(fy.sum()) <= 1e-9 * max(abs(fy).max(), 1.0)
+        assert abs(fz.sum()) <= 1e-9 * max(abs(fz).max(), 1.0)
+        moment_left = max(moment_left, abs(mz.sum()))
+    assert largest[0] > 1e3 and largest[2] > 1e4  # the joints did pull
+    assert moment_left <= 1e-6 * largest[2]

@@ -209,15 +209,7 @@ class CurveOptions:
         if self.limit == "containment":
             _check_containment(self)
         if self.train is not None:
-            from derail.run.trainset import check_train
-
-            if self.model != "39dof":
-                raise InputError(f"a train runs the 39dof model (the {self.model} model is "
-                                 "one car's plane); drop `train` or use `model` 39dof")
-            if self.limit == "containment":
-                raise InputError("a train stops at its first derailment for now: its "
-                                 "containment is not computed; drop `train` or `limit`")
-            new["train"] = check_train(self.train)
+            new["train"] = _checked_train(self)
         if self.grid_amplitudes is not None:
             a = [float(x) for x in self.grid_amplitudes]
             if not a or any(x < 0 for x in a):
@@ -237,6 +229,19 @@ class CurveOptions:
         if d["train"] is None:  # a car alone keys as it did before trains
             d.pop("train")
         return d
+
+
+def _checked_train(o: CurveOptions) -> dict:
+    """A curve's train checked (``derail.run.trainset.check_train``): 39 DOF, no containment."""
+    from derail.run.trainset import check_train
+
+    if o.model != "39dof":
+        raise InputError(f"a train runs the 39dof model (the {o.model} model is one car's "
+                         "plane); drop `train` or use `model` 39dof")
+    if o.limit == "containment":
+        raise InputError("a train stops at its first derailment for now: its containment "
+                         "is not computed; drop `train` or `limit`")
+    return check_train(o.train)
 
 
 def _check_containment(o: CurveOptions) -> None:

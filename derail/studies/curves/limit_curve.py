@@ -161,7 +161,7 @@ def solve_chain(evaluate, chain, opts, known=None, finished=None, on_run=None) -
 def _point(f, lim, r, runs, nonmono, method):
     pt = {"frequency_hz": f, "limit_amplitude_m": lim,
           "mode": r["mode"] if r else "", "wheel": r["wheel"] if r else -1,
-          "car": r["car"] if r else 0,
+          "car": r.get("car", 0) if r else 0,
           "rocking": bool(r.get("rocking", False)) if r else False,
           "non_monotonic": bool(nonmono), "method": method, "runs": runs}
     pt.update({k: r.get(k, float("nan")) if r else float("nan") for k in POINT_FROM_RUN})
