@@ -25,6 +25,16 @@ def curve(folder: str, *args) -> dict:
     return derail_json("limit-curve", *args, "-o", str(long.STUDIES / "trains" / folder))
 
 
+def record_json(*args) -> dict:
+    """``derail record-limit ARGS --json`` (it draws no progress bar): its JSON answer."""
+    import json
+    import subprocess
+
+    out = subprocess.run([long._exe(), "record-limit", *args, "--json"], check=True,
+                         capture_output=True, text=True, cwd=ROOT).stdout
+    return json.loads(out.strip().splitlines()[-1])
+
+
 def _wheel(name) -> str:
     """"car 3, wheelset 4 right" as a table writes it: "3: 4R" (a car alone's "4R"; "-" for
     none)."""
@@ -158,7 +168,7 @@ def kobe_train_table() -> str:
                         ("3 cars, passing at 500 m/s", ["--cars", "3", "--apparent-velocity",
                                                         "500"])):
         folder = "kobe-" + ("car" if not args else "-".join(a.strip("-") for a in args))
-        doc = derail_json("record-limit", "kobe-ns", "--vertical", "kobe-ud", *args, "-o",
+        doc = record_json("kobe-ns", "--vertical", "kobe-ud", *args, "-o",
                           str(long.STUDIES / "trains" / folder))
         cells = []
         for s, w, m in zip(doc["critical_scale"], doc["wheel"], doc["mode"], strict=True):

@@ -211,16 +211,26 @@ def _track_tables(sc, par, offsets):
     if lat is not None and lat.acc.size:
         # the main shock: the lateral input's largest acceleration, on its own time axis
         info["lateral_peak_time_s"] = float(lat.time[int(np.argmax(np.abs(lat.acc)))])
-    irr = irregularity_for(sc, par[L.P_SPEED] * (duration + 1.0) + offsets[-1] + 20.0,
-                           -offsets[-1] - 10.0)
-    if irr is None:
+    table = irregularity_table(sc, par[L.P_SPEED], offsets[-1])
+    if table is None:
         xtab = np.zeros((L.N_XT, 2))
         par[L.P_USE_IRR] = 0.0
         par[L.P_X_DX] = 1.0
     else:
-        par[L.P_X_X0], par[L.P_X_DX], xtab = irr.space_table()
+        par[L.P_X_X0], par[L.P_X_DX], xtab = table
         par[L.P_USE_IRR] = 1.0
     return ttab, xtab, info
+
+
+def irregularity_table(sc, speed: float, last_offset: float):
+    """``(x0, dx, table)`` of the scenario's irregularity under wheelsets standing up to
+    ``last_offset`` [m] behind the front one, run at ``speed`` [m/s] for the scenario's
+    duration and a second more (from 10 m behind the last wheelset to 20 m past where the
+    front one ends), or None for none."""
+    duration = float(sc.data["duration"])
+    irr = irregularity_for(sc, speed * (duration + 1.0) + last_offset + 20.0,
+                           -last_offset - 10.0)
+    return None if irr is None else irr.space_table()
 
 
 #: the share of the memory available now that one run's output may take

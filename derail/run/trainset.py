@@ -14,7 +14,7 @@ import numpy as np
 
 from derail.errors import InputError, finite_number
 from derail.kernels import layout as L
-from derail.run.assembly import Model, build_model, with_statics
+from derail.run.assembly import Model, build_model, irregularity_table, with_statics
 from derail.run.result import wheel_label
 from derail.run.simulate import _integrate, _side_lift_note, car_result
 from derail.track.excitation import passage_delays
@@ -73,9 +73,6 @@ class TrainResult:
 
 def _refuse_what_a_train_lacks(model: Model) -> None:
     d = model.scenario.data
-    if model.par[L.P_USE_IRR] > 0.0:
-        raise InputError("a train runs on the shaking alone for now: its irregularity table "
-                         "covers one car; drop the scenario's [irregularity]")
     if float(d["solver"]["after_derailment"]) > 0.0:
         raise InputError("a train stops at its first derailment for now: set "
                          "solver.after_derailment = 0")
@@ -167,6 +164,11 @@ def build_train(scenario, cars: int | None = None, train="shinkansen_3car",
     along = np.concatenate([offsets + c * spec["car.length"] for c in range(n)])
     wave = passage_delays(along, base.scenario.data["excitation"].get("apparent_velocity"))
     delays = wave + np.repeat(car_delays(base, n, car_delay_s, car_phase_deg), L.N_WHEELSET)
+    track = irregularity_table(base.scenario, base.par[L.P_SPEED], along[-1]) if (
+        n > 1 and base.par[L.P_USE_IRR] > 0.0) else None  # the whole train's stretch of track
+    if track is not None:
+        base = dataclasses.replace(base, par=base.par.copy(), xtab=track[2])
+        base.par[L.P_X_X0], base.par[L.P_X_DX] = track[0], track[1]
     models = []
     for c in range(n):
         par = base.par.copy()

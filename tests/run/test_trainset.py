@@ -87,8 +87,6 @@ def test_a_number_of_cars_is_an_integer_from_1_to_16(cars):
 
 
 def test_what_a_train_does_not_take_yet_is_refused():
-    with pytest.raises(InputError, match="irregularity"):
-        build_train({**SC, "irregularity": {"lateral": "paper-lateral", "seed": 1}}, cars=2)
     with pytest.raises(InputError, match="after_derailment"):
         build_train({**SC, "solver": {"after_derailment": 1.0}}, cars=2)
 
@@ -224,3 +222,21 @@ def test_the_joints_pull_the_cars_equal_and_opposite_at_every_step():
         moment_left = max(moment_left, abs(mz.sum()))
     assert largest[0] > 1e3 and largest[2] > 1e4  # the joints did pull
     assert moment_left <= 1e-6 * largest[2]
+
+
+def test_each_car_runs_over_the_irregularity_where_it_stands():
+    """Two cars joined by nothing on the paper's lateral irregularity, no shaking: car 2 runs
+    over the track car 1 ran over 25 m (0.45 s at 200 km/h) later, from the same rest on ideal
+    track (the fade-in starts at the front wheelset), so its motion is car 1's 0.45 s later,
+    to the 2e-8 m the state at rest creeps while car 2 waits (the static solution's residual:
+    the rail masses), against the track's 5 mm; a train of one runs on the car's own table,
+    bitwise."""
+    sc = {"duration": 1.5, "irregularity": {"lateral": "paper-lateral", "seed": 1}}
+    two = simulate_train(sc, cars=2, joints=False)
+    lag = int(round(0.45 / 1e-3))  # output rows (solver.output_dt 1 ms)
+    first, second = two.cars[0].state, two.cars[1].state
+    assert abs(first[:, L.WS0]).max() > 1e-3  # the track moved the car
+    np.testing.assert_allclose(second[lag:, :L.N_DOF], first[:-lag, :L.N_DOF], rtol=0,
+                               atol=1e-7)
+    np.testing.assert_array_equal(simulate_train(sc, cars=1).cars[0].state,
+                                  simulate(sc).state)
