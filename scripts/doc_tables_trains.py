@@ -178,8 +178,65 @@ def kobe_train_table() -> str:
     return "\n".join(lines)
 
 
+#: the curve's study (issue 52): the speeds [km/h] and frequencies [Hz] run
+CURVE_SPEEDS = (200.0, 260.0, 300.0)
+CURVE_FREQUENCIES = "1.0,1.5,2.0"
+
+
+def curve_table() -> str:
+    """docs/track.md: the limit on R 4,000 m with 200 mm cant (curve_4000m_200mm) below, at
+    and above its balance speed, the curve turning right (the wave's first push toward the
+    outer rail) and left (toward the inner), against straight track at the same speed shaken
+    by the ground's motion resolved into the plane (lateral A cos theta, vertical A sin
+    theta: ``--vertical-ratio tan theta``, its limit given as A)."""
+    import math
+
+    theta = math.asin(0.2 / 1.5)
+    lines = ["| speed [km/h] | cant deficiency [mm] | track | 1.0 Hz [mm] | 1.5 Hz [mm] | "
+             "2.0 Hz [mm] |", "|---|---|---|---|---|---|"]
+    for v in CURVE_SPEEDS:
+        from derail.track.curve import Curve
+
+        dmm = Curve(4000.0, 0.2, "right").cant_deficiency(v / 3.6) * 1e3
+        cases = (("curve, turning right", ["--scenario", "curve_4000m_200mm"], 1.0),
+                 ("curve, turning left", ["--scenario", "curve_4000m_200mm", "--set",
+                                          "track.curve.hand=left"], 1.0),
+                 ("straight, shaken as in the plane", ["--vertical-ratio",
+                                                       f"{math.tan(theta):.7f}"],
+                  1.0 / math.cos(theta)))
+        for label, args, factor in cases:
+            doc = curve(f"curve-{v:g}-{label.split(',')[0]}-{label[-4:].strip()}",
+                        "--speed-kmh", f"{v:g}", "--frequencies", CURVE_FREQUENCIES, *args)
+            cells = [f"{_mm(a * factor)} ({_wheel(w)}, {m})" for a, w, m in zip(
+                doc["limit_amplitude_m"], doc["wheel"], doc["mode"], strict=True)]
+            lines.append(f"| {v:g} | {dmm:+.0f} | {label} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def curve_kobe_table() -> str:
+    """docs/track.md: Kobe (NS with UD) on straight track and on curve_4000m_200mm (turning
+    right) below, at and above its balance speed: the critical scale per polarity (+1: the
+    record's NS toward the track's left, the curve's outer rail)."""
+    lines = ["| speed [km/h] | track | critical scale (+1) | first to derail | critical scale "
+             "(-1) | first to derail |", "|---|---|---|---|---|---|"]
+    for v in CURVE_SPEEDS:
+        for label, args in (("straight", []), ("curve, turning right",
+                                                ["--scenario", "curve_4000m_200mm"])):
+            doc = record_json("kobe-ns", "--vertical", "kobe-ud", "--speed-kmh", f"{v:g}",
+                              *args, "-o", str(long.STUDIES / "trains" /
+                                               f"kobe-{v:g}-{label.split(',')[0]}"))
+            cells = []
+            for sc, w, m in zip(doc["critical_scale"], doc["wheel"], doc["mode"], strict=True):
+                cells += ["none up to 4" if sc is None else f"{sc:.2f}",
+                          f"{_wheel(w)} ({m})" if m else "-"]
+            lines.append(f"| {v:g} | {label} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
 #: NAME: (page, builder)
 TABLES = {
+    "curve-kobe": ("track.md", curve_kobe_table),
+    "curve-limits": ("track.md", curve_table),
     "train-curve": ("trains.md", train_curve_table),
     "train-joints": ("trains.md", joints_table),
     "train-sine": ("trains.md", sine_table),

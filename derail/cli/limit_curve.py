@@ -18,9 +18,11 @@ from .util import (
     CarDelay,
     CarPhase,
     Cars,
+    CurveSets,
     Joints,
     Scheduler,
     StartOver,
+    TrackScenario,
     TrainName,
     Workers,
     _amplitudes,
@@ -30,6 +32,7 @@ from .util import (
     _echo_json,
     _interrupted_curve,
     command_errors,
+    curve_of_flags,
     elapsed,
     note_first_compile,
     passing,
@@ -57,6 +60,7 @@ def limit_curve_cmd(
     vertical_ratio: Annotated[float, typer.Option(help="vertical shaking as a share of the "
                                                       "lateral amplitude")] = 0.0,
     apparent_velocity: ApparentVelocity = None,
+    scenario: TrackScenario = None, set_: CurveSets = None,
     cars: Cars = None, train: TrainName = None, joints: Joints = True,
     car_phase: CarPhase = None, car_delay: CarDelay = None,
     vehicle: Annotated[str, typer.Option(help="vehicle name or TOML file")] = "shinkansen",
@@ -82,8 +86,7 @@ def limit_curve_cmd(
              "step [m] while the safe runs come near a climb threshold (0: no check)")] = 0.005,
     scan_margin: Annotated[float, typer.Option(
         help="the check goes on down while a safe run's climb margin is at least this")] = 0.5,
-    workers: Workers = None,
-    scheduler: Scheduler = None,
+    workers: Workers = None, scheduler: Scheduler = None,
     out: Annotated[Path, typer.Option("-o", "--out", help="output folder")] = (
         DEFAULT_CURVE_OUT),
     compare: Annotated[list[Path] | None, typer.Option(
@@ -116,7 +119,8 @@ def limit_curve_cmd(
             check_monotonic=not quick, search=search, chain=chain, qp_limit=qp_limit,
             scan_step_m=scan_step, scan_margin=scan_margin,
             scenario={"vehicle": {"name": vehicle},
-                      "track": {"wheel": wheel, "rail": rail}, **passing(apparent_velocity)})
+                      "track": {"wheel": wheel, "rail": rail, **curve_of_flags(scenario, set_)},
+                      **passing(apparent_velocity)})
         # every input is checked before any output, progress bar or run
         opts = opts.validated()
         if workers is not None and workers < 1:

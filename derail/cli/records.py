@@ -17,9 +17,11 @@ from .util import (
     ApparentVelocity,
     CarDelay,
     Cars,
+    CurveSets,
     Joints,
     Scheduler,
     StartOver,
+    TrackScenario,
     TrainName,
     Workers,
     _CurveProgress,
@@ -27,6 +29,7 @@ from .util import (
     _refuse_overwrite,
     _wheel_short,
     command_errors,
+    curve_of_flags,
     passing,
     train_of_flags,
     use_scheduler,
@@ -52,6 +55,11 @@ def _label(p) -> str:
     return wheel_name(p["wheel"], p.get("car", 0))
 
 
+def _on_track(curve: dict) -> dict:
+    """A study's track table: none for straight track (its store keys as before curves)."""
+    return {"track": curve} if curve else {}
+
+
 def _records(record, vertical) -> str:
     """The records of a study for a title: "kobe-ns + kobe-ud"."""
     return Path(str(record)).stem + (f" + {Path(str(vertical)).stem}" if vertical else "")
@@ -74,6 +82,7 @@ def record_limit_cmd(
     structure_damping: Annotated[float, typer.Option(help="its damping ratio")] = 0.05,
     guard: Annotated[bool, typer.Option(help="with the anti-derailment guard")] = False,
     apparent_velocity: ApparentVelocity = None,
+    scenario: TrackScenario = None, set_: CurveSets = None,
     cars: Cars = None,
     train: TrainName = None,
     joints: Joints = True,
@@ -104,6 +113,7 @@ def record_limit_cmd(
                           structure_period_s=structure_period,
                           structure_damping=structure_damping, guard=guard,
                           scenario={"vehicle": {"name": vehicle},
+                                    **_on_track(curve_of_flags(scenario, set_)),
                                     **passing(apparent_velocity)},
                           train=train_of_flags(cars, train, joints, car_delay=car_delay)
                           ).validated()

@@ -225,6 +225,8 @@ def run_summary(res, output) -> dict:
         if post["contained"] is None:  # no containment offset was given: nothing to judge
             del post["contained"]
         out["post_derailment"] = post
+    if "curve" in res.info:  # the curve's cant deficiency (negative: excess), balance speed
+        out["curve"] = res.info["curve"]
     return out
 
 

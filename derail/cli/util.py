@@ -138,6 +138,10 @@ def _curve_label(options: dict, path=None) -> str:
     v = ((options.get("scenario") or {}).get("excitation") or {}).get("apparent_velocity")
     if v is not None:
         parts.append(f"passing at {v:g} m/s")
+    curve = ((options.get("scenario") or {}).get("track") or {}).get("curve")
+    if curve:
+        parts.append(f"R {curve.get('radius', float('inf')):g} m, cant "
+                     f"{curve.get('cant', 0.0) * 1e3:g} mm {curve.get('hand', 'right')}")
     return ", ".join(parts + _train_label(options.get("train")))
 
 
@@ -347,6 +351,35 @@ def train_of_flags(cars, train, joints=True, car_phase=None, car_delay=None) -> 
     return {"cars": cars, "train": train or "shinkansen_3car", "joints": joints,
             "car_phase_deg": per_car_list(car_phase, "--car-phase", "degrees"),
             "car_delay_s": per_car_list(car_delay, "--car-delay", "seconds")}
+
+
+TrackScenario = Annotated[str | None, typer.Option(
+    "--scenario", metavar="NAME|FILE", help="run on the curve of this scenario ([track.curve]: "
+                                            "curve_4000m_200mm; docs/track.md)")]
+CurveSets = Annotated[list[str] | None, typer.Option(
+    "--set", metavar="KEY=VALUE", help="a curve value, track.curve.radius=4000 (repeatable)")]
+
+
+def curve_of_flags(scenario, sets) -> dict:
+    """A study's ``{"curve": ...}`` of its track: the ``[track.curve]`` of --scenario (a bundled
+    name or a TOML file) with --set track.curve.KEY=VALUE on it; {} for straight track."""
+    curve = {}
+    if scenario is not None:
+        from derail.io import named_file, read_toml
+        from derail.run.scenario import SCENARIO_DIR
+
+        path = named_file(scenario, SCENARIO_DIR)
+        doc = read_toml(path, "no such scenario file, nor a bundled scenario of that name")
+        curve = dict((doc.get("track") or {}).get("curve") or {})
+        if not curve:
+            raise InputError("has no [track.curve]: a study takes a scenario's curve",
+                             path=str(path))
+    for key, value in _parse_sets(sets).items():
+        if not key.startswith("track.curve."):
+            raise InputError(f"--set {key}: a study takes track.curve.KEY=VALUE only "
+                             "(radius, cant, hand)")
+        curve[key.removeprefix("track.curve.")] = value
+    return {"curve": curve} if curve else {}
 
 
 def passing(apparent_velocity: float | None) -> dict:

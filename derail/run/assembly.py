@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
+from derail.constants import GRAVITY
 from derail.contact.geometry import TrackSetup, contact_tables
 from derail.contact.materials import Material
 from derail.contact.tabulated_creep import creep_table
@@ -28,6 +29,7 @@ from derail.run.scenario import (
     load_scenario,
     off_rail_tables,
 )
+from derail.track.curve import curve_of
 from derail.track.excitation import passage_delays
 from derail.track.rail import Guard, RailParameters
 from derail.vehicle.criteria import JUMP_LOAD_SHARE, climb_end, overturning_roll
@@ -199,6 +201,18 @@ def _external_forces(d, par):
     return ext0, ext1
 
 
+def _curve_lateral(masses, curve, speed: float) -> np.ndarray:
+    """The curve's lateral loads in the canted track plane on the car's masses
+    (``derail.track.curve``), as generalised forces; the rail masses, fixed to the ground,
+    take none."""
+    out = np.zeros(N_DOF)
+    lateral = ([L.wheelset_dof(j, L.WS_Y) for j in range(L.N_WHEELSET)]
+               + [L.truck_dof(k, L.TR_Y) for k in range(L.N_TRUCK)]
+               + [L.body_dof_slot(L.CB_Y)])
+    out[lateral] = masses[lateral] * curve.lateral_acceleration(speed)
+    return out
+
+
 def _track_tables(sc, par, offsets):
     """The track-motion table in time and the irregularity table in space (and their slots)."""
     from derail.track.excitation import time_table
@@ -208,6 +222,10 @@ def _track_tables(sc, par, offsets):
     ver = excitation_history(sc, "vertical")
     par[L.P_T_T0], par[L.P_T_DT], ttab = time_table(lat, ver, 1e-3, duration + 1.0)
     info = {}
+    curve = curve_of(sc.data["track"])
+    if curve is not None:  # the ground's motion in the canted track plane
+        ttab = curve.in_track_plane(ttab)
+        info["curve"] = curve.info(float(par[L.P_SPEED]))
     if lat is not None and lat.acc.size:
         # the main shock: the lateral input's largest acceleration, on its own time axis
         info["lateral_peak_time_s"] = float(lat.time[int(np.argmax(np.abs(lat.acc)))])
@@ -341,6 +359,9 @@ def build_model(scenario, dof_mask=None) -> Model:
         minv = np.where(dof_mask_array(dof_mask), minv, 0.0)
     grav = gravity_vector(veh)
     par = _kernel_parameters(d, veh, tables, rail, guard, offsets)
+    curve = curve_of(tr, sc.path or None)
+    if curve is not None:  # the weights press the car onto the canted track plane
+        grav = grav * (curve.normal_gravity(par[L.P_SPEED]) / GRAVITY)
     _off_rail_parameters(par, d, tables, *off_rail_tables(sc))
     check_step(sc, par[L.P_KRY], rail.m_r)
     ext0, ext1 = _external_forces(d, par)
@@ -350,6 +371,8 @@ def build_model(scenario, dof_mask=None) -> Model:
             else np.zeros(0))
     i0 = int(np.argmin(np.abs(tables.y_wr)))  # the centred tread
     ps = _preload(par, geo, i0, ref, dof, el_i, el_f, grav, carriers, rail, veh)
+    if curve is not None:
+        grav = grav + _curve_lateral(masses, curve, par[L.P_SPEED])
     return Model(par, ps, geo, ctab, ttab, xtab, ref, dof, minv, grav, ext0, ext1, el_i, el_f,
                  labels, tables, veh, rail, sc, masses, track_info=track_info)
 

@@ -1,7 +1,6 @@
 """Scenarios: TOML files (examples in ``data/scenarios/``) or dicts of the same shape, merged
 over DEFAULTS, checked for unknown keys and bad values, and the track inputs they describe
-(shaking in time, irregularity in space).
-"""
+(shaking in time, irregularity in space)."""
 
 from __future__ import annotations
 
@@ -19,6 +18,7 @@ from derail.errors import InputError, finite_number
 from derail.io import named_file, read_toml
 from derail.kernels import layout as L
 from derail.track import off_rail
+from derail.track.curve import CURVE_KEYS, curve_of
 
 SCENARIO_DIR = DATA / "scenarios"
 
@@ -219,7 +219,7 @@ ALLOWED = {
     "vehicle": {"name", "file", "overrides"},
     "track": {"wheel", "rail", "inclination", "gauge", "back_to_back", "friction", "table_step",
               "rail_parameters", "guard", "creep_method", "bed", "faces",
-              "containment_offset"},
+              "containment_offset", "curve"},
     "excitation": {"lateral", "vertical", "apparent_velocity"},
     "excitation.lateral": {"type", "amplitude", "frequency", "t_start", "dt", "file",
                            "highpass_hz", "window", "scale_pga", "scale_pgd", "factor",
@@ -247,10 +247,9 @@ def _check_override(key: str) -> None:
     if section and top not in DEFAULTS:
         raise InputError(f"`overrides` {key}: the scenario has no section {top!r}; expected one "
                          f"of {sorted(k for k in DEFAULTS if isinstance(DEFAULTS[k], dict))}")
-ALLOWED["derailment"] = {"criterion"}
-ALLOWED["structure"] = {"period", "damping", "vertical_period"}
-#: the tables of what a wheel meets after its derailment, one per dataclass of
-#: derail.track.off_rail (their keys are its fields)
+ALLOWED.update({"derailment": {"criterion"}, "track.curve": set(CURVE_KEYS),
+                "structure": {"period", "damping", "vertical_period"}})
+#: the tables a derailed wheel meets, one per dataclass of derail.track.off_rail (its keys)
 OFF_RAIL_TABLES = (("track.bed", off_rail.Bed), ("track.faces", off_rail.Faces),
                    ("guides", off_rail.Guides))
 ALLOWED.update({section: off_rail.keys(cls) for section, cls in OFF_RAIL_TABLES})
@@ -393,6 +392,7 @@ def _validate(sc: Scenario) -> None:
     off_rail_tables(sc)
     _numerical(sc)
     _check_irregularity(sc)
+    curve_of(d["track"], where)  # [track.curve]
     from derail.track.structure import check_structure
 
     st = d.get("structure") or {}

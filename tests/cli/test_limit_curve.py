@@ -132,3 +132,20 @@ def test_a_trains_limit_names_its_wheel_with_its_car(tmp_path):
                                   str(tmp_path / "e")])
         assert res.exit_code == 2, res.output
         assert words in res.stderr.strip().splitlines()[-1]
+
+
+def test_a_curve_is_taken_from_a_scenario_and_its_values_by_name(tmp_path):
+    """--scenario takes a scenario's [track.curve]; --set takes track.curve.* only; a
+    scenario without a curve and a radius below the model's are refused before any run."""
+    straight = tmp_path / "s.toml"
+    straight.write_text('name = "s"\n[track]\nwheel = "shinkansen"\n')
+    for args, words in ((["--scenario", str(straight)], "has no [track.curve]"),
+                        (["--set", "track.friction=0.3"], "track.curve.KEY=VALUE only"),
+                        (["--scenario", "curve_4000m_200mm", "--set",
+                          "track.curve.radius=500"], "at least 2000 m"),
+                        (["--scenario", "curve_4000m_200mm", "--model", "9dof"],
+                         "runs on straight track")):
+        res = runner.invoke(app, ["limit-curve", "--frequencies", "1.5", *args, "--out",
+                                  str(tmp_path / "e")])
+        assert res.exit_code == 2, res.output
+        assert words in res.stderr.strip().splitlines()[-1], res.stderr

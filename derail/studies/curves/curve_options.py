@@ -277,6 +277,9 @@ def _check_plane_options(opts: CurveOptions) -> None:
     if opts.model == "3dof" and opts.vertical_ratio:
         raise InputError("the 3dof model has no vertical motion; drop `vertical_ratio` or use "
                          "`model` 9dof or 39dof")
+    if ((opts.scenario or {}).get("track") or {}).get("curve"):
+        raise InputError(f"the {opts.model} model runs on straight track; drop track.curve "
+                         "or use `model` 39dof")
     if (opts.scenario or {}).get("irregularity"):
         raise InputError(f"the {opts.model} model runs on the shaking alone; it takes no "
                          "irregularity")

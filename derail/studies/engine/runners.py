@@ -36,9 +36,11 @@ class WaveRunner:
 
     def __init__(self, opts: CurveOptions, stop: threading.Event | None = None):
         from derail.run.assembly import build_model, static_equilibrium
+        from derail.track.curve import curve_of
 
         self.opts = opts
         self.stop = stop or threading.Event()  # set: every run in flight ends (RunInterrupted)
+        self.curve = curve_of(base_scenario(opts).get("track"))  # the wave in its plane
         self.train = None
         if opts.train is not None:
             from derail.run.trainset import build_train
@@ -70,7 +72,8 @@ class WaveRunner:
             lat = ex.sine(a, f, dur + 1.0, WAVE_DT, o.t_start_s)
             ver = ex.sine(a * o.vertical_ratio, f, dur + 1.0, WAVE_DT, o.t_start_s) \
                 if o.vertical_ratio else None
-        return ex.time_table(lat, ver, WAVE_DT, dur + 1.0)
+        t0, dt, ttab = ex.time_table(lat, ver, WAVE_DT, dur + 1.0)
+        return t0, dt, (ttab if self.curve is None else self.curve.in_track_plane(ttab))
 
     def __call__(self, f: float, a: float) -> CurveRun:
         from derail.run.simulate import RunInterrupted, simulate
@@ -168,10 +171,15 @@ class RecordRunner:
         self.model = static_equilibrium(build_model(sc))
 
     def _scaled(self, ttab, scale: float, polarity: int) -> np.ndarray:
-        tt = ttab.copy()
+        """The table at ``scale`` with the ground's horizontal motion along ``polarity`` (on a
+        curve: scaled in the ground's axes, then resolved into the track's plane)."""
+        from derail.track.curve import curve_of
+
+        curve = curve_of(self.opts.scenario.get("track") if self.opts.scenario else None)
+        tt = ttab.copy() if curve is None else curve.in_track_plane(ttab, inverse=True)
         tt[[L.TT_LAT, L.TT_LAT_V]] *= polarity * scale
         tt[[L.TT_VER, L.TT_VER_V]] *= scale
-        return np.ascontiguousarray(tt)
+        return np.ascontiguousarray(tt if curve is None else curve.in_track_plane(tt))
 
     def run(self, scale: float, polarity: int):
         """The run at ``scale`` and ``polarity``: the car's Result, or a train's TrainResult."""

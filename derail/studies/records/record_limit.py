@@ -99,8 +99,8 @@ def asymmetry(o: RecordOptions) -> str:
     profiles are the same on both sides, the guard stands inside both rails, a deck moves
     the whole track and a vertical record both rails alike, so the run of the lateral
     record's other polarity is this one's mirror image, unless the track has an
-    irregularity (its lateral and cross-level shapes are not mirrored with the shaking) or
-    the scenario an external load."""
+    irregularity (its lateral and cross-level shapes are not mirrored with the shaking), the
+    scenario an external load or the track a curve."""
     from derail.run.scenario import load_scenario
 
     sc = load_scenario(scenario_for(o)).data
@@ -109,6 +109,10 @@ def asymmetry(o: RecordOptions) -> str:
         return "a track irregularity"
     if sc.get("external"):
         return "an external load"
+    from derail.track.curve import curve_of
+
+    if curve_of(sc["track"]) is not None:
+        return "a curve (its outer rail is on one side)"
     return ""
 
 
