@@ -93,3 +93,15 @@ def require_finite(name: str, value: float, unit: str) -> float:
     if not finite_number(value):
         raise InputError(f"{name} must be a finite number {unit}, got {value!r}")
     return float(value)
+
+
+def known_keys(given, keys, where: str) -> dict:
+    """``given`` checked as a table (a dict) of some of ``keys`` (an InputError names
+    ``where`` and the keys it takes); returned as it is."""
+    if not isinstance(given, dict):
+        raise InputError(f"{where} must be a table of {', '.join(keys)}, got {given!r}")
+    extra = sorted(set(given) - set(keys))
+    if extra:
+        raise InputError(f"{where} has no key {', '.join(map(repr, extra))} (it takes "
+                         f"{', '.join(keys)})")
+    return given

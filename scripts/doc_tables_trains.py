@@ -45,6 +45,15 @@ def _wheel(name) -> str:
     return f"{car + ': ' if car else ''}{ws}{side[0].upper()}"
 
 
+def _scale_cells(doc) -> list:
+    """A record limit's cells per polarity: its critical scale and its first wheel (mode)."""
+    cells = []
+    for sc, w, m in zip(doc["critical_scale"], doc["wheel"], doc["mode"], strict=True):
+        cells += ["none up to 4" if sc is None else f"{sc:.2f}",
+                  f"{_wheel(w)} ({m})" if m else "-"]
+    return cells
+
+
 def _mm(a) -> str:
     return f"{a * 1e3:.0f}" if a is not None and a == a else "-"
 
@@ -170,11 +179,7 @@ def kobe_train_table() -> str:
         folder = "kobe-" + ("car" if not args else "-".join(a.strip("-") for a in args))
         doc = record_json("kobe-ns", "--vertical", "kobe-ud", *args, "-o",
                           str(long.STUDIES / "trains" / folder))
-        cells = []
-        for s, w, m in zip(doc["critical_scale"], doc["wheel"], doc["mode"], strict=True):
-            cells += ["none up to 4" if s is None else f"{s:.2f}",
-                      f"{_wheel(w)} ({m})" if m else "-"]
-        lines.append(f"| {label} | " + " | ".join(cells) + " |")
+        lines.append(f"| {label} | " + " | ".join(_scale_cells(doc)) + " |")
     return "\n".join(lines)
 
 
@@ -225,11 +230,7 @@ def curve_kobe_table() -> str:
             doc = record_json("kobe-ns", "--vertical", "kobe-ud", "--speed-kmh", f"{v:g}",
                               *args, "-o", str(long.STUDIES / "trains" /
                                                f"kobe-{v:g}-{label.split(',')[0]}"))
-            cells = []
-            for sc, w, m in zip(doc["critical_scale"], doc["wheel"], doc["mode"], strict=True):
-                cells += ["none up to 4" if sc is None else f"{sc:.2f}",
-                          f"{_wheel(w)} ({m})" if m else "-"]
-            lines.append(f"| {v:g} | {label} | " + " | ".join(cells) + " |")
+            lines.append(f"| {v:g} | {label} | " + " | ".join(_scale_cells(doc)) + " |")
     return "\n".join(lines)
 
 

@@ -56,3 +56,13 @@ def test_the_one_rule_of_a_number():
         assert finite_number(good), good
     for bad in (True, False, "1", None, math.nan, math.inf, -math.inf, np.nan, [1.0], 1j):
         assert not finite_number(bad), bad
+
+
+def test_a_table_of_known_keys_names_what_it_lacks_and_takes():
+    from derail.errors import known_keys
+
+    assert known_keys({"a": 1}, ("a", "b"), "t") == {"a": 1}
+    with pytest.raises(InputError, match=r"t has no key 'c' \(it takes a, b\)"):
+        known_keys({"c": 1}, ("a", "b"), "t")
+    with pytest.raises(InputError, match="t must be a table of a, b, got 3"):
+        known_keys(3, ("a", "b"), "t")

@@ -12,7 +12,7 @@ import time as _time
 
 import numpy as np
 
-from derail.errors import InputError, finite_number
+from derail.errors import InputError, finite_number, known_keys
 from derail.kernels import layout as L
 from derail.run.assembly import Model, build_model, irregularity_table, with_statics
 from derail.run.result import wheel_label
@@ -125,14 +125,7 @@ def check_train(given, where: str = "train") -> dict | None:
     InputError names the field. The train file is read to count its cars."""
     if given is None:
         return None
-    if not isinstance(given, dict):
-        raise InputError(f"`{where}` must be a table of {', '.join(TRAIN_FIELDS)}, got "
-                         f"{given!r}")
-    extra = sorted(set(given) - set(TRAIN_FIELDS))
-    if extra:
-        raise InputError(f"`{where}` has no field {', '.join(map(repr, extra))} (it takes "
-                         f"{', '.join(TRAIN_FIELDS)})")
-    out = {**TRAIN_FIELDS, **given}
+    out = {**TRAIN_FIELDS, **known_keys(given, TRAIN_FIELDS, f"`{where}`")}
     if not isinstance(out["joints"], bool):
         raise InputError(f"`{where}.joints` must be true or false, got {out['joints']!r}")
     if out["cars"] is not None:

@@ -30,7 +30,7 @@ import math
 import numpy as np
 
 from derail.constants import GRAVITY
-from derail.errors import InputError, finite_number
+from derail.errors import InputError, finite_number, known_keys
 from derail.kernels import layout as L
 
 #: the distance the cant is given over [m]: 1,500 mm, the rail heads' centres on 1,435 mm
@@ -124,13 +124,7 @@ def _curve(track: dict) -> Curve | None:
     spec = (track or {}).get("curve")
     if spec is None:
         return None
-    if not isinstance(spec, dict):
-        raise InputError(f"track.curve must be a table of {', '.join(CURVE_KEYS)}, got "
-                         f"{spec!r}")
-    extra = sorted(set(spec) - set(CURVE_KEYS))
-    if extra:
-        raise InputError(f"track.curve has no key {', '.join(map(repr, extra))} (it takes "
-                         f"{', '.join(CURVE_KEYS)})")
+    known_keys(spec, CURVE_KEYS, "track.curve")
     r = spec.get("radius", math.inf)
     if not (finite_number(r) or r == math.inf) or not r > 0:
         raise InputError(f"track.curve.radius must be a radius in m (inf: straight), got {r!r}")

@@ -148,7 +148,7 @@ def test_a_study_swaps_a_trains_shaking_as_a_new_train_would_take_it():
 
 @pytest.mark.parametrize(("given", "match"), [
     ([3], "must be a table"),
-    ({"cars": 3, "couplers": 1}, "no field 'couplers'"),
+    ({"cars": 3, "couplers": 1}, "no key 'couplers'"),
     ({"cars": 0}, "train.cars must be an integer from 1 to 16"),
     ({"joints": "yes"}, "train.joints` must be true or false"),
     ({"cars": 3, "car_phase_deg": [0, 180]}, "train.car_phase_deg` must be 3 numbers"),
