@@ -76,14 +76,14 @@ def test_at_the_balance_speed_the_limit_is_straight_tracks_shaken_in_the_plane()
     """The issue's check: on R 4,000 m, 200 mm at 260 km/h, 1.5 Hz, the limit amplitude A of the
     ground's horizontal motion is straight track's at 260 km/h shaken laterally by A cos theta
     and vertically by A sin theta (a left-hand curve: the plane rises toward the right, so
-    the normal motion is in phase), within 3 %."""
+    the normal motion is in phase), within 3 % (3.4 mm: both found to 2 mm)."""
     from derail.studies.curves.curve_options import CurveOptions
     from derail.studies.curves.limit_curve import limit_curve
 
     theta = math.asin(0.2 / 1.5)
 
     def limit(**kw):
-        opts = CurveOptions(frequencies=[1.5], speed_kmh=260.0, tol_m=1e-3, **kw).validated()
+        opts = CurveOptions(frequencies=[1.5], speed_kmh=260.0, tol_m=2e-3, **kw).validated()
         return limit_curve(opts)[0]["limit_amplitude_m"]
 
     on_curve = limit(scenario={"track": {"curve": {**CURVE, "hand": "left"}}})

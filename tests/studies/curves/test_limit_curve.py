@@ -164,3 +164,15 @@ def test_chains_are_fixed_by_the_frequencies():
     assert driver.chains(f, 3) == [f[0:3], f[3:6], f[6:9], f[9:11]]
     assert driver.chains(f[:4], 3) == [[x] for x in f[:4]]  # a small study keeps 4 tasks
     assert driver.chains(list(reversed(f)), 3) == driver.chains(f, 3)
+
+
+@pytest.mark.slow
+def test_a_trains_curve_is_the_same_on_one_thread_and_on_dask(tmp_path):
+    """Issue 51: a train's points (two cars, the second in anti-phase) are built on each Dask
+    worker from the options alone and come out as on one thread, wheels named by car."""
+    opts = _opts(frequencies=FREQS[-1:], train={"cars": 2, "car_phase_deg": [0, 180]})
+    one = lc.limit_curve(opts, tmp_path / "one.h5", workers=1)
+    assert all(p["car"] in (1, 2) for p in one)
+    pytest.importorskip("distributed")
+    dask = lc.limit_curve(opts, tmp_path / "dask.h5", scheduler="local")
+    assert _strip(dask) == _strip(one)
