@@ -235,11 +235,7 @@ def suspension_forces(frames, body_dof, el_i, el_f, gen, extension):
         fy = force if axis == AXIS_Y else 0.0
         fz = force if axis == AXIS_Z else 0.0
         apply_force(gen, body_dof, a, fx, fy, fz, pa[6], pa[7], pa[8])
-        if axis == AXIS_Z:  # prototype: the pair at one point (A's): no couple left out
-            apply_force(gen, body_dof, b, -fx, -fy, -fz, pa[0] - frames[b, FR_X],
-                        pa[1] - frames[b, FR_Y], pa[2] - frames[b, FR_Z])
-        else:
-            apply_force(gen, body_dof, b, -fx, -fy, -fz, pb[6], pb[7], pb[8])
+        apply_force(gen, body_dof, b, -fx, -fy, -fz, pb[6], pb[7], pb[8])
 
 
 @inline_kernel
