@@ -215,7 +215,35 @@ def curve_table() -> str:
             cells = [f"{_mm(a * factor)} ({_wheel(w)}, {m})" for a, w, m in zip(
                 doc["limit_amplitude_m"], doc["wheel"], doc["mode"], strict=True)]
             lines.append(f"| {v:g} | {dmm:+.0f} | {label} | " + " | ".join(cells) + " |")
+    curve_figure(1.0 / math.cos(theta))
     return "\n".join(lines)
+
+
+CURVE_FIGURE = ROOT / "docs" / "figures" / "curve_limits.png"
+
+
+def curve_figure(straight_factor: float) -> None:
+    """docs/figures/curve_limits.png: the right-hand curve's limits at 200, 260 and 300 km/h
+    and straight track's at 260 km/h shaken as in the plane (its lateral limit over cos theta:
+    the ground's amplitude A), from the files curve_table's commands wrote."""
+    import dataclasses
+
+    from derail.plot.curve_figure import limit_curve_figure
+    from derail.studies.curves.curve_file import read_curve
+
+    def points(folder, factor=1.0):
+        doc = read_curve(long.STUDIES / "trains" / folder / "limit_curve.h5")
+        return [dataclasses.replace(p, limit_amplitude_m=p.limit_amplitude_m * factor)
+                for p in doc["points"]]
+
+    others = {f"curve, turning right, {v:g} km/h": points(f"curve-{v:g}-curve-ight")
+              for v in (200.0, 300.0)}
+    others["straight at 260 km/h, shaken as in the plane"] = points(
+        "curve-260-straight-lane", straight_factor)
+    limit_curve_figure(points("curve-260-curve-ight"), CURVE_FIGURE, others=others,
+                       label="curve, turning right, 260 km/h (balance)",
+                       title="derailment limit (the ground's amplitude A)\non R 4,000 m "
+                             "with 200 mm cant, the artificial wave, 39-DOF model")
 
 
 def curve_kobe_table() -> str:
