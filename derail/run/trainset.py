@@ -113,6 +113,18 @@ def car_delays(model: Model, n: int, car_delay_s=None, car_phase_deg=None,
     return out / 360.0 / float(frequency_hz)
 
 
+def train_inputs(train: dict | None) -> dict:
+    """What a study's numbers depend on of its train (``check_train``'s form): the train
+    file's digest, so that an edited file is never taken for the stored one ({} for none)."""
+    if not train:
+        return {}
+    from derail.io import named_file
+    from derail.provenance import file_digest
+    from derail.vehicle.couplers import TRAIN_DIR
+
+    return {"train file": file_digest(named_file(train["train"], TRAIN_DIR))}
+
+
 #: what a study's train holds (``check_train``): the fields and their defaults
 TRAIN_FIELDS = {"cars": None, "train": "shinkansen_3car", "joints": True,
                 "car_phase_deg": None, "car_delay_s": None}

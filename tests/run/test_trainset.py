@@ -240,3 +240,23 @@ def test_each_car_runs_over_the_irregularity_where_it_stands():
                                atol=1e-7)
     np.testing.assert_array_equal(simulate_train(sc, cars=1).cars[0].state,
                                   simulate(sc).state)
+
+
+def test_a_studys_train_file_is_in_its_provenance(tmp_path):
+    """An edited train file under the same name is not the stored one: its digest is part of
+    what a train's study depends on (a car alone's provenance is as before)."""
+    from derail.run.trainset import check_train, train_inputs
+    from derail.studies.curves.curve_file import provenance
+    from derail.studies.curves.curve_options import CurveOptions
+    from derail.vehicle.couplers import TRAIN_DIR
+
+    path = tmp_path / "t.toml"
+    path.write_text((TRAIN_DIR / "shinkansen_3car.toml").read_text())
+    before = train_inputs(check_train({"train": str(path)}))
+    path.write_text(path.read_text().replace("yaw_damping = { value = 1.5e5",
+                                             "yaw_damping = { value = 2.5e5"))
+    assert train_inputs(check_train({"train": str(path)})) != before
+    assert train_inputs(None) == {}
+    assert "train file" not in provenance(CurveOptions(frequencies=[1.5]).validated())
+    assert "train file" in provenance(CurveOptions(frequencies=[1.5],
+                                                   train={"cars": 2}).validated())

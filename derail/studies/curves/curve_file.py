@@ -39,8 +39,11 @@ UNITS = {"frequency_hz": "Hz", "limit_amplitude_m": "m", "time_s": "s", "max_q_o
 def provenance(opts) -> dict:
     """What the curve's numbers depend on, each by a digest: the options, the contents of the
     vehicle, profile, material and any other named file, the package's code and version."""
+    from derail.run.trainset import train_inputs
+
     return {"options": opts.key(), **scenario_inputs(base_scenario(opts)),
-            "package code": code_digest(), "derail version": __version__}
+            **train_inputs(opts.train), "package code": code_digest(),
+            "derail version": __version__}
 
 
 def open_store(path, opts) -> store.Store:

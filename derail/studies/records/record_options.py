@@ -132,8 +132,10 @@ class RecordOptions:
         out = {"options": self.key(), "record file": file_digest(self.record)}
         if self.vertical:
             out["vertical record file"] = file_digest(self.vertical)
-        return {**out, **scenario_inputs(scenario_for(self)), "package code": code_digest(),
-                "derail version": __version__}
+        from derail.run.trainset import train_inputs
+
+        return {**out, **scenario_inputs(scenario_for(self)), **train_inputs(self.train),
+                "package code": code_digest(), "derail version": __version__}
 
 
 def arias_end(acc, dt, share=0.95) -> float:
