@@ -203,15 +203,14 @@ def curve_table() -> str:
         from derail.track.curve import Curve
 
         dmm = Curve(4000.0, 0.2, "right").cant_deficiency(v / 3.6) * 1e3
-        cases = (("curve, turning right", ["--scenario", "curve_4000m_200mm"], 1.0),
-                 ("curve, turning left", ["--scenario", "curve_4000m_200mm", "--set",
-                                          "track.curve.hand=left"], 1.0),
-                 ("straight, shaken as in the plane", ["--vertical-ratio",
-                                                       f"{math.tan(theta):.7f}"],
-                  1.0 / math.cos(theta)))
-        for label, args, factor in cases:
-            doc = curve(f"curve-{v:g}-{label.split(',')[0]}-{label[-4:].strip()}",
-                        "--speed-kmh", f"{v:g}", "--frequencies", CURVE_FREQUENCIES, *args)
+        cases = (("right", "curve, turning right", ["--scenario", "curve_4000m_200mm"], 1.0),
+                 ("left", "curve, turning left", ["--scenario", "curve_4000m_200mm", "--set",
+                                                  "track.curve.hand=left"], 1.0),
+                 ("straight", "straight, shaken as in the plane",
+                  ["--vertical-ratio", f"{math.tan(theta):.7f}"], 1.0 / math.cos(theta)))
+        for tag, label, args, factor in cases:
+            doc = curve(f"curve-{v:g}-{tag}", "--speed-kmh", f"{v:g}", "--frequencies",
+                        CURVE_FREQUENCIES, *args)
             cells = [f"{_mm(a * factor)} ({_wheel(w)}, {m})" for a, w, m in zip(
                 doc["limit_amplitude_m"], doc["wheel"], doc["mode"], strict=True)]
             lines.append(f"| {v:g} | {dmm:+.0f} | {label} | " + " | ".join(cells) + " |")
@@ -236,11 +235,11 @@ def curve_figure(straight_factor: float) -> None:
         return [dataclasses.replace(p, limit_amplitude_m=p.limit_amplitude_m * factor)
                 for p in doc["points"]]
 
-    others = {f"curve, turning right, {v:g} km/h": points(f"curve-{v:g}-curve-ight")
+    others = {f"curve, turning right, {v:g} km/h": points(f"curve-{v:g}-right")
               for v in (200.0, 300.0)}
     others["straight at 260 km/h, shaken as in the plane"] = points(
-        "curve-260-straight-lane", straight_factor)
-    limit_curve_figure(points("curve-260-curve-ight"), CURVE_FIGURE, others=others,
+        "curve-260-straight", straight_factor)
+    limit_curve_figure(points("curve-260-right"), CURVE_FIGURE, others=others,
                        label="curve, turning right, 260 km/h (balance)",
                        title="derailment limit (the ground's amplitude A)\non R 4,000 m "
                              "with 200 mm cant, the artificial wave, 39-DOF model")

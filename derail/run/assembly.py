@@ -213,7 +213,7 @@ def _curve_lateral(masses, curve, speed: float) -> np.ndarray:
     return out
 
 
-def _track_tables(sc, par, offsets):
+def _track_tables(sc, par, offsets, curve):
     """The track-motion table in time and the irregularity table in space (and their slots)."""
     from derail.track.excitation import time_table
 
@@ -222,7 +222,6 @@ def _track_tables(sc, par, offsets):
     ver = excitation_history(sc, "vertical")
     par[L.P_T_T0], par[L.P_T_DT], ttab = time_table(lat, ver, 1e-3, duration + 1.0)
     info = {}
-    curve = curve_of(sc.data["track"])
     if curve is not None:  # the ground's motion in the canted track plane
         ttab = curve.in_track_plane(ttab)
         info["curve"] = curve.info(float(par[L.P_SPEED]))
@@ -365,7 +364,7 @@ def build_model(scenario, dof_mask=None) -> Model:
     _off_rail_parameters(par, d, tables, *off_rail_tables(sc))
     check_step(sc, par[L.P_KRY], rail.m_r)
     ext0, ext1 = _external_forces(d, par)
-    ttab, xtab, track_info = _track_tables(sc, par, offsets)
+    ttab, xtab, track_info = _track_tables(sc, par, offsets, curve)
     geo = np.ascontiguousarray(tables.kernel_array())
     ctab = (creep_table(par, geo) if d["solver"]["creep_forces"] == "table"
             else np.zeros(0))

@@ -17,8 +17,10 @@ CURVE = {"radius": 4000.0, "cant": 0.2, "hand": "right"}
 
 
 def _at_rest(speed_kmh, curve=CURVE):
+    """The model at rest and its wheels' work array (``curve`` None: straight track)."""
+    track = {"curve": curve} if curve else {}
     m = static_equilibrium(build_model({"duration": 1.0, "speed_kmh": speed_kmh,
-                                        "track": {"curve": curve}}))
+                                        "track": track}))
     return m, evaluate(m, m.y_static)[1]
 
 
@@ -26,12 +28,11 @@ def test_at_the_balance_speed_the_wheels_are_loaded_alike():
     """261.5 km/h balances R 4,000 m with 200 mm: every wheelset's left and right loads within
     1 % (the issue's check), each 1 / cos theta of the straight track's (the plane carries the
     weight and the centripetal force)."""
-    m, work = _at_rest(m_s := 261.52)
+    m, work = _at_rest(261.52)
     assert m.track_info["curve"]["cant_deficiency_m"] == pytest.approx(0.0, abs=2e-4)
     p = work[:, L.W_P]
     assert np.all(np.abs(p[0::2] - p[1::2]) <= 0.01 * p[1::2])
-    straight = evaluate(*(lambda s: (s, s.y_static))(static_equilibrium(build_model(
-        {"duration": 1.0, "speed_kmh": m_s}))))[1][:, L.W_P]
+    straight = _at_rest(261.52, curve=None)[1][:, L.W_P]
     theta = m.track_info["curve"]["cant_angle_rad"]
     assert p.sum() == pytest.approx(straight.sum() / math.cos(theta), rel=2e-3)
 

@@ -153,6 +153,7 @@ class RecordRunner:
     def __init__(self, o: RecordOptions, period: float | None = None, stop=None):
         from derail.run.assembly import build_model, static_equilibrium
         from derail.run.scenario import load_scenario
+        from derail.track.curve import curve_of
 
         self.opts = o
         self.stop = stop or threading.Event()
@@ -160,6 +161,7 @@ class RecordRunner:
         if o.duration_s is None:
             sc.data["duration"] = record_duration(o)
         self.duration = float(sc.data["duration"])
+        self.curve = curve_of(sc.data["track"])  # a run's table scaled in the ground's axes
         self.train = None
         if o.train is not None:
             from derail.run.trainset import build_train
@@ -173,9 +175,7 @@ class RecordRunner:
     def _scaled(self, ttab, scale: float, polarity: int) -> np.ndarray:
         """The table at ``scale`` with the ground's horizontal motion along ``polarity`` (on a
         curve: scaled in the ground's axes, then resolved into the track's plane)."""
-        from derail.track.curve import curve_of
-
-        curve = curve_of(self.opts.scenario.get("track") if self.opts.scenario else None)
+        curve = self.curve
         tt = ttab.copy() if curve is None else curve.in_track_plane(ttab, inverse=True)
         tt[[L.TT_LAT, L.TT_LAT_V]] *= polarity * scale
         tt[[L.TT_VER, L.TT_VER_V]] *= scale
