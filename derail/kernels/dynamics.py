@@ -13,6 +13,13 @@ Nothing here raises.
 import math
 
 from ._jit import inline_kernel, kernel
+from .curving import (
+    STRAIGHT,
+    car_frame,
+    curve_at_wheelset,
+    frame_accelerations,
+    shaking_in_frame,
+)
 from .layout import (
     AXIS_ROLL,
     AXIS_X,
@@ -68,6 +75,7 @@ from .layout import (
     N_WHEELSET,
     N_WORK,
     P_CONTACT_STEPS,
+    P_CURVE_ON,
     P_DELAY0,
     P_EXT_T0,
     P_EXT_T1,
@@ -260,6 +268,35 @@ def shaking_at_wheelset(par, ttab, t, j, shared):
     return shaking(par, ttab, t - delay)
 
 
+@inline_kernel
+def wheelset_on_track(t, y, par, xtab, j, sh, frame, curved):
+    """Wheelset j at t: its (y, z, roll, yaw, y', z', roll', yaw') and the track under it,
+    (y_g, y_g', psi_r, z_g left, z_g' left, z_g right, z_g' right), from its shaking ``sh``
+    and the irregularity; on a curve (``curved``, the car's ``frame``: ``curving.car_frame``)
+    the shaking turned into the frame, the curve's geometry under the wheelset added to the
+    track's, and the frame's yaw rate V kappa_c to the wheelset's (its creepages take the
+    absolute rate)."""
+    x_j = par[P_SPEED] * t - par[P_L0 + j]
+    if curved:
+        sh = shaking_in_frame(par, frame, sh)
+    yg, ygd, psi_r, zg_l, zgd_l, zg_r, zgd_r = track_at_wheelset(par, xtab, x_j, *sh)
+    q = WS0 + WS_NQ * j
+    psd = y[N_DOF + q + WS_YAW]
+    if curved:
+        cy, cyd, cpsi, dz, dzd = curve_at_wheelset(par, t, x_j, frame)
+        yg += cy
+        ygd += cyd
+        psi_r += cpsi
+        zg_l += dz
+        zgd_l += dzd
+        zg_r -= dz
+        zgd_r -= dzd
+        psd += par[P_SPEED] * frame[1]
+    ws = (y[q + WS_Y], y[q + WS_Z], y[q + WS_ROLL], y[q + WS_YAW], y[N_DOF + q + WS_Y],
+          y[N_DOF + q + WS_Z], y[N_DOF + q + WS_ROLL], psd)
+    return ws, (yg, ygd, psi_r, zg_l, zgd_l, zg_r, zgd_r)
+
+
 @kernel
 def car_forces(t, y, par, ps, geo, ctab, ttab, xtab, body_ref, body_dof, el_i, el_f, work,
                frames, ext_buf, gen, grid):
@@ -272,15 +309,15 @@ def car_forces(t, y, par, ps, geo, ctab, ttab, xtab, body_ref, body_dof, el_i, e
     body_frames(y, body_ref, body_dof, frames)
     suspension_forces(frames, body_dof, el_i, el_f, gen, ext_buf)
     lat, lat_v, ver, ver_v = shaking(par, ttab, t)
+    curved = par[P_CURVE_ON] > 0.0
+    frame = car_frame(par, t) if curved else STRAIGHT
     nt_iters = 0
     table_flag = 0
     for j in range(N_WHEELSET):
-        x_j = par[P_SPEED] * t - par[P_L0 + j]
         sh = shaking_at_wheelset(par, ttab, t, j, (lat, lat_v, ver, ver_v))
-        yg, ygd, psi_r, zg_l, zgd_l, zg_r, zgd_r = track_at_wheelset(par, xtab, x_j, *sh)
+        ws, under = wheelset_on_track(t, y, par, xtab, j, sh, frame, curved)
+        yg, ygd, psi_r, zg_l, zgd_l, zg_r, zgd_r = under
         q = WS0 + WS_NQ * j
-        ws = (y[q + WS_Y], y[q + WS_Z], y[q + WS_ROLL], y[q + WS_YAW], y[N_DOF + q + WS_Y],
-              y[N_DOF + q + WS_Z], y[N_DOF + q + WS_ROLL], y[N_DOF + q + WS_YAW])
         for side in range(2):
             i = 2 * j + side
             s = -1.0 if side == 0 else 1.0
@@ -301,10 +338,10 @@ def car_forces(t, y, par, ps, geo, ctab, ttab, xtab, body_ref, body_dof, el_i, e
 
 
 @inline_kernel
-def car_rates(t, y, par, minv, grav, ext0, ext1, gen, dydt):
+def car_rates(t, y, par, body_ref, body_dof, minv, grav, ext0, ext1, gen, dydt):
     """One car's dy/dt from its generalised forces ``gen`` (``car_forces``, and the couplers'
     of a train), gravity and the external forces ext0 + alpha ext1, alpha = (t - t0) / t1
-    from t0 on."""
+    from t0 on; on a curve, the loads of the car's frame (``curving.frame_accelerations``)."""
     alpha = 0.0
     if par[P_EXT_T1] > 0.0 and t > par[P_EXT_T0]:
         alpha = (t - par[P_EXT_T0]) / par[P_EXT_T1]
@@ -313,6 +350,8 @@ def car_rates(t, y, par, minv, grav, ext0, ext1, gen, dydt):
         dydt[N_DOF + d] = minv[d] * (gen[d] + grav[d] + ext0[d] + alpha * ext1[d])
         if minv[d] == 0.0:
             dydt[d] = 0.0
+    if par[P_CURVE_ON] > 0.0:
+        frame_accelerations(par, car_frame(par, t), body_ref, body_dof, minv, dydt)
 
 
 @kernel
@@ -325,7 +364,7 @@ def rhs(t, y, par, ps, geo, ctab, ttab, xtab, body_ref, body_dof, minv, grav, ex
     evaluation allocates."""
     nt_iters, table_flag = car_forces(t, y, par, ps, geo, ctab, ttab, xtab, body_ref, body_dof,
                                       el_i, el_f, work, frames, ext_buf, gen, grid)
-    car_rates(t, y, par, minv, grav, ext0, ext1, gen, dydt)
+    car_rates(t, y, par, body_ref, body_dof, minv, grav, ext0, ext1, gen, dydt)
     return nt_iters, table_flag
 
 
@@ -351,15 +390,14 @@ def stable_substeps(t, y, par, ps, geo, ctab, ttab, xtab, minv, work, row, grid,
     were; ``row`` (N_WORK) and ``grid`` are arrays to work in."""
     lam = 0.0
     lat, lat_v, ver, ver_v = shaking(par, ttab, t)
+    curved = par[P_CURVE_ON] > 0.0
+    frame = car_frame(par, t) if curved else STRAIGHT
     for j in range(N_WHEELSET):
         if resolved_by_coarse_step(work, 2 * j) and resolved_by_coarse_step(work, 2 * j + 1):
             continue
-        x_j = par[P_SPEED] * t - par[P_L0 + j]
         sh = shaking_at_wheelset(par, ttab, t, j, (lat, lat_v, ver, ver_v))
-        yg, ygd, psi_r, zg_l, zgd_l, zg_r, zgd_r = track_at_wheelset(par, xtab, x_j, *sh)
-        q = WS0 + WS_NQ * j
-        ws = (y[q + WS_Y], y[q + WS_Z], y[q + WS_ROLL], y[q + WS_YAW], y[N_DOF + q + WS_Y],
-              y[N_DOF + q + WS_Z], y[N_DOF + q + WS_ROLL], y[N_DOF + q + WS_YAW])
+        ws, under = wheelset_on_track(t, y, par, xtab, j, sh, frame, curved)
+        yg, ygd, psi_r, zg_l, zgd_l, zg_r, zgd_r = under
         for side in range(2):
             i = 2 * j + side
             if resolved_by_coarse_step(work, i):

@@ -144,7 +144,8 @@ PAR_NAMES = (
     "h_end", "h_start", "bed_height", "bed_k", "bed_c", "bed_mu", "face_k", "face_c",
     "slip_v", "tip_y", "tip_r", "rim_y", "guide_on", "guide_gap", "guide_clear", "guide_k",
     "guide_c", "guide_mu", "guide_arm", "head_w", "guard_h", "guard_w", "delay0", "delay1",
-    "delay2", "delay3")
+    "delay2", "delay3", "curve_on", "curve_kappa", "curve_roll", "curve_s1", "curve_s2",
+    "curve_s3", "curve_s4", "curve_gn0", "curve_half_base", "gravity", "curve_round")
 (P_SPEED, P_R0, P_BW, P_KV, P_CV, P_MU, P_SHEAR_MODULUS, P_NU, P_KRY, P_CRY, P_RAIL_D, P_H0,
  P_GUARD_ON, P_GUARD_GAP, P_GUARD_K, P_GUARD_C, P_GEO_Y0, P_GEO_STEP, P_Y_JUMP, P_Y_TIP,
  P_YE_FLOOR, P_YE_RF, P_YE_GAMMA, P_YE_KB, P_NX, P_NY, P_T_T0, P_T_DT, P_X_X0, P_X_DX,
@@ -155,8 +156,9 @@ PAR_NAMES = (
  P_H_END, P_H_START, P_BED_HEIGHT, P_BED_K, P_BED_C, P_BED_MU, P_FACE_K, P_FACE_C,
  P_SLIP_V, P_TIP_Y, P_TIP_R, P_RIM_Y, P_GUIDE_ON, P_GUIDE_GAP, P_GUIDE_CLEAR, P_GUIDE_K,
  P_GUIDE_C, P_GUIDE_MU, P_GUIDE_ARM, P_HEAD_W, P_GUARD_H, P_GUARD_W, P_DELAY0, P_DELAY1,
- P_DELAY2, P_DELAY3) = range(84)
-N_PAR = 84
+ P_DELAY2, P_DELAY3, P_CURVE_ON, P_CURVE_KAPPA, P_CURVE_ROLL, P_CURVE_S1, P_CURVE_S2,
+ P_CURVE_S3, P_CURVE_S4, P_CURVE_GN0, P_CURVE_HALF_BASE, P_GRAVITY, P_CURVE_ROUND) = range(95)
+N_PAR = 95
 PAR_UNITS = (
     "m/s", "m", "m", "N/m", "N s/m", "1", "Pa", "1", "N/m", "N s/m", "rad/(N m)", "m",
     "flag", "m", "N/m", "N s/m", "m", "m", "m", "m",
@@ -165,7 +167,7 @@ PAR_UNITS = (
     "1", "kg", "m/N", "code", "code", "m", "rad", "m", "code", "1", "1", "code", "1",
     "flag", "m", "m", "m", "m", "m", "m", "m", "N/m", "N s/m", "1", "N/m", "N s/m",
     "m/s", "m", "m", "m", "flag", "m", "m", "N/m", "N s/m", "1", "m", "m", "m", "m",
-    "s", "s", "s", "s")
+    "s", "s", "s", "s", "flag", "1/m", "rad", "m", "m", "m", "m", "m/s^2", "m", "m/s^2", "m")
 PAR_MEANING = {
     "speed": "running speed V", "r0": "nominal rolling radius",
     "bw": "half distance of the rail origins (track frame to wheel frame)",
@@ -239,6 +241,19 @@ PAR_MEANING = {
     "delay1": "delay of the shaking under wheelset 2",
     "delay2": "delay of the shaking under wheelset 3",
     "delay3": "delay of the shaking under wheelset 4",
+    "curve_on": "the track curves (kernels.curving; 0: straight track)",
+    "curve_kappa": "curvature of the curve's body, signed as yaw (left-hand positive)",
+    "curve_roll": "cant angle of the curve's body, signed as roll (left rail up positive)",
+    "curve_s1": "start of the entry transition along the line (-inf: in the body from t = 0)",
+    "curve_s2": "start of the curve's body along the line",
+    "curve_s3": "end of the curve's body along the line (inf: no end)",
+    "curve_s4": "end of the exit transition along the line",
+    "curve_gn0": "specific force pressing the car onto its track plane at t = 0 (the "
+                 "statics' weights)",
+    "curve_half_base": "half the distance the cant is given over (the rail heads' centres)",
+    "gravity": "acceleration of gravity (the curve's loads)",
+    "curve_round": "half length over which each kink of the transitions' ramps is rounded "
+                   "(the rail's bending length 1 / beta)",
 }
 
 # ----------------------------------------------------------------------------- suspension

@@ -85,7 +85,8 @@ def train_rhs(t, y, par, ps, geo, ctab, ttab, xtab, body_ref, body_dof, minv, gr
         nt_iters, table_flag = car_forces(t, y, par[0], ps[0], geo, ctab, ttab, xtab,
                                           body_ref[0], body_dof[0], el_i[0], el_f[0], work,
                                           frames, ext_buf[0], gen, grid)
-        car_rates(t, y, par[0], minv[0], grav[0], ext0[0], ext1[0], gen, dydt)
+        car_rates(t, y, par[0], body_ref[0], body_dof[0], minv[0], grav[0], ext0[0], ext1[0],
+                  gen, dydt)
         return nt_iters, table_flag
     nt_iters = 0
     table_flag = 0
@@ -102,8 +103,8 @@ def train_rhs(t, y, par, ps, geo, ctab, ttab, xtab, body_ref, body_dof, minv, gr
         suspension_forces(frames, cp_dof, cp_i, cp_f, gen, cp_ext)
     for c in range(par.shape[0]):
         s0 = c * N_STATE
-        car_rates(t, y[s0:s0 + N_STATE], par[c], minv[c], grav[c], ext0[c], ext1[c],
-                  gen[c * N_DOF:(c + 1) * N_DOF], dydt[s0:s0 + N_STATE])
+        car_rates(t, y[s0:s0 + N_STATE], par[c], body_ref[c], body_dof[c], minv[c], grav[c],
+                  ext0[c], ext1[c], gen[c * N_DOF:(c + 1) * N_DOF], dydt[s0:s0 + N_STATE])
     return nt_iters, table_flag
 
 

@@ -154,12 +154,22 @@ def trajectory_figure(result, path, wheelset: int | None = None, panels=None,
         ax.grid(alpha=0.3)
         if result.derailed:
             ax.axvline(result.derail_time, label="derailment", **DERAIL_MARK)
+        mark_transitions(ax, result.info)
         ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0, fontsize=8)
     axes[-1].set_xlabel("time [s]")
     if paper_axis_s is not None:
         _paper_axis(axes[0], paper_axis_s)
     fig.suptitle(_run_title(result), fontsize=9)
     return _save(fig, path, dpi=100)
+
+
+def mark_transitions(ax, info: dict) -> None:
+    """Shade the curve's transitions (info["curve"]["transitions_s"]: the times the car's
+    centre passes their ends) on ``ax``, once labelled."""
+    spans = (info.get("curve") or {}).get("transitions_s") or []
+    for k, (t0, t1) in enumerate(spans):
+        ax.axvspan(t0, t1, color="tab:orange", alpha=0.12, lw=0,
+                   label="curve's transition" if k == 0 else None)
 
 
 def _paper_axis(ax, offset: float) -> None:

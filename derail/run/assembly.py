@@ -29,7 +29,7 @@ from derail.run.scenario import (
     load_scenario,
     off_rail_tables,
 )
-from derail.track.curve import curve_of
+from derail.track.curve import ROUNDING_M, curve_of
 from derail.track.excitation import passage_delays
 from derail.track.rail import Guard, RailParameters
 from derail.vehicle.criteria import JUMP_LOAD_SHARE, climb_end, overturning_roll
@@ -201,16 +201,27 @@ def _external_forces(d, par):
     return ext0, ext1
 
 
-def _curve_lateral(masses, curve, speed: float) -> np.ndarray:
-    """The curve's lateral loads in the canted track plane on the car's masses
-    (``derail.track.curve``), as generalised forces; the rail masses, fixed to the ground,
-    take none."""
-    out = np.zeros(N_DOF)
-    lateral = ([L.wheelset_dof(j, L.WS_Y) for j in range(L.N_WHEELSET)]
-               + [L.truck_dof(k, L.TR_Y) for k in range(L.N_TRUCK)]
-               + [L.body_dof_slot(L.CB_Y)])
-    out[lateral] = masses[lateral] * curve.lateral_acceleration(speed)
-    return out
+def _curve_parameters(par, curve, rail, path) -> float:
+    """Fill the curve's kernel slots (``kernels.curving``; its ramps' kinks rounded over
+    ``track.curve.rounding``, by default the rail's bending length or ROUNDING_M) and return
+    the specific force pressing the car onto its frame's plane at t = 0, which the statics'
+    weights carry."""
+    from derail.kernels.curving import car_frame
+
+    curve.fill(par)
+    if curve.rounding_m is not None:
+        par[L.P_CURVE_ROUND] = curve.rounding_m
+    else:  # the rail's bending length on an elastic support, else a ballasted rail's
+        par[L.P_CURVE_ROUND] = rail.bending_length() or ROUNDING_M
+    shortest = min(x for x in (curve.entry_m, curve.exit_m, curve.length_m) if x > 0) if (
+        curve.start_m is not None) else math.inf
+    if shortest < 2.0 * par[L.P_CURVE_ROUND]:
+        raise InputError(f"track.curve: the transitions and the body must be at least "
+                         f"{2.0 * par[L.P_CURVE_ROUND]:.2f} m long (twice the length over which "
+                         f"each kink of the ramps is rounded), got "
+                         f"{shortest:g} m", path=path)
+    par[L.P_CURVE_GN0] = car_frame(par, 0.0)[7]
+    return float(par[L.P_CURVE_GN0])
 
 
 def _track_tables(sc, par, offsets, curve):
@@ -222,9 +233,10 @@ def _track_tables(sc, par, offsets, curve):
     ver = excitation_history(sc, "vertical")
     par[L.P_T_T0], par[L.P_T_DT], ttab = time_table(lat, ver, 1e-3, duration + 1.0)
     info = {}
-    if curve is not None:  # the ground's motion in the canted track plane
+    if curve is not None:  # the ground's motion in the canted plane of the curve's body
         ttab = curve.in_track_plane(ttab)
-        info["curve"] = curve.info(float(par[L.P_SPEED]))
+        info["curve"] = curve.info(float(par[L.P_SPEED]),
+                                   0.5 * (par[L.P_L0] + par[L.P_L0 + L.N_WHEELSET - 1]))
     if lat is not None and lat.acc.size:
         # the main shock: the lateral input's largest acceleration, on its own time axis
         info["lateral_peak_time_s"] = float(lat.time[int(np.argmax(np.abs(lat.acc)))])
@@ -359,8 +371,8 @@ def build_model(scenario, dof_mask=None) -> Model:
     grav = gravity_vector(veh)
     par = _kernel_parameters(d, veh, tables, rail, guard, offsets)
     curve = curve_of(tr, sc.path or None)
-    if curve is not None:  # the weights press the car onto the canted track plane
-        grav = grav * (curve.normal_gravity(par[L.P_SPEED]) / GRAVITY)
+    if curve is not None:  # the weights press the car onto its frame's plane at t = 0
+        grav = grav * (_curve_parameters(par, curve, rail, sc.path or None) / GRAVITY)
     _off_rail_parameters(par, d, tables, *off_rail_tables(sc))
     check_step(sc, par[L.P_KRY], rail.m_r)
     ext0, ext1 = _external_forces(d, par)
@@ -370,8 +382,6 @@ def build_model(scenario, dof_mask=None) -> Model:
             else np.zeros(0))
     i0 = int(np.argmin(np.abs(tables.y_wr)))  # the centred tread
     ps = _preload(par, geo, i0, ref, dof, el_i, el_f, grav, carriers, rail, veh)
-    if curve is not None:
-        grav = grav + _curve_lateral(masses, curve, par[L.P_SPEED])
     return Model(par, ps, geo, ctab, ttab, xtab, ref, dof, minv, grav, ext0, ext1, el_i, el_f,
                  labels, tables, veh, rail, sc, masses, track_info=track_info)
 
@@ -460,14 +470,21 @@ def static_equilibrium(model: Model) -> Model:
     active = np.flatnonzero(model.minv > 0)
     y = np.zeros(L.N_STATE)
     scale = model.masses[active]
+    guess = _on_the_curve(model.par)[active]
 
-    def f(x):
-        y[:] = 0.0
-        y[active] = x
-        dydt, _ = evaluate(unloaded, y)
-        return dydt[N_DOF + active] * scale / 1e4
+    def solve(m, start):
+        def f(x):
+            y[:] = 0.0
+            y[active] = x
+            dydt, _ = evaluate(m, y)
+            return dydt[N_DOF + active] * scale / 1e4
 
-    sol = root(f, np.zeros(active.size), method="hybr", tol=1e-14)
+        return root(f, start, method="hybr", tol=1e-14)
+
+    sol = solve(unloaded, guess)
+    if not sol.success and model.par[L.P_CURVE_ON] > 0:
+        # the creep forces' equilibrium on a curve: run into it, then Newton
+        sol = solve(unloaded, _settled(unloaded)[active])
     y[:] = 0.0
     y[active] = sol.x
     acc = evaluate(unloaded, y)[0][N_DOF:]
@@ -481,6 +498,62 @@ def static_equilibrium(model: Model) -> Model:
                           f"that stands at rest{why} (the solver: "
                           f"{' '.join(str(sol.message).split())})")
     return dataclasses.replace(model, y_static=y.copy())
+
+
+def _on_the_curve(par) -> np.ndarray:
+    """A state that follows the curve's geometry at t = 0 (zeros on straight track): each
+    wheelset and its rails on the track under it, each truck the chord of its wheelsets,
+    the car body the chord of its trucks; Newton's start."""
+    from derail.kernels import curving
+
+    y = np.zeros(L.N_STATE)
+    if not par[L.P_CURVE_ON] > 0:
+        return y
+    frame = curving.car_frame(par, 0.0)
+    ys = np.zeros(L.N_WHEELSET)
+    for j in range(L.N_WHEELSET):
+        ys[j], _, psi, _, _ = curving.curve_at_wheelset(par, 0.0, -par[L.P_L0 + j], frame)
+        y[L.wheelset_dof(j, L.WS_Y)] = ys[j]
+        y[L.wheelset_dof(j, L.WS_YAW)] = psi
+        y[L.RAIL0 + 2 * j] = -ys[j]  # each rail mass's outward place (right: s = -1)
+        y[L.RAIL0 + 2 * j + 1] = ys[j]
+    base = par[L.P_L0 + 1] - par[L.P_L0]  # a truck's wheelbase
+    spacing = par[L.P_L0 + 2] - par[L.P_L0]  # the trucks' centres' distance
+    for k in range(L.N_TRUCK):
+        y[L.truck_dof(k, L.TR_Y)] = 0.5 * (ys[2 * k] + ys[2 * k + 1])
+        y[L.truck_dof(k, L.TR_YAW)] = (ys[2 * k] - ys[2 * k + 1]) / base
+    y[L.body_dof_slot(L.CB_Y)] = 0.5 * (y[L.truck_dof(0, L.TR_Y)] + y[L.truck_dof(1, L.TR_Y)])
+    y[L.body_dof_slot(L.CB_YAW)] = (y[L.truck_dof(0, L.TR_Y)] - y[L.truck_dof(1, L.TR_Y)]) / (
+        spacing)
+    return y
+
+
+#: s of running on ideal track from the curve's geometry before Newton takes over (the car's
+#: steady-curving transients, its body's sway the slowest, decay within about 3 s)
+SETTLE_S = 6.0
+
+
+def _settled(model: Model) -> np.ndarray:
+    """The state after SETTLE_S of running in the curve's body on ideal track (no shaking, no
+    irregularity) from ``_on_the_curve``: near enough to the creep forces' equilibrium for
+    Newton. The compiled run loop's, without a record."""
+    from derail.kernels import train as kt
+
+    par = model.par.copy()
+    par[L.P_USE_IRR] = 0.0
+    quiet = dataclasses.replace(model, par=par, ttab=np.zeros_like(model.ttab))
+    args = quiet.train_args()
+    sv = model.scenario.data["solver"]
+    dt = float(sv["dt_tread"])
+    n = int(round(SETTLE_S / dt))
+    y = _on_the_curve(par)
+    hold = max(1, int(round(L.QP_HOLD / dt)))
+    kt.run(y, 0.0, n * dt, dt, int(sv["fine_steps"]), n, -1.0, args,
+           np.zeros((L.N_WHEEL, L.N_WORK)), np.zeros((L.N_WHEEL, L.N_HIST)),
+           np.zeros((L.N_WHEEL, hold)), np.full((L.N_WHEEL, L.N_INDEX), -np.inf),
+           np.zeros(2), np.zeros((2, L.N_STATE)), np.zeros((2, L.N_WHEEL, L.N_WORK)),
+           np.zeros(L.N_INFO), np.zeros((1, L.N_INFO)))
+    return y
 
 
 def with_statics(model: Model) -> Model:

@@ -8,6 +8,7 @@ alone is this with one car: ``simulate_train(sc, cars=1)`` is ``simulate(sc)``.
 from __future__ import annotations
 
 import dataclasses
+import math
 import time as _time
 
 import numpy as np
@@ -71,8 +72,13 @@ class TrainResult:
         return self.cars[int(c) - 1].column(rest)
 
 
-def _refuse_what_a_train_lacks(model: Model) -> None:
+def _refuse_what_a_train_lacks(model: Model, n: int) -> None:
     d = model.scenario.data
+    if n > 1 and model.par[L.P_CURVE_ON] > 0 and math.isfinite(model.par[L.P_CURVE_S1]):
+        raise InputError("a train runs in a curve's body only for now: each car has its own "
+                         "track-following frame, and in a transition the joints between two "
+                         "cars' frames would need the frames' relative geometry; drop "
+                         "track.curve.start and the transitions")
     if float(d["solver"]["after_derailment"]) > 0.0:
         raise InputError("a train stops at its first derailment for now: set "
                          "solver.after_derailment = 0")
@@ -164,7 +170,7 @@ def build_train(scenario, cars: int | None = None, train="shinkansen_3car",
         spec = spec.without_joints()
     n = check_cars(spec.cars)
     base = with_statics(build_model(scenario))
-    _refuse_what_a_train_lacks(base)
+    _refuse_what_a_train_lacks(base, n)
     offsets = base.par[L.P_L0:L.P_L0 + L.N_WHEELSET]
     along = np.concatenate([offsets + c * spec["car.length"] for c in range(n)])
     wave = passage_delays(along, base.scenario.data["excitation"].get("apparent_velocity"))

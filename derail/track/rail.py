@@ -99,6 +99,13 @@ class RailParameters:
         d = self.torsional_compliance() if d is None else d
         return float(lateral_rail_stiffness(d, self.h0, self.K_y, self.EI_y))
 
+    def bending_length(self) -> float:
+        """1 / beta [m] of the rail's vertical bending on its support (0: a rigid support):
+        the length over which the rail rounds a kink in its support's level."""
+        if math.isinf(self.D):
+            return 0.0
+        return float((4.0 * self.EI_z / self.D) ** 0.25)
+
     def vertical_bending_stiffness(self) -> float:
         """k_rz' [N/m] (Eq. 13): inf for a rigid support (D = inf)."""
         if math.isinf(self.D):

@@ -142,7 +142,7 @@ def test_a_curve_is_taken_from_a_scenario_and_its_values_by_name(tmp_path):
     for args, words in ((["--scenario", str(straight)], "has no [track.curve]"),
                         (["--set", "track.friction=0.3"], "track.curve.KEY=VALUE only"),
                         (["--scenario", "curve_4000m_200mm", "--set",
-                          "track.curve.radius=500"], "at least 2000 m"),
+                          "track.curve.radius=500"], "at least 1000 m"),
                         (["--scenario", "curve_4000m_200mm", "--model", "9dof"],
                          "runs on straight track")):
         res = runner.invoke(app, ["limit-curve", "--frequencies", "1.5", *args, "--out",

@@ -53,3 +53,20 @@ def test_a_second_time_axis_on_the_papers_time(drawn, tmp_path):
     assert top and "paper's axis" in top[0].get_xlabel()
     assert top[0]._functions[0](8.6) == pytest.approx(5.6)
     _check(drawn)
+
+
+def test_a_curves_transitions_are_shaded_once_labelled():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots()
+    run.mark_transitions(ax, {"curve": {"transitions_s": [[1.5, 5.7], [11.2, 15.4]]}})
+    run.mark_transitions(ax, {})  # straight track, or a curve's body only: nothing
+    spans = ax.patches
+    assert len(spans) == 2
+    assert [p.get_label() for p in spans][0] == "curve's transition"
+    assert [h.get_label() for h in ax.get_legend_handles_labels()[0]] == [
+        "curve's transition"]  # one legend entry
+    plt.close(fig)

@@ -62,11 +62,11 @@ def test_the_grounds_motion_resolved_into_the_plane_and_back():
 
 
 @pytest.mark.parametrize(("curve", "match"), [
-    ({"radius": 1500.0}, "at least 2000 m"),
+    ({"radius": 900.0}, "at least 1000 m"),
     ({"radius": -1.0}, "a radius in m"),
     ({"radius": 4000.0, "cant": 0.3}, "cant must be 0 to 0.2 m"),
     ({"radius": 4000.0, "hand": "up"}, "hand must be left or right"),
-    ({"radius": 4000.0, "entry_transition": 300.0}, "transitions are not modelled yet"),
+    ({"radius": 4000.0, "entry_transition": 300.0}, "needs `start`"),
     ({"radius": 4000.0, "radus": 1.0}, "no key 'radus'"),
     (3.0, "must be a table"),
 ])

@@ -119,3 +119,16 @@ def test_loaded_lateral_stiffness_softens_when_the_pad_lifts():
     # analysis only: the rail report carries it (the vehicle runs on the linear k_ry)
     rep = RAIL_60KG.report(lateral_force=60e3, wheel_load=30e3)
     assert rep["k_ry_loaded_N_m"] == k_lift and rep["k_ry_N_m"] == pytest.approx(k0)
+
+
+def test_a_rails_bending_length_is_its_beams_one_over_beta():
+    """1 / beta = (4 EI / D)^(1/4) of a beam on an elastic foundation: 0.89 m for the model's
+    rail (EI_z 6.359 MN m^2) on D 40 MN/m^2; a rigid support (the paper's) has none."""
+    import math
+
+    from derail.track.rail import RailParameters
+
+    assert RailParameters(D=4.0e7).bending_length() == pytest.approx(
+        (4 * 6.359e6 / 4.0e7) ** 0.25, rel=1e-12)
+    assert 0.88 < RailParameters(D=4.0e7).bending_length() < 0.90
+    assert RailParameters(D=math.inf).bending_length() == 0.0
