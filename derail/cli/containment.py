@@ -10,12 +10,15 @@ import typer
 
 from ._app import app
 from .util import (
+    CurveSets,
     Scheduler,
     StartOver,
+    TrackScenario,
     Workers,
     _CurveProgress,
     _echo_json,
     command_errors,
+    curve_of_flags,
     elapsed,
     quick_alone,
     use_scheduler,
@@ -41,6 +44,7 @@ def containment(
     tol: Annotated[float, typer.Option(help="limit tolerance [m]")] = 5e-3,
     amp_max: Annotated[float, typer.Option(help="top of the amplitude bracket [m]")] = 1.0,
     speed: Annotated[float, typer.Option("--speed-kmh", help="running speed [km/h]")] = 200.0,
+    scenario: TrackScenario = None, set_: CurveSets = None,
     workers: Workers = None,
     scheduler: Scheduler = None,
     out: Annotated[Path, typer.Option("-o", "--out", help="output folder")] = DEFAULT_OUT,
@@ -75,7 +79,8 @@ def containment(
             freqs, devices=tuple(d.strip() for d in devices.split(",") if d.strip()),
             containment_offset_m=offset, after_derailment_s=after,
             curve={"tol_m": 1e-2 if quick else tol, "amp_max_m": amp_max, "speed_kmh": speed,
-                   "check_monotonic": not quick}).validated()
+                   "check_monotonic": not quick},
+            track=curve_of_flags(scenario, set_)).validated()
         use_scheduler(scheduler)
         t0 = _t.perf_counter()
         with _CurveProgress(enabled=not (as_json or quiet), label="containment") as bar:

@@ -51,13 +51,16 @@ AFTER_MAX = UPPER["solver.after_derailment"][0]
 class ContainmentOptions:
     """A containment study: the frequencies [Hz], the devices (DEVICES), the containment
     offset [m] and the time a run goes on after its derailment [s]; ``curve``: further
-    CurveOptions fields every curve shares (``tol_m``, ``amp_max_m``, ``speed_kmh``, ...)."""
+    CurveOptions fields every curve shares (``tol_m``, ``amp_max_m``, ``speed_kmh``, ...);
+    ``track``: the scenario's ``[track]`` values every run takes (``{"curve": {...}}``: on a
+    curve; {}: straight track)."""
 
     frequencies: list
     devices: tuple = DEVICES
     containment_offset_m: float = 0.5
     after_derailment_s: float = 2.0
     curve: dict = dataclasses.field(default_factory=dict)
+    track: dict = dataclasses.field(default_factory=dict)
 
     def validated(self) -> ContainmentOptions:
         """These options checked (an InputError names the field and what it takes); returns
@@ -80,6 +83,9 @@ class ContainmentOptions:
         for key in ("frequencies", "guard", "limit", "search", "scan_step_m", "scenario"):
             if key in self.curve:
                 raise InputError(f"`curve` may not set {key!r}: the study sets it per curve")
+        if not isinstance(self.track, dict) or set(self.track) - {"curve"}:
+            raise InputError(f"`track` must be a table of the scenario's track.curve, got "
+                             f"{self.track!r}")
         return self
 
     def derailment_curves(self) -> list:
@@ -89,7 +95,8 @@ class ContainmentOptions:
             d = "none" if device == "guides" else device
             if d not in [x for x, _ in out]:
                 out.append((d, CurveOptions(**dict(self.curve, frequencies=list(
-                    self.frequencies), guard=d == "guard"), scenario=_guard(d)).validated()))
+                    self.frequencies), guard=d == "guard"), scenario=_guard(d, self.track)
+                ).validated()))
         return out
 
     def containment_curve(self, device: str, f: float, limit_m: float) -> CurveOptions:
@@ -99,15 +106,18 @@ class ContainmentOptions:
         scenario = {"guides": {"enabled": device == "guides"},
                     "solver": {"after_derailment": self.after_derailment_s},
                     "track": {"containment_offset": self.containment_offset_m,
-                              **_guard(device).get("track", {})}}
+                              **_guard(device, self.track).get("track", {})}}
         return CurveOptions(**dict(self.curve, frequencies=[f], guard=device == "guard",
                                    amp_min_m=0.0, amp_max_m=top,
                                    limit="containment", search="bracket", scan_step_m=0.0,
                                    check_monotonic=False, scenario=scenario)).validated()
 
 
-def _guard(device: str) -> dict:
-    return {"track": {"guard": {"height": GUARD_TOP}}} if device == "guard" else {}
+def _guard(device: str, track: dict) -> dict:
+    """The scenario's part of a device and of the study's track ({} for neither: the keys
+    of the stores made before a study took a track)."""
+    guard = {"guard": {"height": GUARD_TOP}} if device == "guard" else {}
+    return {"track": {**track, **guard}} if (track or guard) else {}
 
 
 #: the kind of the study's own file (OUT/containment.h5: its rows, the table of the study)

@@ -25,6 +25,25 @@ def test_the_options_name_what_is_wrong():
             "track": {"containment_offset": 0.5}}).validated()
 
 
+def test_every_curve_of_a_study_on_a_curve_runs_on_it():
+    """The study's track (a scenario's curve) is in the scenario of each derailment and
+    containment curve, with each device's own; straight track leaves the scenarios as they
+    were (the stores made before keep their keys)."""
+    curve = {"curve": {"radius": 4000.0, "cant": 0.2, "hand": "right"}}
+    opts = ContainmentOptions([1.0], track=curve).validated()
+    for device, c in opts.derailment_curves():
+        assert c.scenario["track"]["curve"] == curve["curve"]
+        assert ("guard" in c.scenario["track"]) == (device == "guard")
+    for device in ("none", "guard"):
+        track = opts.containment_curve(device, 1.0, 0.1).scenario["track"]
+        assert track["curve"] == curve["curve"] and track["containment_offset"] == 0.5
+    straight = dict(ContainmentOptions([1.0]).validated().derailment_curves())
+    assert straight["none"].scenario == {}
+    assert set(straight["guard"].scenario["track"]) == {"guard"}
+    with pytest.raises(InputError, match="`track` must be a table of the scenario's"):
+        ContainmentOptions([1.0], track={"guard": {}}).validated()
+
+
 def test_a_study_proves_both_limits_and_resumes(tmp_path):
     """At 2 Hz, to 20 mm: each containment limit is at or above its derailment limit (a run
     must derail before a wheelset can leave), proven like a limit (a run past it at it, one
