@@ -270,3 +270,63 @@ def test_a_curve_that_is_no_track_is_refused(spec, match):
 
     with pytest.raises(InputError, match=match):
         build_model({"duration": 1.0, "track": {"curve": {**CURVE, **spec}}})
+
+
+@pytest.mark.parametrize("speed_kmh", [300.0, 200.0])
+def test_under_a_deficiency_the_lean_and_the_load_moved_are_the_closed_forms(speed_kmh):
+    """The issue's check, within 5 %: the car body's lean on its air springs and the load moved
+    to the outer (300 km/h, 63 mm deficiency) or the inner rail (200 km/h, 83 mm excess)
+    against the closed-form balance of the car on its suspension, for a car whose primary is
+    10 x stiffer (the trucks held to their wheelsets) and whose lateral stops stand off.
+    By hand: the body's roll phi = -d m a / (4 k_z b2^2 - m g' d) and lateral shift
+    m a / (4 k_y) - d phi on four air springs of vertical k_z at +-b2 and shear k_y, their seats
+    d below its CG; the load moved times the contacts' arms, a (m_c h_c + 2 m_t h_t + 4 m_w r0)
+    + m_c g' d |phi| + the loads over the wheelsets' own offsets from the track (their steady
+    curving). That is the balance of the elements as the model writes them, each force at its
+    own end; the weight's couple over the springs' shear, m_c g' m_c a / (4 k_y), is not in the
+    model (10-14 kN m here: issue 53) and not in the check."""
+    import warnings
+
+    from derail.errors import PlausibilityWarning
+    from derail.kernels import curving
+
+    overrides = {"primary.vertical_stiffness": 1.18e7, "primary.lateral_stiffness": 6e7,
+                 "lateral_stopper.gap": 0.2, "lateral_stopper.stiff_gap": 0.3}
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", PlausibilityWarning)
+        m = static_equilibrium(build_model({"duration": 1.0, "speed_kmh": speed_kmh,
+                                            "vehicle": {"overrides": overrides},
+                                            "track": {"curve": CURVE}}))
+    veh, y = m.vehicle, m.y_static
+    work = evaluate(m, y)[1]
+    a = m.track_info["curve"]["lateral_acceleration_m_s2"]
+    g = m.par[L.P_CURVE_GN0]
+    mc, hc = veh["car_body.mass"], veh["car_body.cg_height"]
+    kz, ky = veh["secondary.vertical_stiffness"], veh["secondary.lateral_stiffness"]
+    b2, d = veh["secondary.half_spacing"], hc - veh["secondary.height"]
+    phi = -d * mc * a / (4 * kz * b2 ** 2 - mc * g * d)
+    trucks = [L.truck_dof(k, q) for k in range(2) for q in (L.TR_Y, L.TR_ROLL)]
+    roll = y[L.body_dof_slot(L.CB_ROLL)] - y[trucks[1::2]].mean()
+    shift = y[L.body_dof_slot(L.CB_Y)] - y[trucks[0::2]].mean()
+    assert roll == pytest.approx(phi, rel=0.05)
+    assert shift == pytest.approx(mc * a / (4 * ky) - d * phi, rel=0.05)
+
+    frame = curving.car_frame(m.par, 0.0)
+    offsets = 0.0
+    for j in range(L.N_WHEELSET):
+        track_y = curving.curve_at_wheelset(m.par, 0.0, -m.par[L.P_L0 + j], frame)[0]
+        offsets += work[2 * j:2 * j + 2, L.W_P].sum() * (y[L.wheelset_dof(j, L.WS_Y)] - track_y)
+    closed = (a * (mc * hc + 2 * veh["truck.mass"] * veh["truck.cg_height"]
+                   + 4 * veh["wheelset.mass"] * veh["wheelset.wheel_radius"])
+              + mc * g * d * abs(phi) * np.sign(a) + offsets)
+    y_wr = m.tables.y_wr
+    moved = 0.0
+    for i in range(L.N_WHEEL):  # each load at its contact, tread and flange
+        s = -1.0 if i % 2 == 0 else 1.0
+        pf = work[i, L.W_PF]
+        for branch, load in ((L.BRANCH_TREAD, work[i, L.W_P] - pf), (L.BRANCH_FLANGE, pf)):
+            arm = m.par[L.P_BW] + np.interp(work[i, L.W_YWR], y_wr, m.geo[branch, L.FIELD_Y_CR])
+            moved += s * arm * load
+    assert moved == pytest.approx(closed, rel=0.05)
+    couple = mc * g * mc * a / (4 * ky)
+    assert abs(couple) > 0.2 * abs(closed)  # what the model leaves out is no rounding
