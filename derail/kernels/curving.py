@@ -60,7 +60,7 @@ from .layout import (
 STRAIGHT = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
 
 
-@kernel
+@inline_kernel
 def _ramp(par, s):
     """u(s) of the straight-sided shape (the ramps' kinks unrounded) and its slope."""
     if s <= par[P_CURVE_S1]:
@@ -76,7 +76,7 @@ def _ramp(par, s):
     return 0.0, 0.0
 
 
-@kernel
+@inline_kernel
 def _kink(par, k):
     """Breakpoint k's place and the slope of u before and after it."""
     bp = par[P_CURVE_S1 + k]
@@ -108,7 +108,7 @@ def curve_shape_slope(par, s):
 
 @kernel
 def curve_shape(par, s):
-    """u(s) (``curve_shape_slope``)."""
+    """u(s) (``curve_shape_slope``; the kernels call that one)."""
     return curve_shape_slope(par, s)[0]
 
 
@@ -138,9 +138,9 @@ def shape_integrals(par, sa, sb, target):
             p1 = bp
         w = p1 - p0
         pm = 0.5 * (p0 + p1)
-        u0 = curve_shape(par, p0)
-        u1 = curve_shape(par, p1)
-        um = curve_shape(par, pm)
+        u0 = curve_shape_slope(par, p0)[0]
+        u1 = curve_shape_slope(par, p1)[0]
+        um = curve_shape_slope(par, pm)[0]
         i1 += w / 6.0 * (u0 + 4.0 * um + u1)
         i2 += w / 6.0 * ((target - p0) * u0 + 4.0 * (target - pm) * um + (target - p1) * u1)
         p0 = p1
@@ -149,7 +149,7 @@ def shape_integrals(par, sa, sb, target):
     return i1, i2
 
 
-@inline_kernel
+@kernel
 def car_centre(par, t):
     """(s_c, half span): the car's centre along the line at t, midway between its first and
     last wheelsets, and half their distance."""
@@ -168,15 +168,16 @@ def car_frame(par, t):
     v = par[P_SPEED]
     g = par[P_GRAVITY]
     sc, half = car_centre(par, t)
-    kappa = par[P_CURVE_KAPPA] * curve_shape(par, sc)
-    alpha = v * v * par[P_CURVE_KAPPA] * curve_slope(par, sc)
+    u, du = curve_shape_slope(par, sc)
+    kappa = par[P_CURVE_KAPPA] * u
+    alpha = v * v * par[P_CURVE_KAPPA] * du
     rb = par[P_CURVE_ROLL]
     i1, _ = shape_integrals(par, sc - half, sc + half, 0.0)
     roll = rb * i1 / (2.0 * half)
-    roll_rate = v * rb * (curve_shape(par, sc + half) - curve_shape(par, sc - half)) / (
-        2.0 * half)
-    roll_acc = v * v * rb * (curve_slope(par, sc + half) - curve_slope(par, sc - half)) / (
-        2.0 * half)
+    ahead = curve_shape_slope(par, sc + half)
+    behind = curve_shape_slope(par, sc - half)
+    roll_rate = v * rb * (ahead[0] - behind[0]) / (2.0 * half)
+    roll_acc = v * v * rb * (ahead[1] - behind[1]) / (2.0 * half)
     cr = math.cos(roll)
     sr = math.sin(roll)
     a_lat = -v * v * kappa * cr - g * sr
@@ -198,13 +199,14 @@ def curve_at_wheelset(par, t, x_along, frame):
     psi = kb * i1
     y = kb * i2
     yd = v * (psi - x * kappa_c)
-    roll = par[P_CURVE_ROLL] * curve_shape(par, x_along) - frame[3]
-    roll_d = v * par[P_CURVE_ROLL] * curve_slope(par, x_along) - frame[4]
+    u, du = curve_shape_slope(par, x_along)
+    roll = par[P_CURVE_ROLL] * u - frame[3]
+    roll_d = v * par[P_CURVE_ROLL] * du - frame[4]
     half = par[P_CURVE_HALF_BASE]
     return y, yd, psi, half * math.sin(roll), half * math.cos(roll) * roll_d
 
 
-@inline_kernel
+@kernel
 def shaking_in_frame(par, frame, sh):
     """The ground's motion ``sh`` (lateral, its rate, vertical, its rate), given in the plane
     of the curve's body (``derail.track.curve.Curve.in_track_plane``), turned into the car's
@@ -218,7 +220,7 @@ def shaking_in_frame(par, frame, sh):
             -s * lat + c * ver, -s * lat_v + c * ver_v - dd * (c * lat + s * ver))
 
 
-@inline_kernel
+@kernel
 def frame_accelerations(par, frame, body_ref, body_dof, minv, dydt):
     """Add to the accelerations in ``dydt`` (a car's N_STATE) what the frame's motion gives
     each body per unit of its mass or inertia (the bodies, not the rail masses, which are

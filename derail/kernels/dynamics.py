@@ -268,7 +268,7 @@ def shaking_at_wheelset(par, ttab, t, j, shared):
     return shaking(par, ttab, t - delay)
 
 
-@inline_kernel
+@kernel
 def wheelset_on_track(t, y, par, xtab, j, sh, frame, curved):
     """Wheelset j at t: its (y, z, roll, yaw, y', z', roll', yaw') and the track under it,
     (y_g, y_g', psi_r, z_g left, z_g' left, z_g right, z_g' right), from its shaking ``sh``
