@@ -312,7 +312,58 @@ def sensitivity_table(csv_rows=None) -> str:
 
 
 #: NAME: (page, builder): the long tables (scripts/doc_tables.py adds them to its own)
+#: the chain from the 39DOF to the 9DOF (issue 53, item 4): (label, CurveOptions fields,
+#: scenario overrides) of each step; every step on the lift criterion, the 9DOF's
+CHAIN_FREQUENCIES = (0.75, 1.0, 1.25)
+CHAIN_CARS = (("shinkansen", "representative car"), ("shinkansen_arb_paper", "bar car"))
+
+
+def chain_steps() -> list:
+    """The chain's steps, one change each: the 39DOF on its own criterion and on the lift
+    criterion, its pitch and yaw held, its rails ten times stiffer laterally (near rigid; the
+    9DOF's rails move with the track), the 9DOF."""
+    from derail.kernels.layout import DOF_NAMES
+
+    held = tuple(n for n in DOF_NAMES if n.endswith(("_pitch", "_yaw")))
+    stiff = {"track": {"rail_parameters": {"k_ry": 1.258e8}}, "solver": {"dt_tread": 5e-4}}
+    return [("39DOF, direct criterion", {}, {}),
+            ("39DOF, lift criterion", {"criterion": "lift"}, {}),
+            ("pitch and yaw held", {"criterion": "lift", "frozen_dofs": held}, {}),
+            ("and rails 10 x stiffer", {"criterion": "lift", "frozen_dofs": held}, stiff),
+            ("9DOF (lift or Q/P)", {"model": "9dof"}, {})]
+
+
+def chain_row(vehicle: str, step: tuple) -> list:
+    """One step's limits [m] on ``vehicle`` at CHAIN_FREQUENCIES (its curve file resumes in
+    STUDIES/chain)."""
+    from derail.studies.curves.curve_options import CurveOptions
+    from derail.studies.curves.limit_curve import limit_curve
+
+    label, fields, scenario = step
+    folder = STUDIES / "chain" / f"{vehicle}-{label.replace(' ', '_').replace(',', '')}"
+    opts = CurveOptions(frequencies=list(CHAIN_FREQUENCIES),
+                        scenario={"vehicle": {"name": vehicle}, **scenario}, **fields)
+    return [p["limit_amplitude_m"] for p in limit_curve(opts.validated(), out=folder,
+                                                         workers=2)]
+
+
+def chain_table(rows=None) -> str:
+    """docs/limit-curves.md: the limits at 0.75, 1.0 and 1.25 Hz along the chain, for the
+    representative and the bar car (``rows``: {(vehicle, label): limits}, else run)."""
+    lines = ["| step | " + " | ".join(f"{label}, {f:g} Hz [mm]" for _, label in CHAIN_CARS
+                                     for f in CHAIN_FREQUENCIES) + " |",
+             "|---|" + "---|" * (len(CHAIN_CARS) * len(CHAIN_FREQUENCIES))]
+    for step in chain_steps():
+        cells = []
+        for vehicle, _ in CHAIN_CARS:
+            got = rows[(vehicle, step[0])] if rows else chain_row(vehicle, step)
+            cells += [f"{a * 1e3:.0f}" for a in got]
+        lines.append(f"| {step[0]} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
 TABLES = {
+    "nine-dof-chain": ("limit-curves.md", chain_table),
     "calibration-waves": ("calibration.md", calibration_table),
     "calibration-arb-waves": ("calibration.md", lambda: calibration_table("shinkansen_arb")),
     "paper-fit": ("calibration.md", paper_fit_table),

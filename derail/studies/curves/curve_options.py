@@ -76,6 +76,9 @@ class CurveOptions:
         The plane models' Q/P criterion.
     scenario : dict
         Scenario overrides every run shares (vehicle, track, solver).
+    frozen_dofs : tuple of str
+        DOFs of the 39DOF car held at their static place (``layout.DOF_NAMES``: "body_yaw",
+        "truck1_pitch", ...): the model reduced one change at a time.
 
     Examples
     --------
@@ -116,6 +119,9 @@ class CurveOptions:
     #: a train of cars in place of the car alone (``derail.run.trainset.check_train``: cars,
     #: train file, joints, each car's phase or delay); None: the car alone
     train: dict | None = None
+    #: DOFs held at their static place (layout.DOF_NAMES, e.g. "truck1_yaw"): the 39DOF model
+    #: reduced toward the plane models, one change at a time (docs/limit-curves.md)
+    frozen_dofs: tuple = ()
 
     def run_duration(self, f: float) -> float:
         """Simulated time of a run at f [Hz]: the lead-in, the wave's five cycles, the settle."""
@@ -210,6 +216,8 @@ class CurveOptions:
             _check_containment(self)
         if self.train is not None:
             new["train"] = _checked_train(self)
+        if self.frozen_dofs:
+            new["frozen_dofs"] = _checked_frozen(self)
         if self.grid_amplitudes is not None:
             a = [float(x) for x in self.grid_amplitudes]
             if not a or any(x < 0 for x in a):
@@ -228,7 +236,26 @@ class CurveOptions:
         d.pop("frequencies")
         if d["train"] is None:  # a car alone keys as it did before trains
             d.pop("train")
+        if not d["frozen_dofs"]:  # a whole car keys as it did before DOFs could be held
+            d.pop("frozen_dofs")
         return d
+
+
+def _checked_frozen(o: CurveOptions) -> tuple:
+    """The held DOFs checked: names of layout.DOF_NAMES, each once, of one 39DOF car."""
+    from derail.kernels.layout import DOF_NAMES
+
+    names = o.frozen_dofs
+    if isinstance(names, str | bytes) or not all(isinstance(n, str) for n in names):
+        raise InputError(f"`frozen_dofs` must be a list of DOF names (body_yaw, truck1_pitch, "
+                         f"...), got {names!r}")
+    bad = [n for n in names if n not in DOF_NAMES]
+    if bad or len(set(names)) < len(names):
+        raise InputError(f"`frozen_dofs`: {', '.join(bad) or 'a name twice'} (the 39DOF "
+                         f"model's DOFs: {', '.join(DOF_NAMES)})")
+    if o.model != "39dof" or o.train is not None:
+        raise InputError("`frozen_dofs` holds DOFs of the 39dof model's car alone")
+    return tuple(names)
 
 
 def _checked_train(o: CurveOptions) -> dict:

@@ -48,7 +48,12 @@ class WaveRunner:
             t = opts.train
             self.train = build_train(base_scenario(opts), t["cars"], t["train"], t["joints"])
             return
-        model = build_model(base_scenario(opts))
+        mask = None
+        if opts.frozen_dofs:
+            from derail.kernels.layout import DOF_NAMES
+
+            mask = [name not in opts.frozen_dofs for name in DOF_NAMES]
+        model = build_model(base_scenario(opts), dof_mask=mask)
         if opts.model in ("3dof", "9dof"):
             from derail.vehicle.plane_models import build3, build9
 

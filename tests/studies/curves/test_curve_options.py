@@ -55,3 +55,28 @@ def test_validated_gives_new_options_and_leaves_these():
     c = CalibrationOptions(targets="paper")
     cv = c.validated()
     assert c.targets == "paper" and cv.targets.endswith("paper.toml")
+
+
+def test_held_dofs_are_names_of_the_car_and_key_a_curve_of_their_own():
+    base = CurveOptions(frequencies=[1.0]).validated()
+    held = CurveOptions(frequencies=[1.0], frozen_dofs=["body_yaw", "truck1_pitch"]).validated()
+    assert held.frozen_dofs == ("body_yaw", "truck1_pitch")
+    assert held.key() != base.key()
+    assert "frozen_dofs" not in base.options_dict()  # a whole car keys as before
+    for bad, match in ((["body_twist"], "body_twist"), (["body_yaw", "body_yaw"], "twice"),
+                       ("body_yaw", "a list of DOF names")):
+        with pytest.raises(InputError, match=match):
+            CurveOptions(frequencies=[1.0], frozen_dofs=bad).validated()
+    with pytest.raises(InputError, match="39dof model's car alone"):
+        CurveOptions(frequencies=[1.0], model="9dof", frozen_dofs=["body_yaw"]).validated()
+
+
+def test_a_held_dof_has_no_inverse_mass_in_the_runners_model():
+    from derail.kernels.layout import DOF_NAMES
+    from derail.studies.engine.runners import WaveRunner
+
+    opts = CurveOptions(frequencies=[1.0], frozen_dofs=["body_yaw", "truck1_yaw"]).validated()
+    runner = WaveRunner(opts)
+    for name in ("body_yaw", "truck1_yaw"):
+        assert runner.model.minv[DOF_NAMES.index(name)] == 0.0
+    assert runner.model.minv[DOF_NAMES.index("truck2_yaw")] > 0.0
