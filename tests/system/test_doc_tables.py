@@ -207,6 +207,32 @@ def test_the_long_tables_builders_read_their_commands_files():
     assert _row(two, "deck PGA [m/s^2]") == "| deck PGA [m/s^2] | 5.05 | 5.05 |"
 
 
+def test_the_chain_table_has_a_row_per_step_and_a_column_per_car_and_frequency():
+    """The 39DOF-to-9DOF chain's builder on given limits: its steps in order, the cars'
+    columns at 0.75, 1.0 and 1.25 Hz in mm."""
+    steps = [label for label, _, _ in long_tables.chain_steps()]
+    assert steps[0].startswith("39DOF, direct") and steps[-1].startswith("9DOF")
+    rows = {(v, label): [0.1 * (k + 1), 0.2, 0.3] for k, label in enumerate(steps)
+            for v, _ in long_tables.CHAIN_CARS}
+    table = long_tables.chain_table(rows)
+    assert _row(table, steps[1]) == f"| {steps[1]} | 200 | 200 | 300 | 200 | 200 | 300 |"
+    assert "bar car, 1.25 Hz [mm]" in table.splitlines()[0]
+
+
+@pytest.mark.slow
+def test_the_chain_tables_9dof_row_holds_what_the_study_gives(tmp_path, monkeypatch):
+    """The 9DOF row of docs/limit-curves.md's chain, rerun (0.2 s a car)."""
+    monkeypatch.setattr(long_tables, "STUDIES", tmp_path)
+    step = long_tables.chain_steps()[-1]
+    rows = {(v, label): [0.0] * 3 for v, _ in long_tables.CHAIN_CARS
+            for label, _, _ in long_tables.chain_steps()}
+    for v, _ in long_tables.CHAIN_CARS:
+        rows[(v, step[0])] = long_tables.chain_row(v, step)
+    page = doc_tables.blocks((ROOT / "docs" / "limit-curves.md").read_text())
+    got = long_tables.chain_table(rows)
+    assert _row(got, step[0]) == _row(page["nine-dof-chain"], step[0])
+
+
 def test_a_report_summary_gives_a_column_per_car(tmp_path):
     """The paper's report on two cars read back as doc_tables_long reads it: the rows every
     car has a value for, each car's column under its label."""
