@@ -268,33 +268,29 @@ def shaking_at_wheelset(par, ttab, t, j, shared):
     return shaking(par, ttab, t - delay)
 
 
-@kernel
-def wheelset_on_track(t, y, par, xtab, j, sh, frame, curved):
+@inline_kernel
+def straight_wheelset(t, y, par, xtab, j, sh):
     """Wheelset j at t: its (y, z, roll, yaw, y', z', roll', yaw') and the track under it,
     (y_g, y_g', psi_r, z_g left, z_g' left, z_g right, z_g' right), from its shaking ``sh``
-    and the irregularity; on a curve (``curved``, the car's ``frame``: ``curving.car_frame``)
-    the shaking turned into the frame, the curve's geometry under the wheelset added to the
-    track's, and the frame's yaw rate V kappa_c to the wheelset's (its creepages take the
-    absolute rate)."""
-    x_j = par[P_SPEED] * t - par[P_L0 + j]
-    if curved:
-        sh = shaking_in_frame(par, frame, sh)
-    yg, ygd, psi_r, zg_l, zgd_l, zg_r, zgd_r = track_at_wheelset(par, xtab, x_j, *sh)
+    and the irregularity (``track_at_wheelset``)."""
     q = WS0 + WS_NQ * j
-    psd = y[N_DOF + q + WS_YAW]
-    if curved:
-        cy, cyd, cpsi, dz, dzd = curve_at_wheelset(par, t, x_j, frame)
-        yg += cy
-        ygd += cyd
-        psi_r += cpsi
-        zg_l += dz
-        zgd_l += dzd
-        zg_r -= dz
-        zgd_r -= dzd
-        psd += par[P_SPEED] * frame[1]
     ws = (y[q + WS_Y], y[q + WS_Z], y[q + WS_ROLL], y[q + WS_YAW], y[N_DOF + q + WS_Y],
-          y[N_DOF + q + WS_Z], y[N_DOF + q + WS_ROLL], psd)
-    return ws, (yg, ygd, psi_r, zg_l, zgd_l, zg_r, zgd_r)
+          y[N_DOF + q + WS_Z], y[N_DOF + q + WS_ROLL], y[N_DOF + q + WS_YAW])
+    return ws, track_at_wheelset(par, xtab, par[P_SPEED] * t - par[P_L0 + j], *sh)
+
+
+@kernel
+def curved_wheelset(t, y, par, xtab, j, sh, frame):
+    """``straight_wheelset`` on a curve (the car's ``frame``: ``curving.car_frame``): the
+    shaking turned into the frame, the curve's geometry under the wheelset added to the
+    track's, and the frame's yaw rate V kappa_c to the wheelset's (its creepages take the
+    absolute rate). Straight track never calls it: its runs stay what they were."""
+    ws, under = straight_wheelset(t, y, par, xtab, j, shaking_in_frame(par, frame, sh))
+    yg, ygd, psi_r, zg_l, zgd_l, zg_r, zgd_r = under
+    cy, cyd, cpsi, dz, dzd = curve_at_wheelset(par, t, par[P_SPEED] * t - par[P_L0 + j], frame)
+    ws = (ws[0], ws[1], ws[2], ws[3], ws[4], ws[5], ws[6], ws[7] + par[P_SPEED] * frame[1])
+    return ws, (yg + cy, ygd + cyd, psi_r + cpsi, zg_l + dz, zgd_l + dzd, zg_r - dz,
+                zgd_r - dzd)
 
 
 @kernel
@@ -315,9 +311,12 @@ def car_forces(t, y, par, ps, geo, ctab, ttab, xtab, body_ref, body_dof, el_i, e
     table_flag = 0
     for j in range(N_WHEELSET):
         sh = shaking_at_wheelset(par, ttab, t, j, (lat, lat_v, ver, ver_v))
-        ws, under = wheelset_on_track(t, y, par, xtab, j, sh, frame, curved)
-        yg, ygd, psi_r, zg_l, zgd_l, zg_r, zgd_r = under
         q = WS0 + WS_NQ * j
+        if curved:
+            ws, under = curved_wheelset(t, y, par, xtab, j, sh, frame)
+        else:
+            ws, under = straight_wheelset(t, y, par, xtab, j, sh)
+        yg, ygd, psi_r, zg_l, zgd_l, zg_r, zgd_r = under
         for side in range(2):
             i = 2 * j + side
             s = -1.0 if side == 0 else 1.0
@@ -396,7 +395,10 @@ def stable_substeps(t, y, par, ps, geo, ctab, ttab, xtab, minv, work, row, grid,
         if resolved_by_coarse_step(work, 2 * j) and resolved_by_coarse_step(work, 2 * j + 1):
             continue
         sh = shaking_at_wheelset(par, ttab, t, j, (lat, lat_v, ver, ver_v))
-        ws, under = wheelset_on_track(t, y, par, xtab, j, sh, frame, curved)
+        if curved:
+            ws, under = curved_wheelset(t, y, par, xtab, j, sh, frame)
+        else:
+            ws, under = straight_wheelset(t, y, par, xtab, j, sh)
         yg, ygd, psi_r, zg_l, zgd_l, zg_r, zgd_r = under
         for side in range(2):
             i = 2 * j + side
